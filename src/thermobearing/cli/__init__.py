@@ -1,0 +1,45 @@
+"""Command line: ``thermobearing <command> ...``.
+
+Each command lives in its own module of this package and exposes ``register(subparsers)``, which
+adds its sub-parser and sets ``func``, a callable taking the parsed arguments and returning an
+exit code. Errors meant for the user (:class:`~thermobearing.errors.ThermobearingError`) become a
+one-line message on stderr and exit code 2, never a traceback.
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from .. import __version__
+from ..errors import ThermobearingError
+
+COMMANDS = ()
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="thermobearing",
+        description="Full-ceramic ball bearings with temperature-related fit clearance: "
+                    "simulation, reproduction of Shock and Vibration 2021 6650798, diagnosis.")
+    parser.add_argument("--version", action="version", version=f"thermobearing {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for name in COMMANDS:
+        importlib.import_module(f"{__name__}.{name}").register(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "func", None):
+        parser.print_help()
+        return 2
+    try:
+        return int(args.func(args) or 0)
+    except ThermobearingError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130

@@ -156,7 +156,7 @@ def fast_kurtogram(x, fs: float = 1.0, *, n_levels: int | None = None, excess: b
     --------
     >>> rng = np.random.default_rng(0)
     >>> kg = fast_kurtogram(rng.standard_normal(8192), fs=1000.0)
-    >>> abs(np.nanmean(kg.kurtosis)) < 0.3
+    >>> bool(abs(np.nanmean(kg.kurtosis)) < 0.3)
     True
     """
     x = np.asarray(x, dtype=float)

@@ -237,7 +237,8 @@ class Model(_Validated):
     clearance_formula: str = _f("paper", "fit clearance vs temperature (eq 2)", choices=("paper", "linear"))
     eq14_literal: bool = _f(False, "apply the printed (1 + lambda_o dT) factor of eq 14")
     ball_centrifugal: bool = _f(False, "add the ball centrifugal force to the outer contacts")
-    initial_condition: str = _f("paper", "initial state (section 9)", choices=("paper", "static"))
+    initial_condition: str = _f("paper", "initial state (section 9); centred: both rings at O, at rest",
+                                 choices=("paper", "static", "centred"))
     outer_ring_mass_kg: float | None = _f(None, "outer-ring mass m_o; unset: from geometry and density", 0.0, 100.0,
                                           lo_open=True, optional=True)
     outer_ring_inertia_kg_m2: float | None = _f(None, "outer-ring polar inertia J_o; unset: from m_o", 0.0, 10.0,

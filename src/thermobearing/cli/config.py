@@ -1,0 +1,18 @@
+"""``thermobearing config``: print a complete, commented run configuration."""
+from __future__ import annotations
+
+from ..config import to_toml
+from ..params import PRESETS, preset
+
+
+def register(sub):
+    ap = sub.add_parser("config", help="print a complete, commented TOML configuration",
+                        description="Print every parameter of a preset as commented TOML: "
+                                    "`thermobearing config --preset paper2021 > run.toml`.")
+    ap.add_argument("--preset", default="paper2021", choices=PRESETS, help="parameter preset (default paper2021)")
+    ap.set_defaults(func=run)
+
+
+def run(args) -> int:
+    print(to_toml(preset(args.preset), comments=True, preset_name=args.preset), end="")
+    return 0

@@ -1,0 +1,47 @@
+"""Safe output files: never overwrite without consent, never leave a half-written file.
+
+Results are written to a temporary file in the destination folder and renamed into place, so
+that a crash leaves either the old file or the complete new one.
+"""
+from __future__ import annotations
+
+import os
+import tempfile
+from contextlib import contextmanager
+from pathlib import Path
+
+from .errors import InputError
+
+
+def check_writable(path, overwrite: bool = False) -> Path:
+    """Refuse to clobber ``path`` unless ``overwrite``; check that its folder exists."""
+    path = Path(path)
+    if path.exists() and not overwrite:
+        raise InputError(f"output {str(path)!r} already exists: choose another name or pass --overwrite")
+    if path.exists() and path.is_dir():
+        raise InputError(f"output {str(path)!r} is a directory: give a file name")
+    parent = path.parent if str(path.parent) else Path(".")
+    if not parent.is_dir():
+        raise InputError(f"output folder {str(parent)!r} does not exist")
+    return path
+
+
+@contextmanager
+def atomic_path(path, overwrite: bool = False):
+    """Yield a temporary path beside ``path``; rename it to ``path`` if the block succeeds."""
+    path = check_writable(path, overwrite)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part" + path.suffix, dir=path.parent or ".")
+    os.close(fd)
+    try:
+        yield Path(tmp)
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+
+
+def write_netcdf(ds, path, overwrite: bool = False) -> Path:
+    """``ds.to_netcdf`` through :func:`atomic_path` (engine h5netcdf)."""
+    with atomic_path(path, overwrite) as tmp:
+        ds.to_netcdf(tmp, engine="h5netcdf")
+    return Path(path)

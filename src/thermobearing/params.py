@@ -27,12 +27,17 @@ class ParameterError(InputError):
 
 def _f(default, doc, lo=None, hi=None, *, lo_open=False, hi_open=False, choices=None, optional=False):
     """A dataclass field with its documentation and allowed range in the metadata."""
+    kind = "bool" if isinstance(default, bool) else ("str" if isinstance(default, str) and choices is None else "")
     return field(default=default, metadata=dict(doc=doc, lo=lo, hi=hi, lo_open=lo_open,
                                                 hi_open=hi_open, choices=choices,
-                                                optional=optional))
+                                                optional=optional, kind=kind))
 
 
 def _range_text(md) -> str:
+    if md.get("kind") == "str":
+        return "any text"
+    if md.get("kind") == "bool":
+        return "true or false"
     if md["choices"] is not None:
         return "one of " + ", ".join(repr(c) for c in md["choices"])
     parts = []

@@ -1,0 +1,85 @@
+"""``thermobearing simulate``: one run of the dynamic model to a NetCDF file (and a plot)."""
+from __future__ import annotations
+
+import time
+
+from ..config import load_toml
+from ..outputs import check_writable, write_netcdf
+from ..params import PRESETS, preset, with_overrides
+
+#: command-line option -> parameter key of :func:`thermobearing.params.with_overrides`
+OPTIONS = {
+    "defect": "defect", "temperature_K": "temperature_K", "speed_rpm": "speed_rpm", "load_N": "load_N",
+    "duration_s": "duration_s", "spin_mode": "spin_mode", "time_step_s": "time_step_s",
+    "output_rate_Hz": "output_rate_Hz", "snr_dB": "snr_dB", "seed": "noise_seed",
+}
+
+
+def register(sub):
+    ap = sub.add_parser("simulate", help="simulate one run and write a NetCDF file",
+                        description="Simulate the fault dynamic model (MODEL.md) for one operating point.")
+    src = ap.add_mutually_exclusive_group()
+    src.add_argument("--preset", default="paper2021", choices=PRESETS, help="parameter preset")
+    src.add_argument("--config", metavar="TOML", help="configuration file (see `thermobearing config`)")
+    ap.add_argument("--defect", choices=("inner", "outer", "none"))
+    ap.add_argument("--temperature-K", dest="temperature_K", type=float)
+    ap.add_argument("--speed-rpm", dest="speed_rpm", type=float)
+    ap.add_argument("--load-N", dest="load_N", type=float)
+    ap.add_argument("--duration-s", dest="duration_s", type=float)
+    ap.add_argument("--spin-mode", dest="spin_mode", choices=("dynamic", "prescribed", "fixed"))
+    ap.add_argument("--time-step-s", dest="time_step_s", type=float)
+    ap.add_argument("--output-rate-Hz", dest="output_rate_Hz", type=float)
+    ap.add_argument("--snr-dB", dest="snr_dB", type=float, help="add sensor noise at this SNR")
+    ap.add_argument("--seed", type=int, help="noise seed")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="any other parameter, e.g. --set model.traction_coefficient=0.01 (repeatable)")
+    ap.add_argument("--out", default="run.nc", help="output NetCDF file (default run.nc)")
+    ap.add_argument("--plot", metavar="PNG", help="also write a time-series figure")
+    ap.add_argument("--overwrite", action="store_true", help="replace existing output files")
+    ap.add_argument("--quiet", action="store_true", help="no progress bar, no summary")
+    ap.set_defaults(func=run)
+
+
+def parse_set(items) -> dict:
+    """``KEY=VALUE`` strings to a dict, values parsed as TOML scalars (numbers, true/false, strings)."""
+    import tomllib
+
+    from ..errors import InputError
+
+    out = {}
+    for item in items:
+        key, sep, raw = item.partition("=")
+        if not sep or not key.strip():
+            raise InputError(f"--set {item!r} is not allowed: write KEY=VALUE")
+        try:
+            out[key.strip()] = tomllib.loads(f"v = {raw.strip()}")["v"]
+        except tomllib.TOMLDecodeError:
+            out[key.strip()] = raw.strip()
+    return out
+
+
+def run(args) -> int:
+    from ..simulate import simulate
+
+    base = load_toml(args.config) if args.config else preset(args.preset)
+    overrides = {key: getattr(args, opt) for opt, key in OPTIONS.items() if getattr(args, opt) is not None}
+    overrides.update(parse_set(args.set))
+    p = with_overrides(base, overrides)
+    check_writable(args.out, args.overwrite)
+    if args.plot:
+        check_writable(args.plot, args.overwrite)
+    t0 = time.perf_counter()
+    ds = simulate(p, progress=False if args.quiet else None)
+    wall = time.perf_counter() - t0
+    write_netcdf(ds, args.out, args.overwrite)
+    if args.plot:
+        from ..plots import plot_run
+
+        plot_run(ds, args.plot, args.overwrite)
+    if not args.quiet:
+        a = ds.attrs
+        print(f"wrote {args.out}: {p.defect.location} defect, T = {p.operating.temperature_K:g} K, "
+              f"{p.numerics.duration_s:g} s in {wall:.1f} s wall; mean omega_o = {a['mean_omega_o_rpm']:.2f} rpm, "
+              f"f_I = {a['f_inner_defect_Hz']:.2f} Hz, f_O = {a['f_outer_defect_Hz']:.2f} Hz, "
+              f"impacts {a['n_impacts_inner'] + a['n_impacts_outer']}")
+    return 0

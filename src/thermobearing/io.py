@@ -339,6 +339,12 @@ def _read_text(path: Path, channel) -> dict:
             row = int(bad.index[0]) if len(bad) else 0
             raise InputError(f"{path}: column {names[i]!r} is not numeric (row {row + 1 + header}: "
                              f"{str(bad.iloc[0])[:30]!r}): only numbers are allowed")
+    counts = df.notna().sum(axis=1).to_numpy()
+    if counts.min() < df.shape[1]:
+        row = int(np.argmax(counts < df.shape[1]))
+        end = " (truncated file?)" if row == df.shape[0] - 1 else ""
+        raise InputError(f"{path}: row {row + 1 + header} has {counts[row]} of {df.shape[1]} values{end}: "
+                         "every row needs a number in every column")
     side, side_path = _sidecar(path)
     ims = (not header and sep == "\t" and df.shape[1] in (4, 8) and df.shape[0] == IMS_ROWS) or \
           (not header and bool(_IMS_NAME.search(path.name)) and df.shape[1] in (4, 8))
@@ -353,9 +359,11 @@ def _read_text(path: Path, channel) -> dict:
         dt = np.diff(t)
         if dt.size and np.all(np.isfinite(dt)) and np.all(dt > 0) and np.ptp(dt) <= 1e-3 * np.median(dt):
             fs, fs_source = 1.0 / float(np.median(dt)), f"column {names[time_col]!r}"
+    if ims and df.shape[0] != IMS_ROWS:
+        raise InputError(f"{path}: IMS snapshot has {df.shape[0]} rows, expected {IMS_ROWS} (truncated file?)")
     if ims:
         fs, fs_source, rpm = IMS_FS_HZ, "IMS README (20 kHz)", IMS_RPM
-        meta.update(format="ims-ascii", dataset="IMS", bearing=(idx // 2 + 1) if df.shape[1] == 8 else idx + 1)
+        meta.update(format="ims-ascii", dataset="IMS", load_lbs=6000, bearing=(idx // 2 + 1) if df.shape[1] == 8 else idx + 1)
     if side:
         meta["sidecar"] = str(side_path)
         meta.update({k: v for k, v in side.items() if k not in ("fs_Hz", "unit", "rpm", "channel")})

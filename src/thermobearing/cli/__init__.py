@@ -14,7 +14,7 @@ import sys
 from .. import __version__
 from ..errors import ThermobearingError
 
-COMMANDS = ("config", "simulate")
+COMMANDS = ("config", "simulate", "frequencies")
 
 
 def build_parser() -> argparse.ArgumentParser:

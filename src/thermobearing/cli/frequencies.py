@@ -1,0 +1,200 @@
+"""``thermobearing frequencies``: defect frequencies for a fixed and a spinning outer ring.
+
+Prints FTF, BPFO, BPFI, BSF and 2xBSF (DIAGNOSIS.md section 1) for a fixed outer ring and, when a
+spin is given or follows from a temperature, for a spinning one, with harmonics and the sidebands
+that decide a diagnosis: BPFI harmonics +- f_shaft, BPFO harmonics +- |f_o|, 2xBSF harmonics +- FTF.
+
+The outer-ring spin comes from ``--spin-rpm`` or from the paper's temperature spin law (MODEL.md
+section 10, ``kinematics.spin_law_rpm``) with ``--spin-law paper2021``, which needs
+``--temperature-K``; ``--temperature-K`` alone implies ``--spin-law paper2021``.
+"""
+from __future__ import annotations
+
+import json
+import math
+
+from ..catalogue import get_bearing
+from ..errors import InputError
+from ..kinematics import DefectFrequencies, bearing_frequencies, spin_law_rpm
+from ..params import preset, with_overrides
+
+SPIN_LAWS = ("paper2021",)
+MAX_HARMONICS = 50
+
+#: family key -> (label, attribute of DefectFrequencies, sideband spacing description)
+FAMILIES = {
+    "bpfo": ("BPFO", "bpfo_Hz", "|f_o|"),
+    "bpfi": ("BPFI", "bpfi_Hz", "f_shaft"),
+    "ball_defect": ("2xBSF", "ball_defect_Hz", "FTF"),
+}
+QUANTITIES = (("FTF", "ftf_Hz"), ("BPFO", "bpfo_Hz"), ("BPFI", "bpfi_Hz"), ("BSF", "bsf_Hz"),
+              ("2xBSF", "ball_defect_Hz"))
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser(
+        "frequencies", help="defect frequencies (FTF, BPFO, BPFI, BSF, 2xBSF) with outer-ring spin",
+        description="Defect frequencies of a bearing for a fixed and a spinning outer ring, with harmonics "
+                    "and the sidebands of DIAGNOSIS.md section 1.")
+    p.add_argument("--bearing", default="paper2021",
+                   help="catalogue name (paper2021, 6204, 6205-2RS, 6203-2RS, MFPT, ZA-2115, aliases such as "
+                        "cwru-de) or a TOML file with a [bearing] table (default: paper2021)")
+    p.add_argument("--rpm", required=True, metavar="RPM", help="shaft (inner-ring) speed, rpm, > 0")
+    p.add_argument("--temperature-K", dest="temperature_K", metavar="T",
+                   help="operating temperature, K; without --spin-rpm it selects --spin-law paper2021")
+    p.add_argument("--spin-rpm", dest="spin_rpm", metavar="RPM",
+                   help="outer-ring speed, rpm, signed (negative: backward, against the shaft)")
+    p.add_argument("--spin-law", dest="spin_law", metavar="LAW",
+                   help="outer-ring spin from a temperature law: " + ", ".join(SPIN_LAWS) + " (needs --temperature-K)")
+    p.add_argument("--harmonics", default="3", metavar="N", help=f"harmonics per family, 1..{MAX_HARMONICS} (default 3)")
+    p.add_argument("--sidebands", default="1", metavar="M", help="sideband orders around each harmonic, 0..10 (default 1)")
+    p.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
+    p.set_defaults(func=run)
+
+
+def _number(text, option: str, allowed: str, ok) -> float:
+    try:
+        v = float(text)
+    except (TypeError, ValueError):
+        raise InputError(f"{option} {text!r} is not allowed: {allowed}") from None
+    if not math.isfinite(v) or not ok(v):
+        raise InputError(f"{option} {text!r} is not allowed: {allowed}")
+    return v
+
+
+def _integer(text, option: str, lo: int, hi: int) -> int:
+    v = _number(text, option, f"an integer from {lo} to {hi}", lambda x: x.is_integer() and lo <= x <= hi)
+    return int(v)
+
+
+def spinning_outer_rpm(rpm: float, temperature_K: float | None, spin_rpm: float | None,
+                       spin_law: str | None) -> tuple[float | None, str | None]:
+    """Outer-ring speed, rpm, and where it came from; ``(None, None)`` when no spin is asked for.
+
+    Parameters
+    ----------
+    rpm : float
+        Shaft speed, rpm.
+    temperature_K : float or None
+        Operating temperature, K.
+    spin_rpm : float or None
+        Given outer-ring speed, rpm.
+    spin_law : str or None
+        ``paper2021``: ``kinematics.spin_law_rpm`` of the paper's preset at ``temperature_K``
+        (MODEL.md section 10).
+    """
+    if spin_rpm is not None and spin_law is not None:
+        raise InputError("--spin-rpm and --spin-law are not allowed together: give one of them")
+    if spin_rpm is not None:
+        return spin_rpm, "--spin-rpm"
+    if spin_law is None and temperature_K is None:
+        return None, None
+    law = spin_law or "paper2021"
+    if law.lower() not in SPIN_LAWS:
+        raise InputError(f"--spin-law {law!r} is not allowed: one of " + ", ".join(SPIN_LAWS))
+    if temperature_K is None:
+        raise InputError(f"--spin-law {law} needs --temperature-K: the spin follows from the temperature")
+    p = with_overrides(preset("paper2021"), temperature_K=temperature_K, speed_rpm=rpm)
+    return float(spin_law_rpm(p, temperature_K)), f"spin law {law.lower()} at {temperature_K:g} K"
+
+
+def families(f: DefectFrequencies, harmonics: int, sidebands: int) -> dict[str, list[dict]]:
+    """Harmonics k = 1..harmonics of BPFO, BPFI, 2xBSF with their sidebands (DIAGNOSIS.md section 1).
+
+    Sideband spacing: |f_o| around BPFO (none for a fixed ring), f_shaft = |f_i| around BPFI, FTF
+    around 2xBSF. Each entry: ``order``, ``Hz``, ``spacing_Hz``, ``lower_Hz`` and ``upper_Hz`` (lists,
+    sideband order 1..sidebands).
+    """
+    spacing = {"bpfo": abs(f.outer_Hz), "bpfi": abs(f.inner_Hz), "ball_defect": abs(f.ftf_Hz)}
+    out: dict[str, list[dict]] = {}
+    for key, (_, attr, _) in FAMILIES.items():
+        base, s = getattr(f, attr), spacing[key]
+        m = sidebands if s > 0 else 0
+        out[key] = [dict(order=k, Hz=k * base, spacing_Hz=s,
+                         lower_Hz=[k * base - j * s for j in range(1, m + 1)],
+                         upper_Hz=[k * base + j * s for j in range(1, m + 1)])
+                    for k in range(1, harmonics + 1)]
+    return out
+
+
+def _case(bearing, shaft_Hz: float, outer_rpm: float, harmonics: int, sidebands: int, source: str) -> dict:
+    f = bearing_frequencies(bearing, shaft_Hz, outer_rpm / 60.0)
+    d = {"outer_rpm": outer_rpm, "source": source, **f.as_dict(),
+         "orders": {attr.removesuffix("_Hz"): getattr(f, attr) / shaft_Hz for _, attr in QUANTITIES},
+         "families": families(f, harmonics, sidebands)}
+    return d
+
+
+def compute(bearing_name: str, rpm: float, temperature_K=None, spin_rpm=None, spin_law=None,
+            harmonics: int = 3, sidebands: int = 1) -> dict:
+    """The whole report as a plain dict (what ``--json`` prints).
+
+    Frequencies in Hz, speeds in rpm, ``orders`` as multiples of the shaft rate.
+    """
+    bearing = get_bearing(bearing_name)
+    outer, source = spinning_outer_rpm(rpm, temperature_K, spin_rpm, spin_law)
+    if outer is not None and abs(rpm - outer) < 1e-9 * rpm:
+        raise InputError(f"--spin-rpm {outer:g} is not allowed: equal to the shaft speed, the rings would not "
+                         "roll against each other")
+    shaft_Hz = rpm / 60.0
+    fixed = _case(bearing, shaft_Hz, 0.0, harmonics, sidebands, "fixed outer ring")
+    spinning = None if outer is None else _case(bearing, shaft_Hz, outer, harmonics, sidebands, source)
+    return {
+        "bearing": {"name": bearing.name, "n_balls": bearing.n_balls, "ball_diameter_m": bearing.ball_diameter_m,
+                    "pitch_diameter_m": bearing.pitch_diameter_m, "contact_angle_deg": bearing.contact_angle_deg},
+        "rpm": rpm, "shaft_Hz": shaft_Hz, "temperature_K": temperature_K,
+        "harmonics": harmonics, "sidebands": sidebands,
+        "fixed": fixed, "spinning": spinning,
+        "spin_factor": None if outer is None else abs(1.0 - outer / rpm),
+    }
+
+
+def format_table(r: dict) -> str:
+    """The readable report."""
+    b = r["bearing"]
+    lines = [f"bearing   {b['name']}: {b['n_balls']} balls, d = {b['ball_diameter_m'] * 1e3:.3f} mm, "
+             f"D = {b['pitch_diameter_m'] * 1e3:.3f} mm, alpha = {b['contact_angle_deg']:g} deg",
+             f"shaft     {r['rpm']:g} rpm = {r['shaft_Hz']:.4f} Hz"
+             + ("" if r["temperature_K"] is None else f"; temperature {r['temperature_K']:g} K")]
+    s = r["spinning"]
+    if s is None:
+        lines.append("outer     fixed (no spin given: --spin-rpm, or --temperature-K with --spin-law paper2021)")
+    else:
+        lines.append(f"outer     spinning at {s['outer_rpm']:+.3f} rpm = {s['outer_Hz']:+.4f} Hz ({s['source']}); "
+                     f"defect frequencies x {r['spin_factor']:.5f}")
+    lines.append("")
+    head = f"{'':8}{'fixed [Hz]':>14}{'x shaft':>10}"
+    if s is not None:
+        head += f"{'spinning [Hz]':>16}{'x shaft':>10}{'shift [Hz]':>12}"
+    lines.append(head)
+    for label, attr in QUANTITIES:
+        fv = r["fixed"][attr]
+        row = f"{label:8}{fv:14.4f}{fv / r['shaft_Hz']:10.5f}"
+        if s is not None:
+            sv = s[attr]
+            row += f"{sv:16.4f}{sv / r['shaft_Hz']:10.5f}{sv - fv:+12.4f}"
+        lines.append(row)
+    for case in ("fixed", "spinning"):
+        c = r[case]
+        if c is None:
+            continue
+        lines += ["", f"harmonics and sidebands, {c['source']} [Hz]"]
+        for key, (label, _, what) in FAMILIES.items():
+            for h in c["families"][key]:
+                side = "  ".join(f"{lo:.3f}/{hi:.3f}" for lo, hi in zip(h["lower_Hz"], h["upper_Hz"]))
+                spacing = f"+- {what} = {h['spacing_Hz']:.3f}: {side}" if side else f"(no sidebands: {what} = 0)"
+                lines.append(f"  {label:6} x{h['order']:<3}{h['Hz']:11.3f}   {spacing}")
+    return "\n".join(lines)
+
+
+def run(args) -> int:
+    rpm = _number(args.rpm, "--rpm", "a shaft speed in rpm, > 0 and <= 1e5", lambda v: 0 < v <= 1e5)
+    temperature = None if args.temperature_K is None else _number(
+        args.temperature_K, "--temperature-K", "a temperature in K, > 0 and <= 3000", lambda v: 0 < v <= 3000)
+    spin = None if args.spin_rpm is None else _number(
+        args.spin_rpm, "--spin-rpm", "a signed outer-ring speed in rpm, |spin| <= 1e5", lambda v: abs(v) <= 1e5)
+    harmonics = _integer(args.harmonics, "--harmonics", 1, MAX_HARMONICS)
+    sidebands = _integer(args.sidebands, "--sidebands", 0, 10)
+    report = compute(args.bearing, rpm, temperature, spin, args.spin_law, harmonics, sidebands)
+    print(json.dumps(report) if args.json else format_table(report))
+    return 0

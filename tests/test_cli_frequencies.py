@@ -1,0 +1,108 @@
+"""``thermobearing frequencies`` through ``thermobearing.cli.main`` (DIAGNOSIS.md section 1)."""
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from thermobearing.catalogue import get_bearing
+from thermobearing.cli import main
+from thermobearing.kinematics import bearing_frequencies, spin_law_rpm
+from thermobearing.params import preset, with_overrides
+
+
+def run_json(capsys, *args) -> dict:
+    assert main(["frequencies", *args, "--json"]) == 0
+    out = capsys.readouterr().out
+    return json.loads(out)
+
+
+def test_cwru_de_fixed_matches_published_multiples(capsys):
+    r = run_json(capsys, "--bearing", "6205-2RS", "--rpm", "1797")
+    shaft = 1797 / 60
+    assert r["shaft_Hz"] == pytest.approx(shaft)
+    f = r["fixed"]
+    assert f["outer_Hz"] == 0.0
+    for key, published in (("bpfi_Hz", 5.4152), ("bpfo_Hz", 3.5848), ("ftf_Hz", 0.39828), ("ball_defect_Hz", 4.7135)):
+        assert f[key] / shaft == pytest.approx(published, rel=5e-4)
+    assert f["bsf_Hz"] == pytest.approx(f["ball_defect_Hz"] / 2)
+    assert r["spinning"] is None and r["spin_factor"] is None
+
+
+def test_spin_rpm_scales_defect_frequencies(capsys):
+    r = run_json(capsys, "--bearing", "cwru-de", "--rpm", "1797", "--spin-rpm", "-40")
+    s, f = r["spinning"], r["fixed"]
+    factor = 1 + 40 / 1797
+    assert r["spin_factor"] == pytest.approx(factor)
+    for key in ("bpfo_Hz", "bpfi_Hz", "bsf_Hz", "ball_defect_Hz"):
+        assert s[key] == pytest.approx(f[key] * factor)
+    expect = bearing_frequencies(get_bearing("6205-2RS"), 1797 / 60, -40 / 60)
+    assert s["ftf_Hz"] == pytest.approx(expect.ftf_Hz)
+    assert s["outer_Hz"] == pytest.approx(-40 / 60) and s["source"] == "--spin-rpm"
+
+
+def test_spin_law_paper2021(capsys):
+    r = run_json(capsys, "--bearing", "6205-2RS", "--rpm", "1797", "--temperature-K", "450",
+                 "--spin-law", "paper2021")
+    law = float(spin_law_rpm(with_overrides(preset("paper2021"), temperature_K=450, speed_rpm=1797), 450))
+    assert law < 0
+    assert r["spinning"]["outer_rpm"] == pytest.approx(law)
+    assert r["temperature_K"] == 450
+    # --temperature-K alone implies the paper's law
+    r2 = run_json(capsys, "--bearing", "6205-2RS", "--rpm", "1797", "--temperature-K", "450")
+    assert r2["spinning"]["outer_rpm"] == pytest.approx(law)
+
+
+def test_harmonics_and_sidebands(capsys):
+    r = run_json(capsys, "--bearing", "MFPT", "--rpm", "1500", "--spin-rpm", "-30", "--harmonics", "4")
+    for case in ("fixed", "spinning"):
+        c = r[case]
+        fam = c["families"]
+        assert [h["order"] for h in fam["bpfi"]] == [1, 2, 3, 4]
+        for h in fam["bpfi"]:
+            assert h["Hz"] == pytest.approx(h["order"] * c["bpfi_Hz"])
+            assert h["lower_Hz"] == [pytest.approx(h["Hz"] - 25.0)] and h["upper_Hz"] == [pytest.approx(h["Hz"] + 25.0)]
+        for h in fam["ball_defect"]:
+            assert h["Hz"] == pytest.approx(h["order"] * c["ball_defect_Hz"])
+            assert h["upper_Hz"][0] - h["Hz"] == pytest.approx(abs(c["ftf_Hz"]))
+    assert all(h["lower_Hz"] == [] for h in r["fixed"]["families"]["bpfo"])   # fixed ring: no BPFO sidebands
+    for h in r["spinning"]["families"]["bpfo"]:
+        assert h["Hz"] - h["lower_Hz"][0] == pytest.approx(0.5)                 # |f_o| = 30 rpm = 0.5 Hz
+
+
+def test_table_output(capsys):
+    assert main(["frequencies", "--bearing", "6205", "--rpm", "1797", "--spin-rpm", "-40"]) == 0
+    out = capsys.readouterr().out
+    for word in ("FTF", "BPFO", "BPFI", "BSF", "2xBSF", "SKF 6205-2RS", "spinning", "+- f_shaft", "+- FTF"):
+        assert word in out
+    assert "162.18" in out          # BPFI at 1797 rpm, fixed ring
+
+
+def test_custom_toml_bearing(tmp_path, capsys):
+    p = tmp_path / "my.toml"
+    p.write_text('[bearing]\nbase = "6205-2RS"\nname = "my 6205"\n')
+    r = run_json(capsys, "--bearing", str(p), "--rpm", "1797")
+    assert r["bearing"]["name"] == "my 6205" and r["bearing"]["n_balls"] == 9
+
+
+@pytest.mark.parametrize("args,needle", [
+    (["--bearing", "nope", "--rpm", "1797"], "unknown bearing 'nope'"),
+    (["--rpm", "0"], "--rpm"),
+    (["--rpm", "-5"], "--rpm"),
+    (["--rpm", "abc"], "--rpm"),
+    (["--rpm", "nan"], "--rpm"),
+    (["--rpm", "1797", "--spin-law", "paper2021"], "needs --temperature-K"),
+    (["--rpm", "1797", "--spin-law", "other", "--temperature-K", "300"], "--spin-law 'other'"),
+    (["--rpm", "1797", "--spin-rpm", "-40", "--spin-law", "paper2021", "--temperature-K", "300"], "not allowed together"),
+    (["--rpm", "1797", "--temperature-K", "-1"], "--temperature-K"),
+    (["--rpm", "1797", "--harmonics", "0"], "--harmonics"),
+    (["--rpm", "1797", "--harmonics", "2.5"], "--harmonics"),
+    (["--rpm", "1797", "--spin-rpm", "1797"], "equal to the shaft speed"),
+    (["--rpm", "1797", "--bearing", "/no/such.toml"], "does not exist"),
+])
+def test_bad_input_exit_2_one_line(capsys, args, needle):
+    assert main(["frequencies", *args]) == 2
+    cap = capsys.readouterr()
+    err = cap.err.strip()
+    assert cap.out == ""
+    assert err.startswith("error: ") and "\n" not in err and needle in err, err

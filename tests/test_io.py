@@ -168,6 +168,16 @@ def test_netcdf_simulation(tmp_path):
     assert s.channel == "pedestal_acceleration" and s.metadata["attrs"]["operating.temperature_K"] == 600
     assert read_signal(p, channel="omega_o").unit == "rad/s"
     assert "nope" in _one_line_error(path=p, channel="nope")
+    # simulate() prefixes its parameters with "param."
+    ds.attrs = {"param.operating.speed_rpm": 1800.0, "param.operating.temperature_K": 100.0, "mean_omega_o_rpm": -2.0}
+    q = tmp_path / "sim.nc"
+    ds.to_netcdf(q, engine="h5netcdf")
+    s = read_signal(q)
+    assert s.rpm == 1800 and s.fs_Hz == 2500 and s.metadata["temperature_K"] == 100
+    assert s.metadata["mean_omega_o_rpm"] == -2.0
+    ds["time"] = ("time", np.r_[0.0, np.cumsum(np.full(n - 1, 4e-4)) ** 1.01], {"units": "s"})
+    ds.to_netcdf(tmp_path / "nonuniform.nc", engine="h5netcdf")
+    assert "uniform" in _one_line_error(path=tmp_path / "nonuniform.nc")
 
 
 # ----------------------------------------------------------------------------------- failures

@@ -395,9 +395,16 @@ def _read_netcdf(path: Path, channel) -> dict:
             raise InputError(f"{path}: the 'time' coordinate is not uniformly increasing: a uniform sampling is needed")
         attrs = {k: (v.item() if isinstance(v, np.generic) else v.tolist() if isinstance(v, np.ndarray) else v)
                  for k, v in ds.attrs.items()}
-        rpm = attrs.get("operating.speed_rpm")
-        return dict(samples=da.values, fs=1.0 / float(np.median(dt)), unit=str(da.attrs.get("units", "unknown")),
-                    channel=name, rpm=rpm, meta=dict(format="netcdf", fs_source="time coordinate", attrs=attrs))
+        get = lambda key: attrs.get(key, attrs.get(f"param.{key}"))  # noqa: E731 - simulate() prefixes "param."
+        rpm = get("operating.speed_rpm")
+        if rpm is None and isinstance(attrs.get("shaft_Hz"), (int, float)):
+            rpm = 60.0 * attrs["shaft_Hz"]
+        meta = dict(format="netcdf", fs_source="time coordinate", temperature_K=get("operating.temperature_K"),
+                    mean_omega_o_rpm=attrs.get("mean_omega_o_rpm"), attrs=attrs)
+        fs = 1.0 / float(np.median(dt))
+        fs = float(round(fs)) if abs(fs - round(fs)) < 1e-9 * fs else fs
+        return dict(samples=da.values, fs=fs, unit=str(da.attrs.get("units", "unknown")),
+                    channel=name, rpm=rpm, meta=meta)
 
 
 # ------------------------------------------------------------------------------------------ dispatch

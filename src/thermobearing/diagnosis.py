@@ -74,6 +74,11 @@ class Settings:
         Weight of a significant sideband relative to a harmonic in the family score.
     ambiguity_ratio : float
         ``not diagnosable`` when the second family's score reaches this fraction of the best one.
+    min_score : float
+        Smallest decoy-corrected family score (dB-sum units) for a fault verdict.
+    kurtogram_max_fraction : float
+        Kurtogram bands reaching above this fraction of fs/2 are not chosen (anti-alias roll-off,
+        where pre-whitening lifts the noise).
     min_band_factor : float
         Kurtogram bands narrower than this times the highest fault fundamental are not chosen.
     resolution_factor : float
@@ -92,6 +97,8 @@ class Settings:
     shaft_exclusion: float = 0.001
     sideband_weight: float = 0.5
     ambiguity_ratio: float = 0.6
+    min_score: float = 10.0
+    kurtogram_max_fraction: float = 0.9
     min_band_factor: float = 3.0
     resolution_factor: float = 4.0
 
@@ -256,3 +263,255 @@ def family_evidence(f, S, floor, *, fault, fundamental_Hz, sideband_Hz, shaft_Hz
     return FamilyEvidence(fault=fault, method=method, fundamental_Hz=float(fundamental_Hz),
                           tolerance=float(tolerance), lines=tuple(lines), n_significant=n_sig,
                           n_sidebands=n_sb, score=float(score), ratio=float(ratio))
+
+
+#: Decoy fundamentals, as ratios to the kinematic one: off every physical ratio of the families and
+#: far outside any search tolerance. Their median score measures how readily a comb "hits" lines
+#: of this SES by chance (a dense forest of lines in a raw SES), and is subtracted.
+DECOY_RATIOS = (0.79, 0.84, 0.89, 0.94, 1.06, 1.11, 1.16, 1.21)
+
+
+def family_contrast(f, S, floor, *, fundamental_Hz, decoys=DECOY_RATIOS, **kw):
+    """:func:`family_evidence` at the kinematic fundamental, and its score less the decoys' median."""
+    ev = family_evidence(f, S, floor, fundamental_Hz=fundamental_Hz, **kw)
+    dec = [family_evidence(f, S, floor, fundamental_Hz=fundamental_Hz * r, **kw).score for r in decoys]
+    return ev, float(ev.score - np.median(dec))
+
+
+@dataclass(frozen=True)
+class MethodResult:
+    """One of Smith & Randall's three methods: its SES and the evidence of each family."""
+
+    method: str
+    band_Hz: tuple[float, float]
+    f_Hz: np.ndarray = field(repr=False)
+    ses: np.ndarray = field(repr=False)
+    floor: np.ndarray = field(repr=False)
+    evidence: dict          # fault -> FamilyEvidence
+    contrast: dict          # fault -> score less the decoys' median
+    verdict: str            # this method alone: a fault, "healthy" or "not diagnosable"
+    margin: float           # best score less the next family's (>= 0)
+
+
+@dataclass(frozen=True, eq=False)
+class Diagnosis:
+    """Result of :func:`diagnose` (DIAGNOSIS.md section 3).
+
+    Attributes
+    ----------
+    verdict : str
+        ``healthy``, ``inner``, ``outer``, ``ball`` or ``not diagnosable``.
+    scores : dict
+        Score per class. Faults: the best decoy-corrected family score over the three methods
+        (sum of dB over the threshold of the significant harmonics, plus ``sideband_weight`` times
+        that of the sidebands, less the median of the same at decoy fundamentals). ``healthy``:
+        ``min_score`` less the best fault score, clipped at 0.
+    method : str or None
+        The method that carried the evidence of the verdict (``raw``, ``cpw``, ``kurtogram``).
+    band_Hz : (float, float)
+        Demodulation band of that method (the kurtogram's band for ``kurtogram``), Hz.
+    frequencies : dict
+        Kinematic fault frequencies used (Hz), with the outer-ring spin.
+    tolerance : float
+        Relative half-width of the first-harmonic search window.
+    ratio, slip, outer_spin_rpm : float or None
+        For the verdict family: measured / kinematic frequency, apparent slip 1 - ratio, and the
+        outer-ring speed (rpm) that would explain the ratio with no slip.
+    methods : dict
+        method -> :class:`MethodResult`.
+    kurtogram : Kurtogram
+    reason : str
+        One line saying why this verdict.
+    """
+
+    verdict: str
+    scores: dict
+    method: str | None
+    band_Hz: tuple
+    frequencies: dict
+    tolerance: float
+    ratio: float | None
+    slip: float | None
+    outer_spin_rpm: float | None
+    methods: dict
+    kurtogram: Kurtogram
+    reason: str
+    fs_Hz: float
+    rpm: float
+    temperature_K: float | None
+    settings: Settings
+
+    def evidence(self) -> dict:
+        """fault -> evidence dict of the method that carried that fault's best score."""
+        out = {}
+        for fault in FAULTS:
+            best = max(self.methods.values(), key=lambda m: m.contrast[fault])
+            d = best.evidence[fault].to_dict()
+            d["contrast"] = best.contrast[fault]
+            d["found"] = [{"order": ln["order"], "kind": ln["kind"], "Hz": ln["found_Hz"],
+                           "prominence_dB": ln["prominence_dB"]} for ln in d["lines"] if ln["significant"]]
+            out[fault] = d
+        return out
+
+    def to_dict(self) -> dict:
+        """Plain JSON-able dict: verdict, scores, band_Hz, evidence, and the rest."""
+        kg = self.kurtogram
+        d = {
+            "verdict": self.verdict,
+            "scores": {k: round(float(v), 3) for k, v in self.scores.items()},
+            "method": self.method,
+            "band_Hz": [float(self.band_Hz[0]), float(self.band_Hz[1])],
+            "reason": self.reason,
+            "rpm": self.rpm, "fs_Hz": self.fs_Hz, "temperature_K": self.temperature_K,
+            "frequencies_Hz": self.frequencies,
+            "tolerance": self.tolerance,
+            "ratio": self.ratio, "slip": self.slip, "outer_spin_rpm": self.outer_spin_rpm,
+            "kurtogram": {"centre_Hz": kg.centre_Hz, "bandwidth_Hz": kg.bandwidth_Hz,
+                          "level": kg.level, "kurtosis_max": kg.kurtosis_max,
+                          "kurtosis": "excess (Gaussian = 0)" if kg.excess else "raw (Gaussian = 2)"},
+            "methods": {m: {"verdict": r.verdict, "margin": r.margin, "band_Hz": list(r.band_Hz),
+                            "scores": r.contrast} for m, r in self.methods.items()},
+            "evidence": self.evidence(),
+            "settings": dataclasses.asdict(self.settings),
+        }
+        return json.loads(json.dumps(d, default=float))
+
+    def plot(self, path, *, overwrite=False):
+        """SES with fault-frequency cursors and the kurtogram with the band (diagnosis_plots)."""
+        from .diagnosis_plots import plot_diagnosis
+        return plot_diagnosis(self, path, overwrite=overwrite)
+
+
+def _method_verdict(ev, contrast, s: Settings):
+    qualified = {k: c for k, c in contrast.items()
+                 if ev[k].n_significant >= s.min_harmonics and c >= s.min_score}
+    if not qualified:
+        single = any(ev[k].n_significant >= 1 and c >= s.min_score for k, c in contrast.items())
+        return ("not diagnosable" if single else "healthy"), 0.0
+    best = max(qualified, key=qualified.get)
+    second = max([max(c, 0.0) for k, c in contrast.items() if k != best] or [0.0])
+    if second >= s.ambiguity_ratio * qualified[best]:
+        return "not diagnosable", 0.0
+    return best, float(qualified[best] - second)
+
+
+def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None = None,
+             outer_rpm: float | None = None, settings: Settings = DEFAULTS,
+             resolution_Hz: float | None = None) -> Diagnosis:
+    """Diagnose one vibration record (DIAGNOSIS.md sections 2-3; Smith & Randall 2015).
+
+    Parameters
+    ----------
+    x : array_like, shape (N,)
+        Acceleration in physical units (g or m/s^2), constant speed.
+    fs : float
+        Sampling rate, Hz.
+    bearing : Bearing
+        Geometry (e.g. ``catalogue.get_bearing("6205-2RS")``).
+    rpm : float
+        Shaft (inner-ring) speed, rpm.
+    temperature_K : float, optional
+        Operating temperature: the outer-ring spin then follows ``kinematics.spin_law_rpm`` and its
+        spread over +- ``settings.temperature_uncertainty_K`` widens the search window.
+    outer_rpm : float, optional
+        Known outer-ring speed, rpm (instead of the spin law).
+    settings : Settings
+        Thresholds; :data:`DEFAULTS` for every record.
+    resolution_Hz : float, optional
+        SES resolution asked, Hz; default the smallest sideband spacing / ``resolution_factor``.
+
+    Returns
+    -------
+    Diagnosis
+
+    Raises
+    ------
+    InputError
+        fs <= 0, rpm <= 0, NaN/inf samples, a signal too short for the resolution asked.
+    """
+    s = settings
+    x = np.asarray(x, dtype=float)
+    if x.ndim != 1:
+        raise InputError(f"signal shape {x.shape} is not allowed: one channel (1-D) is needed")
+    if not (np.isfinite(fs) and fs > 0):
+        raise InputError(f"fs = {fs!r} is not allowed: the sampling rate must be a finite number > 0 Hz")
+    if not (np.isfinite(rpm) and rpm > 0):
+        raise InputError(f"rpm = {rpm!r} is not allowed: the shaft speed must be a finite number > 0")
+    if not np.all(np.isfinite(x)):
+        raise InputError(f"signal contains {int(np.sum(~np.isfinite(x)))} NaN or inf samples: only finite "
+                         f"values are allowed")
+    fr = rpm / 60.0
+    tol, fo = search_tolerance(bearing, rpm, temperature_K, s,
+                               None if outer_rpm is None else outer_rpm / 60.0)
+    fq = bearing_frequencies(bearing, fr, fo)
+    fams = {"outer": (fq.bpfo_Hz, abs(fo)), "inner": (fq.bpfi_Hz, abs(fr - fo)),
+            "ball": (fq.ball_defect_Hz, abs(fq.ftf_Hz - fo))}
+    spacing = min(v for v in (fr, abs(fq.ftf_Hz - fo), abs(fo)) if v > 0)
+    need = spacing / s.resolution_factor if resolution_Hz is None else float(resolution_Hz)
+    if not (np.isfinite(need) and need > 0):
+        raise InputError(f"resolution_Hz = {resolution_Hz!r} is not allowed: a number > 0 Hz")
+    if fs / x.size > need:
+        raise InputError(f"signal of {x.size} samples ({x.size / fs:.3g} s) is too short for the resolution "
+                         f"asked, {need:.3g} Hz: at least {math.ceil(fs / need)} samples "
+                         f"({1 / need:.3g} s) are needed")
+    top = max(v for v, _ in fams.values())
+    fmax = (s.n_harmonics + 1.5) * top * (1 + tol) + max(sb for _, sb in fams.values())
+    if fmax >= fs / 2:
+        raise InputError(f"fs = {fs:g} Hz is too low for this bearing at {rpm:g} rpm: the SES must reach "
+                         f"{fmax:.4g} Hz, i.e. fs > {2 * fmax:.4g} Hz")
+    x = x - x.mean()
+    resid, _ = discrete_random_separation(x, fs)
+    y3 = cepstral_prewhitening(resid)
+    kg = fast_kurtogram(y3, fs, min_bandwidth_Hz=s.min_band_factor * top, min_frequency_Hz=0.0,
+                        max_frequency_Hz=s.kurtogram_max_fraction * fs / 2)
+    runs = {"raw": (x, (0.0, fs / 2)), "cpw": (cepstral_prewhitening(x), (0.0, fs / 2)),
+            "kurtogram": (y3, kg.band_Hz)}
+    methods = {}
+    for name, (sig, band) in runs.items():
+        f, S = squared_envelope_spectrum(sig, fs, band)
+        keep = f <= fmax
+        f, S = f[keep], S[keep]
+        df = f[1] - f[0]
+        floor = running_floor(S, max(31, s.floor_width_Hz_per_shaft * fr / df))
+        ev, con = {}, {}
+        for fault, (f0, sb) in fams.items():
+            ev[fault], con[fault] = family_contrast(f, S, floor, fault=fault, fundamental_Hz=f0,
+                                                    sideband_Hz=sb, shaft_Hz=fr, tolerance=tol,
+                                                    settings=s, method=name)
+        v, margin = _method_verdict(ev, con, s)
+        methods[name] = MethodResult(name, tuple(float(b) for b in band), f, S, floor, ev, con, v, margin)
+    best_scores = {k: max(m.contrast[k] for m in methods.values()) for k in FAULTS}
+    scores = {k: max(0.0, v) for k, v in best_scores.items()}
+    scores["healthy"] = max(0.0, s.min_score - max(scores.values()))
+    decided = [m for m in methods.values() if m.verdict in FAULTS]
+    ratio = slip = spin = None
+    if decided:
+        win = max(decided, key=lambda m: m.margin)
+        rivals = [m for m in decided if m.verdict != win.verdict and m.margin >= s.ambiguity_ratio * win.margin]
+        if rivals:
+            verdict, method = "not diagnosable", None
+            reason = (f"methods disagree: {win.method} says {win.verdict}, "
+                      + ", ".join(f"{m.method} says {m.verdict}" for m in rivals))
+        else:
+            verdict, method = win.verdict, win.method
+            e = win.evidence[verdict]
+            ratio = e.ratio
+            slip = 1.0 - ratio
+            spin = 60.0 * (fr - ratio * (fr - fo))
+            found = ", ".join(f"{ln.order}x at {ln.found_Hz:.1f} Hz ({ln.prominence_dB:.0f} dB)"
+                              for ln in e.lines if ln.significant and ln.kind == "harmonic")
+            reason = (f"{verdict}: {e.n_significant} harmonics ({found}) and {e.n_sidebands} sidebands "
+                      f"in the {win.method} SES")
+    elif any(m.verdict == "not diagnosable" for m in methods.values()):
+        verdict, method = "not diagnosable", None
+        reason = "ambiguous: two families of similar strength, or a single harmonic only"
+    else:
+        verdict, method = "healthy", None
+        reason = "no family has significant harmonics in any of the three SES"
+    band = methods[method].band_Hz if method else kg.band_Hz
+    freqs = {"shaft": fr, "outer_ring": fo, "ftf": fq.ftf_Hz, "bpfo": fq.bpfo_Hz, "bpfi": fq.bpfi_Hz,
+             "bsf": fq.bsf_Hz, "ball_defect": fq.ball_defect_Hz}
+    return Diagnosis(verdict=verdict, scores=scores, method=method, band_Hz=band, frequencies=freqs,
+                     tolerance=tol, ratio=ratio, slip=slip, outer_spin_rpm=spin, methods=methods,
+                     kurtogram=kg, reason=reason, fs_Hz=float(fs), rpm=float(rpm),
+                     temperature_K=None if temperature_K is None else float(temperature_K), settings=s)

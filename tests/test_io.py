@@ -66,6 +66,10 @@ def test_cwru_variables_found_by_pattern_not_name(tmp_path):
     assert s.channel == "X173_DE_time" and s.rpm == 1796 and s.fs_Hz == 48000
     scipy.io.savemat(tmp_path / "97.mat", {"X097_DE_time": x, "X097RPM": np.array([[1796]])})
     assert read_signal(tmp_path / "97.mat").fs_Hz == 48000
+    scipy.io.savemat(tmp_path / "48k_Drive_End_IR007_0_109.mat", {"X109_DE_time": x})
+    assert read_signal(tmp_path / "48k_Drive_End_IR007_0_109.mat").fs_Hz == 48000
+    scipy.io.savemat(tmp_path / "12k_Drive_End_IR007_0_105.mat", {"X105_DE_time": x})
+    assert read_signal(tmp_path / "12k_Drive_End_IR007_0_105.mat").fs_Hz == 12000
     scipy.io.savemat(tmp_path / "renamed.mat", {"X105_DE_time": x})
     s = read_signal(tmp_path / "renamed.mat")
     assert s.fs_Hz == 12000 and s.rpm is None

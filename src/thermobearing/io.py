@@ -143,26 +143,23 @@ def _check_samples(x, where: str, channel, min_samples: int = 1) -> np.ndarray:
     return out
 
 
-def _check_fs(fs, where: str = "") -> float:
+def _check_number(v, what: str, lo: float, hi: float, where: str = "", lo_open: bool = False) -> float:
+    """``v`` as a float in [lo, hi] (or (lo, hi]), else a one-line InputError."""
     try:
-        v = float(fs)
+        x = float(v) if not isinstance(v, bool) else math.nan
     except (TypeError, ValueError):
-        raise InputError(f"{where}sampling rate fs_Hz = {fs!r} is not allowed: a number in "
-                         f"[{FS_MIN_HZ:g}, {FS_MAX_HZ:g}] Hz") from None
-    if not (math.isfinite(v) and FS_MIN_HZ <= v <= FS_MAX_HZ):
-        raise InputError(f"{where}sampling rate fs_Hz = {fs!r} is not allowed: must be in "
-                         f"[{FS_MIN_HZ:g}, {FS_MAX_HZ:g}] Hz")
-    return v
+        x = math.nan
+    if not (math.isfinite(x) and (x > lo if lo_open else x >= lo) and x <= hi):
+        raise InputError(f"{where}{what} = {v!r} is not allowed: must be {'>' if lo_open else '>='} {lo:g} and <= {hi:g}")
+    return x
+
+
+def _check_fs(fs, where: str = "") -> float:
+    return _check_number(fs, "sampling rate fs_Hz", FS_MIN_HZ, FS_MAX_HZ, where)
 
 
 def _check_rpm(rpm, where: str = "") -> float:
-    try:
-        v = float(rpm)
-    except (TypeError, ValueError):
-        raise InputError(f"{where}rpm = {rpm!r} is not allowed: a number > 0 and <= 1e6") from None
-    if not (math.isfinite(v) and 0 < v <= 1e6):
-        raise InputError(f"{where}rpm = {rpm!r} is not allowed: must be > 0 and <= 1e6")
-    return v
+    return _check_number(rpm, "rpm", 0.0, 1e6, where, lo_open=True)
 
 
 # --------------------------------------------------------------------------------------------- .mat
@@ -212,7 +209,8 @@ def _read_cwru(m: dict, path: Path, channel) -> dict:
     rpm_var = rpm_vars.get(rec) or rpm_vars.get(stem_rec) or (next(iter(rpm_vars.values())) if len(rpm_vars) == 1 else None)
     if rpm_var is not None:
         rpm = _scalar(m[rpm_var])
-    fs48 = rec in CWRU_48K_RECORDS or stem_rec in CWRU_48K_RECORDS or "48k" in path.name.lower()
+    name = path.name.lower()  # a "12k"/"48k" in the file name (CWRU download names) beats the record table
+    fs48 = "48k" in name or ("12k" not in name and (rec in CWRU_48K_RECORDS or stem_rec in CWRU_48K_RECORDS))
     fs = 48000.0 if fs48 else 12000.0
     return dict(samples=m[var], fs=fs, unit="g", channel=var, rpm=rpm,
                 meta=dict(format="cwru-mat", record=rec, variable=var, rpm_variable=rpm_var,

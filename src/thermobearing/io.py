@@ -386,8 +386,13 @@ def _read_netcdf(path: Path, channel) -> dict:
         da = ds[name]
         if da.dims != ("time",) or "time" not in ds.coords:
             raise InputError(f"{path}: variable {name!r} has dims {da.dims}: a 1-D variable on a 'time' coordinate is needed")
-        t = np.asarray(ds["time"].values, dtype=float)
-        scale = {"s": 1.0, "ms": 1e-3, "us": 1e-6}.get(str(ds["time"].attrs.get("units", "s")).strip(), 1.0)
+        tv = ds["time"].values
+        if tv.dtype.kind == "m":  # decoded as timedelta64
+            t, scale = tv / np.timedelta64(1, "s"), 1.0
+        else:
+            t = np.asarray(tv, dtype=float)
+            units = str(ds["time"].encoding.get("units", ds["time"].attrs.get("units", "s"))).strip()
+            scale = {"ms": 1e-3, "us": 1e-6, "milliseconds": 1e-3, "microseconds": 1e-6}.get(units, 1.0)
         dt = np.diff(t) * scale
         if dt.size == 0 or not np.all(np.isfinite(dt)) or np.any(dt <= 0) or np.ptp(dt) > 1e-6 * np.median(dt) + 1e-15:
             raise InputError(f"{path}: the 'time' coordinate is not uniformly increasing: a uniform sampling is needed")

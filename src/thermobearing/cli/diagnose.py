@@ -1,0 +1,71 @@
+"""``thermobearing diagnose FILE``: automatic bearing diagnosis of a recorded signal (DIAGNOSIS.md 2-3)."""
+from __future__ import annotations
+
+import json
+
+
+def register(sub):
+    ap = sub.add_parser("diagnose", help="diagnose a bearing from a vibration recording",
+                        description="Squared envelope spectra by Smith & Randall's three methods (raw, "
+                                    "cepstral pre-whitening, DRS + fast kurtogram), fault-family evidence "
+                                    "and a verdict: healthy, inner, outer, ball or not diagnosable.")
+    ap.add_argument("file", metavar="FILE", help="recording: CWRU/MFPT .mat, WAV, CSV/TXT, NetCDF")
+    ap.add_argument("--bearing", default="paper2021", help="catalogue name or TOML file (default paper2021)")
+    ap.add_argument("--rpm", type=float, help="shaft speed, rpm (default: from the file)")
+    ap.add_argument("--temperature-K", dest="temperature_K", type=float,
+                    help="operating temperature, K: outer-ring spin from the spin law")
+    ap.add_argument("--outer-rpm", dest="outer_rpm", type=float, help="known outer-ring speed, rpm")
+    ap.add_argument("--channel", help="channel or variable (see `io.read_signal`)")
+    ap.add_argument("--fs", type=float, help="sampling rate, Hz (overrides the file)")
+    ap.add_argument("--sensitivity", type=float, help="physical units per count / full scale (WAV)")
+    ap.add_argument("--resolution-Hz", dest="resolution_Hz", type=float,
+                    help="SES resolution asked, Hz (default: smallest sideband spacing / 4)")
+    ap.add_argument("--json", action="store_true", help="print one JSON object")
+    ap.add_argument("--plot", metavar="PNG", help="write the SES and kurtogram figure")
+    ap.add_argument("--overwrite", action="store_true", help="replace an existing --plot file")
+    ap.set_defaults(func=run)
+
+
+def run(args) -> int:
+    from ..catalogue import get_bearing
+    from ..diagnosis import diagnose
+    from ..errors import InputError
+    from ..io import read_signal
+    from ..outputs import check_writable
+
+    if args.fs is not None and not args.fs > 0:
+        raise InputError(f"--fs {args.fs!r} is not allowed: the sampling rate must be > 0 Hz")
+    if args.rpm is not None and not args.rpm > 0:
+        raise InputError(f"--rpm {args.rpm!r} is not allowed: the shaft speed must be > 0")
+    if args.temperature_K is not None and not args.temperature_K > 0:
+        raise InputError(f"--temperature-K {args.temperature_K!r} is not allowed: must be > 0 K")
+    bearing = get_bearing(args.bearing)
+    if args.plot:
+        check_writable(args.plot, args.overwrite)
+    sig = read_signal(args.file, channel=args.channel, fs_Hz=args.fs, sensitivity=args.sensitivity,
+                      rpm=args.rpm)
+    if sig.rpm is None:
+        raise InputError(f"{args.file}: the file gives no shaft speed: pass --rpm")
+    d = diagnose(sig.samples, sig.fs_Hz, bearing=bearing, rpm=sig.rpm, temperature_K=args.temperature_K,
+                 outer_rpm=args.outer_rpm, resolution_Hz=args.resolution_Hz)
+    if args.plot:
+        d.plot(args.plot, overwrite=args.overwrite)
+    if args.json:
+        out = d.to_dict()
+        out["file"] = str(args.file)
+        out["channel"] = sig.channel
+        out["unit"] = sig.unit
+        out["bearing"] = bearing.name
+        print(json.dumps(out))
+    else:
+        print(f"{args.file}: {d.verdict}  ({d.reason})")
+        print("scores: " + ", ".join(f"{k} {v:.1f}" for k, v in d.scores.items()))
+        kg = d.kurtogram
+        print(f"kurtogram band {kg.band_Hz[0]:.0f}-{kg.band_Hz[1]:.0f} Hz (level {kg.level:.1f}, "
+              f"excess kurtosis {kg.kurtosis_max:.2f}); search tolerance +-{100 * d.tolerance:.1f} %")
+        if d.slip is not None:
+            print(f"measured/kinematic ratio {d.ratio:.4f}: apparent slip {100 * d.slip:.2f} %, "
+                  f"or an outer-ring spin of {d.outer_spin_rpm:.1f} rpm")
+        if args.plot:
+            print(f"plot: {args.plot}")
+    return 0

@@ -167,15 +167,19 @@ def cepstral_prewhitening(x, *, axis=-1):
     return np.fft.irfft(Y, n=x.shape[axis], axis=axis)
 
 
-def discrete_random_separation(x, fs=1.0, *, window=16384, delay=500, overlap=0.75):
-    """Discrete/random separation (DRS) of a 1-D signal (Antoni & Randall 2004).
+def discrete_random_separation(x, fs=1.0, *, window=4096, delay=None, overlap=0.5, pad=8):
+    """Discrete/random separation (DRS) of a 1-D signal (after Antoni & Randall, MSSP 18 (2004) 89-101).
 
-    The transfer function H(f) = S_xd,x(f) / S_xd,xd(f) between the signal delayed by ``delay``
-    samples, x_d, and the signal itself is estimated by Welch averaging (``window`` samples, Hann,
-    ``overlap``). Discrete components stay coherent over the delay, random ones (bearing signals,
-    which slip) do not, so H is close to one (times the delay) at discrete frequencies and close to
-    zero elsewhere. With the delay removed from H, the discrete part is H applied to x; the
-    random part is the rest.
+    The transfer function H(f) = S_xd,x(f) / S_xd,xd(f) from the signal delayed by ``delay``
+    samples, x_d, to the signal itself is estimated by Welch averaging (``window`` samples, Hann,
+    ``overlap``). Discrete components stay coherent over the delay; random ones (bearing signals,
+    which slip 1-2 %) do not, so once the pure delay is taken out, H0 = H exp(-j 2 pi f delay) is a
+    smooth gain close to one at discrete frequencies and close to zero elsewhere. The discrete part
+    is H0 applied to x (on the record's own FFT grid), the random part the rest.
+
+    The delayed and undelayed Welch segments must not share samples, or the random part would be
+    coherent with itself: the delay is at least one window (DIAGNOSIS.md quotes a 500-sample delay with a
+    16384-sample window for the original form; that form's filter must then be truncated).
 
     Parameters
     ----------
@@ -184,11 +188,15 @@ def discrete_random_separation(x, fs=1.0, *, window=16384, delay=500, overlap=0.
     fs : float
         Sampling rate, Hz (only the frequency axis depends on it).
     window : int
-        Welch segment length, samples (DIAGNOSIS.md: about 16384); reduced to N // 4 for short records.
-    delay : int
-        Delay, samples (about 500); must exceed the correlation length of the random part.
+        Welch segment length, samples (resolution fs / window); reduced (to a power of two) for
+        records shorter than 8 windows.
+    delay : int, optional
+        Delay, samples; default and minimum ``window``.
     overlap : float
         Welch overlap fraction.
+    pad : int
+        Zero padding of each segment (FFT length ``pad * window``), so that the phase of a tone
+        between bins is resolved after the delay is taken out.
 
     Returns
     -------
@@ -201,16 +209,17 @@ def discrete_random_separation(x, fs=1.0, *, window=16384, delay=500, overlap=0.
     if x.ndim != 1:
         raise InputError(f"signal shape {x.shape} is not allowed: DRS needs one channel (1-D)")
     n = x.size
-    window = int(min(window, 2 ** int(np.log2(max(n // 4, 16)))))
-    delay = int(min(delay, window // 4))
+    window = int(min(window, 2 ** int(np.log2(max(n // 8, 16)))))
+    delay = window if delay is None else max(int(delay), window)
     xm = x - x.mean()
-    xd = np.roll(xm, delay)
+    xd, xn = xm[:-delay], xm[delay:]  # x_d(n) = x(n - delay), aligned without wrap-around
     nover = int(window * overlap)
-    f, Sdx = _sig.csd(xd, xm, fs=fs, window="hann", nperseg=window, noverlap=nover, detrend=False)
-    _, Sdd = _sig.welch(xd, fs=fs, window="hann", nperseg=window, noverlap=nover, detrend=False)
+    nfft = pad * window  # fine grid: the phase of H between bins is interpolated, not guessed
+    f, Sdx = _sig.csd(xd, xn, fs=fs, window="hann", nperseg=window, noverlap=nover, nfft=nfft,
+                      detrend=False)
+    _, Sdd = _sig.welch(xd, fs=fs, window="hann", nperseg=window, noverlap=nover, nfft=nfft, detrend=False)
     with np.errstate(invalid="ignore", divide="ignore"):
         H = np.where(Sdd > 0, Sdx / Sdd, 0.0)
-    # x = H x_d: remove the pure delay, H0 = H exp(-j w delay) is then a smooth gain ~ |coherence|.
     H0 = H * np.exp(-2j * np.pi * f * delay / fs)
     ff = np.fft.rfftfreq(n, 1.0 / fs)
     H0i = np.interp(ff, f, H0.real) + 1j * np.interp(ff, f, H0.imag)

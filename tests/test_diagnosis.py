@@ -1,0 +1,180 @@
+"""Synthetic-signal tests of the diagnosis chain (DIAGNOSIS.md sections 2-3), with known answers."""
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from thermobearing.catalogue import get_bearing
+from thermobearing.cli import main
+from thermobearing.diagnosis import (DEFAULTS, amplitude_spectrum, cepstral_prewhitening, diagnose,
+                                     discrete_random_separation, search_tolerance,
+                                     squared_envelope_spectrum)
+from thermobearing.errors import InputError
+from thermobearing.kinematics import bearing_frequencies
+from thermobearing.kurtogram import fast_kurtogram, kurtogram_levels
+
+FS = 12000.0
+RPM = 1797.0
+B6205 = get_bearing("6205-2RS")
+
+
+def impulse_train(rate_Hz, *, fs=FS, duration_s=2.0, resonance_Hz=3500.0, damping=600.0, jitter=0.01,
+                  am_Hz=0.0, am_depth=0.0, snr=1.0, seed=0, tones=True):
+    """Impacts at ``rate_Hz`` (random +-jitter of the period: slip) ringing a resonance, plus noise."""
+    rng = np.random.default_rng(seed)
+    n = int(duration_s * fs)
+    t = np.arange(n) / fs
+    period = 1.0 / rate_Hz
+    times = np.arange(period, duration_s - 0.05, period)
+    times = times + rng.uniform(-jitter, jitter, times.size) * period
+    amp = 1.0 + am_depth * np.cos(2 * np.pi * am_Hz * times)
+    imp = np.zeros(n)
+    np.add.at(imp, (times * fs).astype(int), amp)
+    tau = np.arange(int(0.02 * fs)) / fs
+    h = np.exp(-damping * tau) * np.sin(2 * np.pi * resonance_Hz * tau)
+    x = np.convolve(imp, h)[:n]
+    x = x / x.std()
+    x = x + rng.standard_normal(n) / snr
+    if tones:  # shaft harmonics, as on a real machine
+        x = x + 2.0 * np.sin(2 * np.pi * RPM / 60 * t) + 0.7 * np.sin(2 * np.pi * 2 * RPM / 60 * t + 1)
+    return x
+
+
+def freqs():
+    return bearing_frequencies(B6205, RPM / 60)
+
+
+def test_outer_impulse_train_is_outer():
+    d = diagnose(impulse_train(freqs().bpfo_Hz * 0.99), FS, bearing=B6205, rpm=RPM)
+    assert d.verdict == "outer", d.reason
+    assert d.scores["outer"] > 3 * max(d.scores["inner"], d.scores["ball"])
+    assert abs(d.slip - 0.01) < 0.003  # the 1 % slip put in is measured back
+    ev = d.evidence()["outer"]
+    assert len([ln for ln in ev["found"] if ln["kind"] == "harmonic"]) >= 3
+
+
+def test_inner_with_shaft_modulation_is_inner():
+    x = impulse_train(freqs().bpfi_Hz, am_Hz=RPM / 60, am_depth=0.9, seed=1)
+    d = diagnose(x, FS, bearing=B6205, rpm=RPM)
+    assert d.verdict == "inner", d.reason
+    assert d.evidence()["inner"]["n_sidebands"] >= 2
+
+
+def test_white_noise_is_healthy():
+    rng = np.random.default_rng(3)
+    for seed in range(3):
+        x = np.random.default_rng(seed).standard_normal(int(2 * FS))
+        d = diagnose(x, FS, bearing=B6205, rpm=RPM)
+        assert d.verdict == "healthy", d.reason
+    del rng
+
+
+def test_kurtogram_finds_the_injected_resonance():
+    for fc in (1800.0, 2700.0, 4200.0):
+        x = impulse_train(50.0, resonance_Hz=fc, damping=1500.0, tones=False, seed=int(fc))
+        x = x + 3.0 * np.sin(2 * np.pi * 5000.0 * np.arange(x.size) / FS)  # a strong tone elsewhere
+        kg = fast_kurtogram(x, FS)
+        lo, hi = kg.band_Hz
+        assert lo <= fc <= hi and kg.bandwidth_Hz <= FS / 4, (fc, kg.band_Hz)
+        assert kg.kurtosis_max > 3.0
+    rng = np.random.default_rng(0)
+    assert abs(np.nanmean(fast_kurtogram(rng.standard_normal(24000), FS).kurtosis)) < 0.1  # excess: 0
+    raw = fast_kurtogram(rng.standard_normal(24000), FS, excess=False)
+    assert abs(np.nanmean(raw.kurtosis) - 2.0) < 0.1  # raw kurtosis of a complex Gaussian: 2
+
+
+def test_kurtogram_tree_is_one_third_binary():
+    lv = kurtogram_levels(3)
+    assert [nb for _, nb in lv] == [1, 2, 3, 4, 6, 8]
+    kg = fast_kurtogram(np.random.default_rng(1).standard_normal(4096), 1000.0)
+    assert kg.levels[-1] == np.floor(np.log2(4096)) - 7
+
+
+def test_spectra_units_and_axis():
+    t = np.arange(4000) / 4000.0
+    x = np.stack([2.0 * np.sin(2 * np.pi * 100 * t), 0.5 * np.sin(2 * np.pi * 300 * t)])
+    f, A = amplitude_spectrum(x, fs=4000.0, axis=-1)
+    assert A.shape == (2, f.size)
+    assert np.isclose(A[0, 100], 2.0, rtol=1e-6) and np.isclose(A[1, 300], 0.5, rtol=1e-6)
+    car = np.sin(2 * np.pi * 1000 * t)
+    xm = (1 + 0.4 * np.cos(2 * np.pi * 25 * t)) * car
+    f, S = squared_envelope_spectrum(xm, 4000.0, band=(800, 1200))
+    assert f[np.argmax(S)] == 25.0 and S[0] < 1e-9  # mean removed
+    y = cepstral_prewhitening(x, axis=-1)
+    assert y.shape == x.shape and np.all(np.isfinite(y))
+
+
+def test_drs_separates_tones_from_noise():
+    rng = np.random.default_rng(0)
+    n = 120000
+    t = np.arange(n) / FS
+    tone = np.sin(2 * np.pi * 60.3 * t) + 0.5 * np.sin(2 * np.pi * 377.7 * t)
+    noise = 0.3 * rng.standard_normal(n)
+    rnd, det = discrete_random_separation(tone + noise, FS)
+    assert np.std(det - tone) < 0.15 * np.std(tone)
+    assert abs(np.std(rnd) - 0.3) < 0.03
+
+
+def test_tolerance_follows_the_uncertainties():
+    tol, fo = search_tolerance(B6205, RPM)
+    assert fo == 0.0 and tol == pytest.approx(DEFAULTS.slip + DEFAULTS.speed_uncertainty)
+    paper = get_bearing("paper2021")
+    tol_T, fo_T = search_tolerance(paper, 2400.0, temperature_K=600.0)
+    assert fo_T < 0 and tol_T > tol  # backward spin, and its spread over +-20 K widens the window
+
+
+@pytest.mark.parametrize("bad, match", [
+    (dict(fs=0.0), "fs"), (dict(fs=-5.0), "fs"), (dict(rpm=0.0), "rpm"), (dict(nan=True), "NaN"),
+    (dict(short=True), "too short"),
+])
+def test_bad_input_is_one_line_error(bad, match):
+    x = impulse_train(100.0, duration_s=1.0)
+    if bad.get("nan"):
+        x[10] = np.nan
+    if bad.get("short"):
+        x = x[:1000]
+    with pytest.raises(InputError, match=match) as e:
+        diagnose(x, bad.get("fs", FS), bearing=B6205, rpm=bad.get("rpm", RPM))
+    assert "\n" not in str(e.value)
+
+
+def test_result_dict_and_plot(tmp_path):
+    d = diagnose(impulse_train(freqs().bpfo_Hz), FS, bearing=B6205, rpm=RPM)
+    out = d.to_dict()
+    json.dumps(out)
+    assert {"verdict", "scores", "band_Hz", "evidence"} <= set(out)
+    assert set(out["scores"]) == {"healthy", "inner", "outer", "ball"}
+    png = tmp_path / "d.png"
+    d.plot(png)
+    assert png.stat().st_size > 10000
+    with pytest.raises(InputError, match="exists"):
+        d.plot(png)
+    d.plot(png, overwrite=True)
+
+
+def test_cli_json_and_errors(tmp_path, capsys):
+    x = impulse_train(freqs().bpfi_Hz, am_Hz=RPM / 60, am_depth=0.9, seed=2)
+    csv = tmp_path / "sig.csv"
+    np.savetxt(csv, x)
+    args = ["diagnose", str(csv), "--fs", str(FS), "--rpm", str(RPM), "--bearing", "6205-2RS"]
+    assert main(args + ["--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["verdict"] == "inner" and len(out["band_Hz"]) == 2
+    png = tmp_path / "p.png"
+    png.write_bytes(b"keep me")
+    assert main(args + ["--plot", str(png)]) == 2
+    assert png.read_bytes() == b"keep me"
+    capsys.readouterr()
+    for bad in (["diagnose", str(tmp_path / "missing.mat")], args[:-1] + ["nosuchbearing"],
+                ["diagnose", str(csv), "--fs", "0", "--rpm", "1797"],
+                ["diagnose", str(csv), "--fs", str(FS), "--rpm", "1797", "--resolution-Hz", "0.01"]):
+        assert main(bad) == 2
+        err = capsys.readouterr().err
+        assert err.startswith("error:") and err.count("\n") == 1
+    nan = tmp_path / "nan.csv"
+    y = x.copy()
+    y[5] = np.nan
+    np.savetxt(nan, y)
+    assert main(["diagnose", str(nan), "--fs", str(FS), "--rpm", "1797"]) == 2

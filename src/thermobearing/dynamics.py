@@ -24,8 +24,9 @@ N_STATE = 11
 (C_MI, C_MO, C_JO, C_K, C_BETA, C_PD2, C_RHO_I, C_WI, C_DI, C_DO, C_DM, C_RACE_O, C_D0, C_CR,
  C_KP, C_CP, C_FP, C_VEP, C_MUT, C_VEB, C_G, C_FE_MODE, C_EU0, C_PHE0, C_FE_CLEAR,
  C_SPIN_MODE, C_WO_PRESC, C_DEFECT, C_HALFW, C_PSI_SI0, C_PHI_SO0, C_THI, C_THO_INC, C_FIMP_IN,
- C_FIMP_OUT, C_TAU, C_SHAPE, C_CONTACT, C_H_IN, C_H_OUT, C_RHO_SO, C_MOMENT, C_FCENT, C_NB) = range(44)
-N_CONST = 44
+ C_FIMP_OUT, C_TAU, C_SHAPE, C_CONTACT, C_H_IN, C_H_OUT, C_RHO_SO, C_MOMENT, C_FCENT, C_NB,
+ C_PSI_DIR) = range(45)
+N_CONST = 45
 
 DEFECT_CODES = {"none": 0, "inner": 1, "outer": 2}
 SPIN_CODES = {"dynamic": 0, "prescribed": 1, "fixed": 2}
@@ -115,6 +116,7 @@ def rhs(t, x, c, cos_j, sin_j, t_in, t_out, dx, ball_q):
     torque = 0.0
     fcent = c[C_FCENT]
     race_o = c[C_RACE_O]
+    psi_dir = c[C_PSI_DIR] == 1.0
     for j in range(nb):
         cp = ct * cos_j[j] - st * sin_j[j]  # cos psi_j
         sp = st * cos_j[j] + ct * sin_j[j]  # sin psi_j
@@ -124,6 +126,8 @@ def rhs(t, x, c, cos_j, sin_j, t_in, t_out, dx, ball_q):
         bz = rz + rho_i * sp
         inv = 1.0 / math.sqrt(by * by + bz * bz)
         cphi, sphi = by * inv, bz * inv
+        if psi_dir:
+            cphi, sphi = cp, sp
         in_window = False
         if defect == 1.0:
             w = _wrap(a_in + TWO_PI * j / nb)

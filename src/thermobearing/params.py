@@ -201,7 +201,7 @@ class Operating(_Validated):
 
     section = "operating"
     temperature_K: float = _f(300.0, "operating temperature T", 0.0, 3000.0, lo_open=True)
-    speed_rpm: float = _f(2400.0, "inner-ring (shaft) speed, anticlockwise", 0.0, 1e5, lo_open=True)
+    speed_rpm: float = _f(2400.0, "inner-ring (shaft) speed, anticlockwise", 0.0, 1e5)
     load_N: float = _f(100.0, "radial load W (rotor weight, along -Z)", 0.0, 1e6, lo_open=True)
     rotor_mass_kg: float | None = _f(None, "inner ring + lumped rotor m_i; unset: W/g", 0.0, 1e5,
                                      lo_open=True, optional=True)
@@ -244,6 +244,9 @@ class Model(_Validated):
     ball_centrifugal: bool = _f(False, "add the ball centrifugal force to the outer contacts")
     initial_condition: str = _f("paper", "initial state (section 9); centred: both rings at O, at rest",
                                  choices=("paper", "static", "centred"))
+    outer_contact_direction: str = _f("phi", "direction of Q_j on the outer ring: phi_j of eqs 11-12, or psi_j "
+                                      "(equal and opposite to the inner-ring force, exactly conservative)",
+                                      choices=("phi", "psi"))
     outer_ring_mass_kg: float | None = _f(None, "outer-ring mass m_o; unset: from geometry and density", 0.0, 100.0,
                                           lo_open=True, optional=True)
     outer_ring_inertia_kg_m2: float | None = _f(None, "outer-ring polar inertia J_o; unset: from m_o", 0.0, 10.0,
@@ -315,20 +318,25 @@ def ring_step_limit_s(p: "RunParams", contact_force_N: float | None = None) -> f
     """Largest stable RK4 step (MODEL.md section 8).
 
     Two limits: the highest mode (outer ring between balls and pedestal, taken as 25 kHz, the
-    design value f_max, |lambda dt| < 2.83 on the imaginary axis) and the regularised pedestal
+    design value f_max, or sqrt(2 k_p / m_o) if higher; |lambda dt| < 2.83 on the imaginary axis) and the regularised pedestal
     friction, a real eigenvalue f_p Q_p / (v_eps_p m_eff) with |lambda dt| < 2.78. The pedestal
     force is taken as 5 W (the rattling peaks seen at 600 K), which gives about 1.3 us for the
-    paper's case.
+    paper's case. Pedestal contact damping c_p adds the real eigenvalue c_p / m_o.
     """
-    omega_max = 2 * math.pi * 25e3
-    dt_osc = 2.83 / omega_max
     m_o, j_o = outer_ring_mass_inertia(p)
+    # sqrt(2 k_p / m_o) is the outer ring between pedestal and balls (k_b <= k_p at kN loads); it
+    # equals the design value for the paper's case and follows a user's stiffer pedestal.
+    omega_max = max(2 * math.pi * 25e3, math.sqrt(2 * p.pedestal.contact_stiffness_N_m / m_o))
+    dt_osc = 2.83 / omega_max
     r = p.bearing.outer_diameter_m / 2
     m_eff = 1.0 / (1.0 / m_o + r * r / j_o)
     q = 5.0 * p.operating.load_N if contact_force_N is None else contact_force_N
     fp = p.pedestal.friction_coefficient
     dt_fric = math.inf if fp == 0 else 2.78 * p.pedestal.friction_velocity_m_s * m_eff / (fp * q)
-    return min(dt_osc, dt_fric)
+    # Contact damping c_p adds a real eigenvalue -c_p/m_o.
+    cp = p.pedestal.contact_damping_N_s_m
+    dt_damp = math.inf if cp == 0 else 2.78 * m_o / cp
+    return min(dt_osc, dt_fric, dt_damp)
 
 
 @dataclass(frozen=True)

@@ -144,6 +144,7 @@ def constants(p: RunParams, dv: Derived) -> np.ndarray:
         omega_m = cage_speed(dv.omega_i, dv.omega_o_nominal, dv.d_i, dv.d_o, dv.d_m)
         c[dyn.C_FCENT] = m_b * omega_m**2 * dv.d_m / 2
     c[dyn.C_NB] = b.n_balls
+    c[dyn.C_PSI_DIR] = 1.0 if m.outer_contact_direction == "psi" else 0.0
     return c
 
 
@@ -334,6 +335,8 @@ def simulate(p: RunParams, progress: bool | None = None) -> xr.Dataset:
         "f_inner_defect_Hz": f_in, "f_outer_defect_Hz": f_out, "shaft_Hz": dv.omega_i / (2 * np.pi),
         "n_impacts_inner": int(events[2]), "n_impacts_outer": int(events[3]),
         "first_impact_inner_s": float(events[4]), "first_impact_outer_s": float(events[5]),
+        "last_impact_inner_s": float(events[0]) if events[2] else -1.0,
+        "last_impact_outer_s": float(events[1]) if events[3] else -1.0,
     })
     ds.attrs.update(attrs)
     return ds

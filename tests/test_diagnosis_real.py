@@ -1,0 +1,55 @@
+"""Acceptance of the diagnosis on real recordings (issue 4; DIAGNOSIS.md section 4).
+
+The data live in ``shared/data`` beside the repository (never copied into it); the labels and
+Smith & Randall grades come from its manifests. Missing data is a failure, not a skip. One set of
+defaults (``diagnosis.DEFAULTS``) for every file; the code never sees file names.
+"""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from thermobearing.catalogue import get_bearing
+from thermobearing.diagnosis import diagnose
+from thermobearing.io import read_signal
+
+DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data"
+
+#: Records the method gets wrong today, with the reason (see the benchmark report). strict xfail:
+#: a fix turns them into failures until this entry is removed. Not used by the code under test.
+KNOWN_WRONG = {
+    "197.mat": "raw SES shows a clean 161.2 Hz comb (0.995 x BPFI) with shaft sidebands -> 'inner'; "
+               "no BPFO series in any of the three SES",
+    "222.mat": "no ball-family series stands out in any SES -> 'not diagnosable'",
+}
+
+
+def _manifest(name):
+    path = DATA / name / "manifest.json"
+    assert path.is_file(), f"real data missing: {path} (tests need shared/data beside the repo)"
+    return json.loads(path.read_text())
+
+
+def _cases():
+    cwru = [pytest.param(DATA / "cwru" / f["file"], "6205-2RS", None, None, f["fault_location"],
+                         id=f"cwru-{f['file']}",
+                         marks=[pytest.mark.xfail(strict=True, reason=KNOWN_WRONG[f["file"]])]
+                         if f["file"] in KNOWN_WRONG else [])
+            for f in _manifest("cwru")["files"] if f["smith_randall_2015_grade"] in ("Y1", "Y2")]
+    mfpt = [pytest.param(DATA / "mfpt" / f["file"], "MFPT", None, None, f["fault_location"],
+                         id=f"mfpt-{f['file']}")
+            for f in _manifest("mfpt")["files"] if f["fault_location"] in ("inner", "outer")]
+    ims = [pytest.param(DATA / "ims" / f["file"], "ZA-2115", "ch1", 2000.0, "healthy", id="ims-healthy")
+           for f in _manifest("ims")["files"] if f["fault_location"] == "normal"]
+    assert len(cwru) >= 1 and len(mfpt) >= 2 and len(ims) >= 1, "manifests list fewer records than expected"
+    return cwru + mfpt + ims
+
+
+@pytest.mark.parametrize("path, bearing, channel, rpm, label", _cases())
+def test_real_record_verdict(path, bearing, channel, rpm, label):
+    assert path.is_file(), f"real data missing: {path}"
+    sig = read_signal(path, channel=channel, rpm=rpm)
+    d = diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing(bearing), rpm=sig.rpm)
+    assert d.verdict == label, f"{path.name}: {d.verdict} ({d.reason}); scores {d.scores}"

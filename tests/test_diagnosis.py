@@ -63,12 +63,10 @@ def test_inner_with_shaft_modulation_is_inner():
 
 
 def test_white_noise_is_healthy():
-    rng = np.random.default_rng(3)
     for seed in range(3):
         x = np.random.default_rng(seed).standard_normal(int(2 * FS))
         d = diagnose(x, FS, bearing=B6205, rpm=RPM)
         assert d.verdict == "healthy", d.reason
-    del rng
 
 
 def test_kurtogram_finds_the_injected_resonance():

@@ -223,7 +223,6 @@ def family_evidence(f, S, floor, *, fault, fundamental_Hz, sideband_Hz, shaft_Hz
     thr = s.threshold_dB
     ratio, located = 1.0, False
     lines, n_sig, n_sb, score = [], 0, 0, 0.0
-    last_ok = 0
     for h in range(1, s.n_harmonics + 1):
         centre = h * fundamental_Hz * ratio
         tol = s.local_tolerance if located else tolerance
@@ -244,7 +243,6 @@ def family_evidence(f, S, floor, *, fault, fundamental_Hz, sideband_Hz, shaft_Hz
             score += prom - thr
             ratio = fk / (h * fundamental_Hz)
             located = True
-            last_ok = h
         if sideband_Hz > 0:
             for sign, name in ((-1, "lower sideband"), (1, "upper sideband")):
                 c = fk + sign * sideband_Hz if sig else centre + sign * sideband_Hz
@@ -259,7 +257,6 @@ def family_evidence(f, S, floor, *, fault, fundamental_Hz, sideband_Hz, shaft_Hz
                 if ok:
                     n_sb += 1
                     score += s.sideband_weight * (p - thr)
-    del last_ok
     return FamilyEvidence(fault=fault, method=method, fundamental_Hz=float(fundamental_Hz),
                           tolerance=float(tolerance), lines=tuple(lines), n_significant=n_sig,
                           n_sidebands=n_sb, score=float(score), ratio=float(ratio))
@@ -444,9 +441,9 @@ def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None
     tol, fo = search_tolerance(bearing, rpm, temperature_K, s,
                                None if outer_rpm is None else outer_rpm / 60.0)
     fq = bearing_frequencies(bearing, fr, fo)
-    fams = {"outer": (fq.bpfo_Hz, abs(fo)), "inner": (fq.bpfi_Hz, abs(fr - fo)),
-            "ball": (fq.ball_defect_Hz, abs(fq.ftf_Hz - fo))}
-    spacing = min(v for v in (fr, abs(fq.ftf_Hz - fo), abs(fo)) if v > 0)
+    # Sidebands (DIAGNOSIS.md section 1): the load zone is fixed to the ground, so an inner defect
+    # is modulated at f_i, a ball defect at the (ground-frame) FTF, an outer defect at |f_o|.
+    spacing = min(fr, abs(fq.ftf_Hz))
     need = spacing / s.resolution_factor if resolution_Hz is None else float(resolution_Hz)
     if not (np.isfinite(need) and need > 0):
         raise InputError(f"resolution_Hz = {resolution_Hz!r} is not allowed: a number > 0 Hz")
@@ -454,6 +451,9 @@ def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None
         raise InputError(f"signal of {x.size} samples ({x.size / fs:.3g} s) is too short for the resolution "
                          f"asked, {need:.3g} Hz: at least {math.ceil(fs / need)} samples "
                          f"({1 / need:.3g} s) are needed")
+    # Spin sidebands closer than the record resolves are not searched.
+    sb_outer = abs(fo) if abs(fo) >= s.resolution_factor * fs / x.size else 0.0
+    fams = {"outer": (fq.bpfo_Hz, sb_outer), "inner": (fq.bpfi_Hz, fr), "ball": (fq.ball_defect_Hz, abs(fq.ftf_Hz))}
     top = max(v for v, _ in fams.values())
     fmax = (s.n_harmonics + 1.5) * top * (1 + tol) + max(sb for _, sb in fams.values())
     if fmax >= fs / 2:

@@ -176,3 +176,17 @@ def test_cli_json_and_errors(tmp_path, capsys):
     y[5] = np.nan
     np.savetxt(nan, y)
     assert main(["diagnose", str(nan), "--fs", str(FS), "--rpm", "1797"]) == 2
+
+
+def test_temperature_spin_law_is_used_and_measured_back():
+    from thermobearing.diagnosis import spin_Hz
+    paper = get_bearing("paper2021")
+    rpm, T = 2400.0, 600.0
+    fo = spin_Hz(paper, rpm, T)
+    assert fo < 0  # backward spin above the reference temperature (MODEL.md section 10)
+    bpfo = bearing_frequencies(paper, rpm / 60, fo).bpfo_Hz
+    x = impulse_train(bpfo, jitter=0.005, seed=4, tones=False)
+    d = diagnose(x, FS, bearing=paper, rpm=rpm, temperature_K=T)
+    assert d.verdict == "outer", d.reason
+    assert d.frequencies["outer_ring"] == pytest.approx(fo)
+    assert abs(d.outer_spin_rpm - 60 * fo) < 0.3 * abs(60 * fo) + 2.0

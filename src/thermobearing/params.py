@@ -89,7 +89,7 @@ class _Validated:
                     object.__setattr__(self, f.name, int(value))
                 else:
                     raise ParameterError(f"{where} = {value!r} is not allowed: an integer, {_range_text(md)}")
-            if not math.isfinite(value):
+            if not isinstance(value, int) and not math.isfinite(value):  # ints are finite (and may be huge)
                 raise ParameterError(f"{where} = {value!r} is not allowed: {_range_text(md)}")
             lo, hi = md["lo"], md["hi"]
             bad = (lo is not None and (value <= lo if md["lo_open"] else value < lo)) or \
@@ -369,6 +369,10 @@ class RunParams:
         if abs(ratio - round(ratio)) > 1e-6 or round(ratio) < 1:
             raise ParameterError(f"numerics.output_rate_Hz = {n.output_rate_Hz:g} is not allowed: must divide "
                                  f"record_rate_Hz = {n.record_rate_Hz:g}")
+        n_rows = int(round(n.duration_s * n.record_rate_Hz))
+        if n_rows < round(ratio):
+            raise ParameterError(f"numerics.duration_s = {n.duration_s:g} is not allowed: shorter than one output "
+                                 f"sample (1/output_rate_Hz = {1 / n.output_rate_Hz:g} s)")
         spacing_deg = 360.0 / self.bearing.n_balls
         if self.defect.size_deg >= spacing_deg:
             raise ParameterError(f"defect.size_deg = {self.defect.size_deg:g} is not allowed: must be < the ball "

@@ -79,7 +79,7 @@ def omega_outer(x, c):
     return 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=True, error_model="numpy")
 def rhs(t, x, c, cos_j, sin_j, t_in, t_out, dx, ball_q):
     """dx/dt of MODEL.md eqs 4-8, 16-17, 20-25; also returns (Q_p, F_pz, F_py) on the pedestal.
 
@@ -105,8 +105,10 @@ def rhs(t, x, c, cos_j, sin_j, t_in, t_out, dx, ball_q):
     halfw = c[C_HALFW]
     psi_si = c[C_PSI_SI0] + wi * t
     phi_so = c[C_PHI_SO0] + tho
-    a_in = thc - psi_si
-    a_out = thc - phi_so
+    # Wrapped once here; per ball only a conditional shift remains (offsets lie in [0, 2 pi)).
+    a_in = _wrap(thc - psi_si)
+    a_out = _wrap(thc - phi_so)
+    step = TWO_PI / nb
     geometric = c[C_CONTACT] == 1.0
     ct, st = math.cos(thc), math.sin(thc)
     fyi = 0.0
@@ -130,13 +132,17 @@ def rhs(t, x, c, cos_j, sin_j, t_in, t_out, dx, ball_q):
             cphi, sphi = cp, sp
         in_window = False
         if defect == 1.0:
-            w = _wrap(a_in + TWO_PI * j / nb)
+            w = a_in + step * j
+            if w >= math.pi:
+                w -= TWO_PI
             in_window = abs(w) < halfw
             if in_window and geometric:
                 delta -= c[C_H_IN]
                 in_window = False
         elif defect == 2.0:
-            w0 = _wrap(a_out + TWO_PI * j / nb)
+            w0 = a_out + step * j
+            if w0 >= math.pi:
+                w0 -= TWO_PI
             if abs(w0) < halfw + 0.05:  # only near the defect is the exact phi_j needed
                 dphi = math.atan2(cphi * sp - sphi * cp, cphi * cp + sphi * sp)
                 in_window = abs(_wrap(w0 - dphi)) < halfw
@@ -220,24 +226,30 @@ def rhs(t, x, c, cos_j, sin_j, t_in, t_out, dx, ball_q):
     return qp, qp * spo + fp * cpo, qp * cpo - fp * spo
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _crossing(thc0, thc1, ref0, ref1, nb, direction):
     """Index of the ball whose angle relative to a moving reference crosses 0 in this step, or -1.
 
     ``direction`` +1: from - to + (outer defect); -1: from + to - (inner defect, MODEL.md section 6).
     Returns (ball, fraction of the step at the crossing).
     """
+    base0 = _wrap(thc0 - ref0)
+    base1 = _wrap(thc1 - ref1)
+    step = TWO_PI / nb
     for j in range(nb):
-        off = TWO_PI * j / nb
-        w0 = _wrap(thc0 + off - ref0)
-        w1 = _wrap(thc1 + off - ref1)
+        w0 = base0 + step * j
+        if w0 >= math.pi:
+            w0 -= TWO_PI
+        w1 = base1 + step * j
+        if w1 >= math.pi:
+            w1 -= TWO_PI
         if abs(w1 - w0) < math.pi:
             if (direction < 0 and w0 > 0.0 and w1 <= 0.0) or (direction > 0 and w0 < 0.0 and w1 >= 0.0):
                 return j, w0 / (w0 - w1)
     return -1, 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def integrate(x, t0, n_steps, dt, steps_per_record, c, cos_j, sin_j, events, record, ball_record,
               limit_m):
     """Advance ``x`` in place by ``n_steps`` RK4 steps of ``dt`` from ``t0``.

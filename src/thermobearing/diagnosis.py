@@ -27,6 +27,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+import scipy.fft as _fft
 from scipy.ndimage import median_filter
 
 from .envelope import (amplitude_spectrum, analytic_band, cepstral_prewhitening,  # noqa: F401
@@ -459,7 +460,12 @@ def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None
     if fmax >= fs / 2:
         raise InputError(f"fs = {fs:g} Hz is too low for this bearing at {rpm:g} rpm: the SES must reach "
                          f"{fmax:.4g} Hz, i.e. fs > {2 * fmax:.4g} Hz")
-    x = x - x.mean()
+    # Trim to the longest 5-smooth length (a few samples at most): FFTs of a length with a large
+    # prime factor (CWRU: 121991 = 43 x 2837) are several times slower.
+    n_fast = x.size
+    while _fft.next_fast_len(n_fast, real=True) != n_fast:
+        n_fast -= 1
+    x = x[:n_fast] - x[:n_fast].mean()
     resid, _ = discrete_random_separation(x, fs)
     y3 = cepstral_prewhitening(resid)
     kg = fast_kurtogram(y3, fs, min_bandwidth_Hz=s.min_band_factor * top, min_frequency_Hz=0.0,

@@ -13,6 +13,7 @@ All functions take ``fs`` in Hz and work along ``axis``; units are kept (no norm
 from __future__ import annotations
 
 import numpy as np
+import scipy.fft as _fft
 from scipy import signal as _sig
 
 from .errors import InputError
@@ -66,11 +67,11 @@ def amplitude_spectrum(x, fs=1.0, *, axis=-1, window="hann", nfft=None):
     shape = [1] * x.ndim
     shape[axis] = n
     nfft = n if nfft is None else int(nfft)
-    X = np.fft.rfft(x * w.reshape(shape), n=nfft, axis=axis)
+    X = _fft.rfft(x * w.reshape(shape), n=nfft, axis=axis)
     A = np.abs(X) * (2.0 / w.sum())
     A0 = np.take(A, [0], axis=axis) / 2
     A = np.concatenate([A0, np.take(A, np.arange(1, A.shape[axis]), axis=axis)], axis=axis)
-    return np.fft.rfftfreq(nfft, 1.0 / fs), A
+    return _fft.rfftfreq(nfft, 1.0 / fs), A
 
 
 def analytic_band(x, fs=1.0, band=None, *, axis=-1):
@@ -80,8 +81,8 @@ def analytic_band(x, fs=1.0, band=None, *, axis=-1):
     """
     x = _check(x, fs, axis)
     n = x.shape[axis]
-    X = np.fft.fft(x, axis=axis)
-    f = np.fft.fftfreq(n, 1.0 / fs)
+    X = _fft.fft(x, axis=axis)
+    f = _fft.fftfreq(n, 1.0 / fs)
     lo, hi = (0.0, fs / 2) if band is None else (float(band[0]), float(band[1]))
     if not (0 <= lo < hi):
         raise InputError(f"band = {band!r} is not allowed: need 0 <= low < high <= fs/2 = {fs / 2:g} Hz")
@@ -89,7 +90,7 @@ def analytic_band(x, fs=1.0, band=None, *, axis=-1):
     gain = np.where(keep, 2.0, 0.0)
     shape = [1] * x.ndim
     shape[axis] = n
-    return np.fft.ifft(X * gain.reshape(shape), axis=axis)
+    return _fft.ifft(X * gain.reshape(shape), axis=axis)
 
 
 def squared_envelope_spectrum(x, fs=1.0, band=None, *, axis=-1, nfft=None):
@@ -132,8 +133,8 @@ def squared_envelope_spectrum(x, fs=1.0, band=None, *, axis=-1, nfft=None):
     e = e - e.mean(axis=axis, keepdims=True)
     n = e.shape[axis]
     nfft = n if nfft is None else int(nfft)
-    S = np.abs(np.fft.rfft(e, n=nfft, axis=axis)) * (2.0 / n)
-    return np.fft.rfftfreq(nfft, 1.0 / fs), S
+    S = np.abs(_fft.rfft(e, n=nfft, axis=axis)) * (2.0 / n)
+    return _fft.rfftfreq(nfft, 1.0 / fs), S
 
 
 def cepstral_prewhitening(x, *, axis=-1):
@@ -157,14 +158,14 @@ def cepstral_prewhitening(x, *, axis=-1):
         The whitened signal, same shape and unit as ``x``.
     """
     x = _check(x, 1.0, axis)
-    X = np.fft.rfft(x - x.mean(axis=axis, keepdims=True), axis=axis)
+    X = _fft.rfft(x - x.mean(axis=axis, keepdims=True), axis=axis)
     mag = np.abs(X)
     tiny = np.finfo(float).tiny
     logm = np.log(np.maximum(mag, tiny))
     g = np.exp(np.mean(logm, axis=axis, keepdims=True))
     with np.errstate(invalid="ignore", divide="ignore"):
         Y = np.where(mag > tiny, X / np.maximum(mag, tiny), 0.0) * g
-    return np.fft.irfft(Y, n=x.shape[axis], axis=axis)
+    return _fft.irfft(Y, n=x.shape[axis], axis=axis)
 
 
 def discrete_random_separation(x, fs=1.0, *, window=4096, delay=None, overlap=0.5, pad=8):
@@ -221,7 +222,7 @@ def discrete_random_separation(x, fs=1.0, *, window=4096, delay=None, overlap=0.
     with np.errstate(invalid="ignore", divide="ignore"):
         H = np.where(Sdd > 0, Sdx / Sdd, 0.0)
     H0 = H * np.exp(-2j * np.pi * f * delay / fs)
-    ff = np.fft.rfftfreq(n, 1.0 / fs)
+    ff = _fft.rfftfreq(n, 1.0 / fs)
     H0i = np.interp(ff, f, H0.real) + 1j * np.interp(ff, f, H0.imag)
-    discrete = np.fft.irfft(np.fft.rfft(xm) * H0i, n=n)
+    discrete = _fft.irfft(_fft.rfft(xm) * H0i, n=n)
     return xm - discrete, discrete

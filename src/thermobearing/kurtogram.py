@@ -28,6 +28,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.fft as _fft
 
 from .errors import InputError
 
@@ -112,7 +113,7 @@ def _band_envelopes(X: np.ndarray, n_bands: int, taper: float = 0.1) -> np.ndarr
     bands = X[..., idx] * w
     # Centre the band on zero frequency so that the envelope is not a fast-rotating phasor.
     bands = np.roll(bands, -(m // 2), axis=-1)
-    return np.fft.ifft(bands, axis=-1)
+    return _fft.ifft(bands, axis=-1)
 
 
 def spectral_kurtosis_of_envelopes(c: np.ndarray, excess: bool = True) -> np.ndarray:
@@ -174,7 +175,7 @@ def fast_kurtogram(x, fs: float = 1.0, *, n_levels: int | None = None, excess: b
         n_levels = max_levels
     elif not 1 <= n_levels <= max_levels:
         raise InputError(f"n_levels = {n_levels!r} is not allowed: 1 to {max_levels} for {n} samples")
-    X = np.fft.rfft(x - x.mean())
+    X = _fft.rfft(x - x.mean())
     X[0] = 0.0
     X = X[:-1] if n % 2 == 0 else X  # drop the Nyquist bin: bands tile [0, fs/2)
     tree = kurtogram_levels(n_levels)

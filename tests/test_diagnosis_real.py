@@ -22,7 +22,8 @@ DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data"
 KNOWN_WRONG = {
     "197.mat": "raw SES shows a clean 161.2 Hz comb (0.995 x BPFI) with shaft sidebands -> 'inner'; "
                "no BPFO series in any of the three SES",
-    "222.mat": "no ball-family series stands out in any SES -> 'not diagnosable'",
+    "222.mat": "no ball-family series stands out in any SES; a weak inner-like comb sits at the "
+               "min_score threshold -> 'inner' or 'not diagnosable'",
 }
 
 

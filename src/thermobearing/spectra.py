@@ -91,8 +91,8 @@ def features(ds, n=None) -> dict:
     ``numerics.n_fft``) of the paper's response variable. The defect line is read in the band
     :data:`DEFECT_BAND_REL` around the fixed-ring value; where the 50 kHz record is kept
     (``numerics.keep_record``) the envelope estimator is reported too, searched around the
-    kinematic value of the run's mean omega_o. Amplitudes at 1x-4x are the largest bin within
-    +-1 bin of k f_r. RMS and kurtosis (raw, normal = 3) are of the pedestal acceleration.
+    kinematic value of the run's mean omega_o. Amplitudes at 1x-4x are read at the bin nearest
+    k f_r; ``freq_kx_Hz`` is where the largest bin within +-1 bin of it lies (a line check). RMS and kurtosis (raw, normal = 3) are of the pedestal acceleration.
     """
     a = ds.attrs
     defect = a.get("param.defect.location", "none")
@@ -105,8 +105,8 @@ def features(ds, n=None) -> dict:
     fr = float(a["shaft_Hz"])
     out = {"response": var, "bin_Hz": float(f[1] - f[0]), "mean_omega_o_rpm": float(a["mean_omega_o_rpm"])}
     for k in (1, 2, 3, 4):
-        fk, ak = peak_near(f, amp, k * fr, bins=1)
-        out[f"freq_{k}x_Hz"], out[f"amp_{k}x_mm_s"] = fk, ak
+        out[f"freq_{k}x_Hz"] = peak_near(f, amp, k * fr, bins=1)[0]
+        out[f"amp_{k}x_mm_s"] = peak_near(f, amp, k * fr, bins=0)[1]
     nb = int(a["param.bearing.n_balls"])
     gamma = float(a["param.bearing.ball_diameter_m"]) / float(a["param.bearing.pitch_diameter_m"])
     if defect != "none":

@@ -14,7 +14,7 @@ import sys
 from .. import __version__
 from ..errors import ThermobearingError
 
-COMMANDS = ("config", "simulate", "frequencies", "diagnose")
+COMMANDS = ("config", "simulate", "reproduce", "sweep", "frequencies", "diagnose")
 
 
 def build_parser() -> argparse.ArgumentParser:

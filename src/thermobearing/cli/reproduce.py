@@ -1,0 +1,43 @@
+"""``thermobearing reproduce``: the paper's temperature study, tables, report and figures."""
+from __future__ import annotations
+
+
+def register(sub):
+    ap = sub.add_parser("reproduce", help="reproduce the paper's Tables 3-5 and Figures 6-9",
+                        description="Run the paper's case set (inner and outer defect, 100-600 K, 2400 rpm, 100 N) "
+                                    "in parallel and write tables.json, report.md and PNG figures.")
+    ap.add_argument("--out", default="reproduction", help="output folder (default reproduction/)")
+    ap.add_argument("--spin-mode", choices=("prescribed", "dynamic", "both"), default="both")
+    ap.add_argument("--workers", type=int, default=None, help="worker processes (default: all cores)")
+    ap.add_argument("--duration-s", type=float, default=None, help="shorter runs for a quick look (default 1.0)")
+    ap.add_argument("--temperatures-K", type=float, nargs="+", default=None, help="subset of temperatures")
+    ap.add_argument("--no-amplitude-study", action="store_true", help="skip the amplitude parameter study")
+    ap.add_argument("--quiet", action="store_true", help="no progress bar")
+    ap.set_defaults(func=run)
+
+
+def run(args) -> int:
+    from ..errors import InputError
+    from ..reproduce import SPIN_MODES, TEMPERATURES_K, acceptance, reproduce
+
+    if args.workers is not None and args.workers < 1:
+        raise InputError(f"--workers {args.workers} is not allowed: at least 1")
+    modes = SPIN_MODES if args.spin_mode == "both" else (args.spin_mode,)
+    temps = tuple(args.temperatures_K) if args.temperatures_K else TEMPERATURES_K
+    for t in temps:
+        if t not in TEMPERATURES_K:
+            raise InputError(f"--temperatures-K {t:g} is not allowed: the paper's cases are 100, 200, ..., 600")
+    r = reproduce(args.out, spin_modes=modes, workers=args.workers, progress=False if args.quiet else None,
+                  temperatures=temps, duration_s=args.duration_s, amplitude_study=not args.no_amplitude_study)
+    acc = acceptance(r.tables)
+    if not args.quiet:
+        for run in r.tables["runs"]:
+            for d in ("inner", "outer"):
+                e = run[d]
+                f = ", ".join(f"{x:.2f}" for x in e["defect_frequency_Hz"])
+                print(f"{run['spin_mode']:>10} {d}: defect frequency {f} Hz; rise "
+                      f"{acc[run['spin_mode'] + '.' + d + '.rise_percent'][1]:.2f} %; bins off paper "
+                      f"{acc[run['spin_mode'] + '.' + d + '.bins_off'][1]}")
+        print(f"wrote {r.out_dir}/report.md, tables.json and {sum(1 for f in r.files if f.suffix == '.png')} "
+              f"figures in {r.wall_s:.1f} s")
+    return 0

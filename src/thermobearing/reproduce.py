@@ -1,0 +1,193 @@
+"""Reproduction of the paper's temperature study: Tables 3-5 and Figures 6-9 (MODEL.md sections 10-12).
+
+Runs the case set (inner and outer defect, 100-600 K, 2400 rpm, 100 N) for each spin mode
+through the sweep machinery (:func:`thermobearing.sweep.run_sweep`, so it runs in parallel and
+resumes), then writes ``tables.json`` (stable schema), ``report.md`` and the figures.
+"""
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .errors import InputError
+from .params import RunParams, preset
+from .spectra import PAPER_FS_HZ, PAPER_N_FFT
+
+TEMPERATURES_K = (100.0, 200.0, 300.0, 400.0, 500.0, 600.0)
+SPIN_MODES = ("prescribed", "dynamic")
+BIN_HZ = PAPER_FS_HZ / PAPER_N_FFT
+
+#: The paper's Tables 3, 4 and 5 (MODEL.md section 12), mm/s and Hz.
+PAPER = {
+    "inner": {"temperature_K": list(TEMPERATURES_K),
+              "amp_1x_mm_s": [1.70, 1.75, 1.86, 1.99, 2.14, 2.35],
+              "amp_2x_mm_s": [0.30, 0.42, 0.50, 0.58, 0.68, 0.80],
+              "defect_frequency_Hz": [197.40, 198.65, 199.90, 201.15, 203.65, 204.90],
+              "amp_defect_mm_s": [0.72, 1.08, 1.21, 1.24, 1.39, 1.87]},
+    "outer": {"temperature_K": list(TEMPERATURES_K),
+              "amp_1x_mm_s": [1.89, 2.02, 2.19, 2.40, 2.61, 2.83],
+              "amp_2x_mm_s": [1.04, 1.14, 1.22, 1.35, 1.48, 1.58],
+              "amp_3x_mm_s": [0.34, 0.62, 0.42, 0.62, 0.81, 0.92],
+              "amp_4x_mm_s": [0.18, 0.21, 0.25, 0.34, 0.39, 0.42],
+              "defect_frequency_Hz": [122.44, 122.44, 123.69, 123.69, 124.94, 126.19],
+              "amp_defect_mm_s": [1.49, 1.95, 2.11, 1.67, 2.36, 2.89]},
+    "experiment": {"temperature_K": [100.0, 200.0, 300.0],
+                   "inner_sim_Hz": [197.40, 198.65, 199.90], "inner_exp_Hz": [197.80, 199.00, 200.40],
+                   "outer_sim_Hz": [122.43, 122.43, 123.69], "outer_exp_Hz": [122.80, 123.20, 124.00]},
+}
+
+#: Variants of the amplitude study (issue 3: which documented parameters reach the paper's scale).
+AMPLITUDE_STUDY = {
+    "defaults": {},
+    "impact_mass=paper": {"impact_mass": "paper"},
+    "unbalance_mode=clearance": {"unbalance_mode": "clearance"},
+    "internal_clearance=20um": {"internal_clearance_m": 20e-6},
+    "contact_damping=1e-6 s": {"contact_damping_s": 1e-6},
+}
+
+
+def case_points(spin_modes=SPIN_MODES, temperatures=TEMPERATURES_K, duration_s=None) -> list[dict]:
+    """Override dicts of the case set: defect x temperature x spin mode (50 kHz record kept)."""
+    pts = []
+    for mode in spin_modes:
+        for defect in ("inner", "outer"):
+            for t in temperatures:
+                pt = {"spin_mode": mode, "defect": defect, "temperature_K": float(t), "keep_record": True}
+                if duration_s is not None:
+                    pt["duration_s"] = float(duration_s)
+                pts.append(pt)
+    return pts
+
+
+def study_points(duration_s=None) -> list[dict]:
+    """Amplitude-study points: each variant, both defects, 100 and 600 K, prescribed spin."""
+    pts = []
+    for name, over in AMPLITUDE_STUDY.items():
+        for defect in ("inner", "outer"):
+            for t in (100.0, 600.0):
+                pt = {"spin_mode": "prescribed", "defect": defect, "temperature_K": t, **over}
+                if duration_s is not None:
+                    pt["duration_s"] = float(duration_s)
+                pts.append(pt)
+    return pts
+
+
+def _column(df, defect, mode, key):
+    sub = df[(df["defect"] == defect) & (df["spin_mode"] == mode)].sort_values("temperature_K")
+    return [None if (v is None or (isinstance(v, float) and math.isnan(v))) else float(v) for v in sub[key]]
+
+
+def build_tables(df, spin_modes) -> dict:
+    """``tables.json`` content from the sweep's features table (schema of issue 3)."""
+    failed = df[df["status"] != "ok"]
+    if len(failed):
+        first = failed.iloc[0]
+        raise InputError(f"{len(failed)} reproduction run(s) failed, first: {first['defect']} defect at "
+                         f"{first['temperature_K']:g} K: {first['error']}")
+    runs = []
+    for mode in spin_modes:
+        run = {"spin_mode": mode}
+        for defect in ("inner", "outer"):
+            keys = ["amp_1x_mm_s", "amp_2x_mm_s"] + (["amp_3x_mm_s", "amp_4x_mm_s"] if defect == "outer" else [])
+            entry = {"temperature_K": _column(df, defect, mode, "temperature_K"),
+                     "defect_frequency_Hz": _column(df, defect, mode, "envelope_defect_frequency_Hz"),
+                     "defect_frequency_raw_Hz": _column(df, defect, mode, "defect_frequency_Hz"),
+                     "kinematic_defect_frequency_Hz": _column(df, defect, mode, "kinematic_defect_Hz")}
+            for k in keys:
+                entry[k] = _column(df, defect, mode, k)
+            entry["amp_defect_mm_s"] = _column(df, defect, mode, "amp_defect_mm_s")
+            entry["omega_o_rpm"] = _column(df, defect, mode, "mean_omega_o_rpm")
+            entry["line_bins"] = {f"{k}x": [round(f / BIN_HZ) for f in _column(df, defect, mode, f"freq_{k}x_Hz")]
+                                  for k in (1, 2, 3, 4)}
+            run[defect] = entry
+        runs.append(run)
+    return {"runs": runs, "paper": PAPER, "bin_Hz": BIN_HZ}
+
+
+@dataclass
+class Reproduction:
+    """What :func:`reproduce` produced: the tables, the output folder and the sweep result."""
+
+    tables: dict
+    out_dir: Path
+    files: list
+    wall_s: float
+
+
+def reproduce(out_dir="reproduction", spin_modes=SPIN_MODES, workers=None, progress=None,
+              temperatures=TEMPERATURES_K, duration_s=None, amplitude_study=True, figures=True,
+              base: RunParams | None = None) -> Reproduction:
+    """Run the paper's case set and write ``tables.json``, ``report.md`` and figures into ``out_dir``.
+
+    Parameters
+    ----------
+    out_dir : path
+        Output folder; its ``store/`` subfolder is the resumable sweep store.
+    spin_modes : sequence of {"prescribed", "dynamic"}
+    workers : int, optional
+        Worker processes (default: all cores).
+    temperatures, duration_s : optional
+        A smaller case set for quick checks (default: MODEL.md's 100-600 K, 1 s runs).
+    amplitude_study : bool
+        Also run :data:`AMPLITUDE_STUDY` (prescribed spin, 100 and 600 K) for the report.
+    """
+    import time
+
+    from .sweep import run_sweep
+
+    t0 = time.perf_counter()
+    for m in spin_modes:
+        if m not in SPIN_MODES:
+            raise InputError(f"spin mode {m!r} is not allowed: prescribed, dynamic or both")
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    base = base or preset("paper2021")
+    tag = "-".join(spin_modes) + ("" if duration_s is None else f"-{duration_s:g}s") + \
+        ("" if tuple(temperatures) == TEMPERATURES_K else "-" + "_".join(f"{t:g}" for t in temperatures))
+    res = run_sweep(case_points(spin_modes, temperatures, duration_s), base, out / f"store-{tag}",
+                    workers=workers, progress=progress)
+    tables = build_tables(res.features, spin_modes)
+    study = None
+    if amplitude_study:
+        sres = run_sweep(study_points(duration_s), base, out / f"store-amplitude{'' if duration_s is None else f'-{duration_s:g}s'}",
+                         workers=workers, progress=progress, keep_datasets=False)
+        study = sres.features
+    files = [out / "tables.json"]
+    (out / "tables.json").write_text(json.dumps(tables, indent=1))
+    if figures:
+        from .reproduce_figures import write_figures
+
+        files += write_figures(res, tables, out, base)
+    from .reproduce_report import write_report
+
+    wall = time.perf_counter() - t0
+    files.append(write_report(tables, study, out, wall, [f.name for f in files if f.suffix == ".png"]))
+    return Reproduction(tables=tables, out_dir=out, files=files, wall_s=wall)
+
+
+def acceptance(tables: dict) -> dict:
+    """Evaluate issue 3's acceptance criteria on ``tables``; returns name -> (passed, detail)."""
+    out = {}
+    paper = tables["paper"]
+    for run in tables["runs"]:
+        mode = run["spin_mode"]
+        for defect in ("inner", "outer"):
+            e = run[defect]
+            f = np.array(e["defect_frequency_Hz"], dtype=float)
+            T = e["temperature_K"]
+            ref = np.array([paper[defect]["defect_frequency_Hz"][TEMPERATURES_K.index(t)] for t in T])
+            bins = np.round((f - ref) / tables["bin_Hz"]).astype(int)
+            rise = 100 * (f[-1] / f[0] - 1) if len(f) > 1 else float("nan")
+            out[f"{mode}.{defect}.bins_off"] = (bool(np.all(np.abs(bins) <= 1)), bins.tolist())
+            out[f"{mode}.{defect}.non_decreasing"] = (bool(np.all(np.diff(f) >= -1e-9)), None)
+            out[f"{mode}.{defect}.rise_percent"] = (None, round(float(rise), 3))
+            lines_ok = all(b == 32 * k for k in (1, 2, 3, 4) for b in e["line_bins"][f"{k}x"])
+            out[f"{mode}.{defect}.lines_at_32k"] = (lines_ok, e["line_bins"])
+            a1, ad = e["amp_1x_mm_s"], e["amp_defect_mm_s"]
+            out[f"{mode}.{defect}.amplitudes_rise"] = (bool(a1[-1] > a1[0] and ad[-1] > ad[0]),
+                                                      [a1[0], a1[-1], ad[0], ad[-1]])
+    return out

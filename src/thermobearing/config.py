@@ -18,7 +18,9 @@ def _toml_value(v) -> str:
     if isinstance(v, bool):
         return "true" if v else "false"
     if isinstance(v, str):
-        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+        # TOML basic string: escape backslash, quote and the control characters (tab may stay)
+        return '"' + "".join(c if c == "\t" or (c >= " " and c not in '"\\\x7f') else
+                             "\\" + c if c in '"\\' else f"\\u{ord(c):04X}" for c in v) + '"'
     if isinstance(v, int):
         return str(v)
     return repr(float(v))

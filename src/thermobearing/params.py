@@ -434,7 +434,8 @@ def from_dict(d: dict[str, Any], base: RunParams | None = None) -> RunParams:
         if sec == "preset":
             continue
         if sec not in SECTIONS:
-            raise ParameterError(f"unknown section [{sec}]: allowed are " + ", ".join(SECTIONS))
+            shown = sec if isinstance(sec, str) and sec.isprintable() else repr(sec)  # keep the message one line
+            raise ParameterError(f"unknown section [{shown}]: allowed are " + ", ".join(SECTIONS))
         if not isinstance(vals, dict):
             raise ParameterError(f"[{sec}] must be a table of key = value pairs")
         for k, v in vals.items():

@@ -196,6 +196,18 @@ def _random_axis(key: str, v, where: str) -> dict:
     return {"range": [lo, hi], "scale": scale}
 
 
+def _flatten(tbl: dict):
+    """(key, value) pairs; TOML dotted keys (``numerics.time_step_s = ...``) come as section tables."""
+    from .params import SECTIONS
+
+    for k, v in tbl.items():
+        if k in SECTIONS and isinstance(v, dict):
+            for k2, v2 in v.items():
+                yield f"{k}.{k2}", v2
+        else:
+            yield k, v
+
+
 def loads_spec(text: str, source: str = "<string>") -> SweepSpec:
     """Parse and validate a sweep spec (see the module documentation).
 
@@ -221,14 +233,9 @@ def loads_spec(text: str, source: str = "<string>") -> SweepSpec:
         raise InputError(f"{source}: [base] preset = {name!r} is not allowed: one of " + ", ".join(PRESETS))
     seen: dict[str, str] = {}
     flat = {}
-    for k, v in base_tbl.items():
-        if isinstance(v, dict):  # a section table inside [base], e.g. [base.numerics]
-            for k2, v2 in v.items():
-                _check_key(f"{k}.{k2}", f"{source}: [base]", seen)
-                flat[f"{k}.{k2}"] = v2
-        else:
-            _check_key(k, f"{source}: [base]", seen)
-            flat[k] = v
+    for k, v in _flatten(base_tbl):
+        _check_key(k, f"{source}: [base]", seen)
+        flat[k] = v
     try:
         base = with_overrides(preset(name), flat)
     except InputError as exc:
@@ -239,7 +246,7 @@ def loads_spec(text: str, source: str = "<string>") -> SweepSpec:
     axes: dict[str, Any] = {}
     ax_seen: dict[str, str] = {}
     if kind == "grid":
-        for k, v in tbl.items():
+        for k, v in _flatten(tbl):
             _check_key(k, where, ax_seen)
             if not isinstance(v, list):
                 raise InputError(f"{where} {k} = {v!r} is not allowed: give a list of values")
@@ -259,7 +266,7 @@ def loads_spec(text: str, source: str = "<string>") -> SweepSpec:
             raise InputError(f"{where} samples = {samples!r} is not allowed: a whole number >= 1")
         if not (isinstance(seed, int) and not isinstance(seed, bool) and seed >= 0):
             raise InputError(f"{where} seed = {seed!r} is not allowed: a whole number >= 0 (the sampling is seeded)")
-        for k, v in tbl.items():
+        for k, v in _flatten(tbl):
             _check_key(k, where, ax_seen)
             axes[k] = _random_axis(k, v, where)
         if not axes:
@@ -590,6 +597,8 @@ def _execute(st: Store, manifest, records, todo, workers, client, progress, keep
             ex.close()
         if bar is not None:
             bar.close()
+        if counts["done"] + counts["failed"]:
+            st.rewrite_index(records)  # compact: one line per point (a retried point appended twice)
         st.write_features(manifest, records)
     return counts
 

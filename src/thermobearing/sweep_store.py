@@ -100,10 +100,25 @@ def point_id(params: RunParams | None, base: RunParams | None = None,
     str
     """
     if params is not None:
-        flat = {k: _canonical_value(k, v) for k, v in params.flat().items()}
-        return _digest(flat)
-    flat = {k: _canonical_value(k, v) for k, v in (base.flat() if base is not None else {}).items()}
-    return _digest({"invalid": True, "base": flat, "overrides": canonical_overrides(overrides or {})})
+        return _digest(_changed(params))
+    return _digest({"invalid": True, "base": _changed(base) if base is not None else {},
+                    "overrides": canonical_overrides(overrides or {})})
+
+
+def _changed(params: RunParams) -> dict[str, Any]:
+    """The canonical values that differ from the package defaults (unset ones as None).
+
+    Hashing only these keeps the ids of a store valid when a later version adds a parameter
+    with a default; changing a default (different physics) changes the ids.
+    """
+    ref = {k: _canonical_value(k, v) for k, v in RunParams().flat().items()}
+    cur = {k: _canonical_value(k, v) for k, v in params.flat().items()}
+    out = {k: v for k, v in cur.items() if ref.get(k, _MISSING) != v}
+    out.update({k: None for k in ref if k not in cur})
+    return out
+
+
+_MISSING = object()
 
 
 # -------------------------------------------------------------------------------------- the store
@@ -314,7 +329,12 @@ def open_point(store, point) -> xr.Dataset:
     path = st.point_path(pid)
     if not path.is_file():
         rec = st.read_index().get(pid)
-        why = f"it failed: {rec['error']}" if rec and rec["status"] == "failed" else "it has not been run"
+        if rec and rec["status"] == "failed":
+            why = f"it failed: {rec['error']}"
+        elif rec:
+            why = "it was run with keep_datasets=False"
+        else:
+            why = "it has not been run"
         raise InputError(f"point {pid} of {str(st.root)!r} has no dataset ({why})")
     with xr.open_dataset(path, engine="h5netcdf") as ds:
         return ds.load()

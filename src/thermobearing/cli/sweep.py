@@ -1,0 +1,89 @@
+"""``thermobearing sweep``: run a parameter sweep (grid or Latin hypercube) into a resumable store.
+
+Runs on a local process pool by default, on a local Dask cluster with ``--dask-local N``, or on
+a running Dask scheduler with ``--scheduler tcp://HOST:PORT`` (its workers must see the store's
+folder). Running the same command again completes only the missing points; exit code 0 when
+every point succeeded, 1 when some failed (they are recorded in ``STORE/features.csv``), 2 for
+an input error.
+"""
+from __future__ import annotations
+
+import sys
+
+
+def register(sub):
+    ap = sub.add_parser(
+        "sweep", help="run a parameter sweep into a resumable store",
+        description="Run every point of a sweep spec (TOML: [base] plus [grid] or [random]) and write one "
+                    "NetCDF file per point, an index and STORE/features.csv. Re-running the same command "
+                    "completes only the missing points.")
+    ap.add_argument("spec", metavar="SPEC.toml", help="sweep spec (see examples/sweep_small.toml)")
+    ap.add_argument("--out", required=True, metavar="STORE", help="store folder (created; reused to resume)")
+    ap.add_argument("--workers", type=int, metavar="N",
+                    help="local worker processes (default: the number of CPUs; 0: in this process)")
+    dask = ap.add_mutually_exclusive_group()
+    dask.add_argument("--dask-local", type=int, metavar="N", dest="dask_local",
+                      help="run on a dask.distributed.LocalCluster of N single-threaded workers")
+    dask.add_argument("--scheduler", metavar="ADDRESS",
+                      help="run on the Dask scheduler at ADDRESS, e.g. tcp://HOST:8786")
+    ap.add_argument("--retry-failed", action="store_true", help="run again the points recorded as failed")
+    ap.add_argument("--no-datasets", action="store_true",
+                    help="keep only the features table, not each point's NetCDF file")
+    ap.add_argument("--quiet", action="store_true", help="no progress bar, no summary")
+    ap.set_defaults(func=run)
+
+
+def _check_count(name, value, minimum):
+    from ..errors import InputError
+
+    if value is not None and value < minimum:
+        raise InputError(f"{name} {value} is not allowed: must be >= {minimum}")
+
+
+def run(args) -> int:
+    from ..errors import InputError
+    from ..sweep import load_spec, run_spec
+
+    _check_count("--workers", args.workers, 0)
+    _check_count("--dask-local", args.dask_local, 1)
+    spec = load_spec(args.spec)
+    progress = False if args.quiet else None
+    kw = dict(progress=progress, keep_datasets=not args.no_datasets, retry_failed=args.retry_failed)
+    if args.dask_local or args.scheduler:
+        import logging
+
+        from distributed import Client, LocalCluster
+
+        if args.dask_local:
+            cluster = LocalCluster(n_workers=args.dask_local, threads_per_worker=1, processes=True,
+                                   dashboard_address=None, silence_logs=logging.ERROR)
+            client = Client(cluster)
+        else:
+            cluster = None
+            try:
+                client = Client(args.scheduler, timeout="10s")
+            except (OSError, TimeoutError, ValueError) as exc:
+                msg = " ".join(str(exc).split())
+                raise InputError(f"cannot connect to the Dask scheduler at {args.scheduler!r}: {msg}") from None
+        try:
+            result = run_spec(spec, args.out, client=client, **kw)
+        finally:
+            client.close()
+            if cluster is not None:
+                cluster.close()
+        where = f"Dask ({args.scheduler or f'local cluster, {args.dask_local} workers'})"
+    else:
+        result = run_spec(spec, args.out, workers=args.workers, **kw)
+        where = f"{args.workers if args.workers is not None else 'all'} local worker(s)"
+    if not args.quiet:
+        print(f"sweep {args.out} on {where}: {result.summary()}")
+        for pid, err in list(result.errors.items())[:5]:
+            print(f"  failed {pid}: {err}")
+        if len(result.errors) > 5:
+            print(f"  ... and {len(result.errors) - 5} more (see {args.out}/features.csv)")
+        print(f"features: {args.out}/features.csv; open with thermobearing.sweep.open_sweep({args.out!r})")
+    failed = (result.features["status"] == "failed").any()
+    if failed and not args.quiet and not result.errors:
+        print("some points failed in an earlier run (see features.csv; --retry-failed runs them again)",
+              file=sys.stderr)
+    return 1 if failed else 0

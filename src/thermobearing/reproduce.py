@@ -95,6 +95,7 @@ def build_tables(df, spin_modes) -> dict:
             keys = ["amp_1x_mm_s", "amp_2x_mm_s"] + (["amp_3x_mm_s", "amp_4x_mm_s"] if defect == "outer" else [])
             entry = {"temperature_K": _column(df, defect, mode, "temperature_K"),
                      "defect_frequency_Hz": _column(df, defect, mode, "envelope_defect_frequency_Hz"),
+                     "defect_frequency_single_peak_Hz": _column(df, defect, mode, "envelope_single_peak_Hz"),
                      "defect_frequency_raw_Hz": _column(df, defect, mode, "defect_frequency_Hz"),
                      "kinematic_defect_frequency_Hz": _column(df, defect, mode, "kinematic_defect_Hz")}
             for k in keys:

@@ -13,6 +13,8 @@ PAPER_FS_HZ = 2500.0
 PAPER_N_FFT = 2001
 #: Envelope estimator band (MODEL.md section 8, step 1), Hz.
 ENVELOPE_BAND_HZ = (2000.0, 12000.0)
+#: Harmonics summed by the reproduction's envelope estimator (the diagnosis also asks for >= 3).
+ENVELOPE_HARMONICS = 3
 #: Raw-spectrum defect band relative to the fixed-ring defect frequency: a backward spin raises
 #: it (up to +4 % at 600 K in the paper), a forward spin lowers it slightly.
 DEFECT_BAND_REL = (-0.02, 0.06)
@@ -73,10 +75,23 @@ def envelope_spectrum(x, fs, band_Hz=ENVELOPE_BAND_HZ, fs_out=PAPER_FS_HZ, n=PAP
 
 
 def envelope_defect_frequency(x, fs, expected_Hz, band_Hz=ENVELOPE_BAND_HZ, fs_out=PAPER_FS_HZ,
-                              n=PAPER_N_FFT, search_bins=3):
-    """Defect frequency from the envelope-spectrum peak within +-``search_bins`` of ``expected_Hz``."""
+                              n=PAPER_N_FFT, search_bins=3, harmonics=1):
+    """Defect frequency from the envelope spectrum, searched within +-``search_bins`` of ``expected_Hz``.
+
+    ``harmonics=1`` is MODEL.md section 8's estimator: the largest bin. With ``harmonics=H`` the
+    candidate bin b maximises A(b) + A(2b) + ... + A(Hb): a defect makes a harmonic series while
+    rattling noise does not, so the sum is robust where one line is buried (DIAGNOSIS.md section 2,
+    step 5 reads harmonics too). Returns (frequency in Hz, amplitude of the fundamental bin).
+    """
     f, a = envelope_spectrum(x, fs, band_Hz, fs_out, n)
-    return peak_near(f, a, expected_Hz, bins=search_bins)
+    if harmonics < 1:
+        raise ValueError(f"harmonics = {harmonics} is not allowed: at least 1")
+    df = f[1] - f[0]
+    b0 = int(round(expected_Hz / df))
+    cand = np.arange(max(b0 - search_bins, 1), min(b0 + search_bins, (a.size - 1) // harmonics) + 1)
+    score = sum(a[k * cand] for k in range(1, harmonics + 1))
+    b = int(cand[np.argmax(score)])
+    return float(f[b]), float(a[b])
 
 
 def response_variable(defect: str) -> str:
@@ -91,7 +106,8 @@ def features(ds, n=None) -> dict:
     ``numerics.n_fft``) of the paper's response variable. The defect line is read in the band
     :data:`DEFECT_BAND_REL` around the fixed-ring value; where the 50 kHz record is kept
     (``numerics.keep_record``) the envelope estimator is reported too, searched around the
-    kinematic value of the run's mean omega_o. Amplitudes at 1x-4x are read at the bin nearest
+    kinematic value of the run's mean omega_o: ``envelope_defect_frequency_Hz`` sums
+    :data:`ENVELOPE_HARMONICS` harmonics, ``envelope_single_peak_Hz`` is section 8's single peak. Amplitudes at 1x-4x are read at the bin nearest
     k f_r; ``freq_kx_Hz`` is where the largest bin within +-1 bin of it lies (a line check). RMS and kurtosis (raw, normal = 3) are of the pedestal acceleration.
     """
     a = ds.attrs
@@ -119,8 +135,11 @@ def features(ds, n=None) -> dict:
         rec = f"{var}_record"
         if rec in ds:
             fs_rec = 1.0 / float(ds["time_record"].values[1] - ds["time_record"].values[0])
-            fe, ae = envelope_defect_frequency(ds[rec].values, fs_rec, float(kin), fs_out=fs, n=n)
-            out.update(envelope_defect_frequency_Hz=fe, envelope_defect_amp_mm_s=ae * 1e3)
+            fe, ae = envelope_defect_frequency(ds[rec].values, fs_rec, float(kin), fs_out=fs, n=n,
+                                               harmonics=ENVELOPE_HARMONICS)
+            f1, _ = envelope_defect_frequency(ds[rec].values, fs_rec, float(kin), fs_out=fs, n=n)
+            out.update(envelope_defect_frequency_Hz=fe, envelope_defect_amp_mm_s=ae * 1e3,
+                       envelope_single_peak_Hz=f1)
     else:
         out.update(defect_frequency_Hz=float("nan"), amp_defect_mm_s=float("nan"),
                    kinematic_defect_Hz=float("nan"), fixed_ring_defect_Hz=float("nan"))

@@ -1,0 +1,32 @@
+"""Smoke test of the reproduction: schema of tables.json, report, and the frequency rise with T."""
+import json
+
+from thermobearing.cli import main
+from thermobearing.reproduce import BIN_HZ, acceptance
+
+
+def test_reproduce_smoke_schema_and_rise(tmp_path):
+    out = tmp_path / "rep"
+    rc = main(["reproduce", "--out", str(out), "--spin-mode", "prescribed", "--temperatures-K", "100", "600",
+               "--duration-s", "0.45", "--no-amplitude-study", "--workers", "2", "--quiet"])
+    assert rc == 0
+    t = json.loads((out / "tables.json").read_text())
+    assert set(t) == {"runs", "paper", "bin_Hz"}
+    assert abs(t["bin_Hz"] - 2500 / 2001) < 1e-12 and abs(BIN_HZ - 1.2494) < 1e-4
+    assert [r["spin_mode"] for r in t["runs"]] == ["prescribed"]
+    run = t["runs"][0]
+    for defect, extra in (("inner", []), ("outer", ["amp_3x_mm_s", "amp_4x_mm_s"])):
+        e = run[defect]
+        for key in ["temperature_K", "defect_frequency_Hz", "amp_1x_mm_s", "amp_2x_mm_s", "amp_defect_mm_s",
+                    "omega_o_rpm"] + extra:
+            assert len(e[key]) == 2, key
+        assert e["temperature_K"] == [100.0, 600.0]
+        # The backward spin of the prescribed law raises the defect frequency with temperature.
+        assert e["defect_frequency_Hz"][1] > e["defect_frequency_Hz"][0]
+        assert e["omega_o_rpm"][1] < -70 and abs(e["omega_o_rpm"][0]) < 1e-6
+    assert set(t["paper"]) == {"inner", "outer", "experiment"}
+    report = (out / "report.md").read_text()
+    assert "Table 3" in report and "Table 4" in report and "What does not match" in report
+    acc = acceptance(t)
+    assert acc["prescribed.inner.rise_percent"][1] > 2.0
+    assert (out / "defect_frequency_vs_T.png").stat().st_size > 10_000

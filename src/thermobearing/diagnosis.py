@@ -168,7 +168,7 @@ def search_tolerance(bearing: Bearing, rpm: float, temperature_K: float | None =
     """Relative half-width of the first-harmonic search window, and the outer-ring spin (Hz).
 
     tol = speed_uncertainty + slip + spread, where spread is the largest relative change of
-    |f_i - f_o| when the temperature moves by +-temperature_uncertainty_K around ``temperature_K``
+    abs(f_i - f_o) when the temperature moves by +-temperature_uncertainty_K around ``temperature_K``
     (outer-ring spin law of MODEL.md section 10). Without a temperature the outer ring is taken
     as fixed (or turning at ``outer_Hz``) and the spread is zero (DIAGNOSIS.md section 3).
     """
@@ -209,7 +209,7 @@ def family_evidence(f, S, floor, *, fault, fundamental_Hz, sideband_Hz, shaft_Hz
     fundamental_Hz : float
         Kinematic fault frequency (BPFO, BPFI or 2 x BSF), Hz.
     sideband_Hz : float
-        Modulation frequency (shaft for inner, FTF for ball, |f_o| for outer), Hz; 0 for none.
+        Modulation frequency (shaft for inner, FTF for ball, abs(f_o) for outer), Hz; 0 for none.
     shaft_Hz : float
         Shaft frequency, Hz: peaks on its harmonics do not count.
     tolerance : float

@@ -97,7 +97,7 @@ def squared_envelope_spectrum(x, fs=1.0, band=None, *, axis=-1, nfft=None):
     """Squared envelope spectrum (SES) of ``x`` demodulated in ``band`` (DIAGNOSIS.md section 2 step 4).
 
     The band-passed analytic signal a(t) (ideal FFT band-pass and Hilbert transform) gives the
-    squared envelope |a(t)|^2; its mean is removed and its one-sided amplitude spectrum returned
+    squared envelope abs(a(t))^2; its mean is removed and its one-sided amplitude spectrum returned
     (Randall & Antoni 2011, section 3.2: the squared envelope, not the envelope).
 
     Parameters
@@ -141,7 +141,7 @@ def cepstral_prewhitening(x, *, axis=-1):
     """Cepstral pre-whitening (DIAGNOSIS.md section 2 step 2; Randall & Antoni 2011 section 3.3).
 
     Sets the magnitude of the spectrum to one (the real cepstrum to zero) except at zero quefrency,
-    which is kept: y = IFFT(X / |X| * exp(mean log|X|)). The phase is kept, so impulses stay
+    which is kept: y = IFFT(X / abs(X) * exp(mean log abs(X))). The phase is kept, so impulses stay
     impulses; discrete components and the transfer path are flattened. Units: those of ``x``
     (the kept zero-quefrency term is the geometric-mean spectral magnitude).
 

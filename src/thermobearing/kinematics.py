@@ -49,8 +49,8 @@ def defect_frequencies(inner_Hz, outer_Hz=0.0, *, n_balls, ball_diameter_m, pitc
     """FTF, BPFO, BPFI and BSF with signed inner and outer ring speeds (DIAGNOSIS.md section 1).
 
     gamma = (d / D) cos(alpha); FTF = [f_i (1 - gamma) + f_o (1 + gamma)] / 2 in the ground frame;
-    BPFO = Z |f_i - f_o| (1 - gamma) / 2; BPFI = Z |f_i - f_o| (1 + gamma) / 2;
-    BSF = |f_i - f_o| (D / 2d) (1 - gamma^2). With f_o = 0 these are Harris & Kotzalas'
+    BPFO = Z abs(f_i - f_o) (1 - gamma) / 2; BPFI = Z abs(f_i - f_o) (1 + gamma) / 2;
+    BSF = abs(f_i - f_o) (D / 2d) (1 - gamma^2). With f_o = 0 these are Harris & Kotzalas'
     fixed-ring values (MODEL.md section 10 table).
 
     >>> round(defect_frequencies(40.0, n_balls=8, ball_diameter_m=7.9375e-3,

@@ -318,8 +318,8 @@ def ring_step_limit_s(p: "RunParams", contact_force_N: float | None = None) -> f
     """Largest stable RK4 step (MODEL.md section 8).
 
     Two limits: the highest mode (outer ring between balls and pedestal, taken as 25 kHz, the
-    design value f_max, or sqrt(2 k_p / m_o) if higher; |lambda dt| < 2.83 on the imaginary axis) and the regularised pedestal
-    friction, a real eigenvalue f_p Q_p / (v_eps_p m_eff) with |lambda dt| < 2.78. The pedestal
+    design value f_max, or sqrt(2 k_p / m_o) if higher; abs(lambda dt) < 2.83 on the imaginary axis) and the regularised pedestal
+    friction, a real eigenvalue f_p Q_p / (v_eps_p m_eff) with abs(lambda dt) < 2.78. The pedestal
     force is taken as 5 W (the rattling peaks seen at 600 K), which gives about 1.3 us for the
     paper's case. Pedestal contact damping c_p adds the real eigenvalue c_p / m_o.
     """

@@ -18,6 +18,14 @@ COMMANDS = ("config", "simulate", "reproduce", "sweep", "frequencies", "diagnose
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """The ``thermobearing`` argument parser, with one sub-parser per command of :data:`COMMANDS`.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        Each sub-parser sets ``func``, the command's ``run(args) -> int``. The documentation's
+        command-line reference is generated from this parser (``docs/generate.py``).
+    """
     parser = argparse.ArgumentParser(
         prog="thermobearing",
         description="Full-ceramic ball bearings with temperature-related fit clearance: "
@@ -30,6 +38,19 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run the command line.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        Arguments without the program name; default ``sys.argv[1:]``.
+
+    Returns
+    -------
+    int
+        Exit code: 0 success, 1 the command's own failure (e.g. failed sweep points), 2 an input
+        error (one-line message on stderr) or no command, 130 interrupted.
+    """
     parser = build_parser()
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):

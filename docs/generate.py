@@ -1,0 +1,487 @@
+"""Generate the reST pages that must never be typed in by hand.
+
+Run by ``docs/build.sh`` before Sphinx; writes into ``docs/_generated/``:
+
+``cli.rst``
+    Every command and option of ``thermobearing``, walked from
+    :func:`thermobearing.cli.build_parser` (argparse), with choices, defaults and help.
+``config_keys.rst``
+    Every configuration key of :data:`thermobearing.params.SECTIONS`: key, flat alias, unit (from
+    the name suffix), default, allowed range (:func:`thermobearing.params.allowed_range`) and the
+    field's ``doc`` metadata.
+``api_modules.rst``
+    One ``automodule`` per module of the package (found with :mod:`pkgutil`).
+``deviations.rst``
+    Measured defect frequencies and mean outer-ring spin from real simulations, against the
+    paper's Tables 3 and 4 (MODEL.md section 12). If ``reproduction/tables.json`` (written by
+    ``thermobearing reproduce``) exists and can be read, its numbers are used; otherwise a small
+    set of simulations is run here (cached in ``_generated/runs.json``, keyed by a hash of the
+    package sources, so an unchanged tree does not simulate again).
+
+Usage: ``python docs/generate.py [--no-cache] [--jobs N]``.
+"""
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import hashlib
+import json
+import math
+import os
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+OUT = HERE / "_generated"
+SRC = ROOT / "src" / "thermobearing"
+
+sys.path.insert(0, str(ROOT / "src"))
+from thermobearing.reproduce import PAPER  # noqa: E402  (the paper's Tables 3-5, MODEL.md section 12)
+
+PAPER_TEMPERATURES_K = tuple(int(t) for t in PAPER["inner"]["temperature_K"])
+PAPER_TABLE3_INNER_HZ = tuple(PAPER["inner"]["defect_frequency_Hz"])
+PAPER_TABLE4_OUTER_HZ = tuple(PAPER["outer"]["defect_frequency_Hz"])
+#: Dynamic-mode runs (the model itself, eq 22): temperatures, K.
+DYNAMIC_TEMPERATURES_K = (100, 400, 600)
+
+
+# --------------------------------------------------------------------------------------------
+# helpers
+# --------------------------------------------------------------------------------------------
+
+def _rst_escape(text: str) -> str:
+    """Escape characters that reST would read as markup inside table cells and paragraphs."""
+    text = " ".join(str(text).split())
+    for ch in ("\\", "*", "`", "|", "_"):
+        text = text.replace(ch, "\\" + ch)
+    return text
+
+
+def _help_text(text: str) -> str:
+    """Help text to reST: `code` spans become literals, everything else is escaped."""
+    parts = str(text).split("`")
+    if len(parts) % 2 == 0:  # unbalanced backticks: escape everything
+        return _rst_escape(text)
+    return "".join(_literal(" ".join(p.split())) if i % 2 else _rst_escape(p) for i, p in enumerate(parts))
+
+
+def _literal(text) -> str:
+    text = str(text)
+    return f"``{text}``" if text else ""
+
+
+def _write(name: str, text: str) -> Path:
+    OUT.mkdir(parents=True, exist_ok=True)
+    path = OUT / name
+    if not path.exists() or path.read_text(encoding="utf-8") != text:
+        path.write_text(text, encoding="utf-8")
+    return path
+
+
+def _list_table(header: list[str], rows: list[list[str]], widths: list[int] | None = None) -> list[str]:
+    lines = [".. list-table::", "   :header-rows: 1"]
+    if widths:
+        lines.append("   :widths: " + " ".join(str(w) for w in widths))
+    lines.append("")
+    for row in [header] + rows:
+        first = True
+        for cell in row:
+            lines.append(("   * - " if first else "     - ") + (cell if cell != "" else "\\-"))
+            first = False
+    lines.append("")
+    return lines
+
+
+# --------------------------------------------------------------------------------------------
+# command-line reference
+# --------------------------------------------------------------------------------------------
+
+def _subparsers(parser):
+    import argparse as ap
+
+    for action in parser._actions:
+        if isinstance(action, ap._SubParsersAction):
+            helps = {a.dest: a.help for a in action._choices_actions}
+            for name, sub in action.choices.items():
+                yield name, sub, helps.get(name, "")
+
+
+def _option_signature(action) -> str:
+    import argparse as ap
+
+    if not action.option_strings:
+        return action.metavar or action.dest.upper()
+    if action.nargs == 0 or isinstance(action, (ap._StoreTrueAction, ap._StoreFalseAction,
+                                                ap._VersionAction, ap._HelpAction)):
+        return ", ".join(action.option_strings)
+    if action.metavar:
+        mv = action.metavar
+    elif action.choices:
+        mv = "{" + ",".join(str(c) for c in action.choices) + "}"
+    else:
+        mv = action.dest.upper()
+    return ", ".join(f"{o} {mv}" for o in action.option_strings)
+
+
+def _action_details(action, exclusive: dict[int, list[str]]) -> list[str]:
+    import argparse as ap
+
+    out = []
+    if action.help and action.help is not ap.SUPPRESS:
+        h = action.help % {"default": action.default, "prog": ""} if "%(" in action.help else action.help
+        out.append(_help_text(h[0].upper() + h[1:]) + ("" if h.endswith(".") else "."))
+    if action.choices and not isinstance(action, ap._SubParsersAction):
+        out.append("Choices: " + ", ".join(_literal(c) for c in action.choices) + ".")
+    if action.required and action.option_strings:
+        out.append("**Required.**")
+    if isinstance(action, ap._AppendAction):
+        out.append("Repeatable.")
+    if (action.option_strings and action.default not in (None, False, [], ap.SUPPRESS)
+            and not isinstance(action, ap._VersionAction)):
+        out.append(f"Default: {_literal(action.default)}.")
+    if id(action) in exclusive:
+        out.append("Mutually exclusive with " + ", ".join(f":option:`{o}`" for o in exclusive[id(action)]) + ".")
+    return out
+
+
+def generate_cli() -> Path:
+    from thermobearing.cli import build_parser
+
+    parser = build_parser()
+    parser.prog = "thermobearing"
+    lines = [".. This file is generated by docs/generate.py from thermobearing.cli.build_parser(). Do not edit.", ""]
+    lines += [".. program:: thermobearing", ""]
+    lines += ["Usage::", "", "   " + parser.format_usage().strip().replace("usage: ", ""), ""]
+    lines += [_help_text(parser.description or ""), ""]
+    for action in parser._actions:
+        if action.option_strings:
+            lines += [f".. option:: {_option_signature(action)}", ""]
+            lines += ["   " + d for d in _action_details(action, {})] + [""]
+    lines += ["Commands:", ""]
+    for name, sub, help_ in _subparsers(parser):
+        lines.append(f"* :ref:`thermobearing {name} <cli-{name}>` -- {_rst_escape(help_)}")
+    lines.append("")
+    for name, sub, help_ in _subparsers(parser):
+        sub.prog = f"thermobearing {name}"
+        title = f"thermobearing {name}"
+        lines += [f".. _cli-{name}:", "", title, "-" * len(title), ""]
+        lines += [_help_text(sub.description or help_), ""]
+        usage = sub.format_usage().strip().replace("usage: ", "")
+        lines += ["Usage:", "", ".. code-block:: text", ""]
+        lines += ["   " + u for u in usage.splitlines()] + [""]
+        lines += [f".. program:: thermobearing {name}", ""]
+        exclusive: dict[int, list[str]] = {}
+        for group in sub._mutually_exclusive_groups:
+            for a in group._group_actions:
+                exclusive[id(a)] = [o.option_strings[0] for o in group._group_actions if o is not a]
+        positionals = [a for a in sub._actions if not a.option_strings]
+        optionals = [a for a in sub._actions if a.option_strings and a.dest != "help"]
+        if positionals:
+            lines += ["Arguments:", ""]
+            for a in positionals:
+                lines += [f".. option:: {_option_signature(a)}", ""]
+                lines += ["   " + d for d in _action_details(a, exclusive)] + [""]
+        if optionals:
+            lines += ["Options:", ""]
+            for a in optionals:
+                lines += [f".. option:: {_option_signature(a)}", ""]
+                lines += ["   " + d for d in _action_details(a, exclusive)] + [""]
+    return _write("cli.rst", "\n".join(lines) + "\n")
+
+
+# --------------------------------------------------------------------------------------------
+# configuration-key reference
+# --------------------------------------------------------------------------------------------
+
+#: name suffix -> unit, longest first when matched
+UNIT_SUFFIXES = {
+    "_kg_m3": "kg/m³", "_kg_m2": "kg·m²", "_N_s_m": "N·s/m", "_N_m": "N/m", "_m_s2": "m/s²",
+    "_m_s": "m/s", "_per_K": "1/K", "_Pa": "Pa", "_K": "K", "_rpm": "rpm", "_Hz": "Hz",
+    "_deg": "deg", "_dB": "dB", "_kg": "kg", "_N": "N", "_m": "m", "_s": "s",
+}
+
+
+def unit_of(name: str, default) -> str:
+    """Unit of a configuration key from its name suffix; ``1`` for dimensionless numbers."""
+    for suffix in sorted(UNIT_SUFFIXES, key=len, reverse=True):
+        if name.endswith(suffix):
+            return UNIT_SUFFIXES[suffix]
+    if isinstance(default, bool) or isinstance(default, str):
+        return ""
+    if name.startswith("n_") or name.endswith("_seed"):
+        return "count"
+    return "1"
+
+
+def _default_text(f) -> str:
+    v = f.default
+    if v is None:
+        return "unset"
+    if isinstance(v, bool):
+        return _literal("true" if v else "false")
+    if isinstance(v, str):
+        return _literal(f'"{v}"')
+    if isinstance(v, float):
+        return _literal(f"{v:.6g}")
+    return _literal(v)
+
+
+def generate_config_keys() -> Path:
+    from thermobearing import params
+
+    lines = [".. This file is generated by docs/generate.py from thermobearing.params.SECTIONS. Do not edit.", ""]
+    for sec, cls in params.SECTIONS.items():
+        title = f"[{sec}]"
+        doc = (cls.__doc__ or "").strip().splitlines()[0] if cls.__doc__ else ""
+        lines += [f".. _config-{sec}:", "", title, "-" * len(title), ""]
+        lines += [_rst_escape(doc) + f" Python class: :class:`thermobearing.params.{cls.__name__}`.", ""]
+        rows = []
+        for f in dataclasses.fields(cls):
+            md = f.metadata
+            flat = f.name if params.FIELD_INDEX.get(f.name) == (sec, f.name) else ""
+            if sec == "defect" and f.name == "location":
+                flat = "defect"
+            rows.append([_literal(f"{sec}.{f.name}"), _literal(flat), unit_of(f.name, f.default) or "\\-",
+                         _default_text(f), _rst_escape(params.allowed_range(cls, f.name)),
+                         _rst_escape(md.get("doc", ""))])
+        lines += _list_table(["key", "flat alias", "unit", "default", "allowed range", "description"],
+                             rows, [22, 16, 8, 12, 18, 40])
+    return _write("config_keys.rst", "\n".join(lines) + "\n")
+
+
+# --------------------------------------------------------------------------------------------
+# deviations from the paper, from real runs
+# --------------------------------------------------------------------------------------------
+
+def _source_hash() -> str:
+    h = hashlib.sha256()
+    for p in sorted(SRC.rglob("*.py")):
+        h.update(p.relative_to(SRC).as_posix().encode())
+        h.update(p.read_bytes())
+    h.update(repr((PAPER_TEMPERATURES_K, DYNAMIC_TEMPERATURES_K)).encode())
+    return h.hexdigest()[:16]
+
+
+def _one_run(case: tuple[str, float, str]) -> dict:
+    from thermobearing.params import preset, with_overrides
+    from thermobearing.simulate import simulate
+    from thermobearing.spectra import features
+    from thermobearing.thermal import fit_clearance_for
+
+    defect, T, spin = case
+    p = with_overrides(preset("paper2021"), defect=defect, temperature_K=T, spin_mode=spin, keep_record=True)
+    t0 = time.perf_counter()
+    ds = simulate(p, progress=False)
+    feats = features(ds)
+    clearance = float(fit_clearance_for(p, T))
+    return dict(defect=defect, temperature_K=T, spin_mode=spin, wall_s=time.perf_counter() - t0,
+                defect_frequency_Hz=feats["defect_frequency_Hz"],
+                envelope_defect_frequency_Hz=feats.get("envelope_defect_frequency_Hz", math.nan),
+                kinematic_defect_Hz=feats["kinematic_defect_Hz"], bin_Hz=feats["bin_Hz"],
+                mean_omega_o_rpm=feats["mean_omega_o_rpm"],
+                fit_clearance_um=clearance * 1e6, duration_s=p.numerics.duration_s)
+
+
+def _cases() -> list[tuple[str, float, str]]:
+    cases = [(d, float(T), "prescribed") for d in ("inner", "outer") for T in PAPER_TEMPERATURES_K]
+    cases += [("inner", float(T), "dynamic") for T in DYNAMIC_TEMPERATURES_K]
+    return cases
+
+
+def _from_reproduction() -> list[dict] | None:
+    """Run records from ``reproduction/tables.json`` (schema of :func:`thermobearing.reproduce.build_tables`).
+
+    Returns None when the file is missing, unreadable or lacks the prescribed-spin runs of both
+    defects at every paper temperature; the caller then simulates.
+    """
+    path = ROOT / "reproduction" / "tables.json"
+    if not path.is_file():
+        return None
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+        bin_Hz = float(data.get("bin_Hz", 2500 / 2001))
+        recs = []
+        for run in data["runs"]:
+            for defect in ("inner", "outer"):
+                e = run[defect]
+                for i, T in enumerate(e["temperature_K"]):
+                    recs.append(dict(defect=defect, temperature_K=float(T), spin_mode=run["spin_mode"],
+                                     envelope_defect_frequency_Hz=e["defect_frequency_Hz"][i],
+                                     defect_frequency_Hz=e.get("defect_frequency_raw_Hz", [math.nan] * (i + 1))[i],
+                                     kinematic_defect_Hz=e["kinematic_defect_frequency_Hz"][i],
+                                     mean_omega_o_rpm=e["omega_o_rpm"][i], bin_Hz=bin_Hz))
+    except (OSError, ValueError, KeyError, TypeError, IndexError):
+        return None
+    have = {(r["defect"], r["temperature_K"], r["spin_mode"]) for r in recs
+            if r["envelope_defect_frequency_Hz"] is not None}
+    if not all((d, T, s) in have for d, T, s in _cases() if s == "prescribed"):
+        return None
+    return recs
+
+
+def _spin_bound_rpm(T: float) -> float:
+    """Rolling-without-slip bound n_i delta_0'/D_0' of the backward spin (MODEL.md section 10), rpm."""
+    from thermobearing.params import preset, with_overrides
+    from thermobearing.thermal import fit_clearance_for
+
+    p = with_overrides(preset("paper2021"), temperature_K=T)
+    clearance = float(fit_clearance_for(p, T))
+    bore = p.bearing.outer_diameter_m * (1 + p.bearing_material.expansion_per_K
+                                         * (T - p.pedestal.reference_temperature_K)) + clearance
+    return p.operating.speed_rpm * clearance / bore
+
+
+def _simulate_all(jobs: int, use_cache: bool) -> tuple[list[dict], str]:
+    cache = OUT / "runs.json"
+    key = _source_hash()
+    if use_cache and cache.is_file():
+        try:
+            data = json.loads(cache.read_text(encoding="utf-8"))
+            if data.get("source_hash") == key:
+                return data["runs"], f"cached runs of this source tree (hash {key})"
+        except (OSError, ValueError, KeyError):
+            pass
+    cases = _cases()
+    t0 = time.perf_counter()
+    if jobs > 1:
+        with ProcessPoolExecutor(max_workers=jobs) as ex:
+            runs = list(ex.map(_one_run, cases))
+    else:
+        runs = [_one_run(c) for c in cases]
+    wall = time.perf_counter() - t0
+    OUT.mkdir(parents=True, exist_ok=True)
+    cache.write_text(json.dumps({"source_hash": key, "wall_s": wall, "runs": runs}, indent=1), encoding="utf-8")
+    return runs, f"{len(runs)} simulations run by docs/generate.py ({wall:.0f} s wall, {jobs} processes)"
+
+
+def _fmt(v, spec=".2f") -> str:
+    try:
+        v = float(v)
+    except (TypeError, ValueError):
+        return "\\-"
+    return "\\-" if not math.isfinite(v) else format(v, spec)
+
+
+def generate_deviations(jobs: int, use_cache: bool) -> Path:
+    from thermobearing import __version__
+
+    runs = _from_reproduction()
+    if runs is not None:
+        origin = "``reproduction/tables.json``, written by ``thermobearing reproduce``"
+    else:
+        runs, origin = _simulate_all(jobs, use_cache)
+    by = {(r["defect"], float(r["temperature_K"]), r["spin_mode"]): r for r in runs}
+    lines = [".. This file is generated by docs/generate.py from real simulations. Do not edit.", ""]
+    lines += [f"Source of the numbers: {origin}; thermobearing {__version__}, preset ``paper2021``, "
+              "default duration and analysis (2001 samples at 2500 Hz, bin 1.2494 Hz). "
+              "Defect frequency: the envelope-spectrum estimator of MODEL.md section 8; "
+              "Δ bins = (measured − paper) / bin.", ""]
+    lines += [".. _deviations-prescribed:", "", "**Prescribed spin** (``model.spin_mode = \"prescribed\"``, "
+              "``model.spin_coefficient`` = 6.35, one law for both defects):", ""]
+    rows = []
+    worst = 0
+    counts = {"inner": 0, "outer": 0}
+    for i, T in enumerate(PAPER_TEMPERATURES_K):
+        row = [f"{T}"]
+        for defect, paper in (("inner", PAPER_TABLE3_INNER_HZ[i]), ("outer", PAPER_TABLE4_OUTER_HZ[i])):
+            r = by.get((defect, float(T), "prescribed"))
+            if r is None:
+                row += ["\\-", "\\-", f"{paper:.2f}", "\\-", "\\-"]
+                continue
+            f = float(r["envelope_defect_frequency_Hz"])
+            df = float(r.get("bin_Hz", 2500 / 2001))
+            nb = round((f - paper) / df)
+            worst = max(worst, abs(nb))
+            counts[defect] += nb == 0
+            row += [_fmt(r["kinematic_defect_Hz"]), _fmt(f), f"{paper:.2f}", f"{nb:+d}",
+                    _fmt(r["mean_omega_o_rpm"], "+.1f")]
+        rows.append(row)
+    lines += _list_table(["T (K)", "inner: kinematic (Hz)", "inner: measured (Hz)", "Table 3 (Hz)", "Δ bins",
+                          "ω_o (rpm)", "outer: kinematic (Hz)", "outer: measured (Hz)", "Table 4 (Hz)",
+                          "Δ bins", "ω_o (rpm)"], rows)
+    n = len(PAPER_TEMPERATURES_K)
+    lines += [f"Summary: {counts['inner']}/{n} inner and {counts['outer']}/{n} outer bins hit exactly; "
+              f"largest miss {worst} bin(s) (target: ±1 bin, MODEL.md section 12).", ""]
+    for defect, paper in (("inner", PAPER_TABLE3_INNER_HZ), ("outer", PAPER_TABLE4_OUTER_HZ)):
+        lo, hi = by.get((defect, 100.0, "prescribed")), by.get((defect, 600.0, "prescribed"))
+        if lo and hi:
+            rise = 100 * (float(hi["envelope_defect_frequency_Hz"]) / float(lo["envelope_defect_frequency_Hz"]) - 1)
+            lines.append(f"* {defect} defect: rise 100 → 600 K = {rise:.2f} % "
+                         f"(paper {100 * (paper[-1] / paper[0] - 1):.2f} %).")
+    lines.append("")
+    lines += [".. _deviations-dynamic:", "", "**Dynamic spin** (``model.spin_mode = \"dynamic\"``, eq 22, "
+              "the model itself), inner defect:", ""]
+    rows = []
+    for T in PAPER_TEMPERATURES_K:
+        r = by.get(("inner", float(T), "dynamic"))
+        i = PAPER_TEMPERATURES_K.index(T)
+        pres = by.get(("inner", float(T), "prescribed"))
+        if r is None:
+            continue
+        rows.append([f"{T}", _fmt(r["mean_omega_o_rpm"], "+.2f"),
+                     _fmt(pres["mean_omega_o_rpm"], "+.1f") if pres else "\\-",
+                     _fmt(-_spin_bound_rpm(float(T)), "+.1f"),
+                     _fmt(r["envelope_defect_frequency_Hz"]), f"{PAPER_TABLE3_INNER_HZ[i]:.2f}",
+                     f"{round((float(r['envelope_defect_frequency_Hz']) - PAPER_TABLE3_INNER_HZ[i]) / float(r.get('bin_Hz', 2500 / 2001))):+d}"])
+    lines += _list_table(["T (K)", "mean ω_o, dynamic (rpm)", "ω_o, prescribed law (rpm)",
+                          "rolling bound −n_i δ₀′/d₀′ (rpm)", "inner: measured (Hz)", "Table 3 (Hz)",
+                          "Δ bins"], rows)
+    return _write("deviations.rst", "\n".join(lines) + "\n")
+
+
+# --------------------------------------------------------------------------------------------
+# API reference: one automodule per module, so a new module cannot be left out
+# --------------------------------------------------------------------------------------------
+
+API_GROUPS = (
+    ("Parameters and configuration", ("params", "config", "catalogue")),
+    ("Physics", ("thermal", "kinematics", "contact", "dynamics")),
+    ("Simulation, spectra and reproduction", ("simulate", "spectra", "plots", "reproduce",
+                                              "reproduce_report", "reproduce_figures")),
+    ("Signal processing and diagnosis", ("io", "envelope", "kurtogram", "diagnosis", "diagnosis_plots")),
+    ("Sweeps", ("sweep", "sweep_store")),
+    ("Infrastructure", ("outputs", "errors", "cli")),
+)
+
+
+def generate_api() -> Path:
+    import pkgutil
+
+    import thermobearing
+
+    found = [m.name.split(".", 1)[1] for m in pkgutil.iter_modules(thermobearing.__path__, "thermobearing.")
+             if not m.name.endswith("__main__")]
+    grouped = [m for _, ms in API_GROUPS for m in ms]
+    groups = [(t, [m for m in ms if m in found]) for t, ms in API_GROUPS]
+    others = sorted(set(found) - set(grouped))
+    if others:
+        groups.append(("Other modules", others))
+    lines = [".. This file is generated by docs/generate.py from the package's module list. Do not edit.", ""]
+    for title, ms in groups:
+        if not ms:
+            continue
+        lines += [title, "-" * len(title), ""]
+        for m in ms:
+            name = f"thermobearing.{m}"
+            lines += [f"``{name}``", "~" * (len(name) + 4), "", f".. automodule:: {name}", ""]
+    return _write("api_modules.rst", "\n".join(lines) + "\n")
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--no-cache", action="store_true", help="simulate even if cached runs match the sources")
+    ap.add_argument("--jobs", type=int, default=min(4, os.cpu_count() or 1), help="simulation processes")
+    args = ap.parse_args(argv)
+    t0 = time.perf_counter()
+    for path in (generate_cli(), generate_config_keys(), generate_api(),
+                 generate_deviations(args.jobs, not args.no_cache)):
+        print(f"generated {path.relative_to(ROOT)}")
+    print(f"docs/generate.py: {time.perf_counter() - t0:.1f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

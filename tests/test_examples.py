@@ -1,0 +1,91 @@
+"""The documentation's examples (examples/*.py, included in docs/ with literalinclude) run and print
+what the docs say. Short durations keep the whole file well under 20 s. Tests that read
+../shared/data fail, never skip, when the data are missing."""
+from __future__ import annotations
+
+import re
+import runpy
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+EXAMPLES = ROOT / "examples"
+CWRU_105 = ROOT / ".." / "shared" / "data" / "cwru" / "105.mat"
+
+
+def _main(name):
+    """The ``main(argv)`` of an example script, loaded without running it."""
+    return runpy.run_path(str(EXAMPLES / name), run_name="example")["main"]
+
+
+def _value(pattern, text):
+    m = re.search(pattern, text)
+    assert m, f"{pattern!r} not in output:\n{text}"
+    return float(m.group(1))
+
+
+def test_own_bearing(capsys):
+    f = _main("own_bearing.py")(["--duration-s", "0.3"])
+    out = capsys.readouterr().out
+    assert "bearing: my 6204 hybrid, 8 balls, outer defect, T = 400 K, 3000 rpm" in out
+    # prescribed spin law at 400 K: backward, and the kinematic f_O above the fixed-ring BPFO
+    spin = _value(r"mean outer-ring spin = ([-+\d.]+) rpm", out)
+    assert spin < -20
+    assert f["kinematic_defect_Hz"] > f["fixed_ring_defect_Hz"]
+    assert _value(r"fit clearance delta_0' = ([\d.]+) um", out) > 100
+
+
+def test_frequencies_cwru(capsys):
+    fixed, spinning = _main("frequencies_cwru.py")(["--rpm", "1797", "--spin-rpm", "-20"])
+    out = capsys.readouterr().out
+    shaft = 1797 / 60
+    # CWRU's published multiples of the shaft speed
+    assert fixed.bpfi_Hz / shaft == pytest.approx(5.4152, abs=2e-4)
+    assert fixed.bpfo_Hz / shaft == pytest.approx(3.5848, abs=2e-4)
+    assert fixed.ftf_Hz / shaft == pytest.approx(0.39828, abs=2e-4)
+    assert spinning.bpfi_Hz > fixed.bpfi_Hz  # a backward spin raises the defect frequencies
+    assert re.search(r"BPFI\s+162\.18", out)
+
+
+def test_diagnose_cwru(capsys):
+    if not CWRU_105.is_file():
+        pytest.fail(f"real data missing: {CWRU_105} (expected ../shared/data beside the checkout)")
+    d = _main("diagnose_cwru.py")([str(CWRU_105)])
+    out = capsys.readouterr().out
+    assert "verdict: inner" in out
+    assert d.verdict == "inner"
+
+
+def test_diagnose_cwru_default_path():
+    """The example's default file is the one the docs name."""
+    ns = runpy.run_path(str(EXAMPLES / "diagnose_cwru.py"), run_name="example")
+    assert Path(ns["DEFAULT"]).resolve() == CWRU_105.resolve()
+
+
+def test_sweep_temperature(tmp_path, capsys):
+    main = _main("sweep_temperature.py")
+    store = tmp_path / "t.sweep"
+    r1 = main([str(store), "--duration-s", "0.2"])
+    assert r1.done == 2 and r1.failed == 0
+    r2 = main([str(store), "--duration-s", "0.2"])  # resumes: nothing left to run
+    assert r2.done == 0 and r2.skipped == 2
+    out = capsys.readouterr().out
+    assert "2 points: 2 done" in out
+    spin = r1.features.set_index("temperature_K")["mean_omega_o_rpm"]
+    assert abs(spin[100]) < 0.5 and spin[600] < -70  # prescribed law: 0 and -78.8 rpm
+
+
+def test_example_files_are_documented():
+    """Every example script and file is shown in the docs (so none rots unseen)."""
+    docs = "\n".join(p.read_text(encoding="utf-8") for p in (ROOT / "docs").rglob("*.rst"))
+    for p in EXAMPLES.iterdir():
+        if p.suffix in (".py", ".toml"):
+            assert f"examples/{p.name}" in docs, f"{p.name} is not included in the docs"
+
+
+def test_sweep_small_spec_parses():
+    from thermobearing.sweep import load_spec
+
+    spec = load_spec(EXAMPLES / "sweep_small.toml")
+    assert len(spec.points) == 6

@@ -69,6 +69,15 @@ def _pulse(t, t0, tau, shape):
 
 
 @njit(cache=True, inline="always")
+def _phi_direction(ry, rz, rho_i, cp, sp):
+    """(cos phi_j, sin phi_j): direction O_o -> B_j (eqs 11-12, sign-safe form), without trigonometry."""
+    by = ry + rho_i * cp
+    bz = rz + rho_i * sp
+    inv = 1.0 / math.sqrt(by * by + bz * bz)
+    return by * inv, bz * inv
+
+
+@njit(cache=True, inline="always")
 def omega_outer(x, c):
     """omega_o by spin mode: the state (eq 22), the prescribed law (section 10) or zero."""
     mode = c[C_SPIN_MODE]
@@ -123,13 +132,10 @@ def rhs(t, x, c, cos_j, sin_j, t_in, t_out, dx, ball_q):
         cp = ct * cos_j[j] - st * sin_j[j]  # cos psi_j
         sp = st * cos_j[j] + ct * sin_j[j]  # sin psi_j
         delta = ry * cp + rz * sp - pd2
-        # Direction O_o -> B_j (eqs 11-12, sign-safe form), normalised without trigonometry.
-        by = ry + rho_i * cp
-        bz = rz + rho_i * sp
-        inv = 1.0 / math.sqrt(by * by + bz * bz)
-        cphi, sphi = by * inv, bz * inv
-        if psi_dir:
-            cphi, sphi = cp, sp
+        # The direction phi_j is needed only near the outer defect or when the ball carries load:
+        # most balls are unloaded, and skipping them saves a square root and a division each.
+        have_phi = False
+        cphi, sphi = cp, sp
         in_window = False
         if defect == 1.0:
             w = a_in + step * j
@@ -144,6 +150,9 @@ def rhs(t, x, c, cos_j, sin_j, t_in, t_out, dx, ball_q):
             if w0 >= math.pi:
                 w0 -= TWO_PI
             if abs(w0) < halfw + 0.05:  # only near the defect is the exact phi_j needed
+                if not psi_dir:
+                    cphi, sphi = _phi_direction(ry, rz, rho_i, cp, sp)
+                have_phi = True
                 dphi = math.atan2(cphi * sp - sphi * cp, cphi * cp + sphi * sp)
                 in_window = abs(_wrap(w0 - dphi)) < halfw
                 if in_window and geometric:
@@ -157,8 +166,10 @@ def rhs(t, x, c, cos_j, sin_j, t_in, t_out, dx, ball_q):
             if q < 0.0:
                 q = 0.0
         ball_q[j] = q
-        if in_window:
+        if in_window or (q == 0.0 and fcent == 0.0):
             continue
+        if not have_phi and not psi_dir:
+            cphi, sphi = _phi_direction(ry, rz, rho_i, cp, sp)
         fr_i = f_ri * q
         fyi -= q * cp + fr_i * sp
         fzi -= q * sp - fr_i * cp

@@ -8,6 +8,7 @@ an input error.
 """
 from __future__ import annotations
 
+import os
 import sys
 
 
@@ -74,7 +75,8 @@ def run(args) -> int:
         where = f"Dask ({args.scheduler or f'local cluster, {args.dask_local} workers'})"
     else:
         result = run_spec(spec, args.out, workers=args.workers, **kw)
-        where = f"{args.workers if args.workers is not None else 'all'} local worker(s)"
+        n = args.workers if args.workers is not None else os.cpu_count()
+        where = "this process" if n == 0 else f"{n} local worker process(es)"
     if not args.quiet:
         print(f"sweep {args.out} on {where}: {result.summary()}")
         for pid, err in list(result.errors.items())[:5]:

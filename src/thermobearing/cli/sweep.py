@@ -13,6 +13,7 @@ import sys
 
 
 def register(sub):
+    """Add the ``sweep`` sub-command to ``sub`` (an argparse sub-parsers object)."""
     ap = sub.add_parser(
         "sweep", help="run a parameter sweep into a resumable store",
         description="Run every point of a sweep spec (TOML: [base] plus [grid] or [random]) and write one "
@@ -35,6 +36,7 @@ def register(sub):
 
 
 def _check_count(name, value, minimum):
+    """One-line :class:`InputError` for a count option below ``minimum``."""
     from ..errors import InputError
 
     if value is not None and value < minimum:
@@ -42,6 +44,13 @@ def _check_count(name, value, minimum):
 
 
 def run(args) -> int:
+    """Run the sweep of ``args.spec`` into ``args.out``.
+
+    Returns
+    -------
+    int
+        0 when every point succeeded, 1 when some are recorded as failed.
+    """
     from ..errors import InputError
     from ..sweep import load_spec, run_spec
 

@@ -1,0 +1,48 @@
+"""Issue 4, item 5: the simulator's pedestal acceleration, diagnosed with its temperature given,
+gets the right verdict, and the estimated outer-ring spin agrees with the simulated one."""
+import json
+
+import pytest
+
+from thermobearing.catalogue import get_bearing
+from thermobearing.cli import main
+from thermobearing.diagnosis import diagnose
+from thermobearing.params import preset, with_overrides
+from thermobearing.simulate import simulate
+
+
+def _run(defect, temperature_K):
+    p = with_overrides(preset(), defect=defect, temperature_K=temperature_K, spin_mode="prescribed",
+                       output_rate_Hz=50000.0, duration_s=1.2)
+    return simulate(p)
+
+
+@pytest.mark.parametrize("defect", ["inner", "outer"])
+@pytest.mark.parametrize("temperature_K", [100.0, 600.0])
+def test_simulated_defect_is_diagnosed_with_its_spin(defect, temperature_K):
+    ds = _run(defect, temperature_K)
+    x = ds["pedestal_acceleration"].values
+    fs = 1.0 / float(ds["time"].values[1] - ds["time"].values[0])
+    d = diagnose(x, fs, bearing=get_bearing("paper2021"), rpm=2400.0, temperature_K=temperature_K)
+    assert d.verdict == defect
+    # At 600 K the prescribed law turns the ring at -78.8 rpm; the re-centred harmonics find it.
+    assert d.outer_spin_rpm == pytest.approx(ds.attrs["mean_omega_o_rpm"], abs=3.0)
+
+
+def test_healthy_simulation_is_not_called_faulty():
+    p = with_overrides(preset(), defect="none", temperature_K=100.0, spin_mode="prescribed",
+                       output_rate_Hz=50000.0, duration_s=1.2)
+    ds = simulate(p)
+    d = diagnose(ds["pedestal_acceleration"].values, 50000.0, bearing=get_bearing("paper2021"), rpm=2400.0,
+                 temperature_K=100.0)
+    assert d.verdict in ("healthy", "not diagnosable")
+
+
+def test_diagnose_reads_a_simulated_netcdf_file(tmp_path, capsys):
+    nc = tmp_path / "outer600.nc"
+    assert main(["simulate", "--defect", "outer", "--temperature-K", "600", "--spin-mode", "prescribed",
+                 "--output-rate-Hz", "50000", "--duration-s", "1.2", "--out", str(nc), "--quiet"]) == 0
+    capsys.readouterr()
+    assert main(["diagnose", str(nc), "--bearing", "paper2021", "--temperature-K", "600", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["verdict"] == "outer"

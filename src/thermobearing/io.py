@@ -255,12 +255,81 @@ def _read_generic_mat(m: dict, path: Path, channel) -> dict:
                 meta=dict(format="mat", variable=name, fs_source="file variable" if fs else None))
 
 
+#: MAT v5 numeric data types (miINT8 .. miUINT64) and numeric array classes (mxDOUBLE .. mxUINT64)
+_MI_NUMERIC = frozenset({1, 2, 3, 4, 5, 6, 7, 9, 12, 13})
+_MX_NUMERIC = frozenset(range(6, 16))
+
+
+def _mat5_elements(buf: bytes, pos: int, end: int, e: str):
+    """(mdtype, data start, data end, next position) of the MAT v5 data elements in buf[pos:end]."""
+    import struct
+    while pos < end:
+        if pos + 8 > end:
+            raise InputError("a data element tag is cut off")
+        tag, nbytes = struct.unpack(e + "II", buf[pos:pos + 8])
+        if tag >> 16:  # small data element: size in the upper half, data in the next 4 bytes
+            yield tag & 0xFFFF, pos + 4, pos + 4 + (tag >> 16), pos + 8
+            pos += 8
+            continue
+        stop = pos + 8 + nbytes
+        if stop > end:
+            raise InputError(f"element of type {tag} declares {nbytes} bytes beyond its end")
+        yield tag, pos + 8, stop, stop + ((-nbytes) % 8 if tag != 15 else 0)
+        pos = stop + ((-nbytes) % 8 if tag != 15 else 0)
+
+
+def _check_mat5_matrix(buf: bytes, start: int, end: int, e: str, depth: int = 0) -> None:
+    """Check the sub-elements of one miMATRIX; scipy.io.loadmat crashes the interpreter (segfault) on some
+    inconsistent ones, e.g. a complex flag without an imaginary part."""
+    import struct
+    if depth > 32:
+        raise InputError("nesting too deep")
+    subs = list(_mat5_elements(buf, start, end, e))
+    if len(subs) < 3 or subs[0][0] != 6 or subs[0][2] - subs[0][1] < 4:
+        raise InputError("array without flags, dimensions and name")
+    flags = struct.unpack(e + "I", buf[subs[0][1]:subs[0][1] + 4])[0]
+    mclass, is_complex = flags & 0xFF, bool(flags & 0x800)
+    if mclass in _MX_NUMERIC:
+        parts = subs[3:]
+        if len(parts) != 1 + is_complex or any(t not in _MI_NUMERIC for t, *_ in parts):
+            raise InputError(f"numeric array with {len(parts)} data parts (complex: {is_complex})")
+    elif mclass in (1, 2):  # cell, struct: each member is an miMATRIX
+        for t, a, b, _ in subs[3:]:
+            if t == 14:
+                _check_mat5_matrix(buf, a, b, e, depth + 1)
+
+
+def _check_mat5(path: Path) -> None:
+    """Walk the structure of an uncompressed or compressed MAT v5 file before handing it to scipy."""
+    import zlib
+    buf = path.read_bytes()
+    if len(buf) < 128 or buf[126:128] not in (b"IM", b"MI"):
+        raise InputError("no MAT v5 header")
+    e = "<" if buf[126:128] == b"IM" else ">"
+    for t, a, b, _ in _mat5_elements(buf, 128, len(buf), e):
+        if t == 15:
+            try:
+                inner = zlib.decompressobj().decompress(buf[a:b])
+            except zlib.error as exc:
+                raise InputError(f"compressed element: {exc}") from None
+            for t2, a2, b2, _ in _mat5_elements(inner, 0, len(inner), e):
+                if t2 == 14:
+                    _check_mat5_matrix(inner, a2, b2, e)
+        elif t == 14:
+            _check_mat5_matrix(buf, a, b, e)
+
+
 def _read_mat(path: Path, channel) -> dict:
     import scipy.io
     with open(path, "rb") as fh:
         head = fh.read(128)
     if b"MATLAB 7.3" in head:
         raise InputError(f"{path}: MATLAB v7.3 (HDF5) .mat files are not supported: re-save with save(..., '-v7')")
+    if head[126:128] in (b"IM", b"MI"):  # MAT v5 (scipy decides the same way)
+        try:
+            _check_mat5(path)
+        except InputError as exc:
+            raise InputError(f"{path}: corrupt or truncated .mat file ({exc})") from None
     m = scipy.io.loadmat(path, squeeze_me=True, struct_as_record=False)
     if any(_CWRU_VAR.match(k) for k in m):
         return _read_cwru(m, path, channel)

@@ -99,6 +99,27 @@ def child(workers: int, points: int, duration_s: float) -> dict:
             "store_MiB": size / 2**20}
 
 
+def _burn(n: int) -> float:
+    t = time.perf_counter()
+    s = 0
+    for i in range(n):
+        s += i * i
+    return time.perf_counter() - t
+
+
+def available_speedup(workers: int, n: int = 5_000_000) -> float:
+    """Speed-up of a pure-CPU loop on ``workers`` processes: what the machine offers right now."""
+    import multiprocessing as mp
+
+    one = _burn(n)
+    with mp.get_context("spawn").Pool(workers) as pool:
+        pool.map(_burn, [1000] * workers)  # start-up
+        t = time.perf_counter()
+        pool.map(_burn, [n] * workers)
+        many = time.perf_counter() - t
+    return workers * one / many
+
+
 def measure(workers: int, points: int, duration_s: float) -> dict:
     out = subprocess.run([sys.executable, __file__, "--child", str(workers), str(points), str(duration_s)],
                          check=True, capture_output=True, text=True)
@@ -132,6 +153,10 @@ def main(argv=None) -> int:
     for r in rows:
         if one is not None and r is not one:
             print(f"speed-up at {r['workers']} workers: {r['points_per_s'] / one['points_per_s']:.2f}x")
+    if one is not None:
+        w = max(args.workers)
+        print(f"available speed-up of a pure-CPU loop on {w} processes right now: {available_speedup(w):.2f}x "
+              f"(less than {w} when other processes use the CPUs)")
     full = rows[-1]
     print(f"memory at {half['points']} vs {full['points']} points ({full['workers']} workers): "
           f"peak RSS {half['peak_rss_tree_MiB']:.1f} vs {full['peak_rss_tree_MiB']:.1f} MiB "

@@ -448,6 +448,17 @@ def _read_netcdf(path: Path, channel) -> dict:
     with open(path, "rb") as fh:
         magic = fh.read(4)
     engine = "scipy" if magic.startswith(b"CDF") else "h5netcdf"
+    if engine == "h5netcdf":
+        # Read every object's attributes with h5py first: h5netcdf fails on a corrupt attribute inside
+        # its constructor, and its __del__ then prints an AttributeError traceback on stderr.
+        import h5py
+        try:
+            with h5py.File(path, "r") as f:
+                dict(f.attrs)
+                f.visititems(lambda _name, obj: dict(obj.attrs) and None)
+        except Exception as exc:  # noqa: BLE001 - any HDF5 failure is a corrupt file
+            raise InputError(f"{path}: unreadable, corrupt or truncated NetCDF file ({type(exc).__name__}: "
+                             f"{_line(exc)[:200]})") from None
     with xr.open_dataset(path, engine=engine) as ds:
         name = "pedestal_acceleration" if channel is None else str(channel)
         if name not in ds.data_vars:

@@ -164,6 +164,9 @@ def test_failing_points_are_recorded_and_the_rest_complete(tmp_path, monkeypatch
     ds = res.dataset({"temperature_K": 600, "defect": "outer", "keep_record": True})
     assert "vz_outer_record" in ds and ds.attrs["param.defect.location"] == "outer"
     assert res.dataset(0).attrs["param.operating.temperature_K"] == 300
+    assert res.dataset({"temperature_K": 600.0}).attrs["param.defect.location"] == "outer"  # a subset
+    with pytest.raises(InputError, match="2 points"):
+        res.dataset({"defect": "inner"})
     with pytest.raises(InputError, match="failed"):
         res.dataset(1)
     assert_complete(store, 5)

@@ -304,7 +304,8 @@ def open_point(store, point) -> xr.Dataset:
     ----------
     store : str or Path
     point : int, str or dict
-        The point's position in the sweep, its id, or its overrides (as given to the sweep).
+        The point's position in the sweep, its id, or its overrides (as given to the sweep, or
+        any subset of them that singles it out).
 
     Returns
     -------
@@ -316,10 +317,16 @@ def open_point(store, point) -> xr.Dataset:
     pts = man["points"]
     if isinstance(point, dict):
         want = canonical_overrides(point)
-        match = [p for p in pts if canonical_overrides(p["overrides"]) == want]
-        if not match:
+        have = [canonical_overrides(p["overrides"]) for p in pts]
+        match = [p for p, h in zip(pts, have) if h == want]
+        if not match:  # the overrides given may be a subset that picks one point
+            match = [p for p, h in zip(pts, have) if all(k in h and h[k] == v for k, v in want.items())]
+        ids = list(dict.fromkeys(p["id"] for p in match))
+        if not ids:
             raise InputError(f"no point of {str(st.root)!r} has the overrides {point}")
-        pid = match[0]["id"]
+        if len(ids) > 1:
+            raise InputError(f"{len(ids)} points of {str(st.root)!r} have the overrides {point}: give more keys")
+        pid = ids[0]
     elif isinstance(point, (int, np.integer)):
         if not -len(pts) <= point < len(pts):
             raise InputError(f"point {point} is not allowed: the sweep has {len(pts)} points")

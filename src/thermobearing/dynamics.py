@@ -25,8 +25,8 @@ N_STATE = 11
  C_KP, C_CP, C_FP, C_VEP, C_MUT, C_VEB, C_G, C_FE_MODE, C_EU0, C_PHE0, C_FE_CLEAR,
  C_SPIN_MODE, C_WO_PRESC, C_DEFECT, C_HALFW, C_PSI_SI0, C_PHI_SO0, C_THI, C_THO_INC, C_FIMP_IN,
  C_FIMP_OUT, C_TAU, C_SHAPE, C_CONTACT, C_H_IN, C_H_OUT, C_RHO_SO, C_MOMENT, C_FCENT, C_NB,
- C_PSI_DIR) = range(45)
-N_CONST = 45
+ C_PSI_DIR, C_SPIN_SLIP) = range(46)
+N_CONST = 46
 
 DEFECT_CODES = {"none": 0, "inner": 1, "outer": 2}
 SPIN_CODES = {"dynamic": 0, "prescribed": 1, "fixed": 2}
@@ -216,7 +216,8 @@ def rhs(t, x, c, cos_j, sin_j, t_in, t_out, dx, ball_q):
         qp = c[C_KP] * (eo - c[C_CR]) + c[C_CP] * deo
         if qp < 0.0:
             qp = 0.0
-        vt = vzo * cpo - vyo * spo + wo * c[C_D0] * 0.5
+        # C_SPIN_SLIP = 0 leaves a prescribed spin out of the slip: that spin is taken as rolling.
+        vt = vzo * cpo - vyo * spo + c[C_SPIN_SLIP] * wo * c[C_D0] * 0.5
         fp = c[C_FP] * qp * _sigma(vt / c[C_VEP])
         fyo += -qp * cpo + fp * spo
         fzo += -qp * spo - fp * cpo

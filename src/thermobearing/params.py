@@ -231,6 +231,9 @@ class Model(_Validated):
     spin_mode: str = _f("dynamic", "outer-ring spin: eq 22, prescribed law, or fixed",
                         choices=("dynamic", "prescribed", "fixed"))
     spin_coefficient: float = _f(6.35, "c_s of the prescribed spin law (section 10)", 0.0, 100.0)
+    prescribed_spin_slip: str = _f("sliding", "prescribed spin in the pedestal slip velocity v_t (eq 25): "
+                                   "sliding (MODEL.md literal; drives a whirl at 500-600 K) or rolling (left out)",
+                                   choices=("sliding", "rolling"))
     traction_coefficient: float = _f(0.002, "ball-raceway rolling-drag coefficient mu_t", 0.0, 1.0)
     friction_limit: float = _f(0.1, "ball-raceway Coulomb limit mu (|mu_t| <= mu)", 0.0, 1.0)
     traction_velocity_m_s: float = _f(1e-3, "regularisation velocity v_eps_b of the traction sign", 0.0, 10.0,

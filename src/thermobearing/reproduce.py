@@ -102,6 +102,8 @@ def build_tables(df, spin_modes) -> dict:
                 entry[k] = _column(df, defect, mode, k)
             entry["amp_defect_mm_s"] = _column(df, defect, mode, "amp_defect_mm_s")
             entry["omega_o_rpm"] = _column(df, defect, mode, "mean_omega_o_rpm")
+            entry["dominant_frequency_Hz"] = _column(df, defect, mode, "dominant_frequency_Hz")
+            entry["peak_velocity_mm_s"] = _column(df, defect, mode, "peak_velocity_mm_s")
             entry["line_bins"] = {f"{k}x": [round(f / BIN_HZ) for f in _column(df, defect, mode, f"freq_{k}x_Hz")]
                                   for k in (1, 2, 3, 4)}
             run[defect] = entry

@@ -111,6 +111,21 @@ def write_report(tables, study, out, wall_s, figures):
                f"{_fmt(a[-1], 3)} mm/s at 600 K against the paper's 1.70 and 2.35. The paper's FFT scaling, damping "
                "and impact mass are not given (MODEL.md §11-12), so absolute amplitudes are not a target; the "
                "trend with temperature is.", ""]
+    if pres is not None:
+        for defect in ("inner", "outer"):
+            e = pres[defect]
+            md += [f"* **Whirl in the prescribed mode ({defect} defect).** Largest spectral line and peak ring speed "
+                   "per temperature: " + ", ".join(
+                       f"{t:g} K: {_fmt(fd, 1)} Hz, {_fmt(v, 0)} mm/s" for t, fd, v in
+                       zip(e["temperature_K"], e["dominant_frequency_Hz"], e["peak_velocity_mm_s"])) + "."]
+        md += ["  With MODEL.md's v_t (eq 25) the imposed backward spin slides on the bore; the prescribed closure "
+               "has no torque balance, so this friction is an unlimited energy source and, once the clearance is "
+               "large (500-600 K), it drives the rotor into a whirl around the bore (a few hundred Hz, the full "
+               "radial clearance). The defect frequencies are unaffected (they follow omega_m), but amplitudes and the "
+               "1x-4x lines are then dominated by it. `--set model.prescribed_spin_slip=\"rolling\"` takes the spin "
+               "as rolling (left out of v_t): no whirl, the 1x line stays at bin 32, but the outer ring then rattles "
+               "and the defect line drowns at 400-600 K (in our runs 3 of 12 bins were more than 1 bin off). The "
+               "default is MODEL.md's literal form.", ""]
     md += ["* The paper's own figures are inconsistent in places (MODEL.md §11): the Discussion swaps the inner and "
            "outer deviations (the tables give 3.80 % inner, 3.06 % outer), Table 4's 3× and 400 K defect amplitudes "
            "are not monotonic, and Table 5 prints 122.43 for the 122.44 Hz bin.", "",

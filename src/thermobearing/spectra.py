@@ -108,7 +108,9 @@ def features(ds, n=None) -> dict:
     (``numerics.keep_record``) the envelope estimator is reported too, searched around the
     kinematic value of the run's mean omega_o: ``envelope_defect_frequency_Hz`` sums
     :data:`ENVELOPE_HARMONICS` harmonics, ``envelope_single_peak_Hz`` is section 8's single peak. Amplitudes at 1x-4x are read at the bin nearest
-    k f_r; ``freq_kx_Hz`` is where the largest bin within +-1 bin of it lies (a line check). RMS and kurtosis (raw, normal = 3) are of the pedestal acceleration.
+    k f_r; ``freq_kx_Hz`` is where the largest bin within +-1 bin of it lies (a line check).
+    ``dominant_frequency_Hz`` is the largest line of the whole spectrum and ``peak_velocity_mm_s``
+    the largest speed in the window: together they reveal a whirl of the rings in the clearance. RMS and kurtosis (raw, normal = 3) are of the pedestal acceleration.
     """
     a = ds.attrs
     defect = a.get("param.defect.location", "none")
@@ -143,6 +145,8 @@ def features(ds, n=None) -> dict:
     else:
         out.update(defect_frequency_Hz=float("nan"), amp_defect_mm_s=float("nan"),
                    kinematic_defect_Hz=float("nan"), fixed_ring_defect_Hz=float("nan"))
+    out["dominant_frequency_Hz"], out["dominant_amp_mm_s"] = peak_in_band(f, amp, f[1], f[-1])
+    out["peak_velocity_mm_s"] = float(np.max(np.abs(x[-n:])))
     acc = ds["pedestal_acceleration"].values[-n:]
     out["rms_acceleration_m_s2"] = float(np.sqrt(np.mean((acc - acc.mean()) ** 2)))
     out["kurtosis_acceleration"] = float(stats.kurtosis(acc, fisher=False))

@@ -10,7 +10,7 @@ import tempfile
 from contextlib import contextmanager
 from pathlib import Path
 
-from .errors import InputError
+from .errors import InputError, ThermobearingError
 
 
 def check_writable(path, overwrite: bool = False) -> Path:
@@ -33,8 +33,12 @@ def atomic_path(path, overwrite: bool = False):
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part" + path.suffix, dir=path.parent or ".")
     os.close(fd)
     try:
-        yield Path(tmp)
-        os.replace(tmp, path)
+        try:
+            yield Path(tmp)
+            os.replace(tmp, path)
+        except OSError as exc:  # disk full, permissions ...: a one-line error, not a traceback
+            raise ThermobearingError(f"cannot write {str(path)!r}: {' '.join(str(exc.strerror or exc).split())}; "
+                                     "an existing file there is unchanged") from None
     finally:
         if os.path.exists(tmp):
             os.unlink(tmp)

@@ -1,0 +1,170 @@
+"""Output safety: never overwrite without --overwrite, never leave a half-written file.
+
+``simulate --out/--plot`` and ``diagnose --plot``: an existing file is left byte-identical unless
+``--overwrite``; a crash (exception, disk full, Ctrl-C) while writing leaves the old file intact and
+no temporary file behind.
+"""
+from __future__ import annotations
+
+import contextlib
+import errno
+import io
+from pathlib import Path
+
+import numpy as np
+import pytest
+import scipy.io
+import xarray as xr
+
+import fuzzstats
+from thermobearing.cli import main
+
+TINY = ["--duration-s", "0.02", "--set", "settle_time_s=0", "--set", "record_rate_Hz=50000",
+        "--output-rate-Hz", "2500", "--quiet"]
+OLD = b"precious old results\n" * 100
+
+
+def run(argv):
+    err, out = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(out):
+        rc = main(argv)
+    return rc, err.getvalue()
+
+
+def leftovers(folder: Path) -> list[Path]:
+    return [p for p in folder.iterdir() if ".part" in p.name]
+
+
+def one_line_error(err: str) -> bool:
+    return err.startswith("error: ") and "\n" not in err.strip()
+
+
+@pytest.fixture
+def old(tmp_path):
+    path = tmp_path / "existing.nc"
+    path.write_bytes(OLD)
+    return path
+
+
+def test_simulate_refuses_existing_out(old, tmp_path):
+    with fuzzstats.case("safety.no_overwrite") as c:
+        rc, err = run(["simulate", "--out", str(old), *TINY])
+        assert rc == 2 and one_line_error(err) and "--overwrite" in err, err
+        assert old.read_bytes() == OLD and not leftovers(tmp_path)
+        c.reject()
+
+
+def test_simulate_refuses_existing_plot_before_running(old, tmp_path):
+    png = tmp_path / "old.png"
+    png.write_bytes(OLD)
+    out = tmp_path / "new.nc"
+    rc, err = run(["simulate", "--out", str(out), "--plot", str(png), *TINY])
+    assert rc == 2 and one_line_error(err) and "old.png" in err
+    assert png.read_bytes() == OLD and not out.exists() and not leftovers(tmp_path)
+
+
+@pytest.mark.parametrize("where", ["no_such_folder/x.nc", "."])
+def test_simulate_bad_out_path(tmp_path, where):
+    rc, err = run(["simulate", "--out", str(tmp_path / where), *TINY])
+    assert rc == 2 and one_line_error(err), err
+
+
+def test_simulate_overwrite_replaces(old, tmp_path):
+    png = tmp_path / "old.png"
+    png.write_bytes(OLD)
+    rc, err = run(["simulate", "--out", str(old), "--plot", str(png), "--overwrite", *TINY])
+    assert rc == 0, err
+    with xr.open_dataset(old, engine="h5netcdf") as ds:
+        assert np.all(np.isfinite(ds["pedestal_acceleration"].values))
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert not leftovers(tmp_path)
+
+
+def _half_writer(exc):
+    """A Dataset.to_netcdf that writes half a file to its path, then raises ``exc``."""
+    def to_netcdf(self, path=None, *a, **kw):
+        Path(path).write_bytes(b"\x89HDF\r\n\x1a\n" + b"\x00" * 1000)
+        raise exc
+    return to_netcdf
+
+
+@pytest.mark.parametrize("exc, expect_rc", [(RuntimeError("crash in the writer"), None),
+                                            (OSError(errno.ENOSPC, "No space left on device"), 2),
+                                            (KeyboardInterrupt(), 130)])
+def test_crash_while_writing_netcdf_keeps_old_file(monkeypatch, old, tmp_path, exc, expect_rc):
+    monkeypatch.setattr(xr.Dataset, "to_netcdf", _half_writer(exc))
+    with fuzzstats.case("safety.crash_netcdf") as c:
+        if expect_rc is None:
+            with pytest.raises(RuntimeError, match="crash in the writer"):
+                main(["simulate", "--out", str(old), "--overwrite", *TINY])
+        else:
+            rc, err = run(["simulate", "--out", str(old), "--overwrite", *TINY])
+            assert rc == expect_rc, err
+            if rc == 2:
+                assert one_line_error(err) and "existing.nc" in err, err
+        assert old.read_bytes() == OLD, "old file damaged"
+        assert not leftovers(tmp_path), leftovers(tmp_path)
+        c.reject()
+
+
+def test_crash_while_writing_new_netcdf_leaves_nothing(monkeypatch, tmp_path):
+    monkeypatch.setattr(xr.Dataset, "to_netcdf", _half_writer(RuntimeError("boom")))
+    out = tmp_path / "new.nc"
+    with pytest.raises(RuntimeError):
+        main(["simulate", "--out", str(out), *TINY])
+    assert not out.exists() and not leftovers(tmp_path)
+
+
+def test_crash_while_writing_plot_keeps_old_png(monkeypatch, tmp_path):
+    import matplotlib.figure
+
+    def savefig(self, fname, *a, **kw):
+        Path(fname).write_bytes(b"\x89PNG half")
+        raise RuntimeError("crash in savefig")
+
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", savefig)
+    png, out = tmp_path / "old.png", tmp_path / "run.nc"
+    png.write_bytes(OLD)
+    with pytest.raises(RuntimeError, match="savefig"):
+        main(["simulate", "--out", str(out), "--plot", str(png), "--overwrite", *TINY])
+    assert png.read_bytes() == OLD and not leftovers(tmp_path)
+
+
+# ------------------------------------------------------------------------------ diagnose --plot
+@pytest.fixture
+def recording(tmp_path):
+    rng = np.random.default_rng(0)
+    n, fs = 24000, 12000.0
+    t = np.arange(n) / fs
+    x = rng.normal(size=n) * 0.1 + np.sin(2 * np.pi * 3000 * t) * (np.sin(2 * np.pi * 162 * t) > 0.99)
+    path = tmp_path / "105.mat"
+    scipy.io.savemat(path, {"X105_DE_time": x[:, None], "X105RPM": np.array([[1797]])})
+    return path
+
+
+def test_diagnose_plot_refuses_existing(recording, tmp_path):
+    png = tmp_path / "d.png"
+    png.write_bytes(OLD)
+    rc, err = run(["diagnose", str(recording), "--bearing", "6205-2RS", "--plot", str(png)])
+    assert rc == 2 and one_line_error(err) and "--overwrite" in err, err
+    assert png.read_bytes() == OLD
+
+
+def test_diagnose_plot_overwrite_and_crash(monkeypatch, recording, tmp_path):
+    png = tmp_path / "d.png"
+    png.write_bytes(OLD)
+    rc, err = run(["diagnose", str(recording), "--bearing", "6205-2RS", "--plot", str(png), "--overwrite"])
+    assert rc == 0, err
+    new = png.read_bytes()
+    assert new[:4] == b"\x89PNG" and new != OLD and not leftovers(tmp_path)
+
+    import matplotlib.figure
+
+    def savefig(self, fname, *a, **kw):
+        Path(fname).write_bytes(b"\x89PNG half")
+        raise RuntimeError("crash in savefig")
+
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", savefig)
+    with pytest.raises(RuntimeError, match="savefig"):
+        main(["diagnose", str(recording), "--bearing", "6205-2RS", "--plot", str(png), "--overwrite"])
+    assert png.read_bytes() == new and not leftovers(tmp_path)

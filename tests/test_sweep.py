@@ -317,3 +317,12 @@ def test_cli_exit_codes_and_messages(tmp_path, capsys):
     assert main(["sweep", str(spec), "--out", str(tmp_path / "s"), "--workers", "-1"]) == 2
     rec = [json.loads(x) for x in (tmp_path / "s" / "index.jsonl").read_text().splitlines()]
     assert sorted(r["status"] for r in rec) == ["failed", "ok"]
+
+
+def test_a_run_too_short_for_its_features_is_kept(tmp_path):
+    """50 samples give 50 Hz bins, none in the outer defect band: the run is kept, features noted."""
+    res = sw.run_sweep([{"defect": "outer"}], with_overrides(preset(), {"duration_s": 0.02, "settle_time_s": 0.0}),
+                       tmp_path / "s", workers=0, progress=False)
+    assert res.done == 1 and res.features["status"][0] == "ok"
+    assert "no spectral bin" in res.features["features_error"][0]
+    assert res.dataset(0).sizes["time"] == 50

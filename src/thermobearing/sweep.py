@@ -306,7 +306,9 @@ def run_point(pid: str, params: RunParams, path: str | None) -> dict:
     -------
     dict
         ``id``, ``status`` (``"ok"`` or ``"failed"``), ``error`` (``"ExceptionType: message"``
-        or None), ``wall_s`` and ``features`` (:func:`thermobearing.spectra.features`).
+        or None), ``wall_s`` and ``features`` (:func:`thermobearing.spectra.features`; if they
+        cannot be computed, e.g. a run too short for the defect band, the run is still kept and
+        ``features`` holds only ``features_error``).
     """
     from .outputs import write_netcdf
     from .simulate import simulate
@@ -315,7 +317,10 @@ def run_point(pid: str, params: RunParams, path: str | None) -> dict:
     t0 = time.perf_counter()
     try:
         ds = simulate(params, progress=False)
-        feats = features(ds)
+        try:
+            feats = features(ds)
+        except ValueError as exc:  # e.g. a record too short for the defect band: keep the run
+            feats = {"features_error": f"{type(exc).__name__}: {' '.join(str(exc).split())}"}
         if path is not None:
             write_netcdf(ds, path, overwrite=True)
         status, error = "ok", None

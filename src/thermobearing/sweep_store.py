@@ -32,7 +32,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from .errors import InputError
+from .errors import InputError, ThermobearingError
 from .outputs import atomic_path
 from .params import FIELD_INDEX, SECTIONS, RunParams
 
@@ -251,10 +251,14 @@ class Store:
     def append_index(self, rec: dict) -> None:
         """Append one record to the index and flush it to disk."""
         line = json.dumps(rec, default=_jsonable, allow_nan=True) + "\n"
-        with open(self.root / INDEX, "a", encoding="utf-8") as fh:
-            fh.write(line)
-            fh.flush()
-            os.fsync(fh.fileno())
+        try:
+            with open(self.root / INDEX, "a", encoding="utf-8") as fh:
+                fh.write(line)
+                fh.flush()
+                os.fsync(fh.fileno())
+        except OSError as exc:
+            raise ThermobearingError(f"cannot write the sweep index {str(self.root / INDEX)!r} "
+                                     f"({exc.strerror or exc}); the store is intact, re-run to resume") from None
 
     # features ------------------------------------------------------------------------------
     def features_table(self, manifest: dict | None = None, records: dict | None = None) -> pd.DataFrame:

@@ -35,6 +35,25 @@ def main():
     print(f"compiled RK4, dt = {p.numerics.time_step_s:g} s: {a.duration_s:g} s simulated in {wall:.3f} s wall "
           f"(best of {a.repeat}) -> {rate:.2f} simulated s per wall s; {wall / (a.duration_s / p.numerics.time_step_s) * 1e9:.0f} ns per step")
 
+    # Faster at equal accuracy: the adaptive friction regularisation lifts the friction step limit,
+    # so the step can grow to 4 us; accuracy is compared with the 1 us run where the motion is regular.
+    from thermobearing.spectra import features
+
+    fast_p = with_overrides(p, time_step_s=4e-6, friction_regularization="adaptive")
+    simulate(with_overrides(fast_p, duration_s=0.01, settle_time_s=0.0))
+    fast_walls = []
+    for _ in range(a.repeat):
+        t0 = time.perf_counter()
+        simulate(fast_p)
+        fast_walls.append(time.perf_counter() - t0)
+    fast_rate = a.duration_s / min(fast_walls)
+    print(f"adaptive friction, dt = 4 us: {fast_rate:.2f} simulated s per wall s ({fast_rate / rate:.1f}x the 1 us run)")
+    cold = with_overrides(p, temperature_K=100.0, keep_record=True)
+    f_ref = features(simulate(cold))
+    f_fast = features(simulate(with_overrides(cold, time_step_s=4e-6, friction_regularization="adaptive")))
+    for k in ("envelope_defect_frequency_Hz", "mean_omega_o_rpm", "amp_1x_mm_s", "amp_2x_mm_s", "amp_defect_mm_s"):
+        print(f"  100 K accuracy, {k}: 1 us {f_ref[k]:.4f}, 4 us adaptive {f_fast[k]:.4f}")
+
     dv = derive(p)
     c = constants(p, dv)
     x0 = initial_state(p, dv)

@@ -190,3 +190,26 @@ def test_divergence_stops_with_time_and_advice(monkeypatch):
     p = with_overrides(preset(), time_step_s=4e-5, record_rate_Hz=25000.0, duration_s=0.05, settle_time_s=0.0)
     with pytest.raises(DivergenceError, match=r"diverged at t = [0-9.]+ s.*time_step_s"):
         simulate(p)
+
+
+def test_adaptive_friction_at_4us_matches_the_1us_reference_at_100K():
+    """The faster scheme (numerics.friction_regularization = "adaptive", dt = 4 us) agrees with
+    the 1 us reference where the motion is regular: spin, 1x/2x lines and the defect frequency."""
+    from thermobearing.spectra import features
+
+    p = with_overrides(preset(), temperature_K=100.0, keep_record=True)
+    ref = features(simulate(p))
+    fast = features(simulate(with_overrides(p, time_step_s=4e-6, friction_regularization="adaptive")))
+    assert fast["envelope_defect_frequency_Hz"] == ref["envelope_defect_frequency_Hz"]
+    assert abs(fast["mean_omega_o_rpm"] - ref["mean_omega_o_rpm"]) < 0.05
+    for k in ("amp_1x_mm_s", "amp_2x_mm_s", "amp_defect_mm_s"):
+        assert fast[k] == pytest.approx(ref[k], rel=0.05), k
+
+
+def test_adaptive_friction_lifts_only_the_friction_step_limit():
+    with pytest.raises(ParameterError):
+        with_overrides(preset(), time_step_s=4e-6)
+    p = with_overrides(preset(), time_step_s=4e-6, friction_regularization="adaptive")
+    assert p.numerics.time_step_s == 4e-6
+    with pytest.raises(ParameterError, match="time_step_s"):  # the 25 kHz oscillation limit remains
+        with_overrides(preset(), time_step_s=2e-5, friction_regularization="adaptive")

@@ -25,8 +25,8 @@ N_STATE = 11
  C_KP, C_CP, C_FP, C_VEP, C_MUT, C_VEB, C_G, C_FE_MODE, C_EU0, C_PHE0, C_FE_CLEAR,
  C_SPIN_MODE, C_WO_PRESC, C_DEFECT, C_HALFW, C_PSI_SI0, C_PHI_SO0, C_THI, C_THO_INC, C_FIMP_IN,
  C_FIMP_OUT, C_TAU, C_SHAPE, C_CONTACT, C_H_IN, C_H_OUT, C_RHO_SO, C_MOMENT, C_FCENT, C_NB,
- C_PSI_DIR, C_SPIN_SLIP) = range(46)
-N_CONST = 46
+ C_PSI_DIR, C_SPIN_SLIP, C_VEP_PER_N) = range(47)
+N_CONST = 47
 
 DEFECT_CODES = {"none": 0, "inner": 1, "outer": 2}
 SPIN_CODES = {"dynamic": 0, "prescribed": 1, "fixed": 2}
@@ -115,8 +115,8 @@ def rhs(t, x, c, cos_j, sin_j, t_in, t_out, dx, ball_q):
     psi_si = c[C_PSI_SI0] + wi * t
     phi_so = c[C_PHI_SO0] + tho
     # Wrapped once here; per ball only a conditional shift remains (offsets lie in [0, 2 pi)).
-    a_in = _wrap(thc - psi_si)
-    a_out = _wrap(thc - phi_so)
+    a_in = _wrap(thc - psi_si) if defect == 1.0 else 0.0
+    a_out = _wrap(thc - phi_so) if defect == 2.0 else 0.0
     step = TWO_PI / nb
     geometric = c[C_CONTACT] == 1.0
     ct, st = math.cos(thc), math.sin(thc)
@@ -218,7 +218,14 @@ def rhs(t, x, c, cos_j, sin_j, t_in, t_out, dx, ball_q):
             qp = 0.0
         # C_SPIN_SLIP = 0 leaves a prescribed spin out of the slip: that spin is taken as rolling.
         vt = vzo * cpo - vyo * spo + c[C_SPIN_SLIP] * wo * c[C_D0] * 0.5
-        fp = c[C_FP] * qp * _sigma(vt / c[C_VEP])
+        # Adaptive regularisation (numerics.friction_regularization = "adaptive"): v_eps grows with
+        # Q_p so that the friction eigenvalue f_p Q_p / (v_eps m_eff) stays inside RK4's stability
+        # region at the chosen step (MODEL.md section 8); C_VEP_PER_N is 0 for the fixed form.
+        vep = c[C_VEP]
+        vep_q = c[C_VEP_PER_N] * qp
+        if vep_q > vep:
+            vep = vep_q
+        fp = c[C_FP] * qp * _sigma(vt / vep)
         fyo += -qp * cpo + fp * spo
         fzo += -qp * spo - fp * cpo
         torque -= fp * c[C_D0] * 0.5

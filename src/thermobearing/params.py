@@ -270,6 +270,8 @@ class Numerics(_Validated):
     output: str = _f("decimate", "anti-alias decimation or plain sub-sampling", choices=("decimate", "sample"))
     n_fft: int = _f(2001, "samples in the analysed spectrum", 16, 10**8)
     store_ball_forces: bool = _f(False, "store per-ball contact forces in the result")
+    friction_regularization: str = _f("fixed", "pedestal friction sign: fixed v_eps_p, or adaptive (v_eps_p grows "
+                                      "with Q_p to stay stable at larger steps)", choices=("fixed", "adaptive"))
     keep_record: bool = _f(False, "also return the internal-rate record of z-velocities")
 
 
@@ -324,7 +326,8 @@ def ring_step_limit_s(p: "RunParams", contact_force_N: float | None = None) -> f
     design value f_max, or sqrt(2 k_p / m_o) if higher; abs(lambda dt) < 2.83 on the imaginary axis) and the regularised pedestal
     friction, a real eigenvalue f_p Q_p / (v_eps_p m_eff) with abs(lambda dt) < 2.78. The pedestal
     force is taken as 5 W (the rattling peaks seen at 600 K), which gives about 1.3 us for the
-    paper's case. Pedestal contact damping c_p adds the real eigenvalue c_p / m_o.
+    paper's case; with ``numerics.friction_regularization = "adaptive"`` the regularisation keeps
+    that eigenvalue stable at any step and only the oscillation limit remains. Pedestal contact damping c_p adds the real eigenvalue c_p / m_o.
     """
     m_o, j_o = outer_ring_mass_inertia(p)
     # sqrt(2 k_p / m_o) is the outer ring between pedestal and balls (k_b <= k_p at kN loads); it
@@ -335,7 +338,8 @@ def ring_step_limit_s(p: "RunParams", contact_force_N: float | None = None) -> f
     m_eff = 1.0 / (1.0 / m_o + r * r / j_o)
     q = 5.0 * p.operating.load_N if contact_force_N is None else contact_force_N
     fp = p.pedestal.friction_coefficient
-    dt_fric = math.inf if fp == 0 else 2.78 * p.pedestal.friction_velocity_m_s * m_eff / (fp * q)
+    adaptive = p.numerics.friction_regularization == "adaptive"
+    dt_fric = math.inf if fp == 0 or adaptive else 2.78 * p.pedestal.friction_velocity_m_s * m_eff / (fp * q)
     # Contact damping c_p adds a real eigenvalue -c_p/m_o.
     cp = p.pedestal.contact_damping_N_s_m
     dt_damp = math.inf if cp == 0 else 2.78 * m_o / cp

@@ -22,6 +22,8 @@ from .kinematics import RPM, cage_speed, prescribed_spin_rad_s, race_frequencies
 from .params import GRAVITY_M_S2, ParameterError, RunParams, outer_ring_mass_inertia
 from .thermal import bearing_scale_for, fit_clearance_for
 
+#: |lambda dt| kept by the adaptive friction regularisation (RK4's real-axis limit is 2.78).
+ADAPTIVE_STABILITY = 2.0
 #: Largest excursion (m) beyond the clearances before a run counts as diverged.
 DIVERGENCE_LIMIT_M = 5e-4
 
@@ -145,6 +147,9 @@ def constants(p: RunParams, dv: Derived) -> np.ndarray:
         c[dyn.C_FCENT] = m_b * omega_m**2 * dv.d_m / 2
     c[dyn.C_NB] = b.n_balls
     c[dyn.C_PSI_DIR] = 1.0 if m.outer_contact_direction == "psi" else 0.0
+    if p.numerics.friction_regularization == "adaptive":
+        m_eff = 1.0 / (1.0 / dv.m_o + (b.outer_diameter_m * s / 2) ** 2 / dv.j_o)
+        c[dyn.C_VEP_PER_N] = ped.friction_coefficient * p.numerics.time_step_s / (ADAPTIVE_STABILITY * m_eff)
     c[dyn.C_SPIN_SLIP] = 0.0 if (m.spin_mode == "prescribed" and m.prescribed_spin_slip == "rolling") else 1.0
     return c
 

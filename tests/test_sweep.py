@@ -187,6 +187,9 @@ def test_unknown_key_and_changed_points_are_refused(tmp_path):
         sw.run_sweep([{"temperature_K": 400}], base_params(), store, workers=0, progress=False)
     with pytest.raises(InputError, match="holds another sweep"):  # a base change alters every point
         sw.run_sweep([{"temperature_K": 300}], base_params(load_N=50), store, workers=0, progress=False)
+    (tmp_path / "f").write_text("x")
+    with pytest.raises(InputError, match="is a file"):
+        sw.run_sweep([{"temperature_K": 300}], base_params(), tmp_path / "f", workers=0, progress=False)
     (tmp_path / "c").mkdir()
     (tmp_path / "c" / "x.txt").write_text("x")
     with pytest.raises(InputError, match="not a sweep store"):

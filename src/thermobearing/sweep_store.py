@@ -189,7 +189,12 @@ class Store:
     # lock ----------------------------------------------------------------------------------
     def lock(self) -> None:
         """Take the store's lock; :class:`InputError` if another sweep holds it."""
-        self.root.mkdir(parents=True, exist_ok=True)
+        if self.root.exists() and not self.root.is_dir():
+            raise InputError(f"--out {str(self.root)!r} is a file: give a folder for the sweep store")
+        try:
+            self.root.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise InputError(f"cannot create the sweep store {str(self.root)!r} ({exc.strerror or exc})") from None
         try:
             import fcntl
         except ImportError:  # pragma: no cover - not POSIX

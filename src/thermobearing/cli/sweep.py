@@ -18,7 +18,8 @@ def register(sub):
         "sweep", help="run a parameter sweep into a resumable store",
         description="Run every point of a sweep spec (TOML: [base] plus [grid] or [random]) and write one "
                     "NetCDF file per point, an index and STORE/features.csv. Re-running the same command "
-                    "completes only the missing points.")
+                    "completes only the missing points; a store is bound to its points, so a spec whose "
+                    "points differ (a changed axis or base value) is refused: use a new --out folder.")
     ap.add_argument("spec", metavar="SPEC.toml", help="sweep spec (see examples/sweep_small.toml)")
     ap.add_argument("--out", required=True, metavar="STORE", help="store folder (created; reused to resume)")
     ap.add_argument("--workers", type=int, metavar="N",

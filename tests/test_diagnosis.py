@@ -69,6 +69,33 @@ def test_white_noise_is_healthy():
         assert d.verdict == "healthy", d.reason
 
 
+def test_discrete_comb_in_the_raw_ses_alone_is_not_a_fault():
+    """A strictly periodic (phase-locked) modulation at BPFI is a set of discrete lines: the raw SES
+    shows the comb, CPW and DRS remove it, so no fault verdict (diagnosis.Settings.corroborate_raw)."""
+    rng = np.random.default_rng(3)
+    n = int(2 * FS)
+    t = np.arange(n) / FS
+    fi = freqs().bpfi_Hz
+    am = 1 + sum(0.5 / k * np.cos(2 * np.pi * k * fi * t) for k in range(1, 6))
+    x = 3.0 * am * np.sin(2 * np.pi * 3000.0 * t) + rng.standard_normal(n)
+    d = diagnose(x, FS, bearing=B6205, rpm=RPM)
+    assert d.methods["raw"].evidence["inner"].n_significant >= 3  # the raw SES does show it
+    assert d.verdict == "not diagnosable", d.reason
+    # the same comb as a slipping impulse train (a bearing signal) survives CPW and is "inner"
+    assert diagnose(impulse_train(fi), FS, bearing=B6205, rpm=RPM).verdict == "inner"
+
+
+def test_kurtogram_band_lies_above_the_ses_range_and_ignores_the_wrap_around():
+    """The demodulation band starts above the highest envelope frequency searched, and a jump
+    between the last and the first sample (circular FFT) does not become the most impulsive band."""
+    x = impulse_train(freqs().bpfo_Hz, resonance_Hz=4000.0)
+    x[-200:] += 30.0  # a step at the end: an impulse at the wrap-around without the taper
+    d = diagnose(x, FS, bearing=B6205, rpm=RPM)
+    lo, hi = d.kurtogram.band_Hz
+    assert lo >= 6.5 * freqs().bpfi_Hz and lo <= 4000.0 <= hi, (lo, hi)
+    assert d.methods["kurtogram"].verdict == "outer"
+
+
 def test_kurtogram_finds_the_injected_resonance():
     for fc in (1800.0, 2700.0, 4200.0):
         x = impulse_train(50.0, resonance_Hz=fc, damping=1500.0, tones=False, seed=int(fc))

@@ -20,10 +20,15 @@ DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data"
 #: Records the method gets wrong today, with the reason (see the benchmark report). strict xfail:
 #: a fix turns them into failures until this entry is removed. Not used by the code under test.
 KNOWN_WRONG = {
-    "197.mat": "raw SES shows a clean 161.2 Hz comb (0.995 x BPFI) with shaft sidebands -> 'inner'; "
-               "no BPFO series in any of the three SES",
-    "222.mat": "no ball-family series stands out in any SES; a weak inner-like comb sits at the "
-               "min_score threshold -> 'inner' or 'not diagnosable'",
+    "197.mat": "'not diagnosable': no BPFO series in any SES. Raw SES: a 161.3 Hz comb (0.9949 x BPFI "
+               "= 1.503 x BPFO, 5 harmonics 18-22 dB, sidebands at +-17.9 Hz and +-shaft) that CPW and "
+               "DRS remove, i.e. discrete components; CPW and DRS+CPW SES (kurtogram band 3-4 kHz, "
+               "spectral kurtosis 1.3: no impulsive band) hold at most one BPFO line over 10 dB in "
+               "any 0.5 or 1 kHz band from 0 to 5.5 kHz",
+    "222.mat": "'not diagnosable': raw SES has an inner-like comb (0.9988 x BPFI, shaft sidebands) that "
+               "CPW and DRS remove; the CPW and kurtogram (2-4 kHz) SES show a ball pattern too weak for "
+               "the one threshold: 2xBSF at 139.9 Hz (0.991 x) 14 dB, 4xBSF 9.5-10 dB, BSF 10-12 dB, "
+               "2 and 3 x FTF 11-13 dB (ball contrast 4.1 < min_score 10)",
 }
 
 

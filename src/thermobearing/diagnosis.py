@@ -17,6 +17,17 @@ each peak found re-centres the search, and its measured ratio to the kinematic v
 the next harmonic, which is then searched in a narrow window. The ratio gives the apparent slip and
 the outer-ring spin that would explain it.
 
+Three general rules, each in :class:`Settings` (DIAGNOSIS.md section 2):
+
+* the record's ends are tapered (``edge_taper``): all processing is circular, and the jump from
+  the last sample to the first would otherwise be an impulse that pre-whitening magnifies into the
+  most impulsive band of the kurtogram;
+* the kurtogram band must lie above the envelope frequencies searched (``kurtogram_min_factor``):
+  below them sit the shaft-rate harmonics and the fault lines themselves, not a resonance;
+* a fault seen in the raw SES alone, with neither the CPW nor the DRS + kurtogram SES (which
+  remove discrete components) showing the family, is a beat of discrete components and gives
+  ``not diagnosable`` (``corroborate_raw``).
+
 One set of defaults, :data:`DEFAULTS`, is used for every record; nothing depends on file names.
 """
 from __future__ import annotations
@@ -28,6 +39,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.fft as _fft
+from scipy import signal as _sig
 from scipy.ndimage import median_filter
 
 from .envelope import (amplitude_spectrum, analytic_band, cepstral_prewhitening,  # noqa: F401
@@ -80,8 +92,20 @@ class Settings:
     kurtogram_max_fraction : float
         Kurtogram bands reaching above this fraction of fs/2 are not chosen (anti-alias roll-off,
         where pre-whitening lifts the noise).
+    kurtogram_min_factor : float
+        Kurtogram bands reaching below this times the highest SES frequency searched (``fmax``, about
+        (n_harmonics + 1.5) x the highest fault fundamental) are not chosen: below it lie the
+        shaft-rate harmonics and the fault lines themselves, whose squared envelope is a beat of
+        discrete components, not a demodulated resonance (DIAGNOSIS.md section 2 step 3).
     min_band_factor : float
         Kurtogram bands narrower than this times the highest fault fundamental are not chosen.
+    corroborate_raw : bool
+        A fault found in the raw SES alone (method 1, discrete components still in) counts only if
+        the same family qualifies (``min_harmonics``, ``min_score``) in the CPW or the DRS +
+        kurtogram SES, where the discrete components are removed; otherwise ``not diagnosable``.
+    edge_taper : float
+        Fraction of the record, at each end, tapered to zero (Tukey) before the circular (FFT)
+        processing, so that the wrap-around from the last sample to the first is not an impulse.
     resolution_factor : float
         The SES resolution fs/N must be at most the smallest sideband spacing divided by this.
     """
@@ -100,8 +124,11 @@ class Settings:
     ambiguity_ratio: float = 0.6
     min_score: float = 10.0
     kurtogram_max_fraction: float = 0.9
+    kurtogram_min_factor: float = 1.0
     min_band_factor: float = 3.0
     resolution_factor: float = 4.0
+    corroborate_raw: bool = True
+    edge_taper: float = 0.01
 
 
 DEFAULTS = Settings()
@@ -466,9 +493,17 @@ def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None
     while _fft.next_fast_len(n_fast, real=True) != n_fast:
         n_fast -= 1
     x = x[:n_fast] - x[:n_fast].mean()
+    # Every step below is circular (FFT): the jump from the last sample back to the first would be
+    # an impulse, which pre-whitening magnifies into the most impulsive band of the kurtogram.
+    # A short Tukey taper brings both ends smoothly to zero.
+    x = x * _sig.windows.tukey(x.size, 2 * s.edge_taper)
     resid, _ = discrete_random_separation(x, fs)
     y3 = cepstral_prewhitening(resid)
-    kg = fast_kurtogram(y3, fs, min_bandwidth_Hz=s.min_band_factor * top, min_frequency_Hz=0.0,
+    # The demodulation band must lie above the envelope frequencies searched (fmax): a band reaching
+    # down into them holds the shaft-rate harmonics and the fault lines themselves as base-band
+    # content, whose squared envelope is their beat, not a modulation of a resonance.
+    kg = fast_kurtogram(y3, fs, min_bandwidth_Hz=s.min_band_factor * top,
+                        min_frequency_Hz=s.kurtogram_min_factor * fmax,
                         max_frequency_Hz=s.kurtogram_max_fraction * fs / 2)
     runs = {"raw": (x, (0.0, fs / 2)), "cpw": (cepstral_prewhitening(x), (0.0, fs / 2)),
             "kurtogram": (y3, kg.band_Hz)}
@@ -486,6 +521,18 @@ def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None
                                                     settings=s, method=name)
         v, margin = _method_verdict(ev, con, s)
         methods[name] = MethodResult(name, tuple(float(b) for b in band), f, S, floor, ev, con, v, margin)
+    # The raw SES still holds the discrete components (shaft-locked, electrical): a comb there that
+    # neither method that removes them (CPW, DRS + CPW) shows is a beat of discrete lines, not a
+    # bearing signal, which slips 1-2 % at random and so survives the removal (DIAGNOSIS.md
+    # section 2 step 2). Such a raw verdict stands only when corroborated.
+    uncorroborated = None
+    raw = methods["raw"]
+    if s.corroborate_raw and raw.verdict in FAULTS and not any(
+            methods[m].contrast[raw.verdict] >= s.min_score
+            and methods[m].evidence[raw.verdict].n_significant >= s.min_harmonics
+            for m in ("cpw", "kurtogram")):
+        uncorroborated = raw.verdict
+        methods["raw"] = dataclasses.replace(raw, verdict="not diagnosable", margin=0.0)
     best_scores = {k: max(m.contrast[k] for m in methods.values()) for k in FAULTS}
     scores = {k: max(0.0, v) for k, v in best_scores.items()}
     scores["healthy"] = max(0.0, s.min_score - max(scores.values()))
@@ -508,6 +555,12 @@ def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None
                               for ln in e.lines if ln.significant and ln.kind == "harmonic")
             reason = (f"{verdict}: {e.n_significant} harmonics ({found}) and {e.n_sidebands} sidebands "
                       f"in the {win.method} SES")
+    elif uncorroborated is not None:
+        verdict, method = "not diagnosable", None
+        e = raw.evidence[uncorroborated]
+        reason = (f"the raw SES shows a {uncorroborated} comb ({e.n_significant} harmonics at "
+                  f"{e.ratio:.4f} x the kinematic value) that neither the CPW nor the DRS + kurtogram "
+                  f"SES confirms: discrete components, not a bearing signal")
     elif any(m.verdict == "not diagnosable" for m in methods.values()):
         verdict, method = "not diagnosable", None
         reason = "ambiguous: two families of similar strength, or a single harmonic only"

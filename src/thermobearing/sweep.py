@@ -468,9 +468,13 @@ def _progress_bar(total: int, enabled: bool | None):
         enabled = sys.stderr.isatty()
     if not enabled or total == 0:
         return None
+    import shutil
+
     from tqdm import tqdm
-    return tqdm(total=total, unit="pt", desc="sweep", file=sys.stderr, dynamic_ncols=True,
-                bar_format="{l_bar}{bar}| {n}/{total} [{elapsed}<{remaining}, {rate_fmt}]{postfix}")
+    size = shutil.get_terminal_size((0, 0))  # a pty without a size (0 x 0) would hide the bar
+    return tqdm(total=total, unit="pt", desc="sweep", file=sys.stderr, ncols=None if size.columns >= 40 else 100,
+                nrows=None if size.lines > 0 else 24,
+                bar_format="{l_bar}{bar}| {n}/{total} [{elapsed}<{remaining}, {rate_fmt}{postfix}]")
 
 
 def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int | None = None,

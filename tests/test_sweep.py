@@ -99,7 +99,7 @@ spin_mode = {values = ["dynamic"]}
     ("[grid]\ntemprature_K = [1, 2]", "unknown parameter 'temprature_K'"),
     ("[grid]\ntemperature_K = []", "empty"),
     ("[grid]\ntemperature_K = 300", "give a list"),
-    ("[grid]\ntemperature_K = [300, 300]", "repeated"),
+    ("[grid]\ntemperature_K = [300, 300.0]", "repeated"),
     ("[grid]\ntemperature_K = [300]\n[random]\nsamples = 2\nseed = 1", "exactly one"),
     ("[base]\nduration_s = 0.1\n", "exactly one"),
     ("[grids]\ntemperature_K = [300]", "unknown table"),

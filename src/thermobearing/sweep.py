@@ -95,6 +95,11 @@ def _number(v) -> bool:
     return isinstance(v, (int, float)) and not isinstance(v, bool)
 
 
+def _dup_key(v):
+    """Equal values compare equal (300 and 300.0 are one grid value)."""
+    return ("number", float(v)) if _number(v) else (type(v).__name__, v)
+
+
 def grid_points(axes: dict[str, list]) -> list[dict[str, Any]]:
     """Full product of ``axes`` (key -> list of values); the last axis varies fastest."""
     keys = list(axes)
@@ -157,7 +162,7 @@ def lhs_points(axes: dict[str, dict], samples: int, seed: int) -> list[dict[str,
 def _categorical(key: str, v: list, where: str) -> dict:
     if not all(_scalar(x) for x in v):
         raise InputError(f"{where}.{key} = {v} is not allowed: choices must be numbers, strings or booleans")
-    if len(set(map(repr, v))) != len(v):
+    if len(set(map(_dup_key, v))) != len(v):
         raise InputError(f"{where}.{key} = {v} is not allowed: a choice is repeated")
     return {"values": list(v)}
 
@@ -254,7 +259,7 @@ def loads_spec(text: str, source: str = "<string>") -> SweepSpec:
                 raise InputError(f"{where} {k} is empty: give at least one value")
             if not all(_scalar(x) for x in v):
                 raise InputError(f"{where} {k} = {v} is not allowed: values must be numbers, strings or booleans")
-            if len(set(map(repr, v))) != len(v):
+            if len(set(map(_dup_key, v))) != len(v):
                 raise InputError(f"{where} {k} = {v} is not allowed: a value is repeated")
             axes[k] = list(v)
         if not axes:

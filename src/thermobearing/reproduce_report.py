@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import math
 
-from .reproduce import PAPER, TEMPERATURES_K, acceptance
+from .paper import PAPER, TEMPERATURES_K, acceptance
 
 
 def _fmt(v, nd=2):
@@ -28,16 +28,14 @@ def _table(run, defect, bin_hz):
     return "\n".join(lines)
 
 
-def _study(study):
+def _study(study, variants):
     if study is None or not len(study):
         return "Not run (`--no-amplitude-study`)."
     lines = ["| variant | defect | 1× 100 K | 1× 600 K | defect 100 K | defect 600 K | paper 1× 100 / 600 K |",
              "|---|---|---|---|---|---|---|"]
     cols = [c for c in study.columns if c in ("impact_mass", "unbalance_mode", "internal_clearance_m",
                                               "contact_damping_s")]
-    from .reproduce import AMPLITUDE_STUDY
-
-    for name, over in AMPLITUDE_STUDY.items():
+    for name, over in variants.items():
         for defect in ("inner", "outer"):
             sel = study[study["defect"] == defect]
             for c in cols:
@@ -55,7 +53,7 @@ def _study(study):
     return "\n".join(lines)
 
 
-def write_report(tables, study, out, wall_s, figures):
+def write_report(tables, study, variants, out, wall_s, figures):
     """Write ``out/report.md``; every number in it comes from ``tables`` (this very run)."""
     bin_hz = tables["bin_Hz"]
     acc = acceptance(tables)
@@ -133,7 +131,7 @@ def write_report(tables, study, out, wall_s, figures):
            "the clearance dominates the velocity spectrum (MODEL.md §8); compare its column with the envelope one.", "",
            "## Beyond the paper: which parameters reach the paper's amplitude scale", "",
            "Prescribed spin, 1× and defect-line amplitudes (mm/s) at 100 and 600 K for each documented parameter "
-           "changed alone from the defaults:", "", _study(study), "",
+           "changed alone from the defaults:", "", _study(study, variants), "",
            "No parameter was tuned to match a number: each row is one documented option at its stated value.", "",
            "## Figures", ""]
     md += [f"![{f}]({f})" for f in figures]

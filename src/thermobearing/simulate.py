@@ -22,7 +22,7 @@ from .kinematics import RPM, cage_speed, prescribed_spin_rad_s, race_frequencies
 from .params import GRAVITY_M_S2, ParameterError, RunParams, outer_ring_mass_inertia
 from .thermal import bearing_scale_for, fit_clearance_for
 
-#: |lambda dt| kept by the adaptive friction regularisation (RK4's real-axis limit is 2.78).
+#: Bound on abs(lambda dt) kept by the adaptive friction regularisation (RK4 real-axis limit 2.78).
 ADAPTIVE_STABILITY = 2.0
 #: Largest excursion (m) beyond the clearances before a run counts as diverged.
 DIVERGENCE_LIMIT_M = 5e-4

@@ -1,0 +1,64 @@
+"""The simulate and config commands: a NetCDF file whose attributes reproduce the run; bad input."""
+import numpy as np
+import pytest
+import xarray as xr
+
+from thermobearing.cli import main
+from thermobearing.config import load_toml, loads_toml, to_toml
+from thermobearing.params import preset, with_overrides
+from thermobearing.simulate import params_from_dataset, simulate
+
+SHORT = ["--duration-s", "0.05", "--set", "numerics.settle_time_s=0.01", "--quiet"]
+
+
+def test_config_prints_a_complete_commented_file_that_reads_back(tmp_path, capsys):
+    assert main(["config", "--preset", "paper2021"]) == 0
+    text = capsys.readouterr().out
+    assert text.count("\n# ") > 50 and "[numerics]" in text and "time_step_s = 1e-06" in text
+    f = tmp_path / "run.toml"
+    f.write_text(text)
+    assert load_toml(f) == preset("paper2021")
+
+
+def test_toml_round_trip_of_changed_parameters():
+    p = with_overrides(preset(), temperature_K=456.0, defect="outer", spin_mode="prescribed", snr_dB=20.0,
+                       noise_seed=7, rotor_mass_kg=3.0)
+    assert loads_toml(to_toml(p)) == p
+
+
+def test_netcdf_attributes_reproduce_the_run(tmp_path):
+    out = tmp_path / "run.nc"
+    assert main(["simulate", "--defect", "outer", "--temperature-K", "500", "--spin-mode", "prescribed",
+                 "--out", str(out), "--plot", str(tmp_path / "run.png")] + SHORT) == 0
+    assert (tmp_path / "run.png").stat().st_size > 10_000
+    with xr.open_dataset(out, engine="h5netcdf") as ds:
+        ds = ds.load()
+    for name, var in ds.data_vars.items():
+        assert var.attrs.get("units") and var.attrs.get("long_name"), name
+    assert ds.attrs["thermobearing_version"]
+    assert ds.attrs["param.operating.temperature_K"] == 500.0
+    p = params_from_dataset(ds)
+    assert p.defect.location == "outer" and p.model.spin_mode == "prescribed"
+    again = simulate(p)
+    for name in ("vz_inner", "vz_outer", "omega_o", "pedestal_acceleration"):
+        np.testing.assert_array_equal(again[name].values, ds[name].values)
+
+
+@pytest.mark.parametrize("argv,needle", [
+    (["--temperature-K", "0"], "operating.temperature_K"),
+    (["--temperature-K", "-20"], "operating.temperature_K"),
+    (["--time-step-s", "2e-5"], "numerics.time_step_s"),
+    (["--set", "bearing.ball_diameter_m=0.04"], "bearing.ball_diameter_m"),
+    (["--set", "bearing.ball_diameter_m=-1"], "bearing.ball_diameter_m"),
+    (["--set", "bearing.n_balls=14"], "bearing.n_balls"),
+    (["--set", "defect.size_deg=50"], "defect.size_deg"),
+    (["--set", "model.spin_mode=\"sideways\""], "model.spin_mode"),
+    (["--set", "no_such_key=1"], "no_such_key"),
+    (["--config", "/nonexistent/run.toml"], "does not exist"),
+])
+def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys, argv, needle):
+    rc = main(["simulate", "--out", str(tmp_path / "x.nc")] + argv + SHORT)
+    err = capsys.readouterr().err
+    assert rc == 2
+    assert err.startswith("error: ") and err.count("\n") == 1 and needle in err
+    assert not (tmp_path / "x.nc").exists()

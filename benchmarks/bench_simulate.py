@@ -1,8 +1,9 @@
 """Simulator speed: simulated seconds per wall second, and the ratio against scipy's solve_ivp.
 
 Paper case (inner defect, 300 K, 1 s, dynamic spin) at the default 1 us step after JIT warm-up,
-against ``scipy.integrate.solve_ivp`` (RK45, the same right-hand side run as plain Python/numpy
-through ``rhs.py_func``, max_step 2 us as MODEL.md section 8 allows) on a short interval.
+against ``scipy.integrate.solve_ivp`` (RK45, the same right-hand side run as plain Python: the
+numba functions' ``py_func`` originals, max_step 2 us as MODEL.md section 8 allows) on a short
+interval. Also the faster scheme (adaptive friction regularisation at 4 us) and its accuracy.
 
 Run: ``python benchmarks/bench_simulate.py [--duration-s 1.0] [--ref-interval-s 0.002]``
 """
@@ -61,7 +62,12 @@ def main():
     off = 2 * np.pi * np.arange(nb) / nb
     cos_j, sin_j = np.cos(off), np.sin(off)
     q = np.empty(nb)
-    f = dyn.rhs.py_func
+    # The reference runs the same right-hand side as plain Python: every compiled function of the
+    # dynamics module is swapped for its Python original while solve_ivp runs.
+    compiled = {name: obj for name, obj in vars(dyn).items() if hasattr(obj, "py_func")}
+    for name, obj in compiled.items():
+        setattr(dyn, name, obj.py_func)
+    f = dyn.rhs
 
     def fun(t, x):
         dx = np.empty_like(x)
@@ -71,6 +77,8 @@ def main():
     t0 = time.perf_counter()
     sol = solve_ivp(fun, (0.0, a.ref_interval_s), x0, method="RK45", max_step=2e-6, rtol=1e-8, atol=1e-12)
     ref_wall = time.perf_counter() - t0
+    for name, obj in compiled.items():
+        setattr(dyn, name, obj)
     ref_rate = a.ref_interval_s / ref_wall
     print(f"solve_ivp RK45 (numpy RHS, max_step 2 us): {a.ref_interval_s:g} s in {ref_wall:.2f} s wall "
           f"({sol.nfev} RHS calls) -> {ref_rate:.5f} simulated s per wall s")

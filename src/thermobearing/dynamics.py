@@ -95,6 +95,25 @@ def rhs(t, x, c, cos_j, sin_j, t_in, t_out, dx, ball_q):
     ``cos_j, sin_j`` are cos and sin of the ball offsets 2 pi (j-1)/N; ``t_in, t_out`` the start
     times of the latest inner and outer impact pulses; ``ball_q`` receives Q_j (N).
     """
+    phe = c[C_WI] * t + c[C_PHE0]
+    return _rhs(t, x, c, cos_j, sin_j, t_in, t_out, dx, ball_q, math.cos(x[THC]), math.sin(x[THC]),
+                math.cos(phe), math.sin(phe))
+
+
+@njit(cache=True, inline="always")
+def _rotate(c0, s0, d):
+    """cos and sin of (a + d) from those of a by Taylor series to d^5: the error is below d^6/720,
+    1e-22 at the paper's step (d ~ 2.5e-4 rad) and 2e-11 at |d| = 0.05 (1e5 rpm at 4 us). This
+    saves the integrator 12 of its 16 trigonometric calls per step."""
+    d2 = d * d
+    cd = 1.0 - 0.5 * d2 + d2 * d2 / 24.0
+    sd = d * (1.0 - d2 / 6.0 + d2 * d2 / 120.0)
+    return c0 * cd - s0 * sd, s0 * cd + c0 * sd
+
+
+@njit(cache=True, fastmath=True, error_model="numpy")
+def _rhs(t, x, c, cos_j, sin_j, t_in, t_out, dx, ball_q, ct, st, cphe, sphe):
+    """:func:`rhs` with cos/sin of the cage angle (ct, st) and of the unbalance phase (cphe, sphe) given."""
     nb = cos_j.shape[0]
     yi, zi, vyi, vzi = x[YI], x[ZI], x[VYI], x[VZI]
     yo, zo, vyo, vzo = x[YO], x[ZO], x[VYO], x[VZO]
@@ -119,7 +138,6 @@ def rhs(t, x, c, cos_j, sin_j, t_in, t_out, dx, ball_q):
     a_out = _wrap(thc - phi_so) if defect == 2.0 else 0.0
     step = TWO_PI / nb
     geometric = c[C_CONTACT] == 1.0
-    ct, st = math.cos(thc), math.sin(thc)
     fyi = 0.0
     fzi = 0.0
     fyo = 0.0
@@ -187,9 +205,8 @@ def rhs(t, x, c, cos_j, sin_j, t_in, t_out, dx, ball_q):
     else:
         e_f = c[C_EU0]
     fe = c[C_MI] * e_f * wi * wi
-    phe = wi * t + c[C_PHE0]
-    fyi += fe * math.cos(phe)
-    fzi += fe * math.sin(phe)
+    fyi += fe * cphe
+    fzi += fe * sphe
     # Impact pulses (eqs 15, 19): inward on the inner ring, outward on the outer ring.
     if defect == 1.0:
         amp = c[C_FIMP_IN] * _pulse(t, t_in, c[C_TAU], c[C_SHAPE])
@@ -297,16 +314,25 @@ def integrate(x, t0, n_steps, dt, steps_per_record, c, cos_j, sin_j, events, rec
     for s in range(n_steps):
         t = t0 + s * dt
         t_in, t_out = events[0], events[1]
-        qp, fz, fy = rhs(t, x, c, cos_j, sin_j, t_in, t_out, k1, q)
+        # Trigonometry once per step; the stages rotate from it (see _rotate).
+        ct, st = math.cos(x[THC]), math.sin(x[THC])
+        phe = wi * t + c[C_PHE0]
+        cph, sph = math.cos(phe), math.sin(phe)
+        cph2, sph2 = _rotate(cph, sph, 0.5 * wi * dt)
+        cph4, sph4 = _rotate(cph, sph, wi * dt)
+        qp, fz, fy = _rhs(t, x, c, cos_j, sin_j, t_in, t_out, k1, q, ct, st, cph, sph)
         for i in range(n):
             xs[i] = x[i] + 0.5 * dt * k1[i]
-        qp2, fz2, fy2 = rhs(t + 0.5 * dt, xs, c, cos_j, sin_j, t_in, t_out, k2, q)
+        c2, s2 = _rotate(ct, st, 0.5 * dt * k1[THC])
+        qp2, fz2, fy2 = _rhs(t + 0.5 * dt, xs, c, cos_j, sin_j, t_in, t_out, k2, q, c2, s2, cph2, sph2)
         for i in range(n):
             xs[i] = x[i] + 0.5 * dt * k2[i]
-        qp3, fz3, fy3 = rhs(t + 0.5 * dt, xs, c, cos_j, sin_j, t_in, t_out, k3, q)
+        c3, s3 = _rotate(ct, st, 0.5 * dt * k2[THC])
+        qp3, fz3, fy3 = _rhs(t + 0.5 * dt, xs, c, cos_j, sin_j, t_in, t_out, k3, q, c3, s3, cph2, sph2)
         for i in range(n):
             xs[i] = x[i] + dt * k3[i]
-        qp4, fz4, fy4 = rhs(t + dt, xs, c, cos_j, sin_j, t_in, t_out, k4, q)
+        c4, s4 = _rotate(ct, st, dt * k3[THC])
+        qp4, fz4, fy4 = _rhs(t + dt, xs, c, cos_j, sin_j, t_in, t_out, k4, q, c4, s4, cph4, sph4)
         thc0 = x[THC]
         tho0 = x[THO]
         for i in range(n):

@@ -386,8 +386,11 @@ class RunParams:
                                  f"spacing 360/{self.bearing.n_balls} = {spacing_deg:g}")
         dt_max = ring_step_limit_s(self)
         if n.time_step_s > dt_max:
+            hint = ("" if n.friction_regularization == "adaptive" else
+                    "; numerics.friction_regularization = \"adaptive\" lifts the pedestal-friction part of it")
             raise ParameterError(f"numerics.time_step_s = {n.time_step_s:g} is not allowed: must be <= "
-                                 f"{dt_max:.3g} s, the RK4 stability limit of MODEL.md section 8 for this case")
+                                 f"{dt_max:.3g} s, the RK4 stability limit of MODEL.md section 8 for this case"
+                                 + hint)
 
     def to_dict(self) -> dict[str, dict[str, Any]]:
         """Nested plain dict, one entry per section (unset optional values omitted)."""

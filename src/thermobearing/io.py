@@ -340,8 +340,12 @@ def _read_mat(path: Path, channel) -> dict:
 
 # ---------------------------------------------------------------------------------------------- WAV
 def _read_wav(path: Path, channel) -> dict:
+    import warnings
+
     import scipy.io.wavfile
-    fs, data = scipy.io.wavfile.read(path)
+    with warnings.catch_warnings():  # odd chunks: scipy warns on stderr and goes on; keep the CLI output one line
+        warnings.simplefilter("ignore", scipy.io.wavfile.WavFileWarning)
+        fs, data = scipy.io.wavfile.read(path)
     kind = data.dtype.kind
     unit = "FS" if kind == "f" else "counts"
     if data.dtype == np.uint8:

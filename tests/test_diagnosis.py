@@ -8,7 +8,8 @@ import pytest
 
 from thermobearing.catalogue import get_bearing
 from thermobearing.cli import main
-from thermobearing.diagnosis import (DEFAULTS, amplitude_spectrum, cepstral_prewhitening, diagnose,
+from thermobearing.diagnosis import (DEFAULTS, amplitude_spectrum, ball_pattern_contrast,
+                                     cepstral_prewhitening, diagnose,
                                      discrete_random_separation, search_tolerance,
                                      squared_envelope_spectrum)
 from thermobearing.errors import InputError
@@ -46,6 +47,33 @@ def freqs():
     return bearing_frequencies(B6205, RPM / 60)
 
 
+def ball_train(*, snr=0.3, slip_sd=0.03, ratio=0.99, depth=0.9, duration_s=2.0, seed=0, fs=FS,
+               resonance_Hz=3500.0, damping=600.0):
+    """A ball defect: strikes on both races at 2 x BSF (alternately 1 and 0.6: inner and outer race),
+    random slip (each interval drawn with relative spread ``slip_sd``, so the phase wanders: a
+    smeared line), load-zone modulation at the cage rate FTF (the ball orbits with the cage),
+    +-20 % impact scatter, a resonance, noise and shaft tones."""
+    fq = freqs()
+    rng = np.random.default_rng(seed)
+    n = int(duration_s * fs)
+    t = np.arange(n) / fs
+    period = 1.0 / (2 * fq.bsf_Hz * ratio)
+    times, tt = [], period * rng.uniform()
+    while tt < duration_s - 0.05:
+        times.append(tt)
+        tt += period * (1 + slip_sd * rng.standard_normal())
+    times = np.array(times)
+    strike = np.where(np.arange(times.size) % 2 == 0, 1.0, 0.6)
+    load = np.clip(1 - depth + depth * np.cos(2 * np.pi * fq.ftf_Hz * ratio * times + rng.uniform(0, 2 * np.pi)),
+                   0, None)
+    imp = np.zeros(n)
+    np.add.at(imp, (times * fs).astype(int), strike * load * (1 + 0.2 * rng.standard_normal(times.size)))
+    tau = np.arange(int(0.02 * fs)) / fs
+    x = np.convolve(imp, np.exp(-damping * tau) * np.sin(2 * np.pi * resonance_Hz * tau))[:n]
+    x = x / x.std() + rng.standard_normal(n) / snr
+    return x + 2.0 * np.sin(2 * np.pi * RPM / 60 * t) + 0.7 * np.sin(2 * np.pi * 2 * RPM / 60 * t + 1)
+
+
 def test_outer_impulse_train_is_outer():
     d = diagnose(impulse_train(freqs().bpfo_Hz * 0.99), FS, bearing=B6205, rpm=RPM)
     assert d.verdict == "outer", d.reason
@@ -60,6 +88,48 @@ def test_inner_with_shaft_modulation_is_inner():
     d = diagnose(x, FS, bearing=B6205, rpm=RPM)
     assert d.verdict == "inner", d.reason
     assert d.evidence()["inner"]["n_sidebands"] >= 2
+
+
+def test_slipping_cage_modulated_ball_train_is_ball():
+    """A heavily slipping ball defect (3 % interval spread) that the peak comb misses is found by the
+    slip-integrated ball-pattern detector (diagnosis.ball_pattern_evidence), with its cage lines."""
+    import dataclasses
+    comb_only = dataclasses.replace(DEFAULTS, ball_pattern=False)
+    for seed in (0, 1):
+        x = ball_train(seed=seed)
+        d = diagnose(x, FS, bearing=B6205, rpm=RPM)
+        assert d.verdict == "ball", d.reason
+        ev = d.evidence()["ball"]
+        assert ev["detector"] == "ball pattern" and ev["n_significant"] >= 2 and ev["n_sidebands"] >= 1
+        assert abs(d.slip - 0.01) < 0.01  # the 1 % slip put in is measured back
+        assert diagnose(x, FS, bearing=B6205, rpm=RPM, settings=comb_only).verdict != "ball"
+    # a mildly slipping one at higher SNR is ball with or without the pattern detector
+    assert diagnose(ball_train(snr=0.5, slip_sd=0.01), FS, bearing=B6205, rpm=RPM).verdict == "ball"
+
+
+def test_ball_pattern_stays_below_threshold_on_noise_and_race_faults():
+    """Calibration of Settings.ball_min_score: white and coloured noise and the synthetic inner and
+    outer trains keep the decoy-corrected ball-pattern score under half of it in the CPW and the
+    kurtogram SES, and none is called ``ball``."""
+    from scipy import signal as sg
+    rng = np.random.default_rng(7)
+    b, a = sg.butter(2, [500 / 6000, 3000 / 6000], "band")
+    w = rng.standard_normal(int(4 * FS))
+    fq = freqs()
+    cases = [rng.standard_normal(int(2 * FS)), sg.lfilter(b, a, w) + 0.1 * w,
+             np.cumsum(rng.standard_normal(int(2 * FS))) * 0.05 + rng.standard_normal(int(2 * FS)),
+             impulse_train(fq.bpfo_Hz * 0.99, seed=3), impulse_train(fq.bpfo_Hz, seed=2),
+             impulse_train(fq.bpfi_Hz, am_Hz=RPM / 60, am_depth=0.9, seed=1), impulse_train(fq.bpfi_Hz, seed=5)]
+    for x in cases:
+        d = diagnose(x, FS, bearing=B6205, rpm=RPM)
+        assert d.verdict != "ball", d.reason
+        for m in ("cpw", "kurtogram"):
+            r = d.methods[m]
+            _, c = ball_pattern_contrast(r.f_Hz, r.ses, r.floor, bsf_Hz=fq.bsf_Hz, ftf_Hz=fq.ftf_Hz,
+                                         shaft_Hz=RPM / 60, tolerance=d.tolerance,
+                                         bpfi_Hz=(fq.bpfi_Hz, fq.bpfi_Hz * r.evidence["inner"].ratio),
+                                         bpfo_Hz=(fq.bpfo_Hz, fq.bpfo_Hz * r.evidence["outer"].ratio))
+            assert c < 0.5 * DEFAULTS.ball_min_score, (m, c)
 
 
 def test_white_noise_is_healthy():

@@ -25,10 +25,6 @@ KNOWN_WRONG = {
                "DRS remove, i.e. discrete components; CPW and DRS+CPW SES (kurtogram band 3-4 kHz, "
                "spectral kurtosis 1.3: no impulsive band) hold at most one BPFO line over 10 dB in "
                "any 0.5 or 1 kHz band from 0 to 5.5 kHz",
-    "222.mat": "'not diagnosable': raw SES has an inner-like comb (0.9988 x BPFI, shaft sidebands) that "
-               "CPW and DRS remove; the CPW and kurtogram (2-4 kHz) SES show a ball pattern too weak for "
-               "the one threshold: 2xBSF at 139.9 Hz (0.991 x) 14 dB, 4xBSF 9.5-10 dB, BSF 10-12 dB, "
-               "2 and 3 x FTF 11-13 dB (ball contrast 4.1 < min_score 10)",
 }
 
 

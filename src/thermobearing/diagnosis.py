@@ -28,6 +28,11 @@ Three general rules, each in :class:`Settings` (DIAGNOSIS.md section 2):
   remove discrete components) showing the family, is a beat of discrete components and gives
   ``not diagnosable`` (``corroborate_raw``).
 
+The ball family has a second detector (``ball_pattern``, :func:`ball_pattern_evidence`): ball lines
+are smeared by random slip and modulated at the cage rate, so in the CPW and kurtogram SES their
+energy is integrated over a slip-wide window at every BSF harmonic, FTF harmonic and +-FTF sideband,
+with lines explained by the shaft, BPFI or BPFO left out.
+
 One set of defaults, :data:`DEFAULTS`, is used for every record; nothing depends on file names.
 """
 from __future__ import annotations
@@ -108,6 +113,37 @@ class Settings:
         processing, so that the wrap-around from the last sample to the first is not an impulse.
     resolution_factor : float
         The SES resolution fs/N must be at most the smallest sideband spacing divided by this.
+    ball_pattern : bool
+        Score the ball family, in the CPW and DRS + kurtogram SES, with the slip-integrated
+        ball-pattern detector (:func:`ball_pattern_evidence`) as well as with the peak comb of
+        :func:`family_evidence`; the stronger decoy-corrected score is kept. A ball defect strikes
+        both races once per ball revolution (lines at the harmonics of BSF, the even ones strongest)
+        and orbits with the cage through the load zone (lines at FTF and its harmonics, sidebands at
+        +-FTF); its lines are smeared by random slip far more than a race fault's (Randall & Antoni
+        2011, section 2.2), so single-bin peaks miss them while the energy in a slip-wide window does not.
+    ball_harmonics : int
+        BSF harmonics searched by the ball-pattern detector (k x BSF, k = 1..ball_harmonics).
+    ball_smear : float
+        Relative half-width of the energy window around each expected ball line (k x BSF, m x FTF):
+        the random-slip smearing of the line, at least ``min_bins`` bins.
+    ball_cage_orders : int
+        Harmonics of FTF searched (cage-rate modulation of the load zone).
+    ball_line_dB : float
+        A window counts when its mean SES power stands this far over the mean power of the floor,
+        10 log10(mean S^2 / mean floor^2). A window of pure noise reads about 1.6 dB (exponential
+        power over a Rayleigh median), its 1 % tail about 7 dB for a 5-bin window.
+    ball_explain : float
+        A ball line within this relative distance (or its window) of a shaft harmonic, of a BPFI
+        harmonic or its +-shaft sidebands, or of a BPFO harmonic is explained by them and not used
+        (on the 6205, 3 x BSF ~ 7 x shaft, 5 x BSF ~ 2 x BPFI + shaft, 6 x BSF ~ 14 x shaft).
+    ball_min_cage : int
+        Cage lines (m x FTF or +-FTF sidebands of 2k x BSF) over ``ball_line_dB`` the pattern needs,
+        besides ``min_harmonics`` BSF lines: the cage modulation is what tells a ball from a comb.
+    ball_min_score : float
+        Smallest decoy-corrected ball-pattern score (sum of ``ball_line_dB`` excesses) for a ball
+        verdict. Calibrated on synthetic signals only (tests/test_diagnosis.py): white and coloured
+        noise and the synthetic inner and outer trains stay below it, a slipping, cage-modulated
+        ball train at SNR 0.2-1 lies above it.
     """
 
     n_harmonics: int = 5
@@ -129,6 +165,14 @@ class Settings:
     resolution_factor: float = 4.0
     corroborate_raw: bool = True
     edge_taper: float = 0.01
+    ball_pattern: bool = True
+    ball_harmonics: int = 6
+    ball_smear: float = 0.005
+    ball_cage_orders: int = 3
+    ball_line_dB: float = 3.0
+    ball_explain: float = 0.01
+    ball_min_cage: int = 1
+    ball_min_score: float = 10.0
 
 
 DEFAULTS = Settings()
@@ -163,6 +207,7 @@ class FamilyEvidence:
     n_sidebands: int            # significant sidebands
     score: float
     ratio: float                # measured / kinematic frequency (1 if nothing found)
+    detector: str = "comb"      # "comb" (family_evidence) or "ball pattern" (ball_pattern_evidence)
 
     def to_dict(self):
         d = dataclasses.asdict(self)
@@ -303,6 +348,106 @@ def family_contrast(f, S, floor, *, fundamental_Hz, decoys=DECOY_RATIOS, **kw):
     return ev, float(ev.score - np.median(dec))
 
 
+def ball_pattern_evidence(f, S, floor, *, bsf_Hz, ftf_Hz, shaft_Hz, bpfi_Hz, bpfo_Hz, tolerance,
+                          settings: Settings = DEFAULTS, method="", n_ratios=41) -> FamilyEvidence:
+    """Slip-integrated ball-defect pattern in an SES (Randall & Antoni 2011, section 2.2).
+
+    Physics. A spall on a ball strikes the inner and the outer race once each per ball revolution
+    (relative to the cage): the squared envelope repeats at BSF, with its even harmonics (2 x BSF,
+    the two strikes) usually strongest and the odd ones present because the two strikes differ.
+    The ball orbits with the cage, so it passes through the load zone once per cage revolution:
+    the impacts are amplitude-modulated at FTF, giving lines at m x FTF and sidebands at +-FTF
+    around 2k x BSF. The ball also skids and spins about a wandering axis, so its lines are smeared
+    by random slip much more than race-fault lines: a single-bin peak over a running median (the
+    comb of :func:`family_evidence`) misses them.
+
+    Detector. One common ratio r (actual / kinematic, the slip) is searched on a grid over
+    +-``tolerance``, as for the other families. For each r the mean SES power in a window of
+    relative half-width ``ball_smear`` around every expected line (k x BSF x r, k = 1..``ball_harmonics``;
+    m x FTF x r, m = 1..``ball_cage_orders``; 2k x BSF x r +- FTF x r) is compared with the mean
+    power of the floor in that window, 10 log10(mean S^2 / mean floor^2); every line over
+    ``ball_line_dB`` adds its excess to the score. Lines explained by the shaft, BPFI (with its
+    shaft sidebands) or BPFO (``ball_explain``), at their kinematic values and at the ratio their
+    comb measured in this SES (``bpfi_Hz``, ``bpfo_Hz`` may be sequences), are skipped, so that an inner- or outer-race comb
+    does not read as a ball pattern. The r with the largest score is kept.
+
+    Returns
+    -------
+    FamilyEvidence
+        ``fault="ball"``, ``detector="ball pattern"``, ``fundamental_Hz`` = BSF; ``n_significant``
+        counts BSF-harmonic windows over ``ball_line_dB``, ``n_sidebands`` cage lines (m x FTF and
+        +-FTF sidebands); lines use kinds ``harmonic``, ``cage``, ``lower/upper sideband``, with the
+        window's power ratio (dB) as ``prominence_dB`` and the window centre as ``found_Hz``.
+    """
+    s = settings
+    df = f[1] - f[0]
+    n = S.size
+    P = np.concatenate([[0.0], np.cumsum(S.astype(float) ** 2)])
+    Q = np.concatenate([[0.0], np.cumsum(floor.astype(float) ** 2)])
+    K, M = s.ball_harmonics, s.ball_cage_orders
+    kinds, orders, base, half = [], [], [], []
+    for k in range(1, K + 1):
+        kinds.append("harmonic"); orders.append(k); base.append((k * bsf_Hz, 0.0))
+        half.append(max(s.ball_smear * k * bsf_Hz, s.min_bins * df))
+    for m in range(1, M + 1):
+        kinds.append("cage"); orders.append(m); base.append((0.0, m * ftf_Hz))
+        half.append(max(s.ball_smear * m * ftf_Hz, s.min_bins * df))
+    for k in range(2, K + 1, 2):
+        for sign, name in ((-1, "lower sideband"), (1, "upper sideband")):
+            kinds.append(name); orders.append(k); base.append((k * bsf_Hz, sign * ftf_Hz))
+            half.append(max(s.ball_smear * k * bsf_Hz, s.min_bins * df))
+    kinds = np.array(kinds)
+    base = np.array(base).sum(axis=1)
+    half = np.array(half)
+    r = np.linspace(1 - tolerance, 1 + tolerance, n_ratios)[:, None]
+    c = r * base[None, :]                                   # (ratios, lines)
+    fmax = f[-1]
+    expl = [j * shaft_Hz for j in range(1, int(fmax / shaft_Hz) + 2)] if shaft_Hz > 0 else []
+    for fi in np.atleast_1d(bpfi_Hz):
+        expl += [j * fi + sb for j in range(1, int(fmax / fi) + 2) for sb in (-shaft_Hz, 0.0, shaft_Hz)]
+    for fo in np.atleast_1d(bpfo_Hz):
+        expl += [j * fo for j in range(1, int(fmax / fo) + 2)]
+    expl = np.array(expl)
+    dist = np.min(np.abs(c[..., None] - expl[None, None, :]), axis=-1) if expl.size else np.full(c.shape, np.inf)
+    lo = np.clip(np.floor((c - half) / df).astype(int), 1, n - 1)
+    hi = np.clip(np.ceil((c + half) / df).astype(int), 1, n - 1)
+    valid = ((c + half) / df < n - 1) & (dist > np.maximum(s.ball_explain * c, half))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        e = 10 * np.log10((P[hi + 1] - P[lo]) / np.maximum(Q[hi + 1] - Q[lo], np.finfo(float).tiny))
+    e = np.where(valid & np.isfinite(e), e, -np.inf)
+    over = np.where(e > s.ball_line_dB, e - s.ball_line_dB, 0.0)
+    total = over.sum(axis=1)
+    i = int(np.argmax(total))
+    lines, n_sig, n_cage = [], 0, 0
+    for j in range(base.size):
+        if not valid[i, j]:
+            continue
+        sig = bool(e[i, j] > s.ball_line_dB)
+        lines.append(Line(str(kinds[j]), int(orders[j]), float(c[i, j]), float(c[i, j]), float(e[i, j]), sig))
+        if sig and kinds[j] == "harmonic":
+            n_sig += 1
+        elif sig:
+            n_cage += 1
+    return FamilyEvidence(fault="ball", method=method, fundamental_Hz=float(bsf_Hz), tolerance=float(tolerance),
+                          lines=tuple(lines), n_significant=n_sig, n_sidebands=n_cage, score=float(total[i]),
+                          ratio=float(r[i, 0]), detector="ball pattern")
+
+
+def ball_pattern_contrast(f, S, floor, *, bsf_Hz, ftf_Hz, decoys=DECOY_RATIOS, **kw):
+    """:func:`ball_pattern_evidence` and its score less the median at decoy BSF and FTF (both scaled)."""
+    ev = ball_pattern_evidence(f, S, floor, bsf_Hz=bsf_Hz, ftf_Hz=ftf_Hz, **kw)
+    dec = [ball_pattern_evidence(f, S, floor, bsf_Hz=bsf_Hz * d, ftf_Hz=ftf_Hz * d, **kw).score for d in decoys]
+    return ev, float(ev.score - np.median(dec))
+
+
+def _qualifies(ev: FamilyEvidence, contrast: float, s: Settings) -> bool:
+    """Enough evidence for a fault verdict: harmonics and score (and cage lines for the ball pattern)."""
+    if ev.detector == "ball pattern":
+        return (ev.n_significant >= s.min_harmonics and ev.n_sidebands >= s.ball_min_cage
+                and contrast >= s.ball_min_score)
+    return ev.n_significant >= s.min_harmonics and contrast >= s.min_score
+
+
 @dataclass(frozen=True)
 class MethodResult:
     """One of Smith & Randall's three methods: its SES and the evidence of each family."""
@@ -408,10 +553,10 @@ class Diagnosis:
 
 
 def _method_verdict(ev, contrast, s: Settings):
-    qualified = {k: c for k, c in contrast.items()
-                 if ev[k].n_significant >= s.min_harmonics and c >= s.min_score}
+    qualified = {k: c for k, c in contrast.items() if _qualifies(ev[k], c, s)}
     if not qualified:
-        single = any(ev[k].n_significant >= 1 and c >= s.min_score for k, c in contrast.items())
+        single = any(ev[k].n_significant >= 1 and c >= s.min_score for k, c in contrast.items()
+                     if ev[k].detector == "comb")
         return ("not diagnosable" if single else "healthy"), 0.0
     best = max(qualified, key=qualified.get)
     second = max([max(c, 0.0) for k, c in contrast.items() if k != best] or [0.0])
@@ -519,6 +664,19 @@ def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None
             ev[fault], con[fault] = family_contrast(f, S, floor, fault=fault, fundamental_Hz=f0,
                                                     sideband_Hz=sb, shaft_Hz=fr, tolerance=tol,
                                                     settings=s, method=name)
+        if s.ball_pattern and name != "raw":
+            # Ball lines are slip-smeared and weak: integrate their energy (ball_pattern_evidence).
+            # Not in the raw SES, whose discrete lines (shaft harmonics, their beats) fill the
+            # slip-wide windows; there the peak comb alone is used, and needs corroboration anyway.
+            bev, bcon = ball_pattern_contrast(f, S, floor, bsf_Hz=fq.bsf_Hz, ftf_Hz=abs(fq.ftf_Hz),
+                                              shaft_Hz=fr,
+                                              bpfi_Hz=(fq.bpfi_Hz, fq.bpfi_Hz * ev["inner"].ratio),
+                                              bpfo_Hz=(fq.bpfo_Hz, fq.bpfo_Hz * ev["outer"].ratio),
+                                              tolerance=tol, settings=s, method=name)
+            # Kept only where it qualifies and beats the comb, so a sub-threshold pattern never
+            # raises the ball score against another family (ambiguity_ratio).
+            if _qualifies(bev, bcon, s) and (bcon > con["ball"] or not _qualifies(ev["ball"], con["ball"], s)):
+                ev["ball"], con["ball"] = bev, bcon
         v, margin = _method_verdict(ev, con, s)
         methods[name] = MethodResult(name, tuple(float(b) for b in band), f, S, floor, ev, con, v, margin)
     # The raw SES still holds the discrete components (shaft-locked, electrical): a comb there that
@@ -528,8 +686,7 @@ def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None
     uncorroborated = None
     raw = methods["raw"]
     if s.corroborate_raw and raw.verdict in FAULTS and not any(
-            methods[m].contrast[raw.verdict] >= s.min_score
-            and methods[m].evidence[raw.verdict].n_significant >= s.min_harmonics
+            _qualifies(methods[m].evidence[raw.verdict], methods[m].contrast[raw.verdict], s)
             for m in ("cpw", "kurtogram")):
         uncorroborated = raw.verdict
         methods["raw"] = dataclasses.replace(raw, verdict="not diagnosable", margin=0.0)
@@ -553,8 +710,12 @@ def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None
             spin = 60.0 * (fr - ratio * (fr - fo))
             found = ", ".join(f"{ln.order}x at {ln.found_Hz:.1f} Hz ({ln.prominence_dB:.0f} dB)"
                               for ln in e.lines if ln.significant and ln.kind == "harmonic")
-            reason = (f"{verdict}: {e.n_significant} harmonics ({found}) and {e.n_sidebands} sidebands "
-                      f"in the {win.method} SES")
+            if e.detector == "ball pattern":
+                reason = (f"{verdict}: {e.n_significant} slip-smeared BSF harmonics ({found}) and "
+                          f"{e.n_sidebands} cage-rate lines in the {win.method} SES (ball-pattern detector)")
+            else:
+                reason = (f"{verdict}: {e.n_significant} harmonics ({found}) and {e.n_sidebands} sidebands "
+                          f"in the {win.method} SES")
     elif uncorroborated is not None:
         verdict, method = "not diagnosable", None
         e = raw.evidence[uncorroborated]

@@ -66,13 +66,17 @@ def loads_toml(text: str, source: str = "<string>") -> RunParams:
     return from_dict(data, base=preset(name))
 
 
-def load_toml(path) -> RunParams:
-    """Read a run configuration file written by :func:`to_toml` (or any subset of it)."""
+def read_text(path, what: str = "config file") -> str:
+    """The UTF-8 text of a user's file, or a one-line :class:`InputError` naming ``what`` it is."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        return path.read_text(encoding="utf-8")
     except FileNotFoundError:
-        raise InputError(f"config file {str(path)!r} does not exist") from None
+        raise InputError(f"{what} {str(path)!r} does not exist") from None
     except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(f"config file {str(path)!r} cannot be read ({exc.__class__.__name__})") from None
-    return loads_toml(text, source=str(path))
+        raise InputError(f"{what} {str(path)!r} cannot be read ({exc.__class__.__name__})") from None
+
+
+def load_toml(path) -> RunParams:
+    """Read a run configuration file written by :func:`to_toml` (or any subset of it)."""
+    return loads_toml(read_text(path, "config file"), source=str(path))

@@ -32,6 +32,8 @@ def atomic_path(path, overwrite: bool = False):
     path = check_writable(path, overwrite)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part" + path.suffix, dir=path.parent or ".")
     os.close(fd)
+    # mkstemp makes the file private (0600); give the result the permissions of a plain new file.
+    os.chmod(tmp, 0o666 & ~_UMASK)
     try:
         try:
             yield Path(tmp)

@@ -12,6 +12,10 @@ from pathlib import Path
 
 from .errors import InputError, ThermobearingError
 
+# The process umask, read once (os.umask can only be read by setting it).
+_UMASK = os.umask(0)
+os.umask(_UMASK)
+
 
 def check_writable(path, overwrite: bool = False) -> Path:
     """Refuse to clobber ``path`` unless ``overwrite``; check that its folder exists."""

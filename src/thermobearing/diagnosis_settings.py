@@ -1,0 +1,130 @@
+"""Thresholds of the automatic diagnosis: one documented set, :data:`DEFAULTS`, for every record.
+
+See :mod:`thermobearing.diagnosis` for the procedure they control (DIAGNOSIS.md sections 2-3).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+CLASSES = ("healthy", "inner", "outer", "ball")
+FAULTS = ("outer", "inner", "ball")
+METHODS = ("raw", "cpw", "kurtogram")
+
+
+@dataclass(frozen=True)
+class Settings:
+    """The one set of documented thresholds used for every record (DIAGNOSIS.md section 3).
+
+    Attributes
+    ----------
+    n_harmonics : int
+        Harmonics searched per family (DIAGNOSIS.md: at least 3).
+    min_harmonics : int
+        Significant harmonics a family needs for a verdict; one alone gives ``not diagnosable``.
+    threshold_dB : float
+        A peak is significant when the SES stands this far over the running-median floor,
+        20 log10(S_peak / floor) (the SES holds amplitudes of the squared envelope).
+    slip : float
+        Random slip allowed between the kinematic and the actual defect frequency (+-2 %).
+    speed_uncertainty : float
+        Relative uncertainty of the stated shaft speed.
+    temperature_uncertainty_K : float
+        Half-width of the temperature range over which the outer-ring spin spread is taken, K.
+    local_tolerance : float
+        Relative half-width of the window for a harmonic once the ratio is carried (smearing of the
+        line by speed fluctuation), at least ``min_bins`` bins.
+    min_bins : int
+        Smallest search half-window, in SES bins.
+    floor_width_Hz_per_shaft : float
+        Running-median window, as a fraction of the shaft frequency (at least 31 bins).
+    shaft_exclusion : float
+        A peak within this relative distance (and ``min_bins``) of a shaft harmonic is explained by
+        the shaft and does not count for a fault family.
+    sideband_weight : float
+        Weight of a significant sideband relative to a harmonic in the family score.
+    ambiguity_ratio : float
+        ``not diagnosable`` when the second family's score reaches this fraction of the best one.
+    min_score : float
+        Smallest decoy-corrected family score (dB-sum units) for a fault verdict.
+    kurtogram_max_fraction : float
+        Kurtogram bands reaching above this fraction of fs/2 are not chosen (anti-alias roll-off,
+        where pre-whitening lifts the noise).
+    kurtogram_min_factor : float
+        Kurtogram bands reaching below this times the highest SES frequency searched (``fmax``, about
+        (n_harmonics + 1.5) x the highest fault fundamental) are not chosen: below it lie the
+        shaft-rate harmonics and the fault lines themselves, whose squared envelope is a beat of
+        discrete components, not a demodulated resonance (DIAGNOSIS.md section 2 step 3).
+    min_band_factor : float
+        Kurtogram bands narrower than this times the highest fault fundamental are not chosen.
+    corroborate_raw : bool
+        A fault found in the raw SES alone (method 1, discrete components still in) counts only if
+        the same family qualifies (``min_harmonics``, ``min_score``) in the CPW or the DRS +
+        kurtogram SES, where the discrete components are removed; otherwise ``not diagnosable``.
+    edge_taper : float
+        Fraction of the record, at each end, tapered to zero (Tukey) before the circular (FFT)
+        processing, so that the wrap-around from the last sample to the first is not an impulse.
+    resolution_factor : float
+        The SES resolution fs/N must be at most the smallest sideband spacing divided by this.
+    ball_pattern : bool
+        Score the ball family, in the CPW and DRS + kurtogram SES, with the slip-integrated
+        ball-pattern detector (:func:`ball_pattern_evidence`) as well as with the peak comb of
+        :func:`family_evidence`; the stronger decoy-corrected score is kept. A ball defect strikes
+        both races once per ball revolution (lines at the harmonics of BSF, the even ones strongest)
+        and orbits with the cage through the load zone (lines at FTF and its harmonics, sidebands at
+        +-FTF); its lines are smeared by random slip far more than a race fault's (Randall & Antoni
+        2011, section 2.2), so single-bin peaks miss them while the energy in a slip-wide window does not.
+    ball_harmonics : int
+        BSF harmonics searched by the ball-pattern detector (k x BSF, k = 1..ball_harmonics).
+    ball_smear : float
+        Relative half-width of the energy window around each expected ball line (k x BSF, m x FTF):
+        the random-slip smearing of the line, at least ``min_bins`` bins.
+    ball_cage_orders : int
+        Harmonics of FTF searched (cage-rate modulation of the load zone).
+    ball_line_dB : float
+        A window counts when its mean SES power stands this far over the mean power of the floor,
+        10 log10(mean S^2 / mean floor^2). A window of pure noise reads about 1.6 dB (exponential
+        power over a Rayleigh median), its 1 % tail about 7 dB for a 5-bin window.
+    ball_explain : float
+        A ball line within this relative distance (or its window) of a shaft harmonic, of a BPFI
+        harmonic or its +-shaft sidebands, or of a BPFO harmonic is explained by them and not used
+        (on the 6205, 3 x BSF ~ 7 x shaft, 5 x BSF ~ 2 x BPFI + shaft, 6 x BSF ~ 14 x shaft).
+    ball_min_cage : int
+        Cage lines (m x FTF or +-FTF sidebands of 2k x BSF) over ``ball_line_dB`` the pattern needs,
+        besides ``min_harmonics`` BSF lines: the cage modulation is what tells a ball from a comb.
+    ball_min_score : float
+        Smallest decoy-corrected ball-pattern score (sum of ``ball_line_dB`` excesses) for a ball
+        verdict. Calibrated on synthetic signals only (tests/test_diagnosis.py): white and coloured
+        noise and the synthetic inner and outer trains stay below it, a slipping, cage-modulated
+        ball train at SNR 0.2-1 lies above it.
+    """
+
+    n_harmonics: int = 5
+    min_harmonics: int = 2
+    threshold_dB: float = 10.0
+    slip: float = 0.02
+    speed_uncertainty: float = 0.01
+    temperature_uncertainty_K: float = 20.0
+    local_tolerance: float = 0.005
+    min_bins: int = 2
+    floor_width_Hz_per_shaft: float = 0.5
+    shaft_exclusion: float = 0.001
+    sideband_weight: float = 0.5
+    ambiguity_ratio: float = 0.6
+    min_score: float = 10.0
+    kurtogram_max_fraction: float = 0.9
+    kurtogram_min_factor: float = 1.0
+    min_band_factor: float = 3.0
+    resolution_factor: float = 4.0
+    corroborate_raw: bool = True
+    edge_taper: float = 0.01
+    ball_pattern: bool = True
+    ball_harmonics: int = 6
+    ball_smear: float = 0.005
+    ball_cage_orders: int = 3
+    ball_line_dB: float = 3.0
+    ball_explain: float = 0.01
+    ball_min_cage: int = 1
+    ball_min_score: float = 10.0
+
+
+DEFAULTS = Settings()

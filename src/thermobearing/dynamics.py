@@ -88,7 +88,7 @@ def omega_outer(x, c):
     return 0.0
 
 
-@njit(cache=True, fastmath=True, error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def rhs(t, x, c, cos_j, sin_j, t_in, t_out, dx, ball_q):
     """dx/dt of MODEL.md eqs 4-8, 16-17, 20-25; also returns (Q_p, F_pz, F_py) on the pedestal.
 
@@ -111,7 +111,7 @@ def _rotate(c0, s0, d):
     return c0 * cd - s0 * sd, s0 * cd + c0 * sd
 
 
-@njit(cache=True, fastmath=True, error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def _rhs(t, x, c, cos_j, sin_j, t_in, t_out, dx, ball_q, ct, st, cphe, sphe):
     """:func:`rhs` with cos/sin of the cage angle (ct, st) and of the unbalance phase (cphe, sphe) given."""
     nb = cos_j.shape[0]

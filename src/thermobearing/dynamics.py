@@ -111,7 +111,7 @@ def _rotate(c0, s0, d):
     return c0 * cd - s0 * sd, s0 * cd + c0 * sd
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _rhs(t, x, c, cos_j, sin_j, t_in, t_out, dx, ball_q, ct, st, cphe, sphe):
     """:func:`rhs` with cos/sin of the cage angle (ct, st) and of the unbalance phase (cphe, sphe) given."""
     nb = cos_j.shape[0]

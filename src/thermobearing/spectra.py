@@ -8,6 +8,8 @@ from __future__ import annotations
 import numpy as np
 from scipy import signal, stats
 
+from .errors import InputError  # a ValueError too, and one line for the command line
+
 #: The paper's analysis: 2001 samples at 2500 Hz, rectangular window (MODEL.md section 8).
 PAPER_FS_HZ = 2500.0
 PAPER_N_FFT = 2001
@@ -31,7 +33,7 @@ def amplitude_spectrum(x, fs, n=None, axis=-1):
     if n is None:
         n = x.shape[-1]
     if n > x.shape[-1] or n < 2:
-        raise ValueError(f"n = {n} is not allowed: must be between 2 and the {x.shape[-1]} samples available")
+        raise InputError(f"n = {n} is not allowed: must be between 2 and the {x.shape[-1]} samples available")
     seg = x[..., -n:]
     seg = seg - seg.mean(axis=-1, keepdims=True)
     amp = 2.0 * np.abs(np.fft.rfft(seg, axis=-1)) / n
@@ -42,7 +44,9 @@ def peak_in_band(freqs, amps, lo_Hz, hi_Hz):
     """Frequency and amplitude of the largest bin in [lo_Hz, hi_Hz]."""
     sel = np.flatnonzero((freqs >= lo_Hz) & (freqs <= hi_Hz))
     if sel.size == 0:
-        raise ValueError(f"band [{lo_Hz:g}, {hi_Hz:g}] Hz holds no spectral bin")
+        df = freqs[1] - freqs[0] if freqs.size > 1 else float("nan")
+        raise InputError(f"band [{lo_Hz:g}, {hi_Hz:g}] Hz holds no spectral bin: the record is too short "
+                         f"for this resolution (bin {df:.3g} Hz); simulate longer")
     k = sel[np.argmax(amps[sel])]
     return float(freqs[k]), float(amps[k])
 
@@ -64,10 +68,10 @@ def envelope_spectrum(x, fs, band_Hz=ENVELOPE_BAND_HZ, fs_out=PAPER_FS_HZ, n=PAP
     """
     lo, hi = band_Hz
     if not 0 < lo < hi < fs / 2:
-        raise ValueError(f"band_Hz = {band_Hz} is not allowed: need 0 < low < high < fs/2 = {fs / 2:g}")
+        raise InputError(f"band_Hz = {band_Hz} is not allowed: need 0 < low < high < fs/2 = {fs / 2:g}")
     factor = fs / fs_out
     if abs(factor - round(factor)) > 1e-9:
-        raise ValueError(f"fs_out = {fs_out:g} is not allowed: must divide fs = {fs:g}")
+        raise InputError(f"fs_out = {fs_out:g} is not allowed: must divide fs = {fs:g}")
     sos = signal.butter(4, [lo, hi], btype="bandpass", fs=fs, output="sos")
     env = np.abs(signal.hilbert(signal.sosfiltfilt(sos, np.asarray(x, dtype=float))))
     env = signal.resample_poly(env, 1, int(round(factor)), window=("kaiser", 8.0), padtype="line")
@@ -85,7 +89,7 @@ def envelope_defect_frequency(x, fs, expected_Hz, band_Hz=ENVELOPE_BAND_HZ, fs_o
     """
     f, a = envelope_spectrum(x, fs, band_Hz, fs_out, n)
     if harmonics < 1:
-        raise ValueError(f"harmonics = {harmonics} is not allowed: at least 1")
+        raise InputError(f"harmonics = {harmonics} is not allowed: at least 1")
     df = f[1] - f[0]
     b0 = int(round(expected_Hz / df))
     cand = np.arange(max(b0 - search_bins, 1), min(b0 + search_bins, (a.size - 1) // harmonics) + 1)

@@ -30,3 +30,15 @@ def test_reproduce_smoke_schema_and_rise(tmp_path):
     acc = acceptance(t)
     assert acc["prescribed.inner.rise_percent"][1] > 2.0
     assert (out / "defect_frequency_vs_T.png").stat().st_size > 10_000
+
+
+def test_reproduce_never_replaces_an_earlier_reproduction_without_overwrite(tmp_path, capsys):
+    out = tmp_path / "rep"
+    out.mkdir()
+    (out / "tables.json").write_text("{\"mine\": true}")
+    rc = main(["reproduce", "--out", str(out), "--spin-mode", "prescribed", "--temperatures-K", "100",
+               "--duration-s", "0.45", "--no-amplitude-study", "--quiet"])
+    assert rc == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: ") and "--overwrite" in err and err.count("\n") == 1
+    assert (out / "tables.json").read_text() == "{\"mine\": true}"

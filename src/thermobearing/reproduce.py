@@ -12,6 +12,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from .errors import InputError
+from .outputs import atomic_path
 from .paper import BIN_HZ, PAPER, TEMPERATURES_K, acceptance  # noqa: F401  (re-exported)
 from .params import RunParams, preset
 
@@ -100,7 +101,7 @@ class Reproduction:
 
 def reproduce(out_dir="reproduction", spin_modes=SPIN_MODES, workers=None, progress=None,
               temperatures=TEMPERATURES_K, duration_s=None, amplitude_study=True, figures=True,
-              base: RunParams | None = None) -> Reproduction:
+              base: RunParams | None = None, overwrite: bool = False) -> Reproduction:
     """Run the paper's case set and write ``tables.json``, ``report.md`` and figures into ``out_dir``.
 
     Parameters
@@ -114,6 +115,8 @@ def reproduce(out_dir="reproduction", spin_modes=SPIN_MODES, workers=None, progr
         A smaller case set for quick checks (default: MODEL.md's 100-600 K, 1 s runs).
     amplitude_study : bool
         Also run :data:`AMPLITUDE_STUDY` (prescribed spin, 100 and 600 K) for the report.
+    overwrite : bool
+        Replace the tables, report and figures of an earlier reproduction in ``out_dir``.
     """
     import time
 
@@ -124,6 +127,11 @@ def reproduce(out_dir="reproduction", spin_modes=SPIN_MODES, workers=None, progr
         if m not in SPIN_MODES:
             raise InputError(f"spin mode {m!r} is not allowed: prescribed, dynamic or both")
     out = Path(out_dir)
+    if out.exists() and not out.is_dir():
+        raise InputError(f"--out {str(out)!r} is a file: give a folder")
+    if (out / "tables.json").exists() and not overwrite:
+        raise InputError(f"{str(out)!r} already holds a reproduction: choose another --out or pass --overwrite "
+                         "(finished runs in its store are reused)")
     out.mkdir(parents=True, exist_ok=True)
     base = base or preset("paper2021")
     tag = "-".join(spin_modes) + ("" if duration_s is None else f"-{duration_s:g}s") + \
@@ -137,7 +145,8 @@ def reproduce(out_dir="reproduction", spin_modes=SPIN_MODES, workers=None, progr
                          workers=workers, progress=progress, keep_datasets=False)
         study = sres.features
     files = [out / "tables.json"]
-    (out / "tables.json").write_text(json.dumps(tables, indent=1))
+    with atomic_path(out / "tables.json", overwrite=True) as tmp:
+        tmp.write_text(json.dumps(tables, indent=1))
     if figures:
         from .reproduce_figures import write_figures
 

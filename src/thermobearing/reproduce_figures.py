@@ -8,6 +8,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from .kinematics import spin_law_rpm  # noqa: E402
+from .outputs import atomic_path  # noqa: E402
 from .params import with_overrides  # noqa: E402
 from .spectra import amplitude_spectrum, response_variable  # noqa: E402
 from .thermal import fit_clearance_for  # noqa: E402
@@ -16,7 +17,9 @@ FIG_DPI = 100
 
 
 def _save(fig, path):
-    fig.savefig(path, dpi=FIG_DPI)
+    # The caller has checked the folder for an earlier reproduction; replace atomically.
+    with atomic_path(path, overwrite=True) as tmp:
+        fig.savefig(tmp, dpi=FIG_DPI, format="png")
     plt.close(fig)
     return path
 

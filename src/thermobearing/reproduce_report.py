@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import math
 
+from .outputs import atomic_path
 from .paper import PAPER, TEMPERATURES_K, acceptance
 
 
@@ -136,5 +137,6 @@ def write_report(tables, study, variants, out, wall_s, figures):
            "## Figures", ""]
     md += [f"![{f}]({f})" for f in figures]
     path = out / "report.md"
-    path.write_text("\n".join(md) + "\n", encoding="utf-8")
+    with atomic_path(path, overwrite=True) as tmp:
+        tmp.write_text("\n".join(md) + "\n", encoding="utf-8")
     return path

@@ -12,6 +12,8 @@ def register(sub):
     ap.add_argument("--duration-s", type=float, default=None, help="shorter runs for a quick look (default 1.0)")
     ap.add_argument("--temperatures-K", type=float, nargs="+", default=None, help="subset of temperatures")
     ap.add_argument("--no-amplitude-study", action="store_true", help="skip the amplitude parameter study")
+    ap.add_argument("--overwrite", action="store_true",
+                    help="replace the tables, report and figures of an earlier reproduction in --out")
     ap.add_argument("--quiet", action="store_true", help="no progress bar")
     ap.set_defaults(func=run)
 
@@ -28,7 +30,8 @@ def run(args) -> int:
         if t not in TEMPERATURES_K:
             raise InputError(f"--temperatures-K {t:g} is not allowed: the paper's cases are 100, 200, ..., 600")
     r = reproduce(args.out, spin_modes=modes, workers=args.workers, progress=False if args.quiet else None,
-                  temperatures=temps, duration_s=args.duration_s, amplitude_study=not args.no_amplitude_study)
+                  temperatures=temps, duration_s=args.duration_s, amplitude_study=not args.no_amplitude_study,
+                  overwrite=args.overwrite)
     acc = acceptance(r.tables)
     if not args.quiet:
         for run in r.tables["runs"]:

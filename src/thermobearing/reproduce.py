@@ -25,6 +25,7 @@ AMPLITUDE_STUDY = {
     "unbalance_mode=clearance": {"unbalance_mode": "clearance"},
     "internal_clearance=20um": {"internal_clearance_m": 20e-6},
     "contact_damping=1e-6 s": {"contact_damping_s": 1e-6},
+    "unbalance_offset=50um": {"unbalance_offset_m": 50e-6},
 }
 
 

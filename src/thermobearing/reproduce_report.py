@@ -30,27 +30,36 @@ def _table(run, defect, bin_hz):
 
 
 def _study(study, variants):
+    """Table of the amplitude study and the variant closest to the paper's scale (geometric mean
+    of ours/paper over 1x and the defect line at 100 and 600 K, both defects)."""
     if study is None or not len(study):
         return "Not run (`--no-amplitude-study`)."
-    lines = ["| variant | defect | 1× 100 K | 1× 600 K | defect 100 K | defect 600 K | paper 1× 100 / 600 K |",
-             "|---|---|---|---|---|---|---|"]
-    cols = [c for c in study.columns if c in ("impact_mass", "unbalance_mode", "internal_clearance_m",
-                                              "contact_damping_s")]
+    lines = ["| variant | defect | 1× 100 K | 1× 600 K | defect 100 K | defect 600 K | paper 1× 100 / 600 K | "
+             "paper defect 100 / 600 K |", "|---|---|---|---|---|---|---|---|"]
+    cols = sorted({k for over in variants.values() for k in over} & set(study.columns))
+    factors = {}
     for name, over in variants.items():
+        logs = []
         for defect in ("inner", "outer"):
             sel = study[study["defect"] == defect]
             for c in cols:
-                if c in over:
-                    sel = sel[sel[c] == over[c]]
-                else:
-                    sel = sel[sel[c].isna()] if sel[c].dtype == object or sel[c].isna().any() else sel
+                sel = sel[sel[c] == over[c]] if c in over else sel[sel[c].isna()]
             row = {float(r["temperature_K"]): r for _, r in sel.iterrows()}
             if 100.0 not in row or 600.0 not in row:
                 continue
-            pa = PAPER[defect]["amp_1x_mm_s"]
-            lines.append(f"| {name} | {defect} | {_fmt(row[100.0]['amp_1x_mm_s'], 3)} | {_fmt(row[600.0]['amp_1x_mm_s'], 3)} | "
-                         f"{_fmt(row[100.0]['amp_defect_mm_s'], 3)} | {_fmt(row[600.0]['amp_defect_mm_s'], 3)} | "
-                         f"{pa[0]:.2f} / {pa[-1]:.2f} |")
+            p1, pd = PAPER[defect]["amp_1x_mm_s"], PAPER[defect]["amp_defect_mm_s"]
+            ours = [row[100.0]["amp_1x_mm_s"], row[600.0]["amp_1x_mm_s"], row[100.0]["amp_defect_mm_s"],
+                    row[600.0]["amp_defect_mm_s"]]
+            logs += [math.log10(o / q) for o, q in zip(ours, [p1[0], p1[-1], pd[0], pd[-1]]) if o and o > 0]
+            lines.append(f"| {name} | {defect} | " + " | ".join(_fmt(o, 3) for o in ours) +
+                         f" | {p1[0]:.2f} / {p1[-1]:.2f} | {pd[0]:.2f} / {pd[-1]:.2f} |")
+        if logs:
+            factors[name] = 10 ** (sum(logs) / len(logs))
+    if factors:
+        best = min(factors, key=lambda k: abs(math.log10(factors[k])))
+        lines += ["", "Geometric-mean ratio ours / paper over these eight numbers: " +
+                  ", ".join(f"{k}: {v:.2g}" for k, v in factors.items()) +
+                  f". Closest to the paper's scale: **{best}** ({factors[best]:.2g} × the paper)."]
     return "\n".join(lines)
 
 

@@ -144,7 +144,7 @@ def test_failing_points_are_recorded_and_the_rest_complete(tmp_path, monkeypatch
               {"temperature_K": 500, "defect": "inner"},            # diverges
               {"temperature_K": 300, "time_step_s": 1e-5},         # violates the stability limit
               {"temperature_K": -3},                               # invalid value
-              {"temperature_K": 600, "defect": "outer", "keep_record": True}]
+              {"temperature_K": 600, "defect": "outer", "keep_record": True, "duration_s": 0.1}]
     store = tmp_path / "s"
     res = sw.run_sweep(points, base_params(), store, workers=0, progress=False)
     assert (res.done, res.failed, res.skipped) == (2, 3, 0)
@@ -161,7 +161,7 @@ def test_failing_points_are_recorded_and_the_rest_complete(tmp_path, monkeypatch
     assert np.isfinite(df["envelope_defect_frequency_Hz"][4])
     csv = (store / "features.csv").read_text()
     assert csv.count("\n") == 6 and "DivergenceError" in csv
-    ds = res.dataset({"temperature_K": 600, "defect": "outer", "keep_record": True})
+    ds = res.dataset({"temperature_K": 600, "defect": "outer", "keep_record": True, "duration_s": 0.1})
     assert "vz_outer_record" in ds and ds.attrs["param.defect.location"] == "outer"
     assert res.dataset(0).attrs["param.operating.temperature_K"] == 300
     assert res.dataset({"temperature_K": 600.0}).attrs["param.defect.location"] == "outer"  # a subset

@@ -27,6 +27,8 @@ def check_writable(path, overwrite: bool = False) -> Path:
     parent = path.parent if str(path.parent) else Path(".")
     if not parent.is_dir():
         raise InputError(f"output folder {str(parent)!r} does not exist")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise InputError(f"output folder {str(parent)!r} is not writable")
     return path
 
 
@@ -34,7 +36,10 @@ def check_writable(path, overwrite: bool = False) -> Path:
 def atomic_path(path, overwrite: bool = False):
     """Yield a temporary path beside ``path``; rename it to ``path`` if the block succeeds."""
     path = check_writable(path, overwrite)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part" + path.suffix, dir=path.parent or ".")
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part" + path.suffix, dir=path.parent or ".")
+    except OSError as exc:  # a folder that refuses new files (/proc, a read-only mount)
+        raise ThermobearingError(f"cannot write {str(path)!r}: {' '.join(str(exc.strerror or exc).split())}") from None
     os.close(fd)
     # mkstemp makes the file private (0600); give the result the permissions of a plain new file.
     os.chmod(tmp, 0o666 & ~_UMASK)

@@ -133,7 +133,10 @@ def reproduce(out_dir="reproduction", spin_modes=SPIN_MODES, workers=None, progr
     if (out / "tables.json").exists() and not overwrite:
         raise InputError(f"{str(out)!r} already holds a reproduction: choose another --out or pass --overwrite "
                          "(finished runs in its store are reused)")
-    out.mkdir(parents=True, exist_ok=True)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(f"--out {str(out)!r} cannot be created: {' '.join(str(exc.strerror or exc).split())}") from None
     base = base or preset("paper2021")
     tag = "-".join(spin_modes) + ("" if duration_s is None else f"-{duration_s:g}s") + \
         ("" if tuple(temperatures) == TEMPERATURES_K else "-" + "_".join(f"{t:g}" for t in temperatures))

@@ -107,14 +107,16 @@ def features(ds, n=None) -> dict:
     """Per-run summary: defect frequency, line amplitudes (mm/s), spin, RMS and kurtosis.
 
     The raw spectrum is that of MODEL.md section 8 on the last ``n`` output samples (default
-    ``numerics.n_fft``) of the paper's response variable. The defect line is read in the band
+    ``numerics.n_fft``, fewer if fewer lie after ``numerics.settle_time_s``) of the paper's
+    response variable; ``n_analysed`` says how many. The defect line is read in the band
     :data:`DEFECT_BAND_REL` around the fixed-ring value; where the 50 kHz record is kept
     (``numerics.keep_record``) the envelope estimator is reported too, searched around the
     kinematic value of the run's mean omega_o: ``envelope_defect_frequency_Hz`` sums
-    :data:`ENVELOPE_HARMONICS` harmonics, ``envelope_single_peak_Hz`` is section 8's single peak. Amplitudes at 1x-4x are read at the bin nearest
-    k f_r; ``freq_kx_Hz`` is where the largest bin within +-1 bin of it lies (a line check).
+    :data:`ENVELOPE_HARMONICS` harmonics, ``envelope_single_peak_Hz`` is section 8's single peak.
+    Amplitudes at 1x-4x are read at the bin nearest k f_r; ``freq_kx_Hz`` is where the largest bin within +-1 bin of it lies (a line check).
     ``dominant_frequency_Hz`` is the largest line of the whole spectrum and ``peak_velocity_mm_s``
-    the largest speed in the window: together they reveal a whirl of the rings in the clearance. RMS and kurtosis (raw, normal = 3) are of the pedestal acceleration.
+    the largest speed in the window: together they reveal a whirl of the rings in the clearance.
+    RMS and kurtosis (raw, normal = 3) are of the pedestal acceleration.
     """
     a = ds.attrs
     defect = a.get("param.defect.location", "none")
@@ -122,10 +124,17 @@ def features(ds, n=None) -> dict:
     n = int(a.get("param.numerics.n_fft", PAPER_N_FFT)) if n is None else n
     var = response_variable(defect)
     x = ds[var].values * 1e3  # mm/s
-    n = min(n, x.size)
+    # Only samples after the settling time are analysed (MODEL.md sections 8-9).
+    settle = float(a.get("param.numerics.settle_time_s", 0.0))
+    n_after = int(np.count_nonzero(ds["time"].values > settle))
+    if n_after < 16:
+        raise InputError(f"only {n_after} output samples lie after the {settle:g} s settling time: "
+                         "simulate longer (numerics.duration_s)")
+    n = min(n, n_after)
     f, amp = amplitude_spectrum(x, fs, n=n)
     fr = float(a["shaft_Hz"])
-    out = {"response": var, "bin_Hz": float(f[1] - f[0]), "mean_omega_o_rpm": float(a["mean_omega_o_rpm"])}
+    out = {"response": var, "n_analysed": n, "bin_Hz": float(f[1] - f[0]),
+           "mean_omega_o_rpm": float(a["mean_omega_o_rpm"])}
     for k in (1, 2, 3, 4):
         out[f"freq_{k}x_Hz"] = peak_near(f, amp, k * fr, bins=1)[0]
         out[f"amp_{k}x_mm_s"] = peak_near(f, amp, k * fr, bins=0)[1]

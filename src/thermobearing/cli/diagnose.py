@@ -46,6 +46,12 @@ def run(args) -> int:
                       rpm=args.rpm)
     if sig.rpm is None:
         raise InputError(f"{args.file}: the file gives no shaft speed: pass --rpm")
+    if args.outer_rpm is not None:
+        import math
+
+        if not (math.isfinite(args.outer_rpm) and abs(args.outer_rpm) < 1e5) or args.outer_rpm == sig.rpm:
+            raise InputError(f"--outer-rpm {args.outer_rpm!r} is not allowed: a finite speed below 1e5 rpm in "
+                             f"magnitude, different from the shaft speed {sig.rpm:g} rpm")
     d = diagnose(sig.samples, sig.fs_Hz, bearing=bearing, rpm=sig.rpm, temperature_K=args.temperature_K,
                  outer_rpm=args.outer_rpm, resolution_Hz=args.resolution_Hz)
     if args.plot:

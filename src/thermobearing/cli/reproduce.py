@@ -29,6 +29,17 @@ def run(args) -> int:
     for t in temps:
         if t not in TEMPERATURES_K:
             raise InputError(f"--temperatures-K {t:g} is not allowed: the paper's cases are 100, 200, ..., 600")
+    if len(set(temps)) != len(temps):
+        raise InputError(f"--temperatures-K {' '.join(f'{t:g}' for t in temps)} is not allowed: each at most once")
+    if args.duration_s is not None:
+        import math
+
+        from ..params import preset
+
+        settle = preset().numerics.settle_time_s
+        if not math.isfinite(args.duration_s) or args.duration_s <= settle + 0.2:
+            raise InputError(f"--duration-s {args.duration_s:g} is not allowed: must exceed the {settle:g} s settling "
+                             f"time by at least 0.2 s (the paper's analysis uses 1.0)")
     r = reproduce(args.out, spin_modes=modes, workers=args.workers, progress=False if args.quiet else None,
                   temperatures=temps, duration_s=args.duration_s, amplitude_study=not args.no_amplitude_study,
                   overwrite=args.overwrite)

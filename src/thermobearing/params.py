@@ -109,12 +109,12 @@ class Bearing(_Validated):
     section = "bearing"
     name: str = _f("paper2021", "designation, for reports only")
     n_balls: int = _f(8, "number of balls N", 3, 100)
-    ball_diameter_m: float = _f(0.3125 * INCH, "ball diameter d_b", 0.0, 1.0, lo_open=True)
-    pitch_diameter_m: float = _f(1.318 * INCH, "pitch diameter d_m", 0.0, 5.0, lo_open=True)
+    ball_diameter_m: float = _f(0.3125 * INCH, "ball diameter d_b", 1e-4, 1.0)
+    pitch_diameter_m: float = _f(1.318 * INCH, "pitch diameter d_m", 1e-3, 5.0)
     contact_angle_deg: float = _f(0.0, "nominal contact angle (kinematics only)", 0.0, 60.0)
-    outer_diameter_m: float = _f(47e-3, "outer-ring outside diameter d_0", 0.0, 5.0, lo_open=True)
-    outer_ring_bore_m: float = _f(40.6e-3, "outer-ring shoulder bore D_2, for m_o and J_o", 0.0, 5.0, lo_open=True)
-    width_m: float = _f(15e-3, "ring width B", 0.0, 1.0, lo_open=True)
+    outer_diameter_m: float = _f(47e-3, "outer-ring outside diameter d_0", 1e-3, 5.0)
+    outer_ring_bore_m: float = _f(40.6e-3, "outer-ring shoulder bore D_2, for m_o and J_o", 1e-3, 5.0)
+    width_m: float = _f(15e-3, "ring width B", 1e-4, 1.0)
     groove_conformity_inner: float = _f(0.52, "inner groove radius / d_b (f_i)", 0.5, 1.0, lo_open=True)
     groove_conformity_outer: float = _f(0.52, "outer groove radius / d_b (f_o)", 0.5, 1.0, lo_open=True)
     internal_clearance_m: float = _f(10e-6, "diametral internal clearance P_d", 0.0, 1e-3)
@@ -155,9 +155,9 @@ class Material(_Validated):
 
     section = "material"
     name: str = _f("Si3N4", "material name, for reports only")
-    youngs_modulus_Pa: float = _f(3.3e11, "Young's modulus E", 0.0, 2e12, lo_open=True)
+    youngs_modulus_Pa: float = _f(3.3e11, "Young's modulus E", 1e6, 2e12)
     poisson_ratio: float = _f(0.26, "Poisson's ratio", 0.0, 0.5, hi_open=True)
-    density_kg_m3: float = _f(3100.0, "density", 0.0, 3e4, lo_open=True)
+    density_kg_m3: float = _f(3100.0, "density", 1.0, 3e4)
     expansion_per_K: float = _f(2.8e-6, "linear thermal expansion coefficient", -1e-4, 1e-4)
 
 
@@ -174,9 +174,9 @@ class PedestalMaterial(Material):
 
     section = "pedestal_material"
     name: str = _f("steel", "material name, for reports only")
-    youngs_modulus_Pa: float = _f(2.16e11, "Young's modulus E", 0.0, 2e12, lo_open=True)
+    youngs_modulus_Pa: float = _f(2.16e11, "Young's modulus E", 1e6, 2e12)
     poisson_ratio: float = _f(0.3, "Poisson's ratio", 0.0, 0.5, hi_open=True)
-    density_kg_m3: float = _f(7850.0, "density", 0.0, 3e4, lo_open=True)
+    density_kg_m3: float = _f(7850.0, "density", 1.0, 3e4)
     expansion_per_K: float = _f(1.25e-5, "linear thermal expansion coefficient", -1e-4, 1e-4)
 
 
@@ -185,14 +185,14 @@ class Pedestal(_Validated):
     """Pedestal ring and its contact with the outer ring (MODEL.md sections 1, 2, eqs 23-25)."""
 
     section = "pedestal"
-    outer_diameter_m: float = _f(0.120, "pedestal outside diameter D_1", 0.0, 10.0, lo_open=True)
-    width_m: float = _f(0.010, "pedestal width L (cancels in eq 2)", 0.0, 1.0, lo_open=True)
+    outer_diameter_m: float = _f(0.120, "pedestal outside diameter D_1", 1e-3, 10.0)
+    width_m: float = _f(0.010, "pedestal width L (cancels in eq 2)", 1e-4, 1.0)
     fit_clearance_m: float = _f(3e-6, "diametral fit clearance delta_0 at reference_temperature_K", 0.0, 1e-3)
-    reference_temperature_K: float = _f(100.0, "temperature T_0 at which delta_0 holds", 0.0, 3000.0, lo_open=True)
-    contact_stiffness_N_m: float = _f(2.5e8, "Hooke contact stiffness k_p (eq 24)", 0.0, 1e12, lo_open=True)
+    reference_temperature_K: float = _f(100.0, "temperature T_0 at which delta_0 holds", 1.0, 3000.0)
+    contact_stiffness_N_m: float = _f(2.5e8, "Hooke contact stiffness k_p (eq 24)", 1e3, 1e12)
     contact_damping_N_s_m: float = _f(0.0, "contact damping c_p (eq 24)", 0.0, 1e7)
     friction_coefficient: float = _f(0.2, "Coulomb friction f_p (eq 25)", 0.0, 2.0)
-    friction_velocity_m_s: float = _f(5e-3, "regularisation velocity v_eps_p of the friction sign", 0.0, 10.0, lo_open=True)
+    friction_velocity_m_s: float = _f(5e-3, "regularisation velocity v_eps_p of the friction sign", 1e-6, 10.0)
 
 
 @dataclass(frozen=True)
@@ -202,9 +202,9 @@ class Operating(_Validated):
     section = "operating"
     temperature_K: float = _f(300.0, "operating temperature T", 0.0, 3000.0, lo_open=True)
     speed_rpm: float = _f(2400.0, "inner-ring (shaft) speed, anticlockwise", 0.0, 1e5)
-    load_N: float = _f(100.0, "radial load W (rotor weight, along -Z)", 0.0, 1e6, lo_open=True)
-    rotor_mass_kg: float | None = _f(None, "inner ring + lumped rotor m_i; unset: W/g", 0.0, 1e5,
-                                     lo_open=True, optional=True)
+    load_N: float = _f(100.0, "radial load W (rotor weight, along -Z)", 1e-3, 1e6)
+    rotor_mass_kg: float | None = _f(None, "inner ring + lumped rotor m_i; unset: W/g", 1e-4, 1e5,
+                                     optional=True)
 
 
 @dataclass(frozen=True)
@@ -218,7 +218,7 @@ class Defect(_Validated):
     outer_position_deg: float = _f(270.0, "outer defect azimuth phi_so0 on the outer ring", -360.0, 360.0)
     impact_mass: str = _f("ball", "mass in eqs 15/19: ball mass or the paper's ring mass", choices=("ball", "paper"))
     impulse_shape: str = _f("rect", "time shape of the impact pulse", choices=("rect", "halfsine"))
-    impact_duration_s: float = _f(4e-4, "impact pulse duration tau_imp", 0.0, 0.1, lo_open=True)
+    impact_duration_s: float = _f(4e-4, "impact pulse duration tau_imp", 1e-7, 0.1)
     contact: str = _f("lose", "ball contact inside the defect window", choices=("lose", "geometric"))
     impact_moment: bool = _f(True, "include the moment of the inclined impact force (eq 22)")
 
@@ -236,8 +236,7 @@ class Model(_Validated):
                                    choices=("sliding", "rolling"))
     traction_coefficient: float = _f(0.002, "ball-raceway rolling-drag coefficient mu_t", 0.0, 1.0)
     friction_limit: float = _f(0.1, "ball-raceway Coulomb limit mu (|mu_t| <= mu)", 0.0, 1.0)
-    traction_velocity_m_s: float = _f(1e-3, "regularisation velocity v_eps_b of the traction sign", 0.0, 10.0,
-                                      lo_open=True)
+    traction_velocity_m_s: float = _f(1e-3, "regularisation velocity v_eps_b of the traction sign", 1e-6, 10.0)
     contact_damping_s: float = _f(1e-5, "stiffness-proportional Hertz contact damping beta", 0.0, 1e-2)
     unbalance_mode: str = _f("ei", "unbalance eccentricity law F_e (section 5)", choices=("ei", "clearance", "constant"))
     unbalance_offset_m: float = _f(0.0, "constant eccentricity e_u0", 0.0, 1e-2)
@@ -250,11 +249,16 @@ class Model(_Validated):
     outer_contact_direction: str = _f("phi", "direction of Q_j on the outer ring: phi_j of eqs 11-12, or psi_j "
                                       "(equal and opposite to the inner-ring force, exactly conservative)",
                                       choices=("phi", "psi"))
-    outer_ring_mass_kg: float | None = _f(None, "outer-ring mass m_o; unset: from geometry and density", 0.0, 100.0,
-                                          lo_open=True, optional=True)
-    outer_ring_inertia_kg_m2: float | None = _f(None, "outer-ring polar inertia J_o; unset: from m_o", 0.0, 10.0,
-                                                lo_open=True, optional=True)
-    gravity_m_s2: float = _f(GRAVITY_M_S2, "gravitational acceleration g", 0.0, 100.0)
+    outer_ring_mass_kg: float | None = _f(None, "outer-ring mass m_o; unset: from geometry and density", 1e-5, 100.0,
+                                          optional=True)
+    outer_ring_inertia_kg_m2: float | None = _f(None, "outer-ring polar inertia J_o; unset: from m_o", 1e-12, 10.0,
+                                                optional=True)
+    gravity_m_s2: float = _f(GRAVITY_M_S2, "gravitational acceleration g (0, or 1e-3 and more)", 0.0, 100.0)
+
+    def _check(self):
+        if 0.0 < self.gravity_m_s2 < 1e-3:
+            raise ParameterError(f"model.gravity_m_s2 = {self.gravity_m_s2!r} is not allowed: 0 (no gravity) or "
+                                 ">= 0.001")
 
 
 @dataclass(frozen=True)
@@ -262,11 +266,11 @@ class Numerics(_Validated):
     """Integrator and output (MODEL.md section 8)."""
 
     section = "numerics"
-    time_step_s: float = _f(1e-6, "fixed RK4 step dt", 0.0, 1e-3, lo_open=True)
+    time_step_s: float = _f(1e-6, "fixed RK4 step dt", 1e-9, 1e-3)
     duration_s: float = _f(1.0, "simulated time, settling included", 0.0, 1e4, lo_open=True)
     settle_time_s: float = _f(0.2, "initial transient, excluded from the spectra", 0.0, 1e4)
-    record_rate_Hz: float = _f(50000.0, "internal record rate (divides 1/dt)", 0.0, 1e8, lo_open=True)
-    output_rate_Hz: float = _f(2500.0, "output sample rate (divides record_rate_Hz)", 0.0, 1e8, lo_open=True)
+    record_rate_Hz: float = _f(50000.0, "internal record rate (divides 1/dt)", 1.0, 1e8)
+    output_rate_Hz: float = _f(2500.0, "output sample rate (divides record_rate_Hz)", 1.0, 1e8)
     output: str = _f("decimate", "anti-alias decimation or plain sub-sampling", choices=("decimate", "sample"))
     n_fft: int = _f(2001, "samples in the analysed spectrum", 16, 10**8)
     store_ball_forces: bool = _f(False, "store per-ball contact forces in the result")
@@ -280,10 +284,10 @@ class Sensor(_Validated):
     """Pedestal accelerometer model: a mass-spring-damper driven by the pedestal contact force."""
 
     section = "sensor"
-    resonance_Hz: float = _f(3000.0, "pedestal (sensor) resonance frequency", 0.0, 1e6, lo_open=True)
-    damping_ratio: float = _f(0.05, "pedestal modal damping ratio", 0.0, 10.0, lo_open=True)
-    mass_kg: float | None = _f(None, "pedestal mass; unset: from pedestal dimensions and density", 0.0, 1e5,
-                               lo_open=True, optional=True)
+    resonance_Hz: float = _f(3000.0, "pedestal (sensor) resonance frequency", 1.0, 1e6)
+    damping_ratio: float = _f(0.05, "pedestal modal damping ratio", 1e-4, 10.0)
+    mass_kg: float | None = _f(None, "pedestal mass; unset: from pedestal dimensions and density", 1e-4, 1e5,
+                               optional=True)
     snr_dB: float | None = _f(None, "additive white noise SNR of the acceleration; unset: no noise",
                               -60.0, 200.0, optional=True)
     noise_seed: int = _f(0, "noise generator seed", 0, 2**63 - 1)
@@ -380,6 +384,9 @@ class RunParams:
         if n_rows < round(ratio):
             raise ParameterError(f"numerics.duration_s = {n.duration_s:g} is not allowed: shorter than one output "
                                  f"sample (1/output_rate_Hz = {1 / n.output_rate_Hz:g} s)")
+        if self.sensor.resonance_Hz >= n.record_rate_Hz / 2:
+            raise ParameterError(f"sensor.resonance_Hz = {self.sensor.resonance_Hz:g} is not allowed: must be below "
+                                 f"half the record rate, {n.record_rate_Hz / 2:g} Hz")
         spacing_deg = 360.0 / self.bearing.n_balls
         if self.defect.size_deg >= spacing_deg:
             raise ParameterError(f"defect.size_deg = {self.defect.size_deg:g} is not allowed: must be < the ball "

@@ -17,7 +17,7 @@ from scipy import signal
 from . import __version__, dynamics as dyn
 from .config import to_toml
 from .contact import hertz_constants_for, static_deflection
-from .errors import DivergenceError
+from .errors import DivergenceError, InputError
 from .kinematics import RPM, cage_speed, prescribed_spin_rad_s, race_frequencies
 from .params import GRAVITY_M_S2, ParameterError, RunParams, outer_ring_mass_inertia
 from .thermal import bearing_scale_for, fit_clearance_for
@@ -255,6 +255,27 @@ def _var(data, dims, units, long_name):
 
 
 def simulate(p: RunParams, progress: bool | None = None) -> xr.Dataset:
+    """Simulate one run of the model of MODEL.md and return a labelled dataset.
+
+    See :func:`simulate_unchecked` for the contents. Extreme but valid parameters that break the
+    arithmetic (a singular filter, an overflow) become a one-line
+    :class:`~thermobearing.errors.InputError`, and a result holding NaN or inf a
+    :class:`~thermobearing.errors.DivergenceError`: never a traceback, never NaN in an output.
+    """
+    try:
+        ds = simulate_unchecked(p, progress)
+    except (ArithmeticError, np.linalg.LinAlgError) as exc:
+        msg = " ".join(str(exc).split())
+        raise InputError(f"these parameters make the computation fail ({type(exc).__name__}: {msg}); "
+                         "check extreme values") from None
+    for name, var in ds.data_vars.items():
+        if not np.all(np.isfinite(var.values)):
+            raise DivergenceError(f"the result holds NaN or inf in {name}: the parameters are outside what the "
+                                  "model can integrate; check extreme values")
+    return ds
+
+
+def simulate_unchecked(p: RunParams, progress: bool | None = None) -> xr.Dataset:
     """Simulate one run of the model of MODEL.md and return a labelled dataset.
 
     Parameters

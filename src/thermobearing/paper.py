@@ -8,6 +8,10 @@ from .spectra import PAPER_FS_HZ, PAPER_N_FFT
 TEMPERATURES_K = (100.0, 200.0, 300.0, 400.0, 500.0, 600.0)
 BIN_HZ = PAPER_FS_HZ / PAPER_N_FFT
 
+#: 100 -> 600 K rise of the defect frequency required of the prescribed mode (MODEL.md section 12,
+#: issue 3): (centre, half width) in percent.
+RISE_BAND_PERCENT = {"inner": (3.8, 0.7), "outer": (3.1, 1.0)}
+
 #: The paper's Tables 3, 4 and 5 (MODEL.md section 12), mm/s and Hz.
 PAPER = {
     "inner": {"temperature_K": list(TEMPERATURES_K),
@@ -41,9 +45,13 @@ def acceptance(tables: dict) -> dict:
             ref = np.array([paper[defect]["defect_frequency_Hz"][TEMPERATURES_K.index(t)] for t in T])
             bins = np.round((f - ref) / tables["bin_Hz"]).astype(int)
             rise = 100 * (f[-1] / f[0] - 1) if len(f) > 1 else float("nan")
+            centre, half = RISE_BAND_PERCENT[defect]
+            # The band is the prescribed closure's target; the dynamic mode is not expected to meet it.
+            full_range = mode == "prescribed" and len(T) > 1 and T[0] == 100.0 and T[-1] == 600.0
+            rise_ok = bool(abs(rise - centre) <= half) if full_range else None
             out[f"{mode}.{defect}.bins_off"] = (bool(np.all(np.abs(bins) <= 1)), bins.tolist())
             out[f"{mode}.{defect}.non_decreasing"] = (bool(np.all(np.diff(f) >= -1e-9)), None)
-            out[f"{mode}.{defect}.rise_percent"] = (None, round(float(rise), 3))
+            out[f"{mode}.{defect}.rise_percent"] = (rise_ok, round(float(rise), 3))
             lines_ok = all(b == 32 * k for k in (1, 2, 3, 4) for b in e["line_bins"][f"{k}x"])
             out[f"{mode}.{defect}.lines_at_32k"] = (lines_ok, e["line_bins"])
             a1, ad = e["amp_1x_mm_s"], e["amp_defect_mm_s"]

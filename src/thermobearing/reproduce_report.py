@@ -63,6 +63,66 @@ def _study(study, variants):
     return "\n".join(lines)
 
 
+#: A whirl is reported where the largest line of the spectrum lies above 150 Hz and the ring speed
+#: exceeds 100 mm/s: tens of times the few mm/s of regular running at 100 K.
+WHIRL_MIN_HZ, WHIRL_MIN_SPEED_MM_S = 150.0, 100.0
+#: Outer-ring spin the paper's tables imply at 600 K (MODEL.md section 10), rpm.
+TABLE_SPIN_600K_RPM = -81.0
+
+
+def _rolling_bound_rpm(temperature_K):
+    """-n_i delta_0'/d_0': a rigid ring rolling without slip in the bore (MODEL.md section 10), rpm."""
+    from .params import preset
+    from .thermal import bearing_scale_for, fit_clearance_for
+
+    p = preset()
+    d0 = p.bearing.outer_diameter_m * bearing_scale_for(p, temperature_K)
+    return -p.operating.speed_rpm * float(fit_clearance_for(p, temperature_K)) / d0
+
+
+def _dynamic_section(dyn):
+    temps = dyn["inner"]["temperature_K"]
+    wo = {d: dyn[d]["omega_o_rpm"] for d in ("inner", "outer")}
+    listing = ", ".join(f"{t:g} K: {_fmt(a)} / {_fmt(b)}" for t, a, b in zip(temps, wo["inner"], wo["outer"]))
+    t_hi = max(temps)
+    most = min(min(wo["inner"]), min(wo["outer"]))
+    bound = _rolling_bound_rpm(t_hi)
+    text = (f"* **Dynamic spin (eq 22).** Mean ω_o from this run (rpm), inner / outer defect: {listing}. "
+            f"The most backward is {most:.2f} rpm; a rigid ring rolling without slip in the bore spins at most "
+            f"{bound:.1f} rpm at {t_hi:g} K (MODEL.md §10), and the tables imply about {TABLE_SPIN_600K_RPM:.0f} rpm "
+            "at 600 K. ")
+    if most > 0.5 * TABLE_SPIN_600K_RPM:
+        text += ("So in this run eqs 22–25 with rigid rings do not give the paper's shift, and the dynamic-mode "
+                 "defect frequencies stay near the fixed-ring values; the prescribed closure (c_s = 6.35, one law "
+                 "for both defects) is what reproduces Tables 3–5.")
+    else:
+        text += "In this run the dynamic mode reaches the spin the tables imply."
+    return [text, ""]
+
+
+def _whirl_section(pres):
+    lines = []
+    for defect in ("inner", "outer"):
+        e = pres[defect]
+        hits = [t for t, fd, v in zip(e["temperature_K"], e["dominant_frequency_Hz"], e["peak_velocity_mm_s"])
+                if fd is not None and v is not None and fd > WHIRL_MIN_HZ and v > WHIRL_MIN_SPEED_MM_S]
+        listing = ", ".join(f"{t:g} K: {_fmt(fd, 1)} Hz, {_fmt(v, 0)} mm/s" for t, fd, v in
+                            zip(e["temperature_K"], e["dominant_frequency_Hz"], e["peak_velocity_mm_s"]))
+        verdict = (f"a whirl (largest line above {WHIRL_MIN_HZ:g} Hz with ring speeds over "
+                   f"{WHIRL_MIN_SPEED_MM_S:g} mm/s) at {', '.join(f'{t:g}' for t in hits)} K" if hits else
+                   "no whirl at any temperature")
+        lines.append(f"* **Prescribed mode, {defect} defect: {verdict}.** Largest spectral line and peak ring "
+                     f"speed per temperature: {listing}.")
+    lines += ["  With MODEL.md's v_t (eq 25) the imposed backward spin slides on the bore; the prescribed closure "
+              "has no torque balance, so this friction is an unlimited energy source that can drive the rotor "
+              "around the bore once the clearance is large. The defect frequencies follow ω_m and are unaffected, "
+              "but amplitudes and the 1×–4× lines are then dominated by the whirl. "
+              "`--set model.prescribed_spin_slip=\"rolling\"` (in `thermobearing simulate` and sweeps) takes the "
+              "spin as rolling, left out of v_t: the whirl goes, the outer ring rattles instead and the defect line "
+              "is harder to read at high temperature. The default is MODEL.md's literal form.", ""]
+    return lines
+
+
 def write_report(tables, study, variants, out, wall_s, figures):
     """Write ``out/report.md``; every number in it comes from ``tables`` (this very run)."""
     bin_hz = tables["bin_Hz"]
@@ -78,16 +138,21 @@ def write_report(tables, study, variants, out, wall_s, figures):
         mode = run["spin_mode"]
         md += [f"## Spin mode `{mode}`", ""]
         for defect, tab in (("inner", 3), ("outer", 4)):
-            rise = acc[f"{mode}.{defect}.rise_percent"][1]
+            t0, t1 = run[defect]["temperature_K"][0], run[defect]["temperature_K"][-1]
+            rise_ok, rise = acc[f"{mode}.{defect}.rise_percent"]
             bins = acc[f"{mode}.{defect}.bins_off"][1]
+            pf = PAPER[defect]["defect_frequency_Hz"]
+            paper_rise = 100 * (pf[TEMPERATURES_K.index(t1)] / pf[TEMPERATURES_K.index(t0)] - 1)
+            band = "" if rise_ok is None else f"; within MODEL.md §12's band: {rise_ok}"
             md += [f"### Table {tab}: {defect}-race defect ({'ż_i' if defect == 'inner' else 'ż_o'})", "",
                    _table(run, defect, bin_hz), "",
-                   f"100 → 600 K rise: **{rise:.2f} %** (paper: {100 * (PAPER[defect]['defect_frequency_Hz'][-1] / PAPER[defect]['defect_frequency_Hz'][0] - 1):.2f} %). "
+                   f"{t0:g} → {t1:g} K rise: **{rise:.2f} %** (paper: {paper_rise:.2f} %{band}). "
                    f"Bins off the paper: {bins} ({sum(b == 0 for b in bins)} of {len(bins)} exact). "
                    f"Non-decreasing in T: {acc[f'{mode}.{defect}.non_decreasing'][0]}. "
                    f"1×–4× peaks at bins 32/64/96/128 at every T: {acc[f'{mode}.{defect}.lines_at_32k'][0]} "
                    f"(peak bins {run[defect]['line_bins']}). "
-                   f"600 K amplitudes at 1× and at the defect above the 100 K ones: {acc[f'{mode}.{defect}.amplitudes_rise'][0]}.", ""]
+                   f"{t1:g} K amplitudes at 1× and at the defect above the {t0:g} K ones: "
+                   f"{acc[f'{mode}.{defect}.amplitudes_rise'][0]}.", ""]
         ex = PAPER["experiment"]
         md += ["### Table 5: simulation vs experiment (Hz)", "",
                "| T (K) | inner paper sim | inner exp | inner ours | outer paper sim | outer exp | outer ours |",
@@ -103,42 +168,21 @@ def write_report(tables, study, variants, out, wall_s, figures):
     dyn = next((r for r in tables["runs"] if r["spin_mode"] == "dynamic"), None)
     md += ["## What does not match, and why", ""]
     if dyn is not None:
-        wo = {d: dyn[d]["omega_o_rpm"] for d in ("inner", "outer")}
-        md += ["* **Dynamic spin (eq 22) stays far below what the tables imply.** Mean ω_o from this run (rpm), "
-               "inner / outer defect: " + ", ".join(
-                   f"{t:g} K: {_fmt(a)} / {_fmt(b)}" for t, a, b in zip(dyn["inner"]["temperature_K"], wo["inner"], wo["outer"]))
-               + ". The tables need about −80 rpm at 600 K; a rigid ring rolling without slip in the enlarged "
-               "bore spins at most −ω_i δ_0′/d_0′ ≈ −12.5 rpm (MODEL.md §10), and sliding at the pedestal cannot add "
-               "to it. So with rigid rings eqs 22–25 cannot give the paper's shift, and the defect frequencies of "
-               "the dynamic mode stay within about one bin of the fixed-ring values. The prescribed closure "
-               "(c_s = 6.35, one law for both defects) is what reproduces Tables 3–5.", ""]
+        md += _dynamic_section(dyn)
     pres = next((r for r in tables["runs"] if r["spin_mode"] == "prescribed"), None)
     if pres is not None:
-        a = pres["inner"]["amp_1x_mm_s"]
-        md += [f"* **Amplitude scale.** Our 1× amplitude of ż_i is {_fmt(a[0], 3)} mm/s at 100 K and "
-               f"{_fmt(a[-1], 3)} mm/s at 600 K against the paper's 1.70 and 2.35. The paper's FFT scaling, damping "
-               "and impact mass are not given (MODEL.md §11-12), so absolute amplitudes are not a target; the "
-               "trend with temperature is.", ""]
-    if pres is not None:
-        for defect in ("inner", "outer"):
-            e = pres[defect]
-            md += [f"* **Whirl in the prescribed mode ({defect} defect).** Largest spectral line and peak ring speed "
-                   "per temperature: " + ", ".join(
-                       f"{t:g} K: {_fmt(fd, 1)} Hz, {_fmt(v, 0)} mm/s" for t, fd, v in
-                       zip(e["temperature_K"], e["dominant_frequency_Hz"], e["peak_velocity_mm_s"])) + "."]
-        md += ["  With MODEL.md's v_t (eq 25) the imposed backward spin slides on the bore; the prescribed closure "
-               "has no torque balance, so this friction is an unlimited energy source and, once the clearance is "
-               "large (500-600 K), it drives the rotor into a whirl around the bore (a few hundred Hz, the full "
-               "radial clearance). The defect frequencies are unaffected (they follow omega_m), but amplitudes and the "
-               "1x-4x lines are then dominated by it. `--set model.prescribed_spin_slip=\"rolling\"` takes the spin "
-               "as rolling (left out of v_t): no whirl, the 1x line stays at bin 32, but the outer ring then rattles "
-               "and the defect line drowns at 400-600 K (in our runs 3 of 12 bins were more than 1 bin off). The "
-               "default is MODEL.md's literal form.", ""]
+        a, temps = pres["inner"]["amp_1x_mm_s"], pres["inner"]["temperature_K"]
+        pa = {t: v for t, v in zip(TEMPERATURES_K, PAPER["inner"]["amp_1x_mm_s"])}
+        md += [f"* **Amplitude scale.** Our 1× amplitude of ż_i is {_fmt(a[0], 3)} mm/s at {temps[0]:g} K and "
+               f"{_fmt(a[-1], 3)} mm/s at {temps[-1]:g} K against the paper's {pa[temps[0]]:.2f} and "
+               f"{pa[temps[-1]]:.2f}. The paper's FFT scaling, damping and impact mass are not given (MODEL.md "
+               "§11-12), so absolute amplitudes are not a target; the trend with temperature is.", ""]
+        md += _whirl_section(pres)
     md += ["* The paper's own figures are inconsistent in places (MODEL.md §11): the Discussion swaps the inner and "
            "outer deviations (the tables give 3.80 % inner, 3.06 % outer), Table 4's 3× and 400 K defect amplitudes "
            "are not monotonic, and Table 5 prints 122.43 for the 122.44 Hz bin.", "",
-           "* The raw-spectrum defect peak is unreliable at T ≥ 400 K, where broadband rattling of the outer ring in "
-           "the clearance dominates the velocity spectrum (MODEL.md §8); compare its column with the envelope one.", "",
+           "* The raw-spectrum defect peak is unreliable where broadband rattling of the outer ring in the clearance "
+           "dominates the velocity spectrum (MODEL.md §8); compare its column with the envelope one.", "",
            "## Beyond the paper: which parameters reach the paper's amplitude scale", "",
            "Prescribed spin, 1× and defect-line amplitudes (mm/s) at 100 and 600 K for each documented parameter "
            "changed alone from the defaults:", "", _study(study, variants), "",

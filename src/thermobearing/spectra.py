@@ -124,9 +124,10 @@ def features(ds, n=None) -> dict:
     n = int(a.get("param.numerics.n_fft", PAPER_N_FFT)) if n is None else n
     var = response_variable(defect)
     x = ds[var].values * 1e3  # mm/s
-    # Only samples after the settling time are analysed (MODEL.md sections 8-9).
+    # Only samples after the settling time are analysed (MODEL.md sections 8-9); one output interval
+    # of slack keeps the paper's 2001 samples of a 1 s run with 0.2 s settling (0.8004 s).
     settle = float(a.get("param.numerics.settle_time_s", 0.0))
-    n_after = int(np.count_nonzero(ds["time"].values > settle))
+    n_after = int(np.count_nonzero(ds["time"].values > settle - 1.0 / fs))
     if n_after < 16:
         raise InputError(f"only {n_after} output samples lie after the {settle:g} s settling time: "
                          "simulate longer (numerics.duration_s)")

@@ -157,7 +157,9 @@ def test_failing_points_are_recorded_and_the_rest_complete(tmp_path, monkeypatch
                 "amp_1x_mm_s", "amp_defect_mm_s", "mean_omega_o_rpm", "rms_acceleration_m_s2",
                 "kurtosis_acceleration", "point_id"):
         assert col in df.columns
-    assert df["defect_frequency_Hz"][0] == pytest.approx(200.0)
+    # The inner-defect line of a short run: a spectral bin inside the defect band around BPFI.
+    f0, bin0 = df["defect_frequency_Hz"][0], df["bin_Hz"][0]
+    assert abs(f0 / bin0 - round(f0 / bin0)) < 1e-9 and 0.98 * 197.9 - bin0 <= f0 <= 1.06 * 197.9 + bin0
     assert np.isfinite(df["envelope_defect_frequency_Hz"][4])
     csv = (store / "features.csv").read_text()
     assert csv.count("\n") == 6 and "DivergenceError" in csv

@@ -24,9 +24,9 @@ N_STATE = 11
 (C_MI, C_MO, C_JO, C_K, C_BETA, C_PD2, C_RHO_I, C_WI, C_DI, C_DO, C_DM, C_RACE_O, C_D0, C_CR,
  C_KP, C_CP, C_FP, C_VEP, C_MUT, C_VEB, C_G, C_FE_MODE, C_EU0, C_PHE0, C_FE_CLEAR,
  C_SPIN_MODE, C_WO_PRESC, C_DEFECT, C_HALFW, C_PSI_SI0, C_PHI_SO0, C_THI, C_THO_INC, C_FIMP_IN,
- C_FIMP_OUT, C_TAU, C_SHAPE, C_CONTACT, C_H_IN, C_H_OUT, C_RHO_SO, C_MOMENT, C_FCENT, C_NB,
- C_PSI_DIR, C_SPIN_SLIP, C_VEP_PER_N) = range(47)
-N_CONST = 47
+ C_FIMP_OUT, C_TAU, C_SHAPE, C_CONTACT, C_H_IN, C_H_OUT, C_RHO_SO, C_MOMENT, C_FCENT,
+ C_PSI_DIR, C_SPIN_SLIP, C_VEP_PER_N) = range(46)
+N_CONST = 46
 
 DEFECT_CODES = {"none": 0, "inner": 1, "outer": 2}
 SPIN_CODES = {"dynamic": 0, "prescribed": 1, "fixed": 2}
@@ -267,7 +267,10 @@ def _crossing(thc0, thc1, ref0, ref1, nb, direction):
     """Index of the ball whose angle relative to a moving reference crosses 0 in this step, or -1.
 
     ``direction`` +1: from - to + (outer defect); -1: from + to - (inner defect, MODEL.md section 6).
-    Returns (ball, fraction of the step at the crossing).
+    Returns (ball, fraction of the step at the crossing). The outer crossing is taken on the ball
+    azimuth psi_j rather than phi_j of eqs 11-12: they differ by at most e_io / rho_i ~ 2e-3 rad, a
+    start-time offset under 20 us against tau_imp = 400 us, and the rate is unaffected; the
+    contact-loss window itself uses the exact phi_j.
     """
     base0 = _wrap(thc0 - ref0)
     base1 = _wrap(thc1 - ref1)

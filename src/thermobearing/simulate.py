@@ -145,7 +145,6 @@ def constants(p: RunParams, dv: Derived) -> np.ndarray:
         m_b = p.bearing_material.density_kg_m3 * math.pi * dv.d_b**3 / 6
         omega_m = cage_speed(dv.omega_i, dv.omega_o_nominal, dv.d_i, dv.d_o, dv.d_m)
         c[dyn.C_FCENT] = m_b * omega_m**2 * dv.d_m / 2
-    c[dyn.C_NB] = b.n_balls
     c[dyn.C_PSI_DIR] = 1.0 if m.outer_contact_direction == "psi" else 0.0
     if p.numerics.friction_regularization == "adaptive":
         m_eff = 1.0 / (1.0 / dv.m_o + (b.outer_diameter_m * s / 2) ** 2 / dv.j_o)
@@ -307,6 +306,12 @@ def simulate_unchecked(p: RunParams, progress: bool | None = None) -> xr.Dataset
     factor = int(round(fs_rec / n.output_rate_Hz))
     time = t_rec[factor - 1::factor] if n.output == "sample" else t_rec[::factor]
     dec = _decimate(np.column_stack([record, acc, a_ped]), factor, n.output)[:time.size]
+    # Contact force and contact fraction are non-negative interval means: a FIR would ring below
+    # zero, so they are averaged over each output interval instead.
+    n_blocks = record.shape[0] // factor
+    for col in (dyn.R_QP, dyn.R_CONTACT):
+        block = record[:n_blocks * factor, col].reshape(n_blocks, factor).mean(axis=1)
+        dec[:min(n_blocks, time.size), col] = block[:time.size]
     a_out = dec[:, -1]
     rng = np.random.default_rng(sens.noise_seed)
     if sens.snr_dB is not None:
@@ -319,7 +324,7 @@ def simulate_unchecked(p: RunParams, progress: bool | None = None) -> xr.Dataset
         "z_inner": _var(dec[:, r.R_ZI], "time", "m", "inner-ring vertical displacement z_i"),
         "vy_inner": _var(dec[:, r.R_VYI], "time", "m/s", "inner-ring horizontal velocity"),
         "vz_inner": _var(dec[:, r.R_VZI], "time", "m/s", "inner-ring vertical velocity"),
-        "ay_inner": _var(dec[:, na], "time", "m/s^2", "inner-ring horizontal acceleration"),
+        "ay_inner": _var(dec[:, na], "time", "m/s^2", "inner-ring horizontal acceleration (record-interval mean)"),
         "az_inner": _var(dec[:, na + 1], "time", "m/s^2", "inner-ring vertical acceleration"),
         "y_outer": _var(dec[:, r.R_YO], "time", "m", "outer-ring horizontal displacement y_o"),
         "z_outer": _var(dec[:, r.R_ZO], "time", "m", "outer-ring vertical displacement z_o"),
@@ -329,9 +334,12 @@ def simulate_unchecked(p: RunParams, progress: bool | None = None) -> xr.Dataset
         "az_outer": _var(dec[:, na + 3], "time", "m/s^2", "outer-ring vertical acceleration"),
         "omega_o": _var(dec[:, r.R_WO], "time", "rad/s", "outer-ring spin speed omega_o"),
         "theta_o": _var(dec[:, r.R_THO], "time", "rad", "outer-ring spin angle theta_o"),
-        "pedestal_force": _var(dec[:, r.R_QP], "time", "N", "pedestal normal contact force Q_p (eq 24)"),
+        "pedestal_force": _var(dec[:, r.R_QP], "time", "N",
+                               "pedestal normal contact force Q_p (eq 24), mean over the output interval"),
         "pedestal_force_z": _var(dec[:, r.R_FPZ], "time", "N", "vertical force of the outer ring on the pedestal"),
-        "pedestal_contact": _var(dec[:, r.R_CONTACT], "time", "1", "fraction of steps in pedestal contact"),
+        "pedestal_force_y": _var(dec[:, r.R_FPY], "time", "N", "horizontal force of the outer ring on the pedestal"),
+        "pedestal_contact": _var(dec[:, r.R_CONTACT], "time", "1",
+                                 "fraction of steps in pedestal contact over the output interval"),
         "pedestal_acceleration": _var(a_out, "time", "m/s^2", "pedestal vertical acceleration (sensor)"),
     }
     if n.store_ball_forces:

@@ -238,8 +238,10 @@ def pedestal_acceleration(force_N, fs_Hz, mass_kg, resonance_Hz, damping_ratio):
     """Vertical pedestal acceleration from the vertical contact force: a = s^2 F / (m (s^2 + 2 zeta w s + w^2)).
 
     A single-degree-of-freedom pedestal (the sensor model of issue 2), discretised with the
-    bilinear transform, pre-warped at the resonance. The filter starts in its steady state for the
-    first force sample, so the static weight causes no start-up transient.
+    bilinear transform, pre-warped at the resonance: the resonance is exact, and away from it the
+    response is low by (w_n / w_warped)^2, 2.4 % for 3 kHz at the 50 kHz record rate. The filter
+    starts in its steady state for the first force sample, so the static weight causes no start-up
+    transient.
     """
     w = 2 * math.pi * resonance_Hz
     ww = 2 * fs_Hz * math.tan(w / (2 * fs_Hz)) if resonance_Hz < fs_Hz / 2 else w

@@ -8,7 +8,7 @@ import pytest
 
 from thermobearing.catalogue import get_bearing
 from thermobearing.cli import main
-from thermobearing.diagnosis import (DEFAULTS, amplitude_spectrum, ball_pattern_contrast,
+from thermobearing.diagnosis import (DEFAULTS, windowed_amplitude_spectrum, ball_pattern_contrast,
                                      cepstral_prewhitening, diagnose,
                                      discrete_random_separation, search_tolerance,
                                      squared_envelope_spectrum)
@@ -190,7 +190,7 @@ def test_kurtogram_tree_is_one_third_binary():
 def test_spectra_units_and_axis():
     t = np.arange(4000) / 4000.0
     x = np.stack([2.0 * np.sin(2 * np.pi * 100 * t), 0.5 * np.sin(2 * np.pi * 300 * t)])
-    f, A = amplitude_spectrum(x, fs=4000.0, axis=-1)
+    f, A = windowed_amplitude_spectrum(x, fs=4000.0, axis=-1)
     assert A.shape == (2, f.size)
     assert np.isclose(A[0, 100], 2.0, rtol=1e-6) and np.isclose(A[1, 300], 0.5, rtol=1e-6)
     car = np.sin(2 * np.pi * 1000 * t)

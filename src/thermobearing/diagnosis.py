@@ -46,7 +46,7 @@ import numpy as np
 import scipy.fft as _fft
 from scipy import signal as _sig
 
-from .envelope import (amplitude_spectrum, analytic_band, cepstral_prewhitening,  # noqa: F401
+from .envelope import (windowed_amplitude_spectrum, analytic_band, cepstral_prewhitening,  # noqa: F401
                        discrete_random_separation, squared_envelope_spectrum)
 from .errors import InputError
 from .kinematics import bearing_frequencies

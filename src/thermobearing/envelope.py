@@ -3,7 +3,7 @@
 DIAGNOSIS.md section 2, after Randall & Antoni, "Rolling element bearing diagnostics -- a tutorial",
 MSSP 25 (2011) 485-520:
 
-* :func:`amplitude_spectrum` -- one-sided amplitude spectrum in the units of the signal;
+* :func:`windowed_amplitude_spectrum` -- one-sided amplitude spectrum in the units of the signal;
 * :func:`squared_envelope_spectrum` -- SES of the band-passed analytic signal (step 4);
 * :func:`cepstral_prewhitening` -- CPW (step 2; Sawalhi & Randall, Borghesani et al. MSSP 2013);
 * :func:`discrete_random_separation` -- DRS (step 2; Antoni & Randall, MSSP 18 (2004) 89-101).
@@ -31,7 +31,7 @@ def _check(x, fs, axis=-1, min_samples=16):
     return x
 
 
-def amplitude_spectrum(x, fs=1.0, *, axis=-1, window="hann", nfft=None):
+def windowed_amplitude_spectrum(x, fs=1.0, *, axis=-1, window="hann", nfft=None):
     """One-sided amplitude spectrum, in the units of ``x`` (peak amplitude of each sinusoid).
 
     Parameters
@@ -57,7 +57,7 @@ def amplitude_spectrum(x, fs=1.0, *, axis=-1, window="hann", nfft=None):
     Examples
     --------
     >>> t = np.arange(1000) / 1000.0
-    >>> f, A = amplitude_spectrum(3.0 * np.sin(2 * np.pi * 50 * t), fs=1000.0)
+    >>> f, A = windowed_amplitude_spectrum(3.0 * np.sin(2 * np.pi * 50 * t), fs=1000.0)
     >>> round(float(A[50]), 3)
     3.0
     """

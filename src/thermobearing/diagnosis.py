@@ -183,6 +183,10 @@ def _method_verdict(ev, contrast, s: Settings):
     return best, float(qualified[best] - second)
 
 
+#: Largest sample magnitude accepted: fourth powers (kurtosis) must stay finite in double precision.
+MAX_ABS_SAMPLE = 1e60
+
+
 def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None = None,
              outer_rpm: float | None = None, settings: Settings = DEFAULTS,
              resolution_Hz: float | None = None) -> Diagnosis:
@@ -228,6 +232,11 @@ def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None
     if not np.all(np.isfinite(x)):
         raise InputError(f"signal contains {int(np.sum(~np.isfinite(x)))} NaN or inf samples: only finite "
                          f"values are allowed")
+    peak = float(np.max(np.abs(x))) if x.size else 0.0
+    if peak > MAX_ABS_SAMPLE:
+        # Squared envelopes and kurtosis (fourth powers) of such values overflow double precision.
+        raise InputError(f"signal peak {peak:.3g} is not allowed: at most {MAX_ABS_SAMPLE:g} in magnitude "
+                         "(check the unit or the --sensitivity)")
     fr = rpm / 60.0
     tol, fo = search_tolerance(bearing, rpm, temperature_K, s,
                                None if outer_rpm is None else outer_rpm / 60.0)

@@ -62,3 +62,16 @@ def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys, argv, needle):
     assert rc == 2
     assert err.startswith("error: ") and err.count("\n") == 1 and needle in err
     assert not (tmp_path / "x.nc").exists()
+
+
+def test_result_object_round_trip_through_a_file(tmp_path):
+    p = with_overrides(preset(), defect="inner", duration_s=0.3, settle_time_s=0.1)
+    ds = simulate(p)
+    path = ds.bearing.to_netcdf(tmp_path / "r.nc")
+    with pytest.raises(Exception, match="already exists"):
+        ds.bearing.to_netcdf(path)
+    with xr.open_dataset(path, engine="h5netcdf") as back:
+        back = back.load()
+    assert back.bearing.params() == p
+    assert back.bearing.features() == ds.bearing.features()
+    assert ds.bearing.plot(tmp_path / "r.png").stat().st_size > 10_000

@@ -384,3 +384,34 @@ def params_from_dataset(ds: xr.Dataset) -> RunParams:
     from .config import loads_toml
 
     return loads_toml(ds.attrs["config_toml"])
+
+
+@xr.register_dataset_accessor("bearing")
+class BearingRun:
+    """``ds.bearing``: the result-object view of a simulation dataset (from :func:`simulate` or a file).
+
+    ``ds.bearing.plot("run.png")``, ``ds.bearing.to_netcdf("run.nc")`` (atomic, no overwrite without
+    ``overwrite=True``), ``ds.bearing.params()`` (the :class:`RunParams` that re-create it) and
+    ``ds.bearing.features()`` (:func:`thermobearing.spectra.features`).
+    """
+
+    def __init__(self, ds: xr.Dataset):
+        self._ds = ds
+
+    def params(self) -> RunParams:
+        return params_from_dataset(self._ds)
+
+    def features(self) -> dict:
+        from .spectra import features
+
+        return features(self._ds)
+
+    def plot(self, path, overwrite: bool = False):
+        from .plots import plot_run
+
+        return plot_run(self._ds, path, overwrite)
+
+    def to_netcdf(self, path, overwrite: bool = False):
+        from .outputs import write_netcdf
+
+        return write_netcdf(self._ds, path, overwrite)

@@ -56,7 +56,7 @@ def test_same_across_processes():
 
 
 def test_sweep_workers_1_and_2_identical(tmp_path):
-    sweep = pytest.importorskip("thermobearing.sweep")
+    import thermobearing.sweep as sweep
     base = tiny(duration_s=0.1)  # the features need a few spectral bins per band (0.02 s: ValueError, point failed)
     r1 = sweep.run_sweep(POINTS, base, tmp_path / "w1", workers=1, progress=False)
     r2 = sweep.run_sweep(POINTS, base, tmp_path / "w2", workers=2, progress=False)

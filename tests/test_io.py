@@ -159,7 +159,7 @@ def test_csv_time_column_and_plain_txt(tmp_path):
 
 
 def test_netcdf_simulation(tmp_path):
-    xr = pytest.importorskip("xarray")
+    import xarray as xr
     n = 5000
     ds = xr.Dataset({"pedestal_acceleration": ("time", np.sin(np.arange(n) / 4.0), {"units": "m/s^2"}),
                      "omega_o": ("time", np.linspace(-1, -2, n), {"units": "rad/s"})},

@@ -245,33 +245,21 @@ def _arrays(store):
     return out
 
 
-def _sources_stamp():
-    """Modification times of the package sources (numba recompiles a changed dynamics.py)."""
-    pkg = Path(sw.__file__).parent
-    return {f: f.stat().st_mtime_ns for f in pkg.rglob("*.py")}
-
-
 def test_dask_local_cluster_equals_process_pool(tmp_path):
-    distributed = pytest.importorskip("distributed")
+    import distributed
+
     spec = sw.loads_spec(SPEC.replace("[100, 300, 600]", "[100, 600]"))
-    for attempt in range(2):  # a second try only if the sources were edited during the first
-        stamp = _sources_stamp()
-        pool = sw.run_spec(spec, tmp_path / f"pool{attempt}", workers=2, progress=False)
-        with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
-                                      silence_logs=50) as cluster, distributed.Client(cluster) as client:
-            dask = sw.run_spec(spec, tmp_path / f"dask{attempt}", client=client, progress=False)
-        a, b = _arrays(tmp_path / f"pool{attempt}"), _arrays(tmp_path / f"dask{attempt}")
-        fa = pool.features.drop(columns=["wall_s"])
-        fb = dask.features.drop(columns=["wall_s"])
-        same = a.keys() == b.keys() and all(np.array_equal(a[p][k], b[p][k]) for p in a for k in a[p])
-        if same and fa.equals(fb) or _sources_stamp() == stamp:
-            break
+    pool = sw.run_spec(spec, tmp_path / "pool", workers=2, progress=False)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
+                                  silence_logs=50) as cluster, distributed.Client(cluster) as client:
+        dask = sw.run_spec(spec, tmp_path / "dask", client=client, progress=False)
+    a, b = _arrays(tmp_path / "pool"), _arrays(tmp_path / "dask")
     assert pool.done == dask.done == 4
     assert a.keys() == b.keys()
     for pid in a:
         for name in a[pid]:
             assert np.array_equal(a[pid][name], b[pid][name]), (pid, name)  # bit-identical
-    assert fa.equals(fb)
+    assert pool.features.drop(columns=["wall_s"]).equals(dask.features.drop(columns=["wall_s"]))
 
 
 def test_sigkill_half_way_then_resume(tmp_path):

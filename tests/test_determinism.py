@@ -6,7 +6,6 @@ import concurrent.futures as cf
 import multiprocessing as mp
 
 import numpy as np
-import pytest
 
 import fuzzstats
 from thermobearing.params import preset, with_overrides

@@ -22,6 +22,7 @@ import math
 import tomllib
 from pathlib import Path
 
+from .config import read_text
 from .errors import InputError
 from .params import INCH, Bearing, ParameterError
 
@@ -133,15 +134,10 @@ def load_bearing_toml(path: str | Path) -> Bearing:
         that ``Bearing`` validation rejects; the message is one line.
     """
     p = Path(path)
+    text = read_text(p, "bearing file")
     try:
-        text = p.read_bytes()
-    except FileNotFoundError:
-        raise InputError(f"bearing file {str(p)!r} does not exist: give a catalogue name or an existing .toml file") from None
-    except OSError as exc:
-        raise InputError(f"cannot read bearing file {str(p)!r}: {exc.strerror or exc}") from None
-    try:
-        data = tomllib.loads(text.decode("utf-8"))
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
         msg = " ".join(str(exc).split())
         raise InputError(f"bearing file {str(p)!r} is not valid TOML: {msg}") from None
     table = data.get("bearing")

@@ -39,6 +39,7 @@ from pathlib import Path
 from typing import Any
 
 import pandas as pd
+import xarray as xr
 
 from . import __version__
 from .config import to_toml
@@ -133,7 +134,7 @@ class SweepResult:
         return (f"{len(self.features)} points: {self.done} done, {self.failed} failed, {self.skipped} skipped "
                 f"(already in the store); wall {self.wall_s:.1f} s, {self.points_per_s:.2f} points/s")
 
-    def dataset(self, point) -> "xarray.Dataset":  # noqa: F821
+    def dataset(self, point) -> xr.Dataset:
         """The dataset of one point (position, id or overrides dict); see :func:`open_point`."""
         return open_point(self.store, point)
 

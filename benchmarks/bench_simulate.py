@@ -13,9 +13,9 @@ import time
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from thermobearing import dynamics as dyn
-from thermobearing.params import preset, with_overrides
-from thermobearing.simulate import constants, derive, initial_state, simulate
+from thermobearing.model import dynamics as dyn
+from thermobearing.model.params import preset, with_overrides
+from thermobearing.model.simulate import constants, derive, initial_state, simulate
 
 
 def main():
@@ -38,7 +38,7 @@ def main():
 
     # Faster at equal accuracy: the adaptive friction regularisation lifts the friction step limit,
     # so the step can grow to 4 us; accuracy is compared with the 1 us run where the motion is regular.
-    from thermobearing.spectra import features
+    from thermobearing.analysis.spectra import features
 
     fast_p = with_overrides(p, time_step_s=4e-6, friction_regularization="adaptive")
     simulate(with_overrides(fast_p, duration_s=0.01, settle_time_s=0.0))

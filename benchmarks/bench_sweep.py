@@ -70,8 +70,8 @@ def child(workers: int, points: int, duration_s: float) -> dict:
 
     import numpy as np
 
-    from thermobearing.params import preset, with_overrides
-    from thermobearing.sweep import run_sweep
+    from thermobearing.model.params import preset, with_overrides
+    from thermobearing.sweep.run import run_sweep
 
     base = with_overrides(preset("paper2021"), {"duration_s": duration_s, "settle_time_s": duration_s / 2})
     temps = np.linspace(100.0, 600.0, points // 2)

@@ -13,9 +13,9 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from thermobearing.catalogue import get_bearing
-from thermobearing.diagnosis import diagnose
-from thermobearing.io import read_signal
+from thermobearing.model.catalogue import get_bearing
+from thermobearing.diagnosis.verdict import diagnose
+from thermobearing.io.readers import read_signal
 
 ROOT = Path(__file__).resolve().parent.parent
 DEFAULT = ROOT / ".." / "shared" / "data" / "cwru" / "105.mat"

@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import argparse
 
-from thermobearing.catalogue import get_bearing
-from thermobearing.kinematics import bearing_frequencies
+from thermobearing.model.catalogue import get_bearing
+from thermobearing.model.kinematics import bearing_frequencies
 
 
 def main(argv=None):

@@ -13,10 +13,10 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from thermobearing.config import load_toml
-from thermobearing.params import with_overrides
-from thermobearing.simulate import simulate
-from thermobearing.spectra import features
+from thermobearing.model.config import load_toml
+from thermobearing.model.params import with_overrides
+from thermobearing.model.simulate import simulate
+from thermobearing.analysis.spectra import features
 
 HERE = Path(__file__).resolve().parent
 

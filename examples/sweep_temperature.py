@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import argparse
 
-from thermobearing.sweep import loads_spec, run_spec
+from thermobearing.sweep.run import loads_spec, run_spec
 
 SPEC = """
 [base]

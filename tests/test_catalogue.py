@@ -5,10 +5,10 @@ import math
 
 import pytest
 
-from thermobearing.catalogue import BEARINGS, NOTES, get_bearing, load_bearing_toml
+from thermobearing.model.catalogue import BEARINGS, NOTES, get_bearing, load_bearing_toml
 from thermobearing.errors import InputError
-from thermobearing.kinematics import bearing_frequencies
-from thermobearing.params import INCH, Bearing
+from thermobearing.model.kinematics import bearing_frequencies
+from thermobearing.model.params import INCH, Bearing
 
 
 def close4(value: float, published: float) -> bool:

@@ -6,10 +6,10 @@ import pathlib
 
 import pytest
 
-from thermobearing.catalogue import get_bearing
+from thermobearing.model.catalogue import get_bearing
 from thermobearing.cli import main
-from thermobearing.kinematics import bearing_frequencies, spin_law_rpm
-from thermobearing.params import preset, with_overrides
+from thermobearing.model.kinematics import bearing_frequencies, spin_law_rpm
+from thermobearing.model.params import preset, with_overrides
 
 
 def run_json(capsys, *args) -> dict:

@@ -4,9 +4,9 @@ import pytest
 import xarray as xr
 
 from thermobearing.cli import main
-from thermobearing.config import load_toml, loads_toml, to_toml
-from thermobearing.params import preset, with_overrides
-from thermobearing.simulate import params_from_dataset, simulate
+from thermobearing.model.config import load_toml, loads_toml, to_toml
+from thermobearing.model.params import preset, with_overrides
+from thermobearing.model.simulate import params_from_dataset, simulate
 
 SHORT = ["--duration-s", "0.05", "--set", "numerics.settle_time_s=0.01", "--quiet"]
 

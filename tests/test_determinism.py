@@ -8,8 +8,8 @@ import multiprocessing as mp
 import numpy as np
 
 import fuzzstats
-from thermobearing.params import preset, with_overrides
-from thermobearing.simulate import simulate
+from thermobearing.model.params import preset, with_overrides
+from thermobearing.model.simulate import simulate
 
 TINY = {"duration_s": 0.02, "settle_time_s": 0.0, "output_rate_Hz": 2500.0, "record_rate_Hz": 50000.0}
 POINTS = [{"temperature_K": 300.0, "defect": "inner"}, {"temperature_K": 450.0, "defect": "outer"},
@@ -55,7 +55,7 @@ def test_same_across_processes():
 
 
 def test_sweep_workers_1_and_2_identical(tmp_path):
-    import thermobearing.sweep as sweep
+    import thermobearing.sweep.run as sweep
     base = tiny(duration_s=0.1)  # the features need a few spectral bins per band (0.02 s: ValueError, point failed)
     r1 = sweep.run_sweep(POINTS, base, tmp_path / "w1", workers=1, progress=False)
     r2 = sweep.run_sweep(POINTS, base, tmp_path / "w2", workers=2, progress=False)

@@ -6,15 +6,15 @@ import json
 import numpy as np
 import pytest
 
-from thermobearing.catalogue import get_bearing
+from thermobearing.model.catalogue import get_bearing
 from thermobearing.cli import main
-from thermobearing.diagnosis import (DEFAULTS, windowed_amplitude_spectrum, ball_pattern_contrast,
+from thermobearing.diagnosis.verdict import (DEFAULTS, windowed_amplitude_spectrum, ball_pattern_contrast,
                                      cepstral_prewhitening, diagnose,
                                      discrete_random_separation, search_tolerance,
                                      squared_envelope_spectrum)
 from thermobearing.errors import InputError
-from thermobearing.kinematics import bearing_frequencies
-from thermobearing.kurtogram import fast_kurtogram, kurtogram_levels
+from thermobearing.model.kinematics import bearing_frequencies
+from thermobearing.analysis.kurtogram import fast_kurtogram, kurtogram_levels
 
 FS = 12000.0
 RPM = 1797.0
@@ -303,7 +303,7 @@ def test_cli_json_and_errors(tmp_path, capsys):
 
 
 def test_settings_are_validated_and_reach_the_diagnosis(tmp_path, capsys):
-    from thermobearing.diagnosis import Settings
+    from thermobearing.diagnosis.verdict import Settings
     assert Settings.from_strings(["threshold_dB=12", "drs=false"]) == Settings(threshold_dB=12.0, drs=False)
     numpy_typed = Settings(n_harmonics=np.int64(4), threshold_dB=np.float32(9), drs=np.bool_(False))
     assert json.loads(json.dumps(numpy_typed.__dict__)) == {**DEFAULTS.__dict__, "n_harmonics": 4,
@@ -330,7 +330,7 @@ def test_settings_are_validated_and_reach_the_diagnosis(tmp_path, capsys):
 
 
 def test_temperature_spin_law_is_used_and_measured_back():
-    from thermobearing.diagnosis import spin_Hz
+    from thermobearing.diagnosis.verdict import spin_Hz
     paper = get_bearing("paper2021")
     rpm, T = 2400.0, 600.0
     fo = spin_Hz(paper, rpm, T)
@@ -344,7 +344,7 @@ def test_temperature_spin_law_is_used_and_measured_back():
 
 
 def test_foreign_combs_finds_another_sources_comb_only():
-    from thermobearing.diagnosis import foreign_combs, running_floor
+    from thermobearing.diagnosis.verdict import foreign_combs, running_floor
     rng = np.random.default_rng(7)
     f = np.arange(0, 1000, 0.1)
     noise = rng.rayleigh(1.0, f.size)  # SES amplitude of Gaussian noise

@@ -12,9 +12,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from thermobearing.catalogue import get_bearing
-from thermobearing.diagnosis import diagnose
-from thermobearing.io import read_signal
+from thermobearing.model.catalogue import get_bearing
+from thermobearing.diagnosis.verdict import diagnose
+from thermobearing.io.readers import read_signal
 
 DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data"
 

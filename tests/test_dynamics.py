@@ -4,12 +4,12 @@ import math
 import numpy as np
 import pytest
 
-from thermobearing import dynamics as dyn
-from thermobearing import params as params_mod
+from thermobearing.model import dynamics as dyn
+from thermobearing.model import params as params_mod
 from thermobearing.errors import DivergenceError
-from thermobearing.params import ParameterError, preset, with_overrides
-from thermobearing.simulate import constants, derive, initial_state, simulate
-from thermobearing.spectra import amplitude_spectrum, peak_near
+from thermobearing.model.params import ParameterError, preset, with_overrides
+from thermobearing.model.simulate import constants, derive, initial_state, simulate
+from thermobearing.analysis.spectra import amplitude_spectrum, peak_near
 
 
 def _run_raw(p, x, t_end):
@@ -162,7 +162,7 @@ def test_impact_rate_equals_kinematic_defect_frequency(defect, mode):
     rate = (n - 1) / (t1 - t0)
     t = ds["time"].values
     w_o = float(ds["omega_o"].values[(t >= t0) & (t <= t1)].mean())
-    from thermobearing.kinematics import race_frequencies
+    from thermobearing.model.kinematics import race_frequencies
 
     dv = derive(p)
     f_i, f_o = race_frequencies(dv.omega_i, w_o, n_balls=8, d_i=dv.d_i, d_o=dv.d_o)
@@ -195,7 +195,7 @@ def test_divergence_stops_with_time_and_advice(monkeypatch):
 def test_adaptive_friction_at_4us_matches_the_1us_reference_at_100K():
     """The faster scheme (numerics.friction_regularization = "adaptive", dt = 4 us) agrees with
     the 1 us reference where the motion is regular: spin, 1x/2x lines and the defect frequency."""
-    from thermobearing.spectra import features
+    from thermobearing.analysis.spectra import features
 
     p = with_overrides(preset(), temperature_K=100.0, keep_record=True)
     ref = features(simulate(p))

@@ -4,11 +4,11 @@ import json
 
 import pytest
 
-from thermobearing.catalogue import get_bearing
+from thermobearing.model.catalogue import get_bearing
 from thermobearing.cli import main
-from thermobearing.diagnosis import diagnose
-from thermobearing.params import preset, with_overrides
-from thermobearing.simulate import simulate
+from thermobearing.diagnosis.verdict import diagnose
+from thermobearing.model.params import preset, with_overrides
+from thermobearing.model.simulate import simulate
 
 
 def _run(defect, temperature_K):

@@ -85,7 +85,7 @@ def test_example_files_are_documented():
 
 
 def test_sweep_small_spec_parses():
-    from thermobearing.sweep import load_spec
+    from thermobearing.sweep.run import load_spec
 
     spec = load_spec(EXAMPLES / "sweep_small.toml")
     assert len(spec.points) == 6

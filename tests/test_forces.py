@@ -5,9 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from thermobearing import dynamics as dyn
-from thermobearing.params import preset, with_overrides
-from thermobearing.simulate import constants, derive, pedestal_acceleration
+from thermobearing.model import dynamics as dyn
+from thermobearing.model.params import preset, with_overrides
+from thermobearing.model.simulate import constants, derive, pedestal_acceleration
 
 QUIET = {"gravity_m_s2": 0.0, "unbalance_mode": "constant", "traction_coefficient": 0.0,
          "contact_damping_s": 0.0, "initial_condition": "centred"}

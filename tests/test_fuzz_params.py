@@ -25,11 +25,11 @@ from hypothesis import strategies as st
 
 import fuzzstats
 from thermobearing.cli import main
-from thermobearing.config import loads_toml, to_toml
-from thermobearing.diagnosis_settings import Settings as DiagnosisSettings
+from thermobearing.model.config import loads_toml, to_toml
+from thermobearing.diagnosis.settings import Settings as DiagnosisSettings
 from thermobearing.errors import DivergenceError, InputError, ThermobearingError
-from thermobearing.params import FIELD_INDEX, SECTIONS, ParameterError, preset, with_overrides
-from thermobearing.simulate import simulate
+from thermobearing.model.params import FIELD_INDEX, SECTIONS, ParameterError, preset, with_overrides
+from thermobearing.model.simulate import simulate
 
 #: tiny runs: 0.02 s at 1 us is 20,000 RK4 steps, ~30 ms once compiled
 TINY = {"numerics.duration_s": 0.02, "numerics.settle_time_s": 0.0, "numerics.output_rate_Hz": 2500.0,
@@ -359,7 +359,7 @@ def test_step_above_stability_limit_cli_exit_2(tmp_path):
 
 
 def test_divergence_raises_with_time_and_advice(monkeypatch):
-    import thermobearing.params as params_mod
+    import thermobearing.model.params as params_mod
     monkeypatch.setattr(params_mod, "ring_step_limit_s", lambda p, q=None: math.inf)
     p = with_overrides(preset(), time_step_s=4e-5, record_rate_Hz=25000.0, duration_s=0.05, settle_time_s=0.0)
     with fuzzstats.case("guard.divergence") as c:
@@ -377,7 +377,7 @@ def test_divergence_raises_with_time_and_advice(monkeypatch):
 
 
 def test_divergence_cli_exit_2(monkeypatch, tmp_path):
-    import thermobearing.params as params_mod
+    import thermobearing.model.params as params_mod
     monkeypatch.setattr(params_mod, "ring_step_limit_s", lambda p, q=None: math.inf)
     out = tmp_path / "d.nc"
     rc, err = _run_cli(["simulate", "--set", "time_step_s=4e-5", "--set", "record_rate_Hz=25000",

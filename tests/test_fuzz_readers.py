@@ -3,7 +3,7 @@
 Corrupted (truncated, bit-flipped, overwritten) copies of the real CWRU and MFPT .mat files and
 of the IMS text file, random bytes under every extension, empty files, WAV files with odd headers,
 CSV with text, NaN, ragged rows and absurd sidecars, NetCDF files missing or mangling variables.
-Every case either reads to a sane :class:`~thermobearing.io.Signal` or raises ``InputError`` with a
+Every case either reads to a sane :class:`~thermobearing.io.readers.Signal` or raises ``InputError`` with a
 one-line message; the command line exits 0 or 2 with a one-line ``error:``, never a traceback.
 The real data are read from ../shared/data and copied (mutated) only into temporary folders.
 """
@@ -26,7 +26,7 @@ from hypothesis import strategies as st
 import fuzzstats
 from thermobearing.cli import main
 from thermobearing.errors import InputError
-from thermobearing.io import FS_MAX_HZ, FS_MIN_HZ, Signal, read_signal
+from thermobearing.io.readers import FS_MAX_HZ, FS_MIN_HZ, Signal, read_signal
 
 DATA = Path(__file__).resolve().parents[1] / ".." / "shared" / "data"
 FUZZ = settings(deadline=None, suppress_health_check=list(HealthCheck), database=None)

@@ -11,7 +11,7 @@ import scipy.io
 import scipy.io.wavfile
 
 from thermobearing.errors import InputError
-from thermobearing.io import Signal, read_signal
+from thermobearing.io.readers import Signal, read_signal
 
 DATA = Path(__file__).resolve().parents[1] / ".." / "shared" / "data"
 
@@ -87,7 +87,7 @@ def test_cwru_two_records_prefers_file_number(tmp_path):
 
 
 def test_sidecar_names_a_bearing_file_beside_it_and_cannot_fake_the_format(tmp_path, monkeypatch):
-    from thermobearing.catalogue import recording_bearing
+    from thermobearing.model.catalogue import recording_bearing
     sub = tmp_path / "sub"
     sub.mkdir()
     np.savetxt(sub / "rec.csv", np.sin(np.arange(4000) / 3.0))
@@ -104,9 +104,9 @@ def test_sidecar_names_a_bearing_file_beside_it_and_cannot_fake_the_format(tmp_p
 def test_fan_end_file_and_the_bearing_it_names(tmp_path):
     """A CWRU fan-end fault file ("12k_Fan_End_...") opens on its FE channel, on the 6203-2RS;
     drive-end channels name the 6205-2RS, MFPT, IMS and simulation files their own bearing."""
-    from thermobearing.catalogue import BEARINGS, recording_bearing
-    from thermobearing.config import to_toml
-    from thermobearing.params import preset, with_overrides
+    from thermobearing.model.catalogue import BEARINGS, recording_bearing
+    from thermobearing.model.config import to_toml
+    from thermobearing.model.params import preset, with_overrides
     raw = scipy.io.loadmat(DATA / "cwru" / "105.mat")
     x = raw["X105_DE_time"][:4000]
     p = tmp_path / "12k_Fan_End_IR007_0_278.mat"

@@ -200,9 +200,9 @@ def test_command_line_mistakes_are_one_line_errors(recording):
 
 def test_diagnosis_does_not_depend_on_the_unit_scale():
     """Every threshold is a ratio: 1e-160 g (a WAV read with a tiny sensitivity) is diagnosed as 1 g."""
-    from thermobearing.catalogue import get_bearing
-    from thermobearing.diagnosis import diagnose
-    from thermobearing.io import read_signal
+    from thermobearing.model.catalogue import get_bearing
+    from thermobearing.diagnosis.verdict import diagnose
+    from thermobearing.io.readers import read_signal
     sig = read_signal(Path(__file__).resolve().parents[1].parent / "shared" / "data" / "cwru" / "105.mat")
     b = get_bearing("6205-2RS")
     ref = diagnose(sig.samples, sig.fs_Hz, bearing=b, rpm=sig.rpm)

@@ -4,12 +4,12 @@ import math
 import numpy as np
 import pytest
 
-from thermobearing.contact import hertz_constants_for, static_deflection
-from thermobearing.kinematics import (bearing_frequencies, prescribed_spin_rad_s, race_frequencies,
+from thermobearing.model.contact import hertz_constants_for, static_deflection
+from thermobearing.model.kinematics import (bearing_frequencies, prescribed_spin_rad_s, race_frequencies,
                                       spin_law_rpm)
-from thermobearing.params import preset, with_overrides
-from thermobearing.simulate import derive, geometric_drops_m
-from thermobearing.thermal import fit_clearance_for, pedestal_bore_m
+from thermobearing.model.params import preset, with_overrides
+from thermobearing.model.simulate import derive, geometric_drops_m
+from thermobearing.model.thermal import fit_clearance_for, pedestal_bore_m
 
 T = [100, 200, 300, 400, 500, 600]
 

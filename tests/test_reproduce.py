@@ -2,7 +2,7 @@
 import json
 
 from thermobearing.cli import main
-from thermobearing.reproduce import BIN_HZ, acceptance
+from thermobearing.reproduce.run import BIN_HZ, acceptance
 
 
 def test_reproduce_smoke_schema_and_rise(tmp_path):

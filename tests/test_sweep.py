@@ -14,11 +14,11 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from thermobearing import sweep as sw
+from thermobearing.sweep import run as sw
 from thermobearing.cli import main
 from thermobearing.errors import DivergenceError, InputError
-from thermobearing.params import preset, with_overrides
-from thermobearing.sweep_store import Store
+from thermobearing.model.params import preset, with_overrides
+from thermobearing.sweep.store import Store
 
 #: Short runs: 0.05 s simulated (125 output samples, 20 Hz bins) take about 0.1 s each.
 BASE = {"duration_s": 0.05, "settle_time_s": 0.02}
@@ -130,7 +130,7 @@ def test_point_id_is_stable_and_canonical():
 
 # ----------------------------------------------------------------------------- run in-process
 def test_failing_points_are_recorded_and_the_rest_complete(tmp_path, monkeypatch):
-    import thermobearing.simulate as simmod
+    import thermobearing.model.simulate as simmod
 
     real = simmod.simulate
 

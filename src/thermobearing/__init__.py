@@ -1,13 +1,62 @@
 """thermobearing: full-ceramic ball bearings with temperature-related fit clearance.
 
-Simulation of the fault dynamic model of Shock and Vibration 2021, 6650798
-(see ``shared/design/MODEL.md``) and diagnosis of measured vibration signals.
+Simulation of the fault dynamic model of Shock and Vibration 2021, 6650798 (see ``docs/model.rst``)
+and diagnosis of measured vibration signals. Everything a notebook needs is importable from here::
+
+    from thermobearing import simulate, preset, with_overrides, diagnose, read_signal
+
+The names are loaded on first use, so ``import thermobearing`` (and the CLI) stays fast.
 """
-from importlib.metadata import PackageNotFoundError, version
+from __future__ import annotations
 
-try:
-    __version__ = version("thermobearing")
-except PackageNotFoundError:  # running from a source tree without installation
-    __version__ = "0.0.0+unknown"
+import importlib
 
-__all__ = ["__version__"]
+from thermobearing._version import __version__
+
+# public name -> module that defines it
+_API = {
+    "simulate": "thermobearing.model.simulate",
+    "params_from_dataset": "thermobearing.model.simulate",
+    "RunParams": "thermobearing.model.params",
+    "preset": "thermobearing.model.params",
+    "with_overrides": "thermobearing.model.params",
+    "from_dict": "thermobearing.model.params",
+    "Bearing": "thermobearing.model.params",
+    "Defect": "thermobearing.model.params",
+    "Operating": "thermobearing.model.params",
+    "load_toml": "thermobearing.model.config",
+    "to_toml": "thermobearing.model.config",
+    "get_bearing": "thermobearing.model.catalogue",
+    "bearing_names": "thermobearing.model.catalogue",
+    "bearing_frequencies": "thermobearing.model.kinematics",
+    "defect_frequencies": "thermobearing.model.kinematics",
+    "DefectFrequencies": "thermobearing.model.kinematics",
+    "fit_clearance_for": "thermobearing.model.thermal",
+    "read_signal": "thermobearing.io.readers",
+    "Signal": "thermobearing.io.readers",
+    "diagnose": "thermobearing.diagnosis.verdict",
+    "Diagnosis": "thermobearing.diagnosis.verdict",
+    "Settings": "thermobearing.diagnosis.settings",
+    "run_sweep": "thermobearing.sweep.run",
+    "run_spec": "thermobearing.sweep.run",
+    "load_spec": "thermobearing.sweep.run",
+    "open_sweep": "thermobearing.sweep.run",
+    "InputError": "thermobearing.errors",
+    "DivergenceError": "thermobearing.errors",
+    "ThermobearingError": "thermobearing.errors",
+}
+
+__all__ = ["__version__", *_API]
+
+
+def __getattr__(name: str):
+    module = _API.get(name)
+    if module is None:
+        raise AttributeError(f"module 'thermobearing' has no attribute {name!r}")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(__all__)

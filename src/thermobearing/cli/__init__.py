@@ -12,8 +12,8 @@ import importlib
 import re
 import sys
 
-from .. import __version__
-from ..errors import ThermobearingError
+from thermobearing._version import __version__
+from thermobearing.errors import ThermobearingError
 
 COMMANDS = ("config", "simulate", "reproduce", "sweep", "frequencies", "diagnose")
 

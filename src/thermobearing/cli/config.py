@@ -1,8 +1,8 @@
 """``thermobearing config``: print a complete, commented run configuration."""
 from __future__ import annotations
 
-from ..config import to_toml
-from ..params import PRESETS, preset
+from thermobearing.model.config import to_toml
+from thermobearing.model.params import PRESETS, preset
 
 
 def register(sub):

@@ -34,11 +34,11 @@ def register(sub):
 
 
 def run(args) -> int:
-    from ..catalogue import get_bearing, recording_bearing
-    from ..diagnosis import Settings, diagnose
-    from ..errors import InputError
-    from ..io import read_signal
-    from ..outputs import check_figure
+    from thermobearing.model.catalogue import get_bearing, recording_bearing
+    from thermobearing.diagnosis.verdict import Settings, diagnose
+    from thermobearing.errors import InputError
+    from thermobearing.io.readers import read_signal
+    from thermobearing.io.outputs import check_figure
 
     if args.fs is not None and not args.fs > 0:
         raise InputError(f"--fs {args.fs!r} is not allowed: the sampling rate must be > 0 Hz")

@@ -2,7 +2,7 @@
 
 Prints FTF, BPFO, BPFI, BSF and 2xBSF (DIAGNOSIS.md section 1) for a fixed outer ring and, when a
 spin is given or follows from a temperature, for a spinning one, with harmonics and the sidebands
-that decide a diagnosis: BPFI harmonics +- f_shaft, BPFO harmonics +- |f_o|, 2xBSF harmonics +- FTF.
+that decide a diagnosis: BPFI harmonics +- f_shaft, BPFO harmonics +- ``|f_o|``, 2xBSF harmonics +- FTF.
 
 The outer-ring spin comes from ``--spin-rpm`` or from the paper's temperature spin law (MODEL.md
 section 10, ``kinematics.spin_law_rpm``) with ``--spin-law paper2021``, which needs
@@ -13,10 +13,10 @@ from __future__ import annotations
 import json
 import math
 
-from ..catalogue import get_bearing
-from ..errors import InputError
-from ..kinematics import DefectFrequencies, bearing_frequencies, spin_law_rpm
-from ..params import preset, with_overrides
+from thermobearing.model.catalogue import get_bearing
+from thermobearing.errors import InputError
+from thermobearing.model.kinematics import DefectFrequencies, bearing_frequencies, spin_law_rpm
+from thermobearing.model.params import preset, with_overrides
 
 SPIN_LAWS = ("paper2021",)
 MAX_HARMONICS = 50
@@ -101,7 +101,7 @@ def spinning_outer_rpm(rpm: float, temperature_K: float | None, spin_rpm: float 
 def families(f: DefectFrequencies, harmonics: int, sidebands: int) -> dict[str, list[dict]]:
     """Harmonics k = 1..harmonics of BPFO, BPFI, 2xBSF with their sidebands (DIAGNOSIS.md section 1).
 
-    Sideband spacing: |f_o| around BPFO (none for a fixed ring), f_shaft = |f_i| around BPFI, FTF
+    Sideband spacing: ``|f_o|`` around BPFO (none for a fixed ring), f_shaft = ``|f_i|`` around BPFI, FTF
     around 2xBSF. Each entry: ``order``, ``Hz``, ``spacing_Hz``, ``lower_Hz`` and ``upper_Hz`` (lists,
     sideband order 1..sidebands).
     """

@@ -19,8 +19,8 @@ def register(sub):
 
 
 def run(args) -> int:
-    from ..errors import InputError
-    from ..reproduce import SPIN_MODES, TEMPERATURES_K, acceptance, reproduce
+    from thermobearing.errors import InputError
+    from thermobearing.reproduce.run import SPIN_MODES, TEMPERATURES_K, acceptance, reproduce
 
     if args.workers is not None and args.workers < 1:
         raise InputError(f"--workers {args.workers} is not allowed: at least 1")
@@ -34,7 +34,7 @@ def run(args) -> int:
     if args.duration_s is not None:
         import math
 
-        from ..params import preset
+        from thermobearing.model.params import preset
 
         settle = preset().numerics.settle_time_s
         if not math.isfinite(args.duration_s) or args.duration_s <= settle + 0.2:

@@ -3,11 +3,11 @@ from __future__ import annotations
 
 import time
 
-from ..config import load_toml
-from ..outputs import check_figure, check_writable, write_netcdf
-from ..params import PRESETS, preset, with_overrides
+from thermobearing.model.config import load_toml
+from thermobearing.io.outputs import check_figure, check_writable, write_netcdf
+from thermobearing.model.params import PRESETS, preset, with_overrides
 
-#: command-line option -> parameter key of :func:`thermobearing.params.with_overrides`
+#: command-line option -> parameter key of :func:`thermobearing.model.params.with_overrides`
 OPTIONS = {
     "defect": "defect", "temperature_K": "temperature_K", "speed_rpm": "speed_rpm", "load_N": "load_N",
     "duration_s": "duration_s", "spin_mode": "spin_mode", "time_step_s": "time_step_s",
@@ -44,7 +44,7 @@ def parse_set(items) -> dict:
     """``KEY=VALUE`` strings to a dict, values parsed as TOML scalars (numbers, true/false, strings)."""
     import tomllib
 
-    from ..errors import InputError
+    from thermobearing.errors import InputError
 
     out = {}
     for item in items:
@@ -59,7 +59,7 @@ def parse_set(items) -> dict:
 
 
 def run(args) -> int:
-    from ..simulate import simulate
+    from thermobearing.model.simulate import simulate
 
     base = load_toml(args.config) if args.config else preset(args.preset)
     overrides = {key: getattr(args, opt) for opt, key in OPTIONS.items() if getattr(args, opt) is not None}
@@ -73,7 +73,7 @@ def run(args) -> int:
     wall = time.perf_counter() - t0
     write_netcdf(ds, args.out, args.overwrite)
     if args.plot is not None:
-        from ..plots import plot_run
+        from thermobearing.model.plots import plot_run
 
         plot_run(ds, args.plot, args.overwrite)
     if not args.quiet:

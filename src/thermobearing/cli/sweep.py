@@ -38,7 +38,7 @@ def register(sub):
 
 def _check_count(name, value, minimum):
     """One-line :class:`InputError` for a count option below ``minimum``."""
-    from ..errors import InputError
+    from thermobearing.errors import InputError
 
     if value is not None and value < minimum:
         raise InputError(f"{name} {value} is not allowed: must be >= {minimum}")
@@ -52,8 +52,8 @@ def run(args) -> int:
     int
         0 when every point succeeded, 1 when some are recorded as failed.
     """
-    from ..errors import InputError
-    from ..sweep import load_spec, run_spec
+    from thermobearing.errors import InputError
+    from thermobearing.sweep.run import load_spec, run_spec
 
     _check_count("--workers", args.workers, 0)
     _check_count("--dask-local", args.dask_local, 1)
@@ -93,7 +93,7 @@ def run(args) -> int:
             print(f"  failed {pid}: {err}")
         if len(result.errors) > 5:
             print(f"  ... and {len(result.errors) - 5} more (see {args.out}/features.csv)")
-        print(f"features: {args.out}/features.csv; open with thermobearing.sweep.open_sweep({args.out!r})")
+        print(f"features: {args.out}/features.csv; open with thermobearing.sweep.run.open_sweep({args.out!r})")
     failed = (result.features["status"] == "failed").any()
     if failed and not args.quiet and not result.errors:
         print("some points failed in an earlier run (see features.csv; --retry-failed runs them again)",

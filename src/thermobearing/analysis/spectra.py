@@ -1,0 +1,167 @@
+"""Spectra of simulated ring velocities, as analysed in the paper (MODEL.md section 8).
+
+scipy.signal-style functions (arrays in, ``fs=``, plain results out) and :func:`features`, the
+per-run summary that reproductions and sweeps tabulate.
+"""
+from __future__ import annotations
+
+import numpy as np
+from scipy import signal, stats
+
+from thermobearing.errors import InputError  # a ValueError too, and one line for the command line
+
+#: The paper's analysis: 2001 samples at 2500 Hz, rectangular window (MODEL.md section 8).
+PAPER_FS_HZ = 2500.0
+PAPER_N_FFT = 2001
+#: Envelope estimator band (MODEL.md section 8, step 1), Hz.
+ENVELOPE_BAND_HZ = (2000.0, 12000.0)
+#: Harmonics summed by the reproduction's envelope estimator (the diagnosis also asks for >= 3).
+ENVELOPE_HARMONICS = 3
+#: Raw-spectrum defect band relative to the fixed-ring defect frequency: a backward spin raises
+#: it (up to +4 % at 600 K in the paper), a forward spin lowers it slightly.
+DEFECT_BAND_REL = (-0.02, 0.06)
+
+
+def amplitude_spectrum(x, fs, n=None, axis=-1):
+    """One-sided amplitude spectrum A_k = 2|X_k|/N of the last ``n`` samples, mean removed.
+
+    Rectangular window, as in the paper (MODEL.md section 8). Returns (frequencies in Hz,
+    amplitudes in the unit of ``x``).
+    """
+    x = np.asarray(x, dtype=float)
+    x = np.moveaxis(x, axis, -1)
+    if n is None:
+        n = x.shape[-1]
+    if n > x.shape[-1] or n < 2:
+        raise InputError(f"n = {n} is not allowed: must be between 2 and the {x.shape[-1]} samples available")
+    seg = x[..., -n:]
+    seg = seg - seg.mean(axis=-1, keepdims=True)
+    amp = 2.0 * np.abs(np.fft.rfft(seg, axis=-1)) / n
+    return np.fft.rfftfreq(n, 1.0 / fs), np.moveaxis(amp, -1, axis)
+
+
+def peak_in_band(freqs, amps, lo_Hz, hi_Hz):
+    """Frequency and amplitude of the largest bin in [lo_Hz, hi_Hz]."""
+    sel = np.flatnonzero((freqs >= lo_Hz) & (freqs <= hi_Hz))
+    if sel.size == 0:
+        df = freqs[1] - freqs[0] if freqs.size > 1 else float("nan")
+        raise InputError(f"band [{lo_Hz:g}, {hi_Hz:g}] Hz holds no spectral bin: the record is too short "
+                         f"for this resolution (bin {df:.3g} Hz); simulate longer")
+    k = sel[np.argmax(amps[sel])]
+    return float(freqs[k]), float(amps[k])
+
+
+def peak_near(freqs, amps, f0_Hz, bins=1):
+    """Largest bin within +-``bins`` of the bin nearest ``f0_Hz``: (frequency, amplitude)."""
+    df = freqs[1] - freqs[0]
+    k0 = int(round(f0_Hz / df))
+    lo, hi = max(k0 - bins, 0), min(k0 + bins, freqs.size - 1)
+    k = lo + int(np.argmax(amps[lo:hi + 1]))
+    return float(freqs[k]), float(amps[k])
+
+
+def envelope_spectrum(x, fs, band_Hz=ENVELOPE_BAND_HZ, fs_out=PAPER_FS_HZ, n=PAPER_N_FFT):
+    """Hilbert-envelope spectrum of the band-passed signal (MODEL.md section 8 estimator, steps 1-3).
+
+    Band-pass (4th-order Butterworth, zero phase), Hilbert envelope, polyphase decimation to
+    ``fs_out`` (which must divide ``fs``), amplitude spectrum of the last ``n`` samples.
+    """
+    lo, hi = band_Hz
+    if not 0 < lo < hi < fs / 2:
+        raise InputError(f"band_Hz = {band_Hz} is not allowed: need 0 < low < high < fs/2 = {fs / 2:g}")
+    factor = fs / fs_out
+    if abs(factor - round(factor)) > 1e-9:
+        raise InputError(f"fs_out = {fs_out:g} is not allowed: must divide fs = {fs:g}")
+    sos = signal.butter(4, [lo, hi], btype="bandpass", fs=fs, output="sos")
+    env = np.abs(signal.hilbert(signal.sosfiltfilt(sos, np.asarray(x, dtype=float))))
+    env = signal.resample_poly(env, 1, int(round(factor)), window=("kaiser", 8.0), padtype="line")
+    return amplitude_spectrum(env, fs_out, n=min(n, env.size))
+
+
+def envelope_defect_frequency(x, fs, expected_Hz, band_Hz=ENVELOPE_BAND_HZ, fs_out=PAPER_FS_HZ,
+                              n=PAPER_N_FFT, search_bins=3, harmonics=1):
+    """Defect frequency from the envelope spectrum, searched within +-``search_bins`` of ``expected_Hz``.
+
+    ``harmonics=1`` is MODEL.md section 8's estimator: the largest bin. With ``harmonics=H`` the
+    candidate bin b maximises A(b) + A(2b) + ... + A(Hb): a defect makes a harmonic series while
+    rattling noise does not, so the sum is robust where one line is buried (DIAGNOSIS.md section 2,
+    step 5 reads harmonics too). Returns (frequency in Hz, amplitude of the fundamental bin).
+    """
+    f, a = envelope_spectrum(x, fs, band_Hz, fs_out, n)
+    if harmonics < 1:
+        raise InputError(f"harmonics = {harmonics} is not allowed: at least 1")
+    df = f[1] - f[0]
+    b0 = int(round(expected_Hz / df))
+    cand = np.arange(max(b0 - search_bins, 1), min(b0 + search_bins, (a.size - 1) // harmonics) + 1)
+    score = sum(a[k * cand] for k in range(1, harmonics + 1))
+    b = int(cand[np.argmax(score)])
+    return float(f[b]), float(a[b])
+
+
+def response_variable(defect: str) -> str:
+    """The velocity the paper analyses: z_i for an inner defect (Table 3), z_o for an outer one (Table 4)."""
+    return "vz_outer" if defect == "outer" else "vz_inner"
+
+
+def features(ds, n=None) -> dict:
+    """Per-run summary: defect frequency, line amplitudes (mm/s), spin, RMS and kurtosis.
+
+    The raw spectrum is that of MODEL.md section 8 on the last ``n`` output samples (default
+    ``numerics.n_fft``, fewer if fewer lie after ``numerics.settle_time_s``) of the paper's
+    response variable; ``n_analysed`` says how many. The defect line is read in the band
+    :data:`DEFECT_BAND_REL` around the fixed-ring value; where the 50 kHz record is kept
+    (``numerics.keep_record``) the envelope estimator is reported too, searched around the
+    kinematic value of the run's mean omega_o: ``envelope_defect_frequency_Hz`` sums
+    :data:`ENVELOPE_HARMONICS` harmonics, ``envelope_single_peak_Hz`` is section 8's single peak.
+    Amplitudes at 1x-4x are read at the bin nearest k f_r; ``freq_kx_Hz`` is where the largest bin within +-1 bin of it lies (a line check).
+    ``dominant_frequency_Hz`` is the largest line of the whole spectrum and ``peak_velocity_mm_s``
+    the largest speed in the window: together they reveal a whirl of the rings in the clearance.
+    RMS and kurtosis (raw, normal = 3) are of the pedestal acceleration.
+    """
+    a = ds.attrs
+    defect = a.get("param.defect.location", "none")
+    fs = 1.0 / float(ds["time"].values[1] - ds["time"].values[0])
+    n = int(a.get("param.numerics.n_fft", PAPER_N_FFT)) if n is None else n
+    var = response_variable(defect)
+    x = ds[var].values * 1e3  # mm/s
+    # Only samples after the settling time are analysed (MODEL.md sections 8-9); one output interval
+    # of slack keeps the paper's 2001 samples of a 1 s run with 0.2 s settling (0.8004 s).
+    settle = float(a.get("param.numerics.settle_time_s", 0.0))
+    n_after = int(np.count_nonzero(ds["time"].values > settle - 1.0 / fs))
+    if n_after < 16:
+        raise InputError(f"only {n_after} output samples lie after the {settle:g} s settling time: "
+                         "simulate longer (numerics.duration_s)")
+    n = min(n, n_after)
+    f, amp = amplitude_spectrum(x, fs, n=n)
+    fr = float(a["shaft_Hz"])
+    out = {"response": var, "n_analysed": n, "bin_Hz": float(f[1] - f[0]),
+           "mean_omega_o_rpm": float(a["mean_omega_o_rpm"])}
+    for k in (1, 2, 3, 4):
+        out[f"freq_{k}x_Hz"] = peak_near(f, amp, k * fr, bins=1)[0]
+        out[f"amp_{k}x_mm_s"] = peak_near(f, amp, k * fr, bins=0)[1]
+    nb = int(a["param.bearing.n_balls"])
+    gamma = float(a["param.bearing.ball_diameter_m"]) / float(a["param.bearing.pitch_diameter_m"])
+    if defect != "none":
+        kin = a["f_outer_defect_Hz"] if defect == "outer" else a["f_inner_defect_Hz"]
+        fixed = nb * fr * ((1 - gamma) if defect == "outer" else (1 + gamma)) / 2
+        lo, hi = fixed * (1 + DEFECT_BAND_REL[0]), fixed * (1 + DEFECT_BAND_REL[1])
+        fd, ad = peak_in_band(f, amp, lo, hi)
+        out.update(defect_frequency_Hz=fd, amp_defect_mm_s=ad, kinematic_defect_Hz=float(kin),
+                   fixed_ring_defect_Hz=float(fixed))
+        rec = f"{var}_record"
+        if rec in ds:
+            fs_rec = 1.0 / float(ds["time_record"].values[1] - ds["time_record"].values[0])
+            fe, ae = envelope_defect_frequency(ds[rec].values, fs_rec, float(kin), fs_out=fs, n=n,
+                                               harmonics=ENVELOPE_HARMONICS)
+            f1, _ = envelope_defect_frequency(ds[rec].values, fs_rec, float(kin), fs_out=fs, n=n)
+            out.update(envelope_defect_frequency_Hz=fe, envelope_defect_amp_mm_s=ae * 1e3,
+                       envelope_single_peak_Hz=f1)
+    else:
+        out.update(defect_frequency_Hz=float("nan"), amp_defect_mm_s=float("nan"),
+                   kinematic_defect_Hz=float("nan"), fixed_ring_defect_Hz=float("nan"))
+    out["dominant_frequency_Hz"], out["dominant_amp_mm_s"] = peak_in_band(f, amp, f[1], f[-1])
+    out["peak_velocity_mm_s"] = float(np.max(np.abs(x[-n:])))
+    acc = ds["pedestal_acceleration"].values[-n:]
+    out["rms_acceleration_m_s2"] = float(np.sqrt(np.mean((acc - acc.mean()) ** 2)))
+    out["kurtosis_acceleration"] = float(stats.kurtosis(acc, fisher=False))
+    return out

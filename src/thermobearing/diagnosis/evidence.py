@@ -1,0 +1,358 @@
+"""Evidence for one candidate fault family in a squared envelope spectrum (DIAGNOSIS.md section 3).
+
+Harmonic families with sidebands and carried ratios (:func:`family_evidence`), the smeared,
+cage-modulated ball pattern (:func:`ball_pattern_evidence`), decoy contrasts, the running-median
+noise floor and the search tolerance. Used by :func:`thermobearing.diagnosis.verdict.diagnose`.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.ndimage import median_filter
+
+from thermobearing.diagnosis.settings import DEFAULTS, Settings
+from thermobearing.errors import InputError
+from thermobearing.model.params import Bearing
+
+
+@dataclass(frozen=True)
+class Line:
+    """One searched line of a family: a harmonic or a sideband of it."""
+
+    kind: str            # "harmonic", "lower sideband", "upper sideband"
+    order: int           # harmonic number
+    expected_Hz: float   # where it was searched (re-centred, ratio carried)
+    found_Hz: float      # the SES maximum in the window
+    prominence_dB: float  # 20 log10(SES / running-median floor) at found_Hz
+    significant: bool
+    shaft_coincident: bool = False
+
+    def to_dict(self):
+        return dataclasses.asdict(self)
+
+
+@dataclass(frozen=True)
+class FamilyEvidence:
+    """Evidence for one fault family in one SES."""
+
+    fault: str
+    method: str
+    fundamental_Hz: float       # kinematic value
+    tolerance: float            # relative half-width of the first search window
+    lines: tuple[Line, ...]
+    n_significant: int          # significant harmonics
+    n_sidebands: int            # significant sidebands
+    score: float
+    ratio: float                # measured / kinematic frequency (1 if nothing found)
+    detector: str = "comb"      # "comb" (family_evidence) or "ball pattern" (ball_pattern_evidence)
+    #: Prominence (dB) of the SES peak where the comb puts its fundamental, ratio x fundamental_Hz
+    #: within the narrow (local) window; -inf if none (require_fundamental).
+    fundamental_dB: float = -math.inf
+    #: That peak sits on a shaft harmonic: the fundamental cannot be told from the shaft line.
+    fundamental_on_shaft: bool = False
+
+    def to_dict(self):
+        d = dataclasses.asdict(self)
+        d["lines"] = [ln.to_dict() for ln in self.lines]
+        if not math.isfinite(d["fundamental_dB"]):
+            d["fundamental_dB"] = None  # strict JSON has no -Infinity
+        return d
+
+
+def running_floor(S, width_bins):
+    """Running median of a spectrum over ``width_bins`` (odd) bins: the local noise floor."""
+    width = int(width_bins) | 1
+    floor = median_filter(S, size=width, mode="nearest")
+    pos = floor[floor > 0]
+    eps = pos.min() if pos.size else 1.0
+    return np.maximum(floor, eps)
+
+
+def spin_Hz(bearing: Bearing, rpm: float, temperature_K: float | None):
+    """Outer-ring spin of the temperature-driven law (kinematics.spin_law_rpm), Hz; 0 without T."""
+    if temperature_K is None:
+        return 0.0
+    from thermobearing.model.kinematics import spin_law_rpm
+    from thermobearing.model.params import ParameterError, preset, with_overrides
+    # The spin law needs the bearing, pedestal and materials only; the simulator's numerics are
+    # set so that their RK4 stability check (MODEL.md section 8) cannot refuse a catalogue bearing.
+    base = with_overrides(preset(), {"numerics.friction_regularization": "adaptive", "numerics.time_step_s": 2.5e-7})
+    try:
+        p = dataclasses.replace(base, bearing=bearing)
+    except ParameterError as exc:
+        raise InputError(f"the temperature spin law cannot be evaluated for bearing {bearing.name!r}: {exc}") from None
+    p = with_overrides(p, temperature_K=float(temperature_K), speed_rpm=float(rpm))
+    return float(spin_law_rpm(p)) / 60.0
+
+
+def search_tolerance(bearing: Bearing, rpm: float, temperature_K: float | None = None,
+                     settings: Settings = DEFAULTS, outer_Hz: float | None = None) -> tuple[float, float]:
+    """Relative half-width of the first-harmonic search window, and the outer-ring spin (Hz).
+
+    tol = speed_uncertainty + slip + spread, where spread is the largest relative change of
+    abs(f_i - f_o) when the temperature moves by +-temperature_uncertainty_K around ``temperature_K``
+    (outer-ring spin law of MODEL.md section 10). Without a temperature the outer ring is taken
+    as fixed (or turning at ``outer_Hz``) and the spread is zero (DIAGNOSIS.md section 3).
+    """
+    fi = rpm / 60.0
+    if outer_Hz is not None:
+        return settings.speed_uncertainty + settings.slip, float(outer_Hz)
+    fo = spin_Hz(bearing, rpm, temperature_K)
+    spread = 0.0
+    if temperature_K is not None:
+        dT = settings.temperature_uncertainty_K
+        for T in (max(temperature_K - dT, 1.0), temperature_K + dT):
+            try:
+                fo_t = spin_Hz(bearing, rpm, T)
+            except InputError:
+                continue
+            spread = max(spread, abs(abs(fi - fo_t) - abs(fi - fo)) / max(abs(fi - fo), 1e-12))
+    return settings.speed_uncertainty + settings.slip + spread, fo
+
+
+def _window_max(S, lo, hi):
+    lo = max(int(lo), 1)
+    hi = min(int(hi), S.size - 1)
+    if hi < lo:
+        return None
+    return lo + int(np.argmax(S[lo:hi + 1]))
+
+
+def family_evidence(f, S, floor, *, fault, fundamental_Hz, sideband_Hz, shaft_Hz, tolerance,
+                    settings: Settings = DEFAULTS, method="") -> FamilyEvidence:
+    """Search harmonics (and sidebands) of one fault frequency in an SES (DIAGNOSIS.md section 2 step 5).
+
+    Parameters
+    ----------
+    f, S, floor : ndarray
+        SES frequencies (Hz, uniform from 0), SES amplitude and its running-median floor.
+    fault : str
+        Family name, for the report.
+    fundamental_Hz : float
+        Kinematic fault frequency (BPFO, BPFI or 2 x BSF), Hz.
+    sideband_Hz : float
+        Modulation frequency (shaft for inner, FTF for ball, abs(f_o) for outer), Hz; 0 for none.
+    shaft_Hz : float
+        Shaft frequency, Hz: peaks on its harmonics do not count.
+    tolerance : float
+        Relative half-width of the window for the first harmonic found (:func:`search_tolerance`).
+
+    Returns
+    -------
+    FamilyEvidence
+    """
+    s = settings
+    df = f[1] - f[0]
+    thr = s.threshold_dB
+    ratio, located = 1.0, False
+    lines, n_sig, n_sb, score = [], 0, 0, 0.0
+    for h in range(1, s.n_harmonics + 1):
+        centre = h * fundamental_Hz * ratio
+        tol = s.local_tolerance if located else tolerance
+        half = max(tol * h * fundamental_Hz, s.min_bins * df)
+        if (centre + half) / df >= S.size - 1:
+            break
+        i = _window_max(S, np.floor((centre - half) / df), np.ceil((centre + half) / df))
+        if i is None:
+            break
+        prom = 20 * math.log10(S[i] / floor[i]) if S[i] > 0 else -np.inf
+        fk = f[i]
+        k = round(fk / shaft_Hz) if shaft_Hz > 0 else 0
+        coincident = k >= 1 and abs(fk - k * shaft_Hz) <= max(s.shaft_exclusion * fk, s.min_bins * df)
+        sig = prom >= thr and not coincident
+        lines.append(Line("harmonic", h, float(centre), float(fk), float(prom), bool(sig), bool(coincident)))
+        if sig:
+            n_sig += 1
+            score += prom - thr
+            ratio = fk / (h * fundamental_Hz)
+            located = True
+        if sideband_Hz > 0:
+            for sign, name in ((-1, "lower sideband"), (1, "upper sideband")):
+                c = fk + sign * sideband_Hz if sig else centre + sign * sideband_Hz
+                hw = max(s.local_tolerance * h * fundamental_Hz + s.speed_uncertainty * sideband_Hz,
+                         s.min_bins * df)
+                j = _window_max(S, np.floor((c - hw) / df), np.ceil((c + hw) / df))
+                if j is None:
+                    continue
+                p = 20 * math.log10(S[j] / floor[j]) if S[j] > 0 else -np.inf
+                ok = p >= thr and sig
+                lines.append(Line(name, h, float(c), float(f[j]), float(p), bool(ok)))
+                if ok:
+                    n_sb += 1
+                    score += s.sideband_weight * (p - thr)
+    # The fundamental where the comb's measured ratio puts it (require_fundamental); on a shaft
+    # harmonic it cannot be told from the shaft line, which the verdict then has to allow for.
+    fund_dB, on_shaft = -math.inf, False
+    if located:
+        c1 = ratio * fundamental_Hz
+        half = max(s.local_tolerance * fundamental_Hz, s.min_bins * df)
+        i = _window_max(S, np.floor((c1 - half) / df), np.ceil((c1 + half) / df))
+        if i is not None and S[i] > 0:
+            fund_dB = 20 * math.log10(S[i] / floor[i])
+            k = round(f[i] / shaft_Hz) if shaft_Hz > 0 else 0
+            on_shaft = k >= 1 and abs(f[i] - k * shaft_Hz) <= max(s.shaft_exclusion * f[i], s.min_bins * df)
+    return FamilyEvidence(fault=fault, method=method, fundamental_Hz=float(fundamental_Hz),
+                          tolerance=float(tolerance), lines=tuple(lines), n_significant=n_sig,
+                          n_sidebands=n_sb, score=float(score), ratio=float(ratio), fundamental_dB=float(fund_dB),
+                          fundamental_on_shaft=bool(on_shaft))
+
+
+#: Decoy fundamentals, as ratios to the kinematic one: off every physical ratio of the families and
+#: far outside any search tolerance. Their median score measures how readily a comb "hits" lines
+#: of this SES by chance (a dense forest of lines in a raw SES), and is subtracted.
+DECOY_RATIOS = (0.79, 0.84, 0.89, 0.94, 1.06, 1.11, 1.16, 1.21)
+
+
+def family_contrast(f, S, floor, *, fundamental_Hz, decoys=DECOY_RATIOS, **kw):
+    """:func:`family_evidence` at the kinematic fundamental, and its score less the decoys' median."""
+    ev = family_evidence(f, S, floor, fundamental_Hz=fundamental_Hz, **kw)
+    dec = [family_evidence(f, S, floor, fundamental_Hz=fundamental_Hz * r, **kw).score for r in decoys]
+    return ev, float(ev.score - np.median(dec))
+
+
+def ball_pattern_evidence(f, S, floor, *, bsf_Hz, ftf_Hz, shaft_Hz, bpfi_Hz, bpfo_Hz, tolerance,
+                          settings: Settings = DEFAULTS, method="", n_ratios=41) -> FamilyEvidence:
+    """Slip-integrated ball-defect pattern in an SES (Randall & Antoni 2011, section 2.2).
+
+    Physics. A spall on a ball strikes the inner and the outer race once each per ball revolution
+    (relative to the cage): the squared envelope repeats at BSF, with its even harmonics (2 x BSF,
+    the two strikes) usually strongest and the odd ones present because the two strikes differ.
+    The ball orbits with the cage, so it passes through the load zone once per cage revolution:
+    the impacts are amplitude-modulated at FTF, giving lines at m x FTF and sidebands at +-FTF
+    around 2k x BSF. The ball also skids and spins about a wandering axis, so its lines are smeared
+    by random slip much more than race-fault lines: a single-bin peak over a running median (the
+    comb of :func:`family_evidence`) misses them.
+
+    Detector. One common ratio r (actual / kinematic, the slip) is searched on a grid over
+    +-``tolerance``, as for the other families. For each r the mean SES power in a window of
+    relative half-width ``ball_smear`` around every expected line (k x BSF x r, k = 1..``ball_harmonics``;
+    m x FTF x r, m = 1..``ball_cage_orders``; 2k x BSF x r +- FTF x r) is compared with the mean
+    power of the floor in that window, 10 log10(mean S^2 / mean floor^2); every line over
+    ``ball_line_dB`` adds its excess to the score. Lines explained by the shaft, BPFI (with its
+    shaft sidebands) or BPFO (``ball_explain``), at their kinematic values and at the ratio their
+    comb measured in this SES (``bpfi_Hz``, ``bpfo_Hz`` may be sequences), are skipped, so that an inner- or outer-race comb
+    does not read as a ball pattern. The r with the largest score is kept.
+
+    Returns
+    -------
+    FamilyEvidence
+        ``fault="ball"``, ``detector="ball pattern"``, ``fundamental_Hz`` = BSF; ``n_significant``
+        counts BSF-harmonic windows over ``ball_line_dB``, ``n_sidebands`` cage lines (m x FTF and
+        +-FTF sidebands); lines use kinds ``harmonic``, ``cage``, ``lower/upper sideband``, with the
+        window's power ratio (dB) as ``prominence_dB`` and the window centre as ``found_Hz``.
+    """
+    s = settings
+    df = f[1] - f[0]
+    n = S.size
+    P = np.concatenate([[0.0], np.cumsum(S.astype(float) ** 2)])
+    Q = np.concatenate([[0.0], np.cumsum(floor.astype(float) ** 2)])
+    K, M = s.ball_harmonics, s.ball_cage_orders
+    kinds, orders, base, half = [], [], [], []
+    for k in range(1, K + 1):
+        kinds.append("harmonic"); orders.append(k); base.append((k * bsf_Hz, 0.0))
+        half.append(max(s.ball_smear * k * bsf_Hz, s.min_bins * df))
+    for m in range(1, M + 1):
+        kinds.append("cage"); orders.append(m); base.append((0.0, m * ftf_Hz))
+        half.append(max(s.ball_smear * m * ftf_Hz, s.min_bins * df))
+    for k in range(2, K + 1, 2):
+        for sign, name in ((-1, "lower sideband"), (1, "upper sideband")):
+            kinds.append(name); orders.append(k); base.append((k * bsf_Hz, sign * ftf_Hz))
+            half.append(max(s.ball_smear * k * bsf_Hz, s.min_bins * df))
+    kinds = np.array(kinds)
+    base = np.array(base).sum(axis=1)
+    half = np.array(half)
+    r = np.linspace(1 - tolerance, 1 + tolerance, n_ratios)[:, None]
+    c = r * base[None, :]                                   # (ratios, lines)
+    fmax = f[-1]
+    expl = [j * shaft_Hz for j in range(1, int(fmax / shaft_Hz) + 2)] if shaft_Hz > 0 else []
+    for fi in np.atleast_1d(bpfi_Hz):
+        expl += [j * fi + sb for j in range(1, int(fmax / fi) + 2) for sb in (-shaft_Hz, 0.0, shaft_Hz)]
+    for fo in np.atleast_1d(bpfo_Hz):
+        expl += [j * fo for j in range(1, int(fmax / fo) + 2)]
+    expl = np.array(expl)
+    dist = np.min(np.abs(c[..., None] - expl[None, None, :]), axis=-1) if expl.size else np.full(c.shape, np.inf)
+    lo = np.clip(np.floor((c - half) / df).astype(int), 1, n - 1)
+    hi = np.clip(np.ceil((c + half) / df).astype(int), 1, n - 1)
+    valid = ((c + half) / df < n - 1) & (dist > np.maximum(s.ball_explain * c, half))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        e = 10 * np.log10((P[hi + 1] - P[lo]) / np.maximum(Q[hi + 1] - Q[lo], np.finfo(float).tiny))
+    e = np.where(valid & np.isfinite(e), e, -np.inf)
+    over = np.where(e > s.ball_line_dB, e - s.ball_line_dB, 0.0)
+    total = over.sum(axis=1)
+    i = int(np.argmax(total))
+    lines, n_sig, n_cage = [], 0, 0
+    for j in range(base.size):
+        if not valid[i, j]:
+            continue
+        sig = bool(e[i, j] > s.ball_line_dB)
+        lines.append(Line(str(kinds[j]), int(orders[j]), float(c[i, j]), float(c[i, j]), float(e[i, j]), sig))
+        if sig and kinds[j] == "harmonic":
+            n_sig += 1
+        elif sig:
+            n_cage += 1
+    return FamilyEvidence(fault="ball", method=method, fundamental_Hz=float(bsf_Hz), tolerance=float(tolerance),
+                          lines=tuple(lines), n_significant=n_sig, n_sidebands=n_cage, score=float(total[i]),
+                          ratio=float(r[i, 0]), detector="ball pattern")
+
+
+def ball_pattern_contrast(f, S, floor, *, bsf_Hz, ftf_Hz, decoys=DECOY_RATIOS, **kw):
+    """:func:`ball_pattern_evidence` and its score less the median at decoy BSF and FTF (both scaled)."""
+    ev = ball_pattern_evidence(f, S, floor, bsf_Hz=bsf_Hz, ftf_Hz=ftf_Hz, **kw)
+    dec = [ball_pattern_evidence(f, S, floor, bsf_Hz=bsf_Hz * d, ftf_Hz=ftf_Hz * d, **kw).score for d in decoys]
+    return ev, float(ev.score - np.median(dec))
+
+
+
+def foreign_combs(f, S, floor, *, shaft_Hz, own_Hz=(), tolerance=0.03, settings: Settings = DEFAULTS,
+                  max_candidates=None):
+    """Fundamentals of harmonic combs in an SES that belong to no searched family ("another source").
+
+    The strongest significant peaks p of the SES (``threshold_dB`` over the floor; at most
+    ``max_candidates``, default 4 x ``n_harmonics``, strongest first) are tried as the fundamental
+    of a comb with shaft-rate sidebands, searched in the narrow ``local_tolerance`` window. A peak
+    is not tried when it lies below the shaft rate, on a shaft harmonic, within ``tolerance`` of a
+    line in ``own_Hz`` (the searched bearing's fundamentals: BSF harmonics, BPFI, BPFO), or on a
+    harmonic or shaft sideband of a comb already kept. The ball's own FTF sidebands are not
+    excluded: 2 x BSF - FTF of one bearing can lie within a per cent of another's BPFO (CWRU:
+    6203-2RS and 6205-2RS), and excluding them there lets the other bearing's comb through. It is kept when its comb would qualify as a fault of its own: the
+    fundamental, ``min_harmonics`` significant harmonics and a decoy-corrected score of
+    ``min_score`` or more (:func:`family_contrast`). Another bearing's race fault, a gear mesh or
+    an electrical line family forms such a comb; the ball-pattern detector must not read its lines
+    and their sidebands as slip-smeared ball lines (``ball_foreign``).
+    """
+    from scipy.signal import find_peaks
+
+    s = settings
+    df = f[1] - f[0]
+    if not shaft_Hz > 0:
+        return []
+    with np.errstate(divide="ignore"):
+        prom = 20 * np.log10(np.maximum(S, np.finfo(float).tiny) / floor)
+    peaks, _ = find_peaks(prom, height=s.threshold_dB)
+    peaks = peaks[np.argsort(-prom[peaks], kind="stable")][:max_candidates or 4 * s.n_harmonics]
+    own = np.asarray(own_Hz, dtype=float)
+    kept: list[float] = []
+
+    def near(p, lines, rel):
+        return lines.size > 0 and bool(np.any(np.abs(p - lines) <= np.maximum(rel * lines, s.min_bins * df)))
+
+    for i in peaks:
+        p = float(f[i])
+        if p < shaft_Hz or 2 * p > f[-1] or near(p, own, tolerance):
+            continue
+        k = round(p / shaft_Hz)
+        if k >= 1 and abs(p - k * shaft_Hz) <= max(s.shaft_exclusion * p, s.min_bins * df):
+            continue
+        family = np.array([h * q + sb for q in kept for h in range(1, s.n_harmonics + 1)
+                           for sb in (-shaft_Hz, 0.0, shaft_Hz)])
+        if near(p, family, s.local_tolerance):
+            continue
+        ev, con = family_contrast(f, S, floor, fault="foreign", fundamental_Hz=p, sideband_Hz=shaft_Hz,
+                                  shaft_Hz=shaft_Hz, tolerance=s.local_tolerance, settings=s)
+        if (ev.n_significant >= s.min_harmonics and con >= s.min_score and ev.fundamental_dB >= s.threshold_dB
+                and not ev.fundamental_on_shaft):
+            kept.append(p * ev.ratio)
+    return sorted(kept)

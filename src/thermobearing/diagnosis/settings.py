@@ -1,0 +1,227 @@
+"""Thresholds of the automatic diagnosis: one documented set, :data:`DEFAULTS`, for every record.
+
+See :mod:`thermobearing.diagnosis.verdict` for the procedure they control (DIAGNOSIS.md sections 2-3).
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+import numbers
+from dataclasses import dataclass
+
+import numpy as np
+
+from thermobearing.errors import InputError
+
+CLASSES = ("healthy", "inner", "outer", "ball")
+FAULTS = ("outer", "inner", "ball")
+METHODS = ("raw", "cpw", "kurtogram")
+
+
+@dataclass(frozen=True)
+class Settings:
+    """The one set of documented thresholds used for every record (DIAGNOSIS.md section 3).
+
+    Attributes
+    ----------
+    n_harmonics : int
+        Harmonics searched per family (DIAGNOSIS.md: at least 3).
+    min_harmonics : int
+        Significant harmonics a family needs for a verdict; one alone gives ``not diagnosable``.
+    threshold_dB : float
+        A peak is significant when the SES stands this far over the running-median floor,
+        20 log10(S_peak / floor) (the SES holds amplitudes of the squared envelope).
+    slip : float
+        Random slip allowed between the kinematic and the actual defect frequency (+-2 %).
+    speed_uncertainty : float
+        Relative uncertainty of the stated shaft speed.
+    temperature_uncertainty_K : float
+        Half-width of the temperature range over which the outer-ring spin spread is taken, K.
+    local_tolerance : float
+        Relative half-width of the window for a harmonic once the ratio is carried (smearing of the
+        line by speed fluctuation), at least ``min_bins`` bins.
+    min_bins : int
+        Smallest search half-window, in SES bins.
+    floor_width_Hz_per_shaft : float
+        Running-median window, as a fraction of the shaft frequency (at least 31 bins).
+    shaft_exclusion : float
+        A peak within this relative distance (and ``min_bins``) of a shaft harmonic is explained by
+        the shaft and does not count for a fault family.
+    sideband_weight : float
+        Weight of a significant sideband relative to a harmonic in the family score.
+    ambiguity_ratio : float
+        ``not diagnosable`` when the second family's score reaches this fraction of the best one.
+    min_score : float
+        Smallest decoy-corrected family score (dB-sum units) for a fault verdict.
+    require_fundamental : bool
+        A comb counts for a fault only when an SES peak stands ``threshold_dB`` over the floor where
+        the comb's measured ratio puts its fundamental (within the ``local_tolerance`` window; a line
+        on a shaft harmonic included, though it does not add to the score). In the
+        SES of a race fault the fundamental is the strongest member of the comb: the squared-envelope
+        pulse of one impact decays, so its Fourier coefficients c_k fall with k, and the load-zone
+        modulation q(t) >= 0 has Fourier coefficients no larger in modulus than its mean q_0, so
+        no shaft-rate sideband exceeds the line it flanks. Harmonics 2, 4, 5 without 1 are lines of another source
+        (another bearing's fault comb and its sidebands) that happen to fall in the windows.
+    kurtogram_max_fraction : float
+        Kurtogram bands reaching above this fraction of fs/2 are not chosen (anti-alias roll-off,
+        where pre-whitening lifts the noise).
+    kurtogram_min_factor : float
+        Kurtogram bands reaching below this times the highest SES frequency searched (``fmax``, about
+        (n_harmonics + 1.5) x the highest fault fundamental) are not chosen: below it lie the
+        shaft-rate harmonics and the fault lines themselves, whose squared envelope is a beat of
+        discrete components, not a demodulated resonance (DIAGNOSIS.md section 2 step 3).
+    min_band_factor : float
+        Kurtogram bands narrower than this times the highest fault fundamental are not chosen. A
+        band of width B demodulates envelope content up to B only, so the kurtogram SES holds
+        about this many harmonics of the highest family (lower families more).
+    drs : bool
+        Method 3 starts with discrete/random separation (DRS, DIAGNOSIS.md section 2 step 2) before
+        the pre-whitening; ``False`` skips it (pre-whitening alone removes the discrete lines; DRS
+        assumes a constant speed over its window).
+    corroborate_raw : bool
+        A fault found in the raw SES alone (method 1, discrete components still in) counts only if
+        the same family qualifies (``min_harmonics``, ``min_score``) in the CPW or the DRS +
+        kurtogram SES, where the discrete components are removed; otherwise ``not diagnosable``.
+    edge_taper : float
+        Fraction of the record, at each end, tapered to zero (Tukey) before the circular (FFT)
+        processing, so that the wrap-around from the last sample to the first is not an impulse.
+    resolution_factor : float
+        The SES resolution fs/N must be at most the smallest sideband spacing divided by this.
+    ball_pattern : bool
+        Score the ball family, in the CPW and DRS + kurtogram SES, with the slip-integrated
+        ball-pattern detector (:func:`ball_pattern_evidence`) as well as with the peak comb of
+        :func:`family_evidence`; the stronger decoy-corrected score is kept. A ball defect strikes
+        both races once per ball revolution (lines at the harmonics of BSF, the even ones strongest)
+        and orbits with the cage through the load zone (lines at FTF and its harmonics, sidebands at
+        +-FTF); its lines are smeared by random slip far more than a race fault's (Randall & Antoni
+        2011, section 2.2), so single-bin peaks miss them while the energy in a slip-wide window does not.
+    ball_harmonics : int
+        BSF harmonics searched by the ball-pattern detector (k x BSF, k = 1..ball_harmonics).
+    ball_smear : float
+        Relative half-width of the energy window around each expected ball line (k x BSF, m x FTF):
+        the random-slip smearing of the line, at least ``min_bins`` bins.
+    ball_cage_orders : int
+        Harmonics of FTF searched (cage-rate modulation of the load zone).
+    ball_line_dB : float
+        A window counts when its mean SES power stands this far over the mean power of the floor,
+        10 log10(mean S^2 / mean floor^2). A window of pure noise reads about 1.6 dB (exponential
+        power over a Rayleigh median), its 1 % tail about 7 dB for a 5-bin window.
+    ball_explain : float
+        A ball line within this relative distance (or its window) of a shaft harmonic, of a BPFI
+        harmonic or its +-shaft sidebands, or of a BPFO harmonic is explained by them and not used
+        (on the 6205, 3 x BSF ~ 7 x shaft, 5 x BSF ~ 2 x BPFI + shaft, 6 x BSF ~ 14 x shaft).
+    ball_min_cage : int
+        Cage lines (m x FTF or +-FTF sidebands of 2k x BSF) over ``ball_line_dB`` the pattern needs,
+        besides ``min_harmonics`` BSF lines: the cage modulation is what tells a ball from a comb.
+    ball_min_score : float
+        Smallest decoy-corrected ball-pattern score (sum of ``ball_line_dB`` excesses) for a ball
+        verdict. Calibrated on synthetic signals only (tests/test_diagnosis.py): white and coloured
+        noise and the synthetic inner and outer trains stay below it, a slipping, cage-modulated
+        ball train at SNR 0.2-1 lies above it.
+    ball_foreign : bool
+        Lines of a comb that belongs to no searched family (:func:`foreign_combs`: another bearing's
+        fault, a gear, an electrical family), and their shaft-rate sidebands, are explained and not
+        used by the ball-pattern detector, like the searched bearing's own BPFI and BPFO.
+    """
+
+    n_harmonics: int = 5
+    min_harmonics: int = 2
+    threshold_dB: float = 10.0
+    slip: float = 0.02
+    speed_uncertainty: float = 0.01
+    temperature_uncertainty_K: float = 20.0
+    local_tolerance: float = 0.005
+    min_bins: int = 2
+    floor_width_Hz_per_shaft: float = 0.5
+    shaft_exclusion: float = 0.001
+    sideband_weight: float = 0.5
+    ambiguity_ratio: float = 0.6
+    min_score: float = 10.0
+    require_fundamental: bool = True
+    kurtogram_max_fraction: float = 0.9
+    kurtogram_min_factor: float = 1.0
+    min_band_factor: float = 3.0
+    resolution_factor: float = 4.0
+    drs: bool = True
+    corroborate_raw: bool = True
+    edge_taper: float = 0.01
+    ball_pattern: bool = True
+    ball_harmonics: int = 6
+    ball_smear: float = 0.005
+    ball_cage_orders: int = 3
+    ball_line_dB: float = 3.0
+    ball_explain: float = 0.01
+    ball_min_cage: int = 1
+    ball_min_score: float = 10.0
+    ball_foreign: bool = True
+
+    def __post_init__(self):
+        for f in dataclasses.fields(self):
+            v = getattr(self, f.name)
+            if f.type == "bool":
+                if not isinstance(v, (bool, np.bool_)):
+                    raise InputError(f"diagnosis setting {f.name} = {v!r} is not allowed: true or false")
+                object.__setattr__(self, f.name, bool(v))  # plain Python types: the JSON output holds them
+                continue
+            lo, hi, lo_open = _RANGES[f.name]
+            kind_ok = isinstance(v, numbers.Integral if f.type == "int" else numbers.Real) and not isinstance(v, bool)
+            try:  # range first: math.isfinite overflows on a huge int
+                ok = kind_ok and (v > lo if lo_open else v >= lo) and v <= hi and math.isfinite(v)
+            except (OverflowError, TypeError, ValueError):
+                ok = False
+            if not ok:
+                kind = "an integer" if f.type == "int" else "a number"
+                text = repr(v) if len(repr(v)) <= 40 else repr(v)[:37] + "..."
+                raise InputError(f"diagnosis setting {f.name} = {text} is not allowed: {kind} in "
+                                 f"{'(' if lo_open else '['}{lo:g}, {hi:g}]")
+            object.__setattr__(self, f.name, int(v) if f.type == "int" else float(v))
+        if self.min_harmonics > self.n_harmonics:
+            raise InputError(f"diagnosis settings min_harmonics = {self.min_harmonics} and n_harmonics = "
+                             f"{self.n_harmonics} are not allowed: min_harmonics must be <= n_harmonics")
+
+    @classmethod
+    def from_strings(cls, items, base: "Settings | None" = None) -> "Settings":
+        """Settings from ``KEY=VALUE`` strings (``thermobearing diagnose --setting``), over ``base``."""
+        base = DEFAULTS if base is None else base
+        types = {f.name: f.type for f in dataclasses.fields(cls)}
+        changes = {}
+        for item in items:
+            key, sep, text = str(item).partition("=")
+            key, text = key.strip(), text.strip()
+            if not sep or key not in types:
+                raise InputError(f"diagnosis setting {str(item)!r} is not allowed: KEY=VALUE with KEY one of "
+                                 + ", ".join(types))
+            t = types[key]
+            try:
+                if t == "bool":
+                    low = text.lower()
+                    if low not in ("true", "false", "1", "0", "yes", "no"):
+                        raise ValueError
+                    changes[key] = low in ("true", "1", "yes")
+                else:
+                    changes[key] = int(text) if t == "int" else float(text)
+            except ValueError:
+                kind = {"bool": "true or false", "int": "an integer"}.get(t, "a number")
+                raise InputError(f"diagnosis setting {key} = {text!r} is not allowed: {kind}") from None
+        return dataclasses.replace(base, **changes)
+
+
+#: Allowed ranges (low, high, low excluded) of the numeric settings. The relative windows stay
+#: within 10 % (a slip or speed error beyond that is not a bearing line any more), the floor window
+#: within 0.05-5 shaft rates (the median needs bins; wider and the floor is the whole spectrum).
+_RANGES = {
+    "n_harmonics": (1, 50, False), "min_harmonics": (1, 50, False), "threshold_dB": (0, 100, False),
+    "slip": (0, 0.1, False), "speed_uncertainty": (0, 0.1, False),
+    "temperature_uncertainty_K": (0, 1000, False), "local_tolerance": (0, 0.05, True),
+    "min_bins": (1, 1000, False), "floor_width_Hz_per_shaft": (0.05, 5, False),
+    "shaft_exclusion": (0, 0.05, False), "sideband_weight": (0, 10, False),
+    "ambiguity_ratio": (0, 1, True), "min_score": (0, 1e4, False),
+    "kurtogram_max_fraction": (0, 1, True), "kurtogram_min_factor": (0, 100, False),
+    "min_band_factor": (0, 100, False), "resolution_factor": (0, 1e3, True),
+    "edge_taper": (0, 0.5, False), "ball_harmonics": (1, 50, False), "ball_smear": (0, 0.05, True),
+    "ball_cage_orders": (0, 50, False), "ball_line_dB": (0, 100, False), "ball_explain": (0, 0.05, False),
+    "ball_min_cage": (0, 100, False), "ball_min_score": (0, 1e4, False),
+}
+
+
+DEFAULTS = Settings()

@@ -1,0 +1,439 @@
+"""Automatic diagnosis of a measured vibration signal (DIAGNOSIS.md sections 2 and 3).
+
+The reference procedure of Randall & Antoni (MSSP 25 (2011) 485-520) is run three ways, Smith &
+Randall's benchmark methods (MSSP 64-65 (2015) 100-131):
+
+1. ``raw`` -- squared envelope spectrum (SES) of the raw signal, whole band;
+2. ``cpw`` -- cepstral pre-whitening, then the SES, whole band;
+3. ``kurtogram`` -- discrete/random separation (DRS), cepstral pre-whitening, Antoni's fast
+   kurtogram to choose the band, SES of that band.
+
+In each SES the families of DIAGNOSIS.md section 3 are searched: harmonics of BPFO (sidebands at
+the outer-ring spin, if it turns), of BPFI with shaft-rate sidebands, of 2 x BSF with FTF sidebands
+(:func:`family_evidence`). A peak counts when it stands ``threshold_dB`` over a running-median
+noise floor. The first harmonic is searched in a window set by the speed uncertainty, +-2 % slip
+and the spread of the outer-ring spin over the stated temperature range (:func:`search_tolerance`);
+each peak found re-centres the search, and its measured ratio to the kinematic value is carried to
+the next harmonic, which is then searched in a narrow window. The ratio gives the apparent slip and
+the outer-ring spin that would explain it.
+
+Four general rules, each in :class:`Settings`; the first three apply DIAGNOSIS.md section 2, the
+fourth is this package's (its physics is in the ``Settings`` docstring):
+
+* the record's ends are tapered (``edge_taper``): all processing is circular, and the jump from
+  the last sample to the first would otherwise be an impulse that pre-whitening magnifies into the
+  most impulsive band of the kurtogram;
+* the kurtogram band must lie above the envelope frequencies searched (``kurtogram_min_factor``):
+  below them sit the shaft-rate harmonics and the fault lines themselves, not a resonance;
+* a fault seen in the raw SES alone, with neither the CPW nor the DRS + kurtogram SES (which
+  remove discrete components) showing the family, is a beat of discrete components and gives
+  ``not diagnosable`` (``corroborate_raw``);
+* a comb counts only with its fundamental (``require_fundamental``): in a race fault's SES the
+  first harmonic is the strongest line, so harmonics 2, 4, 5 without 1 belong to another source
+  and give neither a score nor a rival; a fundamental on a shaft harmonic cannot be told from the
+  shaft line, and one more significant harmonic stands in for it (on CWRU's channels searched for
+  the healthy fan-end bearing, whose signal carries the drive-end fault's comb and sidebands, 14
+  such false combs in 210 diagnoses before this rule, 2 after).
+
+The ball family has a second detector (``ball_pattern``, :func:`ball_pattern_evidence`): ball lines
+are smeared by random slip and modulated at the cage rate, so in the CPW and kurtogram SES their
+energy is integrated over a slip-wide window at every BSF harmonic, FTF harmonic and +-FTF sideband,
+with lines explained by the shaft, BPFI or BPFO left out, and those of any comb of another source
+(:func:`foreign_combs`).
+
+One set of defaults, :data:`DEFAULTS`, is used for every record; nothing depends on file names.
+"""
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.fft as _fft
+from scipy import signal as _sig
+
+from thermobearing.analysis.envelope import (windowed_amplitude_spectrum, analytic_band, cepstral_prewhitening,  # noqa: F401
+                       discrete_random_separation, squared_envelope_spectrum)
+from thermobearing.errors import InputError
+from thermobearing.model.kinematics import bearing_frequencies
+from thermobearing.analysis.kurtogram import Kurtogram, fast_kurtogram
+from thermobearing.diagnosis.settings import CLASSES, DEFAULTS, FAULTS, METHODS, Settings  # noqa: F401  (public here)
+from thermobearing.diagnosis.evidence import (DECOY_RATIOS, FamilyEvidence, Line, ball_pattern_contrast,  # noqa: F401
+                       ball_pattern_evidence, family_contrast, family_evidence, foreign_combs, running_floor,
+                       search_tolerance, spin_Hz)
+from thermobearing.model.params import Bearing
+
+
+def _qualifies(ev: FamilyEvidence, contrast: float, s: Settings) -> bool:
+    """Enough evidence for a fault verdict: harmonics and score (and cage lines for the ball pattern)."""
+    if ev.detector == "ball pattern":
+        return (ev.n_significant >= s.min_harmonics and ev.n_sidebands >= s.ball_min_cage
+                and contrast >= s.ball_min_score)
+    return ev.n_significant >= s.min_harmonics and contrast >= s.min_score and _has_fundamental(ev, s)
+
+
+def _has_fundamental(ev: FamilyEvidence, s: Settings) -> bool:
+    """require_fundamental: the comb's fundamental is there; on a shaft harmonic it cannot be told
+    from the shaft line, and one more significant harmonic stands in for it."""
+    if not s.require_fundamental or ev.detector != "comb":
+        return True
+    return ev.fundamental_dB >= s.threshold_dB and (
+        not ev.fundamental_on_shaft or ev.n_significant >= s.min_harmonics + 1)
+
+
+@dataclass(frozen=True)
+class MethodResult:
+    """One of Smith & Randall's three methods: its SES and the evidence of each family."""
+
+    method: str
+    band_Hz: tuple[float, float]
+    f_Hz: np.ndarray = field(repr=False)
+    ses: np.ndarray = field(repr=False)
+    floor: np.ndarray = field(repr=False)
+    evidence: dict          # fault -> FamilyEvidence
+    contrast: dict          # fault -> score less the decoys' median
+    verdict: str            # this method alone: a fault, "healthy" or "not diagnosable"
+    margin: float           # best score less the next family's (>= 0)
+
+
+@dataclass(frozen=True, eq=False)
+class Diagnosis:
+    """Result of :func:`diagnose` (DIAGNOSIS.md section 3).
+
+    Attributes
+    ----------
+    verdict : str
+        ``healthy``, ``inner``, ``outer``, ``ball`` or ``not diagnosable``.
+    scores : dict
+        Score per class. Faults: the best decoy-corrected family score over the three methods
+        (sum of dB over the threshold of the significant harmonics, plus ``sideband_weight`` times
+        that of the sidebands, less the median of the same at decoy fundamentals). ``healthy``:
+        ``min_score`` less the best fault score, clipped at 0.
+    method : str or None
+        The method that carried the evidence of the verdict (``raw``, ``cpw``, ``kurtogram``).
+    band_Hz : (float, float)
+        Demodulation band of that method (the kurtogram's band for ``kurtogram``), Hz.
+    frequencies : dict
+        Kinematic fault frequencies used (Hz), with the outer-ring spin.
+    tolerance : float
+        Relative half-width of the first-harmonic search window.
+    ratio, slip, outer_spin_rpm : float or None
+        For the verdict family: measured / kinematic frequency, apparent slip 1 - ratio, and the
+        outer-ring speed (rpm) that would explain the ratio with no slip.
+    methods : dict
+        method -> :class:`MethodResult`.
+    kurtogram : Kurtogram
+    reason : str
+        One line saying why this verdict.
+    """
+
+    verdict: str
+    scores: dict
+    method: str | None
+    band_Hz: tuple
+    frequencies: dict
+    tolerance: float
+    ratio: float | None
+    slip: float | None
+    outer_spin_rpm: float | None
+    methods: dict
+    kurtogram: Kurtogram
+    reason: str
+    fs_Hz: float
+    rpm: float
+    temperature_K: float | None
+    settings: Settings
+
+    def evidence(self) -> dict:
+        """fault -> evidence dict of the method that carried that fault's best score."""
+        out = {}
+        for fault in FAULTS:
+            best = max(self.methods.values(), key=lambda m: m.contrast[fault])
+            d = best.evidence[fault].to_dict()
+            d["contrast"] = best.contrast[fault]
+            d["found"] = [{"order": ln["order"], "kind": ln["kind"], "Hz": ln["found_Hz"],
+                           "prominence_dB": ln["prominence_dB"]} for ln in d["lines"] if ln["significant"]]
+            out[fault] = d
+        return out
+
+    def to_dict(self) -> dict:
+        """Plain JSON-able dict: verdict, scores, band_Hz, evidence, and the rest."""
+        kg = self.kurtogram
+        d = {
+            "verdict": self.verdict,
+            "scores": {k: round(float(v), 3) for k, v in self.scores.items()},
+            "method": self.method,
+            "band_Hz": [float(self.band_Hz[0]), float(self.band_Hz[1])],
+            "reason": self.reason,
+            "rpm": self.rpm, "fs_Hz": self.fs_Hz, "temperature_K": self.temperature_K,
+            "frequencies_Hz": self.frequencies,
+            "tolerance": self.tolerance,
+            "ratio": self.ratio, "slip": self.slip, "outer_spin_rpm": self.outer_spin_rpm,
+            "kurtogram": {"centre_Hz": kg.centre_Hz, "bandwidth_Hz": kg.bandwidth_Hz,
+                          "level": kg.level, "kurtosis_max": kg.kurtosis_max,
+                          "kurtosis": "excess (Gaussian = 0)" if kg.excess else "raw (Gaussian = 2)"},
+            "methods": {m: {"verdict": r.verdict, "margin": r.margin, "band_Hz": list(r.band_Hz),
+                            "scores": r.contrast} for m, r in self.methods.items()},
+            "evidence": self.evidence(),
+            "settings": dataclasses.asdict(self.settings),
+        }
+        return _strict_json(json.loads(json.dumps(d, default=float)))
+
+    def plot(self, path, *, overwrite=False):
+        """SES with fault-frequency cursors and the kurtogram with the band (diagnosis_plots)."""
+        from thermobearing.diagnosis.plots import plot_diagnosis
+        return plot_diagnosis(self, path, overwrite=overwrite)
+
+
+def _strict_json(v):
+    """NaN and +-inf (a line over an all-zero floor, a family never located) as None: RFC 8259 JSON."""
+    if isinstance(v, float):
+        return v if math.isfinite(v) else None
+    if isinstance(v, dict):
+        return {k: _strict_json(x) for k, x in v.items()}
+    if isinstance(v, list):
+        return [_strict_json(x) for x in v]
+    return v
+
+
+def _method_verdict(ev, contrast, s: Settings):
+    qualified = {k: c for k, c in contrast.items() if _qualifies(ev[k], c, s)}
+    if not qualified:
+        single = any(ev[k].n_significant >= 1 and c >= s.min_score for k, c in contrast.items()
+                     if ev[k].detector == "comb")
+        return ("not diagnosable" if single else "healthy"), 0.0
+    best = max(qualified, key=qualified.get)
+    second = max([max(c, 0.0) for k, c in contrast.items() if k != best] or [0.0])
+    if second >= s.ambiguity_ratio * qualified[best]:
+        return "not diagnosable", 0.0
+    return best, float(qualified[best] - second)
+
+
+#: Lowest defect frequency accepted, as a multiple of the shaft rate (any catalogue bearing with a
+#: fixed or temperature-spun outer ring has 3 or more).
+MIN_DEFECT_ORDER = 0.1
+
+#: Largest sample magnitude accepted: fourth powers (kurtosis) must stay finite in double precision.
+MAX_ABS_SAMPLE = 1e60
+
+
+def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None = None,
+             outer_rpm: float | None = None, settings: Settings = DEFAULTS,
+             resolution_Hz: float | None = None) -> Diagnosis:
+    """Diagnose one vibration record (DIAGNOSIS.md sections 2-3; Smith & Randall 2015).
+
+    Parameters
+    ----------
+    x : array_like, shape (N,)
+        Acceleration in physical units (g or m/s^2), constant speed.
+    fs : float
+        Sampling rate, Hz.
+    bearing : Bearing
+        Geometry (e.g. ``catalogue.get_bearing("6205-2RS")``).
+    rpm : float
+        Shaft (inner-ring) speed, rpm.
+    temperature_K : float, optional
+        Operating temperature: the outer-ring spin then follows ``kinematics.spin_law_rpm`` and its
+        spread over +- ``settings.temperature_uncertainty_K`` widens the search window.
+    outer_rpm : float, optional
+        Known outer-ring speed, rpm (instead of the spin law).
+    settings : Settings
+        Thresholds; :data:`DEFAULTS` for every record.
+    resolution_Hz : float, optional
+        SES resolution asked, Hz; default the smallest sideband spacing / ``resolution_factor``.
+
+    Returns
+    -------
+    Diagnosis
+
+    Raises
+    ------
+    InputError
+        fs <= 0, rpm <= 0, NaN/inf samples, a signal too short for the resolution asked.
+    """
+    s = settings
+    x = np.asarray(x, dtype=float)
+    if x.ndim != 1:
+        raise InputError(f"signal shape {x.shape} is not allowed: one channel (1-D) is needed")
+    if not (np.isfinite(fs) and fs > 0):
+        raise InputError(f"fs = {fs!r} is not allowed: the sampling rate must be a finite number > 0 Hz")
+    if not (np.isfinite(rpm) and rpm > 0):
+        raise InputError(f"rpm = {rpm!r} is not allowed: the shaft speed must be a finite number > 0")
+    if not np.all(np.isfinite(x)):
+        raise InputError(f"signal contains {int(np.sum(~np.isfinite(x)))} NaN or inf samples: only finite "
+                         f"values are allowed")
+    peak = float(np.max(np.abs(x))) if x.size else 0.0
+    if peak > MAX_ABS_SAMPLE:
+        # Squared envelopes and kurtosis (fourth powers) of such values overflow double precision.
+        raise InputError(f"signal peak {peak:.3g} is not allowed: at most {MAX_ABS_SAMPLE:g} in magnitude "
+                         "(check the unit or the --sensitivity)")
+    fr = rpm / 60.0
+    tol, fo = search_tolerance(bearing, rpm, temperature_K, s,
+                               None if outer_rpm is None else outer_rpm / 60.0)
+    fq = bearing_frequencies(bearing, fr, fo)
+    # Sidebands (DIAGNOSIS.md section 1): the load zone is fixed to the ground, so an inner defect
+    # is modulated at f_i, a ball defect at the (ground-frame) FTF, an outer defect at |f_o|.
+    spacing = min(fr, abs(fq.ftf_Hz))
+    need = spacing / s.resolution_factor if resolution_Hz is None else float(resolution_Hz)
+    if not (np.isfinite(need) and need > 0):
+        raise InputError(f"resolution_Hz = {resolution_Hz!r} is not allowed: a number > 0 Hz")
+    if fs / x.size > need:
+        raise InputError(f"signal of {x.size} samples ({x.size / fs:.3g} s) is too short for the resolution "
+                         f"asked, {need:.3g} Hz: at least {math.ceil(fs / need)} samples "
+                         f"({1 / need:.3g} s) are needed")
+    # Spin sidebands closer than the record resolves are not searched.
+    sb_outer = abs(fo) if abs(fo) >= s.resolution_factor * fs / x.size else 0.0
+    fams = {"outer": (fq.bpfo_Hz, sb_outer), "inner": (fq.bpfi_Hz, fr), "ball": (fq.ball_defect_Hz, abs(fq.ftf_Hz))}
+    lowest = min(v for v, _ in fams.values())
+    if not lowest >= MIN_DEFECT_ORDER * fr:
+        # Defect lines this close to DC (an outer ring turning almost with the shaft) lie inside the
+        # noise floor's running-median window, and their harmonic search explodes in size.
+        why = (f"the rings turn too nearly together ({rpm:.10g} and {60 * fo:.10g} rpm)" if fo != 0
+               else f"bearing {bearing.name!r} has a defect frequency too low for envelope analysis")
+        raise InputError(f"{why}: the lowest defect frequency, {lowest:.3g} Hz, must be at least "
+                         f"{MIN_DEFECT_ORDER:g} x the shaft rate, {MIN_DEFECT_ORDER * fr:.3g} Hz")
+    top = max(v for v, _ in fams.values())
+    fmax = (s.n_harmonics + 1.5) * top * (1 + tol) + max(sb for _, sb in fams.values())
+    if fmax * x.size / fs < 16:
+        raise InputError(f"signal of {x.size} samples ({x.size / fs:.3g} s) is too short for {rpm:g} rpm: the SES "
+                         f"up to {fmax:.3g} Hz needs at least {math.ceil(16 * fs / fmax)} samples")
+    if fmax >= fs / 2:
+        raise InputError(f"fs = {fs:g} Hz is too low for this bearing at {rpm:g} rpm: the SES must reach "
+                         f"{fmax:.4g} Hz, i.e. fs > {2 * fmax:.4g} Hz (a simulation: re-run it with a higher "
+                         f"--output-rate-Hz)")
+    # Trim to the longest 5-smooth length (a few samples at most): FFTs of a length with a large
+    # prime factor (CWRU: 121991 = 43 x 2837) are several times slower.
+    n_fast = x.size
+    while _fft.next_fast_len(n_fast, real=True) != n_fast:
+        n_fast -= 1
+    x = x[:n_fast] - x[:n_fast].mean()
+    # Every threshold is a ratio: work at unit peak so that 1e-160 g is as good as 1 g (fourth
+    # powers of the kurtogram underflow otherwise). The SES kept in the result are those of the
+    # signal at unit peak (the pre-whitened ones carry no unit anyway).
+    scale = float(np.max(np.abs(x)))
+    x = x / scale if scale > 0 else x
+    # Every step below is circular (FFT): the jump from the last sample back to the first would be
+    # an impulse, which pre-whitening magnifies into the most impulsive band of the kurtogram.
+    # A short Tukey taper brings both ends smoothly to zero.
+    x = x * _sig.windows.tukey(x.size, 2 * s.edge_taper)
+    y3 = cepstral_prewhitening(discrete_random_separation(x, fs)[0] if s.drs else x)
+    # The demodulation band must lie above the envelope frequencies searched (fmax): a band reaching
+    # down into them holds the shaft-rate harmonics and the fault lines themselves as base-band
+    # content, whose squared envelope is their beat, not a modulation of a resonance.
+    kg = fast_kurtogram(y3, fs, min_bandwidth_Hz=s.min_band_factor * top,
+                        min_frequency_Hz=s.kurtogram_min_factor * fmax,
+                        max_frequency_Hz=s.kurtogram_max_fraction * fs / 2)
+    runs = {"raw": (x, (0.0, fs / 2)), "cpw": (cepstral_prewhitening(x) if s.drs else y3, (0.0, fs / 2)),
+            "kurtogram": (y3, kg.band_Hz)}
+    methods = {}
+    for name, (sig, band) in runs.items():
+        f, S = squared_envelope_spectrum(sig, fs, band)
+        # A band of width B demodulates envelope content up to B only: above it the SES holds
+        # rounding noise (1e-16 of the lines), which must not be read as lines or as their floor.
+        keep = f <= min(fmax, band[1] - band[0])
+        f, S = f[keep], S[keep]
+        df = f[1] - f[0]
+        floor = running_floor(S, max(31, s.floor_width_Hz_per_shaft * fr / df))
+        ev, con = {}, {}
+        for fault, (f0, sb) in fams.items():
+            ev[fault], con[fault] = family_contrast(f, S, floor, fault=fault, fundamental_Hz=f0,
+                                                    sideband_Hz=sb, shaft_Hz=fr, tolerance=tol,
+                                                    settings=s, method=name)
+            if not _has_fundamental(ev[fault], s):
+                # Lines of another source, not this family: no score, no rival (require_fundamental).
+                con[fault] = min(con[fault], 0.0)
+        if s.ball_pattern and name != "raw":
+            # Ball lines are slip-smeared and weak: integrate their energy (ball_pattern_evidence).
+            # Not in the raw SES, whose discrete lines (shaft harmonics, their beats) fill the
+            # slip-wide windows; there the peak comb alone is used, and needs corroboration anyway.
+            # Combs of another source (ball_foreign). Not one whose fundamental could be this
+            # bearing's BSF harmonic (its ratio is not known yet: within tol) or race fundamental.
+            own = (*(k * fq.bsf_Hz for k in range(1, s.ball_harmonics + 1)), fq.bpfi_Hz, fq.bpfo_Hz)
+            others = foreign_combs(f, S, floor, shaft_Hz=fr, tolerance=tol, settings=s, own_Hz=own) \
+                if s.ball_foreign else []
+            # Explaining lines also empties decoy windows, which could raise the contrast: the
+            # foreign combs may only lower the ball evidence, never raise it.
+            patterns = [ball_pattern_contrast(f, S, floor, bsf_Hz=fq.bsf_Hz, ftf_Hz=abs(fq.ftf_Hz), shaft_Hz=fr,
+                                              bpfi_Hz=(fq.bpfi_Hz, fq.bpfi_Hz * ev["inner"].ratio, *extra),
+                                              bpfo_Hz=(fq.bpfo_Hz, fq.bpfo_Hz * ev["outer"].ratio),
+                                              tolerance=tol, settings=s, method=name)
+                        for extra in ([(), tuple(others)] if others else [()])]
+            bev, bcon = min(patterns, key=lambda pattern: pattern[1])
+            # Kept only where it qualifies and beats the comb, so a sub-threshold pattern never
+            # raises the ball score against another family (ambiguity_ratio).
+            if _qualifies(bev, bcon, s) and (bcon > con["ball"] or not _qualifies(ev["ball"], con["ball"], s)):
+                ev["ball"], con["ball"] = bev, bcon
+        v, margin = _method_verdict(ev, con, s)
+        methods[name] = MethodResult(name, tuple(float(b) for b in band), f, S, floor, ev, con, v, margin)
+    # The raw SES still holds the discrete components (shaft-locked, electrical): a comb there that
+    # neither method that removes them (CPW, DRS + CPW) shows is a beat of discrete lines, not a
+    # bearing signal, which slips 1-2 % at random and so survives the removal (DIAGNOSIS.md
+    # section 2 step 2). Such a raw verdict stands only when corroborated.
+    uncorroborated = None
+    raw = methods["raw"]
+    if s.corroborate_raw and raw.verdict in FAULTS and not any(
+            _qualifies(methods[m].evidence[raw.verdict], methods[m].contrast[raw.verdict], s)
+            for m in ("cpw", "kurtogram")):
+        uncorroborated = raw.verdict
+        methods["raw"] = dataclasses.replace(raw, verdict="not diagnosable", margin=0.0)
+    best_scores = {k: max(m.contrast[k] for m in methods.values()) for k in FAULTS}
+    scores = {k: max(0.0, v) for k, v in best_scores.items()}
+    scores["healthy"] = max(0.0, s.min_score - max(scores.values()))
+    decided = [m for m in methods.values() if m.verdict in FAULTS]
+    ratio = slip = spin = None
+    if decided:
+        win = max(decided, key=lambda m: m.margin)
+        rivals = [m for m in decided if m.verdict != win.verdict and m.margin >= s.ambiguity_ratio * win.margin]
+        if rivals:
+            verdict, method = "not diagnosable", None
+            reason = (f"methods disagree: {win.method} says {win.verdict}, "
+                      + ", ".join(f"{m.method} says {m.verdict}" for m in rivals))
+        else:
+            verdict, method = win.verdict, win.method
+            e = win.evidence[verdict]
+            ratio = e.ratio
+            slip = 1.0 - ratio
+            spin = 60.0 * (fr - ratio * (fr - fo))
+            found = ", ".join(f"{ln.order}x at {ln.found_Hz:.1f} Hz ({ln.prominence_dB:.0f} dB)"
+                              for ln in e.lines if ln.significant and ln.kind == "harmonic")
+            if e.detector == "ball pattern":
+                reason = (f"{verdict}: {e.n_significant} slip-smeared BSF harmonics ({found}) and "
+                          f"{e.n_sidebands} cage-rate lines in the {win.method} SES (ball-pattern detector)")
+            else:
+                reason = (f"{verdict}: {e.n_significant} harmonics ({found}) and {e.n_sidebands} sidebands "
+                          f"in the {win.method} SES")
+    elif uncorroborated is not None:
+        verdict, method = "not diagnosable", None
+        e = raw.evidence[uncorroborated]
+        article = "an" if uncorroborated[0] in "aeiou" else "a"
+        reason = (f"the raw SES shows {article} {uncorroborated} comb ({e.n_significant} harmonics at "
+                  f"{e.ratio:.4f} x the kinematic value) that neither the CPW nor the "
+                  f"{'DRS + ' if s.drs else ''}kurtogram "
+                  f"SES confirms: discrete components, not a bearing signal")
+    elif any(m.verdict == "not diagnosable" for m in methods.values()):
+        verdict, method = "not diagnosable", None
+        reason = "ambiguous: two families of similar strength, or a single harmonic only"
+    else:
+        verdict, method = "healthy", None
+        reason = "no family has significant harmonics with their fundamental in any of the three SES"
+        # A fundamental this record cannot tell from a shaft harmonic is worth saying: a longer
+        # record would resolve it (the paper's bearing: BPFO ~ 3.05 x shaft).
+        df_rec = fs / x.size
+        close = [(fault, f0, round(f0 / fr)) for fault, (f0, _) in fams.items()
+                 if round(f0 / fr) >= 1 and abs(f0 - round(f0 / fr) * fr) <= (s.min_bins + 1) * df_rec]
+        if close:
+            fault, f0, k = close[0]
+            gap = abs(f0 - k * fr)
+            reason += (f"; the {fault} fundamental, {f0:.1f} Hz, lies within {s.min_bins + 1} bins of the "
+                       f"{k}x shaft line at this resolution ({df_rec:.2g} Hz): "
+                       + (f"a record longer than {(s.min_bins + 1) / gap:.2g} s would resolve it"
+                          if gap > 1e-6 * fr else "it is a multiple of the shaft rate, no record separates them"))
+    band = methods[method].band_Hz if method else kg.band_Hz
+    freqs = {"shaft": fr, "outer_ring": fo, "ftf": fq.ftf_Hz, "bpfo": fq.bpfo_Hz, "bpfi": fq.bpfi_Hz,
+             "bsf": fq.bsf_Hz, "ball_defect": fq.ball_defect_Hz}
+    return Diagnosis(verdict=verdict, scores=scores, method=method, band_Hz=band, frequencies=freqs,
+                     tolerance=tol, ratio=ratio, slip=slip, outer_spin_rpm=spin, methods=methods,
+                     kurtogram=kg, reason=reason, fs_Hz=float(fs), rpm=float(rpm),
+                     temperature_K=None if temperature_K is None else float(temperature_K), settings=s)

@@ -1,0 +1,87 @@
+"""Safe output files: never overwrite without consent, never leave a half-written file.
+
+Results are written to a temporary file in the destination folder and renamed into place, so
+that a crash leaves either the old file or the complete new one.
+"""
+from __future__ import annotations
+
+import os
+import tempfile
+from contextlib import contextmanager
+from pathlib import Path
+
+from thermobearing.errors import InputError, ThermobearingError
+
+# The process umask, read once (os.umask can only be read by setting it).
+_UMASK = os.umask(0)
+os.umask(_UMASK)
+
+
+def check_writable(path, overwrite: bool = False) -> Path:
+    """Refuse to clobber ``path`` unless ``overwrite``; check that its folder exists."""
+    if not str(path).strip():
+        raise InputError(f"output {str(path)!r} is not allowed: give a file name")
+    path = Path(path)
+    # lexists: a dangling symbolic link is something the user has, too.
+    if os.path.lexists(path) and not overwrite:
+        raise InputError(f"output {str(path)!r} already exists: choose another name or pass --overwrite")
+    if path.is_dir():
+        raise InputError(f"output {str(path)!r} is a directory: give a file name")
+    if os.path.lexists(path) and not path.is_symlink() and not path.is_file():
+        # A device, a FIFO, a socket: renaming a new file over it would destroy it.
+        raise InputError(f"output {str(path)!r} is not a regular file (a device, pipe or socket): "
+                         "give a file name")
+    parent = path.parent if str(path.parent) else Path(".")
+    if not parent.is_dir():
+        raise InputError(f"output folder {str(parent)!r} does not exist")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise InputError(f"output folder {str(parent)!r} is not writable")
+    return path
+
+
+def figure_format(path) -> str:
+    """The image format a figure path asks for (its suffix; PNG without one), or a one-line error."""
+    from matplotlib.figure import Figure
+
+    fmt = Path(path).suffix.lstrip(".").lower() or "png"
+    # pgf needs a LaTeX installation, which a plot at the end of a long run must not depend on.
+    allowed = {k: v for k, v in Figure().canvas.get_supported_filetypes().items() if k != "pgf"}
+    if fmt not in allowed:
+        raise InputError(f"figure {str(path)!r}: format {fmt!r} is not allowed: one of " + ", ".join(sorted(allowed)))
+    return fmt
+
+
+def check_figure(path, overwrite: bool = False) -> Path:
+    """:func:`check_writable` and :func:`figure_format` for a figure file."""
+    figure_format(path)
+    return check_writable(path, overwrite)
+
+
+@contextmanager
+def atomic_path(path, overwrite: bool = False):
+    """Yield a temporary path beside ``path``; rename it to ``path`` if the block succeeds."""
+    path = check_writable(path, overwrite)
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part" + path.suffix, dir=path.parent or ".")
+    except OSError as exc:  # a folder that refuses new files (/proc, a read-only mount)
+        raise ThermobearingError(f"cannot write {str(path)!r}: {' '.join(str(exc.strerror or exc).split())}") from None
+    os.close(fd)
+    # mkstemp makes the file private (0600); give the result the permissions of a plain new file.
+    os.chmod(tmp, 0o666 & ~_UMASK)
+    try:
+        try:
+            yield Path(tmp)
+            os.replace(tmp, path)
+        except OSError as exc:  # disk full, permissions ...: a one-line error, not a traceback
+            raise ThermobearingError(f"cannot write {str(path)!r}: {' '.join(str(exc.strerror or exc).split())}; "
+                                     "an existing file there is unchanged") from None
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+
+
+def write_netcdf(ds, path, overwrite: bool = False) -> Path:
+    """``ds.to_netcdf`` through :func:`atomic_path` (engine h5netcdf)."""
+    with atomic_path(path, overwrite) as tmp:
+        ds.to_netcdf(tmp, engine="h5netcdf")
+    return Path(path)

@@ -1,0 +1,419 @@
+"""Readers for recorded and simulated vibration signals; they all return one :class:`Signal`.
+
+Formats (DIAGNOSIS.md section 4 for the data conventions), chosen by extension and, when that is
+unknown, by the file's first bytes:
+
+* CWRU ``.mat``: variables ``X<rec>_DE_time``, ``_FE_time``, ``_BA_time`` and ``X<rec>RPM``,
+  found by pattern (174.mat holds ``X173_*``); unit g; default channel DE; sampling rate from the
+  record number (:data:`CWRU_48K_RECORDS` at 48 kHz, others 12 kHz).
+* MFPT ``.mat``: struct ``bearing`` with ``gs`` (g), ``sr`` (Hz), ``rate`` (shaft Hz), ``load``.
+* Any other ``.mat`` with one numeric vector (or several, chosen with ``channel``).
+* WAV: integer PCM in ``counts``, float WAV in ``FS`` (full scale); ``sensitivity`` (units per
+  count or per full scale) turns them into physical units. Never normalised silently.
+* CSV/TXT: numeric columns, optional header, optional JSON sidecar ``<file>.json`` (or
+  ``<stem>.json``) with ``fs_Hz``, ``unit``, ``rpm``, ``channel``. IMS ASCII snapshots (tab
+  separated, 4 or 8 columns, 20,480 rows) are recognised: 20 kHz, 2000 rpm, channels ch1..ch8.
+* NetCDF simulations of this package: variable ``pedestal_acceleration`` on a ``time``
+  coordinate, rpm from the attribute ``operating.speed_rpm``.
+
+Every failure raises :class:`~thermobearing.errors.InputError` with a one-line message.
+"""
+from __future__ import annotations
+
+import json
+import math
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from thermobearing.errors import InputError
+from thermobearing.io.mat import CWRU_48K_RECORDS, _read_mat  # noqa: F401  (CWRU_48K_RECORDS: public here)
+
+__all__ = ["Signal", "read_signal", "CWRU_48K_RECORDS", "MIN_SAMPLES", "FS_MAX_HZ"]
+
+MIN_SAMPLES = 256          #: default shortest accepted signal
+FS_MIN_HZ = 1.0            #: lowest accepted sampling rate
+FS_MAX_HZ = 1e8            #: highest accepted sampling rate (100 MHz)
+
+IMS_FS_HZ, IMS_RPM, IMS_ROWS = 20000.0, 2000.0, 20480
+
+_IMS_NAME = re.compile(r"\d{4}\.\d{2}\.\d{2}\.\d{2}\.\d{2}\.\d{2}")
+_TIME_COLS = ("time", "t", "time_s", "time [s]", "t_s", "seconds")
+
+
+def _line(text: Any) -> str:
+    """``text`` as one line."""
+    return " ".join(str(text).split())
+
+
+@dataclass(frozen=True, eq=False)
+class Signal:
+    """One channel of a vibration recording, in physical units where known.
+
+    Attributes
+    ----------
+    samples : numpy.ndarray
+        1-D, float64, finite, read-only.
+    fs_Hz : float
+        Sampling rate, Hz.
+    unit : str
+        Unit of the samples (``g``, ``m/s^2``, ``counts``, ``FS`` ...).
+    channel : str
+        Channel or variable name.
+    rpm : float or None
+        Shaft (inner-ring) speed in rpm when the file states it.
+    metadata : dict
+        Format-specific information (``format``, record number, load, where fs came from ...).
+    source : str
+        The file read ("" for signals built in memory).
+    """
+
+    samples: np.ndarray
+    fs_Hz: float
+    unit: str = "unknown"
+    channel: str = "0"
+    rpm: float | None = None
+    metadata: dict = field(default_factory=dict)
+    source: str = ""
+
+    def __post_init__(self):
+        where = f"{self.source}: " if self.source else ""
+        x = _check_samples(self.samples, where, self.channel)
+        object.__setattr__(self, "samples", x)
+        object.__setattr__(self, "fs_Hz", _check_fs(self.fs_Hz, where))
+        if self.rpm is not None:
+            object.__setattr__(self, "rpm", _check_rpm(self.rpm, where))
+        object.__setattr__(self, "channel", str(self.channel))
+        object.__setattr__(self, "unit", str(self.unit))
+        object.__setattr__(self, "source", str(self.source))
+        object.__setattr__(self, "metadata", dict(self.metadata))
+
+    @property
+    def n_samples(self) -> int:
+        """Number of samples."""
+        return int(self.samples.size)
+
+    @property
+    def duration_s(self) -> float:
+        """Record length n_samples / fs_Hz, s."""
+        return self.samples.size / self.fs_Hz
+
+    @property
+    def shaft_Hz(self) -> float | None:
+        """Shaft rate rpm / 60, Hz, or None."""
+        return None if self.rpm is None else self.rpm / 60.0
+
+    @property
+    def time_s(self) -> np.ndarray:
+        """Sample times, s, starting at 0."""
+        return np.arange(self.samples.size) / self.fs_Hz
+
+    def __repr__(self) -> str:
+        return (f"Signal(n_samples={self.n_samples}, fs_Hz={self.fs_Hz:g}, unit={self.unit!r}, "
+                f"channel={self.channel!r}, rpm={self.rpm!r}, source={self.source!r})")
+
+
+def _check_samples(x, where: str, channel, min_samples: int = 1) -> np.ndarray:
+    arr = np.asarray(x)
+    if arr.dtype.kind not in "biuf":
+        raise InputError(f"{where}channel {channel!s} has dtype {arr.dtype} which is not allowed: a real numeric array")
+    arr = np.squeeze(arr) if arr.ndim > 1 else arr
+    if arr.ndim != 1:
+        raise InputError(f"{where}channel {channel!s} has shape {np.shape(x)} which is not allowed: a 1-D vector")
+    if arr.size < max(1, min_samples):
+        what = "is empty" if arr.size == 0 else f"has {arr.size} samples, too short"
+        raise InputError(f"{where}channel {channel!s} {what}: at least {max(1, min_samples)} samples are needed")
+    out = np.array(arr, dtype=np.float64, order="C", copy=True)
+    bad = ~np.isfinite(out)
+    if bad.any():
+        i = int(np.argmax(bad))
+        raise InputError(f"{where}channel {channel!s} holds {int(bad.sum())} NaN/inf samples (first at index {i}, "
+                         f"value {out[i]}): only finite samples are allowed")
+    out.flags.writeable = False
+    return out
+
+
+def _check_number(v, what: str, lo: float, hi: float, where: str = "", lo_open: bool = False) -> float:
+    """``v`` as a float in [lo, hi] (or (lo, hi]), else a one-line InputError."""
+    try:
+        x = float(v) if not isinstance(v, bool) else math.nan
+    except (TypeError, ValueError):
+        x = math.nan
+    if not (math.isfinite(x) and (x > lo if lo_open else x >= lo) and x <= hi):
+        raise InputError(f"{where}{what} = {v!r} is not allowed: must be {'>' if lo_open else '>='} {lo:g} and <= {hi:g}")
+    return x
+
+
+def _check_fs(fs, where: str = "") -> float:
+    return _check_number(fs, "sampling rate fs_Hz", FS_MIN_HZ, FS_MAX_HZ, where)
+
+
+def _check_rpm(rpm, where: str = "") -> float:
+    return _check_number(rpm, "rpm", 0.0, 1e6, where, lo_open=True)
+
+
+# ---------------------------------------------------------------------------------------------- WAV
+def _read_wav(path: Path, channel) -> dict:
+    import warnings
+
+    import scipy.io.wavfile
+    with warnings.catch_warnings():  # odd chunks: scipy warns on stderr and goes on; keep the CLI output one line
+        warnings.simplefilter("ignore", scipy.io.wavfile.WavFileWarning)
+        fs, data = scipy.io.wavfile.read(path)
+    kind = data.dtype.kind
+    unit = "FS" if kind == "f" else "counts"
+    if data.dtype == np.uint8:
+        data = data.astype(np.int16) - 128
+    cols = 1 if data.ndim == 1 else data.shape[1]
+    idx = _column_index(channel, [f"ch{i + 1}" for i in range(cols)], path)
+    x = data if data.ndim == 1 else data[:, idx]
+    return dict(samples=x, fs=float(fs), unit=unit, channel=f"ch{idx + 1}", rpm=None,
+                meta=dict(format="wav", wav_dtype=str(data.dtype), n_channels=cols, fs_source="WAV header"))
+
+
+# ----------------------------------------------------------------------------------------- CSV/TXT
+def _column_index(channel, names: list[str], path: Path) -> int:
+    """0-based column for ``channel``: an int or digit string (0-based), ``chN`` (1-based) or a name."""
+    if channel is None:
+        return 0
+    c = str(channel).strip()
+    low = [n.lower() for n in names]
+    if c.lower() in low:
+        return low.index(c.lower())
+    if re.fullmatch(r"\d+", c) and int(c) < len(names):
+        return int(c)
+    g = re.fullmatch(r"ch(\d+)", c.lower())
+    if g and 1 <= int(g.group(1)) <= len(names):
+        return int(g.group(1)) - 1
+    raise InputError(f"{path}: channel {c!r} not found: allowed are 0..{len(names) - 1} (0-based index) or "
+                     + ", ".join(names))
+
+
+def _sidecar(path: Path) -> tuple[dict, Path | None]:
+    for cand in (path.with_name(path.name + ".json"), path.with_suffix(".json")):
+        if cand.is_file() and cand != path:
+            try:
+                d = json.loads(cand.read_text(encoding="utf-8"))
+            except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+                raise InputError(f"{cand}: sidecar is not valid JSON: {_line(exc)}") from None
+            if not isinstance(d, dict):
+                raise InputError(f"{cand}: sidecar must hold one JSON object with fs_Hz, unit, rpm, channel")
+            return d, cand
+    return {}, None
+
+
+def _read_text(path: Path, channel) -> dict:
+    import pandas as pd
+    with open(path, "r", encoding="utf-8", errors="replace") as fh:
+        lines = [ln for ln in (fh.readline() for _ in range(50)) if ln.strip() and not ln.lstrip().startswith("#")]
+    if not lines:
+        raise InputError(f"{path}: no data rows (empty or only comments)")
+    first = lines[0]
+    sep = "\t" if "\t" in first else "," if "," in first else ";" if ";" in first else r"\s+"
+    tokens = [t.strip() for t in re.split(sep, first.strip())]
+    header = not all(re.fullmatch(r"[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?|nan|inf|-inf", t, re.I) for t in tokens)
+    df = pd.read_csv(path, sep=sep, header=0 if header else None, comment="#", engine="c" if sep != r"\s+" else "python",
+                     skipinitialspace=True)
+    df = df.dropna(axis=1, how="all")  # trailing separators
+    if df.shape[0] == 0 or df.shape[1] == 0:
+        raise InputError(f"{path}: no data rows")
+    names = [str(c).strip() for c in df.columns] if header else [f"ch{i + 1}" for i in range(df.shape[1])]
+    for i, c in enumerate(df.columns):
+        if not pd.api.types.is_numeric_dtype(df[c]):
+            bad = df[c][pd.to_numeric(df[c], errors="coerce").isna()]
+            row = int(bad.index[0]) if len(bad) else 0
+            raise InputError(f"{path}: column {names[i]!r} is not numeric (row {row + 1 + header}: "
+                             f"{str(bad.iloc[0])[:30]!r}): only numbers are allowed")
+    counts = df.notna().sum(axis=1).to_numpy()
+    if counts.min() < df.shape[1]:
+        row = int(np.argmax(counts < df.shape[1]))
+        end = " (truncated file?)" if row == df.shape[0] - 1 else ""
+        raise InputError(f"{path}: row {row + 1 + header} has {counts[row]} of {df.shape[1]} values{end}: "
+                         "every row needs a number in every column")
+    side, side_path = _sidecar(path)
+    ims = (not header and sep == "\t" and df.shape[1] in (4, 8) and df.shape[0] == IMS_ROWS) or \
+          (not header and bool(_IMS_NAME.search(path.name)) and df.shape[1] in (4, 8))
+    time_col = next((i for i, n in enumerate(names) if n.lower() in _TIME_COLS), None) if header else None
+    data_names = [n for i, n in enumerate(names) if i != time_col]
+    ch = side.get("channel") if channel is None else channel
+    idx = _column_index(ch, data_names, path)
+    col = [i for i in range(len(names)) if i != time_col][idx]
+    fs, fs_source, rpm, unit, meta = None, None, None, "unknown", dict(format="text", columns=names)
+    if time_col is not None:
+        t = df.iloc[:, time_col].to_numpy(float)
+        dt = np.diff(t)
+        if dt.size and np.all(np.isfinite(dt)) and np.all(dt > 0) and np.ptp(dt) <= 1e-3 * np.median(dt):
+            fs, fs_source = 1.0 / float(np.median(dt)), f"column {names[time_col]!r}"
+    if ims and df.shape[0] != IMS_ROWS:
+        raise InputError(f"{path}: IMS snapshot has {df.shape[0]} rows, expected {IMS_ROWS} (truncated file?)")
+    if ims:
+        fs, fs_source, rpm = IMS_FS_HZ, "IMS README (20 kHz)", IMS_RPM
+        meta.update(format="ims-ascii", dataset="IMS", load_lbs=6000, bearing=(idx // 2 + 1) if df.shape[1] == 8 else idx + 1)
+    if side:
+        meta["sidecar"] = str(side_path)
+        # The reader's own keys (format, columns, fs_source, sidecar) are not the sidecar's to replace.
+        meta.update({k: v for k, v in side.items()
+                     if k not in ("fs_Hz", "unit", "rpm", "channel") and k not in meta and k != "fs_source"})
+        if "fs_Hz" in side:
+            fs, fs_source = side["fs_Hz"], "sidecar"
+        rpm = side.get("rpm", rpm)
+        unit = str(side.get("unit", unit))
+    meta["fs_source"] = fs_source
+    return dict(samples=df.iloc[:, col].to_numpy(), fs=fs, unit=unit, channel=data_names[idx], rpm=rpm, meta=meta)
+
+
+# ------------------------------------------------------------------------------------------- NetCDF
+def _read_netcdf(path: Path, channel) -> dict:
+    import xarray as xr
+    with open(path, "rb") as fh:
+        magic = fh.read(4)
+    engine = "scipy" if magic.startswith(b"CDF") else "h5netcdf"
+    if engine == "h5netcdf":
+        # Read every object's attributes with h5py first: h5netcdf fails on a corrupt attribute inside
+        # its constructor, and its __del__ then prints an AttributeError traceback on stderr.
+        import h5py
+        try:
+            with h5py.File(path, "r") as f:
+                dict(f.attrs)
+                f.visititems(lambda _name, obj: dict(obj.attrs) and None)
+        except Exception as exc:  # noqa: BLE001 - any HDF5 failure is a corrupt file
+            raise InputError(f"{path}: unreadable, corrupt or truncated NetCDF file ({type(exc).__name__}: "
+                             f"{_line(exc)[:200]})") from None
+    with xr.open_dataset(path, engine=engine) as ds:
+        name = "pedestal_acceleration" if channel is None else str(channel)
+        if name not in ds.data_vars:
+            raise InputError(f"{path}: no variable {name!r}: available are " + ", ".join(map(str, ds.data_vars)))
+        da = ds[name]
+        if da.dims != ("time",) or "time" not in ds.coords:
+            raise InputError(f"{path}: variable {name!r} has dims {da.dims}: a 1-D variable on a 'time' coordinate is needed")
+        tv = ds["time"].values
+        if tv.dtype.kind == "m":  # decoded as timedelta64
+            t, scale = tv / np.timedelta64(1, "s"), 1.0
+        else:
+            t = np.asarray(tv, dtype=float)
+            units = str(ds["time"].encoding.get("units", ds["time"].attrs.get("units", "s"))).strip()
+            scale = {"ms": 1e-3, "us": 1e-6, "milliseconds": 1e-3, "microseconds": 1e-6}.get(units, 1.0)
+        dt = np.diff(t) * scale
+        if dt.size == 0 or not np.all(np.isfinite(dt)) or np.any(dt <= 0) or np.ptp(dt) > 1e-6 * np.median(dt) + 1e-15:
+            raise InputError(f"{path}: the 'time' coordinate is not uniformly increasing: a uniform sampling is needed")
+        attrs = {k: (v.item() if isinstance(v, np.generic) else v.tolist() if isinstance(v, np.ndarray) else v)
+                 for k, v in ds.attrs.items()}
+        get = lambda key: attrs.get(key, attrs.get(f"param.{key}"))  # noqa: E731 - simulate() prefixes "param."
+        rpm = get("operating.speed_rpm")
+        if rpm is None and isinstance(attrs.get("shaft_Hz"), (int, float)):
+            rpm = 60.0 * attrs["shaft_Hz"]
+        meta = dict(format="netcdf", fs_source="time coordinate", temperature_K=get("operating.temperature_K"),
+                    mean_omega_o_rpm=attrs.get("mean_omega_o_rpm"), attrs=attrs)
+        fs = 1.0 / float(np.median(dt))
+        fs = float(round(fs)) if abs(fs - round(fs)) < 1e-9 * fs else fs
+        return dict(samples=da.values, fs=fs, unit=str(da.attrs.get("units", "unknown")),
+                    channel=name, rpm=rpm, meta=meta)
+
+
+# ------------------------------------------------------------------------------------------ dispatch
+_READERS = {".mat": _read_mat, ".wav": _read_wav, ".csv": _read_text, ".txt": _read_text, ".tsv": _read_text,
+            ".dat": _read_text, ".nc": _read_netcdf, ".nc4": _read_netcdf, ".netcdf": _read_netcdf,
+            ".h5": _read_netcdf, ".cdf": _read_netcdf}
+
+
+def _sniff(path: Path):
+    with open(path, "rb") as fh:
+        head = fh.read(512)
+    if head.startswith(b"RIFF"):
+        return _read_wav
+    if head.startswith(b"MATLAB"):
+        return _read_mat
+    if head.startswith(b"\x89HDF") or head.startswith(b"CDF"):
+        return _read_netcdf
+    if b"\x00" not in head:
+        return _read_text
+    raise InputError(f"{path}: unknown file format: allowed are .mat (CWRU, MFPT, generic), .wav, .csv/.txt, .nc")
+
+
+def read_signal(path, channel=None, fs_Hz=None, sensitivity=None, *, rpm=None, unit=None,
+                min_samples: int = MIN_SAMPLES) -> Signal:
+    """Read one channel of a vibration file (see the module docstring for the formats).
+
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+    channel : str or int, optional
+        CWRU: ``DE`` (default), ``FE``, ``BA`` or a variable name; MFPT: ``gs``; generic .mat and
+        NetCDF: a variable name (NetCDF default ``pedestal_acceleration``); WAV/CSV/IMS: a 0-based
+        column index, ``ch1``..``chN`` (1-based) or a header name (default: the first column).
+    fs_Hz : float, optional
+        Sampling rate, Hz; overrides the file's (needed for CSV without sidecar or time column).
+    sensitivity : float, optional
+        Scale factor, physical units per count (integer WAV) or per full scale (float WAV), or per
+        raw unit for other formats; the samples are multiplied by it.
+    rpm : float, optional
+        Shaft speed, rpm; overrides the file's.
+    unit : str, optional
+        Unit of the result; with ``sensitivity`` it defaults to ``g``.
+    min_samples : int
+        Shortest accepted signal.
+
+    Returns
+    -------
+    Signal
+
+    Raises
+    ------
+    InputError
+        Missing, empty, unreadable, corrupt or truncated file; missing variable or channel; wrong
+        dtype; NaN/inf; no or an absurd sampling rate; too few samples. One-line message.
+    """
+    p = Path(path)
+    if not p.exists():
+        raise InputError(f"{p}: file does not exist")
+    if not p.is_file():
+        raise InputError(f"{p}: is not a regular file")
+    try:
+        size = p.stat().st_size
+    except OSError as exc:
+        raise InputError(f"{p}: cannot read: {_line(exc.strerror or exc)}") from None
+    if size == 0:
+        raise InputError(f"{p}: file is empty (0 bytes)")
+    try:
+        reader = _READERS.get(p.suffix.lower()) or _sniff(p)
+        r = reader(p, channel)
+    except InputError:
+        raise
+    except MemoryError:
+        raise InputError(f"{p}: too large to load into memory") from None
+    except Exception as exc:  # noqa: BLE001 - any parser failure becomes a one-line user error
+        kind = {"_read_mat": ".mat", "_read_wav": "WAV", "_read_text": "text", "_read_netcdf": "NetCDF"}
+        what = kind.get(getattr(locals().get("reader"), "__name__", ""), "")
+        raise InputError(f"{p}: unreadable, corrupt or truncated {what} file ({type(exc).__name__}: "
+                         f"{_line(exc)[:200]})") from None
+    where = f"{p}: "
+    x = _check_samples(r["samples"], where, r["channel"], min_samples)
+    meta = dict(r["meta"])
+    fs = r["fs"]
+    if fs_Hz is not None:
+        meta["fs_source"], meta["fs_in_file_Hz"], fs = "override", fs, fs_Hz
+    if fs is None:
+        raise InputError(f"{p}: no sampling rate in the file: give fs_Hz (--fs) or a JSON sidecar "
+                         f"{p.name}.json with fs_Hz")
+    fs = _check_fs(fs, where)
+    out_unit = r["unit"] if unit is None else str(unit)
+    if sensitivity is not None:
+        s = float(sensitivity) if isinstance(sensitivity, (int, float)) and not isinstance(sensitivity, bool) else math.nan
+        if not math.isfinite(s) or s == 0:
+            raise InputError(f"sensitivity = {sensitivity!r} is not allowed: a finite non-zero number "
+                             f"(units per count or per full scale)")
+        x = x * s
+        x.flags.writeable = False
+        meta.update(sensitivity=s, raw_unit=r["unit"])
+        out_unit = "g" if unit is None else str(unit)
+    if np.ptp(x) == 0:
+        raise InputError(f"{p}: channel {r['channel']} is constant (all samples = {x[0]:g}): a dead or empty channel")
+    the_rpm = r["rpm"] if rpm is None else rpm
+    if rpm is not None:
+        meta["rpm_source"] = "override"
+    return Signal(samples=x, fs_Hz=fs, unit=out_unit, channel=r["channel"],
+                  rpm=None if the_rpm is None else _check_rpm(the_rpm, where), metadata=meta, source=str(p))

@@ -1,0 +1,82 @@
+"""TOML in and out for :class:`~thermobearing.model.params.RunParams`.
+
+``thermobearing config --preset paper2021 > run.toml`` writes :func:`to_toml` with a comment per
+key (description, allowed range); ``thermobearing simulate --config run.toml`` reads it back with
+:func:`load_toml`. A file may hold only the keys it changes, plus ``preset = "paper2021"``.
+"""
+from __future__ import annotations
+
+import dataclasses
+import tomllib
+from pathlib import Path
+
+from thermobearing.errors import InputError
+from thermobearing.model.params import SECTIONS, RunParams, _range_text, from_dict, preset
+
+
+def _toml_value(v) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, str):
+        # TOML basic string: escape backslash, quote and the control characters (tab may stay)
+        return '"' + "".join(c if c == "\t" or (c >= " " and c not in '"\\\x7f') else
+                             "\\" + c if c in '"\\' else f"\\u{ord(c):04X}" for c in v) + '"'
+    if isinstance(v, int):
+        return str(v)
+    return repr(float(v))
+
+
+def to_toml(p: RunParams, comments: bool = True, preset_name: str | None = "paper2021") -> str:
+    """Complete TOML text of ``p``; with ``comments``, each key is preceded by its description and range.
+
+    Unset optional values are written as comments (TOML has no null).
+    """
+    lines = []
+    if comments:
+        lines += ["# thermobearing run configuration (SI units; the unit is in every key's name).",
+                  "# Sections and keys: MODEL.md sections 1 and 7. Remove a key to keep its default.", ""]
+    if preset_name:
+        lines += [f'preset = "{preset_name}"', ""]
+    for name, cls in SECTIONS.items():
+        if comments and cls.__doc__:
+            lines.append("# " + cls.__doc__.strip().splitlines()[0])
+        lines.append(f"[{name}]")
+        obj = getattr(p, name)
+        for f in dataclasses.fields(cls):
+            value = getattr(obj, f.name)
+            if comments:
+                lines.append(f"# {f.metadata['doc']}; {_range_text(f.metadata)}")
+            if value is None:
+                lines.append(f"# {f.name} =")
+            else:
+                lines.append(f"{f.name} = {_toml_value(value)}")
+        lines.append("")
+    return "\n".join(lines)
+
+
+def loads_toml(text: str, source: str = "<string>") -> RunParams:
+    """Parse TOML text into validated parameters (starting from its ``preset``, default paper2021)."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(f"{source}: not valid TOML ({exc})") from None
+    name = data.pop("preset", "paper2021")
+    if not isinstance(name, str):
+        raise InputError(f"{source}: preset = {name!r} is not allowed: a preset name such as \"paper2021\"")
+    return from_dict(data, base=preset(name))
+
+
+def read_text(path, what: str = "config file") -> str:
+    """The UTF-8 text of a user's file, or a one-line :class:`InputError` naming ``what`` it is."""
+    path = Path(path)
+    try:
+        return path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise InputError(f"{what} {str(path)!r} does not exist") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InputError(f"{what} {str(path)!r} cannot be read ({exc.__class__.__name__})") from None
+
+
+def load_toml(path) -> RunParams:
+    """Read a run configuration file written by :func:`to_toml` (or any subset of it)."""
+    return loads_toml(read_text(path, "config file"), source=str(path))

@@ -1,0 +1,116 @@
+"""Ball-bearing kinematics with both rings turning (MODEL.md eq 14 and section 10; DIAGNOSIS.md section 1).
+
+Two forms are provided:
+
+* :func:`defect_frequencies` -- the classical formulas in gamma = (d/D) cos(alpha), generalised to a
+  turning outer ring (DIAGNOSIS.md section 1). This is what monitoring uses.
+* :func:`race_frequencies` -- the simulator's form, eq 14 with the raceway diameters d_i, d_o that
+  include the internal clearance; with it f_I / f_O = d_o / d_i exactly for any omega_o.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from thermobearing.model.params import Bearing, RunParams
+from thermobearing.model.thermal import fit_clearance_for
+
+RPM = 2 * math.pi / 60  # rad/s per rpm
+
+
+@dataclass(frozen=True)
+class DefectFrequencies:
+    """Characteristic frequencies of a bearing at one operating point, in Hz.
+
+    ``inner_Hz`` and ``outer_Hz`` are the signed ring speeds; ``ball_defect_Hz`` = 2 x BSF.
+    """
+
+    inner_Hz: float
+    outer_Hz: float
+    ftf_Hz: float
+    bpfo_Hz: float
+    bpfi_Hz: float
+    bsf_Hz: float
+
+    @property
+    def ball_defect_Hz(self) -> float:
+        return 2.0 * self.bsf_Hz
+
+    def as_dict(self) -> dict[str, float]:
+        d = asdict(self)
+        d["ball_defect_Hz"] = self.ball_defect_Hz
+        return d
+
+
+def defect_frequencies(inner_Hz, outer_Hz=0.0, *, n_balls, ball_diameter_m, pitch_diameter_m,
+                       contact_angle_deg=0.0) -> DefectFrequencies:
+    """FTF, BPFO, BPFI and BSF with signed inner and outer ring speeds (DIAGNOSIS.md section 1).
+
+    gamma = (d / D) cos(alpha); FTF = [f_i (1 - gamma) + f_o (1 + gamma)] / 2 in the ground frame;
+    BPFO = Z abs(f_i - f_o) (1 - gamma) / 2; BPFI = Z abs(f_i - f_o) (1 + gamma) / 2;
+    BSF = abs(f_i - f_o) (D / 2d) (1 - gamma^2). With f_o = 0 these are Harris & Kotzalas'
+    fixed-ring values (MODEL.md section 10 table).
+
+    >>> round(defect_frequencies(40.0, n_balls=8, ball_diameter_m=7.9375e-3,
+    ...                          pitch_diameter_m=33.4772e-3).bpfi_Hz, 3)
+    197.936
+    """
+    if ball_diameter_m <= 0 or pitch_diameter_m <= ball_diameter_m:
+        raise ValueError(f"ball_diameter_m = {ball_diameter_m!r} is not allowed: must be > 0 and < "
+                         f"pitch_diameter_m = {pitch_diameter_m!r}")
+    gamma = ball_diameter_m / pitch_diameter_m * math.cos(math.radians(contact_angle_deg))
+    rel = abs(inner_Hz - outer_Hz)
+    return DefectFrequencies(
+        inner_Hz=float(inner_Hz), outer_Hz=float(outer_Hz),
+        ftf_Hz=(inner_Hz * (1 - gamma) + outer_Hz * (1 + gamma)) / 2,
+        bpfo_Hz=n_balls * rel * (1 - gamma) / 2,
+        bpfi_Hz=n_balls * rel * (1 + gamma) / 2,
+        bsf_Hz=rel * pitch_diameter_m / (2 * ball_diameter_m) * (1 - gamma * gamma),
+    )
+
+
+def bearing_frequencies(bearing: Bearing, inner_Hz, outer_Hz=0.0) -> DefectFrequencies:
+    """:func:`defect_frequencies` for a :class:`~thermobearing.model.params.Bearing`."""
+    return defect_frequencies(inner_Hz, outer_Hz, n_balls=bearing.n_balls,
+                              ball_diameter_m=bearing.ball_diameter_m,
+                              pitch_diameter_m=bearing.pitch_diameter_m,
+                              contact_angle_deg=bearing.contact_angle_deg)
+
+
+def cage_speed(omega_i, omega_o, d_i, d_o, d_m):
+    """Ball-set (cage) angular speed omega_m = (omega_i d_i + omega_o d_o) / (2 d_m) (MODEL.md eq 14).
+
+    Pure rolling on both races. The printed (1 + lambda_o dT) factor is left out: it multiplies a
+    ratio of diameters that all scale by s_T (MODEL.md section 3).
+    """
+    return (omega_i * d_i + omega_o * d_o) / (2.0 * d_m)
+
+
+def race_frequencies(omega_i, omega_o, *, n_balls, d_i, d_o):
+    """Inner- and outer-defect impact rates f_I, f_O in Hz (MODEL.md section 10).
+
+    f_I = N (omega_i - omega_m) / 2 pi = N (omega_i - omega_o) d_o / (4 pi d_m),
+    f_O = N (omega_m - omega_o) / 2 pi = N (omega_i - omega_o) d_i / (4 pi d_m), with
+    d_m = (d_i + d_o) / 2 so that f_I / f_O = d_o / d_i for any omega_o.
+    """
+    d_m = (d_i + d_o) / 2.0
+    omega_m = cage_speed(omega_i, omega_o, d_i, d_o, d_m)
+    return n_balls * (omega_i - omega_m) / (2 * math.pi), n_balls * (omega_m - omega_o) / (2 * math.pi)
+
+
+def prescribed_spin_rad_s(p: RunParams, temperature_K=None):
+    """Outer-ring spin of the prescribed closure (MODEL.md section 10), rad/s.
+
+    omega_o(T) = -c_s omega_i (delta_0'(T) - delta_0) / d_0; zero at T_0, negative (backward) above.
+    """
+    T = p.operating.temperature_K if temperature_K is None else temperature_K
+    omega_i = p.operating.speed_rpm * RPM
+    grow = np.asarray(fit_clearance_for(p, T)) - p.pedestal.fit_clearance_m
+    return -p.model.spin_coefficient * omega_i * grow / p.bearing.outer_diameter_m
+
+
+def spin_law_rpm(p: RunParams, temperature_K=None):
+    """:func:`prescribed_spin_rad_s` in rpm."""
+    return prescribed_spin_rad_s(p, temperature_K) / RPM

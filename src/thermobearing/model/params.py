@@ -1,0 +1,473 @@
+"""Validated, frozen parameter sets and the ``paper2021`` preset.
+
+Every default is the value of MODEL.md sections 1 and 7; every field carries its unit in its
+name and, in its metadata, a one-line description and the allowed range. Parameters are grouped
+by concept (bearing geometry, materials, pedestal, operating condition, defect, model options,
+numerics, sensor); :class:`RunParams` bundles them and checks the constraints that span groups.
+
+Overrides use flat keys (``temperature_K``, ``defect``) or dotted keys
+(``bearing_material.density_kg_m3``); see :func:`with_overrides`.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+from thermobearing.errors import InputError
+
+INCH = 25.4e-3
+GRAVITY_M_S2 = 9.81
+
+
+class ParameterError(InputError):
+    """A parameter value outside its allowed range; the message is one line for the user."""
+
+
+def _f(default, doc, lo=None, hi=None, *, lo_open=False, hi_open=False, choices=None, optional=False):
+    """A dataclass field with its documentation and allowed range in the metadata."""
+    kind = "bool" if isinstance(default, bool) else ("str" if isinstance(default, str) and choices is None else "")
+    return field(default=default, metadata=dict(doc=doc, lo=lo, hi=hi, lo_open=lo_open,
+                                                hi_open=hi_open, choices=choices,
+                                                optional=optional, kind=kind))
+
+
+def _range_text(md) -> str:
+    if md.get("kind") == "str":
+        return "any text"
+    if md.get("kind") == "bool":
+        return "true or false"
+    if md["choices"] is not None:
+        return "one of " + ", ".join(repr(c) for c in md["choices"])
+    parts = []
+    if md["lo"] is not None:
+        parts.append(("> " if md["lo_open"] else ">= ") + f"{md['lo']:g}")
+    if md["hi"] is not None:
+        parts.append(("< " if md["hi_open"] else "<= ") + f"{md['hi']:g}")
+    text = " and ".join(parts) if parts else "any finite number"
+    return text + (" (or unset)" if md["optional"] else "")
+
+
+def allowed_range(cls, name: str) -> str:
+    """Human-readable allowed range of field ``name`` of parameter group ``cls``."""
+    return _range_text(cls.__dataclass_fields__[name].metadata)
+
+
+class _Validated:
+    """Mixin: checks every field against the range in its metadata after construction."""
+
+    section: str = ""
+
+    def __post_init__(self):
+        for f in dataclasses.fields(self):
+            md = f.metadata
+            if not md:
+                continue
+            value = getattr(self, f.name)
+            where = f"{self.section}.{f.name}"
+            if value is None:
+                if md["optional"]:
+                    continue
+                raise ParameterError(f"{where} must be set ({_range_text(md)})")
+            if md["choices"] is not None:
+                if value not in md["choices"]:
+                    raise ParameterError(f"{where} = {value!r} is not allowed: {_range_text(md)}")
+                continue
+            if isinstance(f.default, str):
+                if not isinstance(value, str) or not value.strip():
+                    raise ParameterError(f"{where} = {value!r} is not allowed: a non-empty string")
+                continue
+            if isinstance(f.default, bool):
+                if not isinstance(value, bool):
+                    raise ParameterError(f"{where} = {value!r} is not allowed: true or false")
+                continue
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise ParameterError(f"{where} = {value!r} is not allowed: a number, {_range_text(md)}")
+            if isinstance(f.default, int) and not isinstance(f.default, bool) and not isinstance(value, int):
+                if float(value).is_integer():
+                    object.__setattr__(self, f.name, int(value))
+                else:
+                    raise ParameterError(f"{where} = {value!r} is not allowed: an integer, {_range_text(md)}")
+            if not isinstance(value, int) and not math.isfinite(value):  # ints are finite (and may be huge)
+                raise ParameterError(f"{where} = {value!r} is not allowed: {_range_text(md)}")
+            lo, hi = md["lo"], md["hi"]
+            bad = (lo is not None and (value <= lo if md["lo_open"] else value < lo)) or \
+                  (hi is not None and (value >= hi if md["hi_open"] else value > hi))
+            if bad:
+                raise ParameterError(f"{where} = {value!r} is not allowed: {_range_text(md)}")
+        self._check()
+
+    def _check(self):
+        """Constraints between fields of one group."""
+
+
+@dataclass(frozen=True)
+class Bearing(_Validated):
+    """Ball-bearing geometry (MODEL.md section 1). Diameters at the reference temperature."""
+
+    section = "bearing"
+    name: str = _f("paper2021", "designation, for reports only")
+    n_balls: int = _f(8, "number of balls N", 3, 100)
+    ball_diameter_m: float = _f(0.3125 * INCH, "ball diameter d_b", 1e-4, 1.0)
+    pitch_diameter_m: float = _f(1.318 * INCH, "pitch diameter d_m", 1e-3, 5.0)
+    contact_angle_deg: float = _f(0.0, "nominal contact angle (kinematics only)", 0.0, 60.0)
+    outer_diameter_m: float = _f(47e-3, "outer-ring outside diameter d_0", 1e-3, 5.0)
+    outer_ring_bore_m: float = _f(40.6e-3, "outer-ring shoulder bore D_2, for m_o and J_o", 1e-3, 5.0)
+    width_m: float = _f(15e-3, "ring width B", 1e-4, 1.0)
+    groove_conformity_inner: float = _f(0.52, "inner groove radius / d_b (f_i)", 0.5, 1.0, lo_open=True)
+    groove_conformity_outer: float = _f(0.52, "outer groove radius / d_b (f_o)", 0.5, 1.0, lo_open=True)
+    internal_clearance_m: float = _f(10e-6, "diametral internal clearance P_d", 0.0, 1e-3)
+
+    def _check(self):
+        db, dm = self.ball_diameter_m, self.pitch_diameter_m
+        if db >= dm:
+            raise ParameterError(f"bearing.ball_diameter_m = {db:g} is not allowed: must be < "
+                                 f"pitch_diameter_m = {dm:g} (the balls do not fit between the raceways)")
+        # Neighbouring balls must not overlap: chord between centres > d_b.
+        chord = dm * math.sin(math.pi / self.n_balls)
+        if chord <= db:
+            raise ParameterError(f"bearing.n_balls = {self.n_balls} is not allowed: {self.n_balls} balls of "
+                                 f"{db * 1e3:g} mm overlap on a {dm * 1e3:g} mm pitch circle "
+                                 f"(at most {int(math.pi / math.asin(min(1.0, db / dm)))})")
+        if self.outer_diameter_m <= dm + db:
+            raise ParameterError(f"bearing.outer_diameter_m = {self.outer_diameter_m:g} is not allowed: must be > "
+                                 f"pitch_diameter_m + ball_diameter_m = {dm + db:g}")
+        if not dm < self.outer_ring_bore_m < self.outer_diameter_m:
+            # The shoulder bore lies between the pitch circle and the OD.
+            raise ParameterError(f"bearing.outer_ring_bore_m = {self.outer_ring_bore_m:g} is not allowed: must lie "
+                                 f"between pitch_diameter_m = {dm:g} and outer_diameter_m = {self.outer_diameter_m:g}")
+
+    @property
+    def inner_race_diameter_m(self) -> float:
+        """d_i = d_m - d_b - P_d/2 (MODEL.md section 1)."""
+        return self.pitch_diameter_m - self.ball_diameter_m - self.internal_clearance_m / 2
+
+    @property
+    def outer_race_diameter_m(self) -> float:
+        """d_o = d_m + d_b + P_d/2 (MODEL.md section 1)."""
+        return self.pitch_diameter_m + self.ball_diameter_m + self.internal_clearance_m / 2
+
+
+@dataclass(frozen=True)
+class Material(_Validated):
+    """Isotropic elastic material with linear thermal expansion."""
+
+    section = "material"
+    name: str = _f("Si3N4", "material name, for reports only")
+    youngs_modulus_Pa: float = _f(3.3e11, "Young's modulus E", 1e6, 2e12)
+    poisson_ratio: float = _f(0.26, "Poisson's ratio", 0.0, 0.5, hi_open=True)
+    density_kg_m3: float = _f(3100.0, "density", 1.0, 3e4)
+    expansion_per_K: float = _f(2.8e-6, "linear thermal expansion coefficient", -1e-4, 1e-4)
+
+
+@dataclass(frozen=True)
+class BearingMaterial(Material):
+    """Material of rings and balls (Si3N4, MODEL.md Table 2: lambda_o)."""
+
+    section = "bearing_material"
+
+
+@dataclass(frozen=True)
+class PedestalMaterial(Material):
+    """Material of the pedestal (steel, MODEL.md Table 2: lambda_p)."""
+
+    section = "pedestal_material"
+    name: str = _f("steel", "material name, for reports only")
+    youngs_modulus_Pa: float = _f(2.16e11, "Young's modulus E", 1e6, 2e12)
+    poisson_ratio: float = _f(0.3, "Poisson's ratio", 0.0, 0.5, hi_open=True)
+    density_kg_m3: float = _f(7850.0, "density", 1.0, 3e4)
+    expansion_per_K: float = _f(1.25e-5, "linear thermal expansion coefficient", -1e-4, 1e-4)
+
+
+@dataclass(frozen=True)
+class Pedestal(_Validated):
+    """Pedestal ring and its contact with the outer ring (MODEL.md sections 1, 2, eqs 23-25)."""
+
+    section = "pedestal"
+    outer_diameter_m: float = _f(0.120, "pedestal outside diameter D_1", 1e-3, 10.0)
+    width_m: float = _f(0.010, "pedestal width L (cancels in eq 2)", 1e-4, 1.0)
+    fit_clearance_m: float = _f(3e-6, "diametral fit clearance delta_0 at reference_temperature_K", 0.0, 1e-3)
+    reference_temperature_K: float = _f(100.0, "temperature T_0 at which delta_0 holds", 1.0, 3000.0)
+    contact_stiffness_N_m: float = _f(2.5e8, "Hooke contact stiffness k_p (eq 24)", 1e3, 1e12)
+    contact_damping_N_s_m: float = _f(0.0, "contact damping c_p (eq 24)", 0.0, 1e7)
+    friction_coefficient: float = _f(0.2, "Coulomb friction f_p (eq 25)", 0.0, 2.0)
+    friction_velocity_m_s: float = _f(5e-3, "regularisation velocity v_eps_p of the friction sign", 1e-6, 10.0)
+
+
+@dataclass(frozen=True)
+class Operating(_Validated):
+    """Operating condition (MODEL.md section 7)."""
+
+    section = "operating"
+    temperature_K: float = _f(300.0, "operating temperature T", 0.0, 3000.0, lo_open=True)
+    speed_rpm: float = _f(2400.0, "inner-ring (shaft) speed, anticlockwise", 0.0, 1e5)
+    load_N: float = _f(100.0, "radial load W (rotor weight, along -Z)", 1e-3, 1e6)
+    rotor_mass_kg: float | None = _f(None, "inner ring + lumped rotor m_i; unset: W/g", 1e-4, 1e5,
+                                     optional=True)
+
+
+@dataclass(frozen=True)
+class Defect(_Validated):
+    """Localized raceway defect and its impact (MODEL.md section 6, eqs 13-22)."""
+
+    section = "defect"
+    location: str = _f("inner", "defect raceway", choices=("inner", "outer", "none"))
+    size_deg: float = _f(2.0, "angular width theta_s of the defect", 0.0, 90.0, lo_open=True)
+    inner_position_deg: float = _f(0.0, "inner defect azimuth psi_si0 at t = 0", -360.0, 360.0)
+    outer_position_deg: float = _f(270.0, "outer defect azimuth phi_so0 on the outer ring", -360.0, 360.0)
+    impact_mass: str = _f("ball", "mass in eqs 15/19: ball mass or the paper's ring mass", choices=("ball", "paper"))
+    impulse_shape: str = _f("rect", "time shape of the impact pulse", choices=("rect", "halfsine"))
+    impact_duration_s: float = _f(4e-4, "impact pulse duration tau_imp", 1e-7, 0.1)
+    contact: str = _f("lose", "ball contact inside the defect window", choices=("lose", "geometric"))
+    impact_moment: bool = _f(True, "include the moment of the inclined impact force (eq 22)")
+
+
+@dataclass(frozen=True)
+class Model(_Validated):
+    """Open modelling choices (MODEL.md sections 3-5, 10, 13)."""
+
+    section = "model"
+    spin_mode: str = _f("dynamic", "outer-ring spin: eq 22, prescribed law, or fixed",
+                        choices=("dynamic", "prescribed", "fixed"))
+    spin_coefficient: float = _f(6.35, "c_s of the prescribed spin law (section 10)", 0.0, 100.0)
+    prescribed_spin_slip: str = _f("sliding", "prescribed spin in the pedestal slip velocity v_t (eq 25): "
+                                   "sliding (MODEL.md literal; drives a whirl at 500-600 K) or rolling (left out)",
+                                   choices=("sliding", "rolling"))
+    traction_coefficient: float = _f(0.002, "ball-raceway rolling-drag coefficient mu_t", 0.0, 1.0)
+    friction_limit: float = _f(0.1, "ball-raceway Coulomb limit mu (|mu_t| <= mu)", 0.0, 1.0)
+    traction_velocity_m_s: float = _f(1e-3, "regularisation velocity v_eps_b of the traction sign", 1e-6, 10.0)
+    contact_damping_s: float = _f(1e-5, "stiffness-proportional Hertz contact damping beta", 0.0, 1e-2)
+    unbalance_mode: str = _f("ei", "unbalance eccentricity law F_e (section 5)", choices=("ei", "clearance", "constant"))
+    unbalance_offset_m: float = _f(0.0, "constant eccentricity e_u0", 0.0, 1e-2)
+    unbalance_phase_deg: float = _f(0.0, "unbalance phase phi_e0", -360.0, 360.0)
+    clearance_formula: str = _f("paper", "fit clearance vs temperature (eq 2)", choices=("paper", "linear"))
+    eq14_literal: bool = _f(False, "apply the printed (1 + lambda_o dT) factor of eq 14")
+    ball_centrifugal: bool = _f(False, "add the ball centrifugal force to the outer contacts")
+    initial_condition: str = _f("paper", "initial state (section 9); centred: both rings at O, at rest",
+                                 choices=("paper", "static", "centred"))
+    outer_contact_direction: str = _f("phi", "direction of Q_j on the outer ring: phi_j of eqs 11-12, or psi_j "
+                                      "(equal and opposite to the inner-ring force, exactly conservative)",
+                                      choices=("phi", "psi"))
+    outer_ring_mass_kg: float | None = _f(None, "outer-ring mass m_o; unset: from geometry and density", 1e-5, 100.0,
+                                          optional=True)
+    outer_ring_inertia_kg_m2: float | None = _f(None, "outer-ring polar inertia J_o; unset: from m_o", 1e-12, 10.0,
+                                                optional=True)
+    gravity_m_s2: float = _f(GRAVITY_M_S2, "gravitational acceleration g (0, or 1e-3 and more)", 0.0, 100.0)
+
+    def _check(self):
+        if 0.0 < self.gravity_m_s2 < 1e-3:
+            raise ParameterError(f"model.gravity_m_s2 = {self.gravity_m_s2!r} is not allowed: 0 (no gravity) or "
+                                 ">= 0.001")
+
+
+@dataclass(frozen=True)
+class Numerics(_Validated):
+    """Integrator and output (MODEL.md section 8)."""
+
+    section = "numerics"
+    time_step_s: float = _f(1e-6, "fixed RK4 step dt", 1e-9, 1e-3)
+    duration_s: float = _f(1.0, "simulated time, settling included", 0.0, 1e4, lo_open=True)
+    settle_time_s: float = _f(0.2, "initial transient, excluded from the spectra", 0.0, 1e4)
+    record_rate_Hz: float = _f(50000.0, "internal record rate (divides 1/dt)", 1.0, 1e8)
+    output_rate_Hz: float = _f(2500.0, "output sample rate (divides record_rate_Hz)", 1.0, 1e8)
+    output: str = _f("decimate", "anti-alias decimation or plain sub-sampling", choices=("decimate", "sample"))
+    n_fft: int = _f(2001, "samples in the analysed spectrum", 16, 10**8)
+    store_ball_forces: bool = _f(False, "store per-ball contact forces in the result")
+    friction_regularization: str = _f("fixed", "pedestal friction sign: fixed v_eps_p, or adaptive (v_eps_p grows "
+                                      "with Q_p to stay stable at larger steps)", choices=("fixed", "adaptive"))
+    keep_record: bool = _f(False, "also return the internal-rate record of z-velocities")
+
+
+@dataclass(frozen=True)
+class Sensor(_Validated):
+    """Pedestal accelerometer model: a mass-spring-damper driven by the pedestal contact force."""
+
+    section = "sensor"
+    resonance_Hz: float = _f(3000.0, "pedestal (sensor) resonance frequency", 1.0, 1e6)
+    damping_ratio: float = _f(0.05, "pedestal modal damping ratio", 1e-4, 10.0)
+    mass_kg: float | None = _f(None, "pedestal mass; unset: from pedestal dimensions and density", 1e-4, 1e5,
+                               optional=True)
+    snr_dB: float | None = _f(None, "additive white noise SNR of the acceleration; unset: no noise",
+                              -60.0, 200.0, optional=True)
+    noise_seed: int = _f(0, "noise generator seed", 0, 2**63 - 1)
+
+
+SECTIONS: dict[str, type] = {
+    "bearing": Bearing,
+    "bearing_material": BearingMaterial,
+    "pedestal": Pedestal,
+    "pedestal_material": PedestalMaterial,
+    "operating": Operating,
+    "defect": Defect,
+    "model": Model,
+    "numerics": Numerics,
+    "sensor": Sensor,
+}
+
+
+def outer_ring_mass_inertia(p: "RunParams") -> tuple[float, float]:
+    """Outer-ring mass m_o and polar inertia J_o (MODEL.md section 1).
+
+    A hollow cylinder of OD d_0, bore D_2 (the shoulder) and width B: m_o = rho pi (d_0^2 - D_2^2) B / 4,
+    J_o = m_o (d_0^2 + D_2^2) / 8, unless given in ``model``.
+    """
+    b = p.bearing
+    d0, d2 = b.outer_diameter_m, b.outer_ring_bore_m
+    m_o = p.model.outer_ring_mass_kg
+    if m_o is None:
+        m_o = p.bearing_material.density_kg_m3 * math.pi * (d0 * d0 - d2 * d2) * b.width_m / 4
+    j_o = p.model.outer_ring_inertia_kg_m2
+    if j_o is None:
+        j_o = m_o * (d0 * d0 + d2 * d2) / 8
+    return m_o, j_o
+
+
+def ring_step_limit_s(p: "RunParams", contact_force_N: float | None = None) -> float:
+    """Largest stable RK4 step (MODEL.md section 8).
+
+    Two limits: the highest mode (outer ring between balls and pedestal, taken as 25 kHz, the
+    design value f_max, or sqrt(2 k_p / m_o) if higher; abs(lambda dt) < 2.83 on the imaginary axis) and the regularised pedestal
+    friction, a real eigenvalue f_p Q_p / (v_eps_p m_eff) with abs(lambda dt) < 2.78. The pedestal
+    force is taken as 5 W (the rattling peaks seen at 600 K), which gives about 1.3 us for the
+    paper's case; with ``numerics.friction_regularization = "adaptive"`` the regularisation keeps
+    that eigenvalue stable at any step and only the oscillation limit remains. The 5 W figure is
+    a design value: while the outer ring rattles (200-600 K) Q_p peaks at 600-850 N (300 K) and
+    above, where the fixed regularisation at 1 us is briefly outside RK4's real-axis stability
+    region; the adaptive form does not have that weakness. Pedestal contact damping c_p adds the real eigenvalue c_p / m_o.
+    """
+    m_o, j_o = outer_ring_mass_inertia(p)
+    # sqrt(2 k_p / m_o) is the outer ring between pedestal and balls (k_b <= k_p at kN loads); it
+    # equals the design value for the paper's case and follows a user's stiffer pedestal.
+    omega_max = max(2 * math.pi * 25e3, math.sqrt(2 * p.pedestal.contact_stiffness_N_m / m_o))
+    dt_osc = 2.83 / omega_max
+    r = p.bearing.outer_diameter_m / 2
+    m_eff = 1.0 / (1.0 / m_o + r * r / j_o)
+    q = 5.0 * p.operating.load_N if contact_force_N is None else contact_force_N
+    fp = p.pedestal.friction_coefficient
+    adaptive = p.numerics.friction_regularization == "adaptive"
+    dt_fric = math.inf if fp == 0 or adaptive else 2.78 * p.pedestal.friction_velocity_m_s * m_eff / (fp * q)
+    # Contact damping c_p adds a real eigenvalue -c_p/m_o.
+    cp = p.pedestal.contact_damping_N_s_m
+    dt_damp = math.inf if cp == 0 else 2.78 * m_o / cp
+    return min(dt_osc, dt_fric, dt_damp)
+
+
+@dataclass(frozen=True)
+class RunParams:
+    """Everything one simulation needs. Use :func:`preset` and :func:`with_overrides`."""
+
+    bearing: Bearing = field(default_factory=Bearing)
+    bearing_material: BearingMaterial = field(default_factory=BearingMaterial)
+    pedestal: Pedestal = field(default_factory=Pedestal)
+    pedestal_material: PedestalMaterial = field(default_factory=PedestalMaterial)
+    operating: Operating = field(default_factory=Operating)
+    defect: Defect = field(default_factory=Defect)
+    model: Model = field(default_factory=Model)
+    numerics: Numerics = field(default_factory=Numerics)
+    sensor: Sensor = field(default_factory=Sensor)
+
+    def __post_init__(self):
+        for name, cls in SECTIONS.items():
+            if not isinstance(getattr(self, name), cls):
+                raise ParameterError(f"{name} must be a {cls.__name__}")
+        n = self.numerics
+        if n.settle_time_s >= n.duration_s:
+            raise ParameterError(f"numerics.settle_time_s = {n.settle_time_s:g} is not allowed: must be < "
+                                 f"duration_s = {n.duration_s:g}")
+        steps_per_record = 1.0 / (n.time_step_s * n.record_rate_Hz)
+        if abs(steps_per_record - round(steps_per_record)) > 1e-6 or round(steps_per_record) < 1:
+            raise ParameterError(f"numerics.record_rate_Hz = {n.record_rate_Hz:g} is not allowed: 1/time_step_s = "
+                                 f"{1 / n.time_step_s:g} must be a whole multiple of it")
+        ratio = n.record_rate_Hz / n.output_rate_Hz
+        if abs(ratio - round(ratio)) > 1e-6 or round(ratio) < 1:
+            raise ParameterError(f"numerics.output_rate_Hz = {n.output_rate_Hz:g} is not allowed: must divide "
+                                 f"record_rate_Hz = {n.record_rate_Hz:g}")
+        n_rows = int(round(n.duration_s * n.record_rate_Hz))
+        if n_rows < round(ratio):
+            raise ParameterError(f"numerics.duration_s = {n.duration_s:g} is not allowed: shorter than one output "
+                                 f"sample (1/output_rate_Hz = {1 / n.output_rate_Hz:g} s)")
+        if self.sensor.resonance_Hz >= n.record_rate_Hz / 2:
+            raise ParameterError(f"sensor.resonance_Hz = {self.sensor.resonance_Hz:g} is not allowed: must be below "
+                                 f"half the record rate, {n.record_rate_Hz / 2:g} Hz")
+        spacing_deg = 360.0 / self.bearing.n_balls
+        if self.defect.size_deg >= spacing_deg:
+            raise ParameterError(f"defect.size_deg = {self.defect.size_deg:g} is not allowed: must be < the ball "
+                                 f"spacing 360/{self.bearing.n_balls} = {spacing_deg:g}")
+        dt_max = ring_step_limit_s(self)
+        if n.time_step_s > dt_max:
+            hint = ("" if n.friction_regularization == "adaptive" else
+                    "; numerics.friction_regularization = \"adaptive\" lifts the pedestal-friction part of it")
+            raise ParameterError(f"numerics.time_step_s = {n.time_step_s:g} is not allowed: must be <= "
+                                 f"{dt_max:.3g} s, the RK4 stability limit of MODEL.md section 8 for this case"
+                                 + hint)
+
+    def to_dict(self) -> dict[str, dict[str, Any]]:
+        """Nested plain dict, one entry per section (unset optional values omitted)."""
+        return {name: {k: v for k, v in dataclasses.asdict(getattr(self, name)).items() if v is not None}
+                for name in SECTIONS}
+
+    def flat(self) -> dict[str, Any]:
+        """Flat ``section.field -> value`` dict (unset values omitted), e.g. for NetCDF attributes."""
+        return {f"{s}.{k}": v for s, d in self.to_dict().items() for k, v in d.items()}
+
+
+def _field_index() -> dict[str, tuple[str, str]]:
+    """Flat key -> (section, field). Unique field names get a flat alias; all get dotted keys."""
+    seen: dict[str, list[tuple[str, str]]] = {}
+    index: dict[str, tuple[str, str]] = {}
+    for sec, cls in SECTIONS.items():
+        for f in dataclasses.fields(cls):
+            index[f"{sec}.{f.name}"] = (sec, f.name)
+            seen.setdefault(f.name, []).append((sec, f.name))
+    for name, places in seen.items():
+        if len(places) == 1:
+            index[name] = places[0]
+    index["defect"] = ("defect", "location")
+    return index
+
+
+FIELD_INDEX = _field_index()
+
+
+def with_overrides(p: RunParams, overrides: dict[str, Any] | None = None, **kw) -> RunParams:
+    """A copy of ``p`` with fields replaced by flat or dotted keys, re-validated.
+
+    >>> with_overrides(preset("paper2021"), temperature_K=600, defect="outer").defect.location
+    'outer'
+    """
+    changes: dict[str, dict[str, Any]] = {}
+    for key, value in {**(overrides or {}), **kw}.items():
+        if key not in FIELD_INDEX:
+            raise ParameterError(f"unknown parameter {key!r}: see `thermobearing config` for the keys")
+        sec, name = FIELD_INDEX[key]
+        changes.setdefault(sec, {})[name] = value
+    new = {sec: dataclasses.replace(getattr(p, sec), **vals) for sec, vals in changes.items()}
+    return dataclasses.replace(p, **new)
+
+
+def from_dict(d: dict[str, Any], base: RunParams | None = None) -> RunParams:
+    """Build from a nested dict (as read from TOML); sections or keys left out keep ``base``."""
+    base = base or RunParams()
+    flat: dict[str, Any] = {}
+    for sec, vals in d.items():
+        if sec == "preset":
+            continue
+        if sec not in SECTIONS:
+            shown = sec if isinstance(sec, str) and sec.isprintable() else repr(sec)  # keep the message one line
+            raise ParameterError(f"unknown section [{shown}]: allowed are " + ", ".join(SECTIONS))
+        if not isinstance(vals, dict):
+            raise ParameterError(f"[{sec}] must be a table of key = value pairs")
+        for k, v in vals.items():
+            flat[f"{sec}.{k}"] = v
+    return with_overrides(base, flat)
+
+
+PRESETS = ("paper2021",)
+
+
+def preset(name: str = "paper2021") -> RunParams:
+    """A named parameter set. ``paper2021``: every default of MODEL.md sections 1 and 7."""
+    if name not in PRESETS:
+        raise ParameterError(f"unknown preset {name!r}: allowed are " + ", ".join(PRESETS))
+    return RunParams()

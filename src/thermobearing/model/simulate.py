@@ -1,0 +1,418 @@
+"""Simulation driver: parameters in, labelled :class:`xarray.Dataset` out (MODEL.md sections 1-9).
+
+:func:`simulate` fills the constant vector of :mod:`thermobearing.model.dynamics`, sets the initial
+state (section 9), integrates in chunks (so that a progress bar can run), decimates the 50 kHz
+record to the output rate (section 8) and adds the pedestal accelerometer signal.
+"""
+from __future__ import annotations
+
+import math
+import sys
+from dataclasses import dataclass
+
+import numpy as np
+import xarray as xr
+from scipy import signal
+
+from thermobearing._version import __version__
+from thermobearing.model import dynamics as dyn
+from thermobearing.model.config import to_toml
+from thermobearing.model.contact import hertz_constants_for, static_deflection
+from thermobearing.errors import DivergenceError, InputError
+from thermobearing.model.kinematics import RPM, cage_speed, prescribed_spin_rad_s, race_frequencies
+from thermobearing.model.params import GRAVITY_M_S2, ParameterError, RunParams, outer_ring_mass_inertia
+from thermobearing.model.thermal import bearing_scale_for, fit_clearance_for
+
+#: Bound on abs(lambda dt) kept by the adaptive friction regularisation (RK4 real-axis limit 2.78).
+ADAPTIVE_STABILITY = 2.0
+#: Largest excursion (m) beyond the clearances before a run counts as diverged.
+DIVERGENCE_LIMIT_M = 5e-4
+
+
+@dataclass(frozen=True)
+class Derived:
+    """Quantities derived from the parameters of one run, at its temperature (SI)."""
+
+    scale: float  # s_T
+    fit_clearance_m: float  # delta_0'
+    d_i: float
+    d_o: float
+    d_m: float
+    d_b: float
+    hertz_K: float
+    m_i: float
+    m_o: float
+    j_o: float
+    omega_i: float
+    omega_o_nominal: float  # prescribed value, or 0 for the dynamic and fixed modes
+    theta_i: float  # eq 13 inclination (rad)
+    theta_o: float  # eq 18 inclination (rad)
+    impact_inner_N: float
+    impact_outer_N: float
+    sag_m: float  # static relative deflection under W
+    pedestal_mass_kg: float
+
+
+def derive(p: RunParams) -> Derived:
+    """Evaluate the derived constants of MODEL.md sections 1, 2, 4, 6 and 10 for one run."""
+    b, op, d = p.bearing, p.operating, p.defect
+    s = bearing_scale_for(p)
+    d_i, d_o = b.inner_race_diameter_m * s, b.outer_race_diameter_m * s
+    d_m, d_b = b.pitch_diameter_m * s, b.ball_diameter_m * s
+    _, _, k = hertz_constants_for(p)
+    m_i = op.rotor_mass_kg if op.rotor_mass_kg is not None else op.load_N / GRAVITY_M_S2
+    m_o, j_o = outer_ring_mass_inertia(p)
+    omega_i = op.speed_rpm * RPM
+    mode = p.model.spin_mode
+    omega_o = float(prescribed_spin_rad_s(p)) if mode == "prescribed" else 0.0
+    half = math.radians(d.size_deg) / 2
+    sin_i, sin_o = d_i / d_b * math.sin(half), d_o / d_b * math.sin(half)
+    if sin_o >= 1.0:
+        raise ParameterError(f"defect.size_deg = {d.size_deg:g} is not allowed: a ball of {d_b * 1e3:.3g} mm "
+                             f"cannot span it (must be < {2 * math.degrees(math.asin(d_b / d_o)):.3g})")
+    th_i, th_o = math.asin(sin_i), math.asin(sin_o)
+    omega_m = cage_speed(omega_i, omega_o, d_i, d_o, d_m)
+    if p.model.eq14_literal:
+        omega_m *= s
+    m_b = p.bearing_material.density_kg_m3 * math.pi * b.ball_diameter_m**3 / 6
+    m_imp_i = m_b if d.impact_mass == "ball" else m_i
+    m_imp_o = m_b if d.impact_mass == "ball" else m_o
+    # eqs 15 and 19; d_i and d_o already carry s_T.
+    f_in = m_imp_i * (omega_i - omega_m) ** 2 * d_i * math.cos(half) / (2 * math.cos(th_i))
+    f_out = m_imp_o * (omega_m - omega_o) ** 2 * d_o * math.cos(half) / (2 * math.cos(th_o))
+    if p.model.gravity_m_s2 > 0:
+        sag = static_deflection(m_i * p.model.gravity_m_s2, stiffness=k, n_balls=b.n_balls,
+                                clearance_m=b.internal_clearance_m * s)["deflection_m"]
+    else:
+        sag = 0.0
+    ped = p.pedestal
+    bore = b.outer_diameter_m + ped.fit_clearance_m
+    m_p = p.sensor.mass_kg
+    if m_p is None:
+        m_p = p.pedestal_material.density_kg_m3 * math.pi * (ped.outer_diameter_m**2 - bore**2) * ped.width_m / 4
+    return Derived(scale=s, fit_clearance_m=float(fit_clearance_for(p)), d_i=d_i, d_o=d_o, d_m=d_m, d_b=d_b,
+                   hertz_K=k, m_i=m_i, m_o=m_o, j_o=j_o, omega_i=omega_i, omega_o_nominal=omega_o,
+                   theta_i=th_i, theta_o=th_o, impact_inner_N=f_in, impact_outer_N=f_out, sag_m=sag,
+                   pedestal_mass_kg=m_p)
+
+
+def geometric_drops_m(p: RunParams) -> tuple[float, float]:
+    """Ball-centre drop h_i, h_o into the defect (MODEL.md section 6, option ``contact="geometric"``)."""
+    b = p.bearing
+    s = bearing_scale_for(p)
+    half = math.radians(p.defect.size_deg) / 2
+    r_b, r_i, r_o = b.ball_diameter_m * s / 2, b.inner_race_diameter_m * s / 2, b.outer_race_diameter_m * s / 2
+    h_i = r_i * (1 - math.cos(half)) + r_b - math.sqrt(r_b**2 - (r_i * math.sin(half)) ** 2)
+    h_o = r_b - math.sqrt(max(0.0, r_b**2 - (r_o * math.sin(half)) ** 2)) - r_o * (1 - math.cos(half))
+    return h_i, h_o
+
+
+def constants(p: RunParams, dv: Derived) -> np.ndarray:
+    """The constant vector ``c`` of :func:`thermobearing.model.dynamics.rhs`."""
+    b, ped, m, d = p.bearing, p.pedestal, p.model, p.defect
+    s = dv.scale
+    c = np.zeros(dyn.N_CONST)
+    c[dyn.C_MI], c[dyn.C_MO], c[dyn.C_JO] = dv.m_i, dv.m_o, dv.j_o
+    c[dyn.C_K], c[dyn.C_BETA], c[dyn.C_PD2] = dv.hertz_K, m.contact_damping_s, b.internal_clearance_m * s / 2
+    c[dyn.C_RHO_I] = (dv.d_i + dv.d_b) / 2
+    c[dyn.C_WI] = dv.omega_i
+    c[dyn.C_DI], c[dyn.C_DO] = dv.d_i, dv.d_o
+    c[dyn.C_DM] = dv.d_m / s if m.eq14_literal else dv.d_m
+    c[dyn.C_RACE_O] = (dv.d_m + dv.d_b) / 2  # eq 22 lever arm
+    c[dyn.C_D0] = b.outer_diameter_m * s
+    c[dyn.C_CR] = dv.fit_clearance_m / 2
+    c[dyn.C_KP], c[dyn.C_CP] = ped.contact_stiffness_N_m, ped.contact_damping_N_s_m
+    c[dyn.C_FP], c[dyn.C_VEP] = ped.friction_coefficient, ped.friction_velocity_m_s
+    c[dyn.C_MUT] = min(m.traction_coefficient, m.friction_limit)
+    c[dyn.C_VEB] = m.traction_velocity_m_s
+    c[dyn.C_G] = m.gravity_m_s2
+    c[dyn.C_FE_MODE] = dyn.FE_CODES[m.unbalance_mode]
+    c[dyn.C_EU0], c[dyn.C_PHE0] = m.unbalance_offset_m, math.radians(m.unbalance_phase_deg)
+    c[dyn.C_FE_CLEAR] = (dv.fit_clearance_m + b.internal_clearance_m * s) / 2
+    c[dyn.C_SPIN_MODE] = dyn.SPIN_CODES[m.spin_mode]
+    c[dyn.C_WO_PRESC] = dv.omega_o_nominal
+    c[dyn.C_DEFECT] = dyn.DEFECT_CODES[d.location]
+    c[dyn.C_HALFW] = math.radians(d.size_deg) / 2
+    c[dyn.C_PSI_SI0], c[dyn.C_PHI_SO0] = math.radians(d.inner_position_deg), math.radians(d.outer_position_deg)
+    c[dyn.C_THI], c[dyn.C_THO_INC] = dv.theta_i, dv.theta_o
+    c[dyn.C_FIMP_IN], c[dyn.C_FIMP_OUT] = dv.impact_inner_N, dv.impact_outer_N
+    c[dyn.C_TAU] = d.impact_duration_s
+    c[dyn.C_SHAPE] = dyn.SHAPE_CODES[d.impulse_shape]
+    c[dyn.C_CONTACT] = dyn.CONTACT_CODES[d.contact]
+    c[dyn.C_H_IN], c[dyn.C_H_OUT] = geometric_drops_m(p)
+    c[dyn.C_RHO_SO] = dv.d_o / 2 - dv.d_b / 2 * math.cos(dv.theta_o)
+    c[dyn.C_MOMENT] = 1.0 if d.impact_moment else 0.0
+    if m.ball_centrifugal:
+        m_b = p.bearing_material.density_kg_m3 * math.pi * dv.d_b**3 / 6
+        omega_m = cage_speed(dv.omega_i, dv.omega_o_nominal, dv.d_i, dv.d_o, dv.d_m)
+        c[dyn.C_FCENT] = m_b * omega_m**2 * dv.d_m / 2
+    c[dyn.C_PSI_DIR] = 1.0 if m.outer_contact_direction == "psi" else 0.0
+    if p.numerics.friction_regularization == "adaptive":
+        m_eff = 1.0 / (1.0 / dv.m_o + (b.outer_diameter_m * s / 2) ** 2 / dv.j_o)
+        c[dyn.C_VEP_PER_N] = ped.friction_coefficient * p.numerics.time_step_s / (ADAPTIVE_STABILITY * m_eff)
+    c[dyn.C_SPIN_SLIP] = 0.0 if (m.spin_mode == "prescribed" and m.prescribed_spin_slip == "rolling") else 1.0
+    return c
+
+
+def initial_state(p: RunParams, dv: Derived) -> np.ndarray:
+    """Initial state of MODEL.md section 9 (``paper``, ``static``) or all zero (``centred``)."""
+    x = np.zeros(dyn.N_STATE)
+    cr = dv.fit_clearance_m / 2
+    ic = p.model.initial_condition
+    if ic == "paper":
+        x[dyn.YO] = cr
+    elif ic == "static":
+        x[dyn.ZO] = -cr - (dv.m_i + dv.m_o) * p.model.gravity_m_s2 / p.pedestal.contact_stiffness_N_m
+    if ic != "centred":
+        x[dyn.YI], x[dyn.ZI] = x[dyn.YO], x[dyn.ZO] - dv.sag_m
+    x[dyn.WO] = dv.omega_o_nominal
+    return x
+
+
+def _progress(total_s, enabled):
+    if enabled is None:
+        enabled = total_s > 3.0 and sys.stderr.isatty()
+    if not enabled:
+        return None
+    from tqdm import tqdm
+    return tqdm(total=round(total_s, 6), unit="sim s", desc="simulate", file=sys.stderr,
+                bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} sim s [{elapsed}<{remaining}]")
+
+
+def integrate_record(p: RunParams, dv: Derived | None = None, progress: bool | None = None):
+    """Run the compiled integrator; returns (record, ball_record, events, x_final).
+
+    ``record`` has one row per internal record interval (columns ``dynamics.R_*``).
+    Raises :class:`~thermobearing.errors.DivergenceError` with the time and a suggestion.
+    """
+    dv = dv or derive(p)
+    n = p.numerics
+    c = constants(p, dv)
+    x = initial_state(p, dv)
+    dt = n.time_step_s
+    spr = int(round(1.0 / (dt * n.record_rate_Hz)))
+    n_rows = int(round(n.duration_s * n.record_rate_Hz))
+    nb = p.bearing.n_balls
+    offsets = 2 * np.pi * np.arange(nb) / nb
+    cos_j, sin_j = np.cos(offsets), np.sin(offsets)
+    record = np.empty((n_rows, dyn.N_RECORD))
+    balls = np.empty((n_rows if n.store_ball_forces else 0, nb))
+    events = np.array([-1.0, -1.0, 0.0, 0.0, -1.0, -1.0])
+    events[0] = events[1] = -1e9
+    limit = DIVERGENCE_LIMIT_M + p.bearing.internal_clearance_m
+    rows_per_chunk = max(1, int(round(0.02 * n.record_rate_Hz)))
+    bar = _progress(n.duration_s, progress)
+    try:
+        row = 0
+        while row < n_rows:
+            rows = min(rows_per_chunk, n_rows - row)
+            t0 = row * spr * dt
+            status, s = dyn.integrate(x, t0, rows * spr, dt, spr, c, cos_j, sin_j, events,
+                                      record[row:row + rows], balls[row:row + rows] if balls.size else balls,
+                                      limit)
+            if status != dyn.OK:
+                t_fail = t0 + (s + 1) * dt
+                what = "NaN or inf in the state" if status == dyn.DIVERGED_NAN else \
+                    f"a ring moved more than {limit * 1e3:.2g} mm beyond its clearance"
+                raise DivergenceError(
+                    f"integration diverged at t = {t_fail:.6f} s ({what}); reduce numerics.time_step_s "
+                    f"(now {dt:g} s) or raise pedestal.friction_velocity_m_s (now "
+                    f"{p.pedestal.friction_velocity_m_s:g} m/s)")
+            row += rows
+            if bar is not None:
+                bar.update(rows / n.record_rate_Hz)
+    finally:
+        if bar is not None:
+            bar.close()
+    return record, balls, events, x
+
+
+def _decimate(x, factor, output):
+    if factor == 1:
+        return x
+    if output == "sample":
+        return x[factor - 1::factor]
+    return signal.resample_poly(x, 1, factor, axis=0, window=("kaiser", 8.0), padtype="line")
+
+
+def pedestal_acceleration(force_N, fs_Hz, mass_kg, resonance_Hz, damping_ratio):
+    """Vertical pedestal acceleration from the vertical contact force: a = s^2 F / (m (s^2 + 2 zeta w s + w^2)).
+
+    A single-degree-of-freedom pedestal (the sensor model of issue 2), discretised with the
+    bilinear transform, pre-warped at the resonance: the resonance is exact, and away from it the
+    response is low by (w_n / w_warped)^2, 2.4 % for 3 kHz at the 50 kHz record rate. The filter
+    starts in its steady state for the first force sample, so the static weight causes no start-up
+    transient.
+    """
+    w = 2 * math.pi * resonance_Hz
+    ww = 2 * fs_Hz * math.tan(w / (2 * fs_Hz)) if resonance_Hz < fs_Hz / 2 else w
+    b, a = signal.bilinear([1.0 / mass_kg, 0.0, 0.0], [1.0, 2 * damping_ratio * ww, ww * ww], fs=fs_Hz)
+    zi = signal.lfilter_zi(b, a) * force_N[0]
+    out, _ = signal.lfilter(b, a, force_N, zi=zi)
+    return out
+
+
+def _var(data, dims, units, long_name):
+    return xr.Variable(dims, data, attrs={"units": units, "long_name": long_name})
+
+
+def simulate(p: RunParams, progress: bool | None = None) -> xr.Dataset:
+    """Simulate one run of the model of MODEL.md and return a labelled dataset.
+
+    See :func:`simulate_unchecked` for the contents. Extreme but valid parameters that break the
+    arithmetic (a singular filter, an overflow) become a one-line
+    :class:`~thermobearing.errors.InputError`, and a result holding NaN or inf a
+    :class:`~thermobearing.errors.DivergenceError`: never a traceback, never NaN in an output.
+    """
+    try:
+        ds = simulate_unchecked(p, progress)
+    except (ArithmeticError, np.linalg.LinAlgError) as exc:
+        msg = " ".join(str(exc).split())
+        raise InputError(f"these parameters make the computation fail ({type(exc).__name__}: {msg}); "
+                         "check extreme values") from None
+    for name, var in ds.data_vars.items():
+        if not np.all(np.isfinite(var.values)):
+            raise DivergenceError(f"the result holds NaN or inf in {name}: the parameters are outside what the "
+                                  "model can integrate; check extreme values")
+    return ds
+
+
+def simulate_unchecked(p: RunParams, progress: bool | None = None) -> xr.Dataset:
+    """Simulate one run of the model of MODEL.md and return a labelled dataset.
+
+    Parameters
+    ----------
+    p : RunParams
+        Validated parameters, e.g. ``with_overrides(preset("paper2021"), temperature_K=600)``.
+    progress : bool, optional
+        Show a progress bar; default: when stderr is a terminal and the run lasts over 3 s.
+
+    Returns
+    -------
+    xarray.Dataset
+        Ring displacements (m), velocities (m/s), accelerations (m/s^2), ``omega_o`` (rad/s),
+        ``theta_o`` (rad), pedestal force (N) and pedestal acceleration (m/s^2) at
+        ``numerics.output_rate_Hz`` on ``time`` (s); every parameter and the package version in
+        the attributes (``config_toml`` re-creates the run, see :func:`params_from_dataset`).
+    """
+    dv = derive(p)
+    n = p.numerics
+    record, balls, events, _ = integrate_record(p, dv, progress)
+    fs_rec = n.record_rate_Hz
+    t_rec = (np.arange(record.shape[0]) + 1) / fs_rec
+    # Interval-mean accelerations: (v_k - v_{k-1}) / T_record is exact for each record interval.
+    vel = record[:, [dyn.R_VYI, dyn.R_VZI, dyn.R_VYO, dyn.R_VZO]]
+    acc = np.diff(np.vstack([np.zeros((1, 4)), vel]), axis=0) * fs_rec
+    sens = p.sensor
+    a_ped = pedestal_acceleration(record[:, dyn.R_FPZ], fs_rec, dv.pedestal_mass_kg, sens.resonance_Hz,
+                                  sens.damping_ratio)
+    factor = int(round(fs_rec / n.output_rate_Hz))
+    time = t_rec[factor - 1::factor] if n.output == "sample" else t_rec[::factor]
+    dec = _decimate(np.column_stack([record, acc, a_ped]), factor, n.output)[:time.size]
+    # Contact force and contact fraction are non-negative interval means: a FIR would ring below
+    # zero, so they are averaged over each output interval instead.
+    n_blocks = record.shape[0] // factor
+    for col in (dyn.R_QP, dyn.R_CONTACT):
+        block = record[:n_blocks * factor, col].reshape(n_blocks, factor).mean(axis=1)
+        dec[:min(n_blocks, time.size), col] = block[:time.size]
+    a_out = dec[:, -1]
+    rng = np.random.default_rng(sens.noise_seed)
+    if sens.snr_dB is not None:
+        sigma = np.sqrt(np.mean((a_out - a_out.mean()) ** 2)) / 10 ** (sens.snr_dB / 20)
+        a_out = a_out + rng.normal(0.0, sigma, a_out.size)
+    r = dyn
+    na = dyn.N_RECORD
+    v = {
+        "y_inner": _var(dec[:, r.R_YI], "time", "m", "inner-ring horizontal displacement y_i"),
+        "z_inner": _var(dec[:, r.R_ZI], "time", "m", "inner-ring vertical displacement z_i"),
+        "vy_inner": _var(dec[:, r.R_VYI], "time", "m/s", "inner-ring horizontal velocity"),
+        "vz_inner": _var(dec[:, r.R_VZI], "time", "m/s", "inner-ring vertical velocity"),
+        "ay_inner": _var(dec[:, na], "time", "m/s^2", "inner-ring horizontal acceleration (record-interval mean)"),
+        "az_inner": _var(dec[:, na + 1], "time", "m/s^2", "inner-ring vertical acceleration"),
+        "y_outer": _var(dec[:, r.R_YO], "time", "m", "outer-ring horizontal displacement y_o"),
+        "z_outer": _var(dec[:, r.R_ZO], "time", "m", "outer-ring vertical displacement z_o"),
+        "vy_outer": _var(dec[:, r.R_VYO], "time", "m/s", "outer-ring horizontal velocity"),
+        "vz_outer": _var(dec[:, r.R_VZO], "time", "m/s", "outer-ring vertical velocity"),
+        "ay_outer": _var(dec[:, na + 2], "time", "m/s^2", "outer-ring horizontal acceleration"),
+        "az_outer": _var(dec[:, na + 3], "time", "m/s^2", "outer-ring vertical acceleration"),
+        "omega_o": _var(dec[:, r.R_WO], "time", "rad/s", "outer-ring spin speed omega_o"),
+        "theta_o": _var(dec[:, r.R_THO], "time", "rad", "outer-ring spin angle theta_o"),
+        "pedestal_force": _var(dec[:, r.R_QP], "time", "N",
+                               "pedestal normal contact force Q_p (eq 24), mean over the output interval"),
+        "pedestal_force_z": _var(dec[:, r.R_FPZ], "time", "N", "vertical force of the outer ring on the pedestal"),
+        "pedestal_force_y": _var(dec[:, r.R_FPY], "time", "N", "horizontal force of the outer ring on the pedestal"),
+        "pedestal_contact": _var(dec[:, r.R_CONTACT], "time", "1",
+                                 "fraction of steps in pedestal contact over the output interval"),
+        "pedestal_acceleration": _var(a_out, "time", "m/s^2", "pedestal vertical acceleration (sensor)"),
+    }
+    if n.store_ball_forces:
+        bq = balls[factor - 1::factor] if n.output == "sample" else balls[::factor]
+        v["ball_force"] = _var(bq[:time.size], ("time", "ball"), "N", "ball contact force Q_j at the sample instant")
+    if n.keep_record:
+        v["vz_inner_record"] = _var(record[:, r.R_VZI], "time_record", "m/s", "inner-ring vertical velocity, record rate")
+        v["vz_outer_record"] = _var(record[:, r.R_VZO], "time_record", "m/s", "outer-ring vertical velocity, record rate")
+        v["pedestal_acceleration_record"] = _var(a_ped, "time_record", "m/s^2",
+                                                 "pedestal vertical acceleration, record rate, no noise")
+    coords = {"time": _var(time, "time", "s", "time")}
+    if n.keep_record:
+        coords["time_record"] = _var(t_rec, "time_record", "s", "time at the internal record rate")
+    if n.store_ball_forces:
+        coords["ball"] = _var(np.arange(1, p.bearing.n_balls + 1), "ball", "1", "ball number j")
+    ds = xr.Dataset(v, coords=coords)
+    analysed = t_rec > n.settle_time_s
+    mean_wo = float(np.mean(record[analysed, r.R_WO])) if analysed.any() else float(record[-1, r.R_WO])
+    f_in, f_out = race_frequencies(dv.omega_i, mean_wo, n_balls=p.bearing.n_balls, d_i=dv.d_i, d_o=dv.d_o)
+    attrs = {f"param.{k}": (str(v).lower() if isinstance(v, bool) else v) for k, v in p.flat().items()}
+    attrs.update({
+        "title": "thermobearing simulation", "thermobearing_version": __version__,
+        "config_toml": to_toml(p, comments=False),
+        "fit_clearance_m": dv.fit_clearance_m, "hertz_constant_N_m1_5": dv.hertz_K,
+        "inner_mass_kg": dv.m_i, "outer_mass_kg": dv.m_o, "outer_inertia_kg_m2": dv.j_o,
+        "impact_force_inner_N": dv.impact_inner_N, "impact_force_outer_N": dv.impact_outer_N,
+        "mean_omega_o_rad_s": mean_wo, "mean_omega_o_rpm": mean_wo / RPM,
+        "f_inner_defect_Hz": f_in, "f_outer_defect_Hz": f_out, "shaft_Hz": dv.omega_i / (2 * np.pi),
+        "n_impacts_inner": int(events[2]), "n_impacts_outer": int(events[3]),
+        "first_impact_inner_s": float(events[4]), "first_impact_outer_s": float(events[5]),
+        "last_impact_inner_s": float(events[0]) if events[2] else -1.0,
+        "last_impact_outer_s": float(events[1]) if events[3] else -1.0,
+    })
+    ds.attrs.update(attrs)
+    return ds
+
+
+def params_from_dataset(ds: xr.Dataset) -> RunParams:
+    """Re-create the :class:`RunParams` of a simulation from its ``config_toml`` attribute."""
+    from thermobearing.model.config import loads_toml
+
+    return loads_toml(ds.attrs["config_toml"])
+
+
+@xr.register_dataset_accessor("bearing")
+class BearingRun:
+    """``ds.bearing``: the result-object view of a simulation dataset (from :func:`simulate` or a file).
+
+    ``ds.bearing.plot("run.png")``, ``ds.bearing.to_netcdf("run.nc")`` (atomic, no overwrite without
+    ``overwrite=True``), ``ds.bearing.params()`` (the :class:`RunParams` that re-create it) and
+    ``ds.bearing.features()`` (:func:`thermobearing.analysis.spectra.features`).
+    """
+
+    def __init__(self, ds: xr.Dataset):
+        self._ds = ds
+
+    def params(self) -> RunParams:
+        return params_from_dataset(self._ds)
+
+    def features(self) -> dict:
+        from thermobearing.analysis.spectra import features
+
+        return features(self._ds)
+
+    def plot(self, path, overwrite: bool = False):
+        from thermobearing.model.plots import plot_run
+
+        return plot_run(self._ds, path, overwrite)
+
+    def to_netcdf(self, path, overwrite: bool = False):
+        from thermobearing.io.outputs import write_netcdf
+
+        return write_netcdf(self._ds, path, overwrite)

@@ -1,0 +1,424 @@
+"""Parameter sweeps: many runs of :func:`~thermobearing.model.simulate.simulate` into one resumable store.
+
+A sweep is a base configuration and a list of points, each a dict of parameter overrides (flat
+or dotted keys of :func:`~thermobearing.model.params.with_overrides`). :func:`load_spec` reads them
+from a TOML spec, as a full grid or as seeded Latin-hypercube samples::
+
+    [base]
+    preset = "paper2021"
+    duration_s = 0.3
+    [grid]                          # full product of the axes, in the order written
+    temperature_K = [100, 300, 600]
+    defect = ["inner", "outer"]
+
+    [random]                        # or: seeded Latin hypercube (scipy.stats.qmc)
+    samples = 64
+    seed = 1
+    temperature_K = [100, 600]      # numeric axis: a [low, high] range
+    load_N = {range = [50, 500], scale = "log"}
+    defect = ["inner", "outer"]     # categorical axis: a list of choices (not two numbers)
+    noise_seed = {values = [1, 2]}  # categorical numeric axis
+
+:func:`run_sweep` runs the points on a local process pool (default), in this process
+(``workers=0``) or on a Dask cluster (``client=``), with the same task, :func:`run_point`, in
+every case. Each worker writes its point's dataset atomically into the store
+(:mod:`thermobearing.sweep.store`); the calling process records each finished point in the
+index. Running the same sweep again on the same store completes only the missing points; a
+store is bound to its points, so a spec change that alters them is refused with an error (use a
+new store). Failed points (invalid parameters, divergence) are recorded with their error and are
+not retried unless ``retry_failed``.
+"""
+from __future__ import annotations
+
+import math
+import os
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+import xarray as xr
+
+from thermobearing._version import __version__
+from thermobearing.model.config import to_toml
+from thermobearing.errors import InputError
+from thermobearing.model.params import FIELD_INDEX, RunParams, with_overrides
+from thermobearing.sweep.spec import SweepSpec, grid_points, lhs_points, load_spec, loads_spec
+from thermobearing.sweep.store import FORMAT, Store, open_point, open_sweep, point_id, read_features
+
+__all__ = ["SweepSpec", "SweepResult", "load_spec", "loads_spec", "grid_points", "lhs_points", "run_spec",
+           "run_sweep", "run_point", "open_sweep", "open_point", "read_features", "point_id"]
+
+
+# ------------------------------------------------------------------------------------------ task
+def run_point(pid: str, params: RunParams, path: str | None) -> dict:
+    """Simulate one point, compute its features and write its dataset; never raises.
+
+    This is the task every executor runs (process pool, in-process, Dask).
+
+    Parameters
+    ----------
+    pid : str
+        The point's id (:func:`point_id`).
+    params : RunParams
+        Its validated parameters.
+    path : str or None
+        Where to write its NetCDF file (atomically, replacing a stale one); None: do not write.
+
+    Returns
+    -------
+    dict
+        ``id``, ``status`` (``"ok"`` or ``"failed"``), ``error`` (``"ExceptionType: message"``
+        or None), ``wall_s`` and ``features`` (:func:`thermobearing.analysis.spectra.features`; if they
+        cannot be computed, e.g. a run too short for the defect band, the run is still kept and
+        ``features`` holds only ``features_error``).
+    """
+    from thermobearing.io.outputs import write_netcdf
+    from thermobearing.model.simulate import simulate
+    from thermobearing.analysis.spectra import features
+
+    t0 = time.perf_counter()
+    try:
+        ds = simulate(params, progress=False)
+        try:
+            feats = features(ds)
+        except ValueError as exc:  # e.g. a record too short for the defect band: keep the run
+            feats = {"features_error": f"{type(exc).__name__}: {' '.join(str(exc).split())}"}
+        if path is not None:
+            write_netcdf(ds, path, overwrite=True)
+        status, error = "ok", None
+    except Exception as exc:  # a point's failure is data, not a crash of the sweep
+        msg = " ".join(str(exc).split()) or repr(exc)
+        status, error, feats = "failed", f"{type(exc).__name__}: {msg}", {}
+    return {"id": pid, "status": status, "error": error, "wall_s": time.perf_counter() - t0,
+            "features": feats}
+
+
+# ---------------------------------------------------------------------------------------- result
+@dataclass
+class SweepResult:
+    """What :func:`run_sweep` did.
+
+    Attributes
+    ----------
+    store : Path
+        The store folder.
+    features : pandas.DataFrame
+        One row per point (in the order given): ``point``, ``point_id``, the override keys,
+        ``status``, ``error``, ``wall_s`` and every feature.
+    done, failed, skipped : int
+        Points run successfully by this call, failed in this call (invalid or diverged), and
+        found already finished in the store.
+    wall_s : float
+        Wall time of this call.
+    """
+
+    store: Path
+    features: pd.DataFrame
+    done: int = 0
+    failed: int = 0
+    skipped: int = 0
+    wall_s: float = 0.0
+    errors: dict[str, str] = field(default_factory=dict)
+
+    @property
+    def points_per_s(self) -> float:
+        """Points finished (done or failed) by this call per second of wall time."""
+        n = self.done + self.failed
+        return n / self.wall_s if self.wall_s > 0 else math.nan
+
+    def summary(self) -> str:
+        """One line: done, failed, skipped, wall time, points per second."""
+        return (f"{len(self.features)} points: {self.done} done, {self.failed} failed, {self.skipped} skipped "
+                f"(already in the store); wall {self.wall_s:.1f} s, {self.points_per_s:.2f} points/s")
+
+    def dataset(self, point) -> xr.Dataset:
+        """The dataset of one point (position, id or overrides dict); see :func:`open_point`."""
+        return open_point(self.store, point)
+
+    def open(self, lazy: bool = False):
+        """The whole store as one labelled dataset; see :func:`open_sweep`."""
+        return open_sweep(self.store, lazy=lazy)
+
+
+# ------------------------------------------------------------------------------------ executors
+class _Local:
+    """ProcessPoolExecutor (or in-process for 0 workers), restarted if a worker process dies."""
+
+    def __init__(self, workers: int):
+        self.workers = workers
+        self.pool = None
+        if workers > 0:
+            self._start()
+
+    def _start(self):
+        import multiprocessing as mp
+        from concurrent.futures import ProcessPoolExecutor
+
+        methods = mp.get_all_start_methods()
+        ctx = mp.get_context("forkserver" if "forkserver" in methods else "spawn")
+        if ctx.get_start_method() == "forkserver":
+            ctx.set_forkserver_preload(["thermobearing.model.simulate", "thermobearing.analysis.spectra"])
+        self.pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=ctx)
+
+    @property
+    def slots(self):
+        return max(1, self.workers)
+
+    def submit(self, *args):
+        if self.pool is None:
+            from concurrent.futures import Future
+            fut = Future()
+            fut.set_result(run_point(*args))
+            return fut
+        return self.pool.submit(run_point, *args)
+
+    def wait(self, futures):
+        from concurrent.futures import FIRST_COMPLETED, wait
+        return wait(futures, return_when=FIRST_COMPLETED)[0]
+
+    def result(self, fut):
+        """(record, crashed): crashed is True when the pool broke under this task."""
+        from concurrent.futures.process import BrokenProcessPool
+        try:
+            return fut.result(), False
+        except BrokenProcessPool:
+            return None, True
+
+    def restart(self):
+        self.close()
+        if self.workers > 0:
+            self._start()
+
+    def close(self):
+        if self.pool is not None:
+            self.pool.shutdown(wait=True, cancel_futures=True)
+            self.pool = None
+
+
+class _Dask:
+    """A ``dask.distributed.Client``; the store path must be visible to its workers."""
+
+    def __init__(self, client):
+        self.client = client
+        self.slots = max(1, sum(client.nthreads().values()))
+
+    def submit(self, *args):
+        return self.client.submit(run_point, *args, pure=False)
+
+    def wait(self, futures):
+        from distributed import wait
+        return wait(list(futures), return_when="FIRST_COMPLETED").done
+
+    def result(self, fut):
+        try:
+            return fut.result(), False
+        except Exception as exc:  # KilledWorker and the like: the task could not run
+            msg = " ".join(str(exc).split())
+            return {"status": "failed", "error": f"{type(exc).__name__}: {msg}", "wall_s": math.nan,
+                    "features": {}}, False
+
+    def restart(self):  # pragma: no cover - Dask reschedules by itself
+        pass
+
+    def close(self):
+        pass
+
+
+# ------------------------------------------------------------------------------------------- run
+def _progress_bar(total: int, enabled: bool | None):
+    if enabled is None:
+        enabled = sys.stderr.isatty()
+    if not enabled or total == 0:
+        return None
+    import shutil
+
+    from tqdm import tqdm
+    size = shutil.get_terminal_size((0, 0))  # a pty without a size (0 x 0) would hide the bar
+    return tqdm(total=total, unit="pt", desc="sweep", file=sys.stderr, ncols=None if size.columns >= 40 else 100,
+                nrows=None if size.lines > 0 else 24,
+                bar_format="{l_bar}{bar}| {n}/{total} [{elapsed}<{remaining}, {rate_fmt}{postfix}]")
+
+
+def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int | None = None,
+              client=None, progress: bool | None = None, keep_datasets: bool = True,
+              retry_failed: bool = False, kind: str = "points", axes: dict | None = None) -> SweepResult:
+    """Run every point of a sweep into ``store``, skipping the points already finished there.
+
+    Parameters
+    ----------
+    points : list of dict
+        Overrides of each point, e.g. ``{"defect": "inner", "temperature_K": 300,
+        "spin_mode": "prescribed", "keep_record": True}`` (keys of
+        :func:`~thermobearing.model.params.with_overrides`). An unknown key raises
+        :class:`InputError`; an invalid value makes that point fail (recorded, not raised).
+    base : RunParams
+        The configuration the overrides apply to.
+    store : str or Path
+        The store folder (created if needed). A store is bound to its points: calling again
+        with the same points resumes; different points raise :class:`InputError`.
+    workers : int, optional
+        Local worker processes (default ``os.cpu_count()``); 0 runs in this process.
+    client : distributed.Client, optional
+        Run on this Dask cluster instead (``workers`` is then ignored). Its workers write the
+        point files, so ``store`` must be on a file system they share.
+    progress : bool, optional
+        A tqdm progress bar with ETA on stderr; default: when stderr is a terminal.
+    keep_datasets : bool
+        Write each point's dataset to ``store/points/<id>.nc``; False keeps only the features.
+    retry_failed : bool
+        Run again the points recorded as failed by an earlier call.
+    kind, axes : str, dict, optional
+        How :func:`open_sweep` lays the points out: ``"grid"`` with ``axes`` (key -> values)
+        gives one dimension per axis; ``"random"`` or ``"points"`` a ``point`` dimension.
+
+    Returns
+    -------
+    SweepResult
+    """
+    t0 = time.perf_counter()
+    if not isinstance(base, RunParams):
+        raise InputError("base must be a RunParams, e.g. thermobearing.model.params.preset('paper2021')")
+    points = [dict(p) for p in points]
+    for i, p in enumerate(points):
+        for k in p:
+            if k not in FIELD_INDEX:
+                raise InputError(f"point {i}: unknown parameter {k!r}: see `thermobearing config` for the keys")
+    # Validate every point up front: invalid ones fail here and are never sent to a worker.
+    resolved: list[tuple[str, RunParams | None, str | None]] = []
+    for p in points:
+        try:
+            rp = with_overrides(base, p)
+            resolved.append((point_id(rp), rp, None))
+        except InputError as exc:
+            resolved.append((point_id(None, base, p), None, f"{type(exc).__name__}: {exc}"))
+    manifest = {"format": FORMAT, "kind": kind, "axes": axes or {}, "thermobearing_version": __version__,
+                "base_toml": to_toml(base, comments=False),
+                "points": [{"id": pid, "overrides": p} for (pid, _, _), p in zip(resolved, points)]}
+    st = Store(store)
+    st.lock()
+    try:
+        st.create_or_check(manifest)
+        st.clean_partial()
+        records = st.read_index()
+        st.rewrite_index(records)  # drop a torn last line before appending
+        if not retry_failed:
+            finished = {pid for pid, r in records.items() if r["status"] in ("ok", "failed")}
+        else:
+            finished = {pid for pid, r in records.items() if r["status"] == "ok"}
+        if keep_datasets:  # an ok point whose file went missing is run again
+            finished = {pid for pid in finished
+                        if records[pid]["status"] != "ok" or st.point_path(pid).is_file()}
+        todo, seen = [], set()
+        for pid, rp, err in resolved:
+            if pid in finished or pid in seen:
+                continue
+            seen.add(pid)
+            todo.append((pid, rp, err))
+        unique = len({pid for pid, _, _ in resolved})
+        skipped = unique - len(todo)
+        res = _execute(st, manifest, records, todo, workers, client, progress, keep_datasets)
+    finally:
+        st.unlock()
+    table = st.features_table(manifest, records)
+    return SweepResult(store=st.root, features=table, done=res["done"], failed=res["failed"],
+                       skipped=skipped, wall_s=time.perf_counter() - t0, errors=res["errors"])
+
+
+def _execute(st: Store, manifest, records, todo, workers, client, progress, keep_datasets) -> dict:
+    counts = {"done": 0, "failed": 0, "errors": {}}
+    bar = _progress_bar(len(todo), progress)
+    last_csv = [time.monotonic()]
+
+    def record(pid, rec):
+        rec = {"id": pid, **{k: v for k, v in rec.items() if k != "id"}}
+        rec["finished"] = time.strftime("%Y-%m-%dT%H:%M:%S")
+        st.append_index(rec)  # last, after the point's file is in place
+        records[pid] = rec
+        if rec["status"] == "ok":
+            counts["done"] += 1
+        else:
+            counts["failed"] += 1
+            counts["errors"][pid] = rec["error"]
+        if bar is not None:
+            bar.update(1)
+            bar.set_postfix_str(f"{counts['failed']} failed" if counts["failed"] else "", refresh=False)
+        if time.monotonic() - last_csv[0] > 2.0:
+            st.write_features(manifest, records)
+            last_csv[0] = time.monotonic()
+
+    queue = []
+    for pid, rp, err in todo:
+        if rp is None:
+            record(pid, {"status": "failed", "error": err, "wall_s": 0.0, "features": {}})
+        else:
+            queue.append((pid, rp))
+    ex = None
+    try:
+        if queue:
+            if client is not None:
+                ex = _Dask(client)
+            else:
+                n = (os.cpu_count() or 1) if workers is None else int(workers)
+                if n < 0:
+                    raise InputError(f"workers = {n} is not allowed: 0 (in this process) or more")
+                ex = _Local(min(n, len(queue)))
+            _drive(ex, st, queue, keep_datasets, record)
+    finally:
+        if ex is not None:
+            ex.close()
+        if bar is not None:
+            bar.close()
+        if counts["done"] + counts["failed"]:
+            st.rewrite_index(records)  # compact: one line per point (a retried point appended twice)
+        st.write_features(manifest, records)
+    return counts
+
+
+def _drive(ex, st: Store, queue, keep_datasets, record) -> None:
+    """Keep at most two tasks per worker in flight (bounded memory for any number of points).
+
+    If a local worker process dies (the pool breaks), the pool is restarted and the points that
+    were in flight are run again; a point in flight during two deaths is recorded as failed.
+    """
+    window = 2 * ex.slots
+    pending = list(reversed(queue))
+    in_flight: dict[Any, tuple[str, RunParams]] = {}
+    crashes: dict[str, int] = {}
+
+    def lost(pid, rp):
+        crashes[pid] = crashes.get(pid, 0) + 1
+        if crashes[pid] >= 2:
+            record(pid, {"status": "failed", "wall_s": math.nan, "features": {},
+                         "error": "WorkerDied: a worker process died twice while running this point"})
+        else:
+            pending.append((pid, rp))
+
+    while pending or in_flight:
+        while pending and len(in_flight) < window:
+            pid, rp = pending.pop()
+            path = str(st.point_path(pid)) if keep_datasets else None
+            in_flight[ex.submit(pid, rp, path)] = (pid, rp)
+        broken = False
+        for fut in ex.wait(in_flight):
+            pid, rp = in_flight.pop(fut)
+            rec, crashed = ex.result(fut)
+            if crashed:
+                broken = True
+                lost(pid, rp)
+            else:
+                record(pid, rec)
+        if broken:  # every task still in flight is lost with the pool
+            ex.close()
+            for fut, (pid, rp) in in_flight.items():
+                rec, crashed = ex.result(fut)
+                lost(pid, rp) if crashed else record(pid, rec)
+            in_flight.clear()
+            ex.restart()
+
+
+def run_spec(spec: SweepSpec, store, **kw) -> SweepResult:
+    """Run a parsed :class:`SweepSpec` into ``store``; keywords as :func:`run_sweep`."""
+    return run_sweep(spec.points, spec.base, store, kind=spec.kind, axes=spec.axes, **kw)

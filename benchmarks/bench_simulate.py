@@ -2,7 +2,7 @@
 
 Paper case (inner defect, 300 K, 1 s, dynamic spin) at the default 1 us step after JIT warm-up,
 against ``scipy.integrate.solve_ivp`` (RK45, the same right-hand side run as plain Python: the
-numba functions' ``py_func`` originals, max_step 2 us as MODEL.md section 8 allows) on a short
+numba functions' ``py_func`` originals, max_step 2 us as docs/model.rst §8 allows) on a short
 interval. Also the faster scheme (adaptive friction regularisation at 4 us) and its accuracy.
 
 Run: ``python benchmarks/bench_simulate.py [--duration-s 1.0] [--ref-interval-s 0.002]``

@@ -1,4 +1,4 @@
-"""Bearing catalogue: published defect multiples (DIAGNOSIS.md section 1), lookup, TOML geometry."""
+"""Bearing catalogue: published defect multiples (docs/diagnosis.rst §1), lookup, TOML geometry."""
 from __future__ import annotations
 
 import math

@@ -1,4 +1,4 @@
-"""``thermobearing frequencies`` through ``thermobearing.cli.main`` (DIAGNOSIS.md section 1)."""
+"""``thermobearing frequencies`` through ``thermobearing.cli.main`` (docs/diagnosis.rst §1)."""
 from __future__ import annotations
 
 import json

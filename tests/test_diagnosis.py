@@ -1,4 +1,4 @@
-"""Synthetic-signal tests of the diagnosis chain (DIAGNOSIS.md sections 2-3), with known answers."""
+"""Synthetic-signal tests of the diagnosis chain (docs/diagnosis.rst §2-3), with known answers."""
 from __future__ import annotations
 
 import json
@@ -334,7 +334,7 @@ def test_temperature_spin_law_is_used_and_measured_back():
     paper = get_bearing("paper2021")
     rpm, T = 2400.0, 600.0
     fo = spin_Hz(paper, rpm, T)
-    assert fo < 0  # backward spin above the reference temperature (MODEL.md section 10)
+    assert fo < 0  # backward spin above the reference temperature (docs/model.rst §10)
     bpfo = bearing_frequencies(paper, rpm / 60, fo).bpfo_Hz
     x = impulse_train(bpfo, jitter=0.005, seed=4, tones=False)
     d = diagnose(x, FS, bearing=paper, rpm=rpm, temperature_K=T)

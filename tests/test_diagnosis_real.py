@@ -1,4 +1,4 @@
-"""Acceptance of the diagnosis on real recordings (issue 4; DIAGNOSIS.md section 4).
+"""Acceptance of the diagnosis on real recordings (issue 4; docs/diagnosis.rst §4).
 
 The data live in ``shared/data`` beside the repository (never copied into it); the labels and
 Smith & Randall grades come from its manifests. Missing data is a failure, not a skip. One set of

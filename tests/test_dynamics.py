@@ -1,4 +1,4 @@
-"""Invariants, convergence and event timing of the compiled integrator (MODEL.md sections 3-9)."""
+"""Invariants, convergence and event timing of the compiled integrator (docs/model.rst §3-9)."""
 import math
 
 import numpy as np
@@ -123,7 +123,7 @@ def test_rk4_observed_order_is_four_on_a_smooth_case():
 
 
 def _halving_pair(temperature_K):
-    """The paper case (dynamic spin) at dt, v_eps_p and at dt/2, v_eps_p/2 (MODEL.md section 8)."""
+    """The paper case (dynamic spin) at dt, v_eps_p and at dt/2, v_eps_p/2 (docs/model.rst §8)."""
     p = with_overrides(preset(), temperature_K=temperature_K)
     q = with_overrides(p, time_step_s=5e-7, friction_velocity_m_s=2.5e-3)
     return simulate(p), simulate(q)
@@ -143,7 +143,7 @@ def test_step_halving_at_100K_changes_spin_and_lines_by_less_than_5_percent():
 def test_step_halving_at_300K_keeps_mean_spin():
     """At 300 K the outer ring already rattles (pedestal contact is lost now and then, Q_p peaks
     near 800 N), so single line amplitudes are not reproducible step to step (found 0.09-0.19
-    mm/s at 1x for dt = 1, 0.5, 0.25 us); MODEL.md section 8's 5 % holds only at 100 K here.
+    mm/s at 1x for dt = 1, 0.5, 0.25 us); docs/model.rst §8's 5 % holds only at 100 K here.
     Statistics agree: the mean spin stays within the +-0.5 rpm band of section 12."""
     a, b = _halving_pair(300.0)
     for ds in (a, b):

@@ -1,4 +1,4 @@
-"""Signs and directions of the force terms of MODEL.md sections 4-6, read off the compiled
+"""Signs and directions of the force terms of docs/model.rst §4-6, read off the compiled
 right-hand side, and the pedestal sensor filter against the analytic single-degree-of-freedom response."""
 import math
 

@@ -1,4 +1,4 @@
-"""Exact checks of MODEL.md section 12: fit clearance, Hertz constants, static case, kinematics."""
+"""Exact checks of docs/model.rst §12: fit clearance, Hertz constants, static case, kinematics."""
 import math
 
 import numpy as np

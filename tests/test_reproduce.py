@@ -23,14 +23,14 @@ def test_reproduce_smoke_schema_and_rise(tmp_path):
         assert e["temperature_K"] == [100.0, 600.0]
         # The backward spin of the prescribed law raises the defect frequency with temperature.
         assert e["defect_frequency_Hz"][1] > e["defect_frequency_Hz"][0]
-        # Bins of 2500/2001 Hz: the paper's analysis (MODEL.md section 8).
+        # Bins of 2500/2001 Hz: the paper's analysis (docs/model.rst §8).
         for f in e["defect_frequency_Hz"]:
             assert abs(f / BIN_HZ - round(f / BIN_HZ)) < 1e-6
     assert set(t["paper"]) == {"inner", "outer", "experiment"}
     report = (out / "report.md").read_text()
     assert "Table 3" in report and "Table 4" in report and "What does not match" in report
     acc = acceptance(t)
-    # MODEL.md section 12: 100 -> 600 K rise of 3.8 +- 0.7 % (inner) and 3.1 +- 1.0 % (outer).
+    # docs/model.rst §12: 100 -> 600 K rise of 3.8 +- 0.7 % (inner) and 3.1 +- 1.0 % (outer).
     assert acc["prescribed.inner.rise_percent"][0] is True, acc["prescribed.inner.rise_percent"]
     assert acc["prescribed.outer.rise_percent"][0] is True, acc["prescribed.outer.rise_percent"]
     assert acc["prescribed.inner.bins_off"][1] == [0, 0] and acc["prescribed.outer.bins_off"][1] == [0, 0]

@@ -1,6 +1,6 @@
 """Spectra and pre-processing for bearing diagnostics, scipy.signal style (arrays in, plain arrays out).
 
-DIAGNOSIS.md section 2, after Randall & Antoni, "Rolling element bearing diagnostics -- a tutorial",
+docs/diagnosis.rst §2, after Randall & Antoni, "Rolling element bearing diagnostics -- a tutorial",
 MSSP 25 (2011) 485-520:
 
 * :func:`windowed_amplitude_spectrum` -- one-sided amplitude spectrum in the units of the signal;
@@ -94,7 +94,7 @@ def analytic_band(x, fs=1.0, band=None, *, axis=-1):
 
 
 def squared_envelope_spectrum(x, fs=1.0, band=None, *, axis=-1, nfft=None):
-    """Squared envelope spectrum (SES) of ``x`` demodulated in ``band`` (DIAGNOSIS.md section 2 step 4).
+    """Squared envelope spectrum (SES) of ``x`` demodulated in ``band`` (docs/diagnosis.rst §2 step 4).
 
     The band-passed analytic signal a(t) (ideal FFT band-pass and Hilbert transform) gives the
     squared envelope abs(a(t))^2; its mean is removed and its one-sided amplitude spectrum returned
@@ -138,7 +138,7 @@ def squared_envelope_spectrum(x, fs=1.0, band=None, *, axis=-1, nfft=None):
 
 
 def cepstral_prewhitening(x, *, axis=-1):
-    """Cepstral pre-whitening (DIAGNOSIS.md section 2 step 2; Randall & Antoni 2011 section 3.3).
+    """Cepstral pre-whitening (docs/diagnosis.rst §2 step 2; Randall & Antoni 2011 section 3.3).
 
     Sets the magnitude of the spectrum to one (the real cepstrum to zero) except at zero quefrency,
     which is kept: y = IFFT(X / abs(X) * exp(mean log abs(X))). The phase is kept, so impulses stay
@@ -182,7 +182,7 @@ def discrete_random_separation(x, fs=1.0, *, window=4096, delay=None, overlap=0.
     is H0 applied to x (on the record's own FFT grid), the random part the rest.
 
     The delayed and undelayed Welch segments must not share samples, or the random part would be
-    coherent with itself: the delay is at least one window (DIAGNOSIS.md quotes a 500-sample delay with a
+    coherent with itself: the delay is at least one window (docs/diagnosis.rst quotes a 500-sample delay with a
     16384-sample window for the original form; that form's filter must then be truncated).
 
     Parameters

@@ -1,6 +1,6 @@
 """Antoni's fast kurtogram: spectral kurtosis on a 1/3-binary tree of frequency bands.
 
-DIAGNOSIS.md section 2 step 3. Reference: J. Antoni, "Fast computation of the kurtogram for the
+docs/diagnosis.rst §2 step 3. Reference: J. Antoni, "Fast computation of the kurtogram for the
 detection of transient faults", Mechanical Systems and Signal Processing 21 (2007) 108-124.
 
 The tree is Antoni's: level ``k`` (k = 0, 1, 2, ...) splits [0, fs/2] into ``2**k`` bands of width
@@ -130,7 +130,7 @@ def spectral_kurtosis_of_envelopes(c: np.ndarray, excess: bool = True) -> np.nda
 def fast_kurtogram(x, fs: float = 1.0, *, n_levels: int | None = None, excess: bool = True,
                    min_bandwidth_Hz: float = 0.0, min_frequency_Hz: float = 0.0,
                    max_frequency_Hz: float | None = None) -> Kurtogram:
-    """Antoni's fast kurtogram of a real signal (DIAGNOSIS.md section 2 step 3; Antoni 2007).
+    """Antoni's fast kurtogram of a real signal (docs/diagnosis.rst §2 step 3; Antoni 2007).
 
     Parameters
     ----------

@@ -1,4 +1,4 @@
-"""Spectra of simulated ring velocities, as analysed in the paper (MODEL.md section 8).
+"""Spectra of simulated ring velocities, as analysed in the paper (docs/model.rst §8).
 
 scipy.signal-style functions (arrays in, ``fs=``, plain results out) and :func:`features`, the
 per-run summary that reproductions and sweeps tabulate.
@@ -10,10 +10,10 @@ from scipy import signal, stats
 
 from thermobearing.errors import InputError  # a ValueError too, and one line for the command line
 
-#: The paper's analysis: 2001 samples at 2500 Hz, rectangular window (MODEL.md section 8).
+#: The paper's analysis: 2001 samples at 2500 Hz, rectangular window (docs/model.rst §8).
 PAPER_FS_HZ = 2500.0
 PAPER_N_FFT = 2001
-#: Envelope estimator band (MODEL.md section 8, step 1), Hz.
+#: Envelope estimator band (docs/model.rst §8, step 1), Hz.
 ENVELOPE_BAND_HZ = (2000.0, 12000.0)
 #: Harmonics summed by the reproduction's envelope estimator (the diagnosis also asks for >= 3).
 ENVELOPE_HARMONICS = 3
@@ -25,7 +25,7 @@ DEFECT_BAND_REL = (-0.02, 0.06)
 def amplitude_spectrum(x, fs, n=None, axis=-1):
     """One-sided amplitude spectrum A_k = 2|X_k|/N of the last ``n`` samples, mean removed.
 
-    Rectangular window, as in the paper (MODEL.md section 8). Returns (frequencies in Hz,
+    Rectangular window, as in the paper (docs/model.rst §8). Returns (frequencies in Hz,
     amplitudes in the unit of ``x``).
     """
     x = np.asarray(x, dtype=float)
@@ -61,7 +61,7 @@ def peak_near(freqs, amps, f0_Hz, bins=1):
 
 
 def envelope_spectrum(x, fs, band_Hz=ENVELOPE_BAND_HZ, fs_out=PAPER_FS_HZ, n=PAPER_N_FFT):
-    """Hilbert-envelope spectrum of the band-passed signal (MODEL.md section 8 estimator, steps 1-3).
+    """Hilbert-envelope spectrum of the band-passed signal (docs/model.rst §8 estimator, steps 1-3).
 
     Band-pass (4th-order Butterworth, zero phase), Hilbert envelope, polyphase decimation to
     ``fs_out`` (which must divide ``fs``), amplitude spectrum of the last ``n`` samples.
@@ -82,9 +82,9 @@ def envelope_defect_frequency(x, fs, expected_Hz, band_Hz=ENVELOPE_BAND_HZ, fs_o
                               n=PAPER_N_FFT, search_bins=3, harmonics=1):
     """Defect frequency from the envelope spectrum, searched within +-``search_bins`` of ``expected_Hz``.
 
-    ``harmonics=1`` is MODEL.md section 8's estimator: the largest bin. With ``harmonics=H`` the
+    ``harmonics=1`` is docs/model.rst §8's estimator: the largest bin. With ``harmonics=H`` the
     candidate bin b maximises A(b) + A(2b) + ... + A(Hb): a defect makes a harmonic series while
-    rattling noise does not, so the sum is robust where one line is buried (DIAGNOSIS.md section 2,
+    rattling noise does not, so the sum is robust where one line is buried (docs/diagnosis.rst §2,
     step 5 reads harmonics too). Returns (frequency in Hz, amplitude of the fundamental bin).
     """
     f, a = envelope_spectrum(x, fs, band_Hz, fs_out, n)
@@ -106,7 +106,7 @@ def response_variable(defect: str) -> str:
 def features(ds, n=None) -> dict:
     """Per-run summary: defect frequency, line amplitudes (mm/s), spin, RMS and kurtosis.
 
-    The raw spectrum is that of MODEL.md section 8 on the last ``n`` output samples (default
+    The raw spectrum is that of docs/model.rst §8 on the last ``n`` output samples (default
     ``numerics.n_fft``, fewer if fewer lie after ``numerics.settle_time_s``) of the paper's
     response variable; ``n_analysed`` says how many. The defect line is read in the band
     :data:`DEFECT_BAND_REL` around the fixed-ring value; where the 50 kHz record is kept
@@ -124,7 +124,7 @@ def features(ds, n=None) -> dict:
     n = int(a.get("param.numerics.n_fft", PAPER_N_FFT)) if n is None else n
     var = response_variable(defect)
     x = ds[var].values * 1e3  # mm/s
-    # Only samples after the settling time are analysed (MODEL.md sections 8-9); one output interval
+    # Only samples after the settling time are analysed (docs/model.rst §8-9); one output interval
     # of slack keeps the paper's 2001 samples of a 1 s run with 0.2 s settling (0.8004 s).
     settle = float(a.get("param.numerics.settle_time_s", 0.0))
     n_after = int(np.count_nonzero(ds["time"].values > settle - 1.0 / fs))

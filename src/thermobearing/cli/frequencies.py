@@ -1,10 +1,10 @@
 """``thermobearing frequencies``: defect frequencies for a fixed and a spinning outer ring.
 
-Prints FTF, BPFO, BPFI, BSF and 2xBSF (DIAGNOSIS.md section 1) for a fixed outer ring and, when a
+Prints FTF, BPFO, BPFI, BSF and 2xBSF (docs/diagnosis.rst §1) for a fixed outer ring and, when a
 spin is given or follows from a temperature, for a spinning one, with harmonics and the sidebands
 that decide a diagnosis: BPFI harmonics +- f_shaft, BPFO harmonics +- ``|f_o|``, 2xBSF harmonics +- FTF.
 
-The outer-ring spin comes from ``--spin-rpm`` or from the paper's temperature spin law (MODEL.md
+The outer-ring spin comes from ``--spin-rpm`` or from the paper's temperature spin law (docs/model.rst
 section 10, ``kinematics.spin_law_rpm``) with ``--spin-law paper2021``, which needs
 ``--temperature-K``; ``--temperature-K`` alone implies ``--spin-law paper2021``.
 """
@@ -35,7 +35,7 @@ def register(subparsers) -> None:
     p = subparsers.add_parser(
         "frequencies", help="defect frequencies (FTF, BPFO, BPFI, BSF, 2xBSF) with outer-ring spin",
         description="Defect frequencies of a bearing for a fixed and a spinning outer ring, with harmonics "
-                    "and the sidebands of DIAGNOSIS.md section 1.")
+                    "and the sidebands of docs/diagnosis.rst §1.")
     p.add_argument("--bearing", default="paper2021",
                    help="catalogue name (paper2021, 6204, 6205-2RS, 6203-2RS, MFPT, ZA-2115, aliases such as "
                         "cwru-de) or a TOML file with a [bearing] table (default: paper2021)")
@@ -81,7 +81,7 @@ def spinning_outer_rpm(rpm: float, temperature_K: float | None, spin_rpm: float 
         Given outer-ring speed, rpm.
     spin_law : str or None
         ``paper2021``: ``kinematics.spin_law_rpm`` of the paper's preset at ``temperature_K``
-        (MODEL.md section 10).
+        (docs/model.rst §10).
     """
     if spin_rpm is not None and spin_law is not None:
         raise InputError("--spin-rpm and --spin-law are not allowed together: give one of them")
@@ -99,7 +99,7 @@ def spinning_outer_rpm(rpm: float, temperature_K: float | None, spin_rpm: float 
 
 
 def families(f: DefectFrequencies, harmonics: int, sidebands: int) -> dict[str, list[dict]]:
-    """Harmonics k = 1..harmonics of BPFO, BPFI, 2xBSF with their sidebands (DIAGNOSIS.md section 1).
+    """Harmonics k = 1..harmonics of BPFO, BPFI, 2xBSF with their sidebands (docs/diagnosis.rst §1).
 
     Sideband spacing: ``|f_o|`` around BPFO (none for a fixed ring), f_shaft = ``|f_i|`` around BPFI, FTF
     around 2xBSF. Each entry: ``order``, ``Hz``, ``spacing_Hz``, ``lower_Hz`` and ``upper_Hz`` (lists,

@@ -17,7 +17,7 @@ OPTIONS = {
 
 def register(sub):
     ap = sub.add_parser("simulate", help="simulate one run and write a NetCDF file",
-                        description="Simulate the fault dynamic model (MODEL.md) for one operating point.")
+                        description="Simulate the fault dynamic model (docs/model.rst) for one operating point.")
     src = ap.add_mutually_exclusive_group()
     src.add_argument("--preset", default="paper2021", choices=PRESETS, help="parameter preset")
     src.add_argument("--config", metavar="TOML", help="configuration file (see `thermobearing config`)")

@@ -1,4 +1,4 @@
-"""Evidence for one candidate fault family in a squared envelope spectrum (DIAGNOSIS.md section 3).
+"""Evidence for one candidate fault family in a squared envelope spectrum (docs/diagnosis.rst §3).
 
 Harmonic families with sidebands and carried ratios (:func:`family_evidence`), the smeared,
 cage-modulated ball pattern (:func:`ball_pattern_evidence`), decoy contrasts, the running-median
@@ -78,7 +78,7 @@ def spin_Hz(bearing: Bearing, rpm: float, temperature_K: float | None):
     from thermobearing.model.kinematics import spin_law_rpm
     from thermobearing.model.params import ParameterError, preset, with_overrides
     # The spin law needs the bearing, pedestal and materials only; the simulator's numerics are
-    # set so that their RK4 stability check (MODEL.md section 8) cannot refuse a catalogue bearing.
+    # set so that their RK4 stability check (docs/model.rst §8) cannot refuse a catalogue bearing.
     base = with_overrides(preset(), {"numerics.friction_regularization": "adaptive", "numerics.time_step_s": 2.5e-7})
     try:
         p = dataclasses.replace(base, bearing=bearing)
@@ -94,8 +94,8 @@ def search_tolerance(bearing: Bearing, rpm: float, temperature_K: float | None =
 
     tol = speed_uncertainty + slip + spread, where spread is the largest relative change of
     abs(f_i - f_o) when the temperature moves by +-temperature_uncertainty_K around ``temperature_K``
-    (outer-ring spin law of MODEL.md section 10). Without a temperature the outer ring is taken
-    as fixed (or turning at ``outer_Hz``) and the spread is zero (DIAGNOSIS.md section 3).
+    (outer-ring spin law of docs/model.rst §10). Without a temperature the outer ring is taken
+    as fixed (or turning at ``outer_Hz``) and the spread is zero (docs/diagnosis.rst §3).
     """
     fi = rpm / 60.0
     if outer_Hz is not None:
@@ -123,7 +123,7 @@ def _window_max(S, lo, hi):
 
 def family_evidence(f, S, floor, *, fault, fundamental_Hz, sideband_Hz, shaft_Hz, tolerance,
                     settings: Settings = DEFAULTS, method="") -> FamilyEvidence:
-    """Search harmonics (and sidebands) of one fault frequency in an SES (DIAGNOSIS.md section 2 step 5).
+    """Search harmonics (and sidebands) of one fault frequency in an SES (docs/diagnosis.rst §2 step 5).
 
     Parameters
     ----------

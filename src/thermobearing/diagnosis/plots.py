@@ -3,7 +3,7 @@
 Top: the squared envelope spectrum of the method that carried the verdict (the ``cpw`` one when
 there is none), with its running-median floor, cursors at the kinematic fault frequencies and their
 harmonics, and markers on the significant lines found. Bottom: the fast kurtogram (excess
-kurtosis) with the chosen band marked (DIAGNOSIS.md section 2, steps 3-5).
+kurtosis) with the chosen band marked (docs/diagnosis.rst §2, steps 3-5).
 """
 from __future__ import annotations
 

@@ -1,6 +1,6 @@
 """Thresholds of the automatic diagnosis: one documented set, :data:`DEFAULTS`, for every record.
 
-See :mod:`thermobearing.diagnosis.verdict` for the procedure they control (DIAGNOSIS.md sections 2-3).
+See :mod:`thermobearing.diagnosis.verdict` for the procedure they control (docs/diagnosis.rst §2-3).
 """
 from __future__ import annotations
 
@@ -20,12 +20,12 @@ METHODS = ("raw", "cpw", "kurtogram")
 
 @dataclass(frozen=True)
 class Settings:
-    """The one set of documented thresholds used for every record (DIAGNOSIS.md section 3).
+    """The one set of documented thresholds used for every record (docs/diagnosis.rst §3).
 
     Attributes
     ----------
     n_harmonics : int
-        Harmonics searched per family (DIAGNOSIS.md: at least 3).
+        Harmonics searched per family (docs/diagnosis.rst: at least 3).
     min_harmonics : int
         Significant harmonics a family needs for a verdict; one alone gives ``not diagnosable``.
     threshold_dB : float
@@ -69,13 +69,13 @@ class Settings:
         Kurtogram bands reaching below this times the highest SES frequency searched (``fmax``, about
         (n_harmonics + 1.5) x the highest fault fundamental) are not chosen: below it lie the
         shaft-rate harmonics and the fault lines themselves, whose squared envelope is a beat of
-        discrete components, not a demodulated resonance (DIAGNOSIS.md section 2 step 3).
+        discrete components, not a demodulated resonance (docs/diagnosis.rst §2 step 3).
     min_band_factor : float
         Kurtogram bands narrower than this times the highest fault fundamental are not chosen. A
         band of width B demodulates envelope content up to B only, so the kurtogram SES holds
         about this many harmonics of the highest family (lower families more).
     drs : bool
-        Method 3 starts with discrete/random separation (DRS, DIAGNOSIS.md section 2 step 2) before
+        Method 3 starts with discrete/random separation (DRS, docs/diagnosis.rst §2 step 2) before
         the pre-whitening; ``False`` skips it (pre-whitening alone removes the discrete lines; DRS
         assumes a constant speed over its window).
     corroborate_raw : bool

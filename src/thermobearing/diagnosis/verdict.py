@@ -1,4 +1,4 @@
-"""Automatic diagnosis of a measured vibration signal (DIAGNOSIS.md sections 2 and 3).
+"""Automatic diagnosis of a measured vibration signal (docs/diagnosis.rst §2 and 3).
 
 The reference procedure of Randall & Antoni (MSSP 25 (2011) 485-520) is run three ways, Smith &
 Randall's benchmark methods (MSSP 64-65 (2015) 100-131):
@@ -8,7 +8,7 @@ Randall's benchmark methods (MSSP 64-65 (2015) 100-131):
 3. ``kurtogram`` -- discrete/random separation (DRS), cepstral pre-whitening, Antoni's fast
    kurtogram to choose the band, SES of that band.
 
-In each SES the families of DIAGNOSIS.md section 3 are searched: harmonics of BPFO (sidebands at
+In each SES the families of docs/diagnosis.rst §3 are searched: harmonics of BPFO (sidebands at
 the outer-ring spin, if it turns), of BPFI with shaft-rate sidebands, of 2 x BSF with FTF sidebands
 (:func:`family_evidence`). A peak counts when it stands ``threshold_dB`` over a running-median
 noise floor. The first harmonic is searched in a window set by the speed uncertainty, +-2 % slip
@@ -17,7 +17,7 @@ each peak found re-centres the search, and its measured ratio to the kinematic v
 the next harmonic, which is then searched in a narrow window. The ratio gives the apparent slip and
 the outer-ring spin that would explain it.
 
-Four general rules, each in :class:`Settings`; the first three apply DIAGNOSIS.md section 2, the
+Four general rules, each in :class:`Settings`; the first three apply docs/diagnosis.rst §2, the
 fourth is this package's (its physics is in the ``Settings`` docstring):
 
 * the record's ends are tapered (``edge_taper``): all processing is circular, and the jump from
@@ -100,7 +100,7 @@ class MethodResult:
 
 @dataclass(frozen=True, eq=False)
 class Diagnosis:
-    """Result of :func:`diagnose` (DIAGNOSIS.md section 3).
+    """Result of :func:`diagnose` (docs/diagnosis.rst §3).
 
     Attributes
     ----------
@@ -222,7 +222,7 @@ MAX_ABS_SAMPLE = 1e60
 def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None = None,
              outer_rpm: float | None = None, settings: Settings = DEFAULTS,
              resolution_Hz: float | None = None) -> Diagnosis:
-    """Diagnose one vibration record (DIAGNOSIS.md sections 2-3; Smith & Randall 2015).
+    """Diagnose one vibration record (docs/diagnosis.rst §2-3; Smith & Randall 2015).
 
     Parameters
     ----------
@@ -273,7 +273,7 @@ def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None
     tol, fo = search_tolerance(bearing, rpm, temperature_K, s,
                                None if outer_rpm is None else outer_rpm / 60.0)
     fq = bearing_frequencies(bearing, fr, fo)
-    # Sidebands (DIAGNOSIS.md section 1): the load zone is fixed to the ground, so an inner defect
+    # Sidebands (docs/diagnosis.rst §1): the load zone is fixed to the ground, so an inner defect
     # is modulated at f_i, a ball defect at the (ground-frame) FTF, an outer defect at |f_o|.
     spacing = min(fr, abs(fq.ftf_Hz))
     need = spacing / s.resolution_factor if resolution_Hz is None else float(resolution_Hz)
@@ -369,7 +369,7 @@ def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None
         methods[name] = MethodResult(name, tuple(float(b) for b in band), f, S, floor, ev, con, v, margin)
     # The raw SES still holds the discrete components (shaft-locked, electrical): a comb there that
     # neither method that removes them (CPW, DRS + CPW) shows is a beat of discrete lines, not a
-    # bearing signal, which slips 1-2 % at random and so survives the removal (DIAGNOSIS.md
+    # bearing signal, which slips 1-2 % at random and so survives the removal (docs/diagnosis.rst
     # section 2 step 2). Such a raw verdict stands only when corroborated.
     uncorroborated = None
     raw = methods["raw"]

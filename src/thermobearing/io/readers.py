@@ -1,6 +1,6 @@
 """Readers for recorded and simulated vibration signals; they all return one :class:`Signal`.
 
-Formats (DIAGNOSIS.md section 4 for the data conventions), chosen by extension and, when that is
+Formats (docs/diagnosis.rst §4 for the data conventions), chosen by extension and, when that is
 unknown, by the file's first bytes:
 
 * CWRU ``.mat``: variables ``X<rec>_DE_time``, ``_FE_time``, ``_BA_time`` and ``X<rec>RPM``,

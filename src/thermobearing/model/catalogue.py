@@ -2,7 +2,7 @@
 
 Every entry is a validated :class:`~thermobearing.model.params.Bearing`. Only the kinematic geometry
 (number of rolling elements Z, ball diameter d, pitch diameter D, contact angle alpha) enters the
-defect frequencies of DIAGNOSIS.md section 1; those values are the published ones and are what the
+defect frequencies of docs/diagnosis.rst §1; those values are the published ones and are what the
 tests check. The other fields (outside diameter, width, shoulder bore D_2, groove conformities,
 internal clearance) are used only by the simulator; where a source does not give them, the entry
 uses a plausible documented value (see ``_NOTES``) that passes ``Bearing`` validation.
@@ -33,7 +33,7 @@ MM = 1e-3
 
 #: Catalogue entries, by canonical name.
 BEARINGS: dict[str, Bearing] = {
-    # MODEL.md section 1: the paper's bearing (the defaults of params.Bearing).
+    # docs/model.rst §1: the paper's bearing (the defaults of params.Bearing).
     "paper2021": Bearing(),
     # SKF 6204 deep-groove ball bearing: 20 x 47 x 14 mm, 8 balls of 5/16 in (7.938 mm) on a
     # 33.5 mm pitch circle; outer shoulder D_2 ~ 40.6 mm (SKF catalogue).
@@ -71,7 +71,7 @@ BEARINGS: dict[str, Bearing] = {
 
 #: Where each entry's values come from, and which are assumed.
 NOTES: dict[str, str] = {
-    "paper2021": "the paper's bearing, MODEL.md section 1 (params.Bearing defaults)",
+    "paper2021": "the paper's bearing, docs/model.rst §1 (params.Bearing defaults)",
     "6204": "SKF 6204 catalogue dimensions; conformity 0.52 and clearance 10 um assumed",
     "6205-2RS": "CWRU drive end; D_2 46.3 mm (SKF), conformity 0.52, clearance 10 um assumed",
     "6203-2RS": "CWRU fan end (8 balls); D_2 35.2 mm (SKF), conformity 0.52, clearance 8 um assumed",

@@ -34,7 +34,7 @@ def to_toml(p: RunParams, comments: bool = True, preset_name: str | None = "pape
     lines = []
     if comments:
         lines += ["# thermobearing run configuration (SI units; the unit is in every key's name).",
-                  "# Sections and keys: MODEL.md sections 1 and 7. Remove a key to keep its default.", ""]
+                  "# Sections and keys: docs/model.rst §1 and 7. Remove a key to keep its default.", ""]
     if preset_name:
         lines += [f'preset = "{preset_name}"', ""]
     for name, cls in SECTIONS.items():

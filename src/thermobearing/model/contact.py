@@ -1,4 +1,4 @@
-"""Hertzian point contact of a ball on its raceways (MODEL.md section 4).
+"""Hertzian point contact of a ball on its raceways (docs/model.rst §4).
 
 Q = K delta^(3/2). K follows Hamrock & Brewe's (1983) approximations of the ellipticity k and the
 elliptic integrals, with the exact complete elliptic integrals (scipy.special) as a check.
@@ -14,7 +14,7 @@ from thermobearing.model.params import RunParams
 
 
 def effective_modulus_Pa(youngs_a, poisson_a, youngs_b=None, poisson_b=None) -> float:
-    """E' = 2 / [(1 - nu_a^2)/E_a + (1 - nu_b^2)/E_b] (MODEL.md section 4); equal bodies if b is omitted."""
+    """E' = 2 / [(1 - nu_a^2)/E_a + (1 - nu_b^2)/E_b] (docs/model.rst §4); equal bodies if b is omitted."""
     youngs_b = youngs_a if youngs_b is None else youngs_b
     poisson_b = poisson_a if poisson_b is None else poisson_b
     return 2.0 / ((1 - poisson_a**2) / youngs_a + (1 - poisson_b**2) / youngs_b)
@@ -23,7 +23,7 @@ def effective_modulus_Pa(youngs_a, poisson_a, youngs_b=None, poisson_b=None) -> 
 def curvature_radii_m(ball_diameter_m, race_diameter_m, conformity, race: str):
     """Effective radii R_x (rolling direction) and R_y (transverse) of a ball-race contact.
 
-    1/R_x = 2/d_b +- 2/d_race (+ inner, - outer) and 1/R_y = 2/d_b - 1/(f d_b) (MODEL.md section 4).
+    1/R_x = 2/d_b +- 2/d_race (+ inner, - outer) and 1/R_y = 2/d_b - 1/(f d_b) (docs/model.rst §4).
     """
     if race not in ("inner", "outer"):
         raise ValueError(f"race = {race!r} is not allowed: 'inner' or 'outer'")
@@ -63,7 +63,7 @@ def ellipticity_exact(alpha_r):
 
 
 def hertz_constant(ball_diameter_m, race_diameter_m, conformity, race, e_prime_Pa, method="hamrock-brewe"):
-    """K in Q = K delta^(3/2), N/m^1.5: K = pi k E' sqrt(E R / (4.5 F^3)) (MODEL.md section 4)."""
+    """K in Q = K delta^(3/2), N/m^1.5: K = pi k E' sqrt(E R / (4.5 F^3)) (docs/model.rst §4)."""
     rx, ry = curvature_radii_m(ball_diameter_m, race_diameter_m, conformity, race)
     r = 1.0 / (1.0 / rx + 1.0 / ry)
     alpha_r = ry / rx
@@ -77,7 +77,7 @@ def hertz_constant(ball_diameter_m, race_diameter_m, conformity, race, e_prime_P
 
 
 def series_constant(k_inner, k_outer) -> float:
-    """Two Hertz contacts in series: K = (K_i^(-2/3) + K_o^(-2/3))^(-3/2) (MODEL.md section 4)."""
+    """Two Hertz contacts in series: K = (K_i^(-2/3) + K_o^(-2/3))^(-3/2) (docs/model.rst §4)."""
     return (k_inner ** (-2.0 / 3.0) + k_outer ** (-2.0 / 3.0)) ** -1.5
 
 
@@ -93,7 +93,7 @@ def hertz_constants_for(p: RunParams, method="hamrock-brewe") -> tuple[float, fl
 def ball_loads(deflection_m, *, stiffness, n_balls, clearance_m, load_angle_deg=270.0, ball0_deg=270.0):
     """Ball loads Q_j for a rigid relative ring displacement of ``deflection_m`` along ``load_angle_deg``.
 
-    delta_j = e cos(psi_j - load angle) - P_d/2 (MODEL.md section 4), Q_j = K delta_j^1.5 where positive.
+    delta_j = e cos(psi_j - load angle) - P_d/2 (docs/model.rst §4), Q_j = K delta_j^1.5 where positive.
     Returns (psi_j in rad, Q_j in N).
     """
     psi = np.deg2rad(ball0_deg) + 2 * np.pi * np.arange(n_balls) / n_balls
@@ -102,7 +102,7 @@ def ball_loads(deflection_m, *, stiffness, n_balls, clearance_m, load_angle_deg=
 
 
 def static_deflection(load_N, *, stiffness, n_balls, clearance_m, ball0_deg=270.0):
-    """Static solution under a radial load along -Z (MODEL.md section 4, static check).
+    """Static solution under a radial load along -Z (docs/model.rst §4, static check).
 
     Returns a dict: relative deflection (m), number of loaded balls, Q_max and sum Q (N), and the
     linearised radial stiffness k_b = dW/de (N/m).

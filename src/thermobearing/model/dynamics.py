@@ -1,13 +1,13 @@
-"""Compiled right-hand side and fixed-step RK4 integrator (MODEL.md sections 3-6 and 8).
+"""Compiled right-hand side and fixed-step RK4 integrator (docs/model.rst §3-6 and 8).
 
 Plain functions over arrays, compiled with numba (``cache=True``). The physical constants of one
 run travel in a float64 vector ``c`` whose slots are the module constants ``C_*``; the driver
-:mod:`thermobearing.model.simulate` fills it. The state vector is MODEL.md section 3's
+:mod:`thermobearing.model.simulate` fills it. The state vector is docs/model.rst §3's
 
     x = (y_i, z_i, vy_i, vz_i, y_o, z_o, vy_o, vz_o, theta_o, omega_o, theta_c)
 
 Defect crossings, impact pulses and contact states are handled once per step, so results do not
-depend on where the output samples fall (MODEL.md section 8, "Integrator and events").
+depend on where the output samples fall (docs/model.rst §8, "Integrator and events").
 """
 from __future__ import annotations
 
@@ -16,7 +16,7 @@ import math
 import numpy as np
 from numba import njit
 
-# --- state slots (MODEL.md section 3) ---
+# --- state slots (docs/model.rst §3) ---
 YI, ZI, VYI, VZI, YO, ZO, VYO, VZO, THO, WO, THC = range(11)
 N_STATE = 11
 
@@ -53,7 +53,7 @@ def _wrap(a):
 
 @njit(cache=True, inline="always")
 def _sigma(v):
-    """Regularised sign v / sqrt(1 + v^2) of MODEL.md section 4."""
+    """Regularised sign v / sqrt(1 + v^2) of docs/model.rst §4."""
     return v / math.sqrt(1.0 + v * v)
 
 
@@ -90,7 +90,7 @@ def omega_outer(x, c):
 
 @njit(cache=True, error_model="numpy")
 def rhs(t, x, c, cos_j, sin_j, t_in, t_out, dx, ball_q):
-    """dx/dt of MODEL.md eqs 4-8, 16-17, 20-25; also returns (Q_p, F_pz, F_py) on the pedestal.
+    """dx/dt of docs/model.rst eqs 4-8, 16-17, 20-25; also returns (Q_p, F_pz, F_py) on the pedestal.
 
     ``cos_j, sin_j`` are cos and sin of the ball offsets 2 pi (j-1)/N; ``t_in, t_out`` the start
     times of the latest inner and outer impact pulses; ``ball_q`` receives Q_j (N).
@@ -237,7 +237,7 @@ def _rhs(t, x, c, cos_j, sin_j, t_in, t_out, dx, ball_q, ct, st, cphe, sphe):
         vt = vzo * cpo - vyo * spo + c[C_SPIN_SLIP] * wo * c[C_D0] * 0.5
         # Adaptive regularisation (numerics.friction_regularization = "adaptive"): v_eps grows with
         # Q_p so that the friction eigenvalue f_p Q_p / (v_eps m_eff) stays inside RK4's stability
-        # region at the chosen step (MODEL.md section 8); C_VEP_PER_N is 0 for the fixed form.
+        # region at the chosen step (docs/model.rst §8); C_VEP_PER_N is 0 for the fixed form.
         vep = c[C_VEP]
         vep_q = c[C_VEP_PER_N] * qp
         if vep_q > vep:
@@ -266,7 +266,7 @@ def _rhs(t, x, c, cos_j, sin_j, t_in, t_out, dx, ball_q, ct, st, cphe, sphe):
 def _crossing(thc0, thc1, ref0, ref1, nb, direction):
     """Index of the ball whose angle relative to a moving reference crosses 0 in this step, or -1.
 
-    ``direction`` +1: from - to + (outer defect); -1: from + to - (inner defect, MODEL.md section 6).
+    ``direction`` +1: from - to + (outer defect); -1: from + to - (inner defect, docs/model.rst §6).
     Returns (ball, fraction of the step at the crossing). The outer crossing is taken on the ball
     azimuth psi_j rather than phi_j of eqs 11-12: they differ by at most e_io / rho_i ~ 2e-3 rad, a
     start-time offset under 20 us against tau_imp = 400 us, and the rate is unaffected; the

@@ -1,9 +1,9 @@
-"""Ball-bearing kinematics with both rings turning (MODEL.md eq 14 and section 10; DIAGNOSIS.md section 1).
+"""Ball-bearing kinematics with both rings turning (docs/model.rst eq 14 and section 10; docs/diagnosis.rst §1).
 
 Two forms are provided:
 
 * :func:`defect_frequencies` -- the classical formulas in gamma = (d/D) cos(alpha), generalised to a
-  turning outer ring (DIAGNOSIS.md section 1). This is what monitoring uses.
+  turning outer ring (docs/diagnosis.rst §1). This is what monitoring uses.
 * :func:`race_frequencies` -- the simulator's form, eq 14 with the raceway diameters d_i, d_o that
   include the internal clearance; with it f_I / f_O = d_o / d_i exactly for any omega_o.
 """
@@ -46,12 +46,12 @@ class DefectFrequencies:
 
 def defect_frequencies(inner_Hz, outer_Hz=0.0, *, n_balls, ball_diameter_m, pitch_diameter_m,
                        contact_angle_deg=0.0) -> DefectFrequencies:
-    """FTF, BPFO, BPFI and BSF with signed inner and outer ring speeds (DIAGNOSIS.md section 1).
+    """FTF, BPFO, BPFI and BSF with signed inner and outer ring speeds (docs/diagnosis.rst §1).
 
     gamma = (d / D) cos(alpha); FTF = [f_i (1 - gamma) + f_o (1 + gamma)] / 2 in the ground frame;
     BPFO = Z abs(f_i - f_o) (1 - gamma) / 2; BPFI = Z abs(f_i - f_o) (1 + gamma) / 2;
     BSF = abs(f_i - f_o) (D / 2d) (1 - gamma^2). With f_o = 0 these are Harris & Kotzalas'
-    fixed-ring values (MODEL.md section 10 table).
+    fixed-ring values (docs/model.rst §10 table).
 
     >>> round(defect_frequencies(40.0, n_balls=8, ball_diameter_m=7.9375e-3,
     ...                          pitch_diameter_m=33.4772e-3).bpfi_Hz, 3)
@@ -80,16 +80,16 @@ def bearing_frequencies(bearing: Bearing, inner_Hz, outer_Hz=0.0) -> DefectFrequ
 
 
 def cage_speed(omega_i, omega_o, d_i, d_o, d_m):
-    """Ball-set (cage) angular speed omega_m = (omega_i d_i + omega_o d_o) / (2 d_m) (MODEL.md eq 14).
+    """Ball-set (cage) angular speed omega_m = (omega_i d_i + omega_o d_o) / (2 d_m) (docs/model.rst eq 14).
 
     Pure rolling on both races. The printed (1 + lambda_o dT) factor is left out: it multiplies a
-    ratio of diameters that all scale by s_T (MODEL.md section 3).
+    ratio of diameters that all scale by s_T (docs/model.rst §3).
     """
     return (omega_i * d_i + omega_o * d_o) / (2.0 * d_m)
 
 
 def race_frequencies(omega_i, omega_o, *, n_balls, d_i, d_o):
-    """Inner- and outer-defect impact rates f_I, f_O in Hz (MODEL.md section 10).
+    """Inner- and outer-defect impact rates f_I, f_O in Hz (docs/model.rst §10).
 
     f_I = N (omega_i - omega_m) / 2 pi = N (omega_i - omega_o) d_o / (4 pi d_m),
     f_O = N (omega_m - omega_o) / 2 pi = N (omega_i - omega_o) d_i / (4 pi d_m), with
@@ -101,7 +101,7 @@ def race_frequencies(omega_i, omega_o, *, n_balls, d_i, d_o):
 
 
 def prescribed_spin_rad_s(p: RunParams, temperature_K=None):
-    """Outer-ring spin of the prescribed closure (MODEL.md section 10), rad/s.
+    """Outer-ring spin of the prescribed closure (docs/model.rst §10), rad/s.
 
     omega_o(T) = -c_s omega_i (delta_0'(T) - delta_0) / d_0; zero at T_0, negative (backward) above.
     """

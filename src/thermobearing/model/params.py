@@ -1,6 +1,6 @@
 """Validated, frozen parameter sets and the ``paper2021`` preset.
 
-Every default is the value of MODEL.md sections 1 and 7; every field carries its unit in its
+Every default is the value of docs/model.rst §1 and 7; every field carries its unit in its
 name and, in its metadata, a one-line description and the allowed range. Parameters are grouped
 by concept (bearing geometry, materials, pedestal, operating condition, defect, model options,
 numerics, sensor); :class:`RunParams` bundles them and checks the constraints that span groups.
@@ -104,7 +104,7 @@ class _Validated:
 
 @dataclass(frozen=True)
 class Bearing(_Validated):
-    """Ball-bearing geometry (MODEL.md section 1). Diameters at the reference temperature."""
+    """Ball-bearing geometry (docs/model.rst §1). Diameters at the reference temperature."""
 
     section = "bearing"
     name: str = _f("paper2021", "designation, for reports only")
@@ -140,12 +140,12 @@ class Bearing(_Validated):
 
     @property
     def inner_race_diameter_m(self) -> float:
-        """d_i = d_m - d_b - P_d/2 (MODEL.md section 1)."""
+        """d_i = d_m - d_b - P_d/2 (docs/model.rst §1)."""
         return self.pitch_diameter_m - self.ball_diameter_m - self.internal_clearance_m / 2
 
     @property
     def outer_race_diameter_m(self) -> float:
-        """d_o = d_m + d_b + P_d/2 (MODEL.md section 1)."""
+        """d_o = d_m + d_b + P_d/2 (docs/model.rst §1)."""
         return self.pitch_diameter_m + self.ball_diameter_m + self.internal_clearance_m / 2
 
 
@@ -163,14 +163,14 @@ class Material(_Validated):
 
 @dataclass(frozen=True)
 class BearingMaterial(Material):
-    """Material of rings and balls (Si3N4, MODEL.md Table 2: lambda_o)."""
+    """Material of rings and balls (Si3N4, docs/model.rst Table 2: lambda_o)."""
 
     section = "bearing_material"
 
 
 @dataclass(frozen=True)
 class PedestalMaterial(Material):
-    """Material of the pedestal (steel, MODEL.md Table 2: lambda_p)."""
+    """Material of the pedestal (steel, docs/model.rst Table 2: lambda_p)."""
 
     section = "pedestal_material"
     name: str = _f("steel", "material name, for reports only")
@@ -182,7 +182,7 @@ class PedestalMaterial(Material):
 
 @dataclass(frozen=True)
 class Pedestal(_Validated):
-    """Pedestal ring and its contact with the outer ring (MODEL.md sections 1, 2, eqs 23-25)."""
+    """Pedestal ring and its contact with the outer ring (docs/model.rst §1, 2, eqs 23-25)."""
 
     section = "pedestal"
     outer_diameter_m: float = _f(0.120, "pedestal outside diameter D_1", 1e-3, 10.0)
@@ -197,7 +197,7 @@ class Pedestal(_Validated):
 
 @dataclass(frozen=True)
 class Operating(_Validated):
-    """Operating condition (MODEL.md section 7)."""
+    """Operating condition (docs/model.rst §7)."""
 
     section = "operating"
     temperature_K: float = _f(300.0, "operating temperature T", 0.0, 3000.0, lo_open=True)
@@ -209,7 +209,7 @@ class Operating(_Validated):
 
 @dataclass(frozen=True)
 class Defect(_Validated):
-    """Localized raceway defect and its impact (MODEL.md section 6, eqs 13-22)."""
+    """Localized raceway defect and its impact (docs/model.rst §6, eqs 13-22)."""
 
     section = "defect"
     location: str = _f("inner", "defect raceway", choices=("inner", "outer", "none"))
@@ -225,14 +225,14 @@ class Defect(_Validated):
 
 @dataclass(frozen=True)
 class Model(_Validated):
-    """Open modelling choices (MODEL.md sections 3-5, 10, 13)."""
+    """Open modelling choices (docs/model.rst §3-5, 10, 13)."""
 
     section = "model"
     spin_mode: str = _f("dynamic", "outer-ring spin: eq 22, prescribed law, or fixed",
                         choices=("dynamic", "prescribed", "fixed"))
     spin_coefficient: float = _f(6.35, "c_s of the prescribed spin law (section 10)", 0.0, 100.0)
     prescribed_spin_slip: str = _f("sliding", "prescribed spin in the pedestal slip velocity v_t (eq 25): "
-                                   "sliding (MODEL.md literal; drives a whirl at 500-600 K) or rolling (left out)",
+                                   "sliding (docs/model.rst literal; drives a whirl at 500-600 K) or rolling (left out)",
                                    choices=("sliding", "rolling"))
     traction_coefficient: float = _f(0.002, "ball-raceway rolling-drag coefficient mu_t", 0.0, 1.0)
     friction_limit: float = _f(0.1, "ball-raceway Coulomb limit mu (|mu_t| <= mu)", 0.0, 1.0)
@@ -263,7 +263,7 @@ class Model(_Validated):
 
 @dataclass(frozen=True)
 class Numerics(_Validated):
-    """Integrator and output (MODEL.md section 8)."""
+    """Integrator and output (docs/model.rst §8)."""
 
     section = "numerics"
     time_step_s: float = _f(1e-6, "fixed RK4 step dt", 1e-9, 1e-3)
@@ -307,7 +307,7 @@ SECTIONS: dict[str, type] = {
 
 
 def outer_ring_mass_inertia(p: "RunParams") -> tuple[float, float]:
-    """Outer-ring mass m_o and polar inertia J_o (MODEL.md section 1).
+    """Outer-ring mass m_o and polar inertia J_o (docs/model.rst §1).
 
     A hollow cylinder of OD d_0, bore D_2 (the shoulder) and width B: m_o = rho pi (d_0^2 - D_2^2) B / 4,
     J_o = m_o (d_0^2 + D_2^2) / 8, unless given in ``model``.
@@ -324,7 +324,7 @@ def outer_ring_mass_inertia(p: "RunParams") -> tuple[float, float]:
 
 
 def ring_step_limit_s(p: "RunParams", contact_force_N: float | None = None) -> float:
-    """Largest stable RK4 step (MODEL.md section 8).
+    """Largest stable RK4 step (docs/model.rst §8).
 
     Two limits: the highest mode (outer ring between balls and pedestal, taken as 25 kHz, the
     design value f_max, or sqrt(2 k_p / m_o) if higher; abs(lambda dt) < 2.83 on the imaginary axis) and the regularised pedestal
@@ -399,7 +399,7 @@ class RunParams:
             hint = ("" if n.friction_regularization == "adaptive" else
                     "; numerics.friction_regularization = \"adaptive\" lifts the pedestal-friction part of it")
             raise ParameterError(f"numerics.time_step_s = {n.time_step_s:g} is not allowed: must be <= "
-                                 f"{dt_max:.3g} s, the RK4 stability limit of MODEL.md section 8 for this case"
+                                 f"{dt_max:.3g} s, the RK4 stability limit of docs/model.rst §8 for this case"
                                  + hint)
 
     def to_dict(self) -> dict[str, dict[str, Any]]:
@@ -467,7 +467,7 @@ PRESETS = ("paper2021",)
 
 
 def preset(name: str = "paper2021") -> RunParams:
-    """A named parameter set. ``paper2021``: every default of MODEL.md sections 1 and 7."""
+    """A named parameter set. ``paper2021``: every default of docs/model.rst §1 and 7."""
     if name not in PRESETS:
         raise ParameterError(f"unknown preset {name!r}: allowed are " + ", ".join(PRESETS))
     return RunParams()

@@ -1,4 +1,4 @@
-"""Simulation driver: parameters in, labelled :class:`xarray.Dataset` out (MODEL.md sections 1-9).
+"""Simulation driver: parameters in, labelled :class:`xarray.Dataset` out (docs/model.rst §1-9).
 
 :func:`simulate` fills the constant vector of :mod:`thermobearing.model.dynamics`, sets the initial
 state (section 9), integrates in chunks (so that a progress bar can run), decimates the 50 kHz
@@ -54,7 +54,7 @@ class Derived:
 
 
 def derive(p: RunParams) -> Derived:
-    """Evaluate the derived constants of MODEL.md sections 1, 2, 4, 6 and 10 for one run."""
+    """Evaluate the derived constants of docs/model.rst §1, 2, 4, 6 and 10 for one run."""
     b, op, d = p.bearing, p.operating, p.defect
     s = bearing_scale_for(p)
     d_i, d_o = b.inner_race_diameter_m * s, b.outer_race_diameter_m * s
@@ -97,7 +97,7 @@ def derive(p: RunParams) -> Derived:
 
 
 def geometric_drops_m(p: RunParams) -> tuple[float, float]:
-    """Ball-centre drop h_i, h_o into the defect (MODEL.md section 6, option ``contact="geometric"``)."""
+    """Ball-centre drop h_i, h_o into the defect (docs/model.rst §6, option ``contact="geometric"``)."""
     b = p.bearing
     s = bearing_scale_for(p)
     half = math.radians(p.defect.size_deg) / 2
@@ -155,7 +155,7 @@ def constants(p: RunParams, dv: Derived) -> np.ndarray:
 
 
 def initial_state(p: RunParams, dv: Derived) -> np.ndarray:
-    """Initial state of MODEL.md section 9 (``paper``, ``static``) or all zero (``centred``)."""
+    """Initial state of docs/model.rst §9 (``paper``, ``static``) or all zero (``centred``)."""
     x = np.zeros(dyn.N_STATE)
     cr = dv.fit_clearance_m / 2
     ic = p.model.initial_condition
@@ -257,7 +257,7 @@ def _var(data, dims, units, long_name):
 
 
 def simulate(p: RunParams, progress: bool | None = None) -> xr.Dataset:
-    """Simulate one run of the model of MODEL.md and return a labelled dataset.
+    """Simulate one run of the model of docs/model.rst and return a labelled dataset.
 
     See :func:`simulate_unchecked` for the contents. Extreme but valid parameters that break the
     arithmetic (a singular filter, an overflow) become a one-line
@@ -278,7 +278,7 @@ def simulate(p: RunParams, progress: bool | None = None) -> xr.Dataset:
 
 
 def simulate_unchecked(p: RunParams, progress: bool | None = None) -> xr.Dataset:
-    """Simulate one run of the model of MODEL.md and return a labelled dataset.
+    """Simulate one run of the model of docs/model.rst and return a labelled dataset.
 
     Parameters
     ----------

@@ -1,4 +1,4 @@
-"""Temperature-related fit clearance between the outer ring and the pedestal (MODEL.md section 2).
+"""Temperature-related fit clearance between the outer ring and the pedestal (docs/model.rst §2).
 
 The Si3N4 rings and balls expand with lambda_o, the steel pedestal with lambda_p > lambda_o, so
 the diametral fit clearance delta_0' grows with temperature (eqs 1-3).
@@ -13,7 +13,7 @@ from thermobearing.model.params import RunParams
 def scale_factors(temperature_K, reference_temperature_K, bearing_expansion_per_K, pedestal_expansion_per_K):
     """Thermal scale factors s_T = 1 + lambda_o dT (bearing) and s_p = 1 + lambda_p dT (pedestal).
 
-    MODEL.md section 0, eq 3: dT = T - T_0.
+    docs/model.rst §0, eq 3: dT = T - T_0.
     """
     dT = np.asarray(temperature_K, dtype=float) - reference_temperature_K
     return 1.0 + bearing_expansion_per_K * dT, 1.0 + pedestal_expansion_per_K * dT
@@ -21,7 +21,7 @@ def scale_factors(temperature_K, reference_temperature_K, bearing_expansion_per_
 
 def pedestal_bore_m(temperature_K, *, bore_m, pedestal_outer_diameter_m, reference_temperature_K,
                     pedestal_expansion_per_K, formula="paper"):
-    """Pedestal bore D_0' at temperature T (MODEL.md eq 2, reconstructed).
+    """Pedestal bore D_0' at temperature T (docs/model.rst eq 2, reconstructed).
 
     ``formula="paper"``: the material volume grows with 3 lambda_p dT while the envelope grows
     homothetically, D_0' = sqrt((D_1^2 s_p^3 - (D_1^2 - D_0^2)(1 + 3 eps)) / s_p), eps = lambda_p dT.
@@ -40,7 +40,7 @@ def pedestal_bore_m(temperature_K, *, bore_m, pedestal_outer_diameter_m, referen
 def fit_clearance_m(temperature_K, *, outer_diameter_m, fit_clearance_ref_m, pedestal_outer_diameter_m,
                     reference_temperature_K, bearing_expansion_per_K, pedestal_expansion_per_K,
                     formula="paper"):
-    """Diametral fit clearance delta_0'(T) = D_0' - d_0 (1 + lambda_o dT) (MODEL.md eqs 1-3).
+    """Diametral fit clearance delta_0'(T) = D_0' - d_0 (1 + lambda_o dT) (docs/model.rst eqs 1-3).
 
     D_0 = d_0 + delta_0 at T_0 (eq 1). Returns metres; the radial room is half of it.
     """
@@ -65,6 +65,6 @@ def fit_clearance_for(p: RunParams, temperature_K=None):
 
 
 def bearing_scale_for(p: RunParams, temperature_K=None) -> float:
-    """s_T of a run: every bearing dimension is multiplied by it (MODEL.md section 0)."""
+    """s_T of a run: every bearing dimension is multiplied by it (docs/model.rst §0)."""
     T = p.operating.temperature_K if temperature_K is None else temperature_K
     return float(1.0 + p.bearing_material.expansion_per_K * (T - p.pedestal.reference_temperature_K))

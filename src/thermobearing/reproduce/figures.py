@@ -110,7 +110,7 @@ def _waterfall(res, tables, mode, out, base):
 def _spin(tables, out, base):
     fig, ax = plt.subplots(figsize=(6, 4), constrained_layout=True)
     t = np.linspace(100, 600, 51)
-    ax.plot(t, spin_law_rpm(base, t), "k-", lw=1, label="prescribed law (MODEL.md §10)")
+    ax.plot(t, spin_law_rpm(base, t), "k-", lw=1, label="prescribed law (docs/model.rst §10)")
     for run in tables["runs"]:
         for defect, mk in (("inner", "o"), ("outer", "s")):
             e = run[defect]

@@ -1,4 +1,4 @@
-"""The paper's published numbers (MODEL.md section 12) and issue 3's acceptance checks against them."""
+"""The paper's published numbers (docs/model.rst §12) and issue 3's acceptance checks against them."""
 from __future__ import annotations
 
 import numpy as np
@@ -8,11 +8,11 @@ from thermobearing.analysis.spectra import PAPER_FS_HZ, PAPER_N_FFT
 TEMPERATURES_K = (100.0, 200.0, 300.0, 400.0, 500.0, 600.0)
 BIN_HZ = PAPER_FS_HZ / PAPER_N_FFT
 
-#: 100 -> 600 K rise of the defect frequency required of the prescribed mode (MODEL.md section 12,
+#: 100 -> 600 K rise of the defect frequency required of the prescribed mode (docs/model.rst §12,
 #: issue 3): (centre, half width) in percent.
 RISE_BAND_PERCENT = {"inner": (3.8, 0.7), "outer": (3.1, 1.0)}
 
-#: The paper's Tables 3, 4 and 5 (MODEL.md section 12), mm/s and Hz.
+#: The paper's Tables 3, 4 and 5 (docs/model.rst §12), mm/s and Hz.
 PAPER = {
     "inner": {"temperature_K": list(TEMPERATURES_K),
               "amp_1x_mm_s": [1.70, 1.75, 1.86, 1.99, 2.14, 2.35],

@@ -1,4 +1,4 @@
-"""Reproduction of the paper's temperature study: Tables 3-5 and Figures 6-9 (MODEL.md sections 10-12).
+"""Reproduction of the paper's temperature study: Tables 3-5 and Figures 6-9 (docs/model.rst §10-12).
 
 Runs the case set (inner and outer defect, 100-600 K, 2400 rpm, 100 N) for each spin mode
 through the sweep machinery (:func:`thermobearing.sweep.run.run_sweep`, so it runs in parallel and
@@ -113,7 +113,7 @@ def reproduce(out_dir="reproduction", spin_modes=SPIN_MODES, workers=None, progr
     workers : int, optional
         Worker processes (default: all cores).
     temperatures, duration_s : optional
-        A smaller case set for quick checks (default: MODEL.md's 100-600 K, 1 s runs).
+        A smaller case set for quick checks (default: docs/model.rst's 100-600 K, 1 s runs).
     amplitude_study : bool
         Also run :data:`AMPLITUDE_STUDY` (prescribed spin, 100 and 600 K) for the report.
     overwrite : bool

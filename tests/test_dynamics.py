@@ -22,7 +22,7 @@ def _run_raw(p, x, t_end):
     spr = int(round(1 / (n.time_step_s * n.record_rate_Hz)))
     steps = int(round(t_end / n.time_step_s))
     rec = np.empty((steps // spr, dyn.N_RECORD))
-    events = np.array([-1e9, -1e9, 0.0, 0.0, -1.0, -1.0])
+    events = dyn.new_events(c)
     status, _ = dyn.integrate(x, 0.0, steps, n.time_step_s, spr, c, np.cos(off), np.sin(off), events, rec,
                               np.empty((0, nb)), 1e-3)
     assert status == dyn.OK

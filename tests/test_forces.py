@@ -14,13 +14,16 @@ QUIET = {"gravity_m_s2": 0.0, "unbalance_mode": "constant", "traction_coefficien
 
 
 def _rhs(p, x, t=0.0, t_in=-1e9, t_out=-1e9):
+    """The right-hand side with the first defect's latest pulse started at t_in (inner) or t_out (outer)."""
     dv = derive(p)
     c = constants(p, dv)
     nb = p.bearing.n_balls
     off = 2 * np.pi * np.arange(nb) / nb
     dx = np.zeros(dyn.N_STATE)
     q = np.zeros(nb)
-    forces = dyn.rhs(t, x, c, np.cos(off), np.sin(off), t_in, t_out, dx, q)
+    events = dyn.new_events(c)
+    events[dyn.E_T_A] = t_in if "inner" in p.defect.parts else t_out
+    forces = dyn.rhs(t, x, c, np.cos(off), np.sin(off), events, dx, q)
     return dx, q, forces, c, dv
 
 
@@ -30,7 +33,7 @@ def test_inner_impact_pushes_the_inner_ring_inward_along_psi_si_minus_theta_i():
     t = 1.234e-3
     on, _, _, c, dv = _rhs(p, x, t=t, t_in=t - 1e-4)
     off, _, _, _, _ = _rhs(p, x, t=t)
-    ang = c[dyn.C_PSI_SI0] + dv.omega_i * t - dv.theta_i  # eqs 15-17
+    ang = c[dyn.N_CONST + dyn.D_POS] + dv.omega_i * t - dv.theta_i  # eqs 15-17
     kick = dv.impact_inner_N / dv.m_i
     np.testing.assert_allclose(on[[dyn.VYI, dyn.VZI]] - off[[dyn.VYI, dyn.VZI]],
                                [-kick * math.cos(ang), -kick * math.sin(ang)], rtol=1e-12)
@@ -45,11 +48,11 @@ def test_outer_impact_pushes_the_outer_ring_outward_with_its_moment():
     x[dyn.THO] = 0.3
     on, _, _, c, dv = _rhs(p, x, t=0.01, t_out=0.01 - 1e-4)
     off, _, _, _, _ = _rhs(p, x, t=0.01)
-    ang = c[dyn.C_PHI_SO0] + 0.3 + dv.theta_o  # eqs 19-21: exit edge of the defect on the turned ring
+    ang = c[dyn.N_CONST + dyn.D_POS] + 0.3 + dv.theta_o  # eqs 19-21: exit edge of the defect on the turned ring
     kick = dv.impact_outer_N / dv.m_o
     np.testing.assert_allclose(on[[dyn.VYO, dyn.VZO]] - off[[dyn.VYO, dyn.VZO]],
                                [kick * math.cos(ang), kick * math.sin(ang)], rtol=1e-12)
-    moment = dv.impact_outer_N * c[dyn.C_RHO_SO] * math.sin(dv.theta_o) / dv.j_o  # eq 22
+    moment = dv.impact_outer_N * c[dyn.N_CONST + dyn.D_RHO] * math.sin(dv.theta_o) / dv.j_o  # eq 22
     assert on[dyn.WO] - off[dyn.WO] == pytest.approx(moment, rel=1e-12)
     assert on[dyn.WO] - off[dyn.WO] > 0
 

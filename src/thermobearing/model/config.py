@@ -23,6 +23,8 @@ def _toml_value(v) -> str:
                              "\\" + c if c in '"\\' else f"\\u{ord(c):04X}" for c in v) + '"'
     if isinstance(v, int):
         return str(v)
+    if isinstance(v, (tuple, list)):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
     return repr(float(v))
 
 

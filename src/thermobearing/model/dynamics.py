@@ -23,12 +23,29 @@ N_STATE = 11
 # --- constant slots ---
 (C_MI, C_MO, C_JO, C_K, C_BETA, C_PD2, C_RHO_I, C_WI, C_DI, C_DO, C_DM, C_RACE_O, C_D0, C_CR,
  C_KP, C_CP, C_FP, C_VEP, C_MUT, C_VEB, C_G, C_FE_MODE, C_EU0, C_PHE0, C_FE_CLEAR,
- C_SPIN_MODE, C_WO_PRESC, C_DEFECT, C_HALFW, C_PSI_SI0, C_PHI_SO0, C_THI, C_THO_INC, C_FIMP_IN,
- C_FIMP_OUT, C_TAU, C_SHAPE, C_CONTACT, C_H_IN, C_H_OUT, C_RHO_SO, C_MOMENT, C_FCENT,
- C_PSI_DIR, C_SPIN_SLIP, C_VEP_PER_N) = range(46)
-N_CONST = 46
+ C_SPIN_MODE, C_WO_PRESC, C_TAU, C_SHAPE, C_CONTACT, C_MOMENT, C_FCENT,
+ C_PSI_DIR, C_SPIN_SLIP, C_VEP_PER_N, C_N_DEF, C_PROF_N, C_PROF_OFF, C_DIST, C_DIST_N,
+ C_DIST_OFF) = range(41)
+N_CONST = 41
+# C_WI is the shaft speed at constant speed; under a speed profile (C_PROF_N > 0 points, table at
+# C_PROF_OFF: times, speeds, angles) it is the reference speed at which the impact forces, the
+# centrifugal force and the prescribed spin are given; they scale with the speed (squared).
 
-DEFECT_CODES = {"none": 0, "inner": 1, "outer": 2}
+# --- the defect table: C_N_DEF rows of D_STRIDE entries from N_CONST (docs/model.rst §6) ---
+(D_KIND, D_POS, D_HALFW, D_INC, D_F_A, D_F_B, D_H_A, D_H_B, D_RHO, D_CHI0, D_RATIO) = range(11)
+D_STRIDE = 11
+# D_KIND: 1 inner race, 2 outer race, 3 ball. D_POS: azimuth at t = 0 (race) or the ball's index
+# j - 1 (ball). D_INC: inclination of the impact force (theta_i, theta_o, or half the spot angle).
+# Pulse A: the race defect's impact, or a ball spot striking the inner race; B: the spot striking
+# the outer race. D_CHI0, D_RATIO: spot angle at t = 0 and d_i / d_b (ball spin per relative turn).
+KIND_INNER, KIND_OUTER, KIND_BALL = 1.0, 2.0, 3.0
+
+# --- events: E_STRIDE entries per defect, carried between integrate calls ---
+(E_T_A, E_T_B, E_N_A, E_N_B, E_FIRST_A, E_FIRST_B) = range(6)
+E_STRIDE = 6
+
+DEFECT_CODES = {"inner": 1, "outer": 2, "ball": 3}
+DIST_CODES = {"none": 0, "inner": 1, "outer": 2}
 SPIN_CODES = {"dynamic": 0, "prescribed": 1, "fixed": 2}
 FE_CODES = {"ei": 0, "clearance": 1, "constant": 2}
 SHAPE_CODES = {"rect": 0, "halfsine": 1}
@@ -88,15 +105,51 @@ def omega_outer(x, c):
     return 0.0
 
 
+@njit(cache=True)
+def shaft_motion(t, c):
+    """(angle, speed, acceleration) of the shaft at time t: constant speed, or the piecewise-linear
+    profile of the table at C_PROF_OFF, integrated exactly (angle 0 at t = 0, speeds held outside)."""
+    n = int(c[C_PROF_N])
+    if n == 0:
+        return c[C_WI] * t, c[C_WI], 0.0
+    o = int(c[C_PROF_OFF])
+    if t <= c[o]:
+        return c[o + n] * t, c[o + n], 0.0
+    if t >= c[o + n - 1]:
+        return c[o + 3 * n - 1] + c[o + 2 * n - 1] * (t - c[o + n - 1]), c[o + 2 * n - 1], 0.0
+    lo, hi = 0, n - 1
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if c[o + mid] <= t:
+            lo = mid
+        else:
+            hi = mid
+    s = t - c[o + lo]
+    w0 = c[o + n + lo]
+    acc = (c[o + n + hi] - w0) / (c[o + hi] - c[o + lo])
+    return c[o + 2 * n + lo] + w0 * s + 0.5 * acc * s * s, w0 + acc * s, acc
+
+
+@njit(cache=True, inline="always")
+def _spin_at(x, c, wi):
+    """omega_o at shaft speed wi: a prescribed spin scales with the shaft speed (section 10)."""
+    wo = omega_outer(x, c)
+    if c[C_SPIN_MODE] == 1.0 and c[C_PROF_N] > 0.0:
+        wo *= wi / c[C_WI]
+    return wo
+
+
 @njit(cache=True, error_model="numpy")
-def rhs(t, x, c, cos_j, sin_j, t_in, t_out, dx, ball_q):
+def rhs(t, x, c, cos_j, sin_j, events, dx, ball_q):
     """dx/dt of docs/model.rst eqs 4-8, 16-17, 20-25; also returns (Q_p, F_pz, F_py) on the pedestal.
 
-    ``cos_j, sin_j`` are cos and sin of the ball offsets 2 pi (j-1)/N; ``t_in, t_out`` the start
-    times of the latest inner and outer impact pulses; ``ball_q`` receives Q_j (N).
+    ``cos_j, sin_j`` are cos and sin of the ball offsets 2 pi (j-1)/N; ``events`` holds the start
+    times of each defect's latest impact pulses (``E_T_A``, ``E_T_B`` of each ``E_STRIDE`` row);
+    ``ball_q`` receives Q_j (N).
     """
-    phe = c[C_WI] * t + c[C_PHE0]
-    return _rhs(t, x, c, cos_j, sin_j, t_in, t_out, dx, ball_q, math.cos(x[THC]), math.sin(x[THC]),
+    th_s, _, _ = shaft_motion(t, c)
+    phe = th_s + c[C_PHE0]
+    return _rhs(t, x, c, cos_j, sin_j, events, dx, ball_q, math.cos(x[THC]), math.sin(x[THC]),
                 math.cos(phe), math.sin(phe))
 
 
@@ -111,15 +164,129 @@ def _rotate(c0, s0, d):
     return c0 * cd - s0 * sd, s0 * cd + c0 * sd
 
 
+@njit(cache=True, inline="always")
+def _wrap_pos(a):
+    """Angle wrapped to [0, 2 pi)."""
+    return a % TWO_PI
+
+
 @njit(cache=True, error_model="numpy", inline="always")
-def _rhs(t, x, c, cos_j, sin_j, t_in, t_out, dx, ball_q, ct, st, cphe, sphe):
+def _mark_windows(c, ct, st, cos_j, sin_j, ry, rz, th_s, tho, thc, flags):
+    """flags[j]: 0 in contact, -1 contact lost inside a defect window, > 0 the geometric drop (m).
+
+    One pass per defect over the balls (docs/model.rst §6): race windows on wrap(psi_j - psi_si)
+    (inner) or wrap(phi_j - phi_so) (outer, exact phi_j only near the window), a ball spot's
+    windows on its angle chi from the inner-race contact (inner race at chi = 0, outer at pi).
+    """
+    nb = cos_j.shape[0]
+    for j in range(nb):
+        flags[j] = 0.0
+    ndef = int(c[C_N_DEF])
+    if ndef == 0:
+        return
+    geometric = c[C_CONTACT] == 1.0
+    psi_dir = c[C_PSI_DIR] == 1.0
+    rho_i = c[C_RHO_I]
+    step = TWO_PI / nb
+    for k in range(ndef):
+        b = N_CONST + k * D_STRIDE
+        kind = c[b + D_KIND]
+        halfw = c[b + D_HALFW]
+        if kind == KIND_BALL:
+            j = int(c[b + D_POS])
+            chi = c[b + D_CHI0] + (th_s - thc) * c[b + D_RATIO]
+            if abs(_wrap(chi)) < halfw:
+                h = c[b + D_H_A]
+            elif abs(_wrap(chi - math.pi)) < halfw:
+                h = c[b + D_H_B]
+            else:
+                continue
+            if not geometric:
+                flags[j] = -1.0
+            elif flags[j] >= 0.0:
+                flags[j] += h
+            continue
+        # Window widths are below the ball spacing, so only the ball nearest the defect can be in it.
+        a = _wrap(thc - c[b + D_POS] - (th_s if kind == KIND_INNER else tho))
+        j0 = int(math.floor(0.5 - a / step))
+        w = a + step * j0  # in [-step/2, step/2]
+        j = j0 + nb if j0 < 0 else j0
+        if j >= nb:
+            j -= nb
+        if kind == KIND_OUTER:
+            if abs(w) >= halfw + 0.05:
+                continue
+            if not psi_dir:  # the window is on phi_j of eqs 11-12, not psi_j
+                cp = ct * cos_j[j] - st * sin_j[j]
+                sp = st * cos_j[j] + ct * sin_j[j]
+                cphi, sphi = _phi_direction(ry, rz, rho_i, cp, sp)
+                w = _wrap(w - math.atan2(cphi * sp - sphi * cp, cphi * cp + sphi * sp))
+        if abs(w) < halfw:
+            if not geometric:
+                flags[j] = -1.0
+            elif flags[j] >= 0.0:
+                flags[j] += c[b + D_H_A]
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _impacts(t, c, events, nb, th_s, tho, thc, s2):
+    """Forces (inner y, z; outer y, z) and moment of the impact pulses active at t."""
+    # Impact pulses (eqs 15, 19 and their ball-spot analogue): inward on the inner ring, outward on
+    # the outer ring, along the inclined line from the ball centre to the exit edge.
+    tau, shape = c[C_TAU], c[C_SHAPE]
+    fyi = 0.0
+    fzi = 0.0
+    fyo = 0.0
+    fzo = 0.0
+    torque = 0.0
+    for k in range(int(c[C_N_DEF])):
+        b = N_CONST + k * D_STRIDE
+        e = k * E_STRIDE
+        kind = c[b + D_KIND]
+        amp_a = c[b + D_F_A] * s2 * _pulse(t, events[e + E_T_A], tau, shape)
+        amp_b = 0.0
+        psi_b = 0.0
+        if kind == KIND_BALL:
+            amp_b = c[b + D_F_B] * s2 * _pulse(t, events[e + E_T_B], tau, shape)
+            psi_b = thc + TWO_PI * c[b + D_POS] / nb
+        if amp_a != 0.0:
+            if kind == KIND_INNER:
+                ang = c[b + D_POS] + th_s - c[b + D_INC]
+            elif kind == KIND_BALL:
+                ang = psi_b - c[b + D_INC]
+            else:
+                ang = c[b + D_POS] + tho + c[b + D_INC]
+            if kind == KIND_OUTER:
+                fyo += amp_a * math.cos(ang)
+                fzo += amp_a * math.sin(ang)
+                torque += c[C_MOMENT] * amp_a * c[b + D_RHO] * math.sin(c[b + D_INC])
+            else:
+                fyi -= amp_a * math.cos(ang)
+                fzi -= amp_a * math.sin(ang)
+        if amp_b != 0.0:
+            ang = psi_b + c[b + D_INC]
+            fyo += amp_b * math.cos(ang)
+            fzo += amp_b * math.sin(ang)
+            torque += c[C_MOMENT] * amp_b * c[b + D_RHO] * math.sin(c[b + D_INC])
+    return fyi, fzi, fyo, fzo, torque
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _rhs(t, x, c, cos_j, sin_j, events, dx, ball_q, ct, st, cphe, sphe):
     """:func:`rhs` with cos/sin of the cage angle (ct, st) and of the unbalance phase (cphe, sphe) given."""
     nb = cos_j.shape[0]
     yi, zi, vyi, vzi = x[YI], x[ZI], x[VYI], x[VZI]
     yo, zo, vyo, vzo = x[YO], x[ZO], x[VYO], x[VZO]
     tho, thc = x[THO], x[THC]
-    wi = c[C_WI]
     wo = omega_outer(x, c)
+    if c[C_PROF_N] > 0.0:
+        th_s, wi, acc_s = shaft_motion(t, c)
+        s2 = (wi / c[C_WI]) ** 2  # impact and centrifugal forces scale with the speed squared
+        if c[C_SPIN_MODE] == 1.0:
+            wo *= wi / c[C_WI]
+    else:
+        wi = c[C_WI]
+        th_s, acc_s, s2 = wi * t, 0.0, 1.0
     wm = (wi * c[C_DI] + wo * c[C_DO]) / (2.0 * c[C_DM])  # eq 14
     ry, rz = yi - yo, zi - zo
     rvy, rvz = vyi - vyo, vzi - vzo
@@ -129,64 +296,64 @@ def _rhs(t, x, c, cos_j, sin_j, t_in, t_out, dx, ball_q, ct, st, cphe, sphe):
     mut = c[C_MUT]
     f_ri = mut * _sigma((wm - wi) * c[C_DI] * 0.5 / c[C_VEB])
     f_ro = mut * _sigma((wm - wo) * c[C_DO] * 0.5 / c[C_VEB])
-    defect = c[C_DEFECT]
-    halfw = c[C_HALFW]
-    psi_si = c[C_PSI_SI0] + wi * t
-    phi_so = c[C_PHI_SO0] + tho
-    # Wrapped once here; per ball only a conditional shift remains (offsets lie in [0, 2 pi)).
-    a_in = _wrap(thc - psi_si) if defect == 1.0 else 0.0
-    a_out = _wrap(thc - phi_so) if defect == 2.0 else 0.0
-    step = TWO_PI / nb
-    geometric = c[C_CONTACT] == 1.0
+    # ball_q first holds the defect-window flags of each ball, then Q_j.
+    if c[C_N_DEF] > 0.0:
+        _mark_windows(c, ct, st, cos_j, sin_j, ry, rz, th_s, tho, thc, ball_q)
+    else:
+        for j in range(nb):
+            ball_q[j] = 0.0
+    # Distributed defect (section 6): a race profile r(angle on the race), tabulated at C_DIST_N
+    # points, adds to the deformation; its slope times the ball's speed over the race to its rate.
+    dist = c[C_DIST]
+    m_tab, d_off, d_base, d_step, d_rate = 1.0, 0, 0.0, 0.0, 0.0
+    if dist != 0.0:
+        m_tab = c[C_DIST_N]
+        d_off = int(c[C_DIST_OFF])
+        to_index = m_tab / TWO_PI
+        d_base = _wrap_pos(thc - (th_s if dist == 1.0 else tho)) * to_index
+        d_step = m_tab / nb
+        d_rate = (wm - wi if dist == 1.0 else wm - wo) * to_index
     fyi = 0.0
     fzi = 0.0
     fyo = 0.0
     fzo = 0.0
     torque = 0.0
-    fcent = c[C_FCENT]
+    fcent = c[C_FCENT] * s2
     race_o = c[C_RACE_O]
     psi_dir = c[C_PSI_DIR] == 1.0
     for j in range(nb):
         cp = ct * cos_j[j] - st * sin_j[j]  # cos psi_j
         sp = st * cos_j[j] + ct * sin_j[j]  # sin psi_j
-        delta = ry * cp + rz * sp - pd2
-        # The direction phi_j is needed only near the outer defect or when the ball carries load:
-        # most balls are unloaded, and skipping them saves a square root and a division each.
-        have_phi = False
-        cphi, sphi = cp, sp
-        in_window = False
-        if defect == 1.0:
-            w = a_in + step * j
-            if w >= math.pi:
-                w -= TWO_PI
-            in_window = abs(w) < halfw
-            if in_window and geometric:
-                delta -= c[C_H_IN]
-                in_window = False
-        elif defect == 2.0:
-            w0 = a_out + step * j
-            if w0 >= math.pi:
-                w0 -= TWO_PI
-            if abs(w0) < halfw + 0.05:  # only near the defect is the exact phi_j needed
-                if not psi_dir:
-                    cphi, sphi = _phi_direction(ry, rz, rho_i, cp, sp)
-                have_phi = True
-                dphi = math.atan2(cphi * sp - sphi * cp, cphi * cp + sphi * sp)
-                in_window = abs(_wrap(w0 - dphi)) < halfw
-                if in_window and geometric:
-                    delta -= c[C_H_OUT]
-                    in_window = False
+        flag = ball_q[j]
+        ball_q[j] = 0.0
+        if flag < 0.0:
+            continue
+        delta = ry * cp + rz * sp - pd2 - flag
+        ddelta_race = 0.0
+        if dist != 0.0:
+            u = d_base + d_step * j
+            if u >= m_tab:
+                u -= m_tab
+            i0 = int(u)
+            i1 = i0 + 1 if i0 + 1 < m_tab else 0
+            r0 = c[d_off + i0]
+            dr = c[d_off + i1] - r0
+            delta += r0 + (u - i0) * dr
+            ddelta_race = dr * d_rate
+        if delta <= 0.0 and fcent == 0.0:
+            continue
         q = 0.0
-        if delta > 0.0 and not in_window:
+        if delta > 0.0:
             sq = math.sqrt(delta)
-            ddelta = rvy * cp + rvz * sp + wm * (rz * cp - ry * sp)
+            ddelta = rvy * cp + rvz * sp + wm * (rz * cp - ry * sp) + ddelta_race
             q = K * delta * sq + beta * 1.5 * K * sq * ddelta
             if q < 0.0:
                 q = 0.0
         ball_q[j] = q
-        if in_window or (q == 0.0 and fcent == 0.0):
+        if q == 0.0 and fcent == 0.0:
             continue
-        if not have_phi and not psi_dir:
+        cphi, sphi = cp, sp
+        if not psi_dir:
             cphi, sphi = _phi_direction(ry, rz, rho_i, cp, sp)
         fr_i = f_ri * q
         fyi -= q * cp + fr_i * sp
@@ -196,7 +363,8 @@ def _rhs(t, x, c, cos_j, sin_j, t_in, t_out, dx, ball_q, ct, st, cphe, sphe):
         fyo += qo * cphi - fr_o * sphi
         fzo += qo * sphi + fr_o * cphi
         torque += fr_o * race_o
-    # Unbalance force rotating with the shaft (section 5).
+    # Unbalance force rotating with the shaft (section 5); under a speed profile also its
+    # tangential part m_i e_F d(omega_i)/dt.
     mode = c[C_FE_MODE]
     if mode == 0.0:
         e_f = math.sqrt(yi * yi + zi * zi) + c[C_EU0]
@@ -207,20 +375,17 @@ def _rhs(t, x, c, cos_j, sin_j, t_in, t_out, dx, ball_q, ct, st, cphe, sphe):
     fe = c[C_MI] * e_f * wi * wi
     fyi += fe * cphe
     fzi += fe * sphe
-    # Impact pulses (eqs 15, 19): inward on the inner ring, outward on the outer ring.
-    if defect == 1.0:
-        amp = c[C_FIMP_IN] * _pulse(t, t_in, c[C_TAU], c[C_SHAPE])
-        if amp != 0.0:
-            ang = psi_si - c[C_THI]
-            fyi -= amp * math.cos(ang)
-            fzi -= amp * math.sin(ang)
-    elif defect == 2.0:
-        amp = c[C_FIMP_OUT] * _pulse(t, t_out, c[C_TAU], c[C_SHAPE])
-        if amp != 0.0:
-            ang = phi_so + c[C_THO_INC]
-            fyo += amp * math.cos(ang)
-            fzo += amp * math.sin(ang)
-            torque += c[C_MOMENT] * amp * c[C_RHO_SO] * math.sin(c[C_THO_INC])
+    if acc_s != 0.0:
+        ft = c[C_MI] * e_f * acc_s
+        fyi -= ft * sphe
+        fzi += ft * cphe
+    if c[C_N_DEF] > 0.0:
+        dyi, dzi, dyo, dzo, dtq = _impacts(t, c, events, nb, th_s, tho, thc, s2)
+        fyi += dyi
+        fzi += dzi
+        fyo += dyo
+        fzo += dzo
+        torque += dtq
     # Pedestal contact (eqs 23-25).
     eo = math.sqrt(yo * yo + zo * zo)
     qp = 0.0
@@ -288,6 +453,57 @@ def _crossing(thc0, thc1, ref0, ref1, nb, direction):
     return -1, 0.0
 
 
+@njit(cache=True, inline="always")
+def _zero_up(a0, a1):
+    """Fraction of the step at which the wrapped angle goes from - to + through 0, or -1."""
+    w0 = _wrap(a0)
+    w1 = _wrap(a1)
+    if w0 < 0.0 <= w1 and w1 - w0 < math.pi:
+        return w0 / (w0 - w1)
+    return -1.0
+
+
+@njit(cache=True, inline="always")
+def _start_pulse(events, e, which, t_hit):
+    """Record an impact of pulse A (which = 0) or B (1) of the defect whose events start at e."""
+    events[e + E_T_A + which] = t_hit
+    events[e + E_N_A + which] += 1.0
+    if events[e + E_FIRST_A + which] < 0.0:
+        events[e + E_FIRST_A + which] = t_hit
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def detect_impacts(c, events, nb, t, dt, thc0, thc1, tho0, tho1, ths0, ths1):
+    """Start the impact pulses of the defect crossings in the step [t, t + dt] (docs/model.rst §6).
+
+    Race defects: a ball passing the defect (inner: wrap(psi_j - psi_si) from + to -, outer:
+    wrap(phi_j - phi_so) from - to +). Ball spots: the spot angle chi passing the inner-race
+    contact (chi = 0, pulse A) or the outer-race contact (chi = pi, pulse B).
+    """
+    for k in range(int(c[C_N_DEF])):
+        b = N_CONST + k * D_STRIDE
+        e = k * E_STRIDE
+        kind = c[b + D_KIND]
+        pos = c[b + D_POS]
+        if kind == KIND_BALL:
+            chi0 = c[b + D_CHI0] + (ths0 - thc0) * c[b + D_RATIO]
+            chi1 = c[b + D_CHI0] + (ths1 - thc1) * c[b + D_RATIO]
+            frac = _zero_up(chi0, chi1)
+            if frac >= 0.0:
+                _start_pulse(events, e, 0, t + frac * dt)
+            frac = _zero_up(chi0 - math.pi, chi1 - math.pi)
+            if frac >= 0.0:
+                _start_pulse(events, e, 1, t + frac * dt)
+        elif kind == KIND_INNER:
+            j, frac = _crossing(thc0, thc1, pos + ths0, pos + ths1, nb, -1)
+            if j >= 0:
+                _start_pulse(events, e, 0, t + frac * dt)
+        else:
+            j, frac = _crossing(thc0, thc1, pos + tho0, pos + tho1, nb, 1)
+            if j >= 0:
+                _start_pulse(events, e, 0, t + frac * dt)
+
+
 @njit(cache=True, error_model="numpy")
 def integrate(x, t0, n_steps, dt, steps_per_record, c, cos_j, sin_j, events, record, ball_record,
               limit_m):
@@ -295,8 +511,9 @@ def integrate(x, t0, n_steps, dt, steps_per_record, c, cos_j, sin_j, events, rec
 
     Writes one row of ``record`` (see R_*) every ``steps_per_record`` steps; rows hold the state at
     the end of each record interval and the interval means of the pedestal forces and contact
-    fraction. ``events`` = [t_in, t_out, n_inner_impacts, n_outer_impacts, t_first_in,
-    t_first_out] is carried between calls. Returns (status, step index of failure).
+    fraction. ``events`` (``E_STRIDE`` entries per defect: latest pulse starts, impact counts,
+    first impact times; see :func:`new_events`) is carried between calls. Returns (status, step
+    index of failure).
     """
     n = x.shape[0]
     k1 = np.empty(n)
@@ -311,31 +528,37 @@ def integrate(x, t0, n_steps, dt, steps_per_record, c, cos_j, sin_j, events, rec
     acc_fy = 0.0
     acc_contact = 0.0
     row = 0
-    defect = c[C_DEFECT]
     wi = c[C_WI]
+    profile = c[C_PROF_N] > 0.0
     store_balls = ball_record.shape[0] > 0
+    has_defects = c[C_N_DEF] > 0.0
     for s in range(n_steps):
         t = t0 + s * dt
-        t_in, t_out = events[0], events[1]
         # Trigonometry once per step; the stages rotate from it (see _rotate).
         ct, st = math.cos(x[THC]), math.sin(x[THC])
-        phe = wi * t + c[C_PHE0]
+        if profile:
+            ths0, _, _ = shaft_motion(t, c)
+            ths2, _, _ = shaft_motion(t + 0.5 * dt, c)
+            ths1, _, _ = shaft_motion(t + dt, c)
+        else:
+            ths0, ths2, ths1 = wi * t, wi * (t + 0.5 * dt), wi * (t + dt)
+        phe = ths0 + c[C_PHE0]
         cph, sph = math.cos(phe), math.sin(phe)
-        cph2, sph2 = _rotate(cph, sph, 0.5 * wi * dt)
-        cph4, sph4 = _rotate(cph, sph, wi * dt)
-        qp, fz, fy = _rhs(t, x, c, cos_j, sin_j, t_in, t_out, k1, q, ct, st, cph, sph)
+        cph2, sph2 = _rotate(cph, sph, ths2 - ths0)
+        cph4, sph4 = _rotate(cph, sph, ths1 - ths0)
+        qp, fz, fy = _rhs(t, x, c, cos_j, sin_j, events, k1, q, ct, st, cph, sph)
         for i in range(n):
             xs[i] = x[i] + 0.5 * dt * k1[i]
         c2, s2 = _rotate(ct, st, 0.5 * dt * k1[THC])
-        qp2, fz2, fy2 = _rhs(t + 0.5 * dt, xs, c, cos_j, sin_j, t_in, t_out, k2, q, c2, s2, cph2, sph2)
+        qp2, fz2, fy2 = _rhs(t + 0.5 * dt, xs, c, cos_j, sin_j, events, k2, q, c2, s2, cph2, sph2)
         for i in range(n):
             xs[i] = x[i] + 0.5 * dt * k2[i]
         c3, s3 = _rotate(ct, st, 0.5 * dt * k2[THC])
-        qp3, fz3, fy3 = _rhs(t + 0.5 * dt, xs, c, cos_j, sin_j, t_in, t_out, k3, q, c3, s3, cph2, sph2)
+        qp3, fz3, fy3 = _rhs(t + 0.5 * dt, xs, c, cos_j, sin_j, events, k3, q, c3, s3, cph2, sph2)
         for i in range(n):
             xs[i] = x[i] + dt * k3[i]
         c4, s4 = _rotate(ct, st, dt * k3[THC])
-        qp4, fz4, fy4 = _rhs(t + dt, xs, c, cos_j, sin_j, t_in, t_out, k4, q, c4, s4, cph4, sph4)
+        qp4, fz4, fy4 = _rhs(t + dt, xs, c, cos_j, sin_j, events, k4, q, c4, s4, cph4, sph4)
         thc0 = x[THC]
         tho0 = x[THO]
         for i in range(n):
@@ -347,20 +570,8 @@ def integrate(x, t0, n_steps, dt, steps_per_record, c, cos_j, sin_j, events, rec
         if qp > 0.0:
             acc_contact += 1.0
         # Defect crossings start an impact pulse at the interpolated crossing time.
-        if defect == 1.0:
-            j, frac = _crossing(thc0, x[THC], c[C_PSI_SI0] + wi * t, c[C_PSI_SI0] + wi * (t + dt), nb, -1)
-            if j >= 0:
-                events[0] = t + frac * dt
-                events[2] += 1.0
-                if events[4] < 0.0:
-                    events[4] = events[0]
-        elif defect == 2.0:
-            j, frac = _crossing(thc0, x[THC], c[C_PHI_SO0] + tho0, c[C_PHI_SO0] + x[THO], nb, 1)
-            if j >= 0:
-                events[1] = t + frac * dt
-                events[3] += 1.0
-                if events[5] < 0.0:
-                    events[5] = events[1]
+        if has_defects:
+            detect_impacts(c, events, nb, t, dt, thc0, x[THC], tho0, x[THO], ths0, ths1)
         if (s + 1) % steps_per_record == 0:
             finite = True
             for i in range(n):
@@ -381,7 +592,11 @@ def integrate(x, t0, n_steps, dt, steps_per_record, c, cos_j, sin_j, events, rec
             record[row, R_VYO] = x[VYO]
             record[row, R_VZO] = x[VZO]
             record[row, R_THO] = x[THO]
-            record[row, R_WO] = omega_outer(x, c)
+            if profile:
+                _, wi_end, _ = shaft_motion(t + dt, c)
+                record[row, R_WO] = _spin_at(x, c, wi_end)
+            else:
+                record[row, R_WO] = omega_outer(x, c)
             inv = 1.0 / steps_per_record
             record[row, R_QP] = acc_qp * inv
             record[row, R_FPZ] = acc_fz * inv
@@ -396,3 +611,14 @@ def integrate(x, t0, n_steps, dt, steps_per_record, c, cos_j, sin_j, events, rec
             acc_contact = 0.0
             row += 1
     return OK, n_steps
+
+
+def new_events(c) -> np.ndarray:
+    """The ``events`` array of :func:`integrate` for the constants ``c``: no pulse yet, no impacts."""
+    n = max(1, int(c[C_N_DEF]))
+    ev = np.zeros(n * E_STRIDE)
+    for k in range(n):
+        e = k * E_STRIDE
+        ev[e + E_T_A] = ev[e + E_T_B] = -1e9
+        ev[e + E_FIRST_A] = ev[e + E_FIRST_B] = -1.0
+    return ev

@@ -25,12 +25,18 @@ class ParameterError(InputError):
     """A parameter value outside its allowed range; the message is one line for the user."""
 
 
-def _f(default, doc, lo=None, hi=None, *, lo_open=False, hi_open=False, choices=None, optional=False):
-    """A dataclass field with its documentation and allowed range in the metadata."""
-    kind = "bool" if isinstance(default, bool) else ("str" if isinstance(default, str) and choices is None else "")
+def _f(default, doc, lo=None, hi=None, *, lo_open=False, hi_open=False, choices=None, optional=False,
+       max_len=None):
+    """A dataclass field with its documentation and allowed range in the metadata.
+
+    A tuple default makes a list field (TOML array): each element is checked against the range,
+    and there may be at most ``max_len`` elements.
+    """
+    kind = "bool" if isinstance(default, bool) else ("str" if isinstance(default, str) and choices is None else
+                                                     "list" if isinstance(default, tuple) else "")
     return field(default=default, metadata=dict(doc=doc, lo=lo, hi=hi, lo_open=lo_open,
                                                 hi_open=hi_open, choices=choices,
-                                                optional=optional, kind=kind))
+                                                optional=optional, kind=kind, max_len=max_len))
 
 
 def _range_text(md) -> str:
@@ -38,6 +44,9 @@ def _range_text(md) -> str:
         return "any text"
     if md.get("kind") == "bool":
         return "true or false"
+    if md.get("kind") == "list":
+        bounds = dict(md, kind="")
+        return f"a list of at most {md['max_len']} numbers, each {_range_text(bounds)}"
     if md["choices"] is not None:
         return "one of " + ", ".join(repr(c) for c in md["choices"])
     parts = []
@@ -52,6 +61,23 @@ def _range_text(md) -> str:
 def allowed_range(cls, name: str) -> str:
     """Human-readable allowed range of field ``name`` of parameter group ``cls``."""
     return _range_text(cls.__dataclass_fields__[name].metadata)
+
+
+def _check_list(value, where: str, md) -> tuple[float, ...]:
+    """A list field's value as a tuple of floats, each inside the field's range."""
+    if not isinstance(value, (list, tuple)) or len(value) > md["max_len"]:
+        raise ParameterError(f"{where} = {value!r} is not allowed: {_range_text(md)}")
+    out = []
+    for v in value:
+        bad = isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v)
+        lo, hi = md["lo"], md["hi"]
+        if not bad:
+            bad = (lo is not None and (v <= lo if md["lo_open"] else v < lo)) or \
+                  (hi is not None and (v >= hi if md["hi_open"] else v > hi))
+        if bad:
+            raise ParameterError(f"{where} = {list(value)!r} is not allowed: {_range_text(md)} ({v!r} is not)")
+        out.append(float(v))
+    return tuple(out)
 
 
 class _Validated:
@@ -81,6 +107,9 @@ class _Validated:
             if isinstance(f.default, bool):
                 if not isinstance(value, bool):
                     raise ParameterError(f"{where} = {value!r} is not allowed: true or false")
+                continue
+            if isinstance(f.default, tuple):
+                object.__setattr__(self, f.name, _check_list(value, where, md))
                 continue
             if isinstance(value, bool) or not isinstance(value, (int, float)):
                 raise ParameterError(f"{where} = {value!r} is not allowed: a number, {_range_text(md)}")
@@ -197,30 +226,143 @@ class Pedestal(_Validated):
 
 @dataclass(frozen=True)
 class Operating(_Validated):
-    """Operating condition (docs/model.rst §7)."""
+    """Operating condition (docs/model.rst §7); the shaft speed may follow a profile (§3)."""
 
     section = "operating"
     temperature_K: float = _f(300.0, "operating temperature T", 0.0, 3000.0, lo_open=True)
-    speed_rpm: float = _f(2400.0, "inner-ring (shaft) speed, anticlockwise", 0.0, 1e5)
+    speed_rpm: float = _f(2400.0, "inner-ring (shaft) speed, anticlockwise; the start speed of a ramp", 0.0, 1e5)
     load_N: float = _f(100.0, "radial load W (rotor weight, along -Z)", 1e-3, 1e6)
     rotor_mass_kg: float | None = _f(None, "inner ring + lumped rotor m_i; unset: W/g", 1e-4, 1e5,
                                      optional=True)
+    speed_profile: str = _f("constant", "shaft speed in time: constant speed_rpm; ramp from speed_rpm to "
+                            "ramp_end_rpm; or the table speed_table_s / speed_table_rpm (linear between points)",
+                            choices=("constant", "ramp", "table"))
+    ramp_end_rpm: float = _f(2400.0, "speed at the end of a ramp", 0.0, 1e5)
+    ramp_start_s: float = _f(0.0, "time at which a ramp starts (speed_rpm before)", 0.0, 1e4)
+    ramp_duration_s: float = _f(1.0, "duration of a ramp (ramp_end_rpm after)", 0.0, 1e4, lo_open=True)
+    speed_table_s: tuple = _f((), "times of the speed table, strictly increasing (speed held before the first "
+                              "and after the last)", 0.0, 1e4, max_len=10000)
+    speed_table_rpm: tuple = _f((), "shaft speeds of the speed table", 0.0, 1e5, max_len=10000)
+
+    def _check(self):
+        if self.speed_profile != "constant" and not self.max_speed_rpm > 0:
+            raise ParameterError(f"operating.speed_profile = {self.speed_profile!r} is not allowed with a shaft that "
+                                 "never turns: some speed of the profile must be > 0")
+        if self.speed_profile != "table":
+            return
+        ts, rs = self.speed_table_s, self.speed_table_rpm
+        if len(ts) < 2 or len(ts) != len(rs):
+            raise ParameterError(f"operating.speed_table_s ({len(ts)} times) and operating.speed_table_rpm "
+                                 f"({len(rs)} speeds) are not allowed: give the same number of each, at least 2")
+        for a, b in zip(ts, ts[1:]):
+            if not b > a:
+                raise ParameterError(f"operating.speed_table_s = {list(ts)!r} is not allowed: times must increase "
+                                     f"strictly ({a:g} is followed by {b:g})")
+
+    def speed_points(self) -> tuple[tuple[float, ...], tuple[float, ...]] | None:
+        """(times in s, speeds in rpm) of the piecewise-linear profile, or None at constant speed."""
+        if self.speed_profile == "constant":
+            return None
+        if self.speed_profile == "ramp":
+            t0 = self.ramp_start_s
+            return (t0, t0 + self.ramp_duration_s), (self.speed_rpm, self.ramp_end_rpm)
+        return self.speed_table_s, self.speed_table_rpm
+
+    @property
+    def max_speed_rpm(self) -> float:
+        """Highest shaft speed of the run (the profile's maximum)."""
+        pts = self.speed_points()
+        return self.speed_rpm if pts is None or not pts[1] else float(max(pts[1]))
+
+
+#: Localized defect kinds of ``defect.location`` (joined by "+" for several at once).
+DEFECT_KINDS = ("inner", "outer", "ball")
+
+
+def defect_parts(location: str) -> tuple[str, ...]:
+    """The defect kinds in ``defect.location`` ("none" -> (), "inner+ball" -> ("inner", "ball"))."""
+    return () if location == "none" else tuple(location.split("+"))
 
 
 @dataclass(frozen=True)
 class Defect(_Validated):
-    """Localized raceway defect and its impact (docs/model.rst §6, eqs 13-22)."""
+    """Localized defects on the races and on balls, and a distributed race defect (docs/model.rst §6).
+
+    Every race defect is ``size_deg`` wide; ``inner_extra_positions_deg`` and
+    ``outer_extra_positions_deg`` add defects on a race that ``location`` names, and
+    ``ball_extra_numbers`` spots on more balls (all ``ball_size_deg`` wide).
+    """
 
     section = "defect"
-    location: str = _f("inner", "defect raceway", choices=("inner", "outer", "none"))
-    size_deg: float = _f(2.0, "angular width theta_s of the defect", 0.0, 90.0, lo_open=True)
+    location: str = _f("inner", "localized defects: none, inner, outer, ball, or several joined by '+' "
+                       "(e.g. inner+ball)")
+    size_deg: float = _f(2.0, "angular width theta_s of each race defect", 0.0, 90.0, lo_open=True)
     inner_position_deg: float = _f(0.0, "inner defect azimuth psi_si0 at t = 0", -360.0, 360.0)
     outer_position_deg: float = _f(270.0, "outer defect azimuth phi_so0 on the outer ring", -360.0, 360.0)
+    inner_extra_positions_deg: tuple = _f((), "azimuths of further inner-race defects at t = 0", -360.0, 360.0,
+                                          max_len=15)
+    outer_extra_positions_deg: tuple = _f((), "azimuths of further outer-race defects on the outer ring",
+                                          -360.0, 360.0, max_len=15)
+    ball_number: int = _f(1, "ball j that carries the spot (ball 1 starts at azimuth 0)", 1, 100)
+    ball_extra_numbers: tuple = _f((), "further balls with a spot (whole numbers)", 1, 100, max_len=15)
+    ball_size_deg: float = _f(6.0, "angular width of a ball spot, seen from the ball centre", 0.0, 180.0,
+                              lo_open=True, hi_open=True)
+    ball_spot_angle_deg: float = _f(90.0, "spot angle on the ball at t = 0, from the inner-race contact, "
+                                    "in the ball's spin direction", -360.0, 360.0)
     impact_mass: str = _f("ball", "mass in eqs 15/19: ball mass or the paper's ring mass", choices=("ball", "paper"))
     impulse_shape: str = _f("rect", "time shape of the impact pulse", choices=("rect", "halfsine"))
     impact_duration_s: float = _f(4e-4, "impact pulse duration tau_imp", 1e-7, 0.1)
     contact: str = _f("lose", "ball contact inside the defect window", choices=("lose", "geometric"))
     impact_moment: bool = _f(True, "include the moment of the inclined impact force (eq 22)")
+    distributed: str = _f("none", "distributed race defect: none, waviness or roughness",
+                          choices=("none", "waviness", "roughness"))
+    distributed_race: str = _f("outer", "race that carries the distributed defect", choices=("inner", "outer"))
+    waviness_order: int = _f(10, "waviness order: lobes around the race", 1, 500)
+    waviness_amplitude_m: float = _f(0.5e-6, "waviness amplitude (radial, peak)", 0.0, 1e-4)
+    roughness_rms_m: float = _f(0.2e-6, "RMS of the random roughness (radial)", 0.0, 1e-4)
+    roughness_max_order: int = _f(200, "highest order of the random roughness (orders 1 to max, equal "
+                                  "amplitudes, random phases)", 1, 2000)
+    roughness_seed: int = _f(0, "random roughness seed", 0, 2**63 - 1)
+
+    def _check(self):
+        parts = defect_parts(self.location)
+        if self.location != "none" and (any(k not in DEFECT_KINDS for k in parts) or len(set(parts)) != len(parts)):
+            raise ParameterError(f"defect.location = {self.location!r} is not allowed: none, inner, outer, ball, "
+                                 "or several of inner, outer, ball joined by '+' (each once, e.g. 'inner+ball')")
+        for kind in ("inner", "outer"):
+            extra = getattr(self, f"{kind}_extra_positions_deg")
+            if extra and kind not in parts:
+                raise ParameterError(f"defect.{kind}_extra_positions_deg = {list(extra)!r} is not allowed without "
+                                     f"an {kind} defect in defect.location = {self.location!r}")
+            pos = [getattr(self, f"{kind}_position_deg"), *extra]
+            for i, a in enumerate(pos):
+                for b in pos[:i]:
+                    gap = abs((a - b + 180.0) % 360.0 - 180.0)
+                    if gap <= self.size_deg:
+                        raise ParameterError(
+                            f"defect.{kind}_extra_positions_deg: the {kind} defects at {b:g} and {a:g} deg overlap "
+                            f"({gap:g} deg apart, each defect.size_deg = {self.size_deg:g} wide): the model "
+                            f"represents separate spots only; give positions more than defect.size_deg apart")
+        if self.ball_extra_numbers:
+            if "ball" not in parts:
+                raise ParameterError(f"defect.ball_extra_numbers = {list(self.ball_extra_numbers)!r} is not "
+                                     f"allowed without a ball defect in defect.location = {self.location!r}")
+            nums = [self.ball_number, *self.ball_extra_numbers]
+            if any(not float(n).is_integer() for n in nums) or len(set(nums)) != len(nums):
+                raise ParameterError(f"defect.ball_extra_numbers = {list(self.ball_extra_numbers)!r} is not allowed: "
+                                     f"whole ball numbers, each once and other than defect.ball_number = "
+                                     f"{self.ball_number} (one spot per ball)")
+
+    @property
+    def parts(self) -> tuple[str, ...]:
+        """The localized defect kinds (see :func:`defect_parts`)."""
+        return defect_parts(self.location)
+
+    def ball_numbers(self) -> tuple[int, ...]:
+        """Numbers of the balls with a spot (empty without a ball defect)."""
+        if "ball" not in self.parts:
+            return ()
+        return (self.ball_number, *(int(n) for n in self.ball_extra_numbers))
 
 
 @dataclass(frozen=True)
@@ -291,6 +433,10 @@ class Sensor(_Validated):
     snr_dB: float | None = _f(None, "additive white noise SNR of the acceleration; unset: no noise",
                               -60.0, 200.0, optional=True)
     noise_seed: int = _f(0, "noise generator seed", 0, 2**63 - 1)
+    tachometer_pulse_deg: float = _f(36.0, "shaft angle over which the once-per-revolution tachometer "
+                                     "pulse is high (its rising edge marks shaft angle 0)", 0.0, 360.0,
+                                     lo_open=True, hi_open=True)
+    tachometer_high_V: float = _f(5.0, "tachometer pulse level", 0.0, 1e3, lo_open=True)
 
 
 SECTIONS: dict[str, type] = {
@@ -353,6 +499,40 @@ def ring_step_limit_s(p: "RunParams", contact_force_N: float | None = None) -> f
     return min(dt_osc, dt_fric, dt_damp)
 
 
+#: Fewest steps in which a ball may cross a localized defect window (docs/model.rst §8): fewer and the
+#: loss of contact inside the window is not resolved by the fixed step.
+MIN_STEPS_PER_WINDOW = 2.0
+
+
+def speed_step_limit(p: "RunParams") -> tuple[float, str]:
+    """Largest step that resolves every localized defect window at the run's highest speed.
+
+    A ball crosses a race defect of width theta_s at the relative speed of the race and the cage
+    (inner: omega_i - omega_m, outer: omega_m - omega_o), and a ball spot of width theta_b passes a
+    race contact at the ball's spin relative to the cage, omega_b = (omega_i - omega_m) d_i / d_b
+    (rolling, both rings turning). Each crossing must last at least :data:`MIN_STEPS_PER_WINDOW`
+    steps. Returns (step limit in s, which window sets it); inf without localized defects or at rest.
+    The outer ring's spin is taken as zero here (its few-percent shift does not matter for a bound).
+    """
+    b, d = p.bearing, p.defect
+    w = p.operating.max_speed_rpm * 2 * math.pi / 60
+    if w <= 0.0:
+        return math.inf, ""
+    d_i, d_o = b.inner_race_diameter_m, b.outer_race_diameter_m
+    wm = w * d_i / (d_i + d_o)
+    rates = {"inner": (w - wm, math.radians(d.size_deg), "the inner defect (defect.size_deg)"),
+             "outer": (wm, math.radians(d.size_deg), "the outer defect (defect.size_deg)"),
+             "ball": ((w - wm) * d_i / b.ball_diameter_m, math.radians(d.ball_size_deg),
+                      "the ball spot (defect.ball_size_deg)")}
+    best, what = math.inf, ""
+    for kind in d.parts:
+        rate, width, name = rates[kind]
+        limit = width / rate / MIN_STEPS_PER_WINDOW
+        if limit < best:
+            best, what = limit, name
+    return best, what
+
+
 @dataclass(frozen=True)
 class RunParams:
     """Everything one simulation needs. Use :func:`preset` and :func:`with_overrides`."""
@@ -394,6 +574,18 @@ class RunParams:
         if self.defect.size_deg >= spacing_deg:
             raise ParameterError(f"defect.size_deg = {self.defect.size_deg:g} is not allowed: must be < the ball "
                                  f"spacing 360/{self.bearing.n_balls} = {spacing_deg:g}")
+        if self.defect.ball_numbers() and max(self.defect.ball_numbers()) > self.bearing.n_balls:
+            raise ParameterError(f"defect.ball_number / ball_extra_numbers = {list(self.defect.ball_numbers())!r} is "
+                                 f"not allowed: balls are numbered 1 to bearing.n_balls = {self.bearing.n_balls}")
+        dt_win, what = speed_step_limit(self)
+        if n.time_step_s > dt_win:
+            op = self.operating
+            at = (f"operating.speed_rpm = {op.speed_rpm:g}" if op.speed_profile == "constant" else
+                  f"the {op.speed_profile} profile's highest speed, {op.max_speed_rpm:g} rpm")
+            raise ParameterError(f"numerics.time_step_s = {n.time_step_s:g} is not allowed at {at}: a ball crosses "
+                                 f"{what} in {dt_win * MIN_STEPS_PER_WINDOW / n.time_step_s:.3g} steps and at "
+                                 f"least {MIN_STEPS_PER_WINDOW:g} are needed; the step must be <= {dt_win:.3g} s "
+                                 "(or lower the speed, or widen the defect)")
         dt_max = ring_step_limit_s(self)
         if n.time_step_s > dt_max:
             hint = ("" if n.friction_regularization == "adaptive" else

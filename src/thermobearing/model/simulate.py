@@ -6,6 +6,7 @@ record to the output rate (section 8) and adds the pedestal accelerometer signal
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 import sys
 from dataclasses import dataclass
@@ -16,7 +17,7 @@ from scipy import signal
 
 from thermobearing._version import __version__
 from thermobearing.model import dynamics as dyn
-from thermobearing.model.config import to_toml
+from thermobearing.model.config import _toml_value, to_toml
 from thermobearing.model.contact import hertz_constants_for, static_deflection
 from thermobearing.errors import DivergenceError, InputError
 from thermobearing.model.kinematics import RPM, cage_speed, prescribed_spin_rad_s, race_frequencies
@@ -43,12 +44,14 @@ class Derived:
     m_i: float
     m_o: float
     j_o: float
-    omega_i: float
+    omega_i: float  # shaft speed; under a speed profile its highest (reference) speed
     omega_o_nominal: float  # prescribed value, or 0 for the dynamic and fixed modes
     theta_i: float  # eq 13 inclination (rad)
     theta_o: float  # eq 18 inclination (rad)
     impact_inner_N: float
     impact_outer_N: float
+    impact_ball_inner_N: float  # ball spot striking the inner race
+    impact_ball_outer_N: float  # ... the outer race
     sag_m: float  # static relative deflection under W
     pedestal_mass_kg: float
 
@@ -62,9 +65,11 @@ def derive(p: RunParams) -> Derived:
     _, _, k = hertz_constants_for(p)
     m_i = op.rotor_mass_kg if op.rotor_mass_kg is not None else op.load_N / GRAVITY_M_S2
     m_o, j_o = outer_ring_mass_inertia(p)
-    omega_i = op.speed_rpm * RPM
+    # Under a speed profile the constants are those at its highest speed (the reference speed);
+    # the integrator scales the speed-dependent forces from there (docs/model.rst §3).
+    omega_i = op.max_speed_rpm * RPM
     mode = p.model.spin_mode
-    omega_o = float(prescribed_spin_rad_s(p)) if mode == "prescribed" else 0.0
+    omega_o = float(prescribed_spin_rad_s(_at_constant_speed(p, op.max_speed_rpm))) if mode == "prescribed" else 0.0
     half = math.radians(d.size_deg) / 2
     sin_i, sin_o = d_i / d_b * math.sin(half), d_o / d_b * math.sin(half)
     if sin_o >= 1.0:
@@ -80,6 +85,14 @@ def derive(p: RunParams) -> Derived:
     # eqs 15 and 19; d_i and d_o already carry s_T.
     f_in = m_imp_i * (omega_i - omega_m) ** 2 * d_i * math.cos(half) / (2 * math.cos(th_i))
     f_out = m_imp_o * (omega_m - omega_o) ** 2 * d_o * math.cos(half) / (2 * math.cos(th_o))
+    # Ball spot (section 6): rolling gives the spot's edge the speed v = omega_b r_b of the race
+    # surface relative to the cage, on a path of radius r_b: the m v^2 / r of eqs 15 and 19 with the
+    # inclination equal to half the spot angle, whose cosines cancel.
+    omega_b = (omega_i - omega_m) * d_i / d_b
+    m_imp_bi = m_b if d.impact_mass == "ball" else m_i
+    m_imp_bo = m_b if d.impact_mass == "ball" else m_o
+    f_bi = m_imp_bi * omega_b**2 * d_b / 2
+    f_bo = m_imp_bo * omega_b**2 * d_b / 2
     if p.model.gravity_m_s2 > 0:
         sag = static_deflection(m_i * p.model.gravity_m_s2, stiffness=k, n_balls=b.n_balls,
                                 clearance_m=b.internal_clearance_m * s)["deflection_m"]
@@ -92,8 +105,91 @@ def derive(p: RunParams) -> Derived:
         m_p = p.pedestal_material.density_kg_m3 * math.pi * (ped.outer_diameter_m**2 - bore**2) * ped.width_m / 4
     return Derived(scale=s, fit_clearance_m=float(fit_clearance_for(p)), d_i=d_i, d_o=d_o, d_m=d_m, d_b=d_b,
                    hertz_K=k, m_i=m_i, m_o=m_o, j_o=j_o, omega_i=omega_i, omega_o_nominal=omega_o,
-                   theta_i=th_i, theta_o=th_o, impact_inner_N=f_in, impact_outer_N=f_out, sag_m=sag,
+                   theta_i=th_i, theta_o=th_o, impact_inner_N=f_in, impact_outer_N=f_out,
+                   impact_ball_inner_N=f_bi, impact_ball_outer_N=f_bo, sag_m=sag,
                    pedestal_mass_kg=m_p)
+
+
+def _at_constant_speed(p: RunParams, speed_rpm: float) -> RunParams:
+    """``p`` at the constant shaft speed ``speed_rpm`` (for the constants given at a reference speed)."""
+    if p.operating.speed_profile == "constant" and p.operating.speed_rpm == speed_rpm:
+        return p
+    op = dataclasses.replace(p.operating, speed_profile="constant", speed_rpm=speed_rpm)
+    return dataclasses.replace(p, operating=op)
+
+
+def ball_spot_drops_m(p: RunParams) -> tuple[float, float]:
+    """Ball-centre drop when a spot of half-angle a on the ball meets the inner and the outer race.
+
+    The spot's edges, c = r_b sin a off the contact normal, rest on the race: h = r_b (1 - cos a)
+    plus (inner race, convex) or minus (outer race, concave) the race's sagitta over c
+    (option ``contact="geometric"``, docs/model.rst §6).
+    """
+    b = p.bearing
+    s = bearing_scale_for(p)
+    a = math.radians(p.defect.ball_size_deg) / 2
+    r_b, r_i, r_o = b.ball_diameter_m * s / 2, b.inner_race_diameter_m * s / 2, b.outer_race_diameter_m * s / 2
+    chord = r_b * math.sin(a)
+    cap = r_b * (1 - math.cos(a))
+    return cap + r_i - math.sqrt(r_i**2 - chord**2), cap - (r_o - math.sqrt(r_o**2 - chord**2))
+
+
+def speed_table(p: RunParams):
+    """(times s, speeds rad/s, shaft angles rad at those times) of the speed profile, or None.
+
+    The angle is the exact integral of the piecewise-linear speed, 0 at t = 0 (speed held before
+    the first point and after the last).
+    """
+    pts = p.operating.speed_points()
+    if pts is None:
+        return None
+    ts = np.asarray(pts[0], dtype=float)
+    ws = np.asarray(pts[1], dtype=float) * RPM
+    ang = np.empty_like(ts)
+    ang[0] = ws[0] * ts[0]
+    ang[1:] = ang[0] + np.cumsum(0.5 * (ws[1:] + ws[:-1]) * np.diff(ts))
+    return ts, ws, ang
+
+
+def shaft_motion_np(p: RunParams, t) -> tuple[np.ndarray, np.ndarray]:
+    """Shaft angle (rad) and speed (rad/s) at times ``t``: what the integrator uses (numpy form)."""
+    t = np.asarray(t, dtype=float)
+    tab = speed_table(p)
+    if tab is None:
+        w = p.operating.speed_rpm * RPM
+        return w * t, np.full_like(t, w)
+    ts, ws, ang = tab
+    w = np.interp(t, ts, ws)
+    k = np.clip(np.searchsorted(ts, t, side="right") - 1, 0, ts.size - 1)
+    before = t < ts[0]
+    s = t - ts[k]
+    # angle = angle_k + w_k s + (w - w_k) s / 2 inside a segment (and after the last point, w = w_k)
+    theta = ang[k] + 0.5 * (ws[k] + w) * s
+    theta = np.where(before, ws[0] * t, theta)
+    return theta, w
+
+
+def race_profile_m(p: RunParams) -> np.ndarray | None:
+    """The distributed defect's radial race profile r(angle) on its table grid, or None.
+
+    Waviness: r = A cos(n angle). Roughness: orders 1..M with equal amplitudes sqrt(2/M) RMS and
+    phases drawn with ``roughness_seed``, so that the profile's RMS is ``roughness_rms_m``. The
+    table has at least 32 points per wavelength of the highest order (linear interpolation error
+    below 0.5 % of the amplitude).
+    """
+    d = p.defect
+    if d.distributed == "none":
+        return None
+    top = d.waviness_order if d.distributed == "waviness" else d.roughness_max_order
+    m = max(4096, 32 * top)
+    ang = 2 * np.pi * np.arange(m) / m
+    if d.distributed == "waviness":
+        return d.waviness_amplitude_m * np.cos(d.waviness_order * ang)
+    rng = np.random.default_rng(d.roughness_seed)
+    phases = rng.uniform(0.0, 2 * np.pi, top)
+    spec = np.zeros(m // 2 + 1, dtype=complex)
+    spec[1:top + 1] = 0.5 * m * d.roughness_rms_m * math.sqrt(2.0 / top) * np.exp(1j * phases)
+    return np.fft.irfft(spec, n=m)
 
 
 def geometric_drops_m(p: RunParams) -> tuple[float, float]:
@@ -131,16 +227,9 @@ def constants(p: RunParams, dv: Derived) -> np.ndarray:
     c[dyn.C_FE_CLEAR] = (dv.fit_clearance_m + b.internal_clearance_m * s) / 2
     c[dyn.C_SPIN_MODE] = dyn.SPIN_CODES[m.spin_mode]
     c[dyn.C_WO_PRESC] = dv.omega_o_nominal
-    c[dyn.C_DEFECT] = dyn.DEFECT_CODES[d.location]
-    c[dyn.C_HALFW] = math.radians(d.size_deg) / 2
-    c[dyn.C_PSI_SI0], c[dyn.C_PHI_SO0] = math.radians(d.inner_position_deg), math.radians(d.outer_position_deg)
-    c[dyn.C_THI], c[dyn.C_THO_INC] = dv.theta_i, dv.theta_o
-    c[dyn.C_FIMP_IN], c[dyn.C_FIMP_OUT] = dv.impact_inner_N, dv.impact_outer_N
     c[dyn.C_TAU] = d.impact_duration_s
     c[dyn.C_SHAPE] = dyn.SHAPE_CODES[d.impulse_shape]
     c[dyn.C_CONTACT] = dyn.CONTACT_CODES[d.contact]
-    c[dyn.C_H_IN], c[dyn.C_H_OUT] = geometric_drops_m(p)
-    c[dyn.C_RHO_SO] = dv.d_o / 2 - dv.d_b / 2 * math.cos(dv.theta_o)
     c[dyn.C_MOMENT] = 1.0 if d.impact_moment else 0.0
     if m.ball_centrifugal:
         m_b = p.bearing_material.density_kg_m3 * math.pi * dv.d_b**3 / 6
@@ -151,7 +240,52 @@ def constants(p: RunParams, dv: Derived) -> np.ndarray:
         m_eff = 1.0 / (1.0 / dv.m_o + (b.outer_diameter_m * s / 2) ** 2 / dv.j_o)
         c[dyn.C_VEP_PER_N] = ped.friction_coefficient * p.numerics.time_step_s / (ADAPTIVE_STABILITY * m_eff)
     c[dyn.C_SPIN_SLIP] = 0.0 if (m.spin_mode == "prescribed" and m.prescribed_spin_slip == "rolling") else 1.0
-    return c
+    rows = defect_rows(p, dv)
+    tables = [np.asarray(rows, dtype=float).ravel()]
+    c[dyn.C_N_DEF] = len(rows)
+    offset = dyn.N_CONST + tables[0].size
+    tab = speed_table(p)
+    if tab is not None:
+        c[dyn.C_PROF_N], c[dyn.C_PROF_OFF] = tab[0].size, offset
+        tables.append(np.concatenate(tab))
+        offset += tables[-1].size
+    prof = race_profile_m(p)
+    if prof is not None:
+        c[dyn.C_DIST] = dyn.DIST_CODES[d.distributed_race]
+        c[dyn.C_DIST_N], c[dyn.C_DIST_OFF] = prof.size, offset
+        tables.append(prof)
+    return np.concatenate([c, *tables])
+
+
+def defect_rows(p: RunParams, dv: Derived) -> list[list[float]]:
+    """The rows of the defect table of :mod:`thermobearing.model.dynamics` (``D_*`` columns), in the
+    order inner defects, outer defects, ball spots."""
+    d = p.defect
+    h_in, h_out = geometric_drops_m(p)
+    h_bi, h_bo = ball_spot_drops_m(p)
+    half = math.radians(d.size_deg) / 2
+    rows = []
+
+    def row(kind, pos, halfw, inc, f_a, f_b=0.0, h_a=0.0, h_b=0.0, rho=0.0, chi0=0.0, ratio=0.0):
+        r = [0.0] * dyn.D_STRIDE
+        r[dyn.D_KIND], r[dyn.D_POS], r[dyn.D_HALFW], r[dyn.D_INC] = kind, pos, halfw, inc
+        r[dyn.D_F_A], r[dyn.D_F_B], r[dyn.D_H_A], r[dyn.D_H_B] = f_a, f_b, h_a, h_b
+        r[dyn.D_RHO], r[dyn.D_CHI0], r[dyn.D_RATIO] = rho, chi0, ratio
+        rows.append(r)
+
+    if "inner" in d.parts:
+        for pos in (d.inner_position_deg, *d.inner_extra_positions_deg):
+            row(dyn.KIND_INNER, math.radians(pos), half, dv.theta_i, dv.impact_inner_N, h_a=h_in)
+    if "outer" in d.parts:
+        rho_so = dv.d_o / 2 - dv.d_b / 2 * math.cos(dv.theta_o)
+        for pos in (d.outer_position_deg, *d.outer_extra_positions_deg):
+            row(dyn.KIND_OUTER, math.radians(pos), half, dv.theta_o, dv.impact_outer_N, h_a=h_out, rho=rho_so)
+    a = math.radians(d.ball_size_deg) / 2
+    for num in d.ball_numbers():
+        row(dyn.KIND_BALL, float(num - 1), a, a, dv.impact_ball_inner_N, dv.impact_ball_outer_N, h_bi, h_bo,
+            rho=dv.d_o / 2 - dv.d_b / 2 * math.cos(a), chi0=math.radians(d.ball_spot_angle_deg),
+            ratio=dv.d_i / dv.d_b)
+    return rows
 
 
 def initial_state(p: RunParams, dv: Derived) -> np.ndarray:
@@ -197,8 +331,7 @@ def integrate_record(p: RunParams, dv: Derived | None = None, progress: bool | N
     cos_j, sin_j = np.cos(offsets), np.sin(offsets)
     record = np.empty((n_rows, dyn.N_RECORD))
     balls = np.empty((n_rows if n.store_ball_forces else 0, nb))
-    events = np.array([-1.0, -1.0, 0.0, 0.0, -1.0, -1.0])
-    events[0] = events[1] = -1e9
+    events = dyn.new_events(c)
     limit = DIVERGENCE_LIMIT_M + p.bearing.internal_clearance_m
     rows_per_chunk = max(1, int(round(0.02 * n.record_rate_Hz)))
     bar = _progress(n.duration_s, progress)
@@ -358,26 +491,69 @@ def simulate_unchecked(p: RunParams, progress: bool | None = None) -> xr.Dataset
         coords["time_record"] = _var(t_rec, "time_record", "s", "time at the internal record rate")
     if n.store_ball_forces:
         coords["ball"] = _var(np.arange(1, p.bearing.n_balls + 1), "ball", "1", "ball number j")
+    th_s, w_s = shaft_motion_np(p, time)
+    tach_on = np.mod(th_s, 2 * np.pi) < math.radians(sens.tachometer_pulse_deg)
+    v["tachometer"] = _var(np.where(tach_on, sens.tachometer_high_V, 0.0), "time", "V",
+                           "once-per-revolution tachometer (rising edge at shaft angle 0, 2 pi, ...)")
+    v["shaft_angle"] = _var(th_s, "time", "rad", "shaft (inner-ring) angle, integrated speed profile")
+    v["shaft_speed"] = _var(w_s, "time", "rad/s", "shaft (inner-ring) speed omega_i")
     ds = xr.Dataset(v, coords=coords)
     analysed = t_rec > n.settle_time_s
     mean_wo = float(np.mean(record[analysed, r.R_WO])) if analysed.any() else float(record[-1, r.R_WO])
-    f_in, f_out = race_frequencies(dv.omega_i, mean_wo, n_balls=p.bearing.n_balls, d_i=dv.d_i, d_o=dv.d_o)
-    attrs = {f"param.{k}": (str(v).lower() if isinstance(v, bool) else v) for k, v in p.flat().items()}
+    # Kinematic frequencies at the mean shaft speed after settling (the constant speed, or the
+    # profile's mean: a profile's lines sweep, see the shaft_speed channel).
+    t_an = t_rec[analysed] if analysed.any() else t_rec[-1:]
+    mean_wi = float(np.mean(shaft_motion_np(p, t_an)[1]))
+    f_in, f_out = race_frequencies(mean_wi, mean_wo, n_balls=p.bearing.n_balls, d_i=dv.d_i, d_o=dv.d_o)
+    wm = cage_speed(mean_wi, mean_wo, dv.d_i, dv.d_o, dv.d_m)
+    f_bsf = (mean_wi - wm) * dv.d_i / dv.d_b / (2 * np.pi)
+    attrs = {f"param.{k}": (str(v).lower() if isinstance(v, bool) else _toml_value(v) if isinstance(v, tuple) else v)
+             for k, v in p.flat().items()}
     attrs.update({
         "title": "thermobearing simulation", "thermobearing_version": __version__,
         "config_toml": to_toml(p, comments=False),
         "fit_clearance_m": dv.fit_clearance_m, "hertz_constant_N_m1_5": dv.hertz_K,
         "inner_mass_kg": dv.m_i, "outer_mass_kg": dv.m_o, "outer_inertia_kg_m2": dv.j_o,
         "impact_force_inner_N": dv.impact_inner_N, "impact_force_outer_N": dv.impact_outer_N,
+        "impact_force_ball_inner_N": dv.impact_ball_inner_N, "impact_force_ball_outer_N": dv.impact_ball_outer_N,
         "mean_omega_o_rad_s": mean_wo, "mean_omega_o_rpm": mean_wo / RPM,
-        "f_inner_defect_Hz": f_in, "f_outer_defect_Hz": f_out, "shaft_Hz": dv.omega_i / (2 * np.pi),
-        "n_impacts_inner": int(events[2]), "n_impacts_outer": int(events[3]),
-        "first_impact_inner_s": float(events[4]), "first_impact_outer_s": float(events[5]),
-        "last_impact_inner_s": float(events[0]) if events[2] else -1.0,
-        "last_impact_outer_s": float(events[1]) if events[3] else -1.0,
+        "f_inner_defect_Hz": f_in, "f_outer_defect_Hz": f_out, "shaft_Hz": mean_wi / (2 * np.pi),
+        "f_ball_spin_Hz": f_bsf, "f_ball_defect_Hz": 2 * f_bsf, "f_cage_Hz": wm / (2 * np.pi),
     })
+    attrs.update(impact_summary(p, events))
     ds.attrs.update(attrs)
     return ds
+
+
+def impact_summary(p: RunParams, events: np.ndarray) -> dict:
+    """Impact counts and first/last impact times per kind from the integrator's ``events``.
+
+    Keys ``n_impacts_K``, ``first_impact_K_s``, ``last_impact_K_s`` (-1 when none) for K = inner,
+    outer (race defects, all of a race together), ball_on_inner and ball_on_outer (ball spots
+    striking each race); ``n_impacts_ball`` counts both strikes of every spot.
+    """
+    kinds = ["inner"] * (1 + len(p.defect.inner_extra_positions_deg) if "inner" in p.defect.parts else 0)
+    kinds += ["outer"] * (1 + len(p.defect.outer_extra_positions_deg) if "outer" in p.defect.parts else 0)
+    kinds += ["ball"] * len(p.defect.ball_numbers())
+    acc = {k: [0, math.inf, -1.0] for k in ("inner", "outer", "ball_on_inner", "ball_on_outer")}
+    for i, kind in enumerate(kinds):
+        e = i * dyn.E_STRIDE
+        pulses = [("inner" if kind == "inner" else "outer", 0)] if kind != "ball" else \
+            [("ball_on_inner", 0), ("ball_on_outer", 1)]
+        for name, which in pulses:
+            n_hit = int(events[e + dyn.E_N_A + which])
+            if n_hit:
+                a = acc[name]
+                a[0] += n_hit
+                a[1] = min(a[1], float(events[e + dyn.E_FIRST_A + which]))
+                a[2] = max(a[2], float(events[e + dyn.E_T_A + which]))
+    out = {}
+    for name, (n_hit, first, last) in acc.items():
+        out[f"n_impacts_{name}"] = n_hit
+        out[f"first_impact_{name}_s"] = first if n_hit else -1.0
+        out[f"last_impact_{name}_s"] = last if n_hit else -1.0
+    out["n_impacts_ball"] = out["n_impacts_ball_on_inner"] + out["n_impacts_ball_on_outer"]
+    return out
 
 
 def params_from_dataset(ds: xr.Dataset) -> RunParams:

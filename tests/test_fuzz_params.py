@@ -199,9 +199,10 @@ def test_every_field_invalid_values_rejected_in_one_line():
     base = with_overrides(preset(), TINY)
     for sec, name, f in FIELDS:
         md = f.metadata
-        bad = [math.nan, math.inf, -math.inf, [1.0], {"a": 1}]
+        bad = [math.nan, math.inf, -math.inf, {"a": 1}]
+        bad += [[math.nan], [md["lo"] - 1.0], 1.0] if md["kind"] == "list" else [[1.0]]
         bad += ["", "  ", 3] if md["kind"] == "str" else ["x"]
-        if md["choices"] is None and md["kind"] == "":
+        if md["choices"] is None and md["kind"] == "":  # (list fields: not None, they default to [])
             bad += [10**400, -(10**400)] + ([] if md["optional"] else [None])
         for v in bad:
             with fuzzstats.case("params.invalid_sweep") as c:

@@ -141,7 +141,9 @@ def features(ds, n=None) -> dict:
         out[f"amp_{k}x_mm_s"] = peak_near(f, amp, k * fr, bins=0)[1]
     nb = int(a["param.bearing.n_balls"])
     gamma = float(a["param.bearing.ball_diameter_m"]) / float(a["param.bearing.pitch_diameter_m"])
-    if defect != "none":
+    # Only a single race defect has the paper's defect line; a ball spot or several defects at once
+    # (defect.location "ball", "inner+outer", ...) report NaN here (diagnose() reads those).
+    if defect in ("inner", "outer"):
         kin = a["f_outer_defect_Hz"] if defect == "outer" else a["f_inner_defect_Hz"]
         fixed = nb * fr * ((1 - gamma) if defect == "outer" else (1 + gamma)) / 2
         lo, hi = fixed * (1 + DEFECT_BAND_REL[0]), fixed * (1 + DEFECT_BAND_REL[1])

@@ -305,8 +305,9 @@ class Defect(_Validated):
                                           -360.0, 360.0, max_len=15)
     ball_number: int = _f(1, "ball j that carries the spot (ball 1 starts at azimuth 0)", 1, 100)
     ball_extra_numbers: tuple = _f((), "further balls with a spot (whole numbers)", 1, 100, max_len=15)
-    ball_size_deg: float = _f(6.0, "angular width of a ball spot, seen from the ball centre", 0.0, 180.0,
-                              lo_open=True, hi_open=True)
+    ball_size_deg: float | None = _f(None, "angular width of a ball spot, seen from the ball centre; unset: "
+                                     "the chord of size_deg on the inner race (2 theta_i of eq 13)", 0.0, 180.0,
+                                     lo_open=True, hi_open=True, optional=True)
     ball_spot_angle_deg: float = _f(90.0, "spot angle on the ball at t = 0, from the inner-race contact, "
                                     "in the ball's spin direction", -360.0, 360.0)
     impact_mass: str = _f("ball", "mass in eqs 15/19: ball mass or the paper's ring mass", choices=("ball", "paper"))
@@ -363,6 +364,16 @@ class Defect(_Validated):
         if "ball" not in self.parts:
             return ()
         return (self.ball_number, *(int(n) for n in self.ball_extra_numbers))
+
+
+def ball_spot_size_deg(p: "RunParams") -> float:
+    """The ball spot's angular width: ``defect.ball_size_deg``, or unset the chord of
+    ``defect.size_deg`` on the inner race seen from the ball centre (2 theta_i, eq 13)."""
+    d, b = p.defect, p.bearing
+    if d.ball_size_deg is not None:
+        return d.ball_size_deg
+    ratio = b.inner_race_diameter_m / b.ball_diameter_m * math.sin(math.radians(d.size_deg) / 2)
+    return 2 * math.degrees(math.asin(min(ratio, 1.0)))
 
 
 @dataclass(frozen=True)
@@ -522,7 +533,7 @@ def speed_step_limit(p: "RunParams") -> tuple[float, str]:
     wm = w * d_i / (d_i + d_o)
     rates = {"inner": (w - wm, math.radians(d.size_deg), "the inner defect (defect.size_deg)"),
              "outer": (wm, math.radians(d.size_deg), "the outer defect (defect.size_deg)"),
-             "ball": ((w - wm) * d_i / b.ball_diameter_m, math.radians(d.ball_size_deg),
+             "ball": ((w - wm) * d_i / b.ball_diameter_m, math.radians(ball_spot_size_deg(p)),
                       "the ball spot (defect.ball_size_deg)")}
     best, what = math.inf, ""
     for kind in d.parts:

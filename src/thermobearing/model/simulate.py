@@ -21,7 +21,7 @@ from thermobearing.model.config import _toml_value, to_toml
 from thermobearing.model.contact import hertz_constants_for, static_deflection
 from thermobearing.errors import DivergenceError, InputError
 from thermobearing.model.kinematics import RPM, cage_speed, prescribed_spin_rad_s, race_frequencies
-from thermobearing.model.params import GRAVITY_M_S2, ParameterError, RunParams, outer_ring_mass_inertia
+from thermobearing.model.params import GRAVITY_M_S2, ball_spot_size_deg, ParameterError, RunParams, outer_ring_mass_inertia
 from thermobearing.model.thermal import bearing_scale_for, fit_clearance_for
 
 #: Bound on abs(lambda dt) kept by the adaptive friction regularisation (RK4 real-axis limit 2.78).
@@ -127,7 +127,7 @@ def ball_spot_drops_m(p: RunParams) -> tuple[float, float]:
     """
     b = p.bearing
     s = bearing_scale_for(p)
-    a = math.radians(p.defect.ball_size_deg) / 2
+    a = math.radians(ball_spot_size_deg(p)) / 2
     r_b, r_i, r_o = b.ball_diameter_m * s / 2, b.inner_race_diameter_m * s / 2, b.outer_race_diameter_m * s / 2
     chord = r_b * math.sin(a)
     cap = r_b * (1 - math.cos(a))
@@ -280,7 +280,7 @@ def defect_rows(p: RunParams, dv: Derived) -> list[list[float]]:
         rho_so = dv.d_o / 2 - dv.d_b / 2 * math.cos(dv.theta_o)
         for pos in (d.outer_position_deg, *d.outer_extra_positions_deg):
             row(dyn.KIND_OUTER, math.radians(pos), half, dv.theta_o, dv.impact_outer_N, h_a=h_out, rho=rho_so)
-    a = math.radians(d.ball_size_deg) / 2
+    a = math.radians(ball_spot_size_deg(p)) / 2
     for num in d.ball_numbers():
         row(dyn.KIND_BALL, float(num - 1), a, a, dv.impact_ball_inner_N, dv.impact_ball_outer_N, h_bi, h_bo,
             rho=dv.d_o / 2 - dv.d_b / 2 * math.cos(a), chi0=math.radians(d.ball_spot_angle_deg),

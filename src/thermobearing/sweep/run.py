@@ -147,8 +147,9 @@ class SweepResult:
 class _Local:
     """ProcessPoolExecutor (or in-process for 0 workers), restarted if a worker process dies."""
 
-    def __init__(self, workers: int):
+    def __init__(self, workers: int, task=None):
         self.workers = workers
+        self.task = task or run_point
         self.pool = None
         if workers > 0:
             self._start()
@@ -171,9 +172,9 @@ class _Local:
         if self.pool is None:
             from concurrent.futures import Future
             fut = Future()
-            fut.set_result(run_point(*args))
+            fut.set_result(self.task(*args))
             return fut
-        return self.pool.submit(run_point, *args)
+        return self.pool.submit(self.task, *args)
 
     def wait(self, futures):
         from concurrent.futures import FIRST_COMPLETED, wait
@@ -201,12 +202,13 @@ class _Local:
 class _Dask:
     """A ``dask.distributed.Client``; the store path must be visible to its workers."""
 
-    def __init__(self, client):
+    def __init__(self, client, task=None):
         self.client = client
+        self.task = task or run_point
         self.slots = max(1, sum(client.nthreads().values()))
 
     def submit(self, *args):
-        return self.client.submit(run_point, *args, pure=False)
+        return self.client.submit(self.task, *args, pure=False)
 
     def wait(self, futures):
         from distributed import wait
@@ -244,7 +246,8 @@ def _progress_bar(total: int, enabled: bool | None):
 
 def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int | None = None,
               client=None, progress: bool | None = None, keep_datasets: bool = True,
-              retry_failed: bool = False, kind: str = "points", axes: dict | None = None) -> SweepResult:
+              retry_failed: bool = False, kind: str = "points", axes: dict | None = None,
+              task=None) -> SweepResult:
     """Run every point of a sweep into ``store``, skipping the points already finished there.
 
     Parameters
@@ -273,6 +276,9 @@ def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int
     kind, axes : str, dict, optional
         How :func:`open_sweep` lays the points out: ``"grid"`` with ``axes`` (key -> values)
         gives one dimension per axis; ``"random"`` or ``"points"`` a ``point`` dimension.
+    task : callable, optional
+        What each worker runs, ``task(pid, params, path) -> record`` as :func:`run_point` (the
+        default); :mod:`thermobearing.sweep.dataset` passes its labelled-record writer.
 
     Returns
     -------
@@ -319,7 +325,7 @@ def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int
             todo.append((pid, rp, err))
         unique = len({pid for pid, _, _ in resolved})
         skipped = unique - len(todo)
-        res = _execute(st, manifest, records, todo, workers, client, progress, keep_datasets)
+        res = _execute(st, manifest, records, todo, workers, client, progress, keep_datasets, task)
     finally:
         st.unlock()
     table = st.features_table(manifest, records)
@@ -327,7 +333,7 @@ def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int
                        skipped=skipped, wall_s=time.perf_counter() - t0, errors=res["errors"])
 
 
-def _execute(st: Store, manifest, records, todo, workers, client, progress, keep_datasets) -> dict:
+def _execute(st: Store, manifest, records, todo, workers, client, progress, keep_datasets, task=None) -> dict:
     counts = {"done": 0, "failed": 0, "errors": {}}
     bar = _progress_bar(len(todo), progress)
     last_csv = [time.monotonic()]
@@ -359,12 +365,12 @@ def _execute(st: Store, manifest, records, todo, workers, client, progress, keep
     try:
         if queue:
             if client is not None:
-                ex = _Dask(client)
+                ex = _Dask(client, task)
             else:
                 n = (os.cpu_count() or 1) if workers is None else int(workers)
                 if n < 0:
                     raise InputError(f"workers = {n} is not allowed: 0 (in this process) or more")
-                ex = _Local(min(n, len(queue)))
+                ex = _Local(min(n, len(queue)), task)
             _drive(ex, st, queue, keep_datasets, record)
     finally:
         if ex is not None:

@@ -1,0 +1,81 @@
+"""``thermobearing dataset``: build a labelled dataset of simulated records (resumable).
+
+The spec is a sweep spec (``[base]`` plus ``[grid]`` or ``[random]``, see examples/dataset_cwru_like.toml);
+every point becomes one NetCDF record (pedestal acceleration, tachometer, shaft speed, labels) and
+one row of ``DIR/labels.csv`` (and ``labels.parquet`` with pyarrow). Running the same command again
+completes only the missing records. Exit code 0 when every record was written, 1 when some failed
+(listed in labels.csv), 2 for an input error.
+"""
+from __future__ import annotations
+
+import os
+
+
+def register(sub):
+    """Add the ``dataset`` sub-command to ``sub`` (an argparse sub-parsers object)."""
+    ap = sub.add_parser(
+        "dataset", help="build a labelled dataset of simulated records (resumable)",
+        description="Simulate every point of a spec (TOML: [base] plus [grid] or [random], as for `sweep`) and "
+                    "write one NetCDF record per point (pedestal acceleration, tachometer, shaft speed; labels "
+                    "fault type, size, position, temperature, speed, load, SNR in its attributes) plus "
+                    "DIR/labels.csv (and labels.parquet when pyarrow is installed). The same command resumes a "
+                    "killed build.")
+    ap.add_argument("spec", metavar="SPEC.toml", help="dataset spec (see examples/dataset_cwru_like.toml)")
+    ap.add_argument("--out", required=True, metavar="DIR", help="dataset folder (created; reused to resume)")
+    ap.add_argument("--workers", type=int, metavar="N",
+                    help="local worker processes (default: the number of CPUs; 0: in this process)")
+    dask = ap.add_mutually_exclusive_group()
+    dask.add_argument("--dask-local", type=int, metavar="N", dest="dask_local",
+                      help="run on a dask.distributed.LocalCluster of N single-threaded workers")
+    dask.add_argument("--scheduler", metavar="ADDRESS",
+                      help="run on the Dask scheduler at ADDRESS, e.g. tcp://HOST:8786 (its workers must see DIR)")
+    ap.add_argument("--retry-failed", action="store_true", help="run again the records recorded as failed")
+    ap.add_argument("--quiet", action="store_true", help="no progress bar, no summary")
+    ap.set_defaults(func=run)
+
+
+def run(args) -> int:
+    """Build the dataset of ``args.spec`` in ``args.out``; 0 when every record is written, else 1."""
+    from thermobearing.cli.sweep import _check_count
+    from thermobearing.errors import InputError
+    from thermobearing.sweep.dataset import build_dataset
+    from thermobearing.sweep.run import load_spec
+
+    _check_count("--workers", args.workers, 0)
+    _check_count("--dask-local", args.dask_local, 1)
+    spec = load_spec(args.spec)
+    kw = dict(progress=False if args.quiet else None, retry_failed=args.retry_failed)
+    if args.dask_local or args.scheduler:
+        import logging
+
+        from distributed import Client, LocalCluster
+
+        cluster = None
+        if args.dask_local:
+            cluster = LocalCluster(n_workers=args.dask_local, threads_per_worker=1, processes=True,
+                                   dashboard_address=None, silence_logs=logging.ERROR)
+            client = Client(cluster)
+        else:
+            try:
+                client = Client(args.scheduler, timeout="10s")
+            except (OSError, TimeoutError, ValueError) as exc:
+                msg = " ".join(str(exc).split())
+                raise InputError(f"cannot connect to the Dask scheduler at {args.scheduler!r}: {msg}") from None
+        try:
+            result = build_dataset(spec, args.out, client=client, **kw)
+        finally:
+            client.close()
+            if cluster is not None:
+                cluster.close()
+        where = f"Dask ({args.scheduler or f'local cluster, {args.dask_local} workers'})"
+    else:
+        result = build_dataset(spec, args.out, workers=args.workers, **kw)
+        n = args.workers if args.workers is not None else os.cpu_count()
+        where = "this process" if n == 0 else f"{n} local worker process(es)"
+    failed = (result.features["status"] == "failed").any()
+    if not args.quiet:
+        print(f"dataset {args.out} on {where}: {result.summary().replace('points', 'records')}")
+        for pid, err in list(result.errors.items())[:5]:
+            print(f"  failed {pid}: {err}")
+        print(f"labels: {args.out}/labels.csv; records: {args.out}/points/<id>.nc")
+    return 1 if failed else 0

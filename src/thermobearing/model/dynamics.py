@@ -25,8 +25,10 @@ N_STATE = 11
  C_KP, C_CP, C_FP, C_VEP, C_MUT, C_VEB, C_G, C_FE_MODE, C_EU0, C_PHE0, C_FE_CLEAR,
  C_SPIN_MODE, C_WO_PRESC, C_TAU, C_SHAPE, C_CONTACT, C_MOMENT, C_FCENT,
  C_PSI_DIR, C_SPIN_SLIP, C_VEP_PER_N, C_N_DEF, C_PROF_N, C_PROF_OFF, C_DIST, C_DIST_N,
- C_DIST_OFF) = range(41)
-N_CONST = 41
+ C_DIST_OFF, C_SLIP_N, C_SLIP_OFF, C_SLIP_DT) = range(44)
+N_CONST = 44
+# Cage slip (model.cage_slip_rms): C_SLIP_N values of the relative slip s(t) on a uniform grid of
+# C_SLIP_DT from t = 0, at C_SLIP_OFF; the ball set turns at omega_m (1 - s(t)).
 # C_WI is the shaft speed at constant speed; under a speed profile (C_PROF_N > 0 points, table at
 # C_PROF_OFF: times, speeds, angles) it is the reference speed at which the impact forces, the
 # centrifugal force and the prescribed spin are given; they scale with the speed (squared).
@@ -128,6 +130,18 @@ def shaft_motion(t, c):
     w0 = c[o + n + lo]
     acc = (c[o + n + hi] - w0) / (c[o + hi] - c[o + lo])
     return c[o + 2 * n + lo] + w0 * s + 0.5 * acc * s * s, w0 + acc * s, acc
+
+
+@njit(cache=True, inline="always")
+def _slip(t, c):
+    """Relative cage slip s(t), linear between the points of its table (held after the last)."""
+    u = t / c[C_SLIP_DT]
+    n = int(c[C_SLIP_N])
+    i = int(u)
+    if i >= n - 1:
+        return c[int(c[C_SLIP_OFF]) + n - 1]
+    o = int(c[C_SLIP_OFF]) + i
+    return c[o] + (u - i) * (c[o + 1] - c[o])
 
 
 @njit(cache=True, inline="always")
@@ -422,7 +436,10 @@ def _rhs(t, x, c, cos_j, sin_j, events, dx, ball_q, ct, st, cphe, sphe):
     dx[VZO] = fzo / c[C_MO] - g
     dx[THO] = wo
     dx[WO] = torque / c[C_JO] if c[C_SPIN_MODE] == 0.0 else 0.0
-    dx[THC] = wm
+    if c[C_SLIP_N] > 0.0:
+        dx[THC] = wm * (1.0 - _slip(t, c))
+    else:
+        dx[THC] = wm
     # Force of the ring on the pedestal, for the sensor model.
     return qp, qp * spo + fp * cpo, qp * cpo - fp * spo
 

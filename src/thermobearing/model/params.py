@@ -407,6 +407,11 @@ class Model(_Validated):
     outer_ring_inertia_kg_m2: float | None = _f(None, "outer-ring polar inertia J_o; unset: from m_o", 1e-12, 10.0,
                                                 optional=True)
     gravity_m_s2: float = _f(GRAVITY_M_S2, "gravitational acceleration g (0, or 1e-3 and more)", 0.0, 100.0)
+    cage_slip_rms: float = _f(0.0, "random slip of the ball set: RMS of the relative fluctuation of the cage "
+                              "speed of eq 14 (real bearings: 0.01-0.02; 0 is pure rolling)", 0.0, 0.2)
+    cage_slip_time_s: float = _f(0.01, "correlation time of the cage slip (first-order random process)",
+                                 1e-4, 10.0)
+    cage_slip_seed: int = _f(0, "cage slip generator seed", 0, 2**63 - 1)
 
     def _check(self):
         if 0.0 < self.gravity_m_s2 < 1e-3:

@@ -254,7 +254,39 @@ def constants(p: RunParams, dv: Derived) -> np.ndarray:
         c[dyn.C_DIST] = dyn.DIST_CODES[d.distributed_race]
         c[dyn.C_DIST_N], c[dyn.C_DIST_OFF] = prof.size, offset
         tables.append(prof)
+        offset += prof.size
+    slip = cage_slip(p)
+    if slip is not None:
+        c[dyn.C_SLIP_DT] = slip[0]
+        c[dyn.C_SLIP_N], c[dyn.C_SLIP_OFF] = slip[1].size, offset
+        tables.append(slip[1])
     return np.concatenate([c, *tables])
+
+
+#: Most points of the cage-slip table (its grid coarsens beyond, for very long runs).
+MAX_SLIP_POINTS = 2_000_000
+
+
+def cage_slip(p: RunParams):
+    """(grid step s, relative slip values) of the ball set's random slip, or None without slip.
+
+    A first-order (Ornstein-Uhlenbeck) process of correlation time ``model.cage_slip_time_s``,
+    sampled at an eighth of it, zero mean, scaled to the RMS ``model.cage_slip_rms`` over the run:
+    the random 1-2 % slip that makes real bearing signals cyclostationary rather than periodic
+    (Randall & Antoni 2011), seeded by ``model.cage_slip_seed``.
+    """
+    m = p.model
+    if m.cage_slip_rms == 0.0:
+        return None
+    step = max(m.cage_slip_time_s / 8, p.numerics.duration_s / MAX_SLIP_POINTS)
+    n = int(math.ceil(p.numerics.duration_s / step)) + 2
+    a = math.exp(-step / m.cage_slip_time_s)
+    rng = np.random.default_rng(m.cage_slip_seed)
+    w = rng.normal(0.0, 1.0, n)
+    x = signal.lfilter([math.sqrt(1 - a * a)], [1.0, -a], w, zi=[a * w[0]])[0]
+    x -= x.mean()
+    x *= m.cage_slip_rms / max(np.sqrt(np.mean(x * x)), 1e-300)
+    return step, x
 
 
 def defect_rows(p: RunParams, dv: Derived) -> list[list[float]]:

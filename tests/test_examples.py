@@ -89,3 +89,11 @@ def test_sweep_small_spec_parses():
 
     spec = load_spec(EXAMPLES / "sweep_small.toml")
     assert len(spec.points) == 6
+
+
+def test_dataset_small(tmp_path, capsys):
+    labels = _main("dataset_small.py")([str(tmp_path / "ds")])
+    out = capsys.readouterr().out
+    assert "8 records: 8 done, 0 failed" in out
+    assert "record 6: 1875 samples at 12500 Hz, m/s^2, 2400 rpm, label ball" in out
+    assert list(labels["fault_type"][::2]) == ["none", "inner", "outer", "ball"]

@@ -1,0 +1,46 @@
+"""Round trips: simulate each defect type at two temperatures and diagnose the pedestal
+acceleration with diagnose() (docs/diagnosis.rst §2-3).
+
+Documented conditions: prescribed spin (the same law diagnose() assumes from the temperature),
+1 % random cage slip (``model.cage_slip_rms = 0.01``; without it every simulated fault is
+strictly periodic and cepstral pre-whitening removes it as a discrete component), 1 s analysed
+after 0.2 s settling at 12.5 kHz, white noise at 20 dB SNR. The spin that diagnose() estimates
+from the lines must lie within 6 rpm of the simulated one (half an SES bin of BPFO, 0.5 Hz at 1 s).
+"""
+import pytest
+
+from thermobearing import diagnose
+from thermobearing.model.params import preset, with_overrides
+from thermobearing.model.simulate import simulate
+
+SNR_DB = 20.0
+KNOWN_MISSES = {
+    # Found with the diagnosis of this version (reported in issue 14): a 100 K ball spot is read as
+    # healthy (its 2 x BSF family does not reach the thresholds once the slip smears it), and a
+    # healthy 100 K record as an inner fault: the unbalance force turns with the shaft, so the
+    # varying compliance of the passing balls modulates it at BPFI, a real line of the model.
+    ("ball", 100.0): "the ball family of a 100 K ball spot is not found (ball detector)",
+    ("none", 100.0): "the varying compliance under the rotating unbalance load shows BPFI lines",
+}
+
+
+def _case(defect, temperature_K):
+    reason = KNOWN_MISSES.get((defect, temperature_K))
+    marks = [pytest.mark.xfail(strict=True, reason=reason)] if reason else []
+    return pytest.param(defect, temperature_K, marks=marks, id=f"{defect}-{temperature_K:g}K")
+
+
+@pytest.mark.parametrize("defect, temperature_K", [_case(d, t) for t in (100.0, 500.0)
+                                                   for d in ("none", "inner", "outer", "ball")])
+def test_simulated_fault_is_diagnosed(defect, temperature_K):
+    p = with_overrides(preset(), defect=defect, temperature_K=temperature_K, spin_mode="prescribed",
+                       cage_slip_rms=0.01, duration_s=1.2, settle_time_s=0.2, output_rate_Hz=12500.0,
+                       snr_dB=SNR_DB, noise_seed=3)
+    ds = simulate(p)
+    x = ds["pedestal_acceleration"].values[ds["time"].values > 0.2]
+    r = diagnose(x, 12500.0, bearing=p.bearing, rpm=p.operating.speed_rpm, temperature_K=temperature_K)
+    expected = "healthy" if defect == "none" else defect
+    assert r.verdict == expected, r.to_dict()["reason"]
+    if defect != "none":
+        spin = r.to_dict()["outer_spin_rpm"]
+        assert spin == pytest.approx(ds.attrs["mean_omega_o_rpm"], abs=6.0)

@@ -226,6 +226,8 @@ def _default_text(f) -> str:
         return _literal(f'"{v}"')
     if isinstance(v, float):
         return _literal(f"{v:.6g}")
+    if isinstance(v, tuple):
+        return _literal("[" + ", ".join(f"{x:g}" for x in v) + "]")
     return _literal(v)
 
 

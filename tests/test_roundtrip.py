@@ -16,12 +16,12 @@ from thermobearing.model.simulate import simulate
 SNR_DB = 20.0
 KNOWN_MISSES = {
     # Found with the diagnosis of this version (reported in issue 14): a 100 K ball spot is read as
-    # healthy (its 2 x BSF family does not reach the thresholds once the slip smears it), and a
-    # healthy 100 K record as an inner fault: the unbalance force turns with the shaft, so the
-    # varying compliance of the passing balls modulates it at BPFI, a real line of the model.
+    # healthy (its 2 x BSF family does not reach the thresholds once the slip smears it).
     ("ball", 100.0): "the ball family of a 100 K ball spot is not found (ball detector)",
-    ("none", 100.0): "the varying compliance under the rotating unbalance load shows BPFI lines",
 }
+# The healthy 100 K record is marginal: the unbalance force turns with the shaft, so the varying
+# compliance of the passing balls modulates it at BPFI, a real line of the model; with this noise
+# seed the verdict is healthy, with other noise realisations at 10-30 dB it was read as inner.
 
 
 def _case(defect, temperature_K):

@@ -81,5 +81,6 @@ def run(args) -> int:
         print(f"wrote {args.out}: {p.defect.location} defect, T = {p.operating.temperature_K:g} K, "
               f"{p.numerics.duration_s:g} s in {wall:.1f} s wall; mean omega_o = {a['mean_omega_o_rpm']:.2f} rpm, "
               f"f_I = {a['f_inner_defect_Hz']:.2f} Hz, f_O = {a['f_outer_defect_Hz']:.2f} Hz, "
-              f"impacts {a['n_impacts_inner'] + a['n_impacts_outer']}")
+              f"2 x BSF = {a['f_ball_defect_Hz']:.2f} Hz, "
+              f"impacts {a['n_impacts_inner'] + a['n_impacts_outer'] + a['n_impacts_ball']}")
     return 0

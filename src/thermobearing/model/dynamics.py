@@ -8,6 +8,12 @@ run travel in a float64 vector ``c`` whose slots are the module constants ``C_*`
 
 Defect crossings, impact pulses and contact states are handled once per step, so results do not
 depend on where the output samples fall (docs/model.rst §8, "Integrator and events").
+
+After the ``N_CONST`` scalar slots ``c`` carries tables: one row of ``D_STRIDE`` entries per
+localized defect (race defects and ball spots, docs/model.rst §6), then the speed profile, the
+distributed race profile and the cage slip, each located by its ``C_*_N`` / ``C_*_OFF`` slots.
+The shaft angle is the exact integral of the speed profile (:func:`shaft_motion`), and a ball
+spot's angle follows from the shaft and cage angles, so none of them adds a state entry.
 """
 from __future__ import annotations
 

@@ -8,7 +8,8 @@ import pytest
 
 from thermobearing.model.catalogue import get_bearing
 from thermobearing.cli import main
-from thermobearing.diagnosis.verdict import (DEFAULTS, windowed_amplitude_spectrum, ball_pattern_contrast,
+from thermobearing.analysis.spectra import amplitude_spectrum
+from thermobearing.diagnosis.verdict import (DEFAULTS, ball_pattern_contrast,
                                      cepstral_prewhitening, diagnose,
                                      discrete_random_separation, search_tolerance,
                                      squared_envelope_spectrum)
@@ -44,7 +45,7 @@ def impulse_train(rate_Hz, *, fs=FS, duration_s=2.0, resonance_Hz=3500.0, dampin
 
 
 def freqs():
-    return bearing_frequencies(B6205, RPM / 60)
+    return bearing_frequencies(B6205, RPM)
 
 
 def ball_train(*, snr=0.3, slip_sd=0.03, ratio=0.99, depth=0.9, duration_s=2.0, seed=0, fs=FS,
@@ -215,12 +216,12 @@ def test_kurtogram_tree_is_one_third_binary():
 def test_spectra_units_and_axis():
     t = np.arange(4000) / 4000.0
     x = np.stack([2.0 * np.sin(2 * np.pi * 100 * t), 0.5 * np.sin(2 * np.pi * 300 * t)])
-    f, A = windowed_amplitude_spectrum(x, fs=4000.0, axis=-1)
+    f, A = amplitude_spectrum(x, 4000.0, window="hann", axis=-1)
     assert A.shape == (2, f.size)
     assert np.isclose(A[0, 100], 2.0, rtol=1e-6) and np.isclose(A[1, 300], 0.5, rtol=1e-6)
     car = np.sin(2 * np.pi * 1000 * t)
     xm = (1 + 0.4 * np.cos(2 * np.pi * 25 * t)) * car
-    f, S = squared_envelope_spectrum(xm, 4000.0, band=(800, 1200))
+    f, S = squared_envelope_spectrum(xm, 4000.0, band_Hz=(800, 1200))
     assert f[np.argmax(S)] == 25.0 and S[0] < 1e-9  # mean removed
     y = cepstral_prewhitening(x, axis=-1)
     assert y.shape == x.shape and np.all(np.isfinite(y))
@@ -246,7 +247,7 @@ def test_tolerance_follows_the_uncertainties():
 
 
 @pytest.mark.parametrize("bad, match", [
-    (dict(fs=0.0), "fs"), (dict(fs=-5.0), "fs"), (dict(rpm=0.0), "rpm"), (dict(nan=True), "NaN"),
+    (dict(fs=0.0), "fs_Hz"), (dict(fs=-5.0), "fs_Hz"), (dict(rpm=0.0), "rpm"), (dict(nan=True), "NaN"),
     (dict(short=True), "too short"),
 ])
 def test_bad_input_is_one_line_error(bad, match):
@@ -278,7 +279,7 @@ def test_cli_json_and_errors(tmp_path, capsys):
     x = impulse_train(freqs().bpfi_Hz, am_Hz=RPM / 60, am_depth=0.9, seed=2)
     csv = tmp_path / "sig.csv"
     np.savetxt(csv, x)
-    args = ["diagnose", str(csv), "--fs", str(FS), "--rpm", str(RPM), "--bearing", "6205-2RS"]
+    args = ["diagnose", str(csv), "--fs-Hz", str(FS), "--rpm", str(RPM), "--bearing", "6205-2RS"]
     assert main(args + ["--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["verdict"] == "inner" and len(out["band_Hz"]) == 2
@@ -288,8 +289,8 @@ def test_cli_json_and_errors(tmp_path, capsys):
     assert png.read_bytes() == b"keep me"
     capsys.readouterr()
     for bad in (["diagnose", str(tmp_path / "missing.mat")], args[:-1] + ["nosuchbearing"],
-                ["diagnose", str(csv), "--fs", "0", "--rpm", "1797"],
-                ["diagnose", str(csv), "--fs", str(FS), "--rpm", "1797", "--resolution-Hz", "0.01"],
+                ["diagnose", str(csv), "--fs-Hz", "0", "--rpm", "1797"],
+                ["diagnose", str(csv), "--fs-Hz", str(FS), "--rpm", "1797", "--resolution-Hz", "0.01"],
                 args + ["--setting", "threshold_dB=loud"], args + ["--setting", "nosuchkey=1"],
                 args + ["--setting", "slip=0.9"], args + ["--setting", "drs"]):
         assert main(bad) == 2
@@ -299,7 +300,7 @@ def test_cli_json_and_errors(tmp_path, capsys):
     y = x.copy()
     y[5] = np.nan
     np.savetxt(nan, y)
-    assert main(["diagnose", str(nan), "--fs", str(FS), "--rpm", "1797"]) == 2
+    assert main(["diagnose", str(nan), "--fs-Hz", str(FS), "--rpm", "1797"]) == 2
 
 
 def test_settings_are_validated_and_reach_the_diagnosis(tmp_path, capsys):
@@ -318,7 +319,7 @@ def test_settings_are_validated_and_reach_the_diagnosis(tmp_path, capsys):
     # The even-BPFO-harmonic comb of test_a_comb_without_its_fundamental_is_not_that_fault, by the CLI.
     csv = tmp_path / "even.csv"
     np.savetxt(csv, impulse_train(2 * freqs().bpfo_Hz * 0.99, seed=3))
-    args = ["diagnose", str(csv), "--fs", str(FS), "--rpm", str(RPM), "--bearing", "6205-2RS", "--json"]
+    args = ["diagnose", str(csv), "--fs-Hz", str(FS), "--rpm", str(RPM), "--bearing", "6205-2RS", "--json"]
     verdicts = []
     for extra in ([], ["--setting", "require_fundamental=false"], ["--setting", "require_fundamental=false",
                                                                    "--setting", "drs=false"]):
@@ -335,12 +336,12 @@ def test_temperature_spin_law_is_used_and_measured_back():
     rpm, T = 2400.0, 600.0
     fo = spin_Hz(paper, rpm, T)
     assert fo < 0  # backward spin above the reference temperature (docs/model.rst §10)
-    bpfo = bearing_frequencies(paper, rpm / 60, fo).bpfo_Hz
+    bpfo = bearing_frequencies(paper, rpm, 60 * fo).bpfo_Hz
     x = impulse_train(bpfo, jitter=0.005, seed=4, tones=False)
     d = diagnose(x, FS, bearing=paper, rpm=rpm, temperature_K=T)
     assert d.verdict == "outer", d.reason
-    assert d.frequencies["outer_ring"] == pytest.approx(fo)
-    assert abs(d.outer_spin_rpm - 60 * fo) < 0.3 * abs(60 * fo) + 2.0
+    assert d.frequencies["outer_Hz"] == pytest.approx(fo)
+    assert abs(d.apparent_outer_rpm - 60 * fo) < 0.3 * abs(60 * fo) + 2.0
 
 
 def test_foreign_combs_finds_another_sources_comb_only():

@@ -3,12 +3,12 @@
 docs/diagnosis.rst §2, after Randall & Antoni, "Rolling element bearing diagnostics -- a tutorial",
 MSSP 25 (2011) 485-520:
 
-* :func:`windowed_amplitude_spectrum` -- one-sided amplitude spectrum in the units of the signal;
 * :func:`squared_envelope_spectrum` -- SES of the band-passed analytic signal (step 4);
 * :func:`cepstral_prewhitening` -- CPW (step 2; Sawalhi & Randall, Borghesani et al. MSSP 2013);
 * :func:`discrete_random_separation` -- DRS (step 2; Antoni & Randall, MSSP 18 (2004) 89-101).
 
-All functions take ``fs`` in Hz and work along ``axis``; units are kept (no normalisation).
+The amplitude spectrum is :func:`thermobearing.analysis.spectra.amplitude_spectrum`.
+All functions take ``fs_Hz`` in Hz and work along ``axis``; units are kept (no normalisation).
 """
 from __future__ import annotations
 
@@ -19,10 +19,10 @@ from scipy import signal as _sig
 from thermobearing.errors import InputError
 
 
-def _check(x, fs, axis=-1, min_samples=16):
+def _check(x, fs_Hz, axis=-1, min_samples=16):
     x = np.asarray(x, dtype=float)
-    if not (np.isfinite(fs) and fs > 0):
-        raise InputError(f"fs = {fs!r} is not allowed: the sampling rate must be a finite number > 0 Hz")
+    if not (np.isfinite(fs_Hz) and fs_Hz > 0):
+        raise InputError(f"fs_Hz = {fs_Hz!r} is not allowed: the sampling rate must be a finite number > 0 Hz")
     if x.ndim == 0 or x.shape[axis] < min_samples:
         n = 0 if x.ndim == 0 else x.shape[axis]
         raise InputError(f"signal of {n} samples is too short: at least {min_samples} are needed")
@@ -31,61 +31,18 @@ def _check(x, fs, axis=-1, min_samples=16):
     return x
 
 
-def windowed_amplitude_spectrum(x, fs=1.0, *, axis=-1, window="hann", nfft=None):
-    """One-sided amplitude spectrum, in the units of ``x`` (peak amplitude of each sinusoid).
+def analytic_band(x, fs_Hz=1.0, band_Hz=None, *, axis=-1):
+    """Analytic signal of ``x`` band-passed to ``band_Hz`` = (low, high) Hz (ideal FFT filter).
 
-    Parameters
-    ----------
-    x : array_like
-        Signal, any physical unit (e.g. g or m/s^2).
-    fs : float
-        Sampling rate, Hz.
-    axis : int
-        Time axis.
-    window : str or tuple
-        Any :func:`scipy.signal.get_window` window; the amplitude is corrected for its coherent gain.
-    nfft : int, optional
-        FFT length (zero padding); default the signal length.
-
-    Returns
-    -------
-    f : ndarray
-        Frequencies, Hz.
-    A : ndarray
-        Amplitude, unit of ``x``; a sinusoid of amplitude a on a bin reads a.
-
-    Examples
-    --------
-    >>> t = np.arange(1000) / 1000.0
-    >>> f, A = windowed_amplitude_spectrum(3.0 * np.sin(2 * np.pi * 50 * t), fs=1000.0)
-    >>> round(float(A[50]), 3)
-    3.0
+    ``band_Hz=None`` keeps everything but DC, i.e. the plain analytic signal.
     """
-    x = _check(x, fs, axis)
-    n = x.shape[axis]
-    w = _sig.get_window(window, n, fftbins=True)
-    shape = [1] * x.ndim
-    shape[axis] = n
-    nfft = n if nfft is None else int(nfft)
-    X = _fft.rfft(x * w.reshape(shape), n=nfft, axis=axis)
-    A = np.abs(X) * (2.0 / w.sum())
-    A0 = np.take(A, [0], axis=axis) / 2
-    A = np.concatenate([A0, np.take(A, np.arange(1, A.shape[axis]), axis=axis)], axis=axis)
-    return _fft.rfftfreq(nfft, 1.0 / fs), A
-
-
-def analytic_band(x, fs=1.0, band=None, *, axis=-1):
-    """Analytic signal of ``x`` band-passed to ``band`` = (low, high) Hz (ideal FFT filter).
-
-    ``band=None`` keeps everything but DC, i.e. the plain analytic signal.
-    """
-    x = _check(x, fs, axis)
+    x = _check(x, fs_Hz, axis)
     n = x.shape[axis]
     X = _fft.fft(x, axis=axis)
-    f = _fft.fftfreq(n, 1.0 / fs)
-    lo, hi = (0.0, fs / 2) if band is None else (float(band[0]), float(band[1]))
+    f = _fft.fftfreq(n, 1.0 / fs_Hz)
+    lo, hi = (0.0, fs_Hz / 2) if band_Hz is None else (float(band_Hz[0]), float(band_Hz[1]))
     if not (0 <= lo < hi):
-        raise InputError(f"band = {band!r} is not allowed: need 0 <= low < high <= fs/2 = {fs / 2:g} Hz")
+        raise InputError(f"band_Hz = {band_Hz!r} is not allowed: need 0 <= low < high <= fs_Hz/2 = {fs_Hz / 2:g} Hz")
     keep = (f > lo) & (f <= hi) & (f > 0)
     gain = np.where(keep, 2.0, 0.0)
     shape = [1] * x.ndim
@@ -93,8 +50,8 @@ def analytic_band(x, fs=1.0, band=None, *, axis=-1):
     return _fft.ifft(X * gain.reshape(shape), axis=axis)
 
 
-def squared_envelope_spectrum(x, fs=1.0, band=None, *, axis=-1, nfft=None):
-    """Squared envelope spectrum (SES) of ``x`` demodulated in ``band`` (docs/diagnosis.rst §2 step 4).
+def squared_envelope_spectrum(x, fs_Hz=1.0, band_Hz=None, *, axis=-1, nfft=None):
+    """Squared envelope spectrum (SES) of ``x`` demodulated in ``band_Hz`` (docs/diagnosis.rst §2 step 4).
 
     The band-passed analytic signal a(t) (ideal FFT band-pass and Hilbert transform) gives the
     squared envelope abs(a(t))^2; its mean is removed and its one-sided amplitude spectrum returned
@@ -104,9 +61,9 @@ def squared_envelope_spectrum(x, fs=1.0, band=None, *, axis=-1, nfft=None):
     ----------
     x : array_like
         Signal in physical units (e.g. g).
-    fs : float
+    fs_Hz : float
         Sampling rate, Hz.
-    band : (float, float), optional
+    band_Hz : (float, float), optional
         Demodulation band (low, high), Hz; default the whole band.
     axis : int
         Time axis.
@@ -122,19 +79,19 @@ def squared_envelope_spectrum(x, fs=1.0, band=None, *, axis=-1, nfft=None):
 
     Examples
     --------
-    >>> fs = 8000.0; t = np.arange(8000) / fs
+    >>> fs_Hz = 8000.0; t = np.arange(8000) / fs_Hz
     >>> x = (1 + 0.5 * np.cos(2 * np.pi * 40 * t)) * np.sin(2 * np.pi * 2000 * t)
-    >>> f, S = squared_envelope_spectrum(x, fs, band=(1500, 2500))
+    >>> f, S = squared_envelope_spectrum(x, fs_Hz, band_Hz=(1500, 2500))
     >>> int(f[np.argmax(S)])
     40
     """
-    a = analytic_band(x, fs, band, axis=axis)
+    a = analytic_band(x, fs_Hz, band_Hz, axis=axis)
     e = np.abs(a) ** 2
     e = e - e.mean(axis=axis, keepdims=True)
     n = e.shape[axis]
     nfft = n if nfft is None else int(nfft)
     S = np.abs(_fft.rfft(e, n=nfft, axis=axis)) * (2.0 / n)
-    return _fft.rfftfreq(nfft, 1.0 / fs), S
+    return _fft.rfftfreq(nfft, 1.0 / fs_Hz), S
 
 
 def cepstral_prewhitening(x, *, axis=-1):
@@ -171,7 +128,7 @@ def cepstral_prewhitening(x, *, axis=-1):
     return _fft.irfft(Y, n=x.shape[axis], axis=axis)
 
 
-def discrete_random_separation(x, fs=1.0, *, window=4096, delay=None, overlap=0.5, pad=8):
+def discrete_random_separation(x, fs_Hz=1.0, *, window=4096, delay=None, overlap=0.5, pad=8):
     """Discrete/random separation (DRS) of a 1-D signal (after Antoni & Randall, MSSP 18 (2004) 89-101).
 
     The transfer function H(f) = S_xd,x(f) / S_xd,xd(f) from the signal delayed by ``delay``
@@ -189,10 +146,10 @@ def discrete_random_separation(x, fs=1.0, *, window=4096, delay=None, overlap=0.
     ----------
     x : array_like, shape (N,)
         Signal.
-    fs : float
+    fs_Hz : float
         Sampling rate, Hz (only the frequency axis depends on it).
     window : int
-        Welch segment length, samples (resolution fs / window); reduced (to a power of two) for
+        Welch segment length, samples (resolution fs_Hz / window); reduced (to a power of two) for
         records shorter than 8 windows.
     delay : int, optional
         Delay, samples; default and minimum ``window``.
@@ -209,7 +166,7 @@ def discrete_random_separation(x, fs=1.0, *, window=4096, delay=None, overlap=0.
     discrete : ndarray
         Discrete part, unit of ``x``.
     """
-    x = _check(x, fs, -1, min_samples=64)
+    x = _check(x, fs_Hz, -1, min_samples=64)
     if x.ndim != 1:
         raise InputError(f"signal shape {x.shape} is not allowed: DRS needs one channel (1-D)")
     n = x.size
@@ -219,13 +176,13 @@ def discrete_random_separation(x, fs=1.0, *, window=4096, delay=None, overlap=0.
     xd, xn = xm[:-delay], xm[delay:]  # x_d(n) = x(n - delay), aligned without wrap-around
     nover = int(window * overlap)
     nfft = pad * window  # fine grid: the phase of H between bins is interpolated, not guessed
-    f, Sdx = _sig.csd(xd, xn, fs=fs, window="hann", nperseg=window, noverlap=nover, nfft=nfft,
+    f, Sdx = _sig.csd(xd, xn, fs=fs_Hz, window="hann", nperseg=window, noverlap=nover, nfft=nfft,
                       detrend=False)
-    _, Sdd = _sig.welch(xd, fs=fs, window="hann", nperseg=window, noverlap=nover, nfft=nfft, detrend=False)
+    _, Sdd = _sig.welch(xd, fs=fs_Hz, window="hann", nperseg=window, noverlap=nover, nfft=nfft, detrend=False)
     with np.errstate(invalid="ignore", divide="ignore"):
         H = np.where(Sdd > 0, Sdx / Sdd, 0.0)
-    H0 = H * np.exp(-2j * np.pi * f * delay / fs)
-    ff = _fft.rfftfreq(n, 1.0 / fs)
+    H0 = H * np.exp(-2j * np.pi * f * delay / fs_Hz)
+    ff = _fft.rfftfreq(n, 1.0 / fs_Hz)
     H0i = np.interp(ff, f, H0.real) + 1j * np.interp(ff, f, H0.imag)
     discrete = _fft.irfft(_fft.rfft(xm) * H0i, n=n)
     return xm - discrete, discrete

@@ -3,9 +3,9 @@
 docs/diagnosis.rst §2 step 3. Reference: J. Antoni, "Fast computation of the kurtogram for the
 detection of transient faults", Mechanical Systems and Signal Processing 21 (2007) 108-124.
 
-The tree is Antoni's: level ``k`` (k = 0, 1, 2, ...) splits [0, fs/2] into ``2**k`` bands of width
-fs / 2**(k+1); the intermediate level ``k + log2(3) - 1`` (printed as k.6, k >= 1) splits it into
-``3 * 2**(k-1)`` bands of width fs / (3 * 2**k). Levels go up to ``log2(N) - 7`` so that the
+The tree is Antoni's: level ``k`` (k = 0, 1, 2, ...) splits [0, fs_Hz/2] into ``2**k`` bands of width
+fs_Hz / 2**(k+1); the intermediate level ``k + log2(3) - 1`` (printed as k.6, k >= 1) splits it into
+``3 * 2**(k-1)`` bands of width fs_Hz / (3 * 2**k). Levels go up to ``log2(N) - 7`` so that the
 narrowest band still holds about 64 complex-envelope samples.
 
 Implementation: instead of Antoni's recursive quasi-analytic FIR filters and decimation, every band
@@ -48,7 +48,7 @@ class Kurtogram:
         Level of each row: 0, 1, 1.585, 2, 2.585, ... (log2 of the number of bands plus one).
     n_bands : ndarray of int, shape (n_levels,)
         Number of bands in each row.
-    fs : float
+    fs_Hz : float
         Sampling rate, Hz.
     centre_Hz, bandwidth_Hz, level : float
         The band of largest kurtosis (among the bands allowed by the selection limits).
@@ -61,7 +61,7 @@ class Kurtogram:
     kurtosis: np.ndarray
     levels: np.ndarray
     n_bands: np.ndarray
-    fs: float
+    fs_Hz: float
     centre_Hz: float
     bandwidth_Hz: float
     level: float
@@ -127,7 +127,7 @@ def spectral_kurtosis_of_envelopes(c: np.ndarray, excess: bool = True) -> np.nda
     return k - 2.0 if excess else k
 
 
-def fast_kurtogram(x, fs: float = 1.0, *, n_levels: int | None = None, excess: bool = True,
+def fast_kurtogram(x, fs_Hz: float = 1.0, *, n_levels: int | None = None, excess: bool = True,
                    min_bandwidth_Hz: float = 0.0, min_frequency_Hz: float = 0.0,
                    max_frequency_Hz: float | None = None) -> Kurtogram:
     """Antoni's fast kurtogram of a real signal (docs/diagnosis.rst §2 step 3; Antoni 2007).
@@ -136,7 +136,7 @@ def fast_kurtogram(x, fs: float = 1.0, *, n_levels: int | None = None, excess: b
     ----------
     x : array_like, shape (N,)
         Real signal in physical units (the kurtosis is dimensionless).
-    fs : float
+    fs_Hz : float
         Sampling rate, Hz; > 0.
     n_levels : int, optional
         Deepest binary level; default and maximum ``floor(log2(N)) - 7`` (at least 1).
@@ -156,15 +156,15 @@ def fast_kurtogram(x, fs: float = 1.0, *, n_levels: int | None = None, excess: b
     Examples
     --------
     >>> rng = np.random.default_rng(0)
-    >>> kg = fast_kurtogram(rng.standard_normal(8192), fs=1000.0)
+    >>> kg = fast_kurtogram(rng.standard_normal(8192), fs_Hz=1000.0)
     >>> bool(abs(np.nanmean(kg.kurtosis)) < 0.3)
     True
     """
     x = np.asarray(x, dtype=float)
     if x.ndim != 1:
         raise InputError(f"signal shape {x.shape} is not allowed: the kurtogram needs one channel (1-D)")
-    if not (np.isfinite(fs) and fs > 0):
-        raise InputError(f"fs = {fs!r} is not allowed: the sampling rate must be a finite number > 0 Hz")
+    if not (np.isfinite(fs_Hz) and fs_Hz > 0):
+        raise InputError(f"fs_Hz = {fs_Hz!r} is not allowed: the sampling rate must be a finite number > 0 Hz")
     n = x.size
     if n < MIN_SAMPLES:
         raise InputError(f"signal of {n} samples is too short for the kurtogram: at least {MIN_SAMPLES}")
@@ -177,7 +177,7 @@ def fast_kurtogram(x, fs: float = 1.0, *, n_levels: int | None = None, excess: b
         raise InputError(f"n_levels = {n_levels!r} is not allowed: 1 to {max_levels} for {n} samples")
     X = _fft.rfft(x - x.mean())
     X[0] = 0.0
-    X = X[:-1] if n % 2 == 0 else X  # drop the Nyquist bin: bands tile [0, fs/2)
+    X = X[:-1] if n % 2 == 0 else X  # drop the Nyquist bin: bands tile [0, fs_Hz/2)
     tree = kurtogram_levels(n_levels)
     width_max = max(nb for _, nb in tree)
     kmap = np.full((len(tree), width_max), np.nan)
@@ -185,23 +185,23 @@ def fast_kurtogram(x, fs: float = 1.0, *, n_levels: int | None = None, excess: b
         kmap[row, :nb] = spectral_kurtosis_of_envelopes(_band_envelopes(X, nb), excess=excess)
     levels = np.array([lv for lv, _ in tree])
     n_bands = np.array([nb for _, nb in tree])
-    fc, bw, lv, kbest = select_band(kmap, n_bands, levels, fs, min_bandwidth_Hz=min_bandwidth_Hz,
+    fc, bw, lv, kbest = select_band(kmap, n_bands, levels, fs_Hz, min_bandwidth_Hz=min_bandwidth_Hz,
                                     min_frequency_Hz=min_frequency_Hz, max_frequency_Hz=max_frequency_Hz)
-    return Kurtogram(kurtosis=kmap, levels=levels, n_bands=n_bands, fs=float(fs), centre_Hz=fc,
+    return Kurtogram(kurtosis=kmap, levels=levels, n_bands=n_bands, fs_Hz=float(fs_Hz), centre_Hz=fc,
                      bandwidth_Hz=bw, level=lv, kurtosis_max=kbest, excess=excess)
 
 
-def select_band(kmap, n_bands, levels, fs, *, min_bandwidth_Hz=0.0, min_frequency_Hz=0.0,
+def select_band(kmap, n_bands, levels, fs_Hz, *, min_bandwidth_Hz=0.0, min_frequency_Hz=0.0,
                 max_frequency_Hz=None):
     """Band of largest kurtosis within the limits: (centre Hz, bandwidth Hz, level, kurtosis).
 
-    Falls back to the whole band [0, fs/2] if no band satisfies the limits.
+    Falls back to the whole band [0, fs_Hz/2] if no band satisfies the limits.
     """
-    fmax = fs / 2 if max_frequency_Hz is None else max_frequency_Hz
-    best = (fs / 4, fs / 2, 0.0, float(kmap[0, 0]))
+    fmax = fs_Hz / 2 if max_frequency_Hz is None else max_frequency_Hz
+    best = (fs_Hz / 4, fs_Hz / 2, 0.0, float(kmap[0, 0]))
     kbest = -np.inf
     for row, nb in enumerate(n_bands):
-        bw = fs / 2 / nb
+        bw = fs_Hz / 2 / nb
         if bw < min_bandwidth_Hz:
             continue
         lo = np.arange(nb) * bw

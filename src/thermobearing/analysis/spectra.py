@@ -1,6 +1,6 @@
 """Spectra of simulated ring velocities, as analysed in the paper (docs/model.rst §8).
 
-scipy.signal-style functions (arrays in, ``fs=``, plain results out) and :func:`features`, the
+scipy.signal-style functions (arrays in, ``fs_Hz=``, plain results out) and :func:`features`, the
 per-run summary that reproductions and sweeps tabulate.
 """
 from __future__ import annotations
@@ -22,13 +22,45 @@ ENVELOPE_HARMONICS = 3
 DEFECT_BAND_REL = (-0.02, 0.06)
 
 
-def amplitude_spectrum(x, fs, n=None, axis=-1):
-    """One-sided amplitude spectrum A_k = 2|X_k|/N of the last ``n`` samples, mean removed.
+def amplitude_spectrum(x, fs_Hz=1.0, *, n=None, window="boxcar", nfft=None, axis=-1):
+    """One-sided amplitude spectrum of the last ``n`` samples, mean removed, in the unit of ``x``.
 
-    Rectangular window, as in the paper (docs/model.rst §8). Returns (frequencies in Hz,
-    amplitudes in the unit of ``x``).
+    A sinusoid of amplitude a on a bin reads a: the window's coherent gain is divided out. The
+    default rectangular window with ``n = 2001`` is the paper's analysis (docs/model.rst §8); a
+    Hann window (``window="hann"``) suits measured signals, whose lines fall between bins.
+
+    Parameters
+    ----------
+    x : array_like
+        Signal, any physical unit.
+    fs_Hz : float
+        Sampling rate, Hz.
+    n : int, optional
+        Number of samples analysed, the last ones; default all.
+    window : str or tuple
+        Any :func:`scipy.signal.get_window` window; default ``"boxcar"`` (rectangular).
+    nfft : int, optional
+        FFT length (zero padding); default ``n``.
+    axis : int
+        Time axis.
+
+    Returns
+    -------
+    f : ndarray
+        Frequencies, Hz.
+    A : ndarray
+        Amplitudes, unit of ``x``.
+
+    Examples
+    --------
+    >>> t = np.arange(1000) / 1000.0
+    >>> f, A = amplitude_spectrum(3.0 * np.sin(2 * np.pi * 50 * t), 1000.0, window="hann")
+    >>> round(float(A[50]), 3)
+    3.0
     """
     x = np.asarray(x, dtype=float)
+    if not (np.isfinite(fs_Hz) and fs_Hz > 0):
+        raise InputError(f"fs_Hz = {fs_Hz!r} is not allowed: the sampling rate must be a finite number > 0 Hz")
     x = np.moveaxis(x, axis, -1)
     if n is None:
         n = x.shape[-1]
@@ -36,8 +68,11 @@ def amplitude_spectrum(x, fs, n=None, axis=-1):
         raise InputError(f"n = {n} is not allowed: must be between 2 and the {x.shape[-1]} samples available")
     seg = x[..., -n:]
     seg = seg - seg.mean(axis=-1, keepdims=True)
-    amp = 2.0 * np.abs(np.fft.rfft(seg, axis=-1)) / n
-    return np.fft.rfftfreq(n, 1.0 / fs), np.moveaxis(amp, -1, axis)
+    w = signal.get_window(window, n, fftbins=True)
+    nfft = n if nfft is None else int(nfft)
+    amp = np.abs(np.fft.rfft(seg * w, n=nfft, axis=-1)) * (2.0 / w.sum())
+    amp[..., 0] /= 2  # the mean is counted once, not twice (zero here: it was removed)
+    return np.fft.rfftfreq(nfft, 1.0 / fs_Hz), np.moveaxis(amp, -1, axis)
 
 
 def peak_in_band(freqs, amps, lo_Hz, hi_Hz):
@@ -60,25 +95,25 @@ def peak_near(freqs, amps, f0_Hz, bins=1):
     return float(freqs[k]), float(amps[k])
 
 
-def envelope_spectrum(x, fs, band_Hz=ENVELOPE_BAND_HZ, fs_out=PAPER_FS_HZ, n=PAPER_N_FFT):
+def envelope_spectrum(x, fs_Hz, band_Hz=ENVELOPE_BAND_HZ, fs_out_Hz=PAPER_FS_HZ, n=PAPER_N_FFT):
     """Hilbert-envelope spectrum of the band-passed signal (docs/model.rst §8 estimator, steps 1-3).
 
     Band-pass (4th-order Butterworth, zero phase), Hilbert envelope, polyphase decimation to
-    ``fs_out`` (which must divide ``fs``), amplitude spectrum of the last ``n`` samples.
+    ``fs_out_Hz`` (which must divide ``fs_Hz``), amplitude spectrum of the last ``n`` samples.
     """
     lo, hi = band_Hz
-    if not 0 < lo < hi < fs / 2:
-        raise InputError(f"band_Hz = {band_Hz} is not allowed: need 0 < low < high < fs/2 = {fs / 2:g}")
-    factor = fs / fs_out
+    if not 0 < lo < hi < fs_Hz / 2:
+        raise InputError(f"band_Hz = {band_Hz} is not allowed: need 0 < low < high < fs_Hz/2 = {fs_Hz / 2:g}")
+    factor = fs_Hz / fs_out_Hz
     if abs(factor - round(factor)) > 1e-9:
-        raise InputError(f"fs_out = {fs_out:g} is not allowed: must divide fs = {fs:g}")
-    sos = signal.butter(4, [lo, hi], btype="bandpass", fs=fs, output="sos")
+        raise InputError(f"fs_out_Hz = {fs_out_Hz:g} is not allowed: must divide fs_Hz = {fs_Hz:g}")
+    sos = signal.butter(4, [lo, hi], btype="bandpass", fs=fs_Hz, output="sos")
     env = np.abs(signal.hilbert(signal.sosfiltfilt(sos, np.asarray(x, dtype=float))))
     env = signal.resample_poly(env, 1, int(round(factor)), window=("kaiser", 8.0), padtype="line")
-    return amplitude_spectrum(env, fs_out, n=min(n, env.size))
+    return amplitude_spectrum(env, fs_out_Hz, n=min(n, env.size))
 
 
-def envelope_defect_frequency(x, fs, expected_Hz, band_Hz=ENVELOPE_BAND_HZ, fs_out=PAPER_FS_HZ,
+def envelope_defect_frequency(x, fs_Hz, expected_Hz, band_Hz=ENVELOPE_BAND_HZ, fs_out_Hz=PAPER_FS_HZ,
                               n=PAPER_N_FFT, search_bins=3, harmonics=1):
     """Defect frequency from the envelope spectrum, searched within +-``search_bins`` of ``expected_Hz``.
 
@@ -87,7 +122,7 @@ def envelope_defect_frequency(x, fs, expected_Hz, band_Hz=ENVELOPE_BAND_HZ, fs_o
     rattling noise does not, so the sum is robust where one line is buried (docs/diagnosis.rst §2,
     step 5 reads harmonics too). Returns (frequency in Hz, amplitude of the fundamental bin).
     """
-    f, a = envelope_spectrum(x, fs, band_Hz, fs_out, n)
+    f, a = envelope_spectrum(x, fs_Hz, band_Hz, fs_out_Hz, n)
     if harmonics < 1:
         raise InputError(f"harmonics = {harmonics} is not allowed: at least 1")
     df = f[1] - f[0]
@@ -120,19 +155,19 @@ def features(ds, n=None) -> dict:
     """
     a = ds.attrs
     defect = a.get("param.defect.location", "none")
-    fs = 1.0 / float(ds["time"].values[1] - ds["time"].values[0])
+    fs_Hz = 1.0 / float(ds["time"].values[1] - ds["time"].values[0])
     n = int(a.get("param.numerics.n_fft", PAPER_N_FFT)) if n is None else n
     var = response_variable(defect)
     x = ds[var].values * 1e3  # mm/s
     # Only samples after the settling time are analysed (docs/model.rst §8-9); one output interval
     # of slack keeps the paper's 2001 samples of a 1 s run with 0.2 s settling (0.8004 s).
     settle = float(a.get("param.numerics.settle_time_s", 0.0))
-    n_after = int(np.count_nonzero(ds["time"].values > settle - 1.0 / fs))
+    n_after = int(np.count_nonzero(ds["time"].values > settle - 1.0 / fs_Hz))
     if n_after < 16:
         raise InputError(f"only {n_after} output samples lie after the {settle:g} s settling time: "
                          "simulate longer (numerics.duration_s)")
     n = min(n, n_after)
-    f, amp = amplitude_spectrum(x, fs, n=n)
+    f, amp = amplitude_spectrum(x, fs_Hz, n=n)
     fr = float(a["shaft_Hz"])
     out = {"response": var, "n_analysed": n, "bin_Hz": float(f[1] - f[0]),
            "mean_omega_o_rpm": float(a["mean_omega_o_rpm"])}
@@ -151,9 +186,9 @@ def features(ds, n=None) -> dict:
         rec = f"{var}_record"
         if rec in ds:
             fs_rec = 1.0 / float(ds["time_record"].values[1] - ds["time_record"].values[0])
-            fe, ae = envelope_defect_frequency(ds[rec].values, fs_rec, float(kin), fs_out=fs, n=n,
+            fe, ae = envelope_defect_frequency(ds[rec].values, fs_rec, float(kin), fs_out_Hz=fs_Hz, n=n,
                                                harmonics=ENVELOPE_HARMONICS)
-            f1, _ = envelope_defect_frequency(ds[rec].values, fs_rec, float(kin), fs_out=fs, n=n)
+            f1, _ = envelope_defect_frequency(ds[rec].values, fs_rec, float(kin), fs_out_Hz=fs_Hz, n=n)
             out.update(envelope_defect_frequency_Hz=fe, envelope_defect_amp_mm_s=ae * 1e3,
                        envelope_single_peak_Hz=f1)
     else:

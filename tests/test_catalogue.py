@@ -22,8 +22,8 @@ def close4(value: float, published: float) -> bool:
 
 # (catalogue name, BPFI, BPFO, FTF, fourth value, which the fourth is)
 PUBLISHED = [
-    ("6205-2RS", 5.4152, 3.5848, 0.39828, 4.7135, "2xBSF"),   # CWRU drive end
-    ("6203-2RS", 4.9469, 3.0530, 0.3817, 3.9874, "2xBSF"),    # CWRU fan end
+    ("6205-2RS", 5.4152, 3.5848, 0.39828, 4.7135, "BDF"),   # CWRU drive end
+    ("6203-2RS", 4.9469, 3.0530, 0.3817, 3.9874, "BDF"),    # CWRU fan end
     ("MFPT", 4.7550, 3.2450, 0.4056, 2.5546, "BSF"),          # MFPT README
     ("ZA-2115", 8.9079, 7.0921, 0.4433, 4.1975, "BSF"),       # data/ims/manifest.json
 ]
@@ -31,16 +31,16 @@ PUBLISHED = [
 
 @pytest.mark.parametrize("name,bpfi,bpfo,ftf,fourth,kind", PUBLISHED)
 def test_published_multiples(name, bpfi, bpfo, ftf, fourth, kind):
-    f = bearing_frequencies(get_bearing(name), 1.0)
+    f = bearing_frequencies(get_bearing(name), 60.0)
     assert close4(f.bpfi_Hz, bpfi), f.bpfi_Hz
     assert close4(f.bpfo_Hz, bpfo), f.bpfo_Hz
     assert close4(f.ftf_Hz, ftf), f.ftf_Hz
-    got = f.ball_defect_Hz if kind == "2xBSF" else f.bsf_Hz
+    got = f.bdf_Hz if kind == "BDF" else f.bsf_Hz
     assert close4(got, fourth), got
 
 
 def test_ims_frequencies_at_2000_rpm():
-    f = bearing_frequencies(get_bearing("ims"), 2000 / 60)
+    f = bearing_frequencies(get_bearing("ims"), 2000)
     assert f.bpfo_Hz == pytest.approx(236.4, abs=0.05)
     assert f.bpfi_Hz == pytest.approx(296.9, abs=0.05)
     assert f.bsf_Hz == pytest.approx(139.9, abs=0.05)

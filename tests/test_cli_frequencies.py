@@ -24,22 +24,22 @@ def test_cwru_de_fixed_matches_published_multiples(capsys):
     assert r["shaft_Hz"] == pytest.approx(shaft)
     f = r["fixed"]
     assert f["outer_Hz"] == 0.0
-    for key, published in (("bpfi_Hz", 5.4152), ("bpfo_Hz", 3.5848), ("ftf_Hz", 0.39828), ("ball_defect_Hz", 4.7135)):
+    for key, published in (("bpfi_Hz", 5.4152), ("bpfo_Hz", 3.5848), ("ftf_Hz", 0.39828), ("bdf_Hz", 4.7135)):
         assert f[key] / shaft == pytest.approx(published, rel=5e-4)
-    assert f["bsf_Hz"] == pytest.approx(f["ball_defect_Hz"] / 2)
+    assert f["bsf_Hz"] == pytest.approx(f["bdf_Hz"] / 2)
     assert r["spinning"] is None and r["spin_factor"] is None
 
 
-def test_spin_rpm_scales_defect_frequencies(capsys):
-    r = run_json(capsys, "--bearing", "cwru-de", "--rpm", "1797", "--spin-rpm", "-40")
+def test_outer_rpm_scales_defect_frequencies(capsys):
+    r = run_json(capsys, "--bearing", "cwru-de", "--rpm", "1797", "--outer-rpm", "-40")
     s, f = r["spinning"], r["fixed"]
     factor = 1 + 40 / 1797
     assert r["spin_factor"] == pytest.approx(factor)
-    for key in ("bpfo_Hz", "bpfi_Hz", "bsf_Hz", "ball_defect_Hz"):
+    for key in ("bpfo_Hz", "bpfi_Hz", "bsf_Hz", "bdf_Hz"):
         assert s[key] == pytest.approx(f[key] * factor)
-    expect = bearing_frequencies(get_bearing("6205-2RS"), 1797 / 60, -40 / 60)
+    expect = bearing_frequencies(get_bearing("6205-2RS"), 1797, -40)
     assert s["ftf_Hz"] == pytest.approx(expect.ftf_Hz)
-    assert s["outer_Hz"] == pytest.approx(-40 / 60) and s["source"] == "--spin-rpm"
+    assert s["outer_Hz"] == pytest.approx(-40 / 60) and s["source"] == "--outer-rpm"
 
 
 def test_spin_law_paper2021(capsys):
@@ -55,7 +55,7 @@ def test_spin_law_paper2021(capsys):
 
 
 def test_harmonics_and_sidebands(capsys):
-    r = run_json(capsys, "--bearing", "MFPT", "--rpm", "1500", "--spin-rpm", "-30", "--harmonics", "4")
+    r = run_json(capsys, "--bearing", "MFPT", "--rpm", "1500", "--outer-rpm", "-30", "--harmonics", "4")
     for case in ("fixed", "spinning"):
         c = r[case]
         fam = c["families"]
@@ -63,8 +63,8 @@ def test_harmonics_and_sidebands(capsys):
         for h in fam["bpfi"]:
             assert h["Hz"] == pytest.approx(h["order"] * c["bpfi_Hz"])
             assert h["lower_Hz"] == [pytest.approx(h["Hz"] - 25.0)] and h["upper_Hz"] == [pytest.approx(h["Hz"] + 25.0)]
-        for h in fam["ball_defect"]:
-            assert h["Hz"] == pytest.approx(h["order"] * c["ball_defect_Hz"])
+        for h in fam["bdf"]:
+            assert h["Hz"] == pytest.approx(h["order"] * c["bdf_Hz"])
             assert h["upper_Hz"][0] - h["Hz"] == pytest.approx(abs(c["ftf_Hz"]))
     assert all(h["lower_Hz"] == [] for h in r["fixed"]["families"]["bpfo"])   # fixed ring: no BPFO sidebands
     for h in r["spinning"]["families"]["bpfo"]:
@@ -72,9 +72,9 @@ def test_harmonics_and_sidebands(capsys):
 
 
 def test_table_output(capsys):
-    assert main(["frequencies", "--bearing", "6205", "--rpm", "1797", "--spin-rpm", "-40"]) == 0
+    assert main(["frequencies", "--bearing", "6205", "--rpm", "1797", "--outer-rpm", "-40"]) == 0
     out = capsys.readouterr().out
-    for word in ("FTF", "BPFO", "BPFI", "BSF", "2xBSF", "SKF 6205-2RS", "spinning", "+- f_shaft", "+- FTF"):
+    for word in ("FTF", "BPFO", "BPFI", "BSF", "BDF", "SKF 6205-2RS", "spinning", "+- f_shaft", "+- FTF"):
         assert word in out
     assert "162.18" in out          # BPFI at 1797 rpm, fixed ring
 
@@ -94,11 +94,11 @@ def test_custom_toml_bearing(tmp_path, capsys):
     (["--rpm", "nan"], "--rpm"),
     (["--rpm", "1797", "--spin-law", "paper2021"], "needs --temperature-K"),
     (["--rpm", "1797", "--spin-law", "other", "--temperature-K", "300"], "--spin-law 'other'"),
-    (["--rpm", "1797", "--spin-rpm", "-40", "--spin-law", "paper2021", "--temperature-K", "300"], "not allowed together"),
+    (["--rpm", "1797", "--outer-rpm", "-40", "--spin-law", "paper2021", "--temperature-K", "300"], "not allowed together"),
     (["--rpm", "1797", "--temperature-K", "-1"], "--temperature-K"),
     (["--rpm", "1797", "--harmonics", "0"], "--harmonics"),
     (["--rpm", "1797", "--harmonics", "2.5"], "--harmonics"),
-    (["--rpm", "1797", "--spin-rpm", "1797"], "equal to the shaft speed"),
+    (["--rpm", "1797", "--outer-rpm", "1797"], "equal to the shaft speed"),
     (["--rpm", "1797", "--bearing", "/no/such.toml"], "does not exist"),
 ])
 def test_bad_input_exit_2_one_line(capsys, args, needle):

@@ -26,7 +26,7 @@ def test_simulated_defect_is_diagnosed_with_its_spin(defect, temperature_K):
     d = diagnose(x, fs, bearing=get_bearing("paper2021"), rpm=2400.0, temperature_K=temperature_K)
     assert d.verdict == defect
     # At 600 K the prescribed law turns the ring at -78.8 rpm; the re-centred harmonics find it.
-    assert d.outer_spin_rpm == pytest.approx(ds.attrs["mean_omega_o_rpm"], abs=3.0)
+    assert d.apparent_outer_rpm == pytest.approx(ds.attrs["mean_omega_o_rpm"], abs=3.0)
 
 
 def test_healthy_simulation_is_not_called_faulty():
@@ -51,4 +51,4 @@ def test_diagnose_reads_a_simulated_netcdf_file(tmp_path, capsys):
     bare = json.loads(capsys.readouterr().out)
     assert (bare["bearing_source"], bare["temperature_source"]) == ("the simulation's configuration", "file")
     assert bare["verdict"] == "outer" and bare["temperature_K"] == 600
-    assert bare["frequencies_Hz"] == out["frequencies_Hz"]
+    assert bare["frequencies"] == out["frequencies"]

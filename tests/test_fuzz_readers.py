@@ -170,7 +170,7 @@ def test_empty_files(work, ext):
     path = fresh(work, "empty" + ext)
     path.write_bytes(b"")
     assert check_read(path, "read_signal empty") is None
-    assert check_cli(["diagnose", str(path), "--rpm", "1800", "--fs", "12000"], "cli.diagnose") == 2
+    assert check_cli(["diagnose", str(path), "--rpm", "1800", "--fs-Hz", "12000"], "cli.diagnose") == 2
 
 
 def test_missing_file_and_folder(work):
@@ -366,8 +366,8 @@ def test_fuzz_cli_diagnose_corrupted_mat(work, data):
     blob = data.draw(corrupted(good.read_bytes()))
     path = fresh(work, "105.mat")
     path.write_bytes(blob)
-    extra = data.draw(st.sampled_from([[], ["--json"], ["--channel", "FE"], ["--channel", "BA"], ["--fs", "0"],
-                                       ["--rpm", "-1"], ["--fs", "nan"], ["--bearing", "nosuch"],
+    extra = data.draw(st.sampled_from([[], ["--json"], ["--channel", "FE"], ["--channel", "BA"], ["--fs-Hz", "0"],
+                                       ["--rpm", "-1"], ["--fs-Hz", "nan"], ["--bearing", "nosuch"],
                                        ["--resolution-Hz", "0"], ["--resolution-Hz", "nan"], ["--outer-rpm", "inf"],
                                        ["--temperature-K", "nan"], ["--sensitivity", "0"]]))
     check_cli(["diagnose", str(path), "--bearing", "6205-2RS", *extra], "cli.diagnose")
@@ -394,7 +394,7 @@ BEARING_TOML = st.one_of(
 
 
 @settings(FUZZ, max_examples=fuzzstats.examples(60))
-@given(rpm=st.one_of(st.floats(1, 1e5).map(repr), NUM_TEXT), opts=st.lists(st.tuples(st.sampled_from(["--temperature-K", "--spin-rpm", "--harmonics",
+@given(rpm=st.one_of(st.floats(1, 1e5).map(repr), NUM_TEXT), opts=st.lists(st.tuples(st.sampled_from(["--temperature-K", "--outer-rpm", "--harmonics",
                                                               "--sidebands", "--spin-law"]), NUM_TEXT),
                                    max_size=2, unique_by=lambda t: t[0]),
        bearing=st.one_of(st.sampled_from(["paper2021", "6205-2RS", "6205", "MFPT", "ims", "nosuch", "", " "]),

@@ -187,7 +187,7 @@ def test_diagnose_plot_never_replaces_a_pipe_a_dangling_link_or_a_bad_format(rec
 
 
 def test_command_line_mistakes_are_one_line_errors(recording):
-    for argv in (["diagnose", str(recording), "--fs", "abc"], ["diagnose"], ["diagnose", str(recording), "--nope"],
+    for argv in (["diagnose", str(recording), "--fs-Hz", "abc"], ["diagnose"], ["diagnose", str(recording), "--nope"],
                  ["frequencies"], ["frequencies", "--rpm", "5e-324"], [],
                  ["diagnose", str(recording), "--outer-rpm", "1796.9999"],
                  ["diagnose", str(recording), "--outer-rpm", "5", "--temperature-K", "300"]):
@@ -224,8 +224,8 @@ def test_review_edge_cases_are_answers_or_one_line_errors(recording, tmp_path):
     np.savetxt(big, np.random.default_rng(2).standard_normal(30000))
     (tmp_path / "big.csv.json").write_text('{"fs_Hz": 12000, "rpm": 1797, "bearing": 1' + "0" * 400 + "}")
     mfpt = Path(__file__).resolve().parents[1].parent / "shared" / "data" / "mfpt" / "OuterRaceFault_vload_1.mat"
-    cases = [(["diagnose", str(noise), "--fs", "20000", "--rpm", "1800", "--bearing", str(exact)], 0),
-             (["diagnose", str(short), "--fs", "20000", "--rpm", "10", "--resolution-Hz", "50"], 2),
+    cases = [(["diagnose", str(noise), "--fs-Hz", "20000", "--rpm", "1800", "--bearing", str(exact)], 0),
+             (["diagnose", str(short), "--fs-Hz", "20000", "--rpm", "10", "--resolution-Hz", "50"], 2),
              (["diagnose", str(recording), "--bearing", "6205-2RS", "--plot", str(tmp_path / "x.pgf")], 2),
              (["diagnose", str(recording), "--bearing", "6205-2RS", "--setting", "floor_width_Hz_per_shaft=3.6"], 0),
              (["diagnose", str(mfpt), "--temperature-K", "300"], 0),

@@ -53,12 +53,12 @@ def test_static_case():
 
 
 def test_classical_defect_frequencies():
-    f = bearing_frequencies(preset().bearing, 40.0)
+    f = bearing_frequencies(preset().bearing, 2400.0)
     assert f.ftf_Hz == pytest.approx(15.258, abs=0.01)
     assert f.bpfo_Hz == pytest.approx(122.064, abs=0.01)
     assert f.bpfi_Hz == pytest.approx(197.936, abs=0.01)
     assert f.bsf_Hz == pytest.approx(79.610, abs=0.01)
-    assert f.ball_defect_Hz == pytest.approx(159.22, abs=0.01)
+    assert f.bdf_Hz == pytest.approx(159.22, abs=0.01)
 
 
 @pytest.mark.parametrize("omega_o", [-20.0, -8.8, 0.0, 3.0])

@@ -1,10 +1,10 @@
 """``thermobearing frequencies``: defect frequencies for a fixed and a spinning outer ring.
 
-Prints FTF, BPFO, BPFI, BSF and 2xBSF (docs/diagnosis.rst §1) for a fixed outer ring and, when a
+Prints FTF, BPFO, BPFI, BSF and BDF = 2 x BSF, the ball defect frequency (docs/diagnosis.rst §1) for a fixed outer ring and, when a
 spin is given or follows from a temperature, for a spinning one, with harmonics and the sidebands
-that decide a diagnosis: BPFI harmonics +- f_shaft, BPFO harmonics +- ``|f_o|``, 2xBSF harmonics +- FTF.
+that decide a diagnosis: BPFI harmonics +- f_shaft, BPFO harmonics +- ``|f_o|``, BDF harmonics +- FTF.
 
-The outer-ring spin comes from ``--spin-rpm`` or from the paper's temperature spin law (docs/model.rst
+The outer-ring spin comes from ``--outer-rpm`` or from the paper's temperature spin law (docs/model.rst
 section 10, ``kinematics.spin_law_rpm``) with ``--spin-law paper2021``, which needs
 ``--temperature-K``; ``--temperature-K`` alone implies ``--spin-law paper2021``.
 """
@@ -25,15 +25,15 @@ MAX_HARMONICS = 50
 FAMILIES = {
     "bpfo": ("BPFO", "bpfo_Hz", "|f_o|"),
     "bpfi": ("BPFI", "bpfi_Hz", "f_shaft"),
-    "ball_defect": ("2xBSF", "ball_defect_Hz", "FTF"),
+    "bdf": ("BDF", "bdf_Hz", "FTF"),
 }
 QUANTITIES = (("FTF", "ftf_Hz"), ("BPFO", "bpfo_Hz"), ("BPFI", "bpfi_Hz"), ("BSF", "bsf_Hz"),
-              ("2xBSF", "ball_defect_Hz"))
+              ("BDF", "bdf_Hz"))
 
 
 def register(subparsers) -> None:
     p = subparsers.add_parser(
-        "frequencies", help="defect frequencies (FTF, BPFO, BPFI, BSF, 2xBSF) with outer-ring spin",
+        "frequencies", help="defect frequencies (FTF, BPFO, BPFI, BSF, BDF = 2 x BSF) with outer-ring spin",
         description="Defect frequencies of a bearing for a fixed and a spinning outer ring, with harmonics "
                     "and the sidebands of docs/diagnosis.rst §1.")
     p.add_argument("--bearing", default="paper2021",
@@ -41,8 +41,8 @@ def register(subparsers) -> None:
                         "cwru-de) or a TOML file with a [bearing] table (default: paper2021)")
     p.add_argument("--rpm", required=True, metavar="RPM", help="shaft (inner-ring) speed, rpm, 0.001 to 1e5")
     p.add_argument("--temperature-K", dest="temperature_K", metavar="T",
-                   help="operating temperature, K; without --spin-rpm it selects --spin-law paper2021")
-    p.add_argument("--spin-rpm", dest="spin_rpm", metavar="RPM",
+                   help="operating temperature, K; without --outer-rpm it selects --spin-law paper2021")
+    p.add_argument("--outer-rpm", dest="outer_rpm", metavar="RPM",
                    help="outer-ring speed, rpm, signed (negative: backward, against the shaft)")
     p.add_argument("--spin-law", dest="spin_law", metavar="LAW",
                    help="outer-ring spin from a temperature law: " + ", ".join(SPIN_LAWS) + " (needs --temperature-K)")
@@ -67,7 +67,7 @@ def _integer(text, option: str, lo: int, hi: int) -> int:
     return int(v)
 
 
-def spinning_outer_rpm(rpm: float, temperature_K: float | None, spin_rpm: float | None,
+def spinning_outer_rpm(rpm: float, temperature_K: float | None, outer_rpm: float | None,
                        spin_law: str | None) -> tuple[float | None, str | None]:
     """Outer-ring speed, rpm, and where it came from; ``(None, None)`` when no spin is asked for.
 
@@ -77,16 +77,16 @@ def spinning_outer_rpm(rpm: float, temperature_K: float | None, spin_rpm: float 
         Shaft speed, rpm.
     temperature_K : float or None
         Operating temperature, K.
-    spin_rpm : float or None
+    outer_rpm : float or None
         Given outer-ring speed, rpm.
     spin_law : str or None
         ``paper2021``: ``kinematics.spin_law_rpm`` of the paper's preset at ``temperature_K``
         (docs/model.rst §10).
     """
-    if spin_rpm is not None and spin_law is not None:
-        raise InputError("--spin-rpm and --spin-law are not allowed together: give one of them")
-    if spin_rpm is not None:
-        return spin_rpm, "--spin-rpm"
+    if outer_rpm is not None and spin_law is not None:
+        raise InputError("--outer-rpm and --spin-law are not allowed together: give one of them")
+    if outer_rpm is not None:
+        return outer_rpm, "--outer-rpm"
     if spin_law is None and temperature_K is None:
         return None, None
     law = spin_law or "paper2021"
@@ -99,13 +99,13 @@ def spinning_outer_rpm(rpm: float, temperature_K: float | None, spin_rpm: float 
 
 
 def families(f: DefectFrequencies, harmonics: int, sidebands: int) -> dict[str, list[dict]]:
-    """Harmonics k = 1..harmonics of BPFO, BPFI, 2xBSF with their sidebands (docs/diagnosis.rst §1).
+    """Harmonics k = 1..harmonics of BPFO, BPFI, BDF with their sidebands (docs/diagnosis.rst §1).
 
     Sideband spacing: ``|f_o|`` around BPFO (none for a fixed ring), f_shaft = ``|f_i|`` around BPFI, FTF
-    around 2xBSF. Each entry: ``order``, ``Hz``, ``spacing_Hz``, ``lower_Hz`` and ``upper_Hz`` (lists,
+    around BDF. Each entry: ``order``, ``Hz``, ``spacing_Hz``, ``lower_Hz`` and ``upper_Hz`` (lists,
     sideband order 1..sidebands).
     """
-    spacing = {"bpfo": abs(f.outer_Hz), "bpfi": abs(f.inner_Hz), "ball_defect": abs(f.ftf_Hz)}
+    spacing = {"bpfo": abs(f.outer_Hz), "bpfi": abs(f.shaft_Hz), "bdf": abs(f.ftf_Hz)}
     out: dict[str, list[dict]] = {}
     for key, (_, attr, _) in FAMILIES.items():
         base, s = getattr(f, attr), spacing[key]
@@ -117,28 +117,29 @@ def families(f: DefectFrequencies, harmonics: int, sidebands: int) -> dict[str, 
     return out
 
 
-def _case(bearing, shaft_Hz: float, outer_rpm: float, harmonics: int, sidebands: int, source: str) -> dict:
-    f = bearing_frequencies(bearing, shaft_Hz, outer_rpm / 60.0)
+def _case(bearing, rpm: float, outer_rpm: float, harmonics: int, sidebands: int, source: str) -> dict:
+    f = bearing_frequencies(bearing, rpm, outer_rpm)
+    shaft_Hz = rpm / 60.0
     d = {"outer_rpm": outer_rpm, "source": source, **f.as_dict(),
          "orders": {attr.removesuffix("_Hz"): getattr(f, attr) / shaft_Hz for _, attr in QUANTITIES},
          "families": families(f, harmonics, sidebands)}
     return d
 
 
-def compute(bearing_name: str, rpm: float, temperature_K=None, spin_rpm=None, spin_law=None,
+def compute(bearing_name: str, rpm: float, temperature_K=None, outer_rpm=None, spin_law=None,
             harmonics: int = 3, sidebands: int = 1) -> dict:
     """The whole report as a plain dict (what ``--json`` prints).
 
     Frequencies in Hz, speeds in rpm, ``orders`` as multiples of the shaft rate.
     """
     bearing = get_bearing(bearing_name)
-    outer, source = spinning_outer_rpm(rpm, temperature_K, spin_rpm, spin_law)
+    outer, source = spinning_outer_rpm(rpm, temperature_K, outer_rpm, spin_law)
     if outer is not None and abs(rpm - outer) < 1e-9 * rpm:
-        raise InputError(f"--spin-rpm {outer:.10g} is not allowed: equal to the shaft speed, the rings would not "
+        raise InputError(f"--outer-rpm {outer:.10g} is not allowed: equal to the shaft speed, the rings would not "
                          "roll against each other")
     shaft_Hz = rpm / 60.0
-    fixed = _case(bearing, shaft_Hz, 0.0, harmonics, sidebands, "fixed outer ring")
-    spinning = None if outer is None else _case(bearing, shaft_Hz, outer, harmonics, sidebands, source)
+    fixed = _case(bearing, rpm, 0.0, harmonics, sidebands, "fixed outer ring")
+    spinning = None if outer is None else _case(bearing, rpm, outer, harmonics, sidebands, source)
     return {
         "bearing": {"name": bearing.name, "n_balls": bearing.n_balls, "ball_diameter_m": bearing.ball_diameter_m,
                     "pitch_diameter_m": bearing.pitch_diameter_m, "contact_angle_deg": bearing.contact_angle_deg},
@@ -158,7 +159,7 @@ def format_table(r: dict) -> str:
              + ("" if r["temperature_K"] is None else f"; temperature {r['temperature_K']:g} K")]
     s = r["spinning"]
     if s is None:
-        lines.append("outer     fixed (no spin given: --spin-rpm, or --temperature-K with --spin-law paper2021)")
+        lines.append("outer     fixed (no spin given: --outer-rpm, or --temperature-K with --spin-law paper2021)")
     else:
         lines.append(f"outer     spinning at {s['outer_rpm']:+.3f} rpm = {s['outer_Hz']:+.4f} Hz ({s['source']}); "
                      f"defect frequencies x {r['spin_factor']:.5f}")
@@ -191,8 +192,8 @@ def run(args) -> int:
     rpm = _number(args.rpm, "--rpm", "a shaft speed in rpm, from 0.001 to 1e5", lambda v: 1e-3 <= v <= 1e5)
     temperature = None if args.temperature_K is None else _number(
         args.temperature_K, "--temperature-K", "a temperature in K, > 0 and <= 3000", lambda v: 0 < v <= 3000)
-    spin = None if args.spin_rpm is None else _number(
-        args.spin_rpm, "--spin-rpm", "a signed outer-ring speed in rpm, |spin| <= 1e5", lambda v: abs(v) <= 1e5)
+    spin = None if args.outer_rpm is None else _number(
+        args.outer_rpm, "--outer-rpm", "a signed outer-ring speed in rpm, |spin| <= 1e5", lambda v: abs(v) <= 1e5)
     harmonics = _integer(args.harmonics, "--harmonics", 1, MAX_HARMONICS)
     sidebands = _integer(args.sidebands, "--sidebands", 0, 10)
     report = compute(args.bearing, rpm, temperature, spin, args.spin_law, harmonics, sidebands)

@@ -44,8 +44,8 @@ def plot_diagnosis(d, path, *, overwrite: bool = False) -> Path:
                  f"{m.band_Hz[0]:.0f}-{m.band_Hz[1]:.0f} Hz)")
         ax1.plot(m.f_Hz, m.floor, lw=0.8, color="0.6", label="running-median floor")
         fq = d.frequencies
-        for fault, key in (("outer", "bpfo"), ("inner", "bpfi"), ("ball", "ball_defect")):
-            f0 = fq[key]
+        for fault, key in (("outer", "bpfo"), ("inner", "bpfi"), ("ball", "bdf")):
+            f0 = fq[f"{key}_Hz"]
             for h in range(1, d.settings.n_harmonics + 1):
                 ax1.axvline(h * f0, color=COLOURS[fault], lw=0.8, ls="--", alpha=0.6,
                             label=f"{fault}: {key.upper()} = {f0:.2f} Hz and harmonics" if h == 1 else None)
@@ -70,7 +70,7 @@ def plot_diagnosis(d, path, *, overwrite: bool = False) -> Path:
         for r, nb in enumerate(kg.n_bands):
             img[r] = kg.kurtosis[r, (np.arange(nb_max) * nb) // nb_max]
         im = ax2.imshow(img, aspect="auto", origin="upper", cmap="viridis",
-                        extent=(0, kg.fs / 2, len(kg.levels) - 0.5, -0.5), interpolation="nearest")
+                        extent=(0, kg.fs_Hz / 2, len(kg.levels) - 0.5, -0.5), interpolation="nearest")
         ax2.set_yticks(range(len(kg.levels)), [f"{lv:.1f}" for lv in kg.levels], fontsize=7)
         row = int(np.argmin(np.abs(kg.levels - kg.level)))
         lo, hi = kg.band_Hz

@@ -54,9 +54,10 @@ import numpy as np
 import scipy.fft as _fft
 from scipy import signal as _sig
 
-from thermobearing.analysis.envelope import (windowed_amplitude_spectrum, analytic_band, cepstral_prewhitening,  # noqa: F401
+from thermobearing.analysis.envelope import (analytic_band, cepstral_prewhitening,  # noqa: F401
                        discrete_random_separation, squared_envelope_spectrum)
 from thermobearing.errors import InputError
+from thermobearing.model.catalogue import get_bearing, recording_bearing
 from thermobearing.model.kinematics import bearing_frequencies
 from thermobearing.analysis.kurtogram import Kurtogram, fast_kurtogram
 from thermobearing.diagnosis.settings import CLASSES, DEFAULTS, FAULTS, METHODS, Settings  # noqa: F401  (public here)
@@ -116,10 +117,12 @@ class Diagnosis:
     band_Hz : (float, float)
         Demodulation band of that method (the kurtogram's band for ``kurtogram``), Hz.
     frequencies : dict
-        Kinematic fault frequencies used (Hz), with the outer-ring spin.
+        Kinematic frequencies used, :meth:`DefectFrequencies.as_dict
+        <thermobearing.model.kinematics.DefectFrequencies.as_dict>`: ``shaft_Hz``, ``outer_Hz``
+        (the outer-ring spin), ``ftf_Hz``, ``bpfo_Hz``, ``bpfi_Hz``, ``bsf_Hz``, ``bdf_Hz``.
     tolerance : float
         Relative half-width of the first-harmonic search window.
-    ratio, slip, outer_spin_rpm : float or None
+    ratio, slip, apparent_outer_rpm : float or None
         For the verdict family: measured / kinematic frequency, apparent slip 1 - ratio, and the
         outer-ring speed (rpm) that would explain the ratio with no slip.
     methods : dict
@@ -137,7 +140,7 @@ class Diagnosis:
     tolerance: float
     ratio: float | None
     slip: float | None
-    outer_spin_rpm: float | None
+    apparent_outer_rpm: float | None
     methods: dict
     kurtogram: Kurtogram
     reason: str
@@ -168,9 +171,9 @@ class Diagnosis:
             "band_Hz": [float(self.band_Hz[0]), float(self.band_Hz[1])],
             "reason": self.reason,
             "rpm": self.rpm, "fs_Hz": self.fs_Hz, "temperature_K": self.temperature_K,
-            "frequencies_Hz": self.frequencies,
+            "frequencies": self.frequencies,
             "tolerance": self.tolerance,
-            "ratio": self.ratio, "slip": self.slip, "outer_spin_rpm": self.outer_spin_rpm,
+            "ratio": self.ratio, "slip": self.slip, "apparent_outer_rpm": self.apparent_outer_rpm,
             "kurtogram": {"centre_Hz": kg.centre_Hz, "bandwidth_Hz": kg.bandwidth_Hz,
                           "level": kg.level, "kurtosis_max": kg.kurtosis_max,
                           "kurtosis": "excess (Gaussian = 0)" if kg.excess else "raw (Gaussian = 2)"},
@@ -219,21 +222,63 @@ MIN_DEFECT_ORDER = 0.1
 MAX_ABS_SAMPLE = 1e60
 
 
-def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None = None,
-             outer_rpm: float | None = None, settings: Settings = DEFAULTS,
+def _inputs(x, fs_Hz, bearing, rpm):
+    """(samples, fs_Hz, Bearing, rpm) from a Signal or an array, a Bearing or a name."""
+    if hasattr(x, "samples") and hasattr(x, "fs_Hz"):  # a Signal (io.readers); duck-typed: io stays a leaf
+        sig = x
+        fs_Hz = sig.fs_Hz if fs_Hz is None else fs_Hz
+        rpm = sig.rpm if rpm is None else rpm
+        if bearing is None:
+            named = recording_bearing(sig.metadata, sig.channel)
+            if named is None:
+                raise InputError(f"the recording {sig.channel!r} names no bearing: pass bearing=, a catalogue "
+                                 "name such as '6205-2RS' or a Bearing")
+            bearing = named[0]
+        if rpm is None:
+            raise InputError("the recording states no shaft speed: pass rpm=")
+        x = sig.samples
+    elif fs_Hz is None:
+        raise InputError("fs_Hz is required with an array: diagnose(x, fs_Hz, bearing=..., rpm=...), or pass a "
+                         "Signal from read_signal()")
+    if bearing is None:
+        raise InputError("bearing is required: a catalogue name such as '6205-2RS', a TOML file or a Bearing")
+    if isinstance(bearing, str):
+        bearing = get_bearing(bearing)
+    elif not isinstance(bearing, Bearing):
+        raise InputError(f"bearing = {bearing!r} is not allowed: a catalogue name, a TOML file or a Bearing")
+    if rpm is None:
+        raise InputError("rpm is required: the shaft speed, rpm")
+    try:
+        fs, rpm = float(fs_Hz), float(rpm)
+    except (TypeError, ValueError):
+        raise InputError(f"fs_Hz = {fs_Hz!r}, rpm = {rpm!r}: both must be numbers") from None
+    return np.asarray(x, dtype=float), fs, bearing, rpm
+
+
+def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = None, rpm: float | None = None,
+             temperature_K: float | None = None, outer_rpm: float | None = None, settings: Settings = DEFAULTS,
              resolution_Hz: float | None = None) -> Diagnosis:
     """Diagnose one vibration record (docs/diagnosis.rst §2-3; Smith & Randall 2015).
 
+    >>> from thermobearing import read_signal, diagnose            # doctest: +SKIP
+    >>> diagnose(read_signal("130.mat")).verdict                   # doctest: +SKIP
+    'outer'
+    >>> diagnose(samples, 12000.0, bearing="6205-2RS", rpm=1797)   # doctest: +SKIP
+
     Parameters
     ----------
-    x : array_like, shape (N,)
-        Acceleration in physical units (g or m/s^2), constant speed.
-    fs : float
-        Sampling rate, Hz.
-    bearing : Bearing
-        Geometry (e.g. ``catalogue.get_bearing("6205-2RS")``).
+    x : Signal or array_like, shape (N,)
+        A :class:`~thermobearing.io.readers.Signal` (from :func:`~thermobearing.io.readers.read_signal`),
+        whose sampling rate, shaft speed and, where the file names it, bearing are used unless given
+        here; or the acceleration in physical units (g or m/s^2), constant speed, with ``fs_Hz``.
+    fs_Hz : float
+        Sampling rate, Hz; required with an array.
+    bearing : Bearing or str
+        Geometry, or a catalogue name or TOML file for
+        :func:`~thermobearing.model.catalogue.get_bearing` (e.g. ``"6205-2RS"``). Default with a
+        Signal: the bearing its file names (CWRU, MFPT, IMS, a simulation).
     rpm : float
-        Shaft (inner-ring) speed, rpm.
+        Shaft (inner-ring) speed, rpm; default with a Signal: the speed its file states.
     temperature_K : float, optional
         Operating temperature: the outer-ring spin then follows ``kinematics.spin_law_rpm`` and its
         spread over +- ``settings.temperature_uncertainty_K`` widens the search window.
@@ -254,11 +299,11 @@ def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None
         fs <= 0, rpm <= 0, NaN/inf samples, a signal too short for the resolution asked.
     """
     s = settings
-    x = np.asarray(x, dtype=float)
+    x, fs, bearing, rpm = _inputs(x, fs_Hz, bearing, rpm)
     if x.ndim != 1:
         raise InputError(f"signal shape {x.shape} is not allowed: one channel (1-D) is needed")
     if not (np.isfinite(fs) and fs > 0):
-        raise InputError(f"fs = {fs!r} is not allowed: the sampling rate must be a finite number > 0 Hz")
+        raise InputError(f"fs_Hz = {fs!r} is not allowed: the sampling rate must be a finite number > 0 Hz")
     if not (np.isfinite(rpm) and rpm > 0):
         raise InputError(f"rpm = {rpm!r} is not allowed: the shaft speed must be a finite number > 0")
     if not np.all(np.isfinite(x)):
@@ -272,7 +317,7 @@ def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None
     fr = rpm / 60.0
     tol, fo = search_tolerance(bearing, rpm, temperature_K, s,
                                None if outer_rpm is None else outer_rpm / 60.0)
-    fq = bearing_frequencies(bearing, fr, fo)
+    fq = bearing_frequencies(bearing, rpm, 60.0 * fo)
     # Sidebands (docs/diagnosis.rst §1): the load zone is fixed to the ground, so an inner defect
     # is modulated at f_i, a ball defect at the (ground-frame) FTF, an outer defect at |f_o|.
     spacing = min(fr, abs(fq.ftf_Hz))
@@ -285,7 +330,7 @@ def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None
                          f"({1 / need:.3g} s) are needed")
     # Spin sidebands closer than the record resolves are not searched.
     sb_outer = abs(fo) if abs(fo) >= s.resolution_factor * fs / x.size else 0.0
-    fams = {"outer": (fq.bpfo_Hz, sb_outer), "inner": (fq.bpfi_Hz, fr), "ball": (fq.ball_defect_Hz, abs(fq.ftf_Hz))}
+    fams = {"outer": (fq.bpfo_Hz, sb_outer), "inner": (fq.bpfi_Hz, fr), "ball": (fq.bdf_Hz, abs(fq.ftf_Hz))}
     lowest = min(v for v, _ in fams.values())
     if not lowest >= MIN_DEFECT_ORDER * fr:
         # Defect lines this close to DC (an outer ring turning almost with the shaft) lie inside the
@@ -431,9 +476,8 @@ def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None
                        + (f"a record longer than {(s.min_bins + 1) / gap:.2g} s would resolve it"
                           if gap > 1e-6 * fr else "it is a multiple of the shaft rate, no record separates them"))
     band = methods[method].band_Hz if method else kg.band_Hz
-    freqs = {"shaft": fr, "outer_ring": fo, "ftf": fq.ftf_Hz, "bpfo": fq.bpfo_Hz, "bpfi": fq.bpfi_Hz,
-             "bsf": fq.bsf_Hz, "ball_defect": fq.ball_defect_Hz}
+    freqs = fq.as_dict()
     return Diagnosis(verdict=verdict, scores=scores, method=method, band_Hz=band, frequencies=freqs,
-                     tolerance=tol, ratio=ratio, slip=slip, outer_spin_rpm=spin, methods=methods,
+                     tolerance=tol, ratio=ratio, slip=slip, apparent_outer_rpm=spin, methods=methods,
                      kurtogram=kg, reason=reason, fs_Hz=float(fs), rpm=float(rpm),
                      temperature_K=None if temperature_K is None else float(temperature_K), settings=s)

@@ -14,7 +14,8 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from thermobearing.model.params import Bearing, RunParams
+from thermobearing.model.catalogue import get_bearing
+from thermobearing.model.params import RunParams
 from thermobearing.model.thermal import fit_clearance_for
 
 RPM = 2 * math.pi / 60  # rad/s per rpm
@@ -24,10 +25,11 @@ RPM = 2 * math.pi / 60  # rad/s per rpm
 class DefectFrequencies:
     """Characteristic frequencies of a bearing at one operating point, in Hz.
 
-    ``inner_Hz`` and ``outer_Hz`` are the signed ring speeds; ``ball_defect_Hz`` = 2 x BSF.
+    ``shaft_Hz`` (inner ring) and ``outer_Hz`` are the signed ring speeds; ``bdf_Hz``, the ball
+    defect frequency, is 2 x BSF: a ball defect strikes both races once per ball revolution.
     """
 
-    inner_Hz: float
+    shaft_Hz: float
     outer_Hz: float
     ftf_Hz: float
     bpfo_Hz: float
@@ -35,25 +37,28 @@ class DefectFrequencies:
     bsf_Hz: float
 
     @property
-    def ball_defect_Hz(self) -> float:
+    def bdf_Hz(self) -> float:
         return 2.0 * self.bsf_Hz
 
     def as_dict(self) -> dict[str, float]:
         d = asdict(self)
-        d["ball_defect_Hz"] = self.ball_defect_Hz
+        d["bdf_Hz"] = self.bdf_Hz
         return d
 
 
-def defect_frequencies(inner_Hz, outer_Hz=0.0, *, n_balls, ball_diameter_m, pitch_diameter_m,
+def defect_frequencies(rpm, outer_rpm=0.0, *, n_balls, ball_diameter_m, pitch_diameter_m,
                        contact_angle_deg=0.0) -> DefectFrequencies:
-    """FTF, BPFO, BPFI and BSF with signed inner and outer ring speeds (docs/diagnosis.rst §1).
+    """FTF, BPFO, BPFI, BSF and BDF with signed shaft and outer-ring speeds (docs/diagnosis.rst §1).
 
-    gamma = (d / D) cos(alpha); FTF = [f_i (1 - gamma) + f_o (1 + gamma)] / 2 in the ground frame;
+    ``rpm`` is the shaft (inner-ring) speed and ``outer_rpm`` the outer ring's, both in rpm and
+    signed (negative: turning against the shaft), as in :func:`~thermobearing.diagnosis.verdict.diagnose`.
+    With f_i = rpm / 60, f_o = outer_rpm / 60 and gamma = (d / D) cos(alpha):
+    FTF = [f_i (1 - gamma) + f_o (1 + gamma)] / 2 in the ground frame;
     BPFO = Z abs(f_i - f_o) (1 - gamma) / 2; BPFI = Z abs(f_i - f_o) (1 + gamma) / 2;
-    BSF = abs(f_i - f_o) (D / 2d) (1 - gamma^2). With f_o = 0 these are Harris & Kotzalas'
-    fixed-ring values (docs/model.rst §10 table).
+    BSF = abs(f_i - f_o) (D / 2d) (1 - gamma^2); BDF = 2 BSF. With f_o = 0 these are Harris &
+    Kotzalas' fixed-ring values (docs/model.rst §10 table).
 
-    >>> round(defect_frequencies(40.0, n_balls=8, ball_diameter_m=7.9375e-3,
+    >>> round(defect_frequencies(2400.0, n_balls=8, ball_diameter_m=7.9375e-3,
     ...                          pitch_diameter_m=33.4772e-3).bpfi_Hz, 3)
     197.936
     """
@@ -61,9 +66,10 @@ def defect_frequencies(inner_Hz, outer_Hz=0.0, *, n_balls, ball_diameter_m, pitc
         raise ValueError(f"ball_diameter_m = {ball_diameter_m!r} is not allowed: must be > 0 and < "
                          f"pitch_diameter_m = {pitch_diameter_m!r}")
     gamma = ball_diameter_m / pitch_diameter_m * math.cos(math.radians(contact_angle_deg))
+    inner_Hz, outer_Hz = rpm / 60.0, outer_rpm / 60.0
     rel = abs(inner_Hz - outer_Hz)
     return DefectFrequencies(
-        inner_Hz=float(inner_Hz), outer_Hz=float(outer_Hz),
+        shaft_Hz=float(inner_Hz), outer_Hz=float(outer_Hz),
         ftf_Hz=(inner_Hz * (1 - gamma) + outer_Hz * (1 + gamma)) / 2,
         bpfo_Hz=n_balls * rel * (1 - gamma) / 2,
         bpfi_Hz=n_balls * rel * (1 + gamma) / 2,
@@ -71,9 +77,16 @@ def defect_frequencies(inner_Hz, outer_Hz=0.0, *, n_balls, ball_diameter_m, pitc
     )
 
 
-def bearing_frequencies(bearing: Bearing, inner_Hz, outer_Hz=0.0) -> DefectFrequencies:
-    """:func:`defect_frequencies` for a :class:`~thermobearing.model.params.Bearing`."""
-    return defect_frequencies(inner_Hz, outer_Hz, n_balls=bearing.n_balls,
+def bearing_frequencies(bearing, rpm, outer_rpm=0.0) -> DefectFrequencies:
+    """:func:`defect_frequencies` of a bearing: a :class:`~thermobearing.model.params.Bearing` or a
+    catalogue name (:func:`~thermobearing.model.catalogue.get_bearing`), speeds in rpm.
+
+    >>> round(bearing_frequencies("6205-2RS", 1797).bpfi_Hz, 2)
+    162.19
+    """
+    if isinstance(bearing, str):
+        bearing = get_bearing(bearing)
+    return defect_frequencies(rpm, outer_rpm, n_balls=bearing.n_balls,
                               ball_diameter_m=bearing.ball_diameter_m,
                               pitch_diameter_m=bearing.pitch_diameter_m,
                               contact_angle_deg=bearing.contact_angle_deg)

@@ -20,7 +20,7 @@ def register(sub):
                          "temperature a simulation file or a CSV sidecar states, else none: outer ring fixed)")
     ap.add_argument("--outer-rpm", dest="outer_rpm", type=float, help="known outer-ring speed, rpm")
     ap.add_argument("--channel", help="channel or variable (see `io.read_signal`)")
-    ap.add_argument("--fs", type=float, help="sampling rate, Hz (overrides the file)")
+    ap.add_argument("--fs-Hz", dest="fs_Hz", type=float, help="sampling rate, Hz (default: from the file)")
     ap.add_argument("--sensitivity", type=float, help="physical units per count / full scale (WAV)")
     ap.add_argument("--resolution-Hz", dest="resolution_Hz", type=float,
                     help="SES resolution asked, Hz (default: smallest sideband spacing / 4)")
@@ -40,8 +40,8 @@ def run(args) -> int:
     from thermobearing.io.readers import read_signal
     from thermobearing.io.outputs import check_figure
 
-    if args.fs is not None and not args.fs > 0:
-        raise InputError(f"--fs {args.fs!r} is not allowed: the sampling rate must be > 0 Hz")
+    if args.fs_Hz is not None and not args.fs_Hz > 0:
+        raise InputError(f"--fs-Hz {args.fs_Hz!r} is not allowed: the sampling rate must be > 0 Hz")
     if args.rpm is not None and not args.rpm > 0:
         raise InputError(f"--rpm {args.rpm!r} is not allowed: the shaft speed must be > 0")
     if args.temperature_K is not None and args.outer_rpm is not None:
@@ -53,7 +53,7 @@ def run(args) -> int:
     bearing = None if args.bearing is None else get_bearing(args.bearing)
     if args.plot is not None:
         check_figure(args.plot, args.overwrite)
-    sig = read_signal(args.file, channel=args.channel, fs_Hz=args.fs, sensitivity=args.sensitivity,
+    sig = read_signal(args.file, channel=args.channel, fs_Hz=args.fs_Hz, sensitivity=args.sensitivity,
                       rpm=args.rpm)
     if sig.rpm is None:
         raise InputError(f"{args.file}: the file gives no shaft speed: pass --rpm")
@@ -97,7 +97,7 @@ def run(args) -> int:
               f"excess kurtosis {kg.kurtosis_max:.2f}); search tolerance +-{100 * d.tolerance:.1f} %")
         if d.slip is not None:
             print(f"measured/kinematic ratio {d.ratio:.4f}: apparent slip {100 * d.slip:.2f} %, "
-                  f"or an outer-ring spin of {d.outer_spin_rpm:.1f} rpm")
+                  f"or an outer-ring spin of {d.apparent_outer_rpm:.1f} rpm")
         if args.plot is not None:
             print(f"plot: {args.plot}")
     return 0

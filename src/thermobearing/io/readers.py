@@ -397,7 +397,7 @@ def read_signal(path, channel=None, fs_Hz=None, sensitivity=None, *, rpm=None, u
     if fs_Hz is not None:
         meta["fs_source"], meta["fs_in_file_Hz"], fs = "override", fs, fs_Hz
     if fs is None:
-        raise InputError(f"{p}: no sampling rate in the file: give fs_Hz (--fs) or a JSON sidecar "
+        raise InputError(f"{p}: no sampling rate in the file: give fs_Hz (--fs-Hz) or a JSON sidecar "
                          f"{p.name}.json with fs_Hz")
     fs = _check_fs(fs, where)
     out_unit = r["unit"] if unit is None else str(unit)

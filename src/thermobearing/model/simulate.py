@@ -372,9 +372,11 @@ def simulate_unchecked(p: RunParams, progress: bool | None = None) -> xr.Dataset
         "mean_omega_o_rad_s": mean_wo, "mean_omega_o_rpm": mean_wo / RPM,
         "f_inner_defect_Hz": f_in, "f_outer_defect_Hz": f_out, "shaft_Hz": dv.omega_i / (2 * np.pi),
         "n_impacts_inner": int(events[2]), "n_impacts_outer": int(events[3]),
-        "first_impact_inner_s": float(events[4]), "first_impact_outer_s": float(events[5]),
-        "last_impact_inner_s": float(events[0]) if events[2] else -1.0,
-        "last_impact_outer_s": float(events[1]) if events[3] else -1.0,
+        # No impact: NaN (the integrator's -1 sentinel stays inside it).
+        "first_impact_inner_s": float(events[4]) if events[2] else math.nan,
+        "first_impact_outer_s": float(events[5]) if events[3] else math.nan,
+        "last_impact_inner_s": float(events[0]) if events[2] else math.nan,
+        "last_impact_outer_s": float(events[1]) if events[3] else math.nan,
     })
     ds.attrs.update(attrs)
     return ds

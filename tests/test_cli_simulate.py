@@ -2,8 +2,10 @@
 import numpy as np
 import pytest
 import xarray as xr
+from matplotlib.figure import Figure
 
 from thermobearing.cli import main
+from thermobearing.errors import OutputExistsError
 from thermobearing.model.config import load_toml, loads_toml, to_toml
 from thermobearing.model.params import preset, with_overrides
 from thermobearing.model.simulate import params_from_dataset, simulate
@@ -74,4 +76,9 @@ def test_result_object_round_trip_through_a_file(tmp_path):
         back = back.load()
     assert back.bearing.params() == p
     assert back.bearing.features() == ds.bearing.features()
-    assert ds.bearing.plot(tmp_path / "r.png").stat().st_size > 10_000
+    fig = ds.bearing.plot(tmp_path / "r.png")
+    assert isinstance(fig, Figure) and len(fig.axes) == 4
+    assert (tmp_path / "r.png").stat().st_size > 10_000
+    with pytest.raises(OutputExistsError, match=r"pass overwrite=True$"):  # Python words, not --overwrite
+        ds.bearing.plot(tmp_path / "r.png")
+    assert isinstance(ds.bearing.plot(), Figure)  # no file needed

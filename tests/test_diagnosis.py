@@ -268,11 +268,14 @@ def test_result_dict_and_plot(tmp_path):
     assert {"verdict", "scores", "band_Hz", "evidence"} <= set(out)
     assert set(out["scores"]) == {"healthy", "inner", "outer", "ball"}
     png = tmp_path / "d.png"
-    d.plot(png)
+    fig = d.plot(png)
+    assert type(fig).__name__ == "Figure" and len(fig.axes) == 3  # SES, kurtogram, its colour bar
     assert png.stat().st_size > 10000
-    with pytest.raises(InputError, match="exists"):
+    with pytest.raises(InputError, match="pass overwrite=True") as e:
         d.plot(png)
+    assert "--" not in str(e.value)
     d.plot(png, overwrite=True)
+    assert d.plot().axes[0].get_title().startswith(f"verdict: {d.verdict}")
 
 
 def test_cli_json_and_errors(tmp_path, capsys):

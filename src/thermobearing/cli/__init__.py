@@ -13,7 +13,7 @@ import re
 import sys
 
 from thermobearing._version import __version__
-from thermobearing.errors import ThermobearingError
+from thermobearing.errors import OutputExistsError, ThermobearingError
 
 COMMANDS = ("config", "simulate", "reproduce", "sweep", "frequencies", "diagnose")
 
@@ -77,7 +77,8 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return int(args.func(args) or 0)
     except ThermobearingError as exc:
-        print(f"error: {exc}", file=sys.stderr)
+        message = exc.cli_message() if isinstance(exc, OutputExistsError) else str(exc)
+        print(f"error: {message}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)

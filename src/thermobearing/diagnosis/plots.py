@@ -7,80 +7,79 @@ kurtosis) with the chosen band marked (docs/diagnosis.rst §2, steps 3-5).
 """
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 
-from thermobearing.io.outputs import atomic_path, figure_format
+from thermobearing.io.outputs import check_figure, save_figure
 
 COLOURS = {"outer": "tab:blue", "inner": "tab:red", "ball": "tab:green"}
 
 
-def plot_diagnosis(d, path, *, overwrite: bool = False) -> Path:
-    """Write the diagnosis figure to ``path`` (PNG, PDF, SVG by suffix); never clobbers unless asked.
+def plot_diagnosis(d, path=None, *, overwrite: bool = False):
+    """The diagnosis figure; also written to ``path`` (PNG, PDF, SVG by suffix) if given.
 
     Parameters
     ----------
     d : Diagnosis
         Result of :func:`thermobearing.diagnosis.verdict.diagnose`.
-    path : str or Path
-        Output file.
+    path : str or Path, optional
+        Output file, written atomically.
     overwrite : bool
-        Replace an existing file.
+        Replace an existing ``path``; otherwise an existing file raises
+        :class:`~thermobearing.errors.OutputExistsError`.
 
     Returns
     -------
-    Path
+    matplotlib.figure.Figure
     """
-    import matplotlib
-    matplotlib.use("Agg", force=True)
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure
+    from matplotlib.patches import Rectangle
 
-    path = Path(path)
-    with atomic_path(path, overwrite) as tmp:
-        m = d.methods[d.method or "cpw"]
-        fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(11, 8), gridspec_kw={"height_ratios": [1.2, 1]})
-        ax1.plot(m.f_Hz, m.ses, lw=0.6, color="k", label=f"SES ({m.method}, band "
-                 f"{m.band_Hz[0]:.0f}-{m.band_Hz[1]:.0f} Hz)")
-        ax1.plot(m.f_Hz, m.floor, lw=0.8, color="0.6", label="running-median floor")
-        fq = d.frequencies
-        for fault, key in (("outer", "bpfo"), ("inner", "bpfi"), ("ball", "bdf")):
-            f0 = fq[f"{key}_Hz"]
-            for h in range(1, d.settings.n_harmonics + 1):
-                ax1.axvline(h * f0, color=COLOURS[fault], lw=0.8, ls="--", alpha=0.6,
-                            label=f"{fault}: {key.upper()} = {f0:.2f} Hz and harmonics" if h == 1 else None)
-            ev = m.evidence[fault]
-            found = [ln for ln in ev.lines if ln.significant]
-            if found:
-                fi = np.array([ln.found_Hz for ln in found])
-                ax1.plot(fi, np.interp(fi, m.f_Hz, m.ses), "o", mfc="none", color=COLOURS[fault], ms=7)
-        ax1.set_xlim(0, m.f_Hz[-1])
-        ax1.set_yscale("log")
-        pos = m.ses[1:][m.ses[1:] > 0]
-        if pos.size:
-            ax1.set_ylim(np.percentile(pos, 0.5) / 2, pos.max() * 3)
-        ax1.set_xlabel("frequency (Hz)")
-        ax1.set_ylabel("squared-envelope amplitude\n(signal at unit peak)")
-        ax1.set_title(f"verdict: {d.verdict}  |  " + ", ".join(f"{k} {v:.0f}" for k, v in d.scores.items()),
-                      fontsize=10)
-        ax1.legend(fontsize=7, loc="upper right")
-        kg = d.kurtogram
-        nb_max = kg.kurtosis.shape[1]
-        img = np.full(kg.kurtosis.shape, np.nan)
-        for r, nb in enumerate(kg.n_bands):
-            img[r] = kg.kurtosis[r, (np.arange(nb_max) * nb) // nb_max]
-        im = ax2.imshow(img, aspect="auto", origin="upper", cmap="viridis",
-                        extent=(0, kg.fs_Hz / 2, len(kg.levels) - 0.5, -0.5), interpolation="nearest")
-        ax2.set_yticks(range(len(kg.levels)), [f"{lv:.1f}" for lv in kg.levels], fontsize=7)
-        row = int(np.argmin(np.abs(kg.levels - kg.level)))
-        lo, hi = kg.band_Hz
-        ax2.add_patch(matplotlib.patches.Rectangle((lo, row - 0.5), hi - lo, 1.0, fill=False, ec="r", lw=2))
-        ax2.set_xlabel("frequency (Hz)")
-        ax2.set_ylabel("level")
-        ax2.set_title(f"fast kurtogram (excess kurtosis); band {lo:.0f}-{hi:.0f} Hz, level {kg.level:.1f}, "
-                      f"K = {kg.kurtosis_max:.2f}", fontsize=10)
-        fig.colorbar(im, ax=ax2, label="excess kurtosis" if kg.excess else "kurtosis")
-        fig.tight_layout()
-        fig.savefig(tmp, dpi=110, format=figure_format(path))
-        plt.close(fig)
-    return path
+    if path is not None:
+        check_figure(path, overwrite)
+    m = d.methods[d.method or "cpw"]
+    fig = Figure(figsize=(11, 8))
+    ax1, ax2 = fig.subplots(2, 1, gridspec_kw={"height_ratios": [1.2, 1]})
+    ax1.plot(m.f_Hz, m.ses, lw=0.6, color="k", label=f"SES ({m.method}, band "
+             f"{m.band_Hz[0]:.0f}-{m.band_Hz[1]:.0f} Hz)")
+    ax1.plot(m.f_Hz, m.floor, lw=0.8, color="0.6", label="running-median floor")
+    fq = d.frequencies
+    for fault, key in (("outer", "bpfo"), ("inner", "bpfi"), ("ball", "bdf")):
+        f0 = fq[f"{key}_Hz"]
+        for h in range(1, d.settings.n_harmonics + 1):
+            ax1.axvline(h * f0, color=COLOURS[fault], lw=0.8, ls="--", alpha=0.6,
+                        label=f"{fault}: {key.upper()} = {f0:.2f} Hz and harmonics" if h == 1 else None)
+        ev = m.evidence[fault]
+        found = [ln for ln in ev.lines if ln.significant]
+        if found:
+            fi = np.array([ln.found_Hz for ln in found])
+            ax1.plot(fi, np.interp(fi, m.f_Hz, m.ses), "o", mfc="none", color=COLOURS[fault], ms=7)
+    ax1.set_xlim(0, m.f_Hz[-1])
+    ax1.set_yscale("log")
+    pos = m.ses[1:][m.ses[1:] > 0]
+    if pos.size:
+        ax1.set_ylim(np.percentile(pos, 0.5) / 2, pos.max() * 3)
+    ax1.set_xlabel("frequency (Hz)")
+    ax1.set_ylabel("squared-envelope amplitude\n(signal at unit peak)")
+    ax1.set_title(f"verdict: {d.verdict}  |  " + ", ".join(f"{k} {v:.0f}" for k, v in d.scores.items()),
+                  fontsize=10)
+    ax1.legend(fontsize=7, loc="upper right")
+    kg = d.kurtogram
+    nb_max = kg.kurtosis.shape[1]
+    img = np.full(kg.kurtosis.shape, np.nan)
+    for r, nb in enumerate(kg.n_bands):
+        img[r] = kg.kurtosis[r, (np.arange(nb_max) * nb) // nb_max]
+    im = ax2.imshow(img, aspect="auto", origin="upper", cmap="viridis",
+                    extent=(0, kg.fs_Hz / 2, len(kg.levels) - 0.5, -0.5), interpolation="nearest")
+    ax2.set_yticks(range(len(kg.levels)), [f"{lv:.1f}" for lv in kg.levels], fontsize=7)
+    row = int(np.argmin(np.abs(kg.levels - kg.level)))
+    lo, hi = kg.band_Hz
+    ax2.add_patch(Rectangle((lo, row - 0.5), hi - lo, 1.0, fill=False, ec="r", lw=2))
+    ax2.set_xlabel("frequency (Hz)")
+    ax2.set_ylabel("level")
+    ax2.set_title(f"fast kurtogram (excess kurtosis); band {lo:.0f}-{hi:.0f} Hz, level {kg.level:.1f}, "
+                  f"K = {kg.kurtosis_max:.2f}", fontsize=10)
+    fig.colorbar(im, ax=ax2, label="excess kurtosis" if kg.excess else "kurtosis")
+    fig.tight_layout()
+    if path is not None:
+        save_figure(fig, path, overwrite)
+    return fig

@@ -184,8 +184,13 @@ class Diagnosis:
         }
         return _strict_json(json.loads(json.dumps(d, default=float)))
 
-    def plot(self, path, *, overwrite=False):
-        """SES with fault-frequency cursors and the kurtogram with the band (diagnosis_plots)."""
+    def plot(self, path=None, *, overwrite=False):
+        """SES with fault-frequency cursors and the kurtogram with the band, as a matplotlib Figure.
+
+        ``path`` (optional) also writes it there (format by suffix); an existing file is kept and
+        :class:`~thermobearing.errors.OutputExistsError` raised unless ``overwrite=True``.
+        See :func:`thermobearing.diagnosis.plots.plot_diagnosis`.
+        """
         from thermobearing.diagnosis.plots import plot_diagnosis
         return plot_diagnosis(self, path, overwrite=overwrite)
 

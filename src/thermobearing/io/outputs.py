@@ -10,7 +10,7 @@ import tempfile
 from contextlib import contextmanager
 from pathlib import Path
 
-from thermobearing.errors import InputError, ThermobearingError
+from thermobearing.errors import InputError, OutputExistsError, ThermobearingError
 
 # The process umask, read once (os.umask can only be read by setting it).
 _UMASK = os.umask(0)
@@ -24,7 +24,7 @@ def check_writable(path, overwrite: bool = False) -> Path:
     path = Path(path)
     # lexists: a dangling symbolic link is something the user has, too.
     if os.path.lexists(path) and not overwrite:
-        raise InputError(f"output {str(path)!r} already exists: choose another name or pass --overwrite")
+        raise OutputExistsError(path)
     if path.is_dir():
         raise InputError(f"output {str(path)!r} is a directory: give a file name")
     if os.path.lexists(path) and not path.is_symlink() and not path.is_file():
@@ -78,6 +78,14 @@ def atomic_path(path, overwrite: bool = False):
     finally:
         if os.path.exists(tmp):
             os.unlink(tmp)
+
+
+def save_figure(fig, path, overwrite: bool = False, dpi: int = 110):
+    """Write ``fig`` to ``path`` atomically (format from the suffix); never clobbers unless asked."""
+    check_figure(path, overwrite)
+    with atomic_path(path, overwrite) as tmp:
+        fig.savefig(tmp, dpi=dpi, format=figure_format(path))
+    return fig
 
 
 def write_netcdf(ds, path, overwrite: bool = False) -> Path:

@@ -1,23 +1,43 @@
-"""Figures of simulation results (matplotlib, Agg backend; files only, no screen needed)."""
+"""Figures of simulation results (matplotlib).
+
+Figures are built as :class:`matplotlib.figure.Figure` objects, without pyplot: no backend is
+chosen or changed (a notebook keeps its own), no screen is needed, and nothing accumulates in
+pyplot's figure registry over a sweep.
+"""
 from __future__ import annotations
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from thermobearing.io.outputs import atomic_path, figure_format  # noqa: E402
+from thermobearing.io.outputs import check_figure, save_figure
 
 
-def plot_run(ds, path, overwrite: bool = False):
+def plot_run(ds, path=None, overwrite: bool = False):
     """Four stacked panels over time: z-velocity of both rings (mm/s), omega_o (rpm), pedestal acceleration.
 
-    The settling interval is shaded. Written atomically to ``path`` (PNG).
+    The settling interval is shaded.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A simulation (:func:`thermobearing.model.simulate.simulate`).
+    path : str or Path, optional
+        Also write the figure there (PNG, PDF, SVG ... by suffix), atomically.
+    overwrite : bool
+        Replace an existing ``path``; otherwise an existing file raises
+        :class:`~thermobearing.errors.OutputExistsError`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
     """
+    from matplotlib.figure import Figure
+
+    if path is not None:
+        check_figure(path, overwrite)  # before the work, so that a refused name costs nothing
     t = ds["time"].values
     settle = float(ds.attrs.get("param.numerics.settle_time_s", 0.0))
-    fig, axes = plt.subplots(4, 1, figsize=(9, 9), sharex=True, constrained_layout=True)
+    fig = Figure(figsize=(9, 9), layout="constrained")
+    axes = fig.subplots(4, 1, sharex=True)
     panels = [
         (ds["vz_inner"].values * 1e3, "inner ring $\\dot z_i$ (mm/s)"),
         (ds["vz_outer"].values * 1e3, "outer ring $\\dot z_o$ (mm/s)"),
@@ -36,7 +56,6 @@ def plot_run(ds, path, overwrite: bool = False):
              f"spin mode {ds.attrs.get('param.model.spin_mode', '?')}, "
              f"mean $\\omega_o$ = {ds.attrs.get('mean_omega_o_rpm', float('nan')):.2f} rpm")
     axes[0].set_title(title, fontsize=10)
-    with atomic_path(path, overwrite) as tmp:
-        fig.savefig(tmp, dpi=110, format=figure_format(path))
-    plt.close(fig)
-    return path
+    if path is not None:
+        save_figure(fig, path, overwrite)
+    return fig

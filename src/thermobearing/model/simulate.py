@@ -393,8 +393,8 @@ def params_from_dataset(ds: xr.Dataset) -> RunParams:
 class BearingRun:
     """``ds.bearing``: the result-object view of a simulation dataset (from :func:`simulate` or a file).
 
-    ``ds.bearing.plot("run.png")``, ``ds.bearing.to_netcdf("run.nc")`` (atomic, no overwrite without
-    ``overwrite=True``), ``ds.bearing.params()`` (the :class:`RunParams` that re-create it) and
+    ``ds.bearing.plot()`` (a matplotlib Figure; ``ds.bearing.plot("run.png")`` also writes it),
+    ``ds.bearing.to_netcdf("run.nc")`` (atomic, no overwrite without ``overwrite=True``), ``ds.bearing.params()`` (the :class:`RunParams` that re-create it) and
     ``ds.bearing.features()`` (:func:`thermobearing.analysis.spectra.features`).
     """
 
@@ -402,19 +402,24 @@ class BearingRun:
         self._ds = ds
 
     def params(self) -> RunParams:
+        """The :class:`RunParams` that re-create this run."""
         return params_from_dataset(self._ds)
 
     def features(self) -> dict:
+        """Per-run summary (:func:`thermobearing.analysis.spectra.features`)."""
         from thermobearing.analysis.spectra import features
 
         return features(self._ds)
 
-    def plot(self, path, overwrite: bool = False):
+    def plot(self, path=None, overwrite: bool = False):
+        """The run over time as a matplotlib Figure (:func:`thermobearing.model.plots.plot_run`);
+        written to ``path`` too if given (an existing file only with ``overwrite=True``)."""
         from thermobearing.model.plots import plot_run
 
         return plot_run(self._ds, path, overwrite)
 
     def to_netcdf(self, path, overwrite: bool = False):
+        """Write the dataset to ``path`` (NetCDF4, h5netcdf), atomically; returns the path."""
         from thermobearing.io.outputs import write_netcdf
 
         return write_netcdf(self._ds, path, overwrite)

@@ -11,7 +11,7 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-from thermobearing.errors import InputError
+from thermobearing.errors import InputError, OutputExistsError
 from thermobearing.io.outputs import atomic_path
 from thermobearing.reproduce.paper import BIN_HZ, PAPER, TEMPERATURES_K, acceptance  # noqa: F401  (re-exported)
 from thermobearing.model.params import RunParams, preset
@@ -129,14 +129,13 @@ def reproduce(out_dir="reproduction", spin_modes=SPIN_MODES, workers=None, progr
             raise InputError(f"spin mode {m!r} is not allowed: prescribed, dynamic or both")
     out = Path(out_dir)
     if out.exists() and not out.is_dir():
-        raise InputError(f"--out {str(out)!r} is a file: give a folder")
+        raise InputError(f"output folder {str(out)!r} is a file: give a folder")
     if (out / "tables.json").exists() and not overwrite:
-        raise InputError(f"{str(out)!r} already holds a reproduction: choose another --out or pass --overwrite "
-                         "(finished runs in its store are reused)")
+        raise OutputExistsError(out, "already holds a reproduction", " (finished runs in its store are reused)")
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise InputError(f"--out {str(out)!r} cannot be created: {' '.join(str(exc.strerror or exc).split())}") from None
+        raise InputError(f"output folder {str(out)!r} cannot be created: {' '.join(str(exc.strerror or exc).split())}") from None
     base = base or preset("paper2021")
     tag = "-".join(spin_modes) + ("" if duration_s is None else f"-{duration_s:g}s") + \
         ("" if tuple(temperatures) == TEMPERATURES_K else "-" + "_".join(f"{t:g}" for t in temperatures))

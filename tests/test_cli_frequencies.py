@@ -42,16 +42,42 @@ def test_spin_rpm_scales_defect_frequencies(capsys):
     assert s["outer_Hz"] == pytest.approx(-40 / 60) and s["source"] == "--spin-rpm"
 
 
-def test_spin_law_paper2021(capsys):
-    r = run_json(capsys, "--bearing", "6205-2RS", "--rpm", "1797", "--temperature-K", "450",
-                 "--spin-law", "paper2021")
-    law = float(spin_law_rpm(with_overrides(preset("paper2021"), temperature_K=450, speed_rpm=1797), 450))
-    assert law < 0
-    assert r["spinning"]["outer_rpm"] == pytest.approx(law)
-    assert r["temperature_K"] == 450
-    # --temperature-K alone implies the paper's law
-    r2 = run_json(capsys, "--bearing", "6205-2RS", "--rpm", "1797", "--temperature-K", "450")
-    assert r2["spinning"]["outer_rpm"] == pytest.approx(law)
+def test_steel_bearing_in_steel_housing_does_not_spin(capsys):
+    # docs/model.rst §10: the laws act on the clearance growth of the actual materials.
+    for law in ([], ["--spin-law", "tables"], ["--spin-law", "paper2021"]):
+        r = run_json(capsys, "--bearing", "6205-2RS", "--rpm", "1797", "--temperature-K", "600", *law)
+        assert r["spinning"]["outer_rpm"] == 0.0 and r["spin_factor"] == 1.0
+        assert r["spin_law"]["ring_material"] == r["spin_law"]["housing_material"] == "steel"
+        assert "no spin" in r["spin_law"]["reason"]
+    # An aluminium housing expands faster than the steel rings: the clearance opens, backward spin.
+    r = run_json(capsys, "--bearing", "6205-2RS", "--rpm", "1797", "--temperature-K", "400",
+                 "--housing-material", "aluminium")
+    assert r["spinning"]["outer_rpm"] < 0
+
+
+def test_paper_bearing_spin_laws(capsys):
+    r = run_json(capsys, "--bearing", "paper2021", "--rpm", "2400", "--temperature-K", "600", "--spin-law", "rolling")
+    # rigid rolling with a shaft-synchronous load: -n_i g(T) / d_0 = -2400 x 243.0 um / 47 mm
+    assert r["spinning"]["outer_rpm"] == pytest.approx(-2400 * 243.01e-6 / 47e-3, rel=1e-3)
+    assert r["spin_law"]["law"] == "rolling" and r["spin_law"]["coefficient"] == 1.0
+    # --temperature-K alone: the default law is rolling, and the output says so
+    r2 = run_json(capsys, "--bearing", "paper2021", "--rpm", "2400", "--temperature-K", "600")
+    assert r2["spinning"]["outer_rpm"] == r["spinning"]["outer_rpm"] and "default law" in r2["spin_law"]["reason"]
+    # the tables' law (c_s fitted to Tables 3-4), under its earlier name too
+    t = run_json(capsys, "--bearing", "paper2021", "--rpm", "2400", "--temperature-K", "600", "--spin-law", "paper2021")
+    law = float(spin_law_rpm(with_overrides(preset("paper2021"), temperature_K=600), 600))
+    assert t["spin_law"]["law"] == "tables" and t["spinning"]["outer_rpm"] == pytest.approx(law)
+    assert t["spinning"]["outer_rpm"] / r["spinning"]["outer_rpm"] == pytest.approx(t["spin_law"]["coefficient"])
+
+
+def test_bearing_without_known_materials_is_refused_with_a_temperature(capsys, tmp_path):
+    p = tmp_path / "mine.toml"
+    p.write_text('[bearing]\nname = "mine"\nn_balls = 9\n')
+    assert main(["frequencies", "--bearing", str(p), "--rpm", "1797", "--temperature-K", "400"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("error: ") and "\n" not in err and "material is not known" in err
+    # a given spin needs no materials
+    assert run_json(capsys, "--bearing", str(p), "--rpm", "1797", "--spin-rpm", "-5")["spinning"]["outer_rpm"] == -5
 
 
 def test_harmonics_and_sidebands(capsys):
@@ -94,6 +120,7 @@ def test_custom_toml_bearing(tmp_path, capsys):
     (["--rpm", "nan"], "--rpm"),
     (["--rpm", "1797", "--spin-law", "paper2021"], "needs --temperature-K"),
     (["--rpm", "1797", "--spin-law", "other", "--temperature-K", "300"], "--spin-law 'other'"),
+    (["--rpm", "1797", "--temperature-K", "300", "--housing-material", "wood"], "--housing-material 'wood'"),
     (["--rpm", "1797", "--spin-rpm", "-40", "--spin-law", "paper2021", "--temperature-K", "300"], "not allowed together"),
     (["--rpm", "1797", "--temperature-K", "-1"], "--temperature-K"),
     (["--rpm", "1797", "--harmonics", "0"], "--harmonics"),

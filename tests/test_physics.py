@@ -72,8 +72,14 @@ def test_race_frequency_ratio_is_diameter_ratio(omega_o):
 
 
 def test_prescribed_spin_law_values():
-    got = [float(spin_law_rpm(preset(), t)) for t in T]
+    # docs/model.rst §10: c_s = 6.35 gives 0, -15.0, -30.4, -46.1, -62.3, -78.8 rpm
+    p635 = with_overrides(preset(), spin_coefficient=6.35)
+    got = [float(spin_law_rpm(p635, t)) for t in T]
     np.testing.assert_allclose(got, [0, -15.0, -30.4, -46.1, -62.3, -78.8], atol=0.05)
+    # the default is the named tables' law, whose c_s is fitted (model.spin), the same linear law
+    from thermobearing.model.spin import get_law
+    c = get_law("tables").coefficient
+    np.testing.assert_allclose([float(spin_law_rpm(preset(), t)) for t in T], np.array(got) * c / 6.35, rtol=1e-9)
     assert prescribed_spin_rad_s(preset(), 600) < 0
 
 

@@ -18,6 +18,9 @@ def register(sub):
     ap.add_argument("--temperature-K", dest="temperature_K", type=float,
                     help="operating temperature, K: outer-ring spin from the spin law (default: the "
                          "temperature a simulation file or a CSV sidecar states, else none: outer ring fixed)")
+    ap.add_argument("--spin-law", dest="spin_law", metavar="LAW",
+                    help="named outer-ring spin law used with the temperature (docs/model.rst §10): rolling, "
+                         "tables, tables-2pi or experiment (default: a simulation file's own law, else rolling)")
     ap.add_argument("--outer-rpm", dest="outer_rpm", type=float, help="known outer-ring speed, rpm")
     ap.add_argument("--channel", help="channel or variable (see `io.read_signal`)")
     ap.add_argument("--fs", type=float, help="sampling rate, Hz (overrides the file)")
@@ -74,8 +77,10 @@ def run(args) -> int:
         if not (math.isfinite(args.outer_rpm) and abs(args.outer_rpm) < 1e5):
             raise InputError(f"--outer-rpm {args.outer_rpm!r} is not allowed: a finite speed below 1e5 rpm in "
                              "magnitude")
+    spin_law, spin = _spin_law(args, sig, bearing, temperature_K)
     d = diagnose(sig.samples, sig.fs_Hz, bearing=bearing, rpm=sig.rpm, temperature_K=temperature_K,
-                 outer_rpm=args.outer_rpm, resolution_Hz=args.resolution_Hz, settings=settings)
+                 outer_rpm=args.outer_rpm, resolution_Hz=args.resolution_Hz, settings=settings,
+                 spin_law=spin_law)
     if args.plot is not None:
         d.plot(args.plot, overwrite=args.overwrite)
     if args.json:
@@ -86,11 +91,14 @@ def run(args) -> int:
         out["bearing"] = bearing.name
         out["bearing_source"] = bearing_source
         out["temperature_source"] = temperature_source
+        out["spin_law"] = spin
         print(json.dumps(out))
     else:
         print(f"{args.file}: {d.verdict}  ({d.reason})")
         temp = "" if temperature_K is None else f", {temperature_K:g} K ({temperature_source})"
         print(f"bearing {bearing.name} ({bearing_source}), channel {sig.channel}, {sig.rpm:g} rpm{temp}")
+        if spin is not None:
+            print(f"spin law {spin['law']}: {spin['outer_rpm']:+.2f} rpm at {temperature_K:g} K; {spin['reason']}")
         print("scores: " + ", ".join(f"{k} {v:.1f}" for k, v in d.scores.items()))
         kg = d.kurtogram
         print(f"kurtogram band {kg.band_Hz[0]:.0f}-{kg.band_Hz[1]:.0f} Hz (level {kg.level:.1f}, "
@@ -101,3 +109,46 @@ def run(args) -> int:
         if args.plot is not None:
             print(f"plot: {args.plot}")
     return 0
+
+
+def _spin_law(args, sig, bearing, temperature_K):
+    """The spin law for diagnose() and its account for the output: (law or callable, dict or None).
+
+    A simulation file carries its own materials and, in prescribed mode, its own law; otherwise the
+    named law (default ``rolling``) is evaluated for the bearing's catalogue materials.
+    """
+    from thermobearing.errors import InputError
+    from thermobearing.model.spin import DEFAULT_LAW, LAW_NAMES, get_law, spin_for_bearing, spin_rpm_for
+
+    law = None
+    if args.spin_law is not None:
+        law = args.spin_law.strip().lower()
+        if law not in LAW_NAMES:
+            raise InputError(f"--spin-law {args.spin_law!r} is not allowed: one of " + ", ".join(LAW_NAMES))
+        if args.outer_rpm is not None:
+            raise InputError("--spin-law and --outer-rpm are not allowed together: the outer-ring spin comes "
+                             "from one of them")
+    if temperature_K is None or args.outer_rpm is not None:
+        return law, None
+    config = sig.metadata.get("attrs", {}).get("config_toml") if sig.metadata.get("format") == "netcdf" else None
+    if isinstance(config, str):
+        import dataclasses
+
+        from thermobearing.model.config import loads_toml
+        from thermobearing.model.params import with_overrides
+
+        p = dataclasses.replace(loads_toml(config), bearing=bearing)
+        own = p.model.spin_mode == "prescribed" and law in (None, p.model.spin_law)
+        name = p.model.spin_law if own else (law or DEFAULT_LAW)
+        c = p.model.spin_coefficient if own and p.model.spin_coefficient is not None else get_law(name).coefficient
+
+        def from_run(rpm, T):
+            return float(spin_rpm_for(with_overrides(p, speed_rpm=rpm), T, name, c))
+
+        why = ("the simulation's own prescribed law" if own else
+               ("--spin-law" if law else "default law")) + f", with its materials ({p.bearing_material.name} in "             f"{p.pedestal_material.name}): {get_law(name).describe()}"
+        return from_run, {"outer_rpm": from_run(sig.rpm, temperature_K), "law": name, "coefficient": c,
+                          "ring_material": p.bearing_material.name, "housing_material": p.pedestal_material.name,
+                          "reason": why}
+    est = spin_for_bearing(bearing, sig.rpm, temperature_K, law)
+    return est.law, est.as_dict()

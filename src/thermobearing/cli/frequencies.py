@@ -4,9 +4,11 @@ Prints FTF, BPFO, BPFI, BSF and 2xBSF (docs/diagnosis.rst §1) for a fixed outer
 spin is given or follows from a temperature, for a spinning one, with harmonics and the sidebands
 that decide a diagnosis: BPFI harmonics +- f_shaft, BPFO harmonics +- ``|f_o|``, 2xBSF harmonics +- FTF.
 
-The outer-ring spin comes from ``--spin-rpm`` or from the paper's temperature spin law (docs/model.rst
-section 10, ``kinematics.spin_law_rpm``) with ``--spin-law paper2021``, which needs
-``--temperature-K``; ``--temperature-K`` alone implies ``--spin-law paper2021``.
+The outer-ring spin comes from ``--spin-rpm`` or from a named temperature spin law
+(:mod:`thermobearing.model.spin`, docs/model.rst §10) with ``--spin-law``, which needs
+``--temperature-K``; ``--temperature-K`` alone implies ``--spin-law rolling``. Every law takes the
+clearance growth of the bearing's own ring and housing materials: a steel bearing in a steel
+housing does not spin; a bearing whose materials are not known is refused.
 """
 from __future__ import annotations
 
@@ -15,10 +17,12 @@ import math
 
 from thermobearing.model.catalogue import get_bearing
 from thermobearing.errors import InputError
-from thermobearing.model.kinematics import DefectFrequencies, bearing_frequencies, spin_law_rpm
-from thermobearing.model.params import preset, with_overrides
+from thermobearing.model.kinematics import DefectFrequencies, bearing_frequencies
+from thermobearing.model.spin import DEFAULT_LAW, LAW_NAMES, MATERIALS, spin_for_bearing
 
-SPIN_LAWS = ("paper2021",)
+#: ``--spin-law`` names; ``paper2021`` is the earlier name of ``tables``.
+SPIN_LAWS = LAW_NAMES
+LAW_ALIASES = {"paper2021": "tables"}
 MAX_HARMONICS = 50
 
 #: family key -> (label, attribute of DefectFrequencies, sideband spacing description)
@@ -41,11 +45,15 @@ def register(subparsers) -> None:
                         "cwru-de) or a TOML file with a [bearing] table (default: paper2021)")
     p.add_argument("--rpm", required=True, metavar="RPM", help="shaft (inner-ring) speed, rpm, 0.001 to 1e5")
     p.add_argument("--temperature-K", dest="temperature_K", metavar="T",
-                   help="operating temperature, K; without --spin-rpm it selects --spin-law paper2021")
+                   help=f"operating temperature, K; without --spin-rpm it selects --spin-law {DEFAULT_LAW}")
     p.add_argument("--spin-rpm", dest="spin_rpm", metavar="RPM",
                    help="outer-ring speed, rpm, signed (negative: backward, against the shaft)")
     p.add_argument("--spin-law", dest="spin_law", metavar="LAW",
-                   help="outer-ring spin from a temperature law: " + ", ".join(SPIN_LAWS) + " (needs --temperature-K)")
+                   help="outer-ring spin from a named temperature law (docs/model.rst §10): " + ", ".join(SPIN_LAWS)
+                        + f" (default {DEFAULT_LAW}; needs --temperature-K)")
+    p.add_argument("--housing-material", dest="housing_material", metavar="M",
+                   help="housing material for the spin law, one of " + ", ".join(MATERIALS)
+                        + " (default: the catalogue's)")
     p.add_argument("--harmonics", default="3", metavar="N", help=f"harmonics per family, 1..{MAX_HARMONICS} (default 3)")
     p.add_argument("--sidebands", default="1", metavar="M", help="sideband orders around each harmonic, 0..10 (default 1)")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
@@ -68,8 +76,9 @@ def _integer(text, option: str, lo: int, hi: int) -> int:
 
 
 def spinning_outer_rpm(rpm: float, temperature_K: float | None, spin_rpm: float | None,
-                       spin_law: str | None) -> tuple[float | None, str | None]:
-    """Outer-ring speed, rpm, and where it came from; ``(None, None)`` when no spin is asked for.
+                       spin_law: str | None, bearing=None, housing_material: str | None = None
+                       ) -> tuple[float | None, str | None, dict | None]:
+    """Outer-ring speed, rpm, where it came from, and the spin law's account; Nones without a spin.
 
     Parameters
     ----------
@@ -80,22 +89,32 @@ def spinning_outer_rpm(rpm: float, temperature_K: float | None, spin_rpm: float 
     spin_rpm : float or None
         Given outer-ring speed, rpm.
     spin_law : str or None
-        ``paper2021``: ``kinematics.spin_law_rpm`` of the paper's preset at ``temperature_K``
-        (docs/model.rst §10).
+        A name of :data:`thermobearing.model.spin.LAW_NAMES` (default ``rolling`` when only a
+        temperature is given), evaluated for ``bearing``'s own materials
+        (:func:`thermobearing.model.spin.spin_for_bearing`).
+    bearing : Bearing, optional
+        Default: paper2021.
+    housing_material : str, optional
+        Replaces the catalogue's housing material.
     """
     if spin_rpm is not None and spin_law is not None:
         raise InputError("--spin-rpm and --spin-law are not allowed together: give one of them")
     if spin_rpm is not None:
-        return spin_rpm, "--spin-rpm"
+        return spin_rpm, "--spin-rpm", None
     if spin_law is None and temperature_K is None:
-        return None, None
-    law = spin_law or "paper2021"
-    if law.lower() not in SPIN_LAWS:
-        raise InputError(f"--spin-law {law!r} is not allowed: one of " + ", ".join(SPIN_LAWS))
+        return None, None, None
+    law = None
+    if spin_law is not None:
+        law = LAW_ALIASES.get(spin_law.strip().lower(), spin_law.strip().lower())
+        if law not in SPIN_LAWS:
+            raise InputError(f"--spin-law {spin_law!r} is not allowed: one of " + ", ".join(SPIN_LAWS))
     if temperature_K is None:
-        raise InputError(f"--spin-law {law} needs --temperature-K: the spin follows from the temperature")
-    p = with_overrides(preset("paper2021"), temperature_K=temperature_K, speed_rpm=rpm)
-    return float(spin_law_rpm(p, temperature_K)), f"spin law {law.lower()} at {temperature_K:g} K"
+        raise InputError(f"--spin-law {spin_law} needs --temperature-K: the spin follows from the temperature")
+    if housing_material is not None and housing_material not in MATERIALS:
+        raise InputError(f"--housing-material {housing_material!r} is not allowed: one of " + ", ".join(MATERIALS))
+    est = spin_for_bearing(get_bearing("paper2021") if bearing is None else bearing, rpm, temperature_K, law,
+                           housing_material=housing_material)
+    return est.outer_rpm, f"spin law {est.law} at {temperature_K:g} K", est.as_dict()
 
 
 def families(f: DefectFrequencies, harmonics: int, sidebands: int) -> dict[str, list[dict]]:
@@ -126,13 +145,14 @@ def _case(bearing, shaft_Hz: float, outer_rpm: float, harmonics: int, sidebands:
 
 
 def compute(bearing_name: str, rpm: float, temperature_K=None, spin_rpm=None, spin_law=None,
-            harmonics: int = 3, sidebands: int = 1) -> dict:
+            harmonics: int = 3, sidebands: int = 1, housing_material: str | None = None) -> dict:
     """The whole report as a plain dict (what ``--json`` prints).
 
-    Frequencies in Hz, speeds in rpm, ``orders`` as multiples of the shaft rate.
+    Frequencies in Hz, speeds in rpm, ``orders`` as multiples of the shaft rate; ``spin_law``
+    is the law's account (name, c_s, materials, reason) or None when no law was used.
     """
     bearing = get_bearing(bearing_name)
-    outer, source = spinning_outer_rpm(rpm, temperature_K, spin_rpm, spin_law)
+    outer, source, law = spinning_outer_rpm(rpm, temperature_K, spin_rpm, spin_law, bearing, housing_material)
     if outer is not None and abs(rpm - outer) < 1e-9 * rpm:
         raise InputError(f"--spin-rpm {outer:.10g} is not allowed: equal to the shaft speed, the rings would not "
                          "roll against each other")
@@ -144,7 +164,7 @@ def compute(bearing_name: str, rpm: float, temperature_K=None, spin_rpm=None, sp
                     "pitch_diameter_m": bearing.pitch_diameter_m, "contact_angle_deg": bearing.contact_angle_deg},
         "rpm": rpm, "shaft_Hz": shaft_Hz, "temperature_K": temperature_K,
         "harmonics": harmonics, "sidebands": sidebands,
-        "fixed": fixed, "spinning": spinning,
+        "fixed": fixed, "spinning": spinning, "spin_law": law,
         "spin_factor": None if outer is None else abs(1.0 - outer / rpm),
     }
 
@@ -158,10 +178,12 @@ def format_table(r: dict) -> str:
              + ("" if r["temperature_K"] is None else f"; temperature {r['temperature_K']:g} K")]
     s = r["spinning"]
     if s is None:
-        lines.append("outer     fixed (no spin given: --spin-rpm, or --temperature-K with --spin-law paper2021)")
+        lines.append("outer     fixed (no spin given: --spin-rpm, or --temperature-K with a --spin-law)")
     else:
         lines.append(f"outer     spinning at {s['outer_rpm']:+.3f} rpm = {s['outer_Hz']:+.4f} Hz ({s['source']}); "
                      f"defect frequencies x {r['spin_factor']:.5f}")
+        if r.get("spin_law"):
+            lines.append(f"spin law  {r['spin_law']['reason']}")
     lines.append("")
     head = f"{'':8}{'fixed [Hz]':>14}{'x shaft':>10}"
     if s is not None:
@@ -195,6 +217,7 @@ def run(args) -> int:
         args.spin_rpm, "--spin-rpm", "a signed outer-ring speed in rpm, |spin| <= 1e5", lambda v: abs(v) <= 1e5)
     harmonics = _integer(args.harmonics, "--harmonics", 1, MAX_HARMONICS)
     sidebands = _integer(args.sidebands, "--sidebands", 0, 10)
-    report = compute(args.bearing, rpm, temperature, spin, args.spin_law, harmonics, sidebands)
+    report = compute(args.bearing, rpm, temperature, spin, args.spin_law, harmonics, sidebands,
+                     getattr(args, "housing_material", None))
     print(json.dumps(report) if args.json else format_table(report))
     return 0

@@ -71,42 +71,43 @@ def running_floor(S, width_bins):
     return np.maximum(floor, eps)
 
 
-def spin_Hz(bearing: Bearing, rpm: float, temperature_K: float | None):
-    """Outer-ring spin of the temperature-driven law (kinematics.spin_law_rpm), Hz; 0 without T."""
+def spin_Hz(bearing: Bearing, rpm: float, temperature_K: float | None, spin_law=None):
+    """Outer-ring spin of a named temperature law (model.spin, docs/model.rst §10), Hz; 0 without T.
+
+    ``spin_law``: a law name (default ``model.spin.DEFAULT_LAW``), evaluated for the bearing's
+    catalogue materials (a bearing without known materials is refused), or a callable
+    ``(rpm, temperature_K) -> outer rpm`` (e.g. a simulation's own law and materials).
+    """
     if temperature_K is None:
         return 0.0
-    from thermobearing.model.kinematics import spin_law_rpm
-    from thermobearing.model.params import ParameterError, preset, with_overrides
-    # The spin law needs the bearing, pedestal and materials only; the simulator's numerics are
-    # set so that their RK4 stability check (docs/model.rst §8) cannot refuse a catalogue bearing.
-    base = with_overrides(preset(), {"numerics.friction_regularization": "adaptive", "numerics.time_step_s": 2.5e-7})
-    try:
-        p = dataclasses.replace(base, bearing=bearing)
-    except ParameterError as exc:
-        raise InputError(f"the temperature spin law cannot be evaluated for bearing {bearing.name!r}: {exc}") from None
-    p = with_overrides(p, temperature_K=float(temperature_K), speed_rpm=float(rpm))
-    return float(spin_law_rpm(p)) / 60.0
+    if callable(spin_law):
+        return float(spin_law(float(rpm), float(temperature_K))) / 60.0
+    from thermobearing.model.spin import spin_for_bearing
+
+    return spin_for_bearing(bearing, float(rpm), float(temperature_K), spin_law).outer_rpm / 60.0
 
 
 def search_tolerance(bearing: Bearing, rpm: float, temperature_K: float | None = None,
-                     settings: Settings = DEFAULTS, outer_Hz: float | None = None) -> tuple[float, float]:
+                     settings: Settings = DEFAULTS, outer_Hz: float | None = None,
+                     spin_law=None) -> tuple[float, float]:
     """Relative half-width of the first-harmonic search window, and the outer-ring spin (Hz).
 
     tol = speed_uncertainty + slip + spread, where spread is the largest relative change of
     abs(f_i - f_o) when the temperature moves by +-temperature_uncertainty_K around ``temperature_K``
-    (outer-ring spin law of docs/model.rst §10). Without a temperature the outer ring is taken
+    (outer-ring spin law ``spin_law`` of docs/model.rst §10, :func:`spin_Hz`). Without a temperature
+    the outer ring is taken
     as fixed (or turning at ``outer_Hz``) and the spread is zero (docs/diagnosis.rst §3).
     """
     fi = rpm / 60.0
     if outer_Hz is not None:
         return settings.speed_uncertainty + settings.slip, float(outer_Hz)
-    fo = spin_Hz(bearing, rpm, temperature_K)
+    fo = spin_Hz(bearing, rpm, temperature_K, spin_law)
     spread = 0.0
     if temperature_K is not None:
         dT = settings.temperature_uncertainty_K
         for T in (max(temperature_K - dT, 1.0), temperature_K + dT):
             try:
-                fo_t = spin_Hz(bearing, rpm, T)
+                fo_t = spin_Hz(bearing, rpm, T, spin_law)
             except InputError:
                 continue
             spread = max(spread, abs(abs(fi - fo_t) - abs(fi - fo)) / max(abs(fi - fo), 1e-12))

@@ -221,7 +221,7 @@ MAX_ABS_SAMPLE = 1e60
 
 def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None = None,
              outer_rpm: float | None = None, settings: Settings = DEFAULTS,
-             resolution_Hz: float | None = None) -> Diagnosis:
+             resolution_Hz: float | None = None, spin_law=None) -> Diagnosis:
     """Diagnose one vibration record (docs/diagnosis.rst §2-3; Smith & Randall 2015).
 
     Parameters
@@ -235,14 +235,17 @@ def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None
     rpm : float
         Shaft (inner-ring) speed, rpm.
     temperature_K : float, optional
-        Operating temperature: the outer-ring spin then follows ``kinematics.spin_law_rpm`` and its
-        spread over +- ``settings.temperature_uncertainty_K`` widens the search window.
+        Operating temperature: the outer-ring spin then follows ``spin_law`` and its spread over
+        +- ``settings.temperature_uncertainty_K`` widens the search window.
     outer_rpm : float, optional
         Known outer-ring speed, rpm (instead of the spin law).
     settings : Settings
         Thresholds; :data:`DEFAULTS` for every record.
     resolution_Hz : float, optional
         SES resolution asked, Hz; default the smallest sideband spacing / ``resolution_factor``.
+    spin_law : str or callable, optional
+        Named law of :mod:`thermobearing.model.spin` (default ``rolling``) for the bearing's own
+        materials, or ``(rpm, temperature_K) -> outer rpm`` (see ``evidence.spin_Hz``).
 
     Returns
     -------
@@ -271,7 +274,7 @@ def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None
                          "(check the unit or the --sensitivity)")
     fr = rpm / 60.0
     tol, fo = search_tolerance(bearing, rpm, temperature_K, s,
-                               None if outer_rpm is None else outer_rpm / 60.0)
+                               None if outer_rpm is None else outer_rpm / 60.0, spin_law)
     fq = bearing_frequencies(bearing, fr, fo)
     # Sidebands (docs/diagnosis.rst §1): the load zone is fixed to the ground, so an inner defect
     # is modulated at f_i, a ball defect at the (ground-frame) FTF, an outer defect at |f_o|.

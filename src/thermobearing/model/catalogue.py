@@ -21,13 +21,14 @@ import dataclasses
 import math
 import tomllib
 from pathlib import Path
+from typing import NamedTuple
 
 from thermobearing.model.config import read_text
 from thermobearing.errors import InputError
 from thermobearing.model.params import INCH, Bearing, ParameterError
 
-__all__ = ["BEARINGS", "ALIASES", "NOTES", "bearing_names", "get_bearing", "load_bearing_toml",
-           "recording_bearing"]
+__all__ = ["BEARINGS", "ALIASES", "NOTES", "BEARING_MATERIALS", "BearingMaterials", "bearing_materials",
+           "bearing_names", "get_bearing", "load_bearing_toml", "recording_bearing"]
 
 MM = 1e-3
 
@@ -79,6 +80,41 @@ NOTES: dict[str, str] = {
     "ZA-2115": "IMS Rexnord ZA-2115, one row; OD 90 mm, width 25 mm, D_2 80 mm, conformity 0.52, "
                "clearance 30 um assumed",
 }
+
+class BearingMaterials(NamedTuple):
+    """Ring and housing materials of a catalogue bearing (names in :data:`thermobearing.model.spin.MATERIALS`)."""
+
+    ring: str
+    housing: str
+    source: str
+    #: eq 2 form: the paper's reconstruction for its own pedestal; elsewhere the exact homothetic
+    #: expansion, because the paper form's second-order term opens a clearance even between
+    #: equal materials (0.6 rpm of spurious spin for a 6205 at 600 K under the rolling law).
+    clearance_formula: str = "linear"
+
+
+#: Ring and housing materials, by canonical name. They decide the fit-clearance growth with
+#: temperature and so the outer-ring spin laws (docs/model.rst §2, 10): a steel bearing in a steel
+#: housing grows no clearance. The housings of the benchmark rigs are not published; steel is
+#: assumed and said so.
+BEARING_MATERIALS: dict[str, BearingMaterials] = {
+    "paper2021": BearingMaterials("Si3N4", "steel", "full-ceramic bearing in a steel pedestal, the paper's Table 2",
+                                  "paper"),
+    "6204": BearingMaterials("steel", "steel", "SKF steel bearing; steel housing assumed"),
+    "6205-2RS": BearingMaterials("steel", "steel", "SKF steel bearing; CWRU housing assumed steel"),
+    "6203-2RS": BearingMaterials("steel", "steel", "SKF steel bearing; CWRU housing assumed steel"),
+    "MFPT": BearingMaterials("steel", "steel", "steel bearing; MFPT housing assumed steel"),
+    "ZA-2115": BearingMaterials("steel", "steel", "Rexnord steel bearing; IMS housing assumed steel"),
+}
+
+
+def bearing_materials(bearing: Bearing) -> BearingMaterials | None:
+    """The ring and housing materials of a catalogue bearing, or None for any other geometry."""
+    for name, b in BEARINGS.items():
+        if b == bearing:
+            return BEARING_MATERIALS[name]
+    return None
+
 
 #: Alternative names (compared after :func:`_key` normalisation) -> canonical name.
 ALIASES: dict[str, str] = {
@@ -258,7 +294,7 @@ def _check_catalogue() -> None:
     for target in ALIASES.values():
         assert target in BEARINGS, target
     for name, b in BEARINGS.items():
-        assert name in NOTES, name
+        assert name in NOTES and name in BEARING_MATERIALS, name
         assert math.isfinite(b.pitch_diameter_m)
 
 

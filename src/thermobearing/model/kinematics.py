@@ -12,10 +12,7 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass
 
-import numpy as np
-
 from thermobearing.model.params import Bearing, RunParams
-from thermobearing.model.thermal import fit_clearance_for
 
 RPM = 2 * math.pi / 60  # rad/s per rpm
 
@@ -103,12 +100,13 @@ def race_frequencies(omega_i, omega_o, *, n_balls, d_i, d_o):
 def prescribed_spin_rad_s(p: RunParams, temperature_K=None):
     """Outer-ring spin of the prescribed closure (docs/model.rst §10), rad/s.
 
-    omega_o(T) = -c_s omega_i (delta_0'(T) - delta_0) / d_0; zero at T_0, negative (backward) above.
+    omega_o(T) = -c_s omega_i (delta_0'(T) - delta_0) / d_0 with c_s of the run's named law
+    ``model.spin_law`` (or ``model.spin_coefficient`` when set), for the run's own materials; see
+    :mod:`thermobearing.model.spin`. Zero at T_0, negative (backward) above.
     """
-    T = p.operating.temperature_K if temperature_K is None else temperature_K
-    omega_i = p.operating.speed_rpm * RPM
-    grow = np.asarray(fit_clearance_for(p, T)) - p.pedestal.fit_clearance_m
-    return -p.model.spin_coefficient * omega_i * grow / p.bearing.outer_diameter_m
+    from thermobearing.model.spin import spin_rpm_for
+
+    return spin_rpm_for(p, temperature_K) * RPM
 
 
 def spin_law_rpm(p: RunParams, temperature_K=None):

@@ -230,7 +230,10 @@ class Model(_Validated):
     section = "model"
     spin_mode: str = _f("dynamic", "outer-ring spin: eq 22, prescribed law, or fixed",
                         choices=("dynamic", "prescribed", "fixed"))
-    spin_coefficient: float = _f(6.35, "c_s of the prescribed spin law (section 10)", 0.0, 100.0)
+    spin_law: str = _f("tables", "named outer-ring spin law of the prescribed mode (section 10, model.spin)",
+                       choices=("rolling", "tables", "tables-2pi", "experiment"))
+    spin_coefficient: float | None = _f(None, "c_s of the prescribed spin law; unset: the constant of spin_law "
+                                        "(section 10)", 0.0, 100.0, optional=True)
     prescribed_spin_slip: str = _f("sliding", "prescribed spin in the pedestal slip velocity v_t (eq 25): "
                                    "sliding (docs/model.rst literal; drives a whirl at 500-600 K) or rolling (left out)",
                                    choices=("sliding", "rolling"))

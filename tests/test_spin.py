@@ -1,0 +1,108 @@
+"""Named outer-ring spin laws (model.spin, docs/model.rst §10): values, evidence, materials, inverse."""
+import math
+
+import numpy as np
+import pytest
+
+from thermobearing.errors import InputError
+from thermobearing.model import spin
+from thermobearing.model.catalogue import BEARINGS, bearing_materials
+from thermobearing.model.thermal import fit_clearance_m
+
+
+def test_registry_names_and_kinds():
+    laws = spin.spin_laws()
+    assert tuple(laws) == spin.LAW_NAMES and spin.DEFAULT_LAW == "rolling"
+    assert laws["rolling"].coefficient == 1.0 and laws["rolling"].kind == "physics"
+    assert laws["tables-2pi"].coefficient == pytest.approx(2 * math.pi)
+    lo, hi = laws["tables"].interval
+    assert lo < laws["tables"].coefficient < hi
+    with pytest.raises(InputError, match="spin law 'nope' is not allowed") as e:
+        spin.get_law("nope")
+    assert "\n" not in str(e.value)
+
+
+def test_rolling_is_the_hypocycloid_of_the_clearance_growth():
+    # omega_o = -n_i (delta_0'(T) - delta_0) / d_0 with the eq 2 values of docs/model.rst §2.
+    growth_um = {200: 49.20 - 3.0, 400: 145.22 - 3.0, 600: 246.01 - 3.0}
+    for t, g in growth_um.items():
+        assert spin.outer_spin_rpm("rolling", 2400.0, t) == pytest.approx(-2400 * g * 1e-6 / 47e-3, abs=2e-3)
+    # a standing load does not orbit: no rolling creep
+    assert spin.outer_spin_rpm("rolling", 2400.0, 600.0, orbit_ratio=0.0) == 0.0
+    # every law is zero at the reference temperature and backward above it
+    for law in spin.LAW_NAMES:
+        assert spin.outer_spin_rpm(law, 2400.0, 100.0) == pytest.approx(0.0, abs=1e-9)
+        assert spin.outer_spin_rpm(law, 2400.0, 450.0) < 0
+
+
+def test_tables_law_counts_and_leave_out_checks():
+    c = spin.get_law("tables").coefficient
+    exact, within = spin.count_bins(c)
+    assert (exact, within) == (11, 12)
+    # rigid rolling at shaft speed is far from the tables: it misses the high-temperature bins
+    assert spin.count_bins(1.0)[0] < 6
+    checks = {d["fit_on"]: d for d in spin.leave_out_checks()}
+    assert set(checks) == {"Table 3 (inner)", "Table 4 (outer)", "100-300 K (both tables)"}
+    for d in checks.values():
+        assert d["fit_exact"] == d["n_fit"]  # each part alone can be fitted exactly
+        assert 0 <= d["exact"] <= d["within_1"] <= d["n"] == 6
+        # the parameter-free 2 pi predicts the left-out bins at least as well as the part's own fit
+        assert d["exact_2pi"] >= d["exact"]
+
+
+def test_experiment_law_and_its_interval():
+    e = spin.experiment_fit()
+    lo, hi = e["ci95"]
+    assert lo < e["c_s"] < hi and e["dof"] == 3
+    assert e["outer"] < e["c_s"] < e["inner"]
+    # docs/model.rst §10: about 6.5 (inner) and 4.6 (outer)
+    assert e["inner"] == pytest.approx(6.5, abs=0.1) and e["outer"] == pytest.approx(4.6, abs=0.1)
+    # rigid rolling (c_s = 1) lies outside the interval: the measured shifts are not rigid rolling
+    assert lo > 1.0
+
+
+def test_steel_in_steel_no_spin_and_other_housings():
+    for name, b in BEARINGS.items():
+        m = bearing_materials(b)
+        assert m is not None
+        if m.ring == m.housing:
+            assert spin.outer_spin_rpm("tables", 1797.0, 600.0, bearing=b) == 0.0
+    # a steel 6205 in an aluminium housing: the clearance opens (linear eq 2)
+    g = spin.clearance_growth_m(400.0, bearing="6205-2RS", housing_material="aluminium")
+    d0 = BEARINGS["6205-2RS"].outer_diameter_m
+    expect = fit_clearance_m(400.0, outer_diameter_m=d0, fit_clearance_ref_m=3e-6,
+                             pedestal_outer_diameter_m=0.12 / 0.047 * d0, reference_temperature_K=100.0,
+                             bearing_expansion_per_K=1.25e-5, pedestal_expansion_per_K=2.3e-5,
+                             formula="linear") - 3e-6
+    assert g == pytest.approx(float(expect)) and g > 0
+
+
+def test_unknown_materials_refused_in_one_line():
+    from thermobearing.model.params import Bearing
+    b = Bearing(name="custom", n_balls=9)
+    assert bearing_materials(b) is None
+    with pytest.raises(InputError, match="material is not known") as e:
+        spin.outer_spin_rpm("rolling", 1800.0, 400.0, bearing=b)
+    assert "\n" not in str(e.value)
+    # given materials, it works
+    assert spin.outer_spin_rpm("rolling", 1800.0, 400.0, bearing=b, ring_material="Si3N4",
+                               housing_material="steel") < 0
+
+
+@pytest.mark.parametrize("law", spin.LAW_NAMES)
+def test_inverse_gives_back_the_temperature(law):
+    for t in (150.0, 420.0, 600.0):
+        n = spin.outer_spin_rpm(law, 2400.0, t)
+        assert spin.temperature_for_spin_K(law, 2400.0, n) == pytest.approx(t, abs=1e-6)
+    with pytest.raises(InputError, match="no temperature"):
+        spin.temperature_for_spin_K(law, 2400.0, +5.0)  # a forward spin is never reached
+    with pytest.raises(InputError, match="no temperature"):
+        spin.temperature_for_spin_K(law, 1797.0, -1.0, bearing="6205-2RS")  # steel in steel
+
+
+def test_spin_estimate_says_why():
+    est = spin.spin_for_bearing("paper2021", 2400.0, 600.0)
+    assert est.law == "rolling" and "default law" in est.reason and "Si3N4" in est.reason
+    est = spin.spin_for_bearing("cwru-de", 1797.0, 600.0, "tables")
+    assert est.outer_rpm == 0.0 and "no spin" in est.reason and "assumed" in est.reason
+    assert np.isfinite(spin.spin_for_bearing("paper2021", 2400.0, 300.0, "experiment").outer_rpm)

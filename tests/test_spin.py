@@ -106,3 +106,27 @@ def test_spin_estimate_says_why():
     est = spin.spin_for_bearing("cwru-de", 1797.0, 600.0, "tables")
     assert est.outer_rpm == 0.0 and "no spin" in est.reason and "assumed" in est.reason
     assert np.isfinite(spin.spin_for_bearing("paper2021", 2400.0, 300.0, "experiment").outer_rpm)
+
+
+def _dynamic_spin_rpm(temperature_K, offset_m):
+    from thermobearing.model.params import preset, with_overrides
+    from thermobearing.model.simulate import simulate
+    p = with_overrides(preset(), defect="none", spin_mode="dynamic", temperature_K=temperature_K,
+                       unbalance_mode="constant", unbalance_offset_m=offset_m, duration_s=0.6)
+    return simulate(p).attrs["mean_omega_o_rpm"]
+
+
+@pytest.mark.parametrize("temperature_K", [400.0, 500.0, 600.0])
+def test_dynamic_model_creeps_at_the_rolling_law_under_a_turning_load(temperature_K):
+    # m_i e omega_i^2 = 10.19 kg x 0.6 mm x (251.3 rad/s)^2 = 386 N turning with the shaft, about 4x the
+    # 100 N static load: eqs 22-25 alone (no prescribed spin) roll the ring in its bore at the law's value.
+    law = spin.outer_spin_rpm("rolling", 2400.0, temperature_K)
+    got = _dynamic_spin_rpm(temperature_K, 6e-4)
+    assert got == pytest.approx(law, rel=0.05), (got, law)
+
+
+def test_dynamic_model_does_not_creep_under_a_standing_load():
+    # gravity only: the load stands, the orbit is zero, so is the rolling law's c_s
+    law = spin.outer_spin_rpm("rolling", 2400.0, 600.0)
+    got = _dynamic_spin_rpm(600.0, 0.0)
+    assert abs(got) < 0.05 * abs(law), (got, law)

@@ -139,8 +139,11 @@ def cheap(p) -> bool:
 def finite_dataset(ds) -> list[str]:
     """Names of data variables, coordinates and numeric attributes that hold NaN or inf."""
     bad = [k for k in list(ds.data_vars) + list(ds.coords) if not np.all(np.isfinite(ds[k].values))]
+    # Impact times are NaN by definition when the defect never struck (no impact, no time).
     bad += [k for k, v in ds.attrs.items()
-            if isinstance(v, (float, np.floating)) and not math.isfinite(float(v))]
+            if isinstance(v, (float, np.floating)) and not math.isfinite(float(v))
+            and not (k.endswith("_impact_inner_s") or k.endswith("_impact_outer_s"))
+            or (k.endswith("_impact_inner_s") or k.endswith("_impact_outer_s")) and math.isinf(float(v))]
     return bad
 
 

@@ -67,6 +67,29 @@ class Kurtogram:
     level: float
     kurtosis_max: float
     excess: bool
+    #: Selection limits actually applied: (lowest band edge, highest band edge, narrowest bandwidth), Hz.
+    limits_Hz: tuple = (0.0, math.inf, 0.0)
+    #: The unconstrained maximum of the map: (centre Hz, bandwidth Hz, level, kurtosis).
+    global_max: tuple = (math.nan, math.nan, math.nan, math.nan)
+
+    @property
+    def why(self) -> str:
+        """One line: which band was chosen and, if it is not the map's maximum, why not that one."""
+        lo, hi, bw_min = self.limits_Hz
+        text = (f"largest kurtosis ({self.kurtosis_max:.3g}) among bands within {lo:.0f}-{hi:.0f} Hz"
+                + (f" and at least {bw_min:.0f} Hz wide" if bw_min > 0 else ""))
+        gc, gb, gl, gk = self.global_max
+        if math.isfinite(gk) and (abs(gc - self.centre_Hz) > 1e-9 or abs(gb - self.bandwidth_Hz) > 1e-9):
+            reasons = []
+            if gc - gb / 2 < lo - 1e-9:
+                reasons.append(f"reaches below {lo:.0f} Hz")
+            if gc + gb / 2 > hi + 1e-9:
+                reasons.append(f"reaches above {hi:.0f} Hz")
+            if gb < bw_min - 1e-9:
+                reasons.append(f"is narrower than {bw_min:.0f} Hz")
+            text += (f"; the map's maximum ({gk:.3g} at {gc - gb / 2:.0f}-{gc + gb / 2:.0f} Hz, level {gl:.1f}) "
+                     f"{' and '.join(reasons) or 'is outside the limits'}")
+        return text
 
     @property
     def band_Hz(self) -> tuple[float, float]:
@@ -127,8 +150,16 @@ def spectral_kurtosis_of_envelopes(c: np.ndarray, excess: bool = True) -> np.nda
     return k - 2.0 if excess else k
 
 
+#: Default selection limits of :func:`fast_kurtogram`, as fractions of fs/2: a chosen band must not
+#: reach below ``DEFAULT_MIN_FRACTION`` (it would touch DC: shaft harmonics, drift, the fault lines
+#: themselves, no resonance) nor above ``DEFAULT_MAX_FRACTION`` (the anti-alias roll-off, where
+#: pre-whitening lifts the noise and bands hold few, highly variable samples).
+DEFAULT_MIN_FRACTION = 0.02
+DEFAULT_MAX_FRACTION = 0.9
+
+
 def fast_kurtogram(x, fs: float = 1.0, *, n_levels: int | None = None, excess: bool = True,
-                   min_bandwidth_Hz: float = 0.0, min_frequency_Hz: float = 0.0,
+                   min_bandwidth_Hz: float | None = None, min_frequency_Hz: float | None = None,
                    max_frequency_Hz: float | None = None) -> Kurtogram:
     """Antoni's fast kurtogram of a real signal (docs/diagnosis.rst §2 step 3; Antoni 2007).
 
@@ -142,16 +173,22 @@ def fast_kurtogram(x, fs: float = 1.0, *, n_levels: int | None = None, excess: b
         Deepest binary level; default and maximum ``floor(log2(N)) - 7`` (at least 1).
     excess : bool
         Return excess kurtosis (Gaussian = 0, the default) or raw kurtosis (Gaussian = 2).
-    min_bandwidth_Hz : float
-        Bands narrower than this are computed and shown but never chosen, Hz. Demodulation needs a
-        band wider than about three times the fault frequency to keep its sidebands.
-    min_frequency_Hz, max_frequency_Hz : float
-        Bands reaching below / above these limits are never chosen, Hz.
+    min_bandwidth_Hz : float, optional
+        Bands narrower than this are computed and shown but never chosen, Hz. Default: the band
+        width of level ``n_levels - 1`` (the finest level's bands hold about 64 envelope samples,
+        whose kurtosis varies by about +-0.25 on noise alone). Demodulation needs a band wider than
+        about three times the fault frequency to keep its sidebands (``diagnose`` asks for that).
+    min_frequency_Hz, max_frequency_Hz : float, optional
+        Bands reaching below / above these limits are computed and shown but never chosen, Hz.
+        Defaults ``DEFAULT_MIN_FRACTION`` (0.02) and ``DEFAULT_MAX_FRACTION`` (0.9) times fs/2:
+        away from DC and from the Nyquist edge (anti-alias roll-off). Pass 0 and fs/2 to allow every
+        band (Antoni's original selection).
 
     Returns
     -------
     Kurtogram
-        The map and the chosen band (centre, bandwidth, level).
+        The map and the chosen band (centre, bandwidth, level), the limits applied
+        (``limits_Hz``), the map's unconstrained maximum (``global_max``) and ``why``.
 
     Examples
     --------
@@ -175,6 +212,16 @@ def fast_kurtogram(x, fs: float = 1.0, *, n_levels: int | None = None, excess: b
         n_levels = max_levels
     elif not 1 <= n_levels <= max_levels:
         raise InputError(f"n_levels = {n_levels!r} is not allowed: 1 to {max_levels} for {n} samples")
+    if min_frequency_Hz is None:
+        min_frequency_Hz = DEFAULT_MIN_FRACTION * fs / 2
+    if max_frequency_Hz is None:
+        max_frequency_Hz = DEFAULT_MAX_FRACTION * fs / 2
+    if min_bandwidth_Hz is None:
+        min_bandwidth_Hz = fs / 2 ** n_levels  # band width of binary level n_levels - 1
+    for name, v in (("min_frequency_Hz", min_frequency_Hz), ("max_frequency_Hz", max_frequency_Hz),
+                    ("min_bandwidth_Hz", min_bandwidth_Hz)):
+        if not (isinstance(v, (int, float, np.floating, np.integer)) and math.isfinite(v) and v >= 0):
+            raise InputError(f"{name} = {v!r} is not allowed: a finite number >= 0 Hz")
     X = _fft.rfft(x - x.mean())
     X[0] = 0.0
     X = X[:-1] if n % 2 == 0 else X  # drop the Nyquist bin: bands tile [0, fs/2)
@@ -187,8 +234,11 @@ def fast_kurtogram(x, fs: float = 1.0, *, n_levels: int | None = None, excess: b
     n_bands = np.array([nb for _, nb in tree])
     fc, bw, lv, kbest = select_band(kmap, n_bands, levels, fs, min_bandwidth_Hz=min_bandwidth_Hz,
                                     min_frequency_Hz=min_frequency_Hz, max_frequency_Hz=max_frequency_Hz)
+    glob = select_band(kmap, n_bands, levels, fs)
     return Kurtogram(kurtosis=kmap, levels=levels, n_bands=n_bands, fs=float(fs), centre_Hz=fc,
-                     bandwidth_Hz=bw, level=lv, kurtosis_max=kbest, excess=excess)
+                     bandwidth_Hz=bw, level=lv, kurtosis_max=kbest, excess=excess,
+                     limits_Hz=(float(min_frequency_Hz), float(min(max_frequency_Hz, fs / 2)), float(min_bandwidth_Hz)),
+                     global_max=tuple(float(v) for v in glob))
 
 
 def select_band(kmap, n_bands, levels, fs, *, min_bandwidth_Hz=0.0, min_frequency_Hz=0.0,

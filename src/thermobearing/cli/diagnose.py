@@ -12,8 +12,8 @@ def register(sub):
                                     "and a verdict: healthy, inner, outer, ball or not diagnosable.")
     ap.add_argument("file", metavar="FILE", help="recording: CWRU/MFPT .mat, WAV, CSV/TXT, NetCDF")
     ap.add_argument("--bearing", help="catalogue name or TOML file (default: the bearing the recording names: "
-                                      "CWRU drive-end/fan-end channel, MFPT, IMS, a simulation, a CSV sidecar; "
-                                      "otherwise paper2021)")
+                                      "CWRU drive-end/fan-end channel, MFPT, IMS, a simulation, a CSV sidecar); "
+                                      "required when the recording names none")
     ap.add_argument("--rpm", type=float, help="shaft speed, rpm (default: from the file)")
     ap.add_argument("--temperature-K", dest="temperature_K", type=float,
                     help="operating temperature, K: outer-ring spin from the spin law (default: the "
@@ -61,7 +61,11 @@ def run(args) -> int:
         bearing_source = "--bearing"
     else:
         named = recording_bearing(sig.metadata, sig.channel)
-        bearing, bearing_source = named if named else (get_bearing("paper2021"), "default; pass --bearing")
+        if not named:
+            # A guessed geometry gives confident verdicts at the wrong frequencies: refuse instead.
+            raise InputError(f"{args.file}: the recording names no bearing: pass --bearing (a catalogue name "
+                             "such as 6205-2RS, or a TOML file with a [bearing] table)")
+        bearing, bearing_source = named
     temperature_K, temperature_source = args.temperature_K, "--temperature-K"
     stated = sig.metadata.get("temperature_K")
     if (temperature_K is None and args.outer_rpm is None and isinstance(stated, (int, float)) and not isinstance(stated, bool)

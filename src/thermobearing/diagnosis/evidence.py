@@ -14,6 +14,7 @@ import numpy as np
 from scipy.ndimage import median_filter
 
 from thermobearing.diagnosis.settings import DEFAULTS, Settings
+from thermobearing.diagnosis.significance import combined_p_value, line_p_value
 from thermobearing.errors import InputError
 from thermobearing.model.params import Bearing
 
@@ -29,6 +30,11 @@ class Line:
     prominence_dB: float  # 20 log10(SES / running-median floor) at found_Hz
     significant: bool
     shaft_coincident: bool = False
+    #: Bins of the window the line was the maximum of (0: not a peak search, e.g. ball pattern).
+    window_bins: int = 0
+    #: Probability that noise alone puts a line this prominent in that window
+    #: (:func:`thermobearing.diagnosis.significance.line_p_value`); 1 for a shaft-coincident line.
+    p_value: float = 1.0
 
     def to_dict(self):
         return dataclasses.asdict(self)
@@ -53,6 +59,9 @@ class FamilyEvidence:
     fundamental_dB: float = -math.inf
     #: That peak sits on a shaft harmonic: the fundamental cannot be told from the shaft line.
     fundamental_on_shaft: bool = False
+    #: False-alarm probability of the harmonics together against the local noise floor
+    #: (:func:`thermobearing.diagnosis.significance.combined_p_value`); 1 when not computed.
+    p_value: float = 1.0
 
     def to_dict(self):
         d = dataclasses.asdict(self)
@@ -163,7 +172,10 @@ def family_evidence(f, S, floor, *, fault, fundamental_Hz, sideband_Hz, shaft_Hz
         k = round(fk / shaft_Hz) if shaft_Hz > 0 else 0
         coincident = k >= 1 and abs(fk - k * shaft_Hz) <= max(s.shaft_exclusion * fk, s.min_bins * df)
         sig = prom >= thr and not coincident
-        lines.append(Line("harmonic", h, float(centre), float(fk), float(prom), bool(sig), bool(coincident)))
+        w_bins = int(np.ceil((centre + half) / df)) - max(int(np.floor((centre - half) / df)), 1) + 1
+        p_line = 1.0 if coincident else line_p_value(prom, w_bins)
+        lines.append(Line("harmonic", h, float(centre), float(fk), float(prom), bool(sig), bool(coincident),
+                          w_bins, p_line))
         if sig:
             n_sig += 1
             score += prom - thr
@@ -194,10 +206,11 @@ def family_evidence(f, S, floor, *, fault, fundamental_Hz, sideband_Hz, shaft_Hz
             fund_dB = 20 * math.log10(S[i] / floor[i])
             k = round(f[i] / shaft_Hz) if shaft_Hz > 0 else 0
             on_shaft = k >= 1 and abs(f[i] - k * shaft_Hz) <= max(s.shaft_exclusion * f[i], s.min_bins * df)
+    p_fam = combined_p_value([ln.p_value for ln in lines if ln.kind == "harmonic"], s.p_line_floor)
     return FamilyEvidence(fault=fault, method=method, fundamental_Hz=float(fundamental_Hz),
                           tolerance=float(tolerance), lines=tuple(lines), n_significant=n_sig,
                           n_sidebands=n_sb, score=float(score), ratio=float(ratio), fundamental_dB=float(fund_dB),
-                          fundamental_on_shaft=bool(on_shaft))
+                          fundamental_on_shaft=bool(on_shaft), p_value=float(p_fam))
 
 
 #: Decoy fundamentals, as ratios to the kinematic one: off every physical ratio of the families and

@@ -3,7 +3,8 @@
 Top: the squared envelope spectrum of the method that carried the verdict (the ``cpw`` one when
 there is none), with its running-median floor, cursors at the kinematic fault frequencies and their
 harmonics, and markers on the significant lines found. Bottom: the fast kurtogram (excess
-kurtosis) with the chosen band marked (docs/diagnosis.rst §2, steps 3-5).
+kurtosis) with the chosen band (red), the bands the selection excludes (hatched) and, when it
+was excluded, the map's own maximum (dashed), and why (docs/diagnosis.rst §2, steps 3-5).
 """
 from __future__ import annotations
 
@@ -74,11 +75,27 @@ def plot_diagnosis(d, path, *, overwrite: bool = False) -> Path:
         ax2.set_yticks(range(len(kg.levels)), [f"{lv:.1f}" for lv in kg.levels], fontsize=7)
         row = int(np.argmin(np.abs(kg.levels - kg.level)))
         lo, hi = kg.band_Hz
-        ax2.add_patch(matplotlib.patches.Rectangle((lo, row - 0.5), hi - lo, 1.0, fill=False, ec="r", lw=2))
+        # The bands the selection may not choose (docs/diagnosis.rst §2 step 3) are greyed out, so a
+        # brighter cell outside the red box is seen to be excluded, and the box is explained.
+        f_lo, f_hi, _ = kg.limits_Hz
+        shade = dict(color="w", alpha=0.35, lw=0, hatch="//")
+        if f_lo > 0:
+            ax2.axvspan(0, f_lo, **shade, label="not chosen: too close to DC")
+        if f_hi < kg.fs / 2:
+            ax2.axvspan(f_hi, kg.fs / 2, **{**shade, "hatch": "\\\\"}, label="not chosen: too close to fs/2")
+        ax2.add_patch(matplotlib.patches.Rectangle((lo, row - 0.5), hi - lo, 1.0, fill=False, ec="r", lw=2,
+                                                   label="chosen band"))
+        gc, gb, gl, gk = kg.global_max
+        if np.isfinite(gk) and (abs(gc - kg.centre_Hz) > 1e-9 or abs(gb - kg.bandwidth_Hz) > 1e-9):
+            grow = int(np.argmin(np.abs(kg.levels - gl)))
+            ax2.add_patch(matplotlib.patches.Rectangle((gc - gb / 2, grow - 0.5), gb, 1.0, fill=False, ec="w",
+                                                       lw=1.5, ls="--", label=f"map maximum (K = {gk:.3g}), excluded"))
+        ax2.legend(fontsize=7, loc="lower right")
         ax2.set_xlabel("frequency (Hz)")
         ax2.set_ylabel("level")
-        ax2.set_title(f"fast kurtogram (excess kurtosis); band {lo:.0f}-{hi:.0f} Hz, level {kg.level:.1f}, "
-                      f"K = {kg.kurtosis_max:.2f}", fontsize=10)
+        import textwrap
+        ax2.set_title(f"fast kurtogram (excess kurtosis); band {lo:.0f}-{hi:.0f} Hz, level {kg.level:.1f}: "
+                      + "\n".join(textwrap.wrap(kg.why, 130)), fontsize=8)
         fig.colorbar(im, ax=ax2, label="excess kurtosis" if kg.excess else "kurtosis")
         fig.tight_layout()
         fig.savefig(tmp, dpi=110, format=figure_format(path))

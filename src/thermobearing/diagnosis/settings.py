@@ -118,6 +118,27 @@ class Settings:
         verdict. Calibrated on synthetic signals only (tests/test_diagnosis.py): white and coloured
         noise and the synthetic inner and outer trains stay below it, a slipping, cage-modulated
         ball train at SNR 0.2-1 lies above it.
+    p_line_floor : float
+        Smallest p-value one line may contribute to a family's combined p-value (Fisher's method,
+        :mod:`thermobearing.diagnosis.significance`): one huge line cannot make a family alone.
+    false_alarm : float
+        Per-record false-alarm probability on noise for calling a family significant: a family is
+        significant when its combined p-value is under ``false_alarm`` divided by the number of
+        families and methods tested (Bonferroni). ``healthy`` needs no significant family.
+    name_significant : bool
+        Name a race or ball family whose comb is the only significant one although its pattern
+        falls short of ``min_score``; by default (``False``) it is the suspect of a
+        ``not diagnosable``: on CWRU's channels searched for the undamaged bearing, the other
+        bearing's comb gives such weak but significant combs. A significant cage comb with no
+        rival is always named ``ball`` (the cage modulation is what a smeared ball fault leaves).
+    cage_harmonics : int
+        Harmonics of the cage frequency (FTF) searched as the cage comb of the ball family: a
+        damaged ball passes through the load zone once per cage revolution, so its impacts are
+        modulated at FTF even when the 2 x BSF lines are smeared away by slip.
+    cage_false_alarm : float
+        Per-record false-alarm probability of the cage comb; stricter than ``false_alarm``,
+        because sub-synchronous lines near FTF also come from belts, couplings and an outer-race
+        defect's ball-to-ball differences (BPFO = Z x FTF for a fixed outer ring).
     ball_foreign : bool
         Lines of a comb that belongs to no searched family (:func:`foreign_combs`: another bearing's
         fault, a gear, an electrical family), and their shaft-rate sidebands, are explained and not
@@ -154,6 +175,11 @@ class Settings:
     ball_min_cage: int = 1
     ball_min_score: float = 10.0
     ball_foreign: bool = True
+    p_line_floor: float = 1e-4
+    false_alarm: float = 1e-3
+    name_significant: bool = False
+    cage_harmonics: int = 3
+    cage_false_alarm: float = 1e-5
 
     def __post_init__(self):
         for f in dataclasses.fields(self):
@@ -221,6 +247,8 @@ _RANGES = {
     "edge_taper": (0, 0.5, False), "ball_harmonics": (1, 50, False), "ball_smear": (0, 0.05, True),
     "ball_cage_orders": (0, 50, False), "ball_line_dB": (0, 100, False), "ball_explain": (0, 0.05, False),
     "ball_min_cage": (0, 100, False), "ball_min_score": (0, 1e4, False),
+    "p_line_floor": (0, 1, True), "false_alarm": (0, 1, True), "cage_harmonics": (1, 50, False),
+    "cage_false_alarm": (0, 1, True),
 }
 
 

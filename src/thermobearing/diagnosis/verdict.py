@@ -64,23 +64,9 @@ from thermobearing.diagnosis.evidence import (DECOY_RATIOS, FamilyEvidence, Line
                        ball_pattern_evidence, family_contrast, family_evidence, foreign_combs, running_floor,
                        search_tolerance, spin_Hz)
 from thermobearing.model.params import Bearing
-
-
-def _qualifies(ev: FamilyEvidence, contrast: float, s: Settings) -> bool:
-    """Enough evidence for a fault verdict: harmonics and score (and cage lines for the ball pattern)."""
-    if ev.detector == "ball pattern":
-        return (ev.n_significant >= s.min_harmonics and ev.n_sidebands >= s.ball_min_cage
-                and contrast >= s.ball_min_score)
-    return ev.n_significant >= s.min_harmonics and contrast >= s.min_score and _has_fundamental(ev, s)
-
-
-def _has_fundamental(ev: FamilyEvidence, s: Settings) -> bool:
-    """require_fundamental: the comb's fundamental is there; on a shaft harmonic it cannot be told
-    from the shaft line, and one more significant harmonic stands in for it."""
-    if not s.require_fundamental or ev.detector != "comb":
-        return True
-    return ev.fundamental_dB >= s.threshold_dB and (
-        not ev.fundamental_on_shaft or ev.n_significant >= s.min_harmonics + 1)
+from thermobearing.diagnosis.levels import (family_significance, has_fundamental, method_verdict, qualifies,
+                                            suspect_of)
+from thermobearing.diagnosis.significance import band_metrics, fault_bands
 
 
 @dataclass(frozen=True)
@@ -96,6 +82,7 @@ class MethodResult:
     contrast: dict          # fault -> score less the decoys' median
     verdict: str            # this method alone: a fault, "healthy" or "not diagnosable"
     margin: float           # best score less the next family's (>= 0)
+    cage: FamilyEvidence | None = None  # the FTF comb (ball evidence through the cage modulation)
 
 
 @dataclass(frozen=True, eq=False)
@@ -127,6 +114,14 @@ class Diagnosis:
     kurtogram : Kurtogram
     reason : str
         One line saying why this verdict.
+    suspect : str or None
+        With ``not diagnosable``: the family with significant evidence (the strongest), if any.
+    significance : dict
+        fault -> {"strength" (-log10 of its combined p-value), "significant", "method", "via"}
+        (:func:`thermobearing.diagnosis.levels.family_significance`).
+    fault_bands, band_metrics : dict
+        Bands per family (outer, inner, ball, cage) and the SES metrics in them
+        (:mod:`thermobearing.diagnosis.significance`), in the ``band_metrics_method`` SES.
     """
 
     verdict: str
@@ -145,6 +140,22 @@ class Diagnosis:
     rpm: float
     temperature_K: float | None
     settings: Settings
+    suspect: str | None = None
+    significance: dict = field(default_factory=dict)
+    fault_bands: dict = field(default_factory=dict)
+    band_metrics: dict = field(default_factory=dict)
+    band_metrics_method: str | None = None
+
+    @property
+    def level(self) -> str:
+        """Evidence level (docs/diagnosis.rst §5): ``fault`` (a family named), ``suspect`` (not
+        diagnosable, with a significant family: :attr:`suspect`), ``ambiguous`` (not diagnosable,
+        no family significant on its own) or ``healthy`` (no family significant)."""
+        if self.verdict in FAULTS:
+            return "fault"
+        if self.verdict == "healthy":
+            return "healthy"
+        return "suspect" if self.suspect else "ambiguous"
 
     def evidence(self) -> dict:
         """fault -> evidence dict of the method that carried that fault's best score."""
@@ -163,6 +174,11 @@ class Diagnosis:
         kg = self.kurtogram
         d = {
             "verdict": self.verdict,
+            "level": self.level,
+            "suspect": self.suspect,
+            "significance": self.significance,
+            "fault_bands_Hz": self.fault_bands,
+            "band_metrics": {"method": self.band_metrics_method, **self.band_metrics},
             "scores": {k: round(float(v), 3) for k, v in self.scores.items()},
             "method": self.method,
             "band_Hz": [float(self.band_Hz[0]), float(self.band_Hz[1])],
@@ -196,19 +212,6 @@ def _strict_json(v):
     if isinstance(v, list):
         return [_strict_json(x) for x in v]
     return v
-
-
-def _method_verdict(ev, contrast, s: Settings):
-    qualified = {k: c for k, c in contrast.items() if _qualifies(ev[k], c, s)}
-    if not qualified:
-        single = any(ev[k].n_significant >= 1 and c >= s.min_score for k, c in contrast.items()
-                     if ev[k].detector == "comb")
-        return ("not diagnosable" if single else "healthy"), 0.0
-    best = max(qualified, key=qualified.get)
-    second = max([max(c, 0.0) for k, c in contrast.items() if k != best] or [0.0])
-    if second >= s.ambiguity_ratio * qualified[best]:
-        return "not diagnosable", 0.0
-    return best, float(qualified[best] - second)
 
 
 #: Lowest defect frequency accepted, as a multiple of the shaft rate (any catalogue bearing with a
@@ -341,7 +344,7 @@ def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None
             ev[fault], con[fault] = family_contrast(f, S, floor, fault=fault, fundamental_Hz=f0,
                                                     sideband_Hz=sb, shaft_Hz=fr, tolerance=tol,
                                                     settings=s, method=name)
-            if not _has_fundamental(ev[fault], s):
+            if not has_fundamental(ev[fault], s):
                 # Lines of another source, not this family: no score, no rival (require_fundamental).
                 con[fault] = min(con[fault], 0.0)
         if s.ball_pattern and name != "raw":
@@ -363,10 +366,16 @@ def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None
             bev, bcon = min(patterns, key=lambda pattern: pattern[1])
             # Kept only where it qualifies and beats the comb, so a sub-threshold pattern never
             # raises the ball score against another family (ambiguity_ratio).
-            if _qualifies(bev, bcon, s) and (bcon > con["ball"] or not _qualifies(ev["ball"], con["ball"], s)):
+            if qualifies(bev, bcon, s) and (bcon > con["ball"] or not qualifies(ev["ball"], con["ball"], s)):
                 ev["ball"], con["ball"] = bev, bcon
-        v, margin = _method_verdict(ev, con, s)
-        methods[name] = MethodResult(name, tuple(float(b) for b in band), f, S, floor, ev, con, v, margin)
+        v, margin = method_verdict(ev, con, s)
+        # The cage comb: a damaged ball crosses the load zone once per cage turn, so its impacts
+        # are modulated at FTF even where slip smears the 2 x BSF lines away (levels.significant_cage).
+        cage = family_evidence(f, S, floor, fault="cage", fundamental_Hz=abs(fq.ftf_Hz), sideband_Hz=0.0,
+                               shaft_Hz=fr, tolerance=tol, method=name,
+                               settings=dataclasses.replace(s, n_harmonics=s.cage_harmonics,
+                                                            min_harmonics=min(s.min_harmonics, s.cage_harmonics)))
+        methods[name] = MethodResult(name, tuple(float(b) for b in band), f, S, floor, ev, con, v, margin, cage)
     # The raw SES still holds the discrete components (shaft-locked, electrical): a comb there that
     # neither method that removes them (CPW, DRS + CPW) shows is a beat of discrete lines, not a
     # bearing signal, which slips 1-2 % at random and so survives the removal (docs/diagnosis.rst
@@ -374,7 +383,7 @@ def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None
     uncorroborated = None
     raw = methods["raw"]
     if s.corroborate_raw and raw.verdict in FAULTS and not any(
-            _qualifies(methods[m].evidence[raw.verdict], methods[m].contrast[raw.verdict], s)
+            qualifies(methods[m].evidence[raw.verdict], methods[m].contrast[raw.verdict], s)
             for m in ("cpw", "kurtogram")):
         uncorroborated = raw.verdict
         methods["raw"] = dataclasses.replace(raw, verdict="not diagnosable", margin=0.0)
@@ -417,7 +426,36 @@ def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None
         reason = "ambiguous: two families of similar strength, or a single harmonic only"
     else:
         verdict, method = "healthy", None
-        reason = "no family has significant harmonics with their fundamental in any of the three SES"
+        reason = "no family has significant evidence in any of the three SES"
+    # Levels (diagnosis.levels): no verdict is not yet 'healthy'. A family significant against the
+    # noise floor is named when it is the only one (name_significant) and the methods did not
+    # already find the evidence ambiguous; otherwise it is the suspect of a 'not diagnosable'.
+    significance = family_significance(methods, s)
+    suspect = None
+    if verdict not in FAULTS:
+        sus = suspect_of(significance)
+        rivals = [k for k in FAULTS if k != sus and significance[k]["significant"]]
+        if sus is not None:
+            info = significance[sus]
+            m = methods[info["method"]]
+            e = m.cage if info["via"] == "cage" else m.evidence[sus]
+            lines = ", ".join(f"{ln.order}x at {ln.found_Hz:.1f} Hz ({ln.prominence_dB:.0f} dB)"
+                              for ln in e.lines if ln.significant and ln.kind == "harmonic")
+            what = ("cage-rate (FTF) comb" if info["via"] == "cage" else f"{sus} comb")
+            text = (f"{what} significant against the noise floor (p = {10 ** -info['strength']:.1g}: {lines}) "
+                    f"in the {info['method']} SES")
+            if verdict == "healthy" and not rivals and (info["via"] == "cage" or s.name_significant):
+                verdict, method = sus, info["method"]
+                ratio = e.ratio
+                slip = 1.0 - ratio
+                spin = 60.0 * (fr - ratio * (fr - fo))
+                reason = f"{sus}: {text}, the only family that is"
+            else:
+                suspect = sus
+                why = (f"{', '.join(rivals)} also significant" if rivals else reason)
+                verdict, method = "not diagnosable", None
+                reason = f"suspect {sus}: {text}; not named: {why}"
+    if verdict == "healthy":
         # A fundamental this record cannot tell from a shaft harmonic is worth saying: a longer
         # record would resolve it (the paper's bearing: BPFO ~ 3.05 x shaft).
         df_rec = fs / x.size
@@ -433,7 +471,17 @@ def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None
     band = methods[method].band_Hz if method else kg.band_Hz
     freqs = {"shaft": fr, "outer_ring": fo, "ftf": fq.ftf_Hz, "bpfo": fq.bpfo_Hz, "bpfi": fq.bpfi_Hz,
              "bsf": fq.bsf_Hz, "ball_defect": fq.ball_defect_Hz}
+    # Fault bands and their metrics (as MATLAB bearingFaultBands / faultBandMetrics), in the SES
+    # that carried the verdict (the CPW one otherwise), for trending.
+    carrier = methods[method or "cpw"]
+    bands = fault_bands({"outer": fq.bpfo_Hz, "inner": fq.bpfi_Hz, "ball": fq.ball_defect_Hz, "cage": abs(fq.ftf_Hz)},
+                        n_harmonics=s.n_harmonics, tolerance=tol,
+                        sidebands={"outer": sb_outer, "inner": fr, "ball": abs(fq.ftf_Hz)},
+                        min_width_Hz=2 * s.min_bins * fs / x.size)
+    metrics = band_metrics(carrier.f_Hz, carrier.ses, carrier.floor, bands)
     return Diagnosis(verdict=verdict, scores=scores, method=method, band_Hz=band, frequencies=freqs,
                      tolerance=tol, ratio=ratio, slip=slip, outer_spin_rpm=spin, methods=methods,
                      kurtogram=kg, reason=reason, fs_Hz=float(fs), rpm=float(rpm),
-                     temperature_K=None if temperature_K is None else float(temperature_K), settings=s)
+                     temperature_K=None if temperature_K is None else float(temperature_K), settings=s,
+                     suspect=suspect, significance=significance, fault_bands=bands, band_metrics=metrics,
+                     band_metrics_method=carrier.method)

@@ -1,0 +1,118 @@
+"""Evidence levels of a diagnosis: verdict rules per method and the significance of each family.
+
+docs/diagnosis.rst §3 and §5. A verdict needs a *consistent pattern* (``_qualifies``: harmonics
+with their fundamental, a score over the decoys); ``healthy`` needs *no significant evidence*,
+which is a weaker condition than "no verdict": a family may be significant against the noise
+floor (:mod:`thermobearing.diagnosis.significance`) without a pattern strong or clean enough to
+name it. Such a record is ``not diagnosable`` with that family as the ``suspect``, never
+``healthy``; where exactly one family is significant and no rival comes near, it is named.
+"""
+from __future__ import annotations
+
+from thermobearing.diagnosis.settings import FAULTS, Settings
+from thermobearing.diagnosis.significance import strength
+
+#: Methods in which significance is assessed: those that remove the discrete components (the raw
+#: SES holds shaft-locked and electrical lines whose beats form combs of their own).
+SIGNIFICANCE_METHODS = ("cpw", "kurtogram")
+
+
+def qualifies(ev, contrast: float, s: Settings) -> bool:
+    """Enough evidence for a fault verdict: harmonics and score (and cage lines for the ball pattern)."""
+    if ev.detector == "ball pattern":
+        return (ev.n_significant >= s.min_harmonics and ev.n_sidebands >= s.ball_min_cage
+                and contrast >= s.ball_min_score)
+    return ev.n_significant >= s.min_harmonics and contrast >= s.min_score and has_fundamental(ev, s)
+
+
+def has_fundamental(ev, s: Settings) -> bool:
+    """require_fundamental: the comb's fundamental is there; on a shaft harmonic it cannot be told
+    from the shaft line, and one more significant harmonic stands in for it."""
+    if not s.require_fundamental or ev.detector != "comb":
+        return True
+    return ev.fundamental_dB >= s.threshold_dB and (
+        not ev.fundamental_on_shaft or ev.n_significant >= s.min_harmonics + 1)
+
+
+def method_verdict(ev, contrast, s: Settings):
+    """One method's verdict and margin from its families' evidence and decoy-corrected scores."""
+    qualified = {k: c for k, c in contrast.items() if qualifies(ev[k], c, s)}
+    if not qualified:
+        single = any(ev[k].n_significant >= 1 and c >= s.min_score for k, c in contrast.items()
+                     if ev[k].detector == "comb")
+        return ("not diagnosable" if single else "healthy"), 0.0
+    best = max(qualified, key=qualified.get)
+    second = max([max(c, 0.0) for k, c in contrast.items() if k != best] or [0.0])
+    if second >= s.ambiguity_ratio * qualified[best]:
+        return "not diagnosable", 0.0
+    return best, float(qualified[best] - second)
+
+
+def family_alpha(s: Settings) -> float:
+    """Per-test level of a family in one method: ``false_alarm`` over families x methods (Bonferroni)."""
+    return s.false_alarm / (len(FAULTS) * len(SIGNIFICANCE_METHODS))
+
+
+def cage_alpha(s: Settings) -> float:
+    """Per-test level of the cage comb in one method (``cage_false_alarm`` over the methods)."""
+    return s.cage_false_alarm / len(SIGNIFICANCE_METHODS)
+
+
+def significant_comb(ev, contrast: float, s: Settings) -> bool:
+    """A family's comb is significant evidence: combined p under the family level, at least
+    ``min_harmonics + 1`` harmonics over ``threshold_dB`` with the fundamental (one more than a
+    verdict needs, since the score is not asked for: two lines of another bearing's comb and its
+    sidebands fall within a 3 % window readily, three seldom), and more than the decoys' median
+    score (lines that any fundamental would hit are not evidence for this one)."""
+    if ev.detector != "comb":
+        return False
+    return (ev.p_value < family_alpha(s) and ev.n_significant >= s.min_harmonics + 1
+            and has_fundamental(ev, s) and contrast > 0.0)
+
+
+def significant_cage(cage, outer_ev, s: Settings) -> bool:
+    """The cage comb (FTF harmonics) is significant ball evidence: p under the cage level, at least
+    ``min_harmonics`` lines over ``threshold_dB`` with the fundamental, and no significant BPFO comb
+    in the same SES, which would explain cage-rate lines (BPFO = Z x FTF for a fixed outer ring)."""
+    if cage is None:
+        return False
+    outer_sig = outer_ev.detector == "comb" and outer_ev.p_value < family_alpha(s) and \
+        outer_ev.n_significant >= s.min_harmonics
+    return (cage.p_value < cage_alpha(s) and cage.n_significant >= s.min_harmonics
+            and cage.fundamental_dB >= s.threshold_dB and not cage.fundamental_on_shaft and not outer_sig)
+
+
+def family_significance(methods: dict, s: Settings) -> dict:
+    """fault -> {"strength", "significant", "method", "via"} over the significance methods.
+
+    ``strength`` is -log10 of the smallest combined p-value of the family in those SES (for the
+    ball family, of its 2 x BSF comb or its cage comb); ``significant`` whether one of them passes
+    :func:`significant_comb` (or :func:`significant_cage`); ``via`` the evidence that did
+    (``comb``, ``cage``, ``ball pattern``) and ``method`` the SES.
+    """
+    out = {}
+    for fault in FAULTS:
+        best = {"strength": 0.0, "significant": False, "method": None, "via": None}
+        for name in SIGNIFICANCE_METHODS:
+            m = methods.get(name)
+            if m is None:
+                continue
+            ev, con = m.evidence[fault], m.contrast[fault]
+            cands = []
+            if ev.detector == "ball pattern":
+                cands.append((qualifies(ev, con, s), strength(ev.p_value), "ball pattern"))
+            else:
+                cands.append((significant_comb(ev, con, s), strength(ev.p_value), "comb"))
+            if fault == "ball" and m.cage is not None:
+                cands.append((significant_cage(m.cage, m.evidence["outer"], s), strength(m.cage.p_value), "cage"))
+            for sig, st, via in cands:
+                if (sig, st) > (best["significant"], best["strength"]):
+                    best = {"strength": st, "significant": bool(sig), "method": name, "via": via}
+        out[fault] = best
+    return out
+
+
+def suspect_of(sig: dict) -> str | None:
+    """The significant family of greatest strength, or None."""
+    cands = [(v["strength"], k) for k, v in sig.items() if v["significant"]]
+    return max(cands)[1] if cands else None

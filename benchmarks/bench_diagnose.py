@@ -1,9 +1,18 @@
 """Confusion table and wall time of ``diagnosis.diagnose`` over every record in ../shared/data.
 
-Usage: ``python benchmarks/bench_diagnose.py [--data DIR] [--repeat N] [--campaign]``. Labels come from the
-manifests (``normal`` is counted as ``healthy``); bearings: CWRU 6205-2RS (drive end, rpm from the
-file), MFPT, IMS ZA-2115 (2000 rpm, channel 1 = ch1). Times exclude reading the file; the target
-is < 1 s for a 10 s, 12 kHz record, kurtogram included.
+Usage: ``python benchmarks/bench_diagnose.py [--data DIR] [--repeat N] [--campaign] [--simulated]``.
+Labels come from the manifests (``normal`` is counted as ``healthy``); bearings: CWRU 6205-2RS
+(drive end, DE channel, rpm from the file), CWRU fan end 6203-2RS (FE channel), MFPT, IMS ZA-2115
+(2000 rpm, channel 1 = ch1). Per data set the records are counted as right / wrong fault /
+not diagnosable (with a suspect family or without) / healthy. Times exclude reading the file; the
+target is < 1 s for a 10 s, 12 kHz record, kurtogram included.
+
+``--simulated`` adds a simulated campaign: ``thermobearing.simulate`` pedestal acceleration
+(prescribed spin, 25 kHz output, 1.2 s) for each defect type the simulator offers x temperature,
+with the simulator's sensor noise model (white noise at ``sensor.snr_dB`` of the acceleration RMS,
+applied here to the one noise-free run at each SNR and seed), diagnosed with the temperature
+given; it prints how many faults were called ``healthy`` and the lowest SNR at which every run
+of a defect type is still found.
 
 ``--campaign`` adds a specificity campaign: every CWRU record's DE, FE and BA channels, whole and
 cut into 2 and 4 independent segments, searched for the drive-end bearing (label: the seeded
@@ -26,7 +35,21 @@ from thermobearing.io.readers import read_signal
 DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data"
 LABELS = ("healthy", "inner", "outer", "ball")
 VERDICTS = LABELS + ("not diagnosable",)
-SETUP = {"cwru": ("6205-2RS", None, None), "mfpt": ("MFPT", None, None), "ims": ("ZA-2115", "ch1", 2000.0)}
+SETUP = {"cwru": ("6205-2RS", "DE", None), "cwru_fan_end": ("6203-2RS", "FE", None), "mfpt": ("MFPT", None, None),
+         "ims": ("ZA-2115", "ch1", 2000.0)}
+KINDS = ("right", "wrong fault", "suspect", "not diagnosable", "healthy")
+
+
+def kind_of(verdict, suspect, label):
+    """Count class of one verdict: right, wrong fault, suspect (not diagnosable with a significant
+    family), not diagnosable, or healthy (a missed fault when the label is one)."""
+    if verdict == label:
+        return "right"
+    if verdict in LABELS[1:]:
+        return "wrong fault"
+    if verdict == "not diagnosable":
+        return "suspect" if suspect else "not diagnosable"
+    return "healthy"
 
 
 def records(data: Path):
@@ -43,9 +66,11 @@ def main(argv=None):
     ap.add_argument("--data", type=Path, default=DATA)
     ap.add_argument("--repeat", type=int, default=3, help="timing repeats (best is reported)")
     ap.add_argument("--campaign", action="store_true", help="also run the channel/segment specificity campaign")
+    ap.add_argument("--simulated", action="store_true", help="also run the simulated defect x temperature x SNR campaign")
     args = ap.parse_args(argv)
     table = {lab: {v: 0 for v in VERDICTS} for lab in LABELS}
-    print(f"{'record':40s} {'label':8s} {'grade':5s} {'verdict':16s} {'method':9s} {'N':>7s} "
+    per_set: dict[str, dict[str, int]] = {}
+    print(f"{'record':40s} {'label':8s} {'grade':5s} {'verdict':16s} {'suspect':8s} {'method':9s} {'N':>7s} "
           f"{'fs':>6s} {'time_s':>7s}")
     for name, path, label, grade in records(args.data):
         bearing, channel, rpm = SETUP[name]
@@ -57,7 +82,9 @@ def main(argv=None):
             d = diagnose(sig.samples, sig.fs_Hz, bearing=b, rpm=sig.rpm)
             best = min(best, time.perf_counter() - t0)
         table[label][d.verdict] += 1
-        print(f"{name + '/' + path.name:40s} {label:8s} {grade or '-':5s} {d.verdict:16s} "
+        group = per_set.setdefault(name if label != "ball" else f"{name} (ball)", {k: 0 for k in KINDS})
+        group[kind_of(d.verdict, d.suspect, label)] += 1
+        print(f"{name + '/' + path.name:40s} {label:8s} {grade or '-':5s} {d.verdict:16s} {d.suspect or '-':8s} "
               f"{d.method or '-':9s} {sig.n_samples:7d} {sig.fs_Hz:6.0f} {best:7.3f}")
     print("\nconfusion table (rows: label, columns: verdict)")
     print(f"{'':10s}" + "".join(f"{v:>17s}" for v in VERDICTS))
@@ -67,8 +94,61 @@ def main(argv=None):
     right = sum(table[lab][lab] for lab in LABELS)
     total = sum(sum(r.values()) for r in table.values())
     print(f"\n{right} of {total} records right")
+    print("\nper data set (ball records apart)")
+    print(f"{'':22s}" + "".join(f"{k:>17s}" for k in KINDS))
+    for group, row in per_set.items():
+        print(f"{group:22s}" + "".join(f"{row[k]:17d}" for k in KINDS))
     if args.campaign:
         campaign(args.data)
+    if args.simulated:
+        simulated_campaign()
+
+
+def simulated_campaign(temperatures=(100.0, 400.0, 600.0), snrs_dB=(None, 20.0, 10.0, 0.0, -5.0, -10.0, -15.0),
+                       seeds=(0, 1)):
+    """Defect type x temperature x SNR with the simulator (see the module docstring)."""
+    import numpy as np
+
+    from thermobearing.model.params import Defect, preset, with_overrides
+    from thermobearing.model.simulate import simulate
+
+    defects = [d for d in Defect.__dataclass_fields__["location"].metadata.get("choices", ()) if d != "none"] \
+        or ["inner", "outer"]
+    bearing = get_bearing("paper2021")
+    counts: dict[tuple, str] = {}
+    t0 = time.perf_counter()
+    for defect in defects:
+        for T in temperatures:
+            p = with_overrides(preset(), defect=defect, temperature_K=T, spin_mode="prescribed",
+                               output_rate_Hz=25000.0, duration_s=1.2)
+            ds = simulate(p)
+            x = ds["pedestal_acceleration"].values
+            fs = 1.0 / float(ds["time"].values[1] - ds["time"].values[0])
+            rms = float(np.sqrt(np.mean((x - x.mean()) ** 2)))
+            for snr in snrs_dB:
+                for seed in seeds if snr is not None else (0,):
+                    y = x if snr is None else x + rms / 10 ** (snr / 20) * np.random.default_rng(seed).standard_normal(x.size)
+                    d = diagnose(y, fs, bearing=bearing, rpm=float(p.operating.speed_rpm), temperature_K=T)
+                    counts[(defect, T, snr, seed)] = kind_of(d.verdict, d.suspect, defect)
+    print(f"\nsimulated campaign: {len(counts)} diagnoses in {time.perf_counter() - t0:.0f} s "
+          f"(paper2021 bearing, 2400 rpm, prescribed spin; SNR of the acceleration RMS, 'clean' = no noise)")
+    print(f"{'defect':8s} {'T_K':>6s} " + "".join(f"{'clean' if s is None else f'{s:g} dB':>10s}" for s in snrs_dB))
+    short = {"right": "R", "wrong fault": "W", "suspect": "S", "not diagnosable": "N", "healthy": "H"}
+    for defect in defects:
+        for T in temperatures:
+            cells = []
+            for snr in snrs_dB:
+                cells.append("".join(short[counts[(defect, T, snr, sd)]] for sd in (seeds if snr is not None else (0,))))
+            print(f"{defect:8s} {T:6.0f} " + "".join(f"{c:>10s}" for c in cells))
+    print("R right, W wrong fault, S not diagnosable with a suspect family, N not diagnosable, H healthy")
+    missed = sum(1 for k in counts.values() if k == "healthy")
+    print(f"faults called healthy: {missed} of {len(counts)}")
+    for defect in defects:
+        found = [snr for snr in snrs_dB if snr is not None and all(
+            counts[(defect, T, snr, sd)] == "right" for T in temperatures for sd in seeds)]
+        stop = min(found) if found else None
+        print(f"{defect}: every run right down to SNR {stop:g} dB" if stop is not None else
+              f"{defect}: not every run right at any SNR tried")
 
 
 def campaign(data: Path):

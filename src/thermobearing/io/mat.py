@@ -19,6 +19,11 @@ CWRU_48K_RECORDS = frozenset([*range(97, 101), *range(109, 113), *range(122, 126
                               *range(201, 205), *range(213, 218), *range(226, 230), *range(238, 242),
                               *range(250, 254), *range(262, 266)])
 
+#: Most elements one array in a .mat file may declare (the readers' limit on samples per channel).
+MAX_ELEMENTS = 100_000_000
+#: Most bytes a .mat file may hold once decompressed (every variable is loaded).
+MAX_MAT_BYTES = 2 * 1024**3
+
 _CWRU_VAR = re.compile(r"^X(\d+)_(DE|FE|BA)_time$", re.IGNORECASE)
 _CWRU_RPM = re.compile(r"^X(\d+)RPM$", re.IGNORECASE)
 
@@ -71,12 +76,21 @@ def _read_cwru(m: dict, path: Path, channel) -> dict:
     rpm_var = rpm_vars.get(rec) or rpm_vars.get(stem_rec) or (next(iter(rpm_vars.values())) if len(rpm_vars) == 1 else None)
     if rpm_var is not None:
         rpm = _scalar(m[rpm_var])
-    name = path.name.lower()  # a "12k"/"48k" in the file name (CWRU download names) beats the record table
-    fs48 = "48k" in name or ("12k" not in name and (rec in CWRU_48K_RECORDS or stem_rec in CWRU_48K_RECORDS))
-    fs = 48000.0 if fs48 else 12000.0
+    # The rate comes from the contents (the record number in the variable names); a file name that
+    # says otherwise ("48k_...", a stem that is a record of the other rate) is an error naming both.
+    fs = 48000.0 if rec in CWRU_48K_RECORDS else 12000.0
+    name = path.name.lower()
+    said = 48000.0 if "48k" in name else 12000.0 if "12k" in name else None
+    why = f"'{'48k' if said == 48000 else '12k'}' in its name"
+    if said is None and stem_rec is not None and stem_rec != rec:
+        said, why = (48000.0 if stem_rec in CWRU_48K_RECORDS else 12000.0), f"record {stem_rec} in its name"
+    conflict = None
+    if said is not None and said != fs:
+        conflict = (f"file name and contents disagree on the sampling rate: {why} means {said / 1000:g} kHz, "
+                    f"its variable {var} (record {rec}) {fs / 1000:g} kHz")
     return dict(samples=m[var], fs=fs, unit="g", channel=var, rpm=rpm,
                 meta=dict(format="cwru-mat", record=rec, variable=var, rpm_variable=rpm_var, fan_end_file=fan_end_file,
-                          fs_source="CWRU record number (48 kHz set or 12 kHz)"))
+                          fs_conflict=conflict, fs_source=f"CWRU record {rec} in the variable names (48 kHz set or 12 kHz)"))
 
 
 def _read_mfpt(m: dict, path: Path, channel) -> dict:
@@ -97,10 +111,12 @@ def _read_mfpt(m: dict, path: Path, channel) -> dict:
 def _read_generic_mat(m: dict, path: Path, channel) -> dict:
     vecs = {k: v for k, v in m.items() if not k.startswith("__") and isinstance(v, np.ndarray)
             and v.dtype.kind in "biuf" and v.size > 1 and sum(s > 1 for s in v.shape) == 1}
-    fs = None
-    for k in m:
-        if k.lower() in ("fs", "fs_hz", "sr", "sampling_rate", "samplerate", "sample_rate", "fsamp"):
-            fs = _scalar(m[k])
+    rates = {k: _scalar(m[k]) for k in m
+             if k.lower() in ("fs", "fs_hz", "sr", "sampling_rate", "samplerate", "sample_rate", "fsamp")}
+    conflict = None
+    if len({v for v in rates.values()}) > 1:
+        conflict = "sampling-rate variables disagree: " + ", ".join(f"{k} = {v!r}" for k, v in sorted(rates.items()))
+    fs = next(iter(rates.values())) if rates else None
     if channel is not None:
         if str(channel) not in m:
             raise InputError(f"{path}: no variable {str(channel)!r}: vectors in the file are "
@@ -114,7 +130,8 @@ def _read_generic_mat(m: dict, path: Path, channel) -> dict:
     else:
         raise InputError(f"{path}: several vectors ({', '.join(sorted(vecs))}): choose one with channel (--channel)")
     return dict(samples=m[name], fs=fs, unit="unknown", channel=name, rpm=None,
-                meta=dict(format="mat", variable=name, fs_source="file variable" if fs else None))
+                meta=dict(format="mat", variable=name, fs_conflict=conflict,
+                          fs_source="file variable" if fs else None))
 
 
 #: MAT v5 numeric data types (miINT8 .. miUINT64) and numeric array classes (mxDOUBLE .. mxUINT64)
@@ -142,7 +159,8 @@ def _mat5_elements(buf: bytes, pos: int, end: int, e: str):
 
 def _check_mat5_matrix(buf: bytes, start: int, end: int, e: str, depth: int = 0) -> None:
     """Check the sub-elements of one miMATRIX; scipy.io.loadmat crashes the interpreter (segfault) on some
-    inconsistent ones, e.g. a complex flag without an imaginary part."""
+    inconsistent ones, e.g. a complex flag without an imaginary part. Arrays declaring more than
+    :data:`MAX_ELEMENTS` elements are refused before scipy allocates them."""
     import struct
     if depth > 32:
         raise InputError("nesting too deep")
@@ -151,6 +169,13 @@ def _check_mat5_matrix(buf: bytes, start: int, end: int, e: str, depth: int = 0)
         raise InputError("array without flags, dimensions and name")
     flags = struct.unpack(e + "I", buf[subs[0][1]:subs[0][1] + 4])[0]
     mclass, is_complex = flags & 0xFF, bool(flags & 0x800)
+    dt, a, b, _ = subs[1]
+    if dt == 5 and (b - a) % 4 == 0:  # miINT32 dimensions
+        n = 1
+        for d in struct.unpack(e + f"{(b - a) // 4}i", buf[a:b]):
+            n *= max(d, 0)
+        if n > MAX_ELEMENTS:
+            raise InputError(f"an array declares {n} elements: at most {MAX_ELEMENTS} are allowed")
     if mclass in _MX_NUMERIC:
         parts = subs[3:]
         if len(parts) != 1 + is_complex or any(t not in _MI_NUMERIC for t, *_ in parts):
@@ -161,19 +186,38 @@ def _check_mat5_matrix(buf: bytes, start: int, end: int, e: str, depth: int = 0)
                 _check_mat5_matrix(buf, a, b, e, depth + 1)
 
 
+def _inflate(data: bytes, e: str, budget: int) -> bytes:
+    """Decompress one miCOMPRESSED element, refusing before it grows past ``budget`` bytes: the inner
+    element's tag declares its size, so a zlib bomb is refused after 8 decompressed bytes."""
+    import struct
+    import zlib
+    d = zlib.decompressobj()
+    try:
+        head = d.decompress(data, 8)
+        if len(head) < 8:
+            raise InputError("compressed element too short")
+        _tag, nbytes = struct.unpack(e + "II", head)
+        if nbytes + 8 > budget:
+            raise InputError(f"a compressed array declares {nbytes} bytes: at most {budget} are allowed in one file")
+        return head + d.decompress(d.unconsumed_tail, nbytes)
+    except zlib.error as exc:
+        raise InputError(f"compressed element: {exc}") from None
+
+
 def _check_mat5(path: Path) -> None:
     """Walk the structure of an uncompressed or compressed MAT v5 file before handing it to scipy."""
-    import zlib
+    size = path.stat().st_size
+    if size > MAX_MAT_BYTES:
+        raise InputError(f"file of {size} bytes: at most {MAX_MAT_BYTES} are allowed")
     buf = path.read_bytes()
     if len(buf) < 128 or buf[126:128] not in (b"IM", b"MI"):
         raise InputError("no MAT v5 header")
     e = "<" if buf[126:128] == b"IM" else ">"
+    budget = MAX_MAT_BYTES
     for t, a, b, _ in _mat5_elements(buf, 128, len(buf), e):
         if t == 15:
-            try:
-                inner = zlib.decompressobj().decompress(buf[a:b])
-            except zlib.error as exc:
-                raise InputError(f"compressed element: {exc}") from None
+            inner = _inflate(buf[a:b], e, budget)
+            budget -= len(inner)
             for t2, a2, b2, _ in _mat5_elements(inner, 0, len(inner), e):
                 if t2 == 14:
                     _check_mat5_matrix(inner, a2, b2, e)

@@ -22,7 +22,9 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import re
+import stat
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -30,13 +32,18 @@ from typing import Any
 import numpy as np
 
 from thermobearing.errors import InputError
-from thermobearing.io.mat import CWRU_48K_RECORDS, _read_mat  # noqa: F401  (CWRU_48K_RECORDS: public here)
+from thermobearing.io.mat import CWRU_48K_RECORDS, MAX_ELEMENTS, _read_mat  # noqa: F401  (CWRU_48K_RECORDS: public here)
 
-__all__ = ["Signal", "read_signal", "CWRU_48K_RECORDS", "MIN_SAMPLES", "FS_MAX_HZ"]
+__all__ = ["Signal", "read_signal", "CWRU_48K_RECORDS", "MIN_SAMPLES", "FS_MAX_HZ", "MAX_SAMPLES"]
 
 MIN_SAMPLES = 256          #: default shortest accepted signal
 FS_MIN_HZ = 1.0            #: lowest accepted sampling rate
 FS_MAX_HZ = 1e8            #: highest accepted sampling rate (100 MHz)
+#: Most samples per channel a file may declare (checked before anything is loaded): 10^8 is 35 min
+#: at 48 kHz, 0.8 GB as float64.
+MAX_SAMPLES = MAX_ELEMENTS
+MAX_TEXT_DATA_BYTES = 2**30   #: largest CSV/TXT recording, bytes (long records belong in WAV or NetCDF)
+SIDECAR_MAX_BYTES = 2**20     #: largest JSON sidecar, bytes
 
 IMS_FS_HZ, IMS_RPM, IMS_ROWS = 20000.0, 2000.0, 20480
 
@@ -157,21 +164,8 @@ def _check_rpm(rpm, where: str = "") -> float:
 
 # ---------------------------------------------------------------------------------------------- WAV
 def _read_wav(path: Path, channel) -> dict:
-    import warnings
-
-    import scipy.io.wavfile
-    with warnings.catch_warnings():  # odd chunks: scipy warns on stderr and goes on; keep the CLI output one line
-        warnings.simplefilter("ignore", scipy.io.wavfile.WavFileWarning)
-        fs, data = scipy.io.wavfile.read(path)
-    kind = data.dtype.kind
-    unit = "FS" if kind == "f" else "counts"
-    if data.dtype == np.uint8:
-        data = data.astype(np.int16) - 128
-    cols = 1 if data.ndim == 1 else data.shape[1]
-    idx = _column_index(channel, [f"ch{i + 1}" for i in range(cols)], path)
-    x = data if data.ndim == 1 else data[:, idx]
-    return dict(samples=x, fs=float(fs), unit=unit, channel=f"ch{idx + 1}", rpm=None,
-                meta=dict(format="wav", wav_dtype=str(data.dtype), n_channels=cols, fs_source="WAV header"))
+    from thermobearing.io.wav import read_wav
+    return read_wav(path, channel, _column_index, MAX_SAMPLES)
 
 
 # ----------------------------------------------------------------------------------------- CSV/TXT
@@ -193,28 +187,61 @@ def _column_index(channel, names: list[str], path: Path) -> int:
 
 
 def _sidecar(path: Path) -> tuple[dict, Path | None]:
+    from thermobearing.io.inputs import read_text_limited
     for cand in (path.with_name(path.name + ".json"), path.with_suffix(".json")):
-        if cand.is_file() and cand != path:
+        if cand != path and os.path.lexists(cand):
+            text = read_text_limited(cand, "sidecar", SIDECAR_MAX_BYTES)
             try:
-                d = json.loads(cand.read_text(encoding="utf-8"))
-            except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+                d = json.loads(text)
+            except json.JSONDecodeError as exc:
                 raise InputError(f"{cand}: sidecar is not valid JSON: {_line(exc)}") from None
             if not isinstance(d, dict):
                 raise InputError(f"{cand}: sidecar must hold one JSON object with fs_Hz, unit, rpm, channel")
+            if isinstance(d.get("bearing"), str):
+                d["bearing"] = _sidecar_bearing(d["bearing"], cand)
             return d, cand
     return {}, None
 
 
+def _sidecar_bearing(name: str, side: Path) -> str:
+    """A bearing file a sidecar names: relative to the sidecar, inside its folder (a catalogue name is
+    returned as it is). A sidecar travels with a recording from elsewhere; it must not make this
+    program open ``/etc/passwd`` or ``../../secret.toml`` (nor say whether they exist)."""
+    if not (name.lower().endswith(".toml") or "/" in name or "\\" in name or name.startswith(".")):
+        return name
+    from thermobearing.io.inputs import path_problem
+    folder = side.parent.resolve()
+    if Path(name).is_absolute() or path_problem(name):
+        raise InputError(f"{side}: bearing {name[:80]!r} is not allowed: a sidecar may only name a bearing file in "
+                         "its own folder (a relative path); pass other files with --bearing")
+    target = (folder / name).resolve()
+    if not target.is_relative_to(folder):
+        raise InputError(f"{side}: bearing {name[:80]!r} is not allowed: it leaves the sidecar's folder; a sidecar "
+                         "may only name a bearing file in its own folder; pass other files with --bearing")
+    return str(target)
+
+
+_NUMBER = re.compile(r"[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?|nan|inf|-inf", re.I)
+_IMS_VALUE = re.compile(r"-?\d+\.\d{3}")
+
+
 def _read_text(path: Path, channel) -> dict:
     import pandas as pd
+    size = path.stat().st_size
+    if size > MAX_TEXT_DATA_BYTES:
+        raise InputError(f"{path}: text file of {size} bytes: at most {MAX_TEXT_DATA_BYTES} are allowed "
+                         "(convert long records to WAV or NetCDF)")
     with open(path, "r", encoding="utf-8", errors="replace") as fh:
-        lines = [ln for ln in (fh.readline() for _ in range(50)) if ln.strip() and not ln.lstrip().startswith("#")]
+        # a bounded look at the first rows: a file without line breaks must not be read whole here
+        raw = [fh.readline(65536) for _ in range(50)]
+    lines = [ln.split("#", 1)[0] for ln in raw if ln.strip() and not ln.lstrip().startswith("#")]
+    lines = [ln for ln in lines if ln.strip()]
     if not lines:
         raise InputError(f"{path}: no data rows (empty or only comments)")
-    first = lines[0]
+    first = lines[0]  # a trailing comment ("1.0,2.0  # start") is not part of the row
     sep = "\t" if "\t" in first else "," if "," in first else ";" if ";" in first else r"\s+"
     tokens = [t.strip() for t in re.split(sep, first.strip())]
-    header = not all(re.fullmatch(r"[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?|nan|inf|-inf", t, re.I) for t in tokens)
+    header = not all(_NUMBER.fullmatch(t) for t in tokens)
     df = pd.read_csv(path, sep=sep, header=0 if header else None, comment="#", engine="c" if sep != r"\s+" else "python",
                      skipinitialspace=True)
     df = df.dropna(axis=1, how="all")  # trailing separators
@@ -234,10 +261,15 @@ def _read_text(path: Path, channel) -> dict:
         raise InputError(f"{path}: row {row + 1 + header} has {counts[row]} of {df.shape[1]} values{end}: "
                          "every row needs a number in every column")
     side, side_path = _sidecar(path)
-    ims = (not header and sep == "\t" and df.shape[1] in (4, 8) and df.shape[0] == IMS_ROWS) or \
-          (not header and bool(_IMS_NAME.search(path.name)) and df.shape[1] in (4, 8))
+    # IMS by content and layout only (tab-separated, 4 or 8 columns of 3-decimal volts, 20,480 rows),
+    # and never where a sidecar describes the file: a name proves nothing.
+    ims_layout = (not header and not side and sep == "\t" and df.shape[1] in (4, 8)
+                  and all(_IMS_VALUE.fullmatch(t.strip()) for ln in lines for t in ln.strip().split("\t")))
+    ims = ims_layout and df.shape[0] == IMS_ROWS and float(np.nanmax(np.abs(df.to_numpy(float)))) < 50
     time_col = next((i for i, n in enumerate(names) if n.lower() in _TIME_COLS), None) if header else None
     data_names = [n for i, n in enumerate(names) if i != time_col]
+    if not data_names:
+        raise InputError(f"{path}: only a time column ({names[time_col]!r}): a data column is needed")
     ch = side.get("channel") if channel is None else channel
     idx = _column_index(ch, data_names, path)
     col = [i for i in range(len(names)) if i != time_col][idx]
@@ -247,8 +279,9 @@ def _read_text(path: Path, channel) -> dict:
         dt = np.diff(t)
         if dt.size and np.all(np.isfinite(dt)) and np.all(dt > 0) and np.ptp(dt) <= 1e-3 * np.median(dt):
             fs, fs_source = 1.0 / float(np.median(dt)), f"column {names[time_col]!r}"
-    if ims and df.shape[0] != IMS_ROWS:
-        raise InputError(f"{path}: IMS snapshot has {df.shape[0]} rows, expected {IMS_ROWS} (truncated file?)")
+    if ims_layout and _IMS_NAME.search(path.name) and df.shape[0] != IMS_ROWS:
+        raise InputError(f"{path}: looks like an IMS snapshot but has {df.shape[0]} rows, expected {IMS_ROWS} "
+                         "(truncated file?)")
     if ims:
         fs, fs_source, rpm = IMS_FS_HZ, "IMS README (20 kHz)", IMS_RPM
         meta.update(format="ims-ascii", dataset="IMS", load_lbs=6000, bearing=(idx // 2 + 1) if df.shape[1] == 8 else idx + 1)
@@ -258,6 +291,9 @@ def _read_text(path: Path, channel) -> dict:
         meta.update({k: v for k, v in side.items()
                      if k not in ("fs_Hz", "unit", "rpm", "channel") and k not in meta and k != "fs_source"})
         if "fs_Hz" in side:
+            if fs is not None and not _same_rate(fs, side["fs_Hz"]):
+                meta["fs_conflict"] = (f"sampling rates disagree: {fs:.6g} Hz from {fs_source}, "
+                                       f"{side['fs_Hz']!r} Hz in sidecar {side_path.name}")
             fs, fs_source = side["fs_Hz"], "sidecar"
         rpm = side.get("rpm", rpm)
         unit = str(side.get("unit", unit))
@@ -265,52 +301,19 @@ def _read_text(path: Path, channel) -> dict:
     return dict(samples=df.iloc[:, col].to_numpy(), fs=fs, unit=unit, channel=data_names[idx], rpm=rpm, meta=meta)
 
 
+def _same_rate(a, b, rel: float = 1e-3) -> bool:
+    """Two sampling rates agree (within the time column's own tolerance); a non-number never does."""
+    try:
+        a, b = float(a), float(b)
+    except (TypeError, ValueError):
+        return False
+    return math.isfinite(a) and math.isfinite(b) and abs(a - b) <= rel * max(abs(a), abs(b))
+
+
 # ------------------------------------------------------------------------------------------- NetCDF
 def _read_netcdf(path: Path, channel) -> dict:
-    import xarray as xr
-    with open(path, "rb") as fh:
-        magic = fh.read(4)
-    engine = "scipy" if magic.startswith(b"CDF") else "h5netcdf"
-    if engine == "h5netcdf":
-        # Read every object's attributes with h5py first: h5netcdf fails on a corrupt attribute inside
-        # its constructor, and its __del__ then prints an AttributeError traceback on stderr.
-        import h5py
-        try:
-            with h5py.File(path, "r") as f:
-                dict(f.attrs)
-                f.visititems(lambda _name, obj: dict(obj.attrs) and None)
-        except Exception as exc:  # noqa: BLE001 - any HDF5 failure is a corrupt file
-            raise InputError(f"{path}: unreadable, corrupt or truncated NetCDF file ({type(exc).__name__}: "
-                             f"{_line(exc)[:200]})") from None
-    with xr.open_dataset(path, engine=engine) as ds:
-        name = "pedestal_acceleration" if channel is None else str(channel)
-        if name not in ds.data_vars:
-            raise InputError(f"{path}: no variable {name!r}: available are " + ", ".join(map(str, ds.data_vars)))
-        da = ds[name]
-        if da.dims != ("time",) or "time" not in ds.coords:
-            raise InputError(f"{path}: variable {name!r} has dims {da.dims}: a 1-D variable on a 'time' coordinate is needed")
-        tv = ds["time"].values
-        if tv.dtype.kind == "m":  # decoded as timedelta64
-            t, scale = tv / np.timedelta64(1, "s"), 1.0
-        else:
-            t = np.asarray(tv, dtype=float)
-            units = str(ds["time"].encoding.get("units", ds["time"].attrs.get("units", "s"))).strip()
-            scale = {"ms": 1e-3, "us": 1e-6, "milliseconds": 1e-3, "microseconds": 1e-6}.get(units, 1.0)
-        dt = np.diff(t) * scale
-        if dt.size == 0 or not np.all(np.isfinite(dt)) or np.any(dt <= 0) or np.ptp(dt) > 1e-6 * np.median(dt) + 1e-15:
-            raise InputError(f"{path}: the 'time' coordinate is not uniformly increasing: a uniform sampling is needed")
-        attrs = {k: (v.item() if isinstance(v, np.generic) else v.tolist() if isinstance(v, np.ndarray) else v)
-                 for k, v in ds.attrs.items()}
-        get = lambda key: attrs.get(key, attrs.get(f"param.{key}"))  # noqa: E731 - simulate() prefixes "param."
-        rpm = get("operating.speed_rpm")
-        if rpm is None and isinstance(attrs.get("shaft_Hz"), (int, float)):
-            rpm = 60.0 * attrs["shaft_Hz"]
-        meta = dict(format="netcdf", fs_source="time coordinate", temperature_K=get("operating.temperature_K"),
-                    mean_omega_o_rpm=attrs.get("mean_omega_o_rpm"), attrs=attrs)
-        fs = 1.0 / float(np.median(dt))
-        fs = float(round(fs)) if abs(fs - round(fs)) < 1e-9 * fs else fs
-        return dict(samples=da.values, fs=fs, unit=str(da.attrs.get("units", "unknown")),
-                    channel=name, rpm=rpm, meta=meta)
+    from thermobearing.io.netcdf import read_netcdf
+    return read_netcdf(path, channel, MAX_SAMPLES)
 
 
 # ------------------------------------------------------------------------------------------ dispatch
@@ -367,15 +370,20 @@ def read_signal(path, channel=None, fs_Hz=None, sensitivity=None, *, rpm=None, u
         Missing, empty, unreadable, corrupt or truncated file; missing variable or channel; wrong
         dtype; NaN/inf; no or an absurd sampling rate; too few samples. One-line message.
     """
+    from thermobearing.io.inputs import path_problem
+    why = path_problem(path)
+    if why:
+        raise InputError(f"{str(path)[:120]!r}: is not allowed as a file name: the name {why}")
     p = Path(path)
-    if not p.exists():
-        raise InputError(f"{p}: file does not exist")
-    if not p.is_file():
-        raise InputError(f"{p}: is not a regular file")
     try:
-        size = p.stat().st_size
+        st = p.stat()
+    except FileNotFoundError:
+        raise InputError(f"{p}: file does not exist") from None
     except OSError as exc:
         raise InputError(f"{p}: cannot read: {_line(exc.strerror or exc)}") from None
+    if not stat.S_ISREG(st.st_mode):  # a FIFO would block the reader for ever, a device never end
+        raise InputError(f"{p}: is not a regular file")
+    size = st.st_size
     if size == 0:
         raise InputError(f"{p}: file is empty (0 bytes)")
     try:
@@ -394,6 +402,9 @@ def read_signal(path, channel=None, fs_Hz=None, sensitivity=None, *, rpm=None, u
     x = _check_samples(r["samples"], where, r["channel"], min_samples)
     meta = dict(r["meta"])
     fs = r["fs"]
+    conflict = meta.pop("fs_conflict", None)
+    if conflict and fs_Hz is None:  # never resolved silently; an explicit rate settles it
+        raise InputError(f"{p}: {conflict}: correct the file or give the rate with fs_Hz (--fs)")
     if fs_Hz is not None:
         meta["fs_source"], meta["fs_in_file_Hz"], fs = "override", fs, fs_Hz
     if fs is None:

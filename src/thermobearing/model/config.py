@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import dataclasses
 import tomllib
-from pathlib import Path
 
 from thermobearing.errors import InputError
 from thermobearing.model.params import SECTIONS, RunParams, _range_text, from_dict, preset
@@ -67,14 +66,15 @@ def loads_toml(text: str, source: str = "<string>") -> RunParams:
 
 
 def read_text(path, what: str = "config file") -> str:
-    """The UTF-8 text of a user's file, or a one-line :class:`InputError` naming ``what`` it is."""
-    path = Path(path)
-    try:
-        return path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputError(f"{what} {str(path)!r} does not exist") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(f"{what} {str(path)!r} cannot be read ({exc.__class__.__name__})") from None
+    """The UTF-8 text of a user's file, or a one-line :class:`InputError` naming ``what`` it is.
+
+    Only a regular file of at most :data:`thermobearing.io.inputs.MAX_TEXT_BYTES` is read; a FIFO,
+    a device (``/dev/zero``) or a folder is refused before it is read, so nothing blocks or fills
+    memory.
+    """
+    from thermobearing.io.inputs import read_text_limited
+
+    return read_text_limited(path, what)
 
 
 def load_toml(path) -> RunParams:

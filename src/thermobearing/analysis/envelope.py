@@ -79,18 +79,24 @@ def analytic_band(x, fs=1.0, band=None, *, axis=-1):
 
     ``band=None`` keeps everything but DC, i.e. the plain analytic signal.
     """
-    x = _check(x, fs, axis)
-    n = x.shape[axis]
-    X = _fft.fft(x, axis=axis)
-    f = _fft.fftfreq(n, 1.0 / fs)
+    x = np.moveaxis(_check(x, fs, axis), axis, -1)
+    n = x.shape[-1]
     lo, hi = (0.0, fs / 2) if band is None else (float(band[0]), float(band[1]))
     if not (0 <= lo < hi):
         raise InputError(f"band = {band!r} is not allowed: need 0 <= low < high <= fs/2 = {fs / 2:g} Hz")
+    # One-sided spectrum of the real signal (half the memory of a complex FFT), its kept positive
+    # bins doubled into a complex spectrum that is transformed back in place: about 40 bytes per
+    # sample at the peak instead of 65.
+    X = _fft.rfft(x, axis=-1)
+    f = _fft.rfftfreq(n, 1.0 / fs)
     keep = (f > lo) & (f <= hi) & (f > 0)
-    gain = np.where(keep, 2.0, 0.0)
-    shape = [1] * x.ndim
-    shape[axis] = n
-    return _fft.ifft(X * gain.reshape(shape), axis=axis)
+    if n % 2 == 0:
+        keep[-1] = False  # the Nyquist bin is not a positive frequency of the full FFT
+    Z = np.zeros(x.shape[:-1] + (n,), dtype=complex)
+    idx = np.flatnonzero(keep)
+    Z[..., idx] = 2.0 * X[..., idx]
+    del X
+    return np.moveaxis(_fft.ifft(Z, axis=-1, overwrite_x=True), -1, axis)
 
 
 def squared_envelope_spectrum(x, fs=1.0, band=None, *, axis=-1, nfft=None):
@@ -129,8 +135,10 @@ def squared_envelope_spectrum(x, fs=1.0, band=None, *, axis=-1, nfft=None):
     40
     """
     a = analytic_band(x, fs, band, axis=axis)
-    e = np.abs(a) ** 2
-    e = e - e.mean(axis=axis, keepdims=True)
+    e = np.multiply(a.real, a.real)
+    e += np.square(a.imag)
+    del a
+    e -= e.mean(axis=axis, keepdims=True)
     n = e.shape[axis]
     nfft = n if nfft is None else int(nfft)
     S = np.abs(_fft.rfft(e, n=nfft, axis=axis)) * (2.0 / n)
@@ -169,6 +177,34 @@ def cepstral_prewhitening(x, *, axis=-1):
     # to one, it would add a DC term of random sign. It stays zero.
     np.moveaxis(Y, axis, -1)[..., 0] = 0.0
     return _fft.irfft(Y, n=x.shape[axis], axis=axis)
+
+
+#: Welch segments transformed at once by :func:`_welch_cross` (bounds its memory to about
+#: 2 x 16 x block x nfft / 2 bytes whatever the record length).
+WELCH_BLOCK = 64
+
+
+def _welch_cross(xd, xn, fs, nperseg, noverlap, nfft, block=WELCH_BLOCK):
+    """Welch cross- and auto-spectrum of ``xd`` -> ``xn`` (Hann, no detrending), accumulated block by block.
+
+    The same estimate as ``scipy.signal.csd(xd, xn)`` and ``welch(xd)`` (mean over the same
+    segments), without their matrices of every segment's spectrum (16 bytes x nfft/2 per segment:
+    about 200 bytes per sample of the record with the DRS defaults). Only the ratio of the two is
+    used, so the common density scaling is left out.
+    """
+    step = nperseg - noverlap
+    n_seg = (xd.size - noverlap) // step
+    w = _sig.get_window("hann", nperseg)
+    sdx = np.zeros(nfft // 2 + 1, dtype=complex)
+    sdd = np.zeros(nfft // 2 + 1)
+    segs_d = np.lib.stride_tricks.sliding_window_view(xd, nperseg)[::step][:n_seg]
+    segs_n = np.lib.stride_tricks.sliding_window_view(xn, nperseg)[::step][:n_seg]
+    for i in range(0, n_seg, block):
+        Xd = _fft.rfft(segs_d[i:i + block] * w, n=nfft, axis=-1)
+        Xn = _fft.rfft(segs_n[i:i + block] * w, n=nfft, axis=-1)
+        sdx += np.einsum("ij,ij->j", Xd.conj(), Xn)
+        sdd += np.einsum("ij,ij->j", Xd.conj(), Xd).real
+    return _fft.rfftfreq(nfft, 1.0 / fs), sdx / n_seg, sdd / n_seg
 
 
 def discrete_random_separation(x, fs=1.0, *, window=4096, delay=None, overlap=0.5, pad=8):
@@ -219,9 +255,7 @@ def discrete_random_separation(x, fs=1.0, *, window=4096, delay=None, overlap=0.
     xd, xn = xm[:-delay], xm[delay:]  # x_d(n) = x(n - delay), aligned without wrap-around
     nover = int(window * overlap)
     nfft = pad * window  # fine grid: the phase of H between bins is interpolated, not guessed
-    f, Sdx = _sig.csd(xd, xn, fs=fs, window="hann", nperseg=window, noverlap=nover, nfft=nfft,
-                      detrend=False)
-    _, Sdd = _sig.welch(xd, fs=fs, window="hann", nperseg=window, noverlap=nover, nfft=nfft, detrend=False)
+    f, Sdx, Sdd = _welch_cross(xd, xn, fs, window, nover, nfft)
     with np.errstate(invalid="ignore", divide="ignore"):
         H = np.where(Sdd > 0, Sdx / Sdd, 0.0)
     H0 = H * np.exp(-2j * np.pi * f * delay / fs)

@@ -38,7 +38,7 @@ def run(args) -> int:
     from thermobearing.diagnosis.verdict import Settings, diagnose
     from thermobearing.errors import InputError
     from thermobearing.io.readers import read_signal
-    from thermobearing.io.outputs import check_figure
+    from thermobearing.io.outputs import check_distinct, check_figure
 
     if args.fs is not None and not args.fs > 0:
         raise InputError(f"--fs {args.fs!r} is not allowed: the sampling rate must be > 0 Hz")
@@ -53,6 +53,7 @@ def run(args) -> int:
     bearing = None if args.bearing is None else get_bearing(args.bearing)
     if args.plot is not None:
         check_figure(args.plot, args.overwrite)
+        check_distinct({"--plot": args.plot}, {"FILE": args.file})
     sig = read_signal(args.file, channel=args.channel, fs_Hz=args.fs, sensitivity=args.sensitivity,
                       rpm=args.rpm)
     if sig.rpm is None:

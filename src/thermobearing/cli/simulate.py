@@ -4,7 +4,7 @@ from __future__ import annotations
 import time
 
 from thermobearing.model.config import load_toml
-from thermobearing.io.outputs import check_figure, check_writable, write_netcdf
+from thermobearing.io.outputs import check_distinct, check_figure, check_writable, write_netcdf
 from thermobearing.model.params import PRESETS, preset, with_overrides
 
 #: command-line option -> parameter key of :func:`thermobearing.model.params.with_overrides`
@@ -68,6 +68,7 @@ def run(args) -> int:
     check_writable(args.out, args.overwrite)
     if args.plot is not None:
         check_figure(args.plot, args.overwrite)
+    check_distinct({"--out": args.out, "--plot": args.plot}, {"--config": args.config})
     t0 = time.perf_counter()
     ds = simulate(p, progress=False if args.quiet else None)
     wall = time.perf_counter() - t0

@@ -17,10 +17,25 @@ _UMASK = os.umask(0)
 os.umask(_UMASK)
 
 
-def check_writable(path, overwrite: bool = False) -> Path:
-    """Refuse to clobber ``path`` unless ``overwrite``; check that its folder exists."""
+def _check_name(path, what: str) -> None:
+    from thermobearing.io.inputs import path_problem
     if not str(path).strip():
-        raise InputError(f"output {str(path)!r} is not allowed: give a file name")
+        raise InputError(f"{what} {str(path)!r} is not allowed: give a {'folder' if what.endswith('folder') else 'file'} name")
+    why = path_problem(path)
+    if why:
+        shown = str(path) if len(str(path)) <= 120 else str(path)[:117] + "..."
+        raise InputError(f"{what} {shown!r} is not allowed: the name {why}")
+
+
+def check_writable(path, overwrite: bool = False) -> Path:
+    """Refuse to clobber ``path`` unless ``overwrite``; check that its folder exists.
+
+    Also refused: an empty name, a name no file can have (NUL, a component over the name limit),
+    and a name ending in ``/`` (a folder, where a file is meant: ``Path`` would drop the slash).
+    """
+    _check_name(path, "output")
+    if str(path).endswith(("/", os.sep)):
+        raise InputError(f"output {str(path)!r} ends in '/', i.e. names a folder: give a file name")
     path = Path(path)
     # lexists: a dangling symbolic link is something the user has, too.
     if os.path.lexists(path) and not overwrite:
@@ -37,6 +52,33 @@ def check_writable(path, overwrite: bool = False) -> Path:
     if not os.access(parent, os.W_OK | os.X_OK):
         raise InputError(f"output folder {str(parent)!r} is not writable")
     return path
+
+
+def check_folder(path, what: str = "output folder") -> Path:
+    """A folder to write into: not empty, a possible name, not an existing file. Created later."""
+    _check_name(path, what)
+    p = Path(path)
+    if os.path.lexists(p) and not p.is_dir():
+        raise InputError(f"{what} {str(p)!r} exists and is not a folder: give a folder")
+    return p
+
+
+def check_distinct(outputs: dict, inputs: dict | None = None) -> None:
+    """Refuse outputs that name the same file as each other or as an input (``{label: path}``;
+    None entries are skipped). Compared after resolving links, so ``a/../r.nc`` is ``r.nc``."""
+    def key(p):
+        return os.path.normcase(os.path.realpath(os.fspath(p)))
+    seen = {}
+    for label, p in (inputs or {}).items():
+        if p is not None:
+            seen.setdefault(key(p), f"input {label}")
+    for label, p in outputs.items():
+        if p is None:
+            continue
+        k = key(p)
+        if k in seen:
+            raise InputError(f"{label} {str(p)!r} is the same file as {seen[k]}: give each output its own name")
+        seen[k] = label
 
 
 def figure_format(path) -> str:

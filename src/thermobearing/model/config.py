@@ -53,12 +53,30 @@ def to_toml(p: RunParams, comments: bool = True, preset_name: str | None = "pape
     return "\n".join(lines)
 
 
+def check_strings(data, source: str, where: str = "") -> None:
+    """Refuse control characters (NUL ...) in any string of parsed TOML ``data``: they cannot be
+    stored in a NetCDF attribute, so a run would fail only when its result is written."""
+    if isinstance(data, dict):
+        for k, v in data.items():
+            check_strings(k, source, where)
+            check_strings(v, source, f"{where}.{k}" if where else str(k))
+    elif isinstance(data, list):
+        for i, v in enumerate(data):
+            check_strings(v, source, f"{where}[{i}]")
+    elif isinstance(data, str):
+        bad = next((c for c in data if (ord(c) < 32 and c not in "\t") or ord(c) == 127), None)
+        if bad is not None:
+            raise InputError(f"{source}: {where or 'a key'} holds the control character U+{ord(bad):04X}, which is "
+                             "not allowed in a string")
+
+
 def loads_toml(text: str, source: str = "<string>") -> RunParams:
     """Parse TOML text into validated parameters (starting from its ``preset``, default paper2021)."""
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise InputError(f"{source}: not valid TOML ({exc})") from None
+    check_strings(data, source)
     name = data.pop("preset", "paper2021")
     if not isinstance(name, str):
         raise InputError(f"{source}: preset = {name!r} is not allowed: a preset name such as \"paper2021\"")

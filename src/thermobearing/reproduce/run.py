@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from thermobearing.errors import InputError
-from thermobearing.io.outputs import atomic_path
+from thermobearing.io.outputs import atomic_path, check_folder
 from thermobearing.reproduce.paper import BIN_HZ, PAPER, TEMPERATURES_K, acceptance  # noqa: F401  (re-exported)
 from thermobearing.model.params import RunParams, preset
 
@@ -100,6 +100,27 @@ class Reproduction:
     wall_s: float
 
 
+#: Names of the files a reproduction writes into its folder (tables, report, figures).
+OUTPUT_PATTERNS = ("tables.json", "report.md", "fig*_*.png", "waterfall_*.png", "omega_o_vs_T.png",
+                   "fit_clearance_vs_T.png", "defect_frequency_vs_T.png")
+
+
+def _check_outputs(out: Path, overwrite: bool) -> None:
+    """Before any run: refuse a folder that holds files this reproduction would replace (unless
+    ``overwrite``), and, even with it, such a name that is not a regular file (a FIFO, a folder)."""
+    if not out.is_dir():
+        return
+    for pattern in OUTPUT_PATTERNS:
+        for p in sorted(out.glob(pattern)):
+            if p.is_symlink() or not p.is_file():
+                if not p.is_symlink():
+                    raise InputError(f"--out {str(out)!r} holds {p.name!r}, which is not a regular file: remove it "
+                                     "or choose another --out")
+            if not overwrite:
+                raise InputError(f"--out {str(out)!r} already holds {p.name!r} from an earlier reproduction: choose "
+                                 "another --out or pass --overwrite (finished runs in its store are reused)")
+
+
 def reproduce(out_dir="reproduction", spin_modes=SPIN_MODES, workers=None, progress=None,
               temperatures=TEMPERATURES_K, duration_s=None, amplitude_study=True, figures=True,
               base: RunParams | None = None, overwrite: bool = False) -> Reproduction:
@@ -127,12 +148,8 @@ def reproduce(out_dir="reproduction", spin_modes=SPIN_MODES, workers=None, progr
     for m in spin_modes:
         if m not in SPIN_MODES:
             raise InputError(f"spin mode {m!r} is not allowed: prescribed, dynamic or both")
-    out = Path(out_dir)
-    if out.exists() and not out.is_dir():
-        raise InputError(f"--out {str(out)!r} is a file: give a folder")
-    if (out / "tables.json").exists() and not overwrite:
-        raise InputError(f"{str(out)!r} already holds a reproduction: choose another --out or pass --overwrite "
-                         "(finished runs in its store are reused)")
+    out = check_folder(out_dir, "--out")
+    _check_outputs(out, overwrite)
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:

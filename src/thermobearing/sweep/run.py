@@ -159,9 +159,14 @@ class _Local:
 
         methods = mp.get_all_start_methods()
         ctx = mp.get_context("forkserver" if "forkserver" in methods else "spawn")
+        from thermobearing.sweep.lifeline import worker_init
+
         if ctx.get_start_method() == "forkserver":
-            ctx.set_forkserver_preload(["thermobearing.model.simulate", "thermobearing.analysis.spectra"])
-        self.pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=ctx)
+            # _forkserver_lifeline: the forkserver dies with this process, whatever kills it (lifeline)
+            ctx.set_forkserver_preload(["thermobearing.sweep._forkserver_lifeline", "thermobearing.model.simulate",
+                                        "thermobearing.analysis.spectra"])
+        self.pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=ctx, initializer=worker_init,
+                                        initargs=(os.getpid(),))
 
     @property
     def slots(self):
@@ -288,12 +293,19 @@ def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int
                 raise InputError(f"point {i}: unknown parameter {k!r}: see `thermobearing config` for the keys")
     # Validate every point up front: invalid ones fail here and are never sent to a worker.
     resolved: list[tuple[str, RunParams | None, str | None]] = []
+    vbar = _progress_bar(len(points), progress) if len(points) >= 5000 else None
+    if vbar is not None:
+        vbar.set_description("validating")
     for p in points:
+        if vbar is not None:
+            vbar.update(1)
         try:
             rp = with_overrides(base, p)
             resolved.append((point_id(rp), rp, None))
         except InputError as exc:
             resolved.append((point_id(None, base, p), None, f"{type(exc).__name__}: {exc}"))
+    if vbar is not None:
+        vbar.close()
     manifest = {"format": FORMAT, "kind": kind, "axes": axes or {}, "thermobearing_version": __version__,
                 "base_toml": to_toml(base, comments=False),
                 "points": [{"id": pid, "overrides": p} for (pid, _, _), p in zip(resolved, points)]}
@@ -303,6 +315,7 @@ def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int
         st.create_or_check(manifest)
         st.clean_partial()
         records = st.read_index()
+        st.drop_unlisted(records)  # written after a coordinator died, never indexed
         st.rewrite_index(records)  # drop a torn last line before appending
         if not retry_failed:
             finished = {pid for pid, r in records.items() if r["status"] in ("ok", "failed")}
@@ -330,7 +343,7 @@ def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int
 def _execute(st: Store, manifest, records, todo, workers, client, progress, keep_datasets) -> dict:
     counts = {"done": 0, "failed": 0, "errors": {}}
     bar = _progress_bar(len(todo), progress)
-    last_csv = [time.monotonic()]
+    last_csv, csv_every = [time.monotonic()], [2.0]
 
     def record(pid, rec):
         rec = {"id": pid, **{k: v for k, v in rec.items() if k != "id"}}
@@ -345,9 +358,12 @@ def _execute(st: Store, manifest, records, todo, workers, client, progress, keep
         if bar is not None:
             bar.update(1)
             bar.set_postfix_str(f"{counts['failed']} failed" if counts["failed"] else "", refresh=False)
-        if time.monotonic() - last_csv[0] > 2.0:
+        if time.monotonic() - last_csv[0] > csv_every[0]:
+            t_csv = time.monotonic()
             st.write_features(manifest, records)
             last_csv[0] = time.monotonic()
+            # Every 2 s, or less often when the table is large: at most ~5 % of the wall time.
+            csv_every[0] = max(2.0, 20.0 * (last_csv[0] - t_csv))
 
     queue = []
     for pid, rp, err in todo:

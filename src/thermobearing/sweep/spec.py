@@ -12,9 +12,14 @@ from typing import Any
 
 import numpy as np
 
-from thermobearing.model.config import read_text
+from thermobearing.model.config import check_strings, read_text
 from thermobearing.errors import InputError
 from thermobearing.model.params import FIELD_INDEX, PRESETS, RunParams, preset, with_overrides
+
+#: Most points a sweep spec may describe (counted before any point is built): validating a point
+#: takes about 0.3 ms, running one at least a fraction of a second, so more is a typing mistake.
+MAX_POINTS = 100_000
+
 
 @dataclass(frozen=True)
 class SweepSpec:
@@ -186,6 +191,7 @@ def loads_spec(text: str, source: str = "<string>") -> SweepSpec:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise InputError(f"{source}: not valid TOML ({exc})") from None
+    check_strings(data, source)
     unknown = set(data) - {"base", "grid", "random"}
     if unknown:
         raise InputError(f"{source}: unknown table [{sorted(unknown)[0]}]: allowed are [base], [grid], [random]")
@@ -208,6 +214,9 @@ def loads_spec(text: str, source: str = "<string>") -> SweepSpec:
     except InputError as exc:
         raise InputError(f"{source}: [base] {exc}") from None
     kind = "grid" if "grid" in data else "random"
+    if not isinstance(data[kind], dict):
+        raise InputError(f"{source}: {kind} = {str(data[kind])[:40]} is not allowed: [{kind}] must be a table of axes, "
+                         f"e.g. [{kind}] then temperature_K = [100, 300]")
     tbl = dict(data[kind])
     where = f"{source}: [{kind}]"
     axes: dict[str, Any] = {}
@@ -226,11 +235,15 @@ def loads_spec(text: str, source: str = "<string>") -> SweepSpec:
             axes[k] = list(v)
         if not axes:
             raise InputError(f"{where} has no axes: give at least one, e.g. temperature_K = [100, 300]")
+        count = math.prod(len(v) for v in axes.values())
+        if count > MAX_POINTS:
+            raise InputError(f"{where} describes {count:.4g} points (" + " x ".join(str(len(v)) for v in axes.values())
+                             + f"): at most {MAX_POINTS} are allowed; split the sweep or use [random]")
         points = grid_points(axes)
     else:
         samples, seed = tbl.pop("samples", None), tbl.pop("seed", None)
-        if not (isinstance(samples, int) and not isinstance(samples, bool) and samples >= 1):
-            raise InputError(f"{where} samples = {samples!r} is not allowed: a whole number >= 1")
+        if not (isinstance(samples, int) and not isinstance(samples, bool) and 1 <= samples <= MAX_POINTS):
+            raise InputError(f"{where} samples = {samples!r} is not allowed: a whole number from 1 to {MAX_POINTS}")
         if not (isinstance(seed, int) and not isinstance(seed, bool) and seed >= 0):
             raise InputError(f"{where} seed = {seed!r} is not allowed: a whole number >= 0 (the sampling is seeded)")
         for k, v in _flatten(tbl):

@@ -199,13 +199,27 @@ class Store:
             import fcntl
         except ImportError:  # pragma: no cover - not POSIX
             return
-        fd = os.open(self.root / ".lock", os.O_RDWR | os.O_CREAT, 0o644)
+        self.check_links()
+        try:
+            fd = os.open(self.root / ".lock", os.O_RDWR | os.O_CREAT | getattr(os, "O_NOFOLLOW", 0), 0o644)
+        except OSError as exc:
+            raise InputError(f"cannot open the lock of the sweep store {str(self.root)!r} "
+                             f"({exc.strerror or exc})") from None
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except OSError:
             os.close(fd)
             raise InputError(f"store {str(self.root)!r} is in use by another running sweep") from None
         self._lock_fd = fd
+
+    def check_links(self) -> None:
+        """Refuse a store whose own entries (lock, index, manifest, features, points folder) are
+        symbolic links: the store never creates one, so a link there was planted to redirect its
+        writes."""
+        for name in (".lock", INDEX, MANIFEST, FEATURES, POINTS):
+            if (self.root / name).is_symlink():
+                raise InputError(f"store {str(self.root)!r}: {name!r} is a symbolic link, which this store never "
+                                 "creates: remove it (the store does not follow links)")
 
     def unlock(self) -> None:
         """Release the lock taken by :meth:`lock`."""
@@ -224,6 +238,19 @@ class Store:
         for d in (self.points_dir, self.root):
             if d.is_dir():
                 for f in d.glob(".*.part*"):
+                    with contextlib.suppress(OSError):
+                        f.unlink()
+                        n += 1
+        return n
+
+    def drop_unlisted(self, records: dict[str, dict]) -> int:
+        """Delete point files the index does not list as finished (``ok``): written by a worker
+        whose coordinator died before indexing them. They are run again; returns how many."""
+        n = 0
+        if self.points_dir.is_dir() and not self.points_dir.is_symlink():
+            for f in self.points_dir.glob("*.nc"):
+                rec = records.get(f.stem)
+                if rec is None or rec.get("status") != "ok":
                     with contextlib.suppress(OSError):
                         f.unlink()
                         n += 1
@@ -257,7 +284,9 @@ class Store:
         """Append one record to the index and flush it to disk."""
         line = json.dumps(rec, default=_jsonable, allow_nan=True) + "\n"
         try:
-            with open(self.root / INDEX, "a", encoding="utf-8") as fh:
+            fd = os.open(self.root / INDEX, os.O_WRONLY | os.O_APPEND | os.O_CREAT | getattr(os, "O_NOFOLLOW", 0),
+                         0o666)
+            with os.fdopen(fd, "a", encoding="utf-8") as fh:
                 fh.write(line)
                 fh.flush()
                 os.fsync(fh.fileno())

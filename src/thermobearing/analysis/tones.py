@@ -1,0 +1,227 @@
+"""Sub-bin frequency estimation of harmonic series, with its Cramér-Rao bound.
+
+The estimator (docs/diagnosis.rst §6) is the periodogram maximum-likelihood estimator of a
+harmonic series: the fundamental is first located on a zero-padded (8x) spectrum by the whitened
+harmonic sum sum_k |X(k f)|^2 / N_k (N_k the local noise level), then every significant harmonic
+is refined on the exact discrete-time Fourier transform (a zoomed spectrum, evaluated at any
+frequency rather than on bins), and the per-harmonic values f_k / k are combined with weights
+k^2 eta_k (eta_k the harmonic's SNR). Why this and not bin interpolation: interpolating three FFT
+bins (parabolic, Jacobsen) is biased by up to a few hundredths of a bin for a Hann window and
+by more for lines that share a bin with noise or a neighbour; the DTFT maximum is unbiased at
+any offset, and its variance is known in closed form, which gives an honest interval. With a
+10 s record the bin is 0.1 Hz, and 1 rpm of outer-ring creep moves a 120 Hz fault line by
+0.05 Hz: half a bin.
+
+Variance. For one sinusoid of amplitude A in white noise of variance sigma^2, N samples, the
+Cramér-Rao bound of the angular frequency per sample is var >= 12 / (eta N (N^2 - 1)) with
+eta = A^2 / (2 sigma^2) (Rife & Boorstyn 1974; Kay, Fundamentals of statistical signal
+processing I, 1993, example 3.14). Harmonics k add Fisher information k^2 eta_k. A window w
+raises the variance of the periodogram maximum by c_w = N^3/12 sum w_n^2 n'^2 / (sum w_n n'^2)^2
+(n' = n - centre); c_w = 1 without a window, about 1.9 for Hann. The interval uses c_w x CRB,
+inflated by the scatter of the per-harmonic values when they disagree more than that allows
+(Birge ratio), because real fault lines are not pure sinusoids.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+import scipy.fft as _fft
+from scipy import optimize, stats
+from scipy.signal import get_window
+
+from thermobearing.errors import InputError
+
+#: Zero padding of the coarse search spectrum.
+PAD = 8
+#: Half-width of the band (in bins) over which the local noise level around a line is taken.
+NOISE_HALF_BINS = 60
+#: Bins either side of a line left out of its noise estimate.
+GUARD_BINS = 4
+
+
+def dtft(x, fs, freqs_Hz):
+    """Exact discrete-time Fourier transform sum_n x_n exp(-2 pi i f n / fs) at any frequencies."""
+    x = np.asarray(x, dtype=float)
+    n = np.arange(x.size)
+    out = np.empty(len(np.atleast_1d(freqs_Hz)), dtype=complex)
+    for i, f in enumerate(np.atleast_1d(freqs_Hz)):
+        out[i] = np.dot(x, np.exp(-2j * np.pi * f / fs * n))
+    return out
+
+
+def window_factor(w) -> float:
+    """c_w: variance of the windowed periodogram maximum relative to the unwindowed one."""
+    w = np.asarray(w, dtype=float)
+    n = w.size
+    t = np.arange(n) - (n - 1) / 2
+    return float(n**3 / 12.0 * np.sum(w * w * t * t) / np.sum(w * t * t) ** 2)
+
+
+def tone_crb_Hz(eta, n_samples, fs) -> float:
+    """Cramér-Rao bound (standard deviation, Hz) of one tone's frequency: sqrt(12/(eta N (N^2-1))) fs/2pi."""
+    eta = max(float(eta), 1e-300)
+    return math.sqrt(12.0 / (eta * n_samples * (n_samples**2 - 1.0))) * fs / (2 * math.pi)
+
+
+@dataclass(frozen=True)
+class Line:
+    """One refined spectral line."""
+
+    order: int  # harmonic number k (or a sideband's carrier order)
+    frequency_Hz: float
+    amplitude: float  # peak amplitude, unit of the signal
+    snr_dB: float  # 10 log10 eta, eta = A^2 / (2 sigma^2) per sample (what the bound uses)
+    std_Hz: float  # sqrt(c_w) x CRB of this line
+    significant: bool
+
+
+@dataclass(frozen=True)
+class HarmonicFit:
+    """A harmonic series' fundamental, its standard error and the Cramér-Rao bound."""
+
+    frequency_Hz: float
+    std_Hz: float  # standard error used for intervals (window and Birge ratio included)
+    crb_Hz: float  # Cramér-Rao bound of the record length and SNR (no window, no inflation)
+    birge_ratio: float
+    lines: tuple[Line, ...]
+
+    @property
+    def orders(self) -> tuple[int, ...]:
+        return tuple(ln.order for ln in self.lines if ln.significant)
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        d["orders"] = list(self.orders)
+        return d
+
+
+class Spectrum:
+    """A windowed record, its zero-padded power spectrum and exact DTFT, for line estimation."""
+
+    def __init__(self, x, fs, window="hann"):
+        x = np.asarray(x, dtype=float)
+        if x.ndim != 1 or x.size < 64:
+            raise InputError(f"signal of {x.size} samples is too short: at least 64 are needed")
+        if not np.all(np.isfinite(x)):
+            raise InputError("signal contains NaN or inf samples: only finite values are allowed")
+        self.fs = float(fs)
+        self.n = x.size
+        self.w = get_window(window, x.size, fftbins=False)
+        self.xw = (x - x.mean()) * self.w
+        self.c_w = window_factor(self.w)
+        self.sw, self.sw2 = float(self.w.sum()), float(np.sum(self.w**2))
+        self.df = self.fs / self.n
+        nfft = _fft.next_fast_len(PAD * self.n, real=True)
+        self.P = np.abs(_fft.rfft(self.xw, n=nfft)) ** 2
+        self.f = _fft.rfftfreq(nfft, 1.0 / self.fs)
+        self.fine = self.f[1]
+        self.P_bins = np.abs(_fft.rfft(self.xw)) ** 2  # unpadded: independent bins for the noise level
+
+    @property
+    def duration_s(self) -> float:
+        return self.n / self.fs
+
+    def power(self, freqs_Hz):
+        """|X(f)|^2 interpolated on the padded grid (for coarse searches)."""
+        return np.interp(freqs_Hz, self.f, self.P, left=0.0, right=0.0)
+
+    def exact_power(self, f_Hz) -> float:
+        return float(np.abs(dtft(self.xw, self.fs, [f_Hz])[0]) ** 2)
+
+    def noise(self, f_Hz) -> float:
+        """Mean noise |X|^2 per bin around ``f_Hz``: median of independent bins / ln 2 (exponential law)."""
+        k0 = int(round(f_Hz / self.df))
+        lo, hi = max(1, k0 - NOISE_HALF_BINS), min(self.P_bins.size - 1, k0 + NOISE_HALF_BINS + 1)
+        idx = np.arange(lo, hi)
+        idx = idx[np.abs(idx - k0) > GUARD_BINS]
+        if idx.size < 8:
+            idx = np.arange(max(1, lo), hi)
+        return max(float(np.median(self.P_bins[idx])) / math.log(2.0), 1e-300)
+
+    def refine(self, f0_Hz, half_width_Hz=None):
+        """Frequency of the DTFT maximum within f0 +- half_width (default half a bin)."""
+        hw = self.df * 0.5 if half_width_Hz is None else half_width_Hz
+        grid = np.linspace(f0_Hz - hw, f0_Hz + hw, 9)
+        k = int(np.argmax(self.power(grid)))
+        lo, hi = grid[max(k - 1, 0)], grid[min(k + 1, grid.size - 1)]
+        res = optimize.minimize_scalar(lambda f: -self.exact_power(f), bounds=(lo, hi), method="bounded",
+                                       options={"xatol": self.df * 1e-4})
+        return float(res.x)
+
+    def line(self, order, f0_Hz, half_width_Hz=None, threshold=None, peak_contrast=None) -> Line:
+        """Refine one line near ``f0_Hz``; its SNR eta, standard deviation and significance.
+
+        Significant: power over ``threshold`` x the local noise and, with ``peak_contrast``, over
+        ``peak_contrast`` x the power one bin either side (a Hann-windowed line: 4x there).
+        """
+        f = self.refine(f0_Hz, half_width_Hz)
+        P = self.exact_power(f)
+        N0 = self.noise(f)
+        # |X|^2 of a line = (A sum w / 2)^2 plus noise; eta = A^2 / (2 sigma^2), sigma^2 = N0 / sum w^2.
+        sig = max(P - N0, 0.0)
+        A = 2.0 * math.sqrt(sig) / self.sw
+        eta = 2.0 * sig * self.sw2 / (self.sw**2 * N0)
+        std = math.sqrt(self.c_w) * tone_crb_Hz(eta, self.n, self.fs)
+        ok = True if threshold is None else P / N0 > threshold
+        if ok and peak_contrast is not None:
+            # A line is a local maximum: a carrier's skirt, falling away from it, is not.
+            side = max(self.exact_power(f - self.df), self.exact_power(f + self.df))
+            ok = P > peak_contrast * side
+        return Line(order=int(order), frequency_Hz=f, amplitude=A, snr_dB=10 * math.log10(max(eta, 1e-30)),
+                    std_Hz=std, significant=bool(ok))
+
+
+def peak_threshold(n_cells: float, false_alarm: float) -> float:
+    """|X|^2 / noise that noise alone exceeds with probability ``false_alarm`` in ``n_cells`` bins."""
+    return -math.log(1.0 - (1.0 - false_alarm) ** (1.0 / max(n_cells, 1.0)))
+
+
+def harmonic_fit(spec: Spectrum, lo_Hz, hi_Hz, n_harmonics=5, false_alarm=1e-3, min_lines=2) -> HarmonicFit | None:
+    """Fundamental of the strongest harmonic series with fundamental in [lo_Hz, hi_Hz].
+
+    Coarse: maximise the whitened harmonic sum over a grid of a tenth of the finest line width.
+    Fine: each harmonic refined on the DTFT within +- half a bin of k f_coarse; a harmonic counts
+    when its power exceeds the noise by the ``false_alarm`` threshold of its search window. Returns
+    ``None`` when fewer than ``min_lines`` harmonics are significant (no series found).
+    """
+    top = spec.fs / 2 - spec.df
+    ks = [k for k in range(1, n_harmonics + 1) if k * hi_Hz < top]
+    if not ks:
+        return None
+    step = spec.df / (4 * max(ks))
+    grid = np.arange(lo_Hz, hi_Hz + step, step)
+    noise = {k: spec.noise(k * 0.5 * (lo_Hz + hi_Hz)) for k in ks}
+    score = sum(spec.power(k * grid) / noise[k] for k in ks)
+    fc = float(grid[int(np.argmax(score))])
+    lines = []
+    for k in ks:
+        # The search window of harmonic k holds k (hi - lo) / df + 1 bins.
+        thr = peak_threshold(k * (hi_Hz - lo_Hz) / spec.df + 1, false_alarm)
+        lines.append(spec.line(k, k * fc, threshold=thr))
+    good = [ln for ln in lines if ln.significant]
+    if len(good) < min_lines:
+        return None
+    return combine(good, lines, spec)
+
+
+def combine(good, lines, spec: Spectrum) -> HarmonicFit:
+    """Weighted mean of f_k / k with weights k^2 / std_k^2, inflated by the Birge ratio."""
+    vals = np.array([ln.frequency_Hz / ln.order for ln in good])
+    sd = np.array([ln.std_Hz / ln.order for ln in good])
+    w = 1.0 / sd**2
+    f = float(np.sum(w * vals) / np.sum(w))
+    se = float(1.0 / math.sqrt(np.sum(w)))
+    birge = 1.0
+    if len(good) > 1:
+        chi2 = float(np.sum(w * (vals - f) ** 2))
+        birge = max(1.0, math.sqrt(chi2 / (len(good) - 1)))
+    crb = float(1.0 / math.sqrt(np.sum((1.0 / (sd / math.sqrt(spec.c_w))) ** 2)))
+    return HarmonicFit(frequency_Hz=f, std_Hz=se * birge, crb_Hz=crb, birge_ratio=birge, lines=tuple(lines))
+
+
+def student_quantile(level: float, dof: int | None = None) -> float:
+    """Two-sided quantile for a ``level`` interval (normal, or Student t with ``dof``)."""
+    q = 0.5 + level / 2
+    return float(stats.norm.ppf(q) if not dof else stats.t.ppf(q, dof))

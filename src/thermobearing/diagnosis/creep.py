@@ -1,0 +1,320 @@
+"""Outer-ring creep speed from a vibration record (docs/diagnosis.rst §6).
+
+Two independent estimates of the outer ring's speed n_o:
+
+* **fault-line ratio**: a race defect's impact rate scales with the rings' relative speed,
+  f_def = m (f_i - f_o) (docs/model.rst §10, docs/diagnosis.rst §1, m the fixed-ring multiple of
+  the geometry), so n_o = 60 (f_i - f_def / m). f_def is measured on the squared envelope
+  spectrum (SES) from several harmonics, f_i from the record's 1x line (or a tachometer).
+* **load-zone sidebands** (outer-race defect only): the defect turns with the outer ring, so the
+  ring's turn modulates the impacts (the load zone and, for a one-axis sensor, the projection of
+  the impact direction) and the acceleration spectrum holds pairs k f_O +- |f_o|. Half the
+  spacing of each pair is |f_o|: it needs no shaft speed and no geometry, and it does not depend
+  on the carrier's estimate to first order (each pair member is refined on its own). It gives the
+  magnitude; the sign is that of the fault-line estimate when that one is decided, otherwise
+  backward (the thermal creep direction of docs/model.rst §10), and the report says which.
+
+Frequencies come from :mod:`thermobearing.analysis.tones` (DTFT maximum-likelihood estimate over
+several harmonics, with its Cramér-Rao bound). Intervals are two-sided at ``level``; the verdict
+per estimate is ``creeping`` (the interval excludes 0), ``not creeping`` (the interval lies within
++- ``tolerance_rpm``) or ``cannot tell``.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+from scipy import signal as _sig
+
+from thermobearing.analysis.envelope import analytic_band
+from thermobearing.analysis.tones import (Line, Spectrum, combine, harmonic_fit, peak_threshold,
+                                          student_quantile)
+from thermobearing.errors import InputError
+from thermobearing.model.kinematics import bearing_frequencies
+from thermobearing.model.params import Bearing
+
+VERDICTS = ("creeping", "not creeping", "cannot tell")
+#: Creep searched, as a fraction of the shaft speed: backward up to 6 %, forward up to 2 %
+#: (the tables' law gives -3.3 % at 600 K; docs/model.rst §10).
+MAX_BACKWARD, MAX_FORWARD = 0.06, 0.02
+#: Shortest record, in shaft turns.
+MIN_TURNS = 20
+#: A sideband must exceed the spectrum one bin either side by this factor (a line, not a skirt).
+PEAK_CONTRAST = 2.0
+#: Default kinematic uncertainty of a fault multiple on a real bearing (slip, load-dependent
+#: contact angle, geometry tolerances): measured race-fault lines lie within a few tenths of a
+#: percent, up to 1-2 %, of the kinematic value (Randall & Antoni 2011, section 2.2).
+DEFAULT_SLIP = 0.01
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """One creep estimate: outer-ring speed (rpm, signed), interval, Cramér-Rao bound, verdict."""
+
+    method: str
+    available: bool
+    verdict: str
+    reason: str
+    outer_rpm: float | None = None
+    std_rpm: float | None = None
+    low_rpm: float | None = None
+    high_rpm: float | None = None
+    crb_rpm: float | None = None
+    sign_source: str | None = None
+    bound_rpm: float = 0.0  # systematic bound added to each side of the interval (kinematic slip)
+    lines: list = field(default_factory=list)
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+@dataclass(frozen=True)
+class CreepResult:
+    """Both estimates, their combination, the shaft speed used and the settings."""
+
+    defect: str
+    defect_source: str
+    shaft_rpm: float
+    shaft_std_rpm: float
+    shaft_source: str
+    fault_Hz: float
+    fault_std_Hz: float
+    level: float
+    tolerance_rpm: float
+    ratio: Estimate
+    sidebands: Estimate
+    combined: Estimate
+    agree: bool | None
+
+    @property
+    def verdict(self) -> str:
+        return self.combined.verdict
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        d["verdict"] = self.verdict
+        return d
+
+
+def fault_multiples(bearing: Bearing) -> dict[str, float]:
+    """Fault rate per Hz of relative ring speed: {"outer": m_O, "inner": m_I}.
+
+    Zero contact angle: the simulator's form N d_i / (d_i + d_o) with raceway diameters
+    including the internal clearance (docs/model.rst §10), which is what a simulated record
+    carries; otherwise the classical gamma = (d/D) cos(alpha) form (docs/diagnosis.rst §1).
+    """
+    if bearing.contact_angle_deg == 0:
+        di, do = bearing.inner_race_diameter_m, bearing.outer_race_diameter_m
+        n = bearing.n_balls
+        return {"outer": n * di / (di + do), "inner": n * do / (di + do)}
+    fq = bearing_frequencies(bearing, 1.0, 0.0)
+    return {"outer": fq.bpfo_Hz, "inner": fq.bpfi_Hz}
+
+
+def _verdict(low, high, tol):
+    if low > 0 or high < 0:
+        return "creeping", "the interval excludes 0"
+    if -tol <= low and high <= tol:
+        return "not creeping", f"the interval lies within +-{tol:g} rpm"
+    return "cannot tell", f"the interval holds 0 but is wider than +-{tol:g} rpm"
+
+
+def _estimate(method, value, std, crb, z, tol, sign_source=None, lines=(), bound=0.0):
+    lo, hi = value - z * std - bound, value + z * std + bound
+    v, why = _verdict(lo, hi, tol)
+    return Estimate(method=method, available=True, verdict=v, reason=why, outer_rpm=value, std_rpm=std,
+                    low_rpm=lo, high_rpm=hi, crb_rpm=crb, sign_source=sign_source, bound_rpm=bound,
+                    lines=[asdict(ln) for ln in lines])
+
+
+def squared_envelope(x, fs, band=None, max_Hz=None):
+    """Squared envelope of ``x`` in ``band``, decimated to a rate that keeps ``max_Hz``."""
+    e = np.abs(analytic_band(x, fs, band)) ** 2
+    q = 1 if max_Hz is None else max(1, int(fs / (2.5 * max_Hz)))
+    if q > 1:
+        e = _sig.resample_poly(e - e.mean(), 1, q, window=("kaiser", 8.0))
+    return e, fs / q
+
+
+def shaft_speed(spec: Spectrum, hint_Hz=None, search_Hz=(5.0, 200.0), false_alarm=1e-3):
+    """Shaft rate from the 1x line and its harmonics (raw spectrum): HarmonicFit or None."""
+    lo, hi = (hint_Hz * 0.97, hint_Hz * 1.03) if hint_Hz else search_Hz
+    return harmonic_fit(spec, lo, hi, n_harmonics=4, false_alarm=false_alarm, min_lines=2)
+
+
+def sideband_spacing(spec: Spectrum, carrier_Hz, s_lo, s_hi, n_harmonics=10, false_alarm=1e-3):
+    """|f_o| from pairs k f_c +- s in the raw spectrum: (HarmonicFit-like combination, lines) or None."""
+    top = spec.fs / 2 - spec.df
+    ks = [k for k in range(1, n_harmonics + 1) if k * carrier_Hz + s_hi < top]
+    if not ks or s_hi <= s_lo:
+        return None
+    step = spec.df / 8
+    grid = np.arange(s_lo, s_hi + step, step)
+    noise = {k: spec.noise(k * carrier_Hz) for k in ks}
+    score = sum((spec.power(k * carrier_Hz + grid) + spec.power(k * carrier_Hz - grid)) / noise[k] for k in ks)
+    s = float(grid[int(np.argmax(score))])
+    thr = peak_threshold((s_hi - s_lo) / spec.df + 1, false_alarm)
+    pairs, lines = [], []
+    for k in ks:
+        up = spec.line(k, k * carrier_Hz + s, threshold=thr, peak_contrast=PEAK_CONTRAST)
+        dn = spec.line(-k, k * carrier_Hz - s, threshold=thr, peak_contrast=PEAK_CONTRAST)
+        lines += [up, dn]
+        if up.significant and dn.significant:
+            half = (up.frequency_Hz - dn.frequency_Hz) / 2
+            std = 0.5 * math.hypot(up.std_Hz, dn.std_Hz)
+            # A pseudo-line of order 1 at the half spacing, for the weighted combination.
+            pairs.append(Line(order=1, frequency_Hz=half, amplitude=min(up.amplitude, dn.amplitude),
+                              snr_dB=min(up.snr_dB, dn.snr_dB), std_Hz=std, significant=True))
+    if len(pairs) < 2:
+        return None
+    return combine(pairs, pairs, spec), lines
+
+
+def estimate_creep(x, fs, *, bearing: Bearing, rpm=None, rpm_std=0.0, rpm_source="tachometer",
+                   defect="auto", level=0.9, tolerance_rpm=1.0, slip=DEFAULT_SLIP, band=None, n_harmonics=5,
+                   false_alarm=1e-3) -> CreepResult:
+    """Outer-ring creep from one record: fault-line ratio and load-zone sideband estimates.
+
+    Parameters
+    ----------
+    x, fs : array_like, float
+        Acceleration (any unit) and sampling rate, Hz.
+    bearing : Bearing
+        Geometry: the fault multiples of :func:`fault_multiples`.
+    rpm : float, optional
+        Shaft speed. Without it the 1x line of the record gives it (search 5-200 Hz).
+    rpm_std : float
+        Standard uncertainty of ``rpm`` (0: exact, e.g. a simulation); with ``rpm_source`` other
+        than ``tachometer`` the record's 1x line is measured within +-3 % of ``rpm`` and replaces it
+        when found.
+    defect : "auto", "outer" or "inner"
+        Which fault series; ``auto`` takes the more significant.
+    level : float
+        Two-sided confidence level of the intervals.
+    tolerance_rpm : float
+        Half-width inside which an interval means ``not creeping``.
+    slip : float
+        Kinematic uncertainty of the fault multiple, a fraction: the fault-line interval is widened
+        on each side by ``slip`` x the relative ring speed (a bound, not a standard deviation).
+        0 for a record simulated by this package (pure rolling, eq 14), :data:`DEFAULT_SLIP` for a
+        real bearing unless the multiple was measured at zero creep.
+    band : (float, float), optional
+        Demodulation band of the squared envelope, Hz; default the whole band.
+
+    Raises
+    ------
+    InputError
+        A record shorter than 20 shaft turns, no fault series found, bad arguments.
+    """
+    x = np.asarray(x, dtype=float)
+    if x.ndim != 1:
+        raise InputError(f"signal shape {x.shape} is not allowed: one channel (1-D) is needed")
+    if not (np.isfinite(fs) and fs > 0):
+        raise InputError(f"fs = {fs!r} is not allowed: the sampling rate must be a finite number > 0 Hz")
+    if defect not in ("auto", "outer", "inner"):
+        raise InputError(f"defect = {defect!r} is not allowed: auto, outer or inner")
+    if not 0 < level < 1:
+        raise InputError(f"level = {level!r} is not allowed: a confidence level between 0 and 1")
+    if not (tolerance_rpm > 0 and math.isfinite(tolerance_rpm)):
+        raise InputError(f"tolerance_rpm = {tolerance_rpm!r} is not allowed: a number > 0")
+    if not (0 <= slip < 0.2):
+        raise InputError(f"slip = {slip!r} is not allowed: a fraction, 0 <= slip < 0.2")
+    z = student_quantile(level)
+    raw = Spectrum(x, fs)
+    # Shaft speed: tachometer as given, otherwise the record's 1x line.
+    fr, fr_std, src = None, 0.0, rpm_source
+    if rpm is not None:
+        if not (np.isfinite(rpm) and rpm > 0):
+            raise InputError(f"rpm = {rpm!r} is not allowed: the shaft speed must be a finite number > 0")
+        fr, fr_std = rpm / 60.0, rpm_std / 60.0
+    if rpm is None or rpm_source != "tachometer":
+        fit = shaft_speed(raw, fr)
+        if fit is not None:
+            fr, fr_std, src = fit.frequency_Hz, fit.std_Hz, f"the record's 1x line ({len(fit.orders)} harmonics)"
+        elif fr is None:
+            raise InputError("no shaft line found in 5-200 Hz and no speed given: pass --rpm")
+    T = raw.duration_s
+    if T * fr < MIN_TURNS:
+        raise InputError(f"record of {T:.3g} s is too short: the creep estimate needs at least {MIN_TURNS} shaft "
+                         f"turns ({MIN_TURNS / fr:.3g} s at {60 * fr:.4g} rpm)")
+    mult = fault_multiples(bearing)
+    wanted = ("outer", "inner") if defect == "auto" else (defect,)
+    top = max(mult[d] for d in wanted) * fr * (1 + MAX_BACKWARD) * (n_harmonics + 1)
+    env, fs_env = squared_envelope(x, fs, band, max_Hz=min(top, fs / 2.5))
+    ses = Spectrum(env, fs_env)
+    fits = {}
+    for d in wanted:
+        lo, hi = mult[d] * fr * (1 - MAX_FORWARD), mult[d] * fr * (1 + MAX_BACKWARD)
+        f = harmonic_fit(ses, lo, hi, n_harmonics=n_harmonics, false_alarm=false_alarm)
+        if f is not None:
+            fits[d] = f
+    if not fits:
+        names = " or ".join(f"{'BPFO' if d == 'outer' else 'BPFI'} ({mult[d] * fr:.4g} Hz -2..+6 %)" for d in wanted)
+        raise InputError(f"no fault line found: no {names} series of at least 2 harmonics above the noise "
+                         f"in the squared envelope spectrum; creep needs a race-defect line")
+    if len(fits) > 1:
+        score = {d: sum(10 ** (ln.snr_dB / 10) for ln in f.lines if ln.significant) for d, f in fits.items()}
+        d_found = max(score, key=score.get)
+        d_src = "auto (stronger series)"
+    else:
+        d_found = next(iter(fits))
+        d_src = "auto" if defect == "auto" else "given"
+    fit = fits[d_found]
+    m = mult[d_found]
+    # n_o = 60 (f_i - f_def / m)
+    no = 60.0 * (fr - fit.frequency_Hz / m)
+    std = 60.0 * math.hypot(fr_std, fit.std_Hz / m)
+    crb = 60.0 * fit.crb_Hz / m
+    ratio = _estimate("fault-line ratio", no, std, crb, z, tolerance_rpm, lines=fit.lines,
+                      bound=slip * 60.0 * fit.frequency_Hz / m)
+    # Sidebands
+    if d_found != "outer":
+        side = Estimate(method="load-zone sidebands", available=False, verdict="cannot tell",
+                        reason="an inner-race defect carries no outer-ring sidebands (docs/diagnosis.rst §1)")
+    else:
+        s_lo, s_hi = 2.5 / T, MAX_BACKWARD * fr
+        res = sideband_spacing(raw, fit.frequency_Hz, s_lo, s_hi, false_alarm=false_alarm) if s_hi > s_lo else None
+        if res is None:
+            why = (f"record too short to resolve sidebands (needs {2.5 / s_hi:.3g} s)" if s_hi <= s_lo else
+                   f"no pairs k f_O +- s above the noise for s in {s_lo:.3g}-{s_hi:.3g} Hz: "
+                   f"|n_o| below {60 * s_lo:.3g} rpm or no modulation")
+            side = Estimate(method="load-zone sidebands", available=False, verdict="cannot tell", reason=why)
+        else:
+            sf, lines = res
+            if ratio.verdict == "creeping":
+                sign, ssrc = math.copysign(1.0, no), "the fault-line estimate"
+            else:
+                sign, ssrc = -1.0, "assumed backward (thermal creep; the sidebands give only |n_o|)"
+            side = _estimate("load-zone sidebands", sign * 60 * sf.frequency_Hz, 60 * sf.std_Hz, 60 * sf.crb_Hz,
+                             z, tolerance_rpm, sign_source=ssrc, lines=lines)
+    agree, combined = combine_estimates(ratio, side, z, tolerance_rpm)
+    return CreepResult(defect=d_found, defect_source=d_src, shaft_rpm=60 * fr, shaft_std_rpm=60 * fr_std,
+                       shaft_source=src, fault_Hz=fit.frequency_Hz, fault_std_Hz=fit.std_Hz, level=level,
+                       tolerance_rpm=tolerance_rpm, ratio=ratio, sidebands=side, combined=combined, agree=agree)
+
+
+def combine_estimates(ratio: Estimate, side: Estimate, z, tol):
+    """(agree, combined): inverse-variance mean when the sideband estimate exists and agrees.
+
+    Conservative: the combination says ``creeping`` only when both estimates do; a sideband
+    estimate alone never decides (an unexplained modulation could fake it). The fault-line
+    estimate's kinematic bound enters its weight as a uniform law, variance bound^2 / 3.
+    """
+    if not side.available:
+        return None, ratio
+    var_r = ratio.std_rpm**2 + ratio.bound_rpm**2 / 3
+    gap = abs(ratio.outer_rpm - side.outer_rpm)
+    agree = bool(gap <= z * math.sqrt(var_r + side.std_rpm**2) + ratio.bound_rpm)
+    if not agree:
+        return agree, Estimate(method="combined", available=False, verdict="cannot tell",
+                               reason=f"the two estimates disagree by {gap:.3g} rpm, more than their intervals allow")
+    if ratio.verdict != "creeping":
+        return agree, dataclasses.replace(ratio, method="combined", reason=(
+            ratio.reason + f"; the sidebands alone say {abs(side.outer_rpm):.3g} rpm, which the fault-line "
+            "estimate cannot confirm"))
+    w1, w2 = 1 / var_r, 1 / side.std_rpm**2
+    v = (w1 * ratio.outer_rpm + w2 * side.outer_rpm) / (w1 + w2)
+    return agree, _estimate("combined", v, 1 / math.sqrt(w1 + w2),
+                            1 / math.sqrt(1 / ratio.crb_rpm**2 + 1 / side.crb_rpm**2), z, tol)

@@ -1,0 +1,274 @@
+"""Spin laws for thermometry and their calibration (docs/diagnosis.rst §7, docs/model.rst §10).
+
+A spin law gives the outer ring's creep from the clearance growth of the actual bearing and
+housing materials (docs/model.rst §2):
+
+    n_o = -c_s n_i (delta_0'(T) - delta_0) / d_0
+
+with one constant c_s and its uncertainty. Built in:
+
+* ``rolling``: c_s = 1, the ring rolling without slip in its bore under a load turning with the
+  shaft (docs/model.rst §10; 0 for a standing load, which gives no thermometry);
+* ``tables``: c_s = 6.35, backed out of the paper's Tables 3-4 (6.30-6.40 reproduce all six inner
+  bins; taken as a uniform law on that range);
+* ``table5``: c_s fitted here (:func:`fit_frequencies`) to the paper's Table 5 experiment, the
+  inner and outer series with their own zero-creep frequency and one shared c_s.
+
+This is the package's own small law interface; the named laws of the spin-law work (docs/model.rst
+§10) plug in through :class:`SpinLaw` (a constant, its standard uncertainty, its degrees of
+freedom, where it comes from). A law file (TOML, written by ``thermobearing calibrate``) holds the
+same fields.
+
+Calibration (:func:`fit_frequencies`, :func:`fit_creep`): least squares with the residual
+variance (or the measurement uncertainties, whichever is larger), a Student-t interval with n - p
+degrees of freedom, and leave-one-out predictions.
+"""
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+from scipy import optimize, stats
+
+from thermobearing.errors import InputError
+from thermobearing.model.params import RunParams
+from thermobearing.model.thermal import fit_clearance_for
+
+
+@dataclass(frozen=True)
+class SpinLaw:
+    """n_o = -c_s n_i growth / d_0 with c_s = ``coefficient`` +- ``std`` (Student t, ``dof``; None: normal)."""
+
+    name: str
+    coefficient: float
+    std: float
+    source: str
+    dof: int | None = None
+
+    def spin_rpm(self, growth_m, shaft_rpm, outer_diameter_m, coefficient=None):
+        c = self.coefficient if coefficient is None else coefficient
+        return -c * shaft_rpm * np.asarray(growth_m) / outer_diameter_m
+
+    def draws(self, n, rng) -> np.ndarray:
+        """Random constants for uncertainty propagation (kept > 0)."""
+        t = rng.standard_t(self.dof, n) if self.dof else rng.standard_normal(n)
+        return np.maximum(self.coefficient + self.std * t, 1e-6 * self.coefficient)
+
+    def to_toml(self) -> str:
+        lines = ["[law]", f'name = "{self.name}"', f"coefficient = {self.coefficient!r}", f"std = {self.std!r}",
+                 f'source = "{self.source}"']
+        if self.dof:
+            lines.append(f"dof = {self.dof}")
+        return "\n".join(lines) + "\n"
+
+
+#: The paper's Table 5 (Hz): temperature, inner exp, outer exp (docs/model.rst §12).
+TABLE5 = ((100.0, 197.80, 122.80), (200.0, 199.00, 123.20), (300.0, 200.40, 124.00))
+TABLE5_RPM = 2400.0
+
+
+def growth_m(p: RunParams, temperature_K):
+    """Clearance growth delta_0'(T) - delta_0 of the run's materials (docs/model.rst eqs 1-3), m."""
+    return np.asarray(fit_clearance_for(p, np.asarray(temperature_K, dtype=float))) - p.pedestal.fit_clearance_m
+
+
+def check_growth(p: RunParams, what: str = "this bearing") -> None:
+    """One-line refusal when the materials give no clearance growth with temperature."""
+    lo, lp = p.bearing_material.expansion_per_K, p.pedestal_material.expansion_per_K
+    if abs(lp - lo) < 1e-9:
+        raise InputError(f"{what}: {p.bearing_material.name} rings in a {p.pedestal_material.name} housing "
+                         f"(expansion {lo:g} and {lp:g} 1/K) grow no fit clearance with temperature: no creep "
+                         "law, no thermometry")
+
+
+@dataclass(frozen=True)
+class LeaveOneOut:
+    label: str
+    temperature_K: float
+    measured: float
+    predicted: float
+    low: float
+    high: float
+
+    @property
+    def inside(self) -> bool:
+        return self.low <= self.measured <= self.high
+
+
+@dataclass(frozen=True)
+class LawFit:
+    """Result of a spin-law calibration."""
+
+    law: SpinLaw
+    level: float
+    low: float
+    high: float
+    n_points: int
+    n_parameters: int
+    offsets: dict  # zero-creep frequency per series (frequency fits), Hz
+    residuals: list
+    loo: list = field(default_factory=list)
+    quantity: str = "frequency_Hz"
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        d["loo_inside"] = sum(x.inside for x in self.loo)
+        return d
+
+
+def _series_check(temps):
+    if len(set(np.round(temps, 6))) < 2:
+        raise InputError(f"calibration data at a single temperature ({temps[0]:g} K) is not allowed: a spin law "
+                         "needs points at two or more temperatures")
+
+
+def fit_frequencies(points, p: RunParams, rpm, level=0.9, name="calibrated", source="", loo=True) -> LawFit:
+    """c_s from defect frequencies at known temperatures: f = a_s (1 + c_s x), x = growth / d_0.
+
+    ``points``: (series, temperature_K, frequency_Hz[, std_Hz]) with one zero-creep frequency
+    a_s fitted per series (the 100 K offset of docs/model.rst §10, removed by the fit) and one
+    shared c_s. The relation holds because every defect frequency scales with n_i - n_o.
+    """
+    check_growth(p)
+    pts = [tuple(pt) + ((0.0,) if len(pt) == 3 else ()) for pt in points]
+    series = sorted({s for s, *_ in pts})
+    temps = np.array([t for _, t, _, _ in pts], dtype=float)
+    _series_check(temps)
+    y = np.array([f for *_, f, _ in pts], dtype=float)
+    sy = np.array([s for *_, s in pts], dtype=float)
+    d0 = p.bearing.outer_diameter_m
+    x = growth_m(p, temps) / d0
+    idx = np.array([series.index(s) for s, *_ in pts])
+    n, k = len(pts), len(series) + 1
+    if n <= k:
+        raise InputError(f"{n} calibration points for {k} unknowns (c_s and one zero-creep frequency per series) "
+                         "are too few: add points")
+
+    def solve(mask):
+        a0 = np.array([y[mask & (idx == j)].min() if np.any(mask & (idx == j)) else y.mean() for j in range(len(series))])
+        res = optimize.least_squares(lambda q: (q[idx[mask]] * (1 + q[-1] * x[mask]) - y[mask]),
+                                     np.append(a0, 5.0), method="lm")
+        J = res.jac
+        dof = int(mask.sum()) - k
+        s2 = float(np.sum(res.fun**2)) / dof if dof > 0 else math.nan
+        # The residual variance, unless the stated measurement uncertainties are larger.
+        s2 = max(s2, float(np.mean(sy[mask] ** 2))) if np.any(sy[mask] > 0) else s2
+        cov = np.linalg.pinv(J.T @ J) * s2
+        return res.x, cov, dof, s2
+
+    q, cov, dof, s2 = solve(np.ones(n, bool))
+    c, sc = float(q[-1]), float(math.sqrt(cov[-1, -1]))
+    tq = stats.t.ppf(0.5 + level / 2, dof)
+    law = SpinLaw(name=name, coefficient=c, std=sc, dof=dof, source=source or f"fitted on {n} defect frequencies")
+    resid = [float(r) for r in (q[idx] * (1 + c * x) - y)]
+    out = []
+    if loo and n - 1 > k:
+        for i in range(n):
+            m = np.ones(n, bool)
+            m[i] = False
+            qi, ci, di, s2i = solve(m)
+            pred = float(qi[idx[i]] * (1 + qi[-1] * x[i]))
+            g = np.zeros(k)
+            g[idx[i]], g[-1] = 1 + qi[-1] * x[i], qi[idx[i]] * x[i]
+            se = math.sqrt(float(g @ ci @ g) + s2i)
+            t_i = stats.t.ppf(0.5 + level / 2, di)
+            out.append(LeaveOneOut(label=pts[i][0], temperature_K=float(temps[i]), measured=float(y[i]),
+                                   predicted=pred, low=float(pred - t_i * se), high=float(pred + t_i * se)))
+    return LawFit(law=law, level=level, low=float(c - tq * sc), high=float(c + tq * sc), n_points=n, n_parameters=k,
+                  offsets={s: float(q[j]) for j, s in enumerate(series)}, residuals=resid, loo=out)
+
+
+def fit_creep(points, p: RunParams, level=0.9, name="calibrated", source="", loo=True) -> LawFit:
+    """c_s from measured creep at known temperatures: -n_o = c_s n_i growth / d_0 (through the origin).
+
+    ``points``: (label, temperature_K, shaft_rpm, outer_rpm, std_rpm). Weighted least squares with
+    weights 1/std^2, the standard error inflated by the Birge ratio when the points scatter more
+    than their uncertainties allow; Student t with n - 1 degrees of freedom.
+    """
+    check_growth(p)
+    temps = np.array([pt[1] for pt in points], dtype=float)
+    _series_check(temps)
+    d0 = p.bearing.outer_diameter_m
+    xs = np.array([pt[2] for pt in points]) * growth_m(p, temps) / d0
+    ys = -np.array([pt[3] for pt in points], dtype=float)
+    ss = np.maximum(np.array([pt[4] for pt in points], dtype=float), 1e-12)
+    n = len(points)
+    if not np.any(np.abs(xs) > 0):
+        raise InputError("calibration data only at the reference temperature, where the clearance does not grow: "
+                         "add points at other temperatures")
+
+    def solve(m):
+        w = 1 / ss[m] ** 2
+        sxx = float(np.sum(w * xs[m] ** 2))
+        c = float(np.sum(w * xs[m] * ys[m]) / sxx)
+        dof = int(m.sum()) - 1
+        chi2 = float(np.sum(w * (ys[m] - c * xs[m]) ** 2))
+        birge = max(1.0, math.sqrt(chi2 / dof)) if dof > 0 else 1.0
+        return c, birge / math.sqrt(sxx), dof
+
+    c, sc, dof = solve(np.ones(n, bool))
+    tq = stats.t.ppf(0.5 + level / 2, max(dof, 1))
+    law = SpinLaw(name=name, coefficient=c, std=sc, dof=max(dof, 1), source=source or f"fitted on {n} creep estimates")
+    out = []
+    if loo and n > 2:
+        for i in range(n):
+            m = np.ones(n, bool)
+            m[i] = False
+            ci, si, di = solve(m)
+            if not np.any(np.abs(xs[m]) > 0):
+                continue
+            pred = -ci * xs[i]
+            se = math.hypot(si * xs[i], ss[i])
+            t_i = stats.t.ppf(0.5 + level / 2, max(di, 1))
+            out.append(LeaveOneOut(label=str(points[i][0]), temperature_K=float(temps[i]), measured=-float(ys[i]),
+                                   predicted=float(pred), low=float(pred - t_i * se), high=float(pred + t_i * se)))
+    return LawFit(law=law, level=level, low=float(c - tq * sc), high=float(c + tq * sc), n_points=n, n_parameters=1,
+                  offsets={}, residuals=[float(r) for r in (c * xs - ys)], loo=out, quantity="outer_rpm")
+
+
+def table5_fit(level=0.9, loo=True) -> LawFit:
+    """The built-in example: Table 5's experiment, both series, one shared c_s (docs/model.rst §10, §12)."""
+    from thermobearing.model.params import preset
+
+    pts = [("inner", t, fi) for t, fi, _ in TABLE5] + [("outer", t, fo) for t, _, fo in TABLE5]
+    return fit_frequencies(pts, preset("paper2021"), TABLE5_RPM, level=level, name="table5", loo=loo,
+                           source="fitted on the paper's Table 5 experiment (inner and outer, 100-300 K)")
+
+
+def builtin_laws() -> dict[str, SpinLaw]:
+    return {
+        "rolling": SpinLaw("rolling", 1.0, 0.0, "ring rolling without slip in its bore under a load turning with "
+                                                "the shaft (docs/model.rst §10); exact for that motion"),
+        "tables": SpinLaw("tables", 6.35, 0.05 / math.sqrt(3), "backed out of the paper's Tables 3-4 "
+                                                                "(6.30-6.40 reproduce the inner bins; docs/model.rst §10)"),
+        "table5": table5_fit(loo=False).law,
+    }
+
+
+LAW_NAMES = ("rolling", "tables", "table5")
+
+
+def get_law(name_or_path) -> SpinLaw:
+    """A built-in law by name, or a law file (TOML ``[law]`` table) written by ``thermobearing calibrate``."""
+    key = str(name_or_path).strip()
+    if key in LAW_NAMES:
+        return builtin_laws()[key]
+    path = Path(key)
+    if key.lower().endswith(".toml") or path.is_file():
+        try:
+            d = tomllib.loads(path.read_text())["law"]
+            law = SpinLaw(name=str(d.get("name", path.stem)), coefficient=float(d["coefficient"]),
+                          std=float(d["std"]), source=str(d.get("source", str(path))),
+                          dof=int(d["dof"]) if d.get("dof") else None)
+        except (OSError, KeyError, ValueError, TypeError, tomllib.TOMLDecodeError) as exc:
+            raise InputError(f"law file {key!r} is not readable: {type(exc).__name__}: "
+                             f"{' '.join(str(exc).split())[:120]} (a [law] table with coefficient and std)") from None
+        if not (math.isfinite(law.coefficient) and law.coefficient > 0 and math.isfinite(law.std) and law.std >= 0):
+            raise InputError(f"law file {key!r}: coefficient {law.coefficient!r} and std {law.std!r} are not allowed: "
+                             "coefficient > 0, std >= 0")
+        return law
+    raise InputError(f"unknown law {key!r}: one of {', '.join(LAW_NAMES)} or a law file (.toml) from "
+                     "`thermobearing calibrate`")

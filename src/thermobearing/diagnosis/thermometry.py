@@ -1,0 +1,86 @@
+"""Temperature from the outer ring's creep (docs/diagnosis.rst §7).
+
+creep speed n_o -> clearance growth g = -n_o d_0 / (c_s n_i) through a spin law
+(:mod:`thermobearing.diagnosis.spinlaw`) -> temperature T with delta_0'(T) - delta_0 = g, from the
+thermal fit model of the bearing's and housing's materials (docs/model.rst §2, eqs 1-3).
+
+The interval is a Monte-Carlo propagation of the creep estimate (normal, plus the kinematic bound
+as a uniform law), the shaft speed and the law's constant (Student t with its degrees of freedom),
+so it holds the law's own uncertainty. A forward or zero creep gives no growth: the temperature is
+then at or below the reference T_0 at which delta_0 holds, and the estimate says so.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from thermobearing.errors import InputError
+from thermobearing.diagnosis.spinlaw import SpinLaw, check_growth, growth_m
+from thermobearing.model.params import RunParams
+
+#: Temperature range searched (K), relative to T_0 at the top end.
+T_MAX_K = 3000.0
+
+
+@dataclass(frozen=True)
+class Thermometry:
+    temperature_K: float
+    low_K: float
+    high_K: float
+    level: float
+    growth_um: float
+    growth_low_um: float
+    growth_high_um: float
+    law: dict
+    reference_temperature_K: float
+    below_reference: bool
+    outer_rpm: float
+    note: str
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+def temperature_of_growth(p: RunParams, g_m):
+    """Inverse of the growth curve on a dense grid (monotonic when lambda_p > lambda_o)."""
+    T0 = p.pedestal.reference_temperature_K
+    Ts = np.linspace(T0, T_MAX_K, 6000)
+    gs = growth_m(p, Ts)
+    if gs[-1] < 0:  # a housing that expands less than the ring: the fit tightens with T
+        Ts, gs = Ts[::-1], -gs[::-1]
+        g_m = -np.asarray(g_m)
+    return np.interp(g_m, gs, Ts, left=T0, right=np.nan)
+
+
+def temperature_from_creep(outer_rpm, std_rpm, bound_rpm, shaft_rpm, shaft_std_rpm, law: SpinLaw, p: RunParams,
+                           level=0.9, n_draws=20000, seed=0) -> Thermometry:
+    """Temperature and its ``level`` interval from one creep estimate through ``law`` (see the module)."""
+    check_growth(p, f"bearing {p.bearing.name!r}")
+    if law.coefficient <= 0:
+        raise InputError(f"law {law.name!r} has c_s = {law.coefficient:g}: no creep, no thermometry")
+    rng = np.random.default_rng(seed)
+    d0 = p.bearing.outer_diameter_m
+    no = outer_rpm + std_rpm * rng.standard_normal(n_draws) + bound_rpm * rng.uniform(-1, 1, n_draws)
+    ni = shaft_rpm + shaft_std_rpm * rng.standard_normal(n_draws)
+    c = law.draws(n_draws, rng)
+    g = np.maximum(-no * d0 / (c * ni), 0.0)
+    T = temperature_of_growth(p, g)
+    if np.mean(np.isnan(T)) > (1 - level) / 2:
+        raise InputError(f"a creep of {outer_rpm:.3g} rpm needs a clearance growth beyond that of {T_MAX_K:g} K "
+                         f"with law {law.name!r}: outside the thermal model")
+    T = np.where(np.isnan(T), T_MAX_K, T)
+    q = [(1 - level) / 2, (1 + level) / 2]
+    g0 = max(-outer_rpm * d0 / (law.coefficient * shaft_rpm), 0.0)
+    t0 = float(temperature_of_growth(p, g0))
+    lo, hi = (float(v) for v in np.quantile(T, q))
+    glo, ghi = (float(v) * 1e6 for v in np.quantile(g, q))
+    T0 = p.pedestal.reference_temperature_K
+    below = outer_rpm >= 0 or g0 == 0.0
+    note = (f"no backward creep: the temperature is at or below the reference {T0:g} K, where the fit clearance is "
+            f"{p.pedestal.fit_clearance_m * 1e6:g} um" if below else
+            f"through law {law.name!r} (c_s = {law.coefficient:.4g} +- {law.std:.2g}, {law.source})")
+    return Thermometry(temperature_K=t0, low_K=lo, high_K=hi, level=level, growth_um=g0 * 1e6,
+                       growth_low_um=glo, growth_high_um=ghi, law=asdict(law), reference_temperature_K=T0,
+                       below_reference=bool(below), outer_rpm=float(outer_rpm), note=note)

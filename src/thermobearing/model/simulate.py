@@ -372,9 +372,11 @@ def simulate_unchecked(p: RunParams, progress: bool | None = None) -> xr.Dataset
         "mean_omega_o_rad_s": mean_wo, "mean_omega_o_rpm": mean_wo / RPM,
         "f_inner_defect_Hz": f_in, "f_outer_defect_Hz": f_out, "shaft_Hz": dv.omega_i / (2 * np.pi),
         "n_impacts_inner": int(events[2]), "n_impacts_outer": int(events[3]),
-        "first_impact_inner_s": float(events[4]), "first_impact_outer_s": float(events[5]),
-        "last_impact_inner_s": float(events[0]) if events[2] else -1.0,
-        "last_impact_outer_s": float(events[1]) if events[3] else -1.0,
+        # No impact: NaN (the integrator's -1 sentinel stays inside it).
+        "first_impact_inner_s": float(events[4]) if events[2] else math.nan,
+        "first_impact_outer_s": float(events[5]) if events[3] else math.nan,
+        "last_impact_inner_s": float(events[0]) if events[2] else math.nan,
+        "last_impact_outer_s": float(events[1]) if events[3] else math.nan,
     })
     ds.attrs.update(attrs)
     return ds
@@ -391,8 +393,8 @@ def params_from_dataset(ds: xr.Dataset) -> RunParams:
 class BearingRun:
     """``ds.bearing``: the result-object view of a simulation dataset (from :func:`simulate` or a file).
 
-    ``ds.bearing.plot("run.png")``, ``ds.bearing.to_netcdf("run.nc")`` (atomic, no overwrite without
-    ``overwrite=True``), ``ds.bearing.params()`` (the :class:`RunParams` that re-create it) and
+    ``ds.bearing.plot()`` (a matplotlib Figure; ``ds.bearing.plot("run.png")`` also writes it),
+    ``ds.bearing.to_netcdf("run.nc")`` (atomic, no overwrite without ``overwrite=True``), ``ds.bearing.params()`` (the :class:`RunParams` that re-create it) and
     ``ds.bearing.features()`` (:func:`thermobearing.analysis.spectra.features`).
     """
 
@@ -400,19 +402,24 @@ class BearingRun:
         self._ds = ds
 
     def params(self) -> RunParams:
+        """The :class:`RunParams` that re-create this run."""
         return params_from_dataset(self._ds)
 
     def features(self) -> dict:
+        """Per-run summary (:func:`thermobearing.analysis.spectra.features`)."""
         from thermobearing.analysis.spectra import features
 
         return features(self._ds)
 
-    def plot(self, path, overwrite: bool = False):
+    def plot(self, path=None, overwrite: bool = False):
+        """The run over time as a matplotlib Figure (:func:`thermobearing.model.plots.plot_run`);
+        written to ``path`` too if given (an existing file only with ``overwrite=True``)."""
         from thermobearing.model.plots import plot_run
 
         return plot_run(self._ds, path, overwrite)
 
     def to_netcdf(self, path, overwrite: bool = False):
+        """Write the dataset to ``path`` (NetCDF4, h5netcdf), atomically; returns the path."""
         from thermobearing.io.outputs import write_netcdf
 
         return write_netcdf(self._ds, path, overwrite)

@@ -23,7 +23,7 @@ def add_record_options(ap):
     ap.add_argument("--band", type=float, nargs=2, metavar=("LOW_HZ", "HIGH_HZ"),
                     help="demodulation band of the squared envelope (default: the whole band)")
     ap.add_argument("--channel", help="channel or variable (see `io.read_signal`)")
-    ap.add_argument("--fs", type=float, help="sampling rate, Hz (overrides the file)")
+    ap.add_argument("--fs-Hz", dest="fs_Hz", type=float, help="sampling rate, Hz (default: from the file)")
     ap.add_argument("--json", action="store_true", help="print one JSON object")
 
 
@@ -41,44 +41,19 @@ def register(sub):
 
 def measure(args, tolerance_rpm=1.0):
     """Read the record named by ``args`` and estimate the creep: (CreepResult, signal, bearing, notes)."""
-    from thermobearing.diagnosis.creep import DEFAULT_SLIP, estimate_creep
+    from thermobearing.diagnosis.creep import creep_from_file
     from thermobearing.errors import InputError
-    from thermobearing.io.readers import read_signal
-    from thermobearing.model.catalogue import get_bearing, recording_bearing
 
-    if args.fs is not None and not args.fs > 0:
-        raise InputError(f"--fs {args.fs!r} is not allowed: the sampling rate must be > 0 Hz")
+    if args.fs_Hz is not None and not args.fs_Hz > 0:
+        raise InputError(f"--fs-Hz {args.fs_Hz!r} is not allowed: the sampling rate must be > 0 Hz")
     if args.rpm is not None and not (math.isfinite(args.rpm) and args.rpm > 0):
         raise InputError(f"--rpm {args.rpm!r} is not allowed: the shaft speed must be > 0")
     if not (math.isfinite(args.rpm_std) and args.rpm_std >= 0):
         raise InputError(f"--rpm-std {args.rpm_std!r} is not allowed: a standard uncertainty >= 0 rpm")
-    bearing = None if args.bearing is None else get_bearing(args.bearing)
-    sig = read_signal(args.file, channel=args.channel, fs_Hz=args.fs)
-    simulated = sig.metadata.get("attrs", {}).get("title") == "thermobearing simulation"
-    if bearing is not None:
-        bsrc = "--bearing"
-    else:
-        named = recording_bearing(sig.metadata, sig.channel)
-        bearing, bsrc = named if named else (get_bearing("paper2021"), "default; pass --bearing")
-    if args.rpm is not None:
-        rpm, source = args.rpm, "tachometer"
-    elif simulated:
-        # A simulation's speed is imposed exactly; its pedestal signal may carry no 1x line.
-        rpm, source = sig.rpm, "tachometer"
-    else:
-        rpm, source = sig.rpm, "file"
-    slip = args.slip if args.slip is not None else (0.0 if simulated else DEFAULT_SLIP)
-    res = estimate_creep(sig.samples, sig.fs_Hz, bearing=bearing, rpm=rpm, rpm_std=args.rpm_std,
-                         rpm_source=source, defect=args.defect, level=args.level,
-                         tolerance_rpm=tolerance_rpm, slip=slip,
-                         band=None if args.band is None else tuple(args.band))
-    shaft = ("--rpm" if args.rpm is not None else "the simulation (imposed)" if simulated
-             else res.shaft_source if res.shaft_source != "file" else "the file's stated speed (no 1x line found)")
-    notes = dict(bearing=bearing.name, bearing_source=bsrc, shaft_source=shaft, slip=slip,
-                 slip_source="--slip" if args.slip is not None else
-                 ("simulation: pure rolling" if simulated else "default for a recording"),
-                 simulated_mean_omega_o_rpm=sig.metadata.get("mean_omega_o_rpm") if simulated else None)
-    return res, sig, bearing, notes
+    return creep_from_file(args.file, bearing=args.bearing, rpm=args.rpm, rpm_std=args.rpm_std, defect=args.defect,
+                           level=args.level, tolerance_rpm=tolerance_rpm, slip=args.slip,
+                           band=None if args.band is None else tuple(args.band), channel=args.channel,
+                           fs_Hz=args.fs_Hz)
 
 
 def fmt_estimate(e, unit="rpm") -> str:

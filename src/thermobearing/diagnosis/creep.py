@@ -109,7 +109,7 @@ def fault_multiples(bearing: Bearing) -> dict[str, float]:
         di, do = bearing.inner_race_diameter_m, bearing.outer_race_diameter_m
         n = bearing.n_balls
         return {"outer": n * di / (di + do), "inner": n * do / (di + do)}
-    fq = bearing_frequencies(bearing, 1.0, 0.0)
+    fq = bearing_frequencies(bearing, 60.0, 0.0)  # 60 rpm: multiples per Hz
     return {"outer": fq.bpfo_Hz, "inner": fq.bpfi_Hz}
 
 
@@ -318,3 +318,46 @@ def combine_estimates(ratio: Estimate, side: Estimate, z, tol):
     v = (w1 * ratio.outer_rpm + w2 * side.outer_rpm) / (w1 + w2)
     return agree, _estimate("combined", v, 1 / math.sqrt(w1 + w2),
                             1 / math.sqrt(1 / ratio.crb_rpm**2 + 1 / side.crb_rpm**2), z, tol)
+
+
+def creep_from_file(path, *, bearing=None, rpm=None, rpm_std=0.0, defect="auto", level=0.9, tolerance_rpm=1.0,
+                    slip=None, band=None, channel=None, fs_Hz=None):
+    """:func:`estimate_creep` of a file, with the defaults ``thermobearing creep`` uses.
+
+    The bearing is the one given or the one the recording names (else paper2021). The shaft speed
+    is ``rpm`` (a tachometer, exact unless ``rpm_std``); for a simulation of this package its
+    imposed speed; otherwise the record's 1x line near the speed the file states. ``slip``
+    defaults to 0 for a simulation (pure rolling, eq 14) and :data:`DEFAULT_SLIP` for a recording.
+
+    Returns
+    -------
+    (CreepResult, Signal, Bearing, dict)
+        The dict says where the bearing, shaft speed and slip came from, and a simulation's own
+        mean spin (``simulated_mean_omega_o_rpm``, None for a recording).
+    """
+    from thermobearing.io.readers import read_signal
+    from thermobearing.model.catalogue import get_bearing, recording_bearing
+
+    b = None if bearing is None else get_bearing(bearing)
+    sig = read_signal(path, channel=channel, fs_Hz=fs_Hz)
+    simulated = sig.metadata.get("attrs", {}).get("title") == "thermobearing simulation"
+    if b is not None:
+        bsrc = "given"
+    else:
+        named = recording_bearing(sig.metadata, sig.channel)
+        b, bsrc = named if named else (get_bearing("paper2021"), "default; pass --bearing")
+    if rpm is not None:
+        speed, source = rpm, "tachometer"
+    else:
+        # A simulation's speed is imposed exactly; its pedestal signal may carry no 1x line.
+        speed, source = sig.rpm, ("tachometer" if simulated else "file")
+    s = slip if slip is not None else (0.0 if simulated else DEFAULT_SLIP)
+    res = estimate_creep(sig.samples, sig.fs_Hz, bearing=b, rpm=speed, rpm_std=rpm_std, rpm_source=source,
+                         defect=defect, level=level, tolerance_rpm=tolerance_rpm, slip=s, band=band)
+    shaft = ("--rpm" if rpm is not None else "the simulation (imposed)" if simulated
+             else res.shaft_source if res.shaft_source != "file" else "the file's stated speed (no 1x line found)")
+    notes = dict(bearing=b.name, bearing_source=bsrc, shaft_source=shaft, slip=s,
+                 slip_source="given" if slip is not None else
+                 ("simulation: pure rolling" if simulated else "default for a recording"),
+                 simulated_mean_omega_o_rpm=sig.metadata.get("mean_omega_o_rpm") if simulated else None)
+    return res, sig, b, notes

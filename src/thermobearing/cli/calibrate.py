@@ -1,0 +1,121 @@
+"""``thermobearing calibrate SPEC``: a spin-law constant, or open model parameters, fitted to a rig (docs/diagnosis.rst §8)."""
+from __future__ import annotations
+
+import json
+import math
+
+
+def register(sub):
+    ap = sub.add_parser("calibrate", help="fit a spin law or open model parameters to measurements",
+                        description="kind = \"spin-law\": the constant c_s of n_o = -c_s n_i growth / d_0 from defect "
+                                    "frequencies or recordings at known temperatures, with an interval and leave-one-out "
+                                    "predictions (SPEC = table5: the paper's Table 5 experiment). kind = \"parameters\": "
+                                    "open model parameters by differential evolution over simulations on the sweep "
+                                    "machinery, resumable (docs/diagnosis.rst §8).")
+    ap.add_argument("spec", metavar="SPEC", help="calibration spec (TOML; see examples/calibrate_*.toml) or table5")
+    ap.add_argument("--out", metavar="FOLDER", help="kind parameters: folder of the evaluations and report.json "
+                                                     "(created; reused to resume)")
+    ap.add_argument("--law-out", dest="law_out", metavar="TOML", help="kind spin-law: write the law for "
+                                                                       "`thermometry --law`")
+    ap.add_argument("--level", type=float, default=0.9, help="two-sided confidence level (default 0.9)")
+    ap.add_argument("--workers", type=int, metavar="N", help="local worker processes (default: the CPUs)")
+    ap.add_argument("--scheduler", metavar="ADDRESS", help="run the simulations on this Dask scheduler")
+    ap.add_argument("--plot", metavar="PNG", help="write the fit (and convergence) figure")
+    ap.add_argument("--overwrite", action="store_true", help="replace existing --law-out / --plot files")
+    ap.add_argument("--json", action="store_true", help="print one JSON object")
+    ap.add_argument("--quiet", action="store_true", help="no progress bar")
+    ap.set_defaults(func=run)
+
+
+def run(args) -> int:
+    from thermobearing.calibrate.spec import ParameterSpec, load, run_spin_law
+    from thermobearing.errors import InputError
+    from thermobearing.io.outputs import atomic_path, check_figure, check_writable
+
+    if not 0 < args.level < 1:
+        raise InputError(f"--level {args.level!r} is not allowed: a confidence level between 0 and 1")
+    if args.plot is not None:
+        check_figure(args.plot, args.overwrite)
+    spec = load(args.spec)
+    if isinstance(spec, ParameterSpec):
+        return _parameters(args, spec)
+    if args.law_out is not None:
+        check_writable(args.law_out, args.overwrite)
+    fit = run_spin_law(spec, level=args.level)
+    if args.law_out is not None:
+        with atomic_path(args.law_out, args.overwrite) as tmp:
+            tmp.write_text(fit.law.to_toml())
+    if args.plot is not None:
+        from thermobearing.calibrate.plots import plot_law_fit
+        from thermobearing.model.params import preset
+
+        plot_law_fit(fit, preset() if spec == "table5" else spec.params, args.plot, args.overwrite)
+    if args.json:
+        print(json.dumps(fit.to_dict()))
+        return 0
+    L = fit.law
+    print(f"spin law {L.name}: c_s = {L.coefficient:.4g} +- {L.std:.2g} [{fit.low:.4g}, {fit.high:.4g}] "
+          f"({100 * fit.level:g} %, {L.dof} degrees of freedom; {fit.n_points} points, {fit.n_parameters} unknowns)")
+    print(f"  {L.source}")
+    for s, a in fit.offsets.items():
+        print(f"  zero-creep frequency, {s}: {a:.3f} Hz (fitted)")
+    unit = "Hz" if fit.quantity == "frequency_Hz" else "rpm"
+    for x in fit.loo:
+        print(f"  leave-one-out {x.label} {x.temperature_K:g} K: measured {x.measured:.3f}, predicted {x.predicted:.3f} "
+              f"[{x.low:.3f}, {x.high:.3f}] {unit}" + ("" if x.inside else "  <- outside"))
+    if fit.loo:
+        print(f"  {sum(x.inside for x in fit.loo)} of {len(fit.loo)} held-out points inside their prediction interval")
+    if args.law_out:
+        print(f"law: {args.law_out}")
+    return 0
+
+
+def _parameters(args, spec) -> int:
+    from pathlib import Path
+
+    from thermobearing.calibrate.parameters import calibrate_parameters
+    from thermobearing.errors import InputError
+    from thermobearing.io.outputs import atomic_path
+
+    if args.out is None:
+        raise InputError("kind = \"parameters\" needs --out FOLDER (its evaluations are kept there to resume)")
+    if args.workers is not None and args.workers < 0:
+        raise InputError(f"--workers {args.workers} is not allowed: must be >= 0")
+    client = None
+    if args.scheduler:
+        from distributed import Client
+
+        try:
+            client = Client(args.scheduler, timeout="10s")
+        except (OSError, TimeoutError, ValueError) as exc:
+            raise InputError(f"cannot connect to the Dask scheduler at {args.scheduler!r}: "
+                             f"{' '.join(str(exc).split())}") from None
+    try:
+        res = calibrate_parameters(spec.base, spec.parameters, spec.target, args.out, generations=spec.generations,
+                                   popsize=spec.popsize, seed=spec.seed, workers=args.workers, client=client,
+                                   progress=False if args.quiet else None)
+    finally:
+        if client is not None:
+            client.close()
+    report = Path(args.out) / "report.json"
+    with atomic_path(report, overwrite=True) as tmp:
+        tmp.write_text(json.dumps(res.to_dict(), indent=1))
+    if args.plot is not None:
+        from thermobearing.calibrate.plots import plot_parameter_fit
+
+        plot_parameter_fit(res, args.plot, args.overwrite)
+    if args.json:
+        print(json.dumps(res.to_dict()))
+        return 0
+    print(f"calibration to {res.target}: {len(res.evaluations)} candidates, {res.n_simulations} simulations "
+          f"({res.wall_s:.0f} s wall; finished ones are read back from {args.out})")
+    print("  " + res.note)
+    for k, v in res.best.items():
+        s = res.sensitivity.get(k, {})
+        el = s.get("rms_elasticity")
+        print(f"  {k} = {v:.4g} (fitted); rms elasticity of the amplitudes {el:.3g} per {s.get('step_in')}"
+              if el is not None and math.isfinite(el) else f"  {k} = {v:.4g} (fitted)")
+    worst = sorted(((abs(math.log(r)), k, r) for k, r in res.best_ratios.items() if r), reverse=True)[:5]
+    print("  largest mismatches: " + "; ".join(f"{k} x{r:.3g}" for _, k, r in worst))
+    print(f"report: {report}")
+    return 0

@@ -131,6 +131,8 @@ class CalibrationResult:
     evaluations: list = field(default_factory=list)
     sensitivity: dict = field(default_factory=dict)
     n_simulations: int = 0
+    n_run: int = 0
+    n_read_back: int = 0
     wall_s: float = 0.0
     reached: bool = False
     note: str = ""
@@ -149,6 +151,8 @@ class _Evaluator:
         self.folder, self.workers, self.client, self.progress = folder, workers, client, progress
         self.evaluations: list[Evaluation] = []
         self.n_sim = 0
+        self.n_run = 0  # simulated by this call
+        self.n_read = 0  # found finished in a store (an earlier, possibly killed, call)
 
     def overrides(self, u) -> dict:
         return {p.key: p.value(float(x)) for p, x in zip(self.params, np.clip(u, 0, 1))}
@@ -167,6 +171,8 @@ class _Evaluator:
         res = run_sweep(points, self.base, store, workers=self.workers, client=self.client, progress=self.progress,
                         keep_datasets=False)
         self.n_sim += len(points)
+        self.n_run += res.done + res.failed
+        self.n_read += res.skipped
         table = res.features
         out = []
         nc = len(self.target.cases)
@@ -241,4 +247,5 @@ def calibrate_parameters(base: RunParams, params, target: Target, folder, *, gen
     return CalibrationResult(parameters=[asdict(p) for p in params], target=target.name, best=best.values,
                              best_objective=best.objective, best_rms_factor=factor, best_ratios=best.ratios,
                              evaluations=ev.evaluations, sensitivity=sens, n_simulations=ev.n_sim,
+                             n_run=ev.n_run, n_read_back=ev.n_read,
                              wall_s=time.perf_counter() - t0, reached=reached, note=note)

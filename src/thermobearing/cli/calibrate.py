@@ -107,8 +107,8 @@ def _parameters(args, spec) -> int:
     if args.json:
         print(json.dumps(res.to_dict()))
         return 0
-    print(f"calibration to {res.target}: {len(res.evaluations)} candidates, {res.n_simulations} simulations "
-          f"({res.wall_s:.0f} s wall; finished ones are read back from {args.out})")
+    print(f"calibration to {res.target}: {len(res.evaluations)} candidates, {res.n_simulations} simulations: "
+          f"{res.n_run} run now, {res.n_read_back} read back from {args.out} ({res.wall_s:.0f} s wall)")
     print("  " + res.note)
     for k, v in res.best.items():
         s = res.sensitivity.get(k, {})

@@ -1,0 +1,236 @@
+"""Creep and thermometry campaigns of docs/howto/creep.rst and thermometry.rst (the issue's targets).
+
+1. Creep: 10 s records (``thermobearing simulate`` defaults, prescribed spin with the tables' law
+   c_s = 6.35, inner and outer defect, pedestal acceleration with white sensor noise at
+   ``--snr-dB``) at 100-600 K and ``--seeds`` noise seeds: both estimates against the simulated
+   mean spin, their agreement, interval coverage.
+2. Thermometry: per seed, a law calibrated (``fit_creep``) on the records at 100, 300 and 500 K,
+   then the temperature of the 200, 400 and 600 K records with 90 % intervals; the same with
+   records simulated with c_s = 1 (the rolling value, a six-fold smaller shift).
+3. Real recordings: the verdict on every CWRU drive-end, MFPT and IMS record of shared/data.
+
+Noise: each record is simulated once without noise, and seed s adds the noise that
+``simulate`` adds with ``sensor.noise_seed = s`` (same formula, same generator; checked for one
+case below), which saves nine simulations in ten.
+
+Run: ``python benchmarks/bench_creep.py [--seeds 10] [--snr-dB 0] [--cache DIR] [--figure PNG]``
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+
+from thermobearing.diagnosis.creep import estimate_creep
+from thermobearing.diagnosis.spinlaw import fit_creep
+from thermobearing.diagnosis.thermometry import temperature_from_creep
+from thermobearing.model.catalogue import get_bearing
+from thermobearing.model.params import preset, with_overrides
+from thermobearing.model.simulate import simulate
+
+TEMPS = (100.0, 200.0, 300.0, 400.0, 500.0, 600.0)
+CAL_T, TEST_T = (100.0, 300.0, 500.0), (200.0, 400.0, 600.0)
+DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data"
+
+
+def record(cache: Path, defect, T, c_s, duration_s):
+    """(clean acceleration of the whole record, analysed mask, fs, mean spin rpm), cached as .npz."""
+    f = cache / f"{defect}_{T:g}K_cs{c_s:g}_{duration_s:g}s.npz"
+    if f.is_file():
+        z = np.load(f)
+        return z["a"], z["keep"], float(z["fs"]), float(z["spin"])
+    p = with_overrides(preset(), defect=defect, temperature_K=T, spin_mode="prescribed", spin_coefficient=c_s,
+                       duration_s=duration_s + 0.2, settle_time_s=0.2)
+    ds = simulate(p, progress=False)
+    keep = ds["time"].values > 0.2
+    a = ds["pedestal_acceleration"].values
+    fs = 1.0 / float(ds["time"].values[1] - ds["time"].values[0])
+    spin = float(ds.attrs["mean_omega_o_rpm"])
+    np.savez(f, a=a, keep=keep, fs=fs, spin=spin)
+    return a, keep, fs, spin
+
+
+def noisy(a_full_clean, snr_dB, seed):
+    """simulate()'s sensor noise: sigma = rms / 10^(snr/20), default_rng(seed).normal."""
+    rng = np.random.default_rng(seed)
+    sigma = np.sqrt(np.mean((a_full_clean - a_full_clean.mean()) ** 2)) / 10 ** (snr_dB / 20)
+    return a_full_clean + rng.normal(0.0, sigma, a_full_clean.size)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--seeds", type=int, default=10)
+    ap.add_argument("--snr-dB", type=float, default=0.0)
+    ap.add_argument("--duration-s", type=float, default=10.0)
+    ap.add_argument("--cache", default="bench_creep_cache")
+    ap.add_argument("--figure", help="estimated vs true temperature figure (PNG)")
+    ap.add_argument("--json", help="write all numbers here")
+    a = ap.parse_args()
+    cache = Path(a.cache)
+    cache.mkdir(exist_ok=True)
+    b = get_bearing("paper2021")
+    p0 = preset()
+    out = {"snr_dB": a.snr_dB, "duration_s": a.duration_s, "seeds": a.seeds}
+    t0 = time.perf_counter()
+    # The noise of the whole record (settling included) is what simulate adds; the analysed part
+    # is after the settling time. Reproduce it on the full record.
+    recs = {}
+    for c_s in (6.35, 1.0):
+        for d in ("outer", "inner"):
+            for T in TEMPS:
+                recs[(c_s, d, T)] = record(cache, d, T, c_s, a.duration_s)
+    print(f"simulations ready ({time.perf_counter() - t0:.0f} s)")
+    # The noise model is simulate()'s own: one short case, simulated with noise, must match bit for bit.
+    pc = with_overrides(preset(), defect="outer", temperature_K=300.0, spin_mode="prescribed", duration_s=0.3,
+                        settle_time_s=0.1)
+    clean = simulate(pc, progress=False)["pedestal_acceleration"].values
+    with_noise = simulate(with_overrides(pc, snr_dB=a.snr_dB, noise_seed=3), progress=False)
+    assert np.array_equal(noisy(clean, a.snr_dB, 3), with_noise["pedestal_acceleration"].values), "noise model differs"
+
+    def est(c_s, d, T, seed):
+        clean, keep, fs, spin = recs[(c_s, d, T)]
+        x = noisy(clean, a.snr_dB, seed)[keep]
+        return estimate_creep(x, fs, bearing=b, rpm=2400.0, defect=d, slip=0.0), spin
+
+    rows = []
+    for c_s in (6.35, 1.0):
+        for d in ("outer", "inner"):
+            for T in TEMPS:
+                for s in range(1, a.seeds + 1):
+                    r, spin = est(c_s, d, T, s)
+                    row = dict(c_s=c_s, defect=d, T=T, seed=s, truth=spin, verdict=r.verdict, agree=r.agree)
+                    for name, e in (("ratio", r.ratio), ("sidebands", r.sidebands), ("combined", r.combined)):
+                        if e.available:
+                            row[name] = e.outer_rpm
+                            row[name + "_std"] = e.std_rpm
+                            row[name + "_crb"] = e.crb_rpm
+                            row[name + "_in"] = bool(e.low_rpm <= spin <= e.high_rpm)
+                    rows.append(row)
+    out["creep"] = rows
+    print(f"creep estimates done ({time.perf_counter() - t0:.0f} s)")
+    print("\n1. creep, tables' law (c_s = 6.35), 10 s records, snr %g dB, %d seeds" % (a.snr_dB, a.seeds))
+    print("defect  T(K)  truth(rpm)  ratio: max|err|  90%-cover  sidebands: found  max|err|  cover  agree  CRB/std(ratio)")
+    for c_s in (6.35, 1.0):
+        if c_s == 1.0:
+            print("   ... the same with c_s = 1 (rolling value):")
+        for d in ("outer", "inner"):
+            for T in TEMPS:
+                rr = [r for r in rows if r["c_s"] == c_s and r["defect"] == d and r["T"] == T]
+                er = [abs(r["ratio"] - r["truth"]) for r in rr]
+                cov = sum(r["ratio_in"] for r in rr)
+                sb = [r for r in rr if "sidebands" in r]
+                es = [abs(r["sidebands"] - r["truth"]) for r in sb]
+                ag = sum(bool(r["agree"]) for r in sb)
+                ratio_crb = np.mean([r["ratio_crb"] / r["ratio_std"] for r in rr])
+                print(f"{d:6s} {T:5.0f}  {rr[0]['truth']:9.3f}   {max(er):10.3f}  {cov:3d}/{len(rr)}     "
+                      f"{len(sb):3d}/{len(rr)}  " + (f"{max(es):8.3f}  {sum(r['sidebands_in'] for r in sb):3d}  "
+                                                     f"{ag:3d}" if sb else "       -    -    -")
+                      + f"   {ratio_crb:.2f}")
+
+    # 2. thermometry
+    print("\n2. thermometry: law fitted per seed on 100/300/500 K records, temperature of 200/400/600 K")
+    therm = []
+    for c_s in (6.35, 1.0):
+        for d in ("outer", "inner"):
+            for s in range(1, a.seeds + 1):
+                pts = []
+                for T in CAL_T:
+                    r, spin = est(c_s, d, T, s)
+                    e = r.combined if r.combined.available else r.ratio
+                    pts.append((f"{T:g}", T, r.shaft_rpm, e.outer_rpm, e.std_rpm))
+                fit = fit_creep(pts, p0, level=0.9, name=f"cal-seed{s}", loo=False)
+                for T in TEST_T:
+                    r, spin = est(c_s, d, T, s)
+                    e = r.combined if r.combined.available else r.ratio
+                    th = temperature_from_creep(e.outer_rpm, e.std_rpm, e.bound_rpm, r.shaft_rpm, r.shaft_std_rpm,
+                                                fit.law, p0, level=0.9, seed=s)
+                    therm.append(dict(c_s=c_s, defect=d, seed=s, T=T, est=th.temperature_K, low=th.low_K,
+                                      high=th.high_K, c_fit=fit.law.coefficient, c_std=fit.law.std,
+                                      inside=bool(th.low_K <= T <= th.high_K)))
+    out["thermometry"] = therm
+    print("law    defect  T(K)  max|T_est - T|  mean 90%-width  covered  c_s fitted (mean +- sd over seeds)")
+    for c_s in (6.35, 1.0):
+        for d in ("outer", "inner"):
+            for T in TEST_T:
+                tt = [t for t in therm if t["c_s"] == c_s and t["defect"] == d and t["T"] == T]
+                err = max(abs(t["est"] - T) for t in tt)
+                w = np.mean([t["high"] - t["low"] for t in tt])
+                cf = [t["c_fit"] for t in tt]
+                print(f"{c_s:5.2f}  {d:6s} {T:5.0f}  {err:12.2f}  {w:12.2f}  {sum(t['inside'] for t in tt):3d}/{len(tt)}"
+                      f"   {np.mean(cf):.4f} +- {np.std(cf):.4f}")
+    # 3a recovery: the law simulated with a known constant is recovered within its interval
+    rec = []
+    for c_s in (6.35, 1.0):
+        for d in ("outer", "inner"):
+            for s in range(1, a.seeds + 1):
+                pts = []
+                for T in TEMPS:
+                    r, spin = est(c_s, d, T, s)
+                    e = r.combined if r.combined.available else r.ratio
+                    pts.append((f"{T:g}", T, r.shaft_rpm, e.outer_rpm, e.std_rpm))
+                fit = fit_creep(pts, p0, level=0.9, loo=False)
+                rec.append(dict(c_s=c_s, defect=d, seed=s, c=fit.law.coefficient, low=fit.low, high=fit.high,
+                                inside=bool(fit.low <= c_s <= fit.high)))
+    out["recovery"] = rec
+    print("\n3a. law recovery from all six temperatures (90 % interval holds the simulated c_s):")
+    for c_s in (6.35, 1.0):
+        for d in ("outer", "inner"):
+            rr = [r for r in rec if r["c_s"] == c_s and r["defect"] == d]
+            print(f"  c_s = {c_s:g}, {d}: fitted {np.mean([r['c'] for r in rr]):.4f} (seed spread "
+                  f"{np.std([r['c'] for r in rr]):.2g}), inside {sum(r['inside'] for r in rr)}/{len(rr)}")
+
+    # 4. real recordings
+    print("\n4. real recordings (fixed outer rings, room temperature): creep verdicts")
+    real = []
+    if DATA.is_dir():
+        from thermobearing.diagnosis.creep import creep_from_file
+        from thermobearing.errors import InputError
+
+        files = [(DATA / "cwru" / f["file"], None) for f in json.loads((DATA / "cwru" / "manifest.json").read_text())["files"]]
+        files += [(DATA / "mfpt" / f["file"], None) for f in json.loads((DATA / "mfpt" / "manifest.json").read_text())["files"]]
+        files += [(DATA / "ims" / f["file"], 2000.0) for f in json.loads((DATA / "ims" / "manifest.json").read_text())["files"]]
+        for f, rpm in files:
+            try:
+                res, *_ = creep_from_file(f, channel="ch1" if rpm else None, rpm=rpm,
+                                          rpm_std=20.0 if rpm else 0.0)
+                e = res.combined
+                real.append(dict(file=f.name, verdict=res.verdict, outer_rpm=e.outer_rpm, low=e.low_rpm, high=e.high_rpm))
+                print(f"  {f.parent.name}/{f.name}: {res.verdict}  {e.outer_rpm:+.2f} rpm [{e.low_rpm:+.2f}, "
+                      f"{e.high_rpm:+.2f}] ({res.defect} series; sidebands: {res.sidebands.verdict})")
+            except InputError as exc:
+                real.append(dict(file=f.name, verdict="refused", error=str(exc)))
+                print(f"  {f.parent.name}/{f.name}: refused (exit 2): {exc}")
+        bad = [r for r in real if r["verdict"] == "creeping"]
+        print(f"  {len(bad)} of {len(real)} records say 'creeping' (target: none)")
+    out["real"] = real
+    print(f"\ntotal wall {time.perf_counter() - t0:.0f} s")
+    if a.json:
+        Path(a.json).write_text(json.dumps(out, indent=1, default=float))
+    if a.figure:
+        from matplotlib.figure import Figure
+
+        fig = Figure(figsize=(8, 3.6), layout="constrained")
+        axs = fig.subplots(1, 2, sharey=True)
+        for ax, c_s, title in zip(axs, (6.35, 1.0), ("tables' law (c_s = 6.35)", "rolling value (c_s = 1)")):
+            for d, mk in (("outer", "o"), ("inner", "s")):
+                tt = [t for t in therm if t["c_s"] == c_s and t["defect"] == d]
+                off = -6 if d == "outer" else 6
+                xs = np.array([t["T"] + off + 0.6 * (t["seed"] - a.seeds / 2) for t in tt])
+                ys = np.array([t["est"] for t in tt])
+                ax.errorbar(xs, ys, yerr=[ys - [t["low"] for t in tt], [t["high"] for t in tt] - ys], fmt=mk,
+                            ms=3, lw=0.6, label=f"{d} defect")
+            ax.plot([150, 650], [150, 650], "k-", lw=0.6)
+            ax.set_title(title, fontsize=9)
+            ax.set_xlabel("true temperature (K)")
+        axs[0].set_ylabel("estimated temperature, 90 % interval (K)")
+        axs[0].legend(fontsize=7)
+        fig.suptitle(f"thermometry on simulated 10 s records ({a.seeds} noise seeds, law fitted at 100/300/500 K)",
+                     fontsize=9)
+        fig.savefig(a.figure, dpi=120)
+
+
+if __name__ == "__main__":
+    main()

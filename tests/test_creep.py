@@ -1,0 +1,169 @@
+"""Creep speed from a record (docs/diagnosis.rst §6): the tone estimator, both creep estimates, bad input.
+
+Synthetic records (impact trains exciting a resonance) are cheap and have a known truth; one short
+simulation checks the estimator on the model's own pedestal signal.
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from thermobearing.analysis.tones import Spectrum, harmonic_fit, tone_crb_Hz
+from thermobearing.diagnosis.creep import estimate_creep, fault_multiples
+from thermobearing.errors import InputError
+from thermobearing.model.catalogue import get_bearing
+
+BEARING = get_bearing("paper2021")
+DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data"
+
+
+def impact_train(defect="outer", fr=40.0, fo=-1.0, fs=5000.0, duration_s=10.0, noise=0.5, seed=0, shaft=0.0):
+    """Resonance bursts (1.6 kHz, 2 ms decay) at the defect rate; an outer defect's bursts are
+    projected on a vertical sensor as the ring turns (cos of its angle), as in the model."""
+    rng = np.random.default_rng(seed)
+    m = fault_multiples(BEARING)[defect]
+    fd = m * (fr - fo)
+    n = int(fs * duration_s)
+    t = np.arange(n) / fs
+    x = np.zeros(n)
+    tk = np.arange(0.01, duration_s - 0.01, 1.0 / fd)
+    amp = np.cos(2 * np.pi * fo * tk + 0.3) if defect == "outer" else 1 + 0.5 * np.cos(2 * np.pi * fr * tk)
+    idx = np.round(tk * fs).astype(int)
+    np.add.at(x, idx, amp)
+    th = np.arange(int(0.01 * fs)) / fs
+    h = np.exp(-th / 2e-3) * np.sin(2 * np.pi * 1600 * th)
+    x = np.convolve(x, h)[:n]
+    x += shaft * sum(np.cos(2 * np.pi * k * fr * t + k) / k for k in (1, 2, 3))
+    return x + noise * x.std() * rng.standard_normal(n), fs
+
+
+def test_crb_matches_the_spread_of_the_estimator():
+    """The interval uses sqrt(c_w) x CRB: over 150 noisy tones the spread matches it within 20 %."""
+    fs, n, f0 = 1000.0, 2000, 123.4567
+    t = np.arange(n) / fs
+    rng = np.random.default_rng(1)
+    est, std = [], []
+    for _ in range(150):
+        x = np.cos(2 * np.pi * f0 * t + rng.uniform(0, 6.3)) + 2.0 * rng.standard_normal(n)
+        sp = Spectrum(x, fs)
+        ln = sp.line(1, f0 + rng.uniform(-0.2, 0.2))
+        est.append(ln.frequency_Hz)
+        std.append(ln.std_Hz)
+    crb = math.sqrt(Spectrum(np.ones(n), fs).c_w) * tone_crb_Hz(1 / 8, n, fs)  # eta = 1 / (2 * 2^2)
+    assert abs(np.mean(est) - f0) < 3 * crb / math.sqrt(150)
+    assert 0.8 < np.std(est) / crb < 1.2
+    assert 0.8 < np.median(std) / crb < 1.25
+
+
+def test_harmonic_fit_is_sub_bin_and_uses_every_harmonic():
+    fs, n, f0 = 2000.0, 10000, 61.2345  # bin 0.2 Hz
+    t = np.arange(n) / fs
+    rng = np.random.default_rng(2)
+    x = sum(np.cos(2 * np.pi * k * f0 * t + k) / k for k in range(1, 6)) + rng.standard_normal(n)
+    fit = harmonic_fit(Spectrum(x, fs), 60.0, 63.0, n_harmonics=5)
+    assert fit.orders == (1, 2, 3, 4, 5)
+    assert abs(fit.frequency_Hz - f0) < 3 * fit.std_Hz
+    assert fit.std_Hz < 0.2 / 100 and fit.crb_Hz <= fit.std_Hz
+
+
+def test_outer_race_creep_two_estimates_agree_with_the_truth():
+    fo = -1.0  # Hz = -60 rpm
+    x, fs = impact_train("outer", fo=fo)
+    r = estimate_creep(x, fs, bearing=BEARING, rpm=2400.0, slip=0.0)
+    assert r.defect == "outer" and r.verdict == "creeping" and r.agree
+    for e in (r.ratio, r.sidebands, r.combined):
+        assert abs(e.outer_rpm - 60 * fo) < 1.0, e
+        assert e.low_rpm <= 60 * fo <= e.high_rpm, e
+        assert e.crb_rpm <= e.std_rpm
+    assert r.sidebands.sign_source == "the fault-line estimate"
+
+
+def test_a_fixed_ring_is_not_creeping_and_shows_no_sidebands():
+    x, fs = impact_train("outer", fo=0.0)
+    r = estimate_creep(x, fs, bearing=BEARING, rpm=2400.0, slip=0.0)
+    assert r.ratio.verdict == "not creeping"
+    assert not r.sidebands.available and r.verdict == "not creeping"
+
+
+def test_the_kinematic_bound_turns_a_small_creep_into_cannot_tell():
+    x, fs = impact_train("outer", fo=-0.05)  # -3 rpm, inside 1 % of 2400 rpm
+    r = estimate_creep(x, fs, bearing=BEARING, rpm=2400.0, slip=0.01)
+    assert r.ratio.bound_rpm == pytest.approx(0.01 * 2403, rel=1e-3)
+    assert r.ratio.verdict == "cannot tell"
+
+
+def test_inner_race_has_only_the_ratio_estimate_and_shaft_from_the_record():
+    x, fs = impact_train("inner", fo=-0.5, shaft=0.3)
+    r = estimate_creep(x, fs, bearing=BEARING, rpm=None, slip=0.0)
+    assert r.defect == "inner" and not r.sidebands.available
+    assert "1x line" in r.shaft_source and abs(r.shaft_rpm - 2400.0) < 0.05
+    assert abs(r.ratio.outer_rpm + 30.0) < 1.0
+
+
+def test_bad_input_is_one_line():
+    x, fs = impact_train("outer", duration_s=0.4)
+    with pytest.raises(InputError, match="too short"):
+        estimate_creep(x, fs, bearing=BEARING, rpm=2400.0)
+    noise = np.random.default_rng(0).standard_normal(50000)
+    with pytest.raises(InputError, match="no fault line found"):
+        estimate_creep(noise, 5000.0, bearing=BEARING, rpm=2400.0)
+    with pytest.raises(InputError, match="slip"):
+        estimate_creep(noise, 5000.0, bearing=BEARING, rpm=2400.0, slip=0.5)
+
+
+@pytest.fixture(scope="module")
+def simulated(tmp_path_factory):
+    """A 3 s prescribed-spin record at 600 K (outer defect, 0 dB sensor noise), written by simulate."""
+    from thermobearing.model.params import preset, with_overrides
+    from thermobearing.model.simulate import simulate
+
+    p = with_overrides(preset(), defect="outer", temperature_K=600.0, spin_mode="prescribed", duration_s=3.2,
+                       settle_time_s=0.2, snr_dB=0.0, noise_seed=1, time_step_s=4e-6,
+                       friction_regularization="adaptive")
+    path = tmp_path_factory.mktemp("creep") / "outer600.nc"
+    simulate(p, progress=False).bearing.to_netcdf(path)
+    return path
+
+
+def test_creep_of_a_simulated_record_within_one_rpm(simulated, capsys):
+    from thermobearing.cli import main
+
+    assert main(["creep", str(simulated), "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    truth = d["simulated_mean_omega_o_rpm"]
+    assert d["slip"] == 0.0 and d["verdict"] == "creeping"
+    assert abs(d["ratio"]["outer_rpm"] - truth) < 1.0
+    assert abs(d["combined"]["outer_rpm"] - truth) < 1.0
+
+
+def test_cli_creep_refuses_a_short_record_in_one_line(tmp_path, capsys):
+    from thermobearing.cli import main
+
+    x, fs = impact_train("outer", duration_s=0.3)
+    f = tmp_path / "short.csv"
+    np.savetxt(f, x)
+    assert main(["creep", str(f), "--fs-Hz", str(fs), "--rpm", "2400"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "too short" in err
+
+
+def _real(path):
+    if not path.is_file():
+        if os.environ.get("THERMOBEARING_REQUIRE_DATA") == "1":
+            pytest.fail(f"real data missing: {path}")
+        pytest.skip(f"real data missing: {path} (fetch shared/data beside the repository)")
+    return path
+
+
+@pytest.mark.parametrize("rel", ["cwru/130.mat", "mfpt/OuterRaceFault_vload_1.mat"])
+def test_fixed_outer_rings_of_real_rigs_are_never_creeping(rel):
+    from thermobearing.diagnosis.creep import creep_from_file
+
+    res, *_ = creep_from_file(_real(DATA / rel))
+    assert res.verdict in ("not creeping", "cannot tell")
+    assert res.combined.low_rpm <= 0 <= res.combined.high_rpm

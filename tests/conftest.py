@@ -1,6 +1,19 @@
 """Shared pytest configuration."""
 
 
+# --- recorded data (tests/datafiles.py): @pytest.mark.data tests need the whole registered set -----
+def pytest_configure(config):
+    config.addinivalue_line("markers", "data: needs the recorded CWRU/MFPT/IMS files (skipped without them, "
+                                       "failed with THERMOBEARING_REQUIRE_DATA=1)")
+
+
+def pytest_runtest_setup(item):
+    if item.get_closest_marker("data") is not None:
+        import datafiles
+
+        datafiles.need_all()
+
+
 # --- fuzz counts (tests/fuzzstats.py): summary table at the end of the session ---------------
 def pytest_terminal_summary(terminalreporter, exitstatus, config):
     import fuzzstats

@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import json
-import pathlib
 
 import pytest
 
@@ -10,6 +9,8 @@ from thermobearing.model.catalogue import get_bearing
 from thermobearing.cli import main
 from thermobearing.model.kinematics import bearing_frequencies, spin_law_rpm
 from thermobearing.model.params import preset, with_overrides
+
+from datafiles import need
 
 
 def run_json(capsys, *args) -> dict:
@@ -115,8 +116,7 @@ def test_bad_input_exit_2_one_line(capsys, args, needle):
     ("mfpt/OuterRaceFault_vload_1.mat", None, "MFPT NICE bearing", "outer"),
 ])
 def test_diagnose_takes_the_bearing_the_recording_names(rel, channel, bearing, verdict, capsys):
-    path = pathlib.Path(__file__).resolve().parents[1].parent / "shared" / "data" / rel
-    assert path.is_file(), f"real data missing: {path}"
+    path = need(rel)
     argv = ["diagnose", str(path), "--json"] + (["--channel", channel] if channel else [])
     assert main(argv) == 0
     out = json.loads(capsys.readouterr().out)

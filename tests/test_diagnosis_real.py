@@ -1,13 +1,12 @@
 """Acceptance of the diagnosis on real recordings (issue 4; docs/diagnosis.rst §4).
 
-The data live in ``shared/data`` beside the repository (never copied into it); the labels and
-Smith & Randall grades come from its manifests. Missing data is a failure, not a skip. One set of
+The data are found by tests/datafiles.py (never copied into the repository); the labels and
+Smith & Randall grades come from the manifests (the package's data registry). Without the data the
+tests skip with how to fetch them; with THERMOBEARING_REQUIRE_DATA=1 they fail. One set of
 defaults (``diagnosis.DEFAULTS``) for every file; the code never sees file names.
 """
 from __future__ import annotations
 
-import json
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -16,7 +15,9 @@ from thermobearing.model.catalogue import get_bearing
 from thermobearing.diagnosis.verdict import diagnose
 from thermobearing.io.readers import read_signal
 
-DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data"
+from datafiles import DATA, manifest
+
+pytestmark = pytest.mark.data
 
 #: Records the method gets wrong today, with the reason (see the benchmark report). strict xfail:
 #: a fix turns them into failures until this entry is removed. Not used by the code under test.
@@ -31,10 +32,7 @@ KNOWN_WRONG = {
 }
 
 
-def _manifest(name):
-    path = DATA / name / "manifest.json"
-    assert path.is_file(), f"real data missing: {path} (tests need shared/data beside the repo)"
-    return json.loads(path.read_text())
+_manifest = manifest
 
 
 def _cases():

@@ -1,6 +1,6 @@
 """The documentation's examples (examples/*.py, included in docs/ with literalinclude) run and print
 what the docs say. Short durations keep the whole file well under 20 s. Tests that read
-../shared/data fail, never skip, when the data are missing."""
+recorded data skip without them, and fail with THERMOBEARING_REQUIRE_DATA=1 (tests/datafiles.py)."""
 from __future__ import annotations
 
 import re
@@ -8,10 +8,11 @@ import runpy
 from pathlib import Path
 
 import pytest
+from datafiles import DATA
 
 ROOT = Path(__file__).resolve().parent.parent
 EXAMPLES = ROOT / "examples"
-CWRU_105 = ROOT / ".." / "shared" / "data" / "cwru" / "105.mat"
+CWRU_105 = DATA / "cwru" / "105.mat"
 
 
 def _main(name):
@@ -48,15 +49,15 @@ def test_frequencies_cwru(capsys):
     assert re.search(r"BPFI\s+162\.18", out)
 
 
+@pytest.mark.data
 def test_diagnose_cwru(capsys):
-    if not CWRU_105.is_file():
-        pytest.fail(f"real data missing: {CWRU_105} (expected ../shared/data beside the checkout)")
     d = _main("diagnose_cwru.py")([str(CWRU_105)])
     out = capsys.readouterr().out
     assert "verdict: inner" in out
     assert d.verdict == "inner"
 
 
+@pytest.mark.data
 def test_diagnose_cwru_default_path():
     """The example's default file is the one the docs name."""
     ns = runpy.run_path(str(EXAMPLES / "diagnose_cwru.py"), run_name="example")

@@ -5,7 +5,7 @@ of the IMS text file, random bytes under every extension, empty files, WAV files
 CSV with text, NaN, ragged rows and absurd sidecars, NetCDF files missing or mangling variables.
 Every case either reads to a sane :class:`~thermobearing.io.readers.Signal` or raises ``InputError`` with a
 one-line message; the command line exits 0 or 2 with a one-line ``error:``, never a traceback.
-The real data are read from ../shared/data and copied (mutated) only into temporary folders.
+The real data are found by tests/datafiles.py and copied (mutated) only into temporary folders.
 """
 from __future__ import annotations
 
@@ -28,7 +28,7 @@ from thermobearing.cli import main
 from thermobearing.errors import InputError
 from thermobearing.io.readers import FS_MAX_HZ, FS_MIN_HZ, Signal, read_signal
 
-DATA = Path(__file__).resolve().parents[1] / ".." / "shared" / "data"
+from datafiles import DATA, need
 FUZZ = settings(deadline=None, suppress_health_check=list(HealthCheck), database=None)
 #: an exception in a destructor (printed as a traceback on stderr by a real run) fails the test
 pytestmark = pytest.mark.filterwarnings("error::pytest.PytestUnraisableExceptionWarning")
@@ -39,10 +39,7 @@ _BYTES: dict[str, bytes] = {}
 
 def real_bytes(rel: str) -> bytes:
     if rel not in _BYTES:
-        path = DATA / rel
-        if not path.is_file():  # fail loudly: these tests exist to check the real files
-            pytest.fail(f"real data missing: {path}")
-        _BYTES[rel] = path.read_bytes()
+        _BYTES[rel] = need(DATA / rel).read_bytes()
     return _BYTES[rel]
 
 
@@ -132,6 +129,7 @@ REAL = {"cwru": ("cwru/105.mat", "105.mat"), "cwru48": ("cwru/118.mat", "118.mat
         "ims": ("ims/1st_test_2003.10.22.12.06.24.txt", "1st_test_2003.10.22.12.06.24.txt")}
 
 
+@pytest.mark.data
 @pytest.mark.parametrize("which", ["cwru", "mfpt"])
 @settings(FUZZ, max_examples=fuzzstats.examples(25))
 @given(data=st.data())
@@ -143,6 +141,7 @@ def test_fuzz_real_mat_corrupted(work, which, data):
     check_read(path, f"read_signal corrupted {which} .mat")
 
 
+@pytest.mark.data
 @settings(FUZZ, max_examples=fuzzstats.examples(15))
 @given(data=st.data())
 def test_fuzz_real_ims_corrupted(work, data):
@@ -373,6 +372,7 @@ def test_fuzz_cli_diagnose_corrupted_mat(work, data):
     check_cli(["diagnose", str(path), "--bearing", "6205-2RS", *extra], "cli.diagnose")
 
 
+@pytest.mark.data
 @pytest.mark.parametrize("rel", ["cwru/105.mat", "mfpt/InnerRaceFault_vload_1.mat"])
 def test_cli_diagnose_truncated_real(work, rel):
     raw = real_bytes(rel)

@@ -1,4 +1,4 @@
-"""Signal readers against the real recordings in ../shared/data and broken copies of them."""
+"""Signal readers against the real recordings (tests/datafiles.py finds them) and broken copies of them."""
 from __future__ import annotations
 
 import json
@@ -13,14 +13,7 @@ import scipy.io.wavfile
 from thermobearing.errors import InputError
 from thermobearing.io.readers import Signal, read_signal
 
-DATA = Path(__file__).resolve().parents[1] / ".." / "shared" / "data"
-
-
-def _manifest(dataset: str) -> dict:
-    path = DATA / dataset / "manifest.json"
-    if not path.is_file():  # fail loudly, never skip: these tests exist to check the real files
-        pytest.fail(f"real data missing: {path} (expected ../shared/data beside the checkout)")
-    return json.loads(path.read_text())
+from datafiles import DATA, manifest as _manifest
 
 
 def _files(dataset):
@@ -36,6 +29,7 @@ def _one_line_error(**kw) -> str:
 
 
 # --------------------------------------------------------------------------------- real data
+@pytest.mark.data
 @pytest.mark.parametrize("entry", _files("cwru"), ids=lambda e: e["file"])
 def test_cwru_real(entry):
     s = read_signal(DATA / "cwru" / entry["file"])
@@ -48,6 +42,7 @@ def test_cwru_real(entry):
     assert s.metadata["record"] == entry["cwru_record_number"]
 
 
+@pytest.mark.data
 def test_cwru_channels():
     path = DATA / "cwru" / "105.mat"
     raw = scipy.io.loadmat(path)
@@ -57,6 +52,7 @@ def test_cwru_channels():
         np.testing.assert_array_equal(s.samples, raw[key].ravel())
 
 
+@pytest.mark.data
 def test_cwru_variables_found_by_pattern_not_name(tmp_path):
     """174.mat holds X173_* variables; records 97-100 (and 174) are 48 kHz."""
     raw = scipy.io.loadmat(DATA / "cwru" / "105.mat")
@@ -77,6 +73,7 @@ def test_cwru_variables_found_by_pattern_not_name(tmp_path):
     assert "BA" in msg and "X105_DE_time" in msg
 
 
+@pytest.mark.data
 def test_cwru_two_records_prefers_file_number(tmp_path):
     raw = scipy.io.loadmat(DATA / "cwru" / "105.mat")
     x = raw["X105_DE_time"][:4000]
@@ -101,6 +98,7 @@ def test_sidecar_names_a_bearing_file_beside_it_and_cannot_fake_the_format(tmp_p
     assert bearing.n_balls == 7 and "sidecar" in why
 
 
+@pytest.mark.data
 def test_fan_end_file_and_the_bearing_it_names(tmp_path):
     """A CWRU fan-end fault file ("12k_Fan_End_...") opens on its FE channel, on the 6203-2RS;
     drive-end channels name the 6205-2RS, MFPT, IMS and simulation files their own bearing."""
@@ -125,6 +123,7 @@ def test_fan_end_file_and_the_bearing_it_names(tmp_path):
     assert recording_bearing({"format": "wav"}) is None
 
 
+@pytest.mark.data
 @pytest.mark.parametrize("entry", _files("mfpt"), ids=lambda e: e["file"])
 def test_mfpt_real(entry):
     s = read_signal(DATA / "mfpt" / entry["file"])
@@ -135,6 +134,7 @@ def test_mfpt_real(entry):
     assert s.metadata["load_lbs"] == entry["load_lbs"]
 
 
+@pytest.mark.data
 def test_ims_real():
     entry = _files("ims")[0]
     path = DATA / "ims" / entry["file"]
@@ -231,6 +231,7 @@ def test_missing_and_empty(tmp_path):
     assert "regular file" in _one_line_error(path=tmp_path)
 
 
+@pytest.mark.data
 @pytest.mark.parametrize("name", ["cwru/105.mat", "mfpt/InnerRaceFault_vload_1.mat"])
 @pytest.mark.parametrize("keep", [0.001, 0.3, 0.9])
 def test_truncated_mat(tmp_path, name, keep):
@@ -240,6 +241,7 @@ def test_truncated_mat(tmp_path, name, keep):
     _one_line_error(path=p)
 
 
+@pytest.mark.data
 def test_corrupt_files(tmp_path):
     src = (DATA / "cwru" / "105.mat").read_bytes()
     bad = bytearray(src)
@@ -256,6 +258,7 @@ def test_corrupt_files(tmp_path):
     assert "unknown file format" in _one_line_error(path=tmp_path / "bin.xyz")
 
 
+@pytest.mark.data
 def test_truncated_ims_and_text(tmp_path):
     src = DATA / "ims" / "1st_test_2003.10.22.12.06.24.txt"
     text = src.read_text()
@@ -297,11 +300,13 @@ def test_generic_mat_and_dtype(tmp_path):
     assert "dtype" in _one_line_error(path=tmp_path / "cplx.mat", channel="a", fs_Hz=100)
 
 
+@pytest.mark.data
 @pytest.mark.parametrize("fs", [0, -12000, float("nan"), float("inf"), 1e12, "fast"])
 def test_bad_fs(fs):
     assert "fs_Hz" in _one_line_error(path=DATA / "cwru" / "105.mat", fs_Hz=fs)
 
 
+@pytest.mark.data
 def test_overrides_and_missing_variable(tmp_path):
     s = read_signal(DATA / "cwru" / "105.mat", fs_Hz=48000, rpm=1800)
     assert (s.fs_Hz, s.rpm, s.metadata["fs_source"]) == (48000, 1800, "override")

@@ -17,6 +17,7 @@ import scipy.io
 import xarray as xr
 
 import fuzzstats
+from datafiles import DATA
 from thermobearing.cli import main
 
 TINY = ["--duration-s", "0.02", "--set", "settle_time_s=0", "--set", "record_rate_Hz=50000",
@@ -198,12 +199,13 @@ def test_command_line_mistakes_are_one_line_errors(recording):
     assert rc == 0, err
 
 
+@pytest.mark.data
 def test_diagnosis_does_not_depend_on_the_unit_scale():
     """Every threshold is a ratio: 1e-160 g (a WAV read with a tiny sensitivity) is diagnosed as 1 g."""
     from thermobearing.model.catalogue import get_bearing
     from thermobearing.diagnosis.verdict import diagnose
     from thermobearing.io.readers import read_signal
-    sig = read_signal(Path(__file__).resolve().parents[1].parent / "shared" / "data" / "cwru" / "105.mat")
+    sig = read_signal(DATA / "cwru" / "105.mat")
     b = get_bearing("6205-2RS")
     ref = diagnose(sig.samples, sig.fs_Hz, bearing=b, rpm=sig.rpm)
     for scale in (1e-160, 1e-300, 1e50):
@@ -211,6 +213,7 @@ def test_diagnosis_does_not_depend_on_the_unit_scale():
         assert (d.verdict, round(d.scores["inner"], 6)) == (ref.verdict, round(ref.scores["inner"], 6)), scale
 
 
+@pytest.mark.data
 def test_review_edge_cases_are_answers_or_one_line_errors(recording, tmp_path):
     """Edge cases from a black-box review: each is a result (exit 0) or one error line (exit 2)."""
     noise = tmp_path / "noise.csv"
@@ -223,7 +226,7 @@ def test_review_edge_cases_are_answers_or_one_line_errors(recording, tmp_path):
     big = tmp_path / "big.csv"
     np.savetxt(big, np.random.default_rng(2).standard_normal(30000))
     (tmp_path / "big.csv.json").write_text('{"fs_Hz": 12000, "rpm": 1797, "bearing": 1' + "0" * 400 + "}")
-    mfpt = Path(__file__).resolve().parents[1].parent / "shared" / "data" / "mfpt" / "OuterRaceFault_vload_1.mat"
+    mfpt = DATA / "mfpt" / "OuterRaceFault_vload_1.mat"
     cases = [(["diagnose", str(noise), "--fs-Hz", "20000", "--rpm", "1800", "--bearing", str(exact)], 0),
              (["diagnose", str(short), "--fs-Hz", "20000", "--rpm", "10", "--resolution-Hz", "50"], 2),
              (["diagnose", str(recording), "--bearing", "6205-2RS", "--plot", str(tmp_path / "x.pgf")], 2),

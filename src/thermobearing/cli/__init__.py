@@ -15,7 +15,7 @@ import sys
 from thermobearing._version import __version__
 from thermobearing.errors import OutputExistsError, ThermobearingError
 
-COMMANDS = ("config", "simulate", "reproduce", "sweep", "frequencies", "diagnose")
+COMMANDS = ("config", "simulate", "reproduce", "sweep", "frequencies", "diagnose", "data")
 
 
 class OneLineParser(argparse.ArgumentParser):

@@ -246,7 +246,7 @@ def _arrays(store):
 
 
 def test_dask_local_cluster_equals_process_pool(tmp_path):
-    import distributed
+    distributed = pytest.importorskip("distributed", reason="the Dask extra: pip install 'thermobearing[dask]'")
 
     spec = sw.loads_spec(SPEC.replace("[100, 300, 600]", "[100, 600]"))
     pool = sw.run_spec(spec, tmp_path / "pool", workers=2, progress=False)
@@ -319,3 +319,15 @@ def test_a_run_too_short_for_its_features_is_kept(tmp_path):
     assert res.done == 1 and res.features["status"][0] == "ok"
     assert "no spectral bin" in res.features["features_error"][0]
     assert res.dataset(0).sizes["time"] == 50
+
+
+def test_dask_missing_is_a_one_line_message(tmp_path, monkeypatch, capsys):
+    """Dask is an extra: without it, --dask-local says what to install (one line, exit 2)."""
+    import sys
+
+    spec = tmp_path / "s.toml"
+    spec.write_text(SPEC)
+    monkeypatch.setitem(sys.modules, "distributed", None)  # import distributed -> ImportError
+    assert main(["sweep", str(spec), "--out", str(tmp_path / "o.sweep"), "--dask-local", "1", "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "pip install 'thermobearing[dask]'" in err

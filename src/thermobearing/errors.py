@@ -32,3 +32,22 @@ class OutputExistsError(InputError, FileExistsError):
 
     def cli_message(self) -> str:
         return self._message("--overwrite")
+
+
+class MissingDependencyError(ThermobearingError, ImportError):
+    """An optional feature whose packages are not installed; the message says what to install."""
+
+
+def require(module: str, extra: str, feature: str):
+    """Import ``module`` for ``feature``, or raise :class:`MissingDependencyError` naming the extra.
+
+    >>> require("math", "none", "arithmetic").sqrt(4.0)
+    2.0
+    """
+    import importlib
+
+    try:
+        return importlib.import_module(module)
+    except ImportError:
+        raise MissingDependencyError(f"{feature} needs the optional package {module!r}, which is not installed: "
+                                     f"pip install 'thermobearing[{extra}]'") from None

@@ -63,7 +63,10 @@ def run(args) -> int:
     if args.dask_local or args.scheduler:
         import logging
 
-        from distributed import Client, LocalCluster
+        from thermobearing.errors import require
+
+        distributed = require("distributed", "dask", "--dask-local / --scheduler (a Dask cluster)")
+        Client, LocalCluster = distributed.Client, distributed.LocalCluster
 
         if args.dask_local:
             cluster = LocalCluster(n_workers=args.dask_local, threads_per_worker=1, processes=True,

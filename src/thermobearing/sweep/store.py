@@ -32,7 +32,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from thermobearing.errors import InputError, ThermobearingError
+from thermobearing.errors import InputError, ThermobearingError, require
 from thermobearing.io.outputs import atomic_path
 from thermobearing.model.params import FIELD_INDEX, SECTIONS, RunParams
 
@@ -389,6 +389,7 @@ def open_sweep(store, lazy: bool = False) -> xr.Dataset:
         if rec is None or rec["status"] != "ok" or not path.is_file():
             continue
         if lazy:
+            require("dask", "dask", "open_sweep(lazy=True) (Dask arrays)")
             d = xr.open_dataset(path, engine="h5netcdf", chunks={})
         else:
             with xr.open_dataset(path, engine="h5netcdf") as d0:

@@ -1,0 +1,134 @@
+"""``thermobearing.datasets`` and ``thermobearing data``: downloads for real, from a loopback HTTP
+server (no outside network), verified by SHA-256; copies from a local folder; the registry itself."""
+from __future__ import annotations
+
+import functools
+import hashlib
+import http.server
+import json
+import threading
+
+import pytest
+
+from thermobearing import datasets
+from thermobearing.cli import main
+from thermobearing.errors import InputError, ThermobearingError
+
+from datafiles import DATA, need
+
+
+@pytest.fixture
+def server(tmp_path):
+    """An HTTP server on 127.0.0.1 serving ``tmp_path / "mirror"``; yields (folder, base URL)."""
+    root = tmp_path / "mirror"
+    root.mkdir()
+
+    class Quiet(http.server.SimpleHTTPRequestHandler):
+        def log_message(self, *args):
+            pass
+
+    httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), functools.partial(Quiet, directory=str(root)))
+    thread = threading.Thread(target=httpd.serve_forever, daemon=True)
+    thread.start()
+    yield root, f"http://127.0.0.1:{httpd.server_address[1]}"
+    httpd.shutdown()
+    httpd.server_close()
+
+
+@pytest.fixture
+def cache(tmp_path, monkeypatch):
+    """An empty cache, and no THERMOBEARING_DATA folder."""
+    monkeypatch.setenv(datasets.ENV_CACHE, str(tmp_path / "cache"))
+    monkeypatch.delenv(datasets.ENV_DATA, raising=False)
+    monkeypatch.delenv(datasets.ENV_URL, raising=False)
+    return tmp_path / "cache"
+
+
+@pytest.fixture
+def fake_registry(monkeypatch):
+    """A one-record registry whose record is 20 kB of known bytes (no recorded data needed)."""
+    payload = bytes(range(256)) * 80
+    reg = {"toy": {"dataset": "toy set", "official_source": "here", "licence": "none",
+                   "files": [{"file": "a.bin", "sha256": hashlib.sha256(payload).hexdigest(),
+                              "size_bytes": len(payload), "url": "http://127.0.0.1:9/unused",
+                              "fault_location": "outer"}]}}
+    monkeypatch.setattr(datasets, "registry", lambda: reg)
+    return payload
+
+
+def test_registry_lists_every_public_record_with_its_hash_and_source():
+    reg = datasets.registry()
+    assert set(reg) == {"cwru", "cwru_fan_end", "mfpt", "ims"}
+    names = datasets.records()
+    assert len(names) == 38 and "cwru/130.mat" in names and len(set(names)) == 38
+    for name in names:
+        e = datasets.entry(name)
+        assert len(e["sha256"]) == 64 and int(e["sha256"], 16) >= 0
+        assert e["url"].startswith("https://raw.githubusercontent.com/") and e["source_commit"] in e["url"]
+    assert datasets.entry("cwru/130.mat")["fault_location"] == "outer"
+    with pytest.raises(InputError, match="not known"):
+        datasets.entry("cwru/999.mat")
+
+
+def test_download_verifies_and_refuses_a_wrong_hash(server, cache, fake_registry):
+    root, url = server
+    (root / "toy").mkdir()
+    (root / "toy" / "a.bin").write_bytes(fake_registry)
+    assert datasets.locate("toy/a.bin") is None
+    with pytest.raises(datasets.DataMissingError, match="thermobearing data fetch"):
+        datasets.path("toy/a.bin", download=False)
+    [got] = datasets.fetch(["toy"], url=url)
+    assert got == cache / "toy" / "a.bin" and got.read_bytes() == fake_registry
+    assert json.loads((cache / "toy" / "manifest.json").read_text())["dataset"] == "toy set"
+    assert datasets.path("toy/a.bin") == got and datasets.verify() == {"toy/a.bin": "ok"}
+    # a damaged copy in the cache is noticed, and a damaged mirror refused
+    got.write_bytes(fake_registry[:-1] + b"x")
+    assert datasets.verify() == {"toy/a.bin": "bad hash"}
+    (root / "toy" / "a.bin").write_bytes(fake_registry[::-1])
+    with pytest.raises(InputError, match="SHA256|hash"):
+        datasets.fetch("toy/a.bin", url=url)
+    with pytest.raises(ThermobearingError, match="download from http://127.0.0.1:9/toy/a.bin failed"):
+        datasets.fetch("toy/a.bin", url="http://127.0.0.1:9")
+
+
+def test_copy_from_a_folder_is_verified(tmp_path, cache, fake_registry):
+    src = tmp_path / "src" / "toy"
+    src.mkdir(parents=True)
+    (src / "a.bin").write_bytes(fake_registry[:-1])
+    with pytest.raises(InputError, match="differs from the registry"):
+        datasets.fetch(source=tmp_path / "src")
+    assert not (cache / "toy" / "a.bin").exists()
+    (src / "a.bin").write_bytes(fake_registry)
+    assert datasets.fetch(source=tmp_path / "src")[0].read_bytes() == fake_registry
+
+
+def test_environment_folder_is_used_in_place(tmp_path, cache, fake_registry, monkeypatch):
+    (tmp_path / "mine" / "toy").mkdir(parents=True)
+    (tmp_path / "mine" / "toy" / "a.bin").write_bytes(fake_registry)
+    monkeypatch.setenv(datasets.ENV_DATA, str(tmp_path / "mine"))
+    assert datasets.path("toy/a.bin") == tmp_path / "mine" / "toy" / "a.bin"
+    assert not cache.exists()  # nothing downloaded or copied
+    monkeypatch.setenv(datasets.ENV_DATA, str(tmp_path / "nowhere"))
+    with pytest.raises(InputError, match="THERMOBEARING_DATA"):
+        datasets.data_dir()
+
+
+def test_cli_fetches_a_real_record_from_a_loopback_mirror(server, cache, capsys):
+    """The real registry and a real record: served over HTTP, fetched, verified, then diagnosed."""
+    root, url = server
+    src = need("ims/1st_test_2003.10.22.12.06.24.txt")
+    (root / "ims").mkdir()
+    (root / "ims" / src.name).write_bytes(src.read_bytes())
+    assert main(["data", "fetch", "ims", "--url", url]) == 0
+    out = capsys.readouterr().out
+    assert "ims/1st_test_2003.10.22.12.06.24.txt: downloaded to" in out and "SHA-256 verified" in out
+    assert main(["data", "path", "ims/1st_test_2003.10.22.12.06.24.txt"]) == 0
+    here = capsys.readouterr().out.strip()
+    assert here == str(cache / "ims" / src.name)
+    assert main(["diagnose", here, "--channel", "ch1", "--rpm", "2000", "--bearing", "ZA-2115", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["verdict"] == "healthy"
+    assert main(["data", "list", "--json"]) == 0
+    rows = {r["name"]: r["path"] for r in json.loads(capsys.readouterr().out)["records"]}
+    assert rows["ims/1st_test_2003.10.22.12.06.24.txt"] == here and rows["cwru/130.mat"] is None
+    assert main(["data", "path", "cwru/130.mat"]) == 2
+    assert "thermobearing data fetch" in capsys.readouterr().err

@@ -189,6 +189,21 @@ def generate_cli() -> Path:
             for a in optionals:
                 lines += [f".. option:: {_option_signature(a)}", ""]
                 lines += ["   " + d for d in _action_details(a, exclusive)] + [""]
+        for action_name, nested, nested_help in _subparsers(sub):  # e.g. thermobearing data fetch
+            nested.prog = f"thermobearing {name} {action_name}"
+            head = f"thermobearing {name} {action_name}"
+            lines += [f".. _cli-{name}-{action_name}:", "", head, "~" * len(head), ""]
+            lines += [_help_text(nested.description or nested_help), ""]
+            lines += ["Usage:", "", ".. code-block:: text", ""]
+            lines += ["   " + u for u in nested.format_usage().strip().replace("usage: ", "").splitlines()] + [""]
+            lines += [f".. program:: {head}", ""]
+            for a in (a for a in nested._actions if a.dest != "help"):
+                lines += [f".. option:: {_option_signature(a)}", ""]
+                lines += ["   " + d for d in _action_details(a, {})] + [""]
+            lines += [f".. program:: thermobearing {name}", ""]
+        if sub.epilog:
+            lines += ["Examples:", "", ".. code-block:: bash", ""]
+            lines += ["   " + e.strip() for e in sub.epilog.splitlines()[1:] if e.strip()] + [""]
     return _write("cli.rst", "\n".join(lines) + "\n")
 
 

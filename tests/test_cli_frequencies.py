@@ -122,3 +122,17 @@ def test_diagnose_takes_the_bearing_the_recording_names(rel, channel, bearing, v
     out = json.loads(capsys.readouterr().out)
     assert (out["bearing"], out["verdict"]) == (bearing, verdict), out["reason"]
     assert out["bearing_source"] != "--bearing"
+
+
+def test_closed_pipe_is_a_quiet_exit():
+    """`thermobearing frequencies ... | head -1`: no BrokenPipeError traceback, nothing on stderr."""
+    import os
+    import subprocess
+    import sys
+
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
+    p = subprocess.Popen([sys.executable, "-m", "thermobearing", "frequencies", "--bearing", "6205-2RS",
+                          "--rpm", "1797"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env)
+    p.stdout.close()  # closed before the program starts writing: its first write meets a closed pipe
+    err = p.stderr.read().decode()
+    assert p.wait(timeout=60) == 141 and err == "", err

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import re
 import sys
 
@@ -16,6 +17,16 @@ from thermobearing._version import __version__
 from thermobearing.errors import OutputExistsError, ThermobearingError
 
 COMMANDS = ("config", "simulate", "reproduce", "sweep", "frequencies", "diagnose", "data")
+
+
+class HelpFormatter(argparse.HelpFormatter):
+    """argparse's formatter, except that a text starting with ``example`` (a command's
+    ``EXAMPLES`` epilog) is printed as written, one command per line."""
+
+    def _fill_text(self, text, width, indent):
+        if text.startswith("example"):
+            return "".join(indent + line for line in text.splitlines(keepends=True))
+        return super()._fill_text(text, width, indent)
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -47,7 +58,16 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"thermobearing {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name in COMMANDS:
-        importlib.import_module(f"{__name__}.{name}").register(sub)
+        module = importlib.import_module(f"{__name__}.{name}")
+        module.register(sub)
+        # Every command ends its --help with runnable examples (the module's EXAMPLES).
+        sub.choices[name].formatter_class = HelpFormatter
+        sub.choices[name].epilog = getattr(module, "EXAMPLES", None)
+    parser.formatter_class = HelpFormatter
+    parser.epilog = "examples:\n" + "".join(
+        f"  {line}\n" for line in ("thermobearing reproduce", "thermobearing frequencies --bearing 6205-2RS --rpm 1797",
+                                    "thermobearing data fetch cwru/130.mat",
+                                    "thermobearing <command> --help"))
     return parser
 
 
@@ -63,7 +83,8 @@ def main(argv: list[str] | None = None) -> int:
     -------
     int
         Exit code: 0 success, 1 the command's own failure (e.g. failed sweep points), 2 an input
-        error (one-line message on stderr) or no command, 130 interrupted.
+        error (one-line message on stderr) or no command, 130 interrupted, 141 the reader of the
+        output closed it (``| head``; nothing printed).
     """
     parser = build_parser()
     try:
@@ -75,7 +96,16 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: a command is required: one of {', '.join(COMMANDS)}", file=sys.stderr)
         return 2
     try:
-        return int(args.func(args) or 0)
+        code = int(args.func(args) or 0)
+        sys.stdout.flush()  # here, not at exit: a reader that closed the pipe is handled below
+        return code
+    except BrokenPipeError:
+        # `thermobearing frequencies ... | head -1`: the reader has what it wanted. Quiet, with the
+        # usual exit status of a program stopped by SIGPIPE; stdout goes to /dev/null so that the
+        # interpreter's final flush does not complain either.
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 141
     except ThermobearingError as exc:
         message = exc.cli_message() if isinstance(exc, OutputExistsError) else str(exc)
         print(f"error: {message}", file=sys.stderr)

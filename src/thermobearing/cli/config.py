@@ -5,6 +5,12 @@ from thermobearing.model.config import to_toml
 from thermobearing.model.params import PRESETS, preset
 
 
+EXAMPLES = """examples:
+  thermobearing config > run.toml                 # edit, then: thermobearing simulate --config run.toml
+  thermobearing config --preset paper2021 | grep temperature_K
+"""
+
+
 def register(sub):
     ap = sub.add_parser("config", help="print a complete, commented TOML configuration",
                         description="Print every parameter of a preset as commented TOML: "

@@ -1,7 +1,6 @@
 """``thermobearing data``: list, fetch and locate the public CWRU, MFPT and IMS recordings."""
 from __future__ import annotations
 
-import argparse
 import json
 import sys
 
@@ -15,6 +14,7 @@ EXAMPLES = """examples:
 
 
 def register(sub) -> None:
+    from thermobearing.cli import HelpFormatter
     from thermobearing.datasets import ENV_CACHE, ENV_DATA, ENV_URL
 
     ap = sub.add_parser(
@@ -23,7 +23,7 @@ def register(sub) -> None:
                     "end (cwru_fan_end), MFPT (mfpt), IMS (ims). Records are downloaded into the user cache "
                     f"(${ENV_CACHE} to choose it), or copied from a local folder (--from); ${ENV_DATA}=DIR uses "
                     f"such a folder in place; ${ENV_URL} names a mirror.",
-        epilog=EXAMPLES, formatter_class=argparse.RawDescriptionHelpFormatter)
+)
     ds = ap.add_subparsers(dest="data_command", metavar="ACTION")
     ls = ds.add_parser("list", help="the registered records, their labels and whether they are here",
                        description="The registered records, their labels and whether they are here.")
@@ -32,7 +32,7 @@ def register(sub) -> None:
     ft = ds.add_parser("fetch", help="download (or copy with --from) records into the cache, verified",
                        description="Download records into the cache, or copy them from a local folder, each "
                                    "verified by its SHA-256. Records already there are kept.",
-                       epilog="example: thermobearing data fetch cwru mfpt", formatter_class=argparse.RawDescriptionHelpFormatter)
+                       epilog="example:\n  thermobearing data fetch cwru mfpt\n", formatter_class=HelpFormatter)
     ft.add_argument("names", nargs="*", metavar="NAME",
                     help="datasets (cwru, cwru_fan_end, mfpt, ims) or records (cwru/130.mat); default: all")
     ft.add_argument("--from", dest="source", metavar="DIR", help="copy from this folder (<dataset>/<file>) "

@@ -5,6 +5,13 @@ import json
 import math
 
 
+EXAMPLES = """examples:
+  thermobearing data fetch cwru/130.mat && thermobearing diagnose "$(thermobearing data path cwru/130.mat)"
+  thermobearing diagnose recording.csv --fs-Hz 20000 --rpm 1800 --bearing 6205-2RS --json
+  thermobearing diagnose run.nc --plot diagnosis.png     # a simulation: bearing, speed, temperature from the file
+"""
+
+
 def register(sub):
     ap = sub.add_parser("diagnose", help="diagnose a bearing from a vibration recording",
                         description="Squared envelope spectra by Smith & Randall's three methods (raw, "
@@ -18,17 +25,19 @@ def register(sub):
     ap.add_argument("--temperature-K", dest="temperature_K", type=float,
                     help="operating temperature, K: outer-ring spin from the spin law (default: the "
                          "temperature a simulation file or a CSV sidecar states, else none: outer ring fixed)")
-    ap.add_argument("--outer-rpm", dest="outer_rpm", type=float, help="known outer-ring speed, rpm")
-    ap.add_argument("--channel", help="channel or variable (see `io.read_signal`)")
+    ap.add_argument("--outer-rpm", dest="outer_rpm", type=float, help="known outer-ring speed, rpm, signed (negative: backward); default: from --temperature-K, "
+                         "else 0 (fixed)")
+    ap.add_argument("--channel", help="channel or variable: DE, FE, BA (CWRU), a column name or number, a NetCDF variable "
+                         "(default: the file's main channel; see `io.read_signal`)")
     ap.add_argument("--fs-Hz", dest="fs_Hz", type=float, help="sampling rate, Hz (default: from the file)")
-    ap.add_argument("--sensitivity", type=float, help="physical units per count / full scale (WAV)")
+    ap.add_argument("--sensitivity", type=float, help="physical units per count / full scale (WAV; default: 1)")
     ap.add_argument("--resolution-Hz", dest="resolution_Hz", type=float,
                     help="SES resolution asked, Hz (default: smallest sideband spacing / 4)")
     ap.add_argument("--setting", action="append", default=[], metavar="KEY=VALUE",
                     help="change one diagnosis threshold of diagnosis.Settings (repeatable), e.g. "
                          "threshold_dB=12 or drs=false; the defaults are the ones documented")
-    ap.add_argument("--json", action="store_true", help="print one JSON object")
-    ap.add_argument("--plot", metavar="PNG", help="write the SES and kurtogram figure")
+    ap.add_argument("--json", action="store_true", help="print one JSON object instead of text")
+    ap.add_argument("--plot", metavar="PNG", help="also write the SES and kurtogram figure (PNG, PDF, SVG by suffix)")
     ap.add_argument("--overwrite", action="store_true", help="replace an existing --plot file")
     ap.set_defaults(func=run)
 

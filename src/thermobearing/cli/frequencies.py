@@ -31,6 +31,13 @@ QUANTITIES = (("FTF", "ftf_Hz"), ("BPFO", "bpfo_Hz"), ("BPFI", "bpfi_Hz"), ("BSF
               ("BDF", "bdf_Hz"))
 
 
+EXAMPLES = """examples:
+  thermobearing frequencies --bearing 6205-2RS --rpm 1797
+  thermobearing frequencies --rpm 2400 --temperature-K 600 --json      # the paper's bearing, spin law at 600 K
+  thermobearing frequencies --bearing MFPT --rpm 1500 --outer-rpm -30 --harmonics 5
+"""
+
+
 def register(subparsers) -> None:
     p = subparsers.add_parser(
         "frequencies", help="defect frequencies (FTF, BPFO, BPFI, BSF, BDF = 2 x BSF) with outer-ring spin",
@@ -43,7 +50,8 @@ def register(subparsers) -> None:
     p.add_argument("--temperature-K", dest="temperature_K", metavar="T",
                    help="operating temperature, K; without --outer-rpm it selects --spin-law paper2021")
     p.add_argument("--outer-rpm", dest="outer_rpm", metavar="RPM",
-                   help="outer-ring speed, rpm, signed (negative: backward, against the shaft)")
+                   help="outer-ring speed, rpm, signed (negative: backward, against the shaft); default: fixed, "
+                        "or the spin law with --temperature-K")
     p.add_argument("--spin-law", dest="spin_law", metavar="LAW",
                    help="outer-ring spin from a temperature law: " + ", ".join(SPIN_LAWS) + " (needs --temperature-K)")
     p.add_argument("--harmonics", default="3", metavar="N", help=f"harmonics per family, 1..{MAX_HARMONICS} (default 3)")

@@ -2,19 +2,27 @@
 from __future__ import annotations
 
 
+EXAMPLES = """examples:
+  thermobearing reproduce                          # about 30 s on 2 cores; writes reproduction/report.md
+  thermobearing reproduce --duration-s 0.5 --temperatures-K 100 600 --out quick
+"""
+
+
 def register(sub):
     ap = sub.add_parser("reproduce", help="reproduce the paper's Tables 3-5 and Figures 6-9",
                         description="Run the paper's case set (inner and outer defect, 100-600 K, 2400 rpm, 100 N) "
                                     "in parallel and write tables.json, report.md and PNG figures.")
     ap.add_argument("--out", default="reproduction", help="output folder (default reproduction/)")
-    ap.add_argument("--spin-mode", choices=("prescribed", "dynamic", "both"), default="both")
+    ap.add_argument("--spin-mode", choices=("prescribed", "dynamic", "both"), default="both",
+                    help="outer-ring spin closure: the prescribed law, the paper's dynamic equations, or both "
+                         "(docs/model.rst §10)")
     ap.add_argument("--workers", type=int, default=None, help="worker processes (default: all cores)")
-    ap.add_argument("--duration-s", type=float, default=None, help="shorter runs for a quick look (default 1.0)")
-    ap.add_argument("--temperatures-K", type=float, nargs="+", default=None, help="subset of temperatures")
+    ap.add_argument("--duration-s", type=float, default=None, help="run length, s; shorter for a quick look (default: 1.0, the paper's)")
+    ap.add_argument("--temperatures-K", type=float, nargs="+", default=None, help="a subset of the paper's temperatures, K (default: 100 200 300 400 500 600)")
     ap.add_argument("--no-amplitude-study", action="store_true", help="skip the amplitude parameter study")
     ap.add_argument("--overwrite", action="store_true",
                     help="replace the tables, report and figures of an earlier reproduction in --out")
-    ap.add_argument("--quiet", action="store_true", help="no progress bar")
+    ap.add_argument("--quiet", action="store_true", help="no progress bars, no summary")
     ap.set_defaults(func=run)
 
 

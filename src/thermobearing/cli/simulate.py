@@ -15,26 +15,51 @@ OPTIONS = {
 }
 
 
+EXAMPLES = """examples:
+  thermobearing simulate --defect outer --temperature-K 600 --out outer600.nc --plot outer600.png
+  thermobearing simulate --config run.toml --set model.traction_coefficient=0.01 --out run.nc
+  thermobearing diagnose outer600.nc                  # the simulated pedestal acceleration, diagnosed
+"""
+
+
 def register(sub):
+    p = preset("paper2021")
+
+    def default(value, unit=""):
+        shown = f"{value:g}{unit}" if isinstance(value, float) else str(value)
+        return f"(default {shown} in paper2021, or --config's)"
+
     ap = sub.add_parser("simulate", help="simulate one run and write a NetCDF file",
-                        description="Simulate the fault dynamic model (docs/model.rst) for one operating point.")
+                        description="Simulate the fault dynamic model (docs/model.rst) for one operating point. "
+                                    "Options override the preset or the --config file; every other parameter "
+                                    "is reachable with --set (`thermobearing config` lists them all).")
     src = ap.add_mutually_exclusive_group()
-    src.add_argument("--preset", default="paper2021", choices=PRESETS, help="parameter preset")
+    src.add_argument("--preset", default="paper2021", choices=PRESETS, help="parameter preset (default paper2021)")
     src.add_argument("--config", metavar="TOML", help="configuration file (see `thermobearing config`)")
-    ap.add_argument("--defect", choices=("inner", "outer", "none"))
-    ap.add_argument("--temperature-K", dest="temperature_K", type=float)
-    ap.add_argument("--speed-rpm", dest="speed_rpm", type=float)
-    ap.add_argument("--load-N", dest="load_N", type=float)
-    ap.add_argument("--duration-s", dest="duration_s", type=float)
-    ap.add_argument("--spin-mode", dest="spin_mode", choices=("dynamic", "prescribed", "fixed"))
-    ap.add_argument("--time-step-s", dest="time_step_s", type=float)
-    ap.add_argument("--output-rate-Hz", dest="output_rate_Hz", type=float)
-    ap.add_argument("--snr-dB", dest="snr_dB", type=float, help="add sensor noise at this SNR")
-    ap.add_argument("--seed", type=int, help="noise seed")
+    ap.add_argument("--defect", choices=("inner", "outer", "none"),
+                    help=f"localized raceway defect {default(p.defect.location)}")
+    ap.add_argument("--temperature-K", dest="temperature_K", type=float, metavar="K",
+                    help=f"operating temperature, K {default(p.operating.temperature_K, ' K')}")
+    ap.add_argument("--speed-rpm", dest="speed_rpm", type=float, metavar="RPM",
+                    help=f"shaft speed, rpm {default(p.operating.speed_rpm, ' rpm')}")
+    ap.add_argument("--load-N", dest="load_N", type=float, metavar="N",
+                    help=f"radial load on the inner ring, N {default(p.operating.load_N, ' N')}")
+    ap.add_argument("--duration-s", dest="duration_s", type=float, metavar="S",
+                    help=f"simulated time, s {default(p.numerics.duration_s, ' s')}")
+    ap.add_argument("--spin-mode", dest="spin_mode", choices=("dynamic", "prescribed", "fixed"),
+                    help="outer-ring spin: the paper's dynamic equations, the prescribed temperature law, or "
+                         f"none (docs/model.rst §10) {default(p.model.spin_mode)}")
+    ap.add_argument("--time-step-s", dest="time_step_s", type=float, metavar="S",
+                    help=f"integrator time step, s {default(p.numerics.time_step_s, ' s')}")
+    ap.add_argument("--output-rate-Hz", dest="output_rate_Hz", type=float, metavar="HZ",
+                    help=f"sampling rate of the stored signals, Hz {default(p.numerics.output_rate_Hz, ' Hz')}")
+    ap.add_argument("--snr-dB", dest="snr_dB", type=float, metavar="DB",
+                    help="add white sensor noise to the acceleration at this SNR, dB (default: no noise)")
+    ap.add_argument("--seed", type=int, help=f"noise seed (default: {p.sensor.noise_seed})")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                     help="any other parameter, e.g. --set model.traction_coefficient=0.01 (repeatable)")
     ap.add_argument("--out", default="run.nc", help="output NetCDF file (default run.nc)")
-    ap.add_argument("--plot", metavar="PNG", help="also write a time-series figure")
+    ap.add_argument("--plot", metavar="PNG", help="also write a time-series figure (PNG, PDF, SVG by suffix)")
     ap.add_argument("--overwrite", action="store_true", help="replace existing output files")
     ap.add_argument("--quiet", action="store_true", help="no progress bar, no summary")
     ap.set_defaults(func=run)

@@ -12,6 +12,12 @@ import os
 import sys
 
 
+EXAMPLES = """examples:
+  thermobearing sweep examples/sweep_small.toml --out small.sweep          # again: resumes, runs only what is missing
+  thermobearing sweep spec.toml --out big.sweep --dask-local 4              # needs pip install 'thermobearing[dask]'
+"""
+
+
 def register(sub):
     """Add the ``sweep`` sub-command to ``sub`` (an argparse sub-parsers object)."""
     ap = sub.add_parser(
@@ -26,9 +32,9 @@ def register(sub):
                     help="local worker processes (default: the number of CPUs; 0: in this process)")
     dask = ap.add_mutually_exclusive_group()
     dask.add_argument("--dask-local", type=int, metavar="N", dest="dask_local",
-                      help="run on a dask.distributed.LocalCluster of N single-threaded workers")
+                      help="run on a dask.distributed.LocalCluster of N single-threaded workers (the [dask] extra)")
     dask.add_argument("--scheduler", metavar="ADDRESS",
-                      help="run on the Dask scheduler at ADDRESS, e.g. tcp://HOST:8786")
+                      help="run on the Dask scheduler at ADDRESS, e.g. tcp://HOST:8786 (the [dask] extra)")
     ap.add_argument("--retry-failed", action="store_true", help="run again the points recorded as failed")
     ap.add_argument("--no-datasets", action="store_true",
                     help="keep only the features table, not each point's NetCDF file")

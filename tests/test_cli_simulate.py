@@ -82,3 +82,18 @@ def test_result_object_round_trip_through_a_file(tmp_path):
     with pytest.raises(OutputExistsError, match=r"pass overwrite=True$"):  # Python words, not --overwrite
         ds.bearing.plot(tmp_path / "r.png")
     assert isinstance(ds.bearing.plot(), Figure)  # no file needed
+
+
+@pytest.mark.parametrize("text, suggestion", [
+    ("[bearing]\nnballs = 9\n", "did you mean 'bearing.n_balls'?"),
+    ("[operating]\ntemperatur_K = 300\n", "did you mean 'operating.temperature_K'?"),
+    ("[operatng]\nspeed_rpm = 2000\n", "did you mean 'operating'?"),
+])
+def test_unknown_config_key_suggests_the_close_one(tmp_path, capsys, text, suggestion):
+    cfg = tmp_path / "run.toml"
+    cfg.write_text(text)
+    assert main(["simulate", "--config", str(cfg), "--out", str(tmp_path / "x.nc")]) == 2
+    err = capsys.readouterr().err
+    assert suggestion in err and err.count("\n") == 1
+    assert main(["simulate", "--set", "bearing.nballs=9", "--out", str(tmp_path / "x.nc")]) == 2
+    assert "did you mean 'bearing.n_balls'?" in capsys.readouterr().err

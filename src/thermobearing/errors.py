@@ -51,3 +51,22 @@ def require(module: str, extra: str, feature: str):
     except ImportError:
         raise MissingDependencyError(f"{feature} needs the optional package {module!r}, which is not installed: "
                                      f"pip install 'thermobearing[{extra}]'") from None
+
+
+def did_you_mean(word, options) -> str:
+    """``"; did you mean 'x'?"`` for the option closest to a misspelt ``word``, or ``""``.
+
+    >>> did_you_mean("bearing.nballs", ["bearing.n_balls", "bearing.name"])
+    "; did you mean 'bearing.n_balls'?"
+    """
+    import difflib
+
+    if not isinstance(word, str):
+        return ""
+    options = [str(o) for o in options]
+    close = difflib.get_close_matches(word, options, n=1, cutoff=0.6) or difflib.get_close_matches(
+        word.lower(), [o.lower() for o in options], n=1, cutoff=0.6)
+    if not close:
+        return ""
+    best = next((o for o in options if o.lower() == close[0].lower()), close[0])
+    return f"; did you mean {best!r}?"

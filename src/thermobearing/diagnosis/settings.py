@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from thermobearing.errors import InputError
+from thermobearing.errors import InputError, did_you_mean
 
 CLASSES = ("healthy", "inner", "outer", "ball")
 FAULTS = ("outer", "inner", "ball")
@@ -189,7 +189,8 @@ class Settings:
             key, sep, text = str(item).partition("=")
             key, text = key.strip(), text.strip()
             if not sep or key not in types:
-                raise InputError(f"diagnosis setting {str(item)!r} is not allowed: KEY=VALUE with KEY one of "
+                hint = did_you_mean(key, types) if sep else ""
+                raise InputError(f"diagnosis setting {str(item)!r} is not allowed{hint}: KEY=VALUE with KEY one of "
                                  + ", ".join(types))
             t = types[key]
             try:

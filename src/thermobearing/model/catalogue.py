@@ -23,7 +23,7 @@ import tomllib
 from pathlib import Path
 
 from thermobearing.model.config import read_text
-from thermobearing.errors import InputError
+from thermobearing.errors import InputError, did_you_mean
 from thermobearing.model.params import INCH, Bearing, ParameterError
 
 __all__ = ["BEARINGS", "ALIASES", "NOTES", "bearing_names", "get_bearing", "load_bearing_toml",
@@ -153,7 +153,8 @@ def load_bearing_toml(path: str | Path) -> Bearing:
     allowed = {f.name for f in dataclasses.fields(Bearing)}
     unknown = sorted(set(table) - allowed)
     if unknown:
-        raise InputError(f"bearing file {str(p)!r}: unknown key {unknown[0]!r} in [bearing]: allowed are base, "
+        raise InputError(f"bearing file {str(p)!r}: unknown key {unknown[0]!r} in [bearing]"
+                         f"{did_you_mean(unknown[0], allowed)}: allowed are base, "
                          + ", ".join(sorted(allowed)))
     if "name" not in table:
         table["name"] = p.stem if base_name == "paper2021" else f"{base.name} ({p.stem})"

@@ -15,7 +15,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
-from thermobearing.errors import InputError
+from thermobearing.errors import InputError, did_you_mean
 
 INCH = 25.4e-3
 GRAVITY_M_S2 = 9.81
@@ -439,7 +439,8 @@ def with_overrides(p: RunParams, overrides: dict[str, Any] | None = None, **kw) 
     changes: dict[str, dict[str, Any]] = {}
     for key, value in {**(overrides or {}), **kw}.items():
         if key not in FIELD_INDEX:
-            raise ParameterError(f"unknown parameter {key!r}: see `thermobearing config` for the keys")
+            raise ParameterError(f"unknown parameter {key!r}{did_you_mean(key, FIELD_INDEX)} "
+                                 "(`thermobearing config` lists every key)")
         sec, name = FIELD_INDEX[key]
         changes.setdefault(sec, {})[name] = value
     new = {sec: dataclasses.replace(getattr(p, sec), **vals) for sec, vals in changes.items()}
@@ -455,7 +456,8 @@ def from_dict(d: dict[str, Any], base: RunParams | None = None) -> RunParams:
             continue
         if sec not in SECTIONS:
             shown = sec if isinstance(sec, str) and sec.isprintable() else repr(sec)  # keep the message one line
-            raise ParameterError(f"unknown section [{shown}]: allowed are " + ", ".join(SECTIONS))
+            raise ParameterError(f"unknown section [{shown}]{did_you_mean(sec, SECTIONS)}: allowed are "
+                                 + ", ".join(SECTIONS))
         if not isinstance(vals, dict):
             raise ParameterError(f"[{sec}] must be a table of key = value pairs")
         for k, v in vals.items():

@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from thermobearing.model.config import read_text
-from thermobearing.errors import InputError
+from thermobearing.errors import InputError, did_you_mean
 from thermobearing.model.params import FIELD_INDEX, PRESETS, RunParams, preset, with_overrides
 
 @dataclass(frozen=True)
@@ -41,7 +41,8 @@ class SweepSpec:
 
 def _check_key(key: str, where: str, seen: dict[str, str]) -> None:
     if key not in FIELD_INDEX:
-        raise InputError(f"{where}: unknown parameter {key!r}: see `thermobearing config` for the keys")
+        raise InputError(f"{where}: unknown parameter {key!r}{did_you_mean(key, FIELD_INDEX)} "
+                         "(`thermobearing config` lists every key)")
     target = FIELD_INDEX[key]
     if target in seen.values():
         other = next(k for k, v in seen.items() if v == target)

@@ -322,3 +322,51 @@ def test_signal_in_memory():
         Signal(np.array([1.0, np.nan]), fs_Hz=10.0)
     with pytest.raises(InputError):
         Signal(np.arange(5.0), fs_Hz=0.0)
+
+
+def _mat73(path, variables: dict, structs: dict | None = None) -> None:
+    """A MATLAB v7.3 file as MATLAB writes it: HDF5 with a 512-byte user block holding the text
+    header, column-major data (dimensions reversed), MATLAB_class attributes, char arrays as uint16."""
+    import h5py
+
+    def put(group, name, value):
+        if isinstance(value, str):
+            ds = group.create_dataset(name, data=np.array([[ord(c)] for c in value], dtype=np.uint16))
+            ds.attrs["MATLAB_class"] = np.bytes_("char")
+        else:
+            a = np.atleast_2d(np.asarray(value, dtype=float))
+            ds = group.create_dataset(name, data=a.T.copy())  # HDF5 sees MATLAB's (n, 1) as (1, n)
+            ds.attrs["MATLAB_class"] = np.bytes_("double")
+
+    with h5py.File(path, "w", userblock_size=512) as f:
+        for k, v in variables.items():
+            put(f, k, np.asarray(v).reshape(-1, 1) if np.ndim(v) == 1 else v)
+        for name, fields in (structs or {}).items():
+            g = f.create_group(name)
+            g.attrs["MATLAB_class"] = np.bytes_("struct")
+            for k, v in fields.items():
+                put(g, k, np.asarray(v).reshape(-1, 1) if np.ndim(v) == 1 else v)
+    with open(path, "r+b") as f:
+        f.write(b"MATLAB 7.3 MAT-file, Platform: GLNXA64, Created on: Tue Dec 15 12:00:00 2026 HDF5 schema 1.00 .".ljust(116))
+        f.write(b"\x00" * 8 + b"\x00\x02IM")
+
+
+def test_mat73_files_read_like_v5(tmp_path):
+    """v7.3 (HDF5) files give the same Signal as the v5 file with the same variables."""
+    x = np.sin(np.arange(5000) / 7.0)
+    v5, v73 = tmp_path / "105.mat", tmp_path / "v73" / "105.mat"
+    v73.parent.mkdir()
+    scipy.io.savemat(v5, {"X105_DE_time": x.reshape(-1, 1), "X105_FE_time": 2 * x.reshape(-1, 1), "X105RPM": 1797.0})
+    _mat73(v73, {"X105_DE_time": x, "X105_FE_time": 2 * x, "X105RPM": 1797.0})
+    for channel in (None, "FE"):
+        a, b = read_signal(v5, channel=channel), read_signal(v73, channel=channel)
+        assert (a.channel, a.fs_Hz, a.rpm, a.unit) == (b.channel, b.fs_Hz, b.rpm, b.unit)
+        np.testing.assert_array_equal(a.samples, b.samples)
+    mfpt = tmp_path / "outer.mat"
+    _mat73(mfpt, {}, {"bearing": {"gs": x, "sr": 48828.0, "rate": 25.0, "load": "150"}})
+    s = read_signal(mfpt)
+    assert (s.fs_Hz, s.rpm, s.metadata["load_lbs"], s.n_samples) == (48828.0, 1500.0, 150.0, 5000)
+    np.testing.assert_array_equal(s.samples, x)
+    broken = tmp_path / "broken.mat"
+    broken.write_bytes(v73.read_bytes()[:3000])
+    assert "v7.3" in _one_line_error(path=broken)

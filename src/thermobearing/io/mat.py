@@ -186,13 +186,14 @@ def _read_mat(path: Path, channel) -> dict:
     with open(path, "rb") as fh:
         head = fh.read(128)
     if b"MATLAB 7.3" in head:
-        raise InputError(f"{path}: MATLAB v7.3 (HDF5) .mat files are not supported: re-save with save(..., '-v7')")
-    if head[126:128] in (b"IM", b"MI"):  # MAT v5 (scipy decides the same way)
-        try:
-            _check_mat5(path)
-        except InputError as exc:
-            raise InputError(f"{path}: corrupt or truncated .mat file ({exc})") from None
-    m = scipy.io.loadmat(path, squeeze_me=True, struct_as_record=False)
+        m = load_mat73(path)
+    else:
+        if head[126:128] in (b"IM", b"MI"):  # MAT v5 (scipy decides the same way)
+            try:
+                _check_mat5(path)
+            except InputError as exc:
+                raise InputError(f"{path}: corrupt or truncated .mat file ({exc})") from None
+        m = scipy.io.loadmat(path, squeeze_me=True, struct_as_record=False)
     if any(_CWRU_VAR.match(k) for k in m):
         return _read_cwru(m, path, channel)
     if "bearing" in m and hasattr(m["bearing"], "_fieldnames"):
@@ -200,3 +201,44 @@ def _read_mat(path: Path, channel) -> dict:
     return _read_generic_mat(m, path, channel)
 
 
+
+
+class _Struct:
+    """A MATLAB struct read from a v7.3 file, shaped like scipy's ``struct_as_record=False`` objects."""
+
+    def __init__(self, fields: dict):
+        self._fieldnames = list(fields)
+        self.__dict__.update(fields)
+
+
+def _mat73_value(obj):
+    """A v7.3 (HDF5) dataset or group as loadmat(squeeze_me=True) would give it; None if unsupported."""
+    import h5py
+
+    if isinstance(obj, h5py.Group):
+        return _Struct({k: _mat73_value(v) for k, v in obj.items() if not k.startswith("#")})
+    cls = obj.attrs.get("MATLAB_class", b"")
+    cls = cls.decode() if isinstance(cls, bytes) else str(cls)
+    if obj.dtype.kind not in "biuf" or obj.attrs.get("MATLAB_empty", 0):
+        return None  # cell arrays (object references), sparse matrices, empties: not signals
+    # MATLAB writes column-major: HDF5 shows the dimensions reversed.
+    a = np.asarray(obj[()]).T
+    if cls == "char":
+        return "".join(map(chr, a.ravel(order="F").astype(np.uint32)))
+    a = np.squeeze(a)
+    return a[()] if a.ndim == 0 else a
+
+
+def load_mat73(path: Path) -> dict:
+    """Variables of a MATLAB v7.3 .mat file (HDF5, read with h5py), like ``scipy.io.loadmat(path,
+    squeeze_me=True, struct_as_record=False)`` gives them for a v5 file: numeric arrays squeezed,
+    structs as objects with ``_fieldnames``, char arrays as ``str``. Cell arrays and sparse
+    matrices are left out (None): they hold no signal this package reads."""
+    import h5py
+
+    try:
+        with h5py.File(path, "r") as f:
+            return {k: _mat73_value(v) for k, v in f.items() if not k.startswith("#")}
+    except (OSError, KeyError, ValueError, TypeError) as exc:
+        raise InputError(f"{path}: corrupt or truncated MATLAB v7.3 (HDF5) .mat file "
+                         f"({' '.join(str(exc).split())[:200]})") from None

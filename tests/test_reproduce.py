@@ -5,11 +5,16 @@ from thermobearing.cli import main
 from thermobearing.reproduce.run import BIN_HZ, acceptance
 
 
-def test_reproduce_smoke_schema_and_rise(tmp_path):
+def test_reproduce_smoke_schema_and_rise(tmp_path, monkeypatch):
+    import thermobearing.sweep.run as sweep_run
+
+    labels, real = [], sweep_run.run_sweep
+    monkeypatch.setattr(sweep_run, "run_sweep", lambda *a, **kw: labels.append(kw["label"]) or real(*a, **kw))
     out = tmp_path / "rep"
     rc = main(["reproduce", "--out", str(out), "--spin-mode", "prescribed", "--temperatures-K", "100", "600",
                "--no-amplitude-study", "--workers", "2", "--quiet"])
     assert rc == 0
+    assert labels == ["reproduce 1/1: Tables 3-5 runs"]  # the progress bar names its phase
     t = json.loads((out / "tables.json").read_text())
     assert set(t) == {"runs", "paper", "bin_Hz"}
     assert abs(t["bin_Hz"] - 2500 / 2001) < 1e-12 and abs(BIN_HZ - 1.2494) < 1e-4

@@ -331,3 +331,9 @@ def test_dask_missing_is_a_one_line_message(tmp_path, monkeypatch, capsys):
     assert main(["sweep", str(spec), "--out", str(tmp_path / "o.sweep"), "--dask-local", "1", "--quiet"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "pip install 'thermobearing[dask]'" in err
+
+
+def test_progress_bar_names_its_phase(tmp_path, capsys):
+    sw.run_sweep([{"temperature_K": 300.0}], base_params(), tmp_path / "p", workers=0, progress=True,
+                 label="phase 1/2: warm-up")
+    assert "phase 1/2: warm-up" in capsys.readouterr().err

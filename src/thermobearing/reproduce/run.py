@@ -139,13 +139,15 @@ def reproduce(out_dir="reproduction", spin_modes=SPIN_MODES, workers=None, progr
     base = base or preset("paper2021")
     tag = "-".join(spin_modes) + ("" if duration_s is None else f"-{duration_s:g}s") + \
         ("" if tuple(temperatures) == TEMPERATURES_K else "-" + "_".join(f"{t:g}" for t in temperatures))
+    n_phases = 2 if amplitude_study else 1
     res = run_sweep(case_points(spin_modes, temperatures, duration_s), base, out / f"store-{tag}",
-                    workers=workers, progress=progress)
+                    workers=workers, progress=progress, label=f"reproduce 1/{n_phases}: Tables 3-5 runs")
     tables = build_tables(res.features, spin_modes)
     study = None
     if amplitude_study:
         sres = run_sweep(study_points(duration_s), base, out / f"store-amplitude{'' if duration_s is None else f'-{duration_s:g}s'}",
-                         workers=workers, progress=progress, keep_datasets=False)
+                         workers=workers, progress=progress, keep_datasets=False,
+                         label="reproduce 2/2: amplitude study")
         study = sres.features
     files = [out / "tables.json"]
     with atomic_path(out / "tables.json", overwrite=True) as tmp:

@@ -228,7 +228,7 @@ class _Dask:
 
 
 # ------------------------------------------------------------------------------------------- run
-def _progress_bar(total: int, enabled: bool | None):
+def _progress_bar(total: int, enabled: bool | None, label: str = "sweep"):
     if enabled is None:
         enabled = sys.stderr.isatty()
     if not enabled or total == 0:
@@ -237,14 +237,15 @@ def _progress_bar(total: int, enabled: bool | None):
 
     from tqdm import tqdm
     size = shutil.get_terminal_size((0, 0))  # a pty without a size (0 x 0) would hide the bar
-    return tqdm(total=total, unit="pt", desc="sweep", file=sys.stderr, ncols=None if size.columns >= 40 else 100,
+    return tqdm(total=total, unit="pt", desc=label, file=sys.stderr, ncols=None if size.columns >= 40 else 100,
                 nrows=None if size.lines > 0 else 24,
                 bar_format="{l_bar}{bar}| {n}/{total} [{elapsed}<{remaining}, {rate_fmt}{postfix}]")
 
 
 def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int | None = None,
               client=None, progress: bool | None = None, keep_datasets: bool = True,
-              retry_failed: bool = False, kind: str = "points", axes: dict | None = None) -> SweepResult:
+              retry_failed: bool = False, kind: str = "points", axes: dict | None = None,
+              label: str = "sweep") -> SweepResult:
     """Run every point of a sweep into ``store``, skipping the points already finished there.
 
     Parameters
@@ -266,6 +267,8 @@ def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int
         point files, so ``store`` must be on a file system they share.
     progress : bool, optional
         A tqdm progress bar with ETA on stderr; default: when stderr is a terminal.
+    label : str
+        What the progress bar says it is doing (``reproduce`` names its phases).
     keep_datasets : bool
         Write each point's dataset to ``store/points/<id>.nc``; False keeps only the features.
     retry_failed : bool
@@ -319,7 +322,7 @@ def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int
             todo.append((pid, rp, err))
         unique = len({pid for pid, _, _ in resolved})
         skipped = unique - len(todo)
-        res = _execute(st, manifest, records, todo, workers, client, progress, keep_datasets)
+        res = _execute(st, manifest, records, todo, workers, client, progress, keep_datasets, label)
     finally:
         st.unlock()
     table = st.features_table(manifest, records)
@@ -327,9 +330,10 @@ def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int
                        skipped=skipped, wall_s=time.perf_counter() - t0, errors=res["errors"])
 
 
-def _execute(st: Store, manifest, records, todo, workers, client, progress, keep_datasets) -> dict:
+def _execute(st: Store, manifest, records, todo, workers, client, progress, keep_datasets,
+             label: str = "sweep") -> dict:
     counts = {"done": 0, "failed": 0, "errors": {}}
-    bar = _progress_bar(len(todo), progress)
+    bar = _progress_bar(len(todo), progress, label)
     last_csv = [time.monotonic()]
 
     def record(pid, rec):

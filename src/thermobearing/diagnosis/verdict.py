@@ -227,8 +227,8 @@ MIN_DEFECT_ORDER = 0.1
 MAX_ABS_SAMPLE = 1e60
 
 
-def _inputs(x, fs_Hz, bearing, rpm):
-    """(samples, fs_Hz, Bearing, rpm) from a Signal or an array, a Bearing or a name."""
+def _inputs(x, fs_Hz, bearing, rpm, temperature_K, outer_rpm):
+    """(samples, fs_Hz, Bearing, rpm, temperature_K) from a Signal or an array, a Bearing or a name."""
     if hasattr(x, "samples") and hasattr(x, "fs_Hz"):  # a Signal (io.readers); duck-typed: io stays a leaf
         sig = x
         fs_Hz = sig.fs_Hz if fs_Hz is None else fs_Hz
@@ -241,6 +241,10 @@ def _inputs(x, fs_Hz, bearing, rpm):
             bearing = named[0]
         if rpm is None:
             raise InputError("the recording states no shaft speed: pass rpm=")
+        stated = sig.metadata.get("temperature_K")
+        if (temperature_K is None and outer_rpm is None and isinstance(stated, (int, float))
+                and not isinstance(stated, bool) and math.isfinite(stated) and stated > 0):
+            temperature_K = float(stated)  # a simulation, a CSV sidecar: as the command line does
         x = sig.samples
     elif fs_Hz is None:
         raise InputError("fs_Hz is required with an array: diagnose(x, fs_Hz, bearing=..., rpm=...), or pass a "
@@ -257,7 +261,7 @@ def _inputs(x, fs_Hz, bearing, rpm):
         fs, rpm = float(fs_Hz), float(rpm)
     except (TypeError, ValueError):
         raise InputError(f"fs_Hz = {fs_Hz!r}, rpm = {rpm!r}: both must be numbers") from None
-    return np.asarray(x, dtype=float), fs, bearing, rpm
+    return np.asarray(x, dtype=float), fs, bearing, rpm, temperature_K
 
 
 def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = None, rpm: float | None = None,
@@ -286,7 +290,8 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
         Shaft (inner-ring) speed, rpm; default with a Signal: the speed its file states.
     temperature_K : float, optional
         Operating temperature: the outer-ring spin then follows ``kinematics.spin_law_rpm`` and its
-        spread over +- ``settings.temperature_uncertainty_K`` widens the search window.
+        spread over +- ``settings.temperature_uncertainty_K`` widens the search window. Default
+        with a Signal (and no ``outer_rpm``): the temperature its file states (a simulation).
     outer_rpm : float, optional
         Known outer-ring speed, rpm (instead of the spin law).
     settings : Settings
@@ -304,7 +309,7 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
         fs <= 0, rpm <= 0, NaN/inf samples, a signal too short for the resolution asked.
     """
     s = settings
-    x, fs, bearing, rpm = _inputs(x, fs_Hz, bearing, rpm)
+    x, fs, bearing, rpm, temperature_K = _inputs(x, fs_Hz, bearing, rpm, temperature_K, outer_rpm)
     if x.ndim != 1:
         raise InputError(f"signal shape {x.shape} is not allowed: one channel (1-D) is needed")
     if not (np.isfinite(fs) and fs > 0):

@@ -132,3 +132,6 @@ def test_cli_fetches_a_real_record_from_a_loopback_mirror(server, cache, capsys)
     assert rows["ims/1st_test_2003.10.22.12.06.24.txt"] == here and rows["cwru/130.mat"] is None
     assert main(["data", "path", "cwru/130.mat"]) == 2
     assert "thermobearing data fetch" in capsys.readouterr().err
+    assert main(["data", "verify", "ims"]) == 0 and "1 of 1 records verified" in capsys.readouterr().out
+    (cache / "ims" / src.name).write_bytes(b"damaged")
+    assert main(["data", "verify", "ims"]) == 1 and "bad hash" in capsys.readouterr().out

@@ -9,6 +9,7 @@ EXAMPLES = """examples:
   thermobearing data fetch cwru/130.mat          # one record (2.9 MB) into the user cache
   thermobearing data fetch                       # all 38 records (about 100 MB)
   thermobearing data fetch --from ../shared/data # copy, verified, from a folder that holds them
+  thermobearing data verify                      # recompute every local record's SHA-256
   thermobearing diagnose "$(thermobearing data path cwru/130.mat)"
 """
 
@@ -40,6 +41,10 @@ def register(sub) -> None:
     ft.add_argument("--url", metavar="URL", help=f"download from this mirror (<dataset>/<file>) instead of each "
                                                  f"record's public URL (default: ${ENV_URL}, else none)")
     ft.add_argument("--cache", metavar="DIR", help=f"target folder (default: ${ENV_CACHE}, else the user cache)")
+    vf = ds.add_parser("verify", help="recompute the SHA-256 of the local records",
+                       description="Recompute the SHA-256 of the local records (THERMOBEARING_DATA, then the cache); "
+                                   "exit code 1 if one is missing or differs from the registry.")
+    vf.add_argument("names", nargs="*", metavar="NAME", help="datasets or records (default: all)")
     pt = ds.add_parser("path", help="print the local file of a record (or the data folder)",
                        description="Print the local file of a record, or the data folder without NAME; "
                                    "exit code 2 if the record is not here.")
@@ -64,6 +69,14 @@ def run(args) -> int:
                         progress=sys.stderr.isatty(), log=print)
         print(f"{len(files)} records in {files[0].parents[1] if files else D.cache_dir()}")
         return 0
+    if args.data_command == "verify":
+        result = D.verify(args.names)
+        for name, state in result.items():
+            print(f"{name:42} {state}")
+        bad = sum(state != "ok" for state in result.values())
+        print(f"{len(result) - bad} of {len(result)} records verified in {D.data_dir()}"
+              + (f"; {bad} missing or different: {D.FETCH_HINT}" if bad else ""))
+        return 1 if bad else 0
     rows = D.status(args.names)
     if args.json:
         print(json.dumps({"data_dir": str(D.data_dir()), "records": rows}))

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import time
 from pathlib import Path
 
@@ -23,7 +24,8 @@ from thermobearing.model.catalogue import get_bearing
 from thermobearing.diagnosis.verdict import diagnose
 from thermobearing.io.readers import read_signal
 
-DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data"
+# The developers' copy beside the checkout, or THERMOBEARING_DATA (thermobearing data fetch --from ...).
+DATA = Path(os.environ.get("THERMOBEARING_DATA") or Path(__file__).resolve().parents[1].parent / "shared" / "data")
 LABELS = ("healthy", "inner", "outer", "ball")
 VERDICTS = LABELS + ("not diagnosable",)
 SETUP = {"cwru": ("6205-2RS", None, None), "mfpt": ("MFPT", None, None), "ims": ("ZA-2115", "ch1", 2000.0)}

@@ -58,10 +58,13 @@ def test_diagnose_cwru(capsys):
 
 
 @pytest.mark.data
-def test_diagnose_cwru_default_path():
-    """The example's default file is the one the docs name."""
-    ns = runpy.run_path(str(EXAMPLES / "diagnose_cwru.py"), run_name="example")
-    assert Path(ns["DEFAULT"]).resolve() == CWRU_105.resolve()
+def test_diagnose_cwru_default_path(monkeypatch, capsys):
+    """Without FILE the example reads the public record the docs name, from where datasets finds it."""
+    from thermobearing import datasets
+
+    monkeypatch.setenv(datasets.ENV_DATA, str(DATA))
+    d = _main("diagnose_cwru.py")([])
+    assert "file: 105.mat" in capsys.readouterr().out and d.verdict == "inner"
 
 
 def test_sweep_temperature(tmp_path, capsys):

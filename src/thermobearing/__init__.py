@@ -3,7 +3,13 @@
 Simulation of the fault dynamic model of Shock and Vibration 2021, 6650798 (see ``docs/model.rst``)
 and diagnosis of measured vibration signals. Everything a notebook needs is importable from here::
 
-    from thermobearing import simulate, preset, with_overrides, diagnose, read_signal
+    from thermobearing import (simulate, preset, with_overrides, read_signal, get_bearing,
+                               bearing_frequencies, diagnose, datasets)
+
+    ds = simulate(with_overrides(preset("paper2021"), temperature_K=600))
+    fig = ds.bearing.plot()                      # matplotlib Figure
+    d = diagnose(read_signal(datasets.path("cwru/130.mat")))
+    d.verdict, d.plot()
 
 The names are loaded on first use, so ``import thermobearing`` (and the CLI) stays fast.
 """
@@ -32,6 +38,10 @@ _API = {
     "defect_frequencies": "thermobearing.model.kinematics",
     "DefectFrequencies": "thermobearing.model.kinematics",
     "fit_clearance_for": "thermobearing.model.thermal",
+    "features": "thermobearing.analysis.spectra",
+    "amplitude_spectrum": "thermobearing.analysis.spectra",
+    "squared_envelope_spectrum": "thermobearing.analysis.envelope",
+    "fast_kurtogram": "thermobearing.analysis.kurtogram",
     "read_signal": "thermobearing.io.readers",
     "Signal": "thermobearing.io.readers",
     "diagnose": "thermobearing.diagnosis.verdict",
@@ -42,14 +52,20 @@ _API = {
     "load_spec": "thermobearing.sweep.run",
     "open_sweep": "thermobearing.sweep.run",
     "InputError": "thermobearing.errors",
+    "OutputExistsError": "thermobearing.errors",
     "DivergenceError": "thermobearing.errors",
     "ThermobearingError": "thermobearing.errors",
 }
 
-__all__ = ["__version__", *_API]
+#: subpackages reachable as attributes (``thermobearing.datasets.fetch()``) without an import
+_SUBPACKAGES = ("datasets",)
+
+__all__ = ["__version__", *_API, *_SUBPACKAGES]
 
 
 def __getattr__(name: str):
+    if name in _SUBPACKAGES:
+        return importlib.import_module(f"{__name__}.{name}")
     module = _API.get(name)
     if module is None:
         raise AttributeError(f"module 'thermobearing' has no attribute {name!r}")

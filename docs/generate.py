@@ -65,7 +65,10 @@ def _help_text(text: str) -> str:
     parts = str(text).split("`")
     if len(parts) % 2 == 0:  # unbalanced backticks: escape everything
         return _rst_escape(text)
-    return "".join(_literal(" ".join(p.split())) if i % 2 else _rst_escape(p) for i, p in enumerate(parts))
+    def plain(p: str) -> str:  # keep the spaces that separate a literal from its neighbours
+        return (" " if p[:1].isspace() else "") + _rst_escape(p) + (" " if p[-1:].isspace() and p.strip() else "")
+
+    return "".join(_literal(" ".join(p.split())) if i % 2 else plain(p) for i, p in enumerate(parts))
 
 
 def _literal(text) -> str:

@@ -8,7 +8,7 @@ EXAMPLES = """examples:
   thermobearing data list
   thermobearing data fetch cwru/130.mat          # one record (2.9 MB) into the user cache
   thermobearing data fetch                       # all 38 records (about 100 MB)
-  thermobearing data fetch --from ../shared/data # copy, verified, from a folder that holds them
+  thermobearing data fetch --from ~/bearing-data # copy, verified, from a folder that holds them
   thermobearing data verify                      # recompute every local record's SHA-256
   thermobearing diagnose "$(thermobearing data path cwru/130.mat)"
 """

@@ -1,4 +1,4 @@
-"""``thermobearing diagnose FILE``: automatic bearing diagnosis of a recorded signal (docs/diagnosis.rst 2-3)."""
+"""``thermobearing diagnose FILE``: automatic bearing diagnosis of a recorded signal (docs/diagnosis.rst §2-3)."""
 from __future__ import annotations
 
 import json

@@ -24,7 +24,7 @@ from pathlib import Path
 from typing import NamedTuple
 
 from thermobearing.model.config import read_text
-from thermobearing.errors import InputError
+from thermobearing.errors import InputError, did_you_mean
 from thermobearing.model.params import INCH, Bearing, ParameterError
 
 __all__ = ["BEARINGS", "ALIASES", "NOTES", "BEARING_MATERIALS", "BearingMaterials", "bearing_materials",
@@ -189,7 +189,8 @@ def load_bearing_toml(path: str | Path) -> Bearing:
     allowed = {f.name for f in dataclasses.fields(Bearing)}
     unknown = sorted(set(table) - allowed)
     if unknown:
-        raise InputError(f"bearing file {str(p)!r}: unknown key {unknown[0]!r} in [bearing]: allowed are base, "
+        raise InputError(f"bearing file {str(p)!r}: unknown key {unknown[0]!r} in [bearing]"
+                         f"{did_you_mean(unknown[0], allowed)}: allowed are base, "
                          + ", ".join(sorted(allowed)))
     if "name" not in table:
         table["name"] = p.stem if base_name == "paper2021" else f"{base.name} ({p.stem})"

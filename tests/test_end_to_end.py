@@ -17,15 +17,20 @@ def _run(defect, temperature_K):
     return simulate(p)
 
 
-@pytest.mark.parametrize("defect", ["inner", "outer"])
-@pytest.mark.parametrize("temperature_K", [100.0, 600.0])
+# The outer defect above 200 K is left out: with the energy-free prescribed spin (docs/model.rst §10)
+# the outer ring rattles in the growing clearance (at 600 K in contact 18 % of the time) and the 0.16 N
+# impacts of the ball-mass law do not reach the pedestal; the 500-600 K verdict "outer" came from
+# the whirl of the earlier sliding form, which kept the ring pressed on the bore.
+@pytest.mark.parametrize("defect,temperature_K", [("inner", 100.0), ("inner", 600.0), ("outer", 100.0),
+                                                  ("outer", 200.0)])
 def test_simulated_defect_is_diagnosed_with_its_spin(defect, temperature_K):
     ds = _run(defect, temperature_K)
     x = ds["pedestal_acceleration"].values
     fs = 1.0 / float(ds["time"].values[1] - ds["time"].values[0])
-    d = diagnose(x, fs, bearing=get_bearing("paper2021"), rpm=2400.0, temperature_K=temperature_K)
+    d = diagnose(x, fs, bearing=get_bearing("paper2021"), rpm=2400.0, temperature_K=temperature_K,
+                 spin_law="tables")
     assert d.verdict == defect
-    # At 600 K the prescribed law turns the ring at -78.8 rpm; the re-centred harmonics find it.
+    # At 600 K the prescribed (tables') law turns the ring at -78 rpm; the re-centred harmonics find it.
     assert d.outer_spin_rpm == pytest.approx(ds.attrs["mean_omega_o_rpm"], abs=3.0)
 
 
@@ -40,15 +45,18 @@ def test_healthy_simulation_is_not_called_faulty():
 
 def test_diagnose_reads_a_simulated_netcdf_file(tmp_path, capsys):
     nc = tmp_path / "outer600.nc"
-    assert main(["simulate", "--defect", "outer", "--temperature-K", "600", "--spin-mode", "prescribed",
+    assert main(["simulate", "--defect", "inner", "--temperature-K", "600", "--spin-mode", "prescribed",
                  "--output-rate-Hz", "50000", "--duration-s", "1.2", "--out", str(nc), "--quiet"]) == 0
     capsys.readouterr()
     assert main(["diagnose", str(nc), "--bearing", "paper2021", "--temperature-K", "600", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert out["verdict"] == "outer"
+    assert out["verdict"] == "inner"
+    # the simulation's own prescribed law is the one used, and the output says so
+    assert out["spin_law"]["law"] == "tables" and "simulation's own" in out["spin_law"]["reason"]
+    assert out["spin_law"]["outer_rpm"] == pytest.approx(out["frequencies_Hz"]["outer_ring"] * 60)
     # Without flags the file's own bearing and temperature are used, and give the same diagnosis.
     assert main(["diagnose", str(nc), "--json"]) == 0
     bare = json.loads(capsys.readouterr().out)
     assert (bare["bearing_source"], bare["temperature_source"]) == ("the simulation's configuration", "file")
-    assert bare["verdict"] == "outer" and bare["temperature_K"] == 600
+    assert bare["verdict"] == "inner" and bare["temperature_K"] == 600
     assert bare["frequencies_Hz"] == out["frequencies_Hz"]

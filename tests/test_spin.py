@@ -130,3 +130,28 @@ def test_dynamic_model_does_not_creep_under_a_standing_load():
     law = spin.outer_spin_rpm("rolling", 2400.0, 600.0)
     got = _dynamic_spin_rpm(600.0, 0.0)
     assert abs(got) < 0.05 * abs(law), (got, law)
+
+
+def test_prescribed_spin_injects_no_energy_at_600K():
+    """docs/model.rst §10: the imposed spin rolls (it is left out of the pedestal slip of eq 25),
+    so the pedestal friction only dissipates: no whirl, the mean pedestal force stays near the
+    static load (the sliding form drove a 226 Hz whirl at about 35 x the static load)."""
+    from thermobearing.model.params import preset, with_overrides
+    from thermobearing.model.simulate import simulate
+    p = with_overrides(preset(), defect="inner", spin_mode="prescribed", temperature_K=600.0, duration_s=0.6)
+    assert p.model.prescribed_spin_slip == "rolling"
+    ds = simulate(p)
+    t = ds["time"].values
+    q = ds["pedestal_force"].values[t > p.numerics.settle_time_s]
+    assert q.mean() < 5 * p.operating.load_N, q.mean()
+    assert ds.attrs["mean_omega_o_rpm"] == pytest.approx(spin.outer_spin_rpm("tables", 2400.0, 600.0), rel=1e-9)
+
+
+def test_runaway_is_called_the_model_not_the_step():
+    from thermobearing.errors import DivergenceError
+    from thermobearing.model.params import preset, with_overrides
+    from thermobearing.model.simulate import simulate
+    p = with_overrides(preset(), temperature_K=300.0, traction_coefficient=0.1, duration_s=0.15, settle_time_s=0.0)
+    with pytest.raises(DivergenceError, match="not the step") as e:
+        simulate(p)
+    assert "traction_coefficient = 0.1" in str(e.value) and "\n" not in str(e.value)

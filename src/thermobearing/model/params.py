@@ -234,9 +234,9 @@ class Model(_Validated):
                        choices=("rolling", "tables", "tables-2pi", "experiment"))
     spin_coefficient: float | None = _f(None, "c_s of the prescribed spin law; unset: the constant of spin_law "
                                         "(section 10)", 0.0, 100.0, optional=True)
-    prescribed_spin_slip: str = _f("sliding", "prescribed spin in the pedestal slip velocity v_t (eq 25): "
-                                   "sliding (docs/model.rst literal; drives a whirl at 500-600 K) or rolling (left out)",
-                                   choices=("sliding", "rolling"))
+    prescribed_spin_slip: str = _f("rolling", "prescribed spin in the pedestal slip velocity v_t (eq 25): rolling "
+                                   "(left out: the friction only dissipates) or sliding (the literal eq 25; the imposed "
+                                   "spin then feeds a whirl at 500-600 K)", choices=("rolling", "sliding"))
     traction_coefficient: float = _f(0.002, "ball-raceway rolling-drag coefficient mu_t", 0.0, 1.0)
     friction_limit: float = _f(0.1, "ball-raceway Coulomb limit mu (|mu_t| <= mu)", 0.0, 1.0)
     traction_velocity_m_s: float = _f(1e-3, "regularisation velocity v_eps_b of the traction sign", 1e-6, 10.0)

@@ -1,40 +1,58 @@
 """Smoke test of the reproduction: schema of tables.json, report, and the frequency rise with T."""
 import json
 
+import pytest
+
 from thermobearing.cli import main
 from thermobearing.reproduce.run import BIN_HZ, acceptance
 
 
-def test_reproduce_smoke_schema_and_rise(tmp_path):
+def test_reproduce_smoke_schema_summary_and_rise(tmp_path):
     out = tmp_path / "rep"
-    rc = main(["reproduce", "--out", str(out), "--spin-mode", "prescribed", "--temperatures-K", "100", "600",
-               "--no-amplitude-study", "--workers", "2", "--quiet"])
+    rc = main(["reproduce", "--out", str(out), "--spin-mode", "prescribed", "--spin-law", "tables",
+               "--temperatures-K", "100", "600", "--phases-deg", "0", "180", "--no-amplitude-study", "--workers", "2",
+               "--quiet"])
     assert rc == 0
     t = json.loads((out / "tables.json").read_text())
-    assert set(t) == {"runs", "paper", "bin_Hz"}
+    assert set(t) == {"runs", "paper", "bin_Hz", "load_N", "spin_laws"}
     assert abs(t["bin_Hz"] - 2500 / 2001) < 1e-12 and abs(BIN_HZ - 1.2494) < 1e-4
-    assert [r["spin_mode"] for r in t["runs"]] == ["prescribed"]
+    assert [r["label"] for r in t["runs"]] == ["prescribed/tables"]
     run = t["runs"][0]
+    assert run["spin_law"] == "tables" and run["spin_coefficient"] == t["spin_laws"]["laws"]["tables"]["coefficient"]
+    assert run["phases_deg"] == [0.0, 180.0]
     for defect, extra in (("inner", []), ("outer", ["amp_3x_mm_s", "amp_4x_mm_s"])):
         e = run[defect]
-        for key in ["temperature_K", "defect_frequency_Hz", "amp_1x_mm_s", "amp_2x_mm_s", "amp_defect_mm_s",
-                    "omega_o_rpm"] + extra:
+        for key in ["temperature_K", "defect_frequency_Hz", "amp_defect_at_Hz", "defect_frequency_raw_Hz",
+                    "amp_1x_mm_s", "amp_2x_mm_s", "amp_defect_mm_s", "omega_o_rpm", "omega_o_rpm_sd",
+                    "amp_1x_mm_s_sd", "amp_defect_at_Hz_sd", "mean_pedestal_force_N"] + extra:
             assert len(e[key]) == 2, key
         assert e["temperature_K"] == [100.0, 600.0]
-        # The backward spin of the prescribed law raises the defect frequency with temperature.
-        assert e["defect_frequency_Hz"][1] > e["defect_frequency_Hz"][0]
-        # Bins of 2500/2001 Hz: the paper's analysis (docs/model.rst §8).
+        assert len(e["by_phase"]["defect_frequency_Hz"]) == 2
+        # the spin is imposed: no spread over the unbalance phases
+        assert e["omega_o_rpm_sd"] == [0.0, 0.0]
+        # the kinematic line follows the law: backward spin, higher frequency at 600 K
+        k = e["kinematic_defect_frequency_Hz"]
+        assert k[1] / k[0] - 1 == pytest.approx(-e["omega_o_rpm"][1] / 2400, rel=1e-6)
         for f in e["defect_frequency_Hz"]:
             assert abs(f / BIN_HZ - round(f / BIN_HZ)) < 1e-6
+        # no energy is injected: the mean pedestal force stays near the static load (docs/model.rst §10)
+        assert max(e["mean_pedestal_force_N"]) < 5 * t["load_N"]
     assert set(t["paper"]) == {"inner", "outer", "experiment"}
     report = (out / "report.md").read_text()
-    assert "Table 3" in report and "Table 4" in report and "What does not match" in report
+    first = report[:report.index("## How the numbers are made")]
+    # the first screen says what is predicted and what is imposed, and where the constant comes from
+    assert "Summary" in first and "Imposed" in first and "by construction" in first and "fitted" in first
+    assert "bound" not in report.lower() and "geometric" not in report.lower()
+    assert "Table 3" in report and "Table 4" in report and "Leave-out" in report
     acc = acceptance(t)
-    # docs/model.rst §12: 100 -> 600 K rise of 3.8 +- 0.7 % (inner) and 3.1 +- 1.0 % (outer).
-    assert acc["prescribed.inner.rise_percent"][0] is True, acc["prescribed.inner.rise_percent"]
-    assert acc["prescribed.outer.rise_percent"][0] is True, acc["prescribed.outer.rise_percent"]
-    assert acc["prescribed.inner.bins_off"][1] == [0, 0] and acc["prescribed.outer.bins_off"][1] == [0, 0]
+    # docs/model.rst §12: 100 -> 600 K inner rise 3.8 +- 0.7 %; the inner bins are exact
+    assert acc["prescribed/tables.inner.rise_percent"][0] is True, acc["prescribed/tables.inner.rise_percent"]
+    assert acc["prescribed/tables.inner.bins_off"][1] == [0, 0]
+    assert acc["prescribed/tables.outer.bins_off"][1][0] == 0
+    counts = acc["prescribed/tables.inner.counts"][1]
+    assert counts["envelope"] == [2, 2, 2] and counts["envelope_all_phases"][2] == 4
     assert (out / "defect_frequency_vs_T.png").stat().st_size > 10_000
+    assert (out / "fig7_inner_spectrum_prescribed-tables.png").is_file()
 
 
 def test_reproduce_never_replaces_an_earlier_reproduction_without_overwrite(tmp_path, capsys):

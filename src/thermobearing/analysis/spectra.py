@@ -115,7 +115,9 @@ def features(ds, n=None) -> dict:
     :data:`ENVELOPE_HARMONICS` harmonics, ``envelope_single_peak_Hz`` is section 8's single peak.
     Amplitudes at 1x-4x are read at the bin nearest k f_r; ``freq_kx_Hz`` is where the largest bin within +-1 bin of it lies (a line check).
     ``dominant_frequency_Hz`` is the largest line of the whole spectrum and ``peak_velocity_mm_s``
-    the largest speed in the window: together they reveal a whirl of the rings in the clearance.
+    the largest speed in the window: together they reveal a whirl of the rings in the clearance,
+    as does ``mean_pedestal_force_N`` (the static load without one). ``amp_at_envelope_defect_mm_s``
+    is the raw amplitude at the envelope estimate's bin.
     RMS and kurtosis (raw, normal = 3) are of the pedestal acceleration.
     """
     a = ds.attrs
@@ -155,12 +157,16 @@ def features(ds, n=None) -> dict:
                                                harmonics=ENVELOPE_HARMONICS)
             f1, _ = envelope_defect_frequency(ds[rec].values, fs_rec, float(kin), fs_out=fs, n=n)
             out.update(envelope_defect_frequency_Hz=fe, envelope_defect_amp_mm_s=ae * 1e3,
-                       envelope_single_peak_Hz=f1)
+                       envelope_single_peak_Hz=f1,
+                       # the raw line at the envelope's frequency: amplitude and frequency of one line
+                       amp_at_envelope_defect_mm_s=float(amp[int(round(fe / (f[1] - f[0])))]))
     else:
         out.update(defect_frequency_Hz=float("nan"), amp_defect_mm_s=float("nan"),
                    kinematic_defect_Hz=float("nan"), fixed_ring_defect_Hz=float("nan"))
     out["dominant_frequency_Hz"], out["dominant_amp_mm_s"] = peak_in_band(f, amp, f[1], f[-1])
     out["peak_velocity_mm_s"] = float(np.max(np.abs(x[-n:])))
+    if "pedestal_force" in ds:
+        out["mean_pedestal_force_N"] = float(np.mean(ds["pedestal_force"].values[-n:]))
     acc = ds["pedestal_acceleration"].values[-n:]
     out["rms_acceleration_m_s2"] = float(np.sqrt(np.mean((acc - acc.mean()) ** 2)))
     out["kurtosis_acceleration"] = float(stats.kurtosis(acc, fisher=False))

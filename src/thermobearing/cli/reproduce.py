@@ -8,6 +8,11 @@ def register(sub):
                                     "in parallel and write tables.json, report.md and PNG figures.")
     ap.add_argument("--out", default="reproduction", help="output folder (default reproduction/)")
     ap.add_argument("--spin-mode", choices=("prescribed", "dynamic", "both"), default="both")
+    ap.add_argument("--spin-law", dest="spin_laws", nargs="+", default=None, metavar="LAW",
+                    help="spin laws of the prescribed mode, one run set each (default: tables tables-2pi "
+                         "experiment rolling; docs/model.rst §10)")
+    ap.add_argument("--phases-deg", dest="phases_deg", type=float, nargs="+", default=None, metavar="DEG",
+                    help="unbalance phases of every case; spreads are over them (default 0 120 240)")
     ap.add_argument("--workers", type=int, default=None, help="worker processes (default: all cores)")
     ap.add_argument("--duration-s", type=float, default=None, help="shorter runs for a quick look (default 1.0)")
     ap.add_argument("--temperatures-K", type=float, nargs="+", default=None, help="subset of temperatures")
@@ -20,7 +25,8 @@ def register(sub):
 
 def run(args) -> int:
     from thermobearing.errors import InputError
-    from thermobearing.reproduce.run import SPIN_MODES, TEMPERATURES_K, acceptance, reproduce
+    from thermobearing.reproduce.run import (PHASES_DEG, PRESCRIBED_LAWS, SPIN_MODES, TEMPERATURES_K, acceptance,
+                                             reproduce)
 
     if args.workers is not None and args.workers < 1:
         raise InputError(f"--workers {args.workers} is not allowed: at least 1")
@@ -40,18 +46,24 @@ def run(args) -> int:
         if not math.isfinite(args.duration_s) or args.duration_s <= settle + 0.2:
             raise InputError(f"--duration-s {args.duration_s:g} is not allowed: must exceed the {settle:g} s settling "
                              f"time by at least 0.2 s (the paper's analysis uses 1.0)")
+    laws = tuple(law.strip().lower() for law in args.spin_laws) if args.spin_laws else PRESCRIBED_LAWS
+    phases = tuple(args.phases_deg) if args.phases_deg else PHASES_DEG
+    for ph in phases:
+        if not -360.0 <= ph <= 360.0:
+            raise InputError(f"--phases-deg {ph:g} is not allowed: between -360 and 360")
     r = reproduce(args.out, spin_modes=modes, workers=args.workers, progress=False if args.quiet else None,
                   temperatures=temps, duration_s=args.duration_s, amplitude_study=not args.no_amplitude_study,
-                  overwrite=args.overwrite)
+                  overwrite=args.overwrite, laws=laws, phases=phases)
     acc = acceptance(r.tables)
     if not args.quiet:
         for run in r.tables["runs"]:
             for d in ("inner", "outer"):
-                e = run[d]
-                f = ", ".join(f"{x:.2f}" for x in e["defect_frequency_Hz"])
-                print(f"{run['spin_mode']:>10} {d}: defect frequency {f} Hz; rise "
-                      f"{acc[run['spin_mode'] + '.' + d + '.rise_percent'][1]:.2f} %; bins off paper "
-                      f"{acc[run['spin_mode'] + '.' + d + '.bins_off'][1]}")
+                e, lab = run[d], run["label"]
+                f = ", ".join("–" if x is None else f"{x:.2f}" for x in e["defect_frequency_Hz"])
+                c = acc[f"{lab}.{d}.counts"][1]
+                print(f"{lab:>22} {d}: defect frequency {f} Hz; rise {acc[f'{lab}.{d}.rise_percent'][1]:.2f} %; "
+                      f"exact / within 1 bin: envelope {c['envelope'][0]}/{c['envelope'][1]}, raw FFT "
+                      f"{c['raw'][0]}/{c['raw'][1]} of {c['raw'][2]}")
         print(f"wrote {r.out_dir}/report.md, tables.json and {sum(1 for f in r.files if f.suffix == '.png')} "
               f"figures in {r.wall_s:.1f} s")
     return 0

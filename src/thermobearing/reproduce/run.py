@@ -17,6 +17,11 @@ from thermobearing.reproduce.paper import BIN_HZ, PAPER, TEMPERATURES_K, accepta
 from thermobearing.model.params import RunParams, preset
 
 SPIN_MODES = ("prescribed", "dynamic")
+#: Spin laws of the prescribed mode that the reproduction runs (model.spin, docs/model.rst §10).
+PRESCRIBED_LAWS = ("tables", "tables-2pi", "experiment", "rolling")
+#: Unbalance phases phi_e0 of each case (deg): the spread of spins and amplitudes over them is
+#: reported beside the paper's phase 0 (the ``_sd`` keys of tables.json).
+PHASES_DEG = (0.0, 120.0, 240.0)
 
 #: Variants of the amplitude study (issue 3: which documented parameters reach the paper's scale).
 AMPLITUDE_STUDY = {
@@ -28,18 +33,54 @@ AMPLITUDE_STUDY = {
     "unbalance_offset=50um": {"unbalance_offset_m": 50e-6},
 }
 
+#: tables.json keys read from the sweep's features, per defect: key -> feature column.
+_KEYS = {"defect_frequency_Hz": "envelope_defect_frequency_Hz",
+         "amp_defect_at_Hz": "amp_at_envelope_defect_mm_s",
+         "defect_frequency_single_peak_Hz": "envelope_single_peak_Hz",
+         "defect_frequency_raw_Hz": "defect_frequency_Hz",
+         "amp_defect_mm_s": "amp_defect_mm_s",
+         "kinematic_defect_frequency_Hz": "kinematic_defect_Hz",
+         "amp_1x_mm_s": "amp_1x_mm_s", "amp_2x_mm_s": "amp_2x_mm_s",
+         "amp_3x_mm_s": "amp_3x_mm_s", "amp_4x_mm_s": "amp_4x_mm_s",
+         "omega_o_rpm": "mean_omega_o_rpm",
+         "mean_pedestal_force_N": "mean_pedestal_force_N",
+         "dominant_frequency_Hz": "dominant_frequency_Hz",
+         "peak_velocity_mm_s": "peak_velocity_mm_s"}
+#: Keys whose spread over the unbalance phases is reported (``<key>_sd``).
+_SPREAD = ("omega_o_rpm", "amp_1x_mm_s", "amp_2x_mm_s", "amp_3x_mm_s", "amp_4x_mm_s", "amp_defect_at_Hz",
+           "amp_defect_mm_s", "mean_pedestal_force_N")
+#: Frequency estimates kept per phase, for the exact / within-1-bin counts over all phases.
+_BY_PHASE = ("defect_frequency_Hz", "defect_frequency_raw_Hz", "omega_o_rpm")
 
-def case_points(spin_modes=SPIN_MODES, temperatures=TEMPERATURES_K, duration_s=None) -> list[dict]:
-    """Override dicts of the case set: defect x temperature x spin mode (50 kHz record kept)."""
-    pts = []
+
+def run_configs(spin_modes=SPIN_MODES, laws=PRESCRIBED_LAWS) -> list[tuple[str, str | None]]:
+    """(spin mode, law) of every run set: one per prescribed law, one dynamic (law None)."""
+    out = []
     for mode in spin_modes:
-        for defect in ("inner", "outer"):
-            for t in temperatures:
-                pt = {"spin_mode": mode, "defect": defect, "temperature_K": float(t), "keep_record": True}
-                if duration_s is not None:
-                    pt["duration_s"] = float(duration_s)
-                pts.append(pt)
-    return pts
+        out += [("prescribed", law) for law in laws] if mode == "prescribed" else [(mode, None)]
+    return out
+
+
+def run_label(mode: str, law: str | None) -> str:
+    """``dynamic`` or ``prescribed/<law>``: the key of a run set in the acceptance checks."""
+    return mode if law is None else f"{mode}/{law}"
+
+
+def point(mode, law, defect, temperature_K, phase_deg=0.0, duration_s=None) -> dict:
+    """The sweep overrides of one case (50 kHz record kept for the envelope estimator)."""
+    pt = {"spin_mode": mode, "defect": defect, "temperature_K": float(temperature_K), "keep_record": True,
+          "unbalance_phase_deg": float(phase_deg)}
+    if law is not None:
+        pt["spin_law"] = law
+    if duration_s is not None:
+        pt["duration_s"] = float(duration_s)
+    return pt
+
+
+def case_points(configs, temperatures=TEMPERATURES_K, duration_s=None, phases=PHASES_DEG) -> list[dict]:
+    """Override dicts of the case set: run set x defect x temperature x unbalance phase."""
+    return [point(mode, law, defect, t, ph, duration_s) for mode, law in configs for defect in ("inner", "outer")
+            for t in temperatures for ph in phases]
 
 
 def study_points(duration_s=None) -> list[dict]:
@@ -55,39 +96,77 @@ def study_points(duration_s=None) -> list[dict]:
     return pts
 
 
-def _column(df, defect, mode, key):
-    sub = df[(df["defect"] == defect) & (df["spin_mode"] == mode)].sort_values("temperature_K")
-    return [None if (v is None or (isinstance(v, float) and math.isnan(v))) else float(v) for v in sub[key]]
+def _num(v):
+    return None if (v is None or (isinstance(v, float) and math.isnan(v))) else float(v)
 
 
-def build_tables(df, spin_modes) -> dict:
-    """``tables.json`` content from the sweep's features table (schema of issue 3)."""
+def _select(df, mode, law, defect):
+    sel = df[(df["defect"] == defect) & (df["spin_mode"] == mode)]
+    if law is not None:
+        sel = sel[sel["spin_law"] == law]
+    elif "spin_law" in sel.columns:
+        sel = sel[sel["spin_law"].isna()]
+    return sel
+
+
+def _entry(df, mode, law, defect, phases):
+    """One defect's columns of one run set: phase-0 values, spreads over phases, per-phase estimates."""
+    import numpy as np
+
+    sel = _select(df, mode, law, defect)
+    temps = sorted(float(t) for t in sel["temperature_K"].unique())
+    by = {ph: sel[np.isclose(sel["unbalance_phase_deg"].astype(float), ph)].set_index("temperature_K")
+          for ph in phases}
+    entry = {"temperature_K": temps}
+    for key, col in _KEYS.items():
+        if col not in sel.columns or (key in ("amp_3x_mm_s", "amp_4x_mm_s") and defect == "inner"):
+            continue
+        per = [[_num(by[ph].loc[t, col]) if t in by[ph].index else None for t in temps] for ph in phases]
+        entry[key] = per[0]
+        if key in _SPREAD:
+            entry[key + "_sd"] = [None if any(v is None for v in vals) or len(vals) < 2 else
+                                  float(np.std(vals, ddof=1)) for vals in zip(*per)]
+        if key in _BY_PHASE:
+            entry.setdefault("by_phase", {})[key] = per
+    entry["line_bins"] = {f"{k}x": [round(float(by[phases[0]].loc[t, f"freq_{k}x_Hz"]) / BIN_HZ) for t in temps]
+                          for k in (1, 2, 3, 4)}
+    return entry
+
+
+def build_tables(df, configs, phases=PHASES_DEG, load_N: float = 100.0) -> dict:
+    """``tables.json`` content from the sweep's features table.
+
+    One run set per (spin mode, law); per defect, the paper's phase-0 values (``defect_frequency_Hz``
+    the envelope estimate, ``amp_defect_at_Hz`` the raw amplitude at that frequency,
+    ``defect_frequency_raw_Hz`` / ``amp_defect_mm_s`` the raw-spectrum peak of the paper's method),
+    ``<key>_sd`` over ``phases`` and ``by_phase`` estimates for the counts.
+    """
+    from thermobearing.model.spin import get_law
+
     failed = df[df["status"] != "ok"]
     if len(failed):
         first = failed.iloc[0]
         raise InputError(f"{len(failed)} reproduction run(s) failed, first: {first['defect']} defect at "
                          f"{first['temperature_K']:g} K: {first['error']}")
     runs = []
-    for mode in spin_modes:
-        run = {"spin_mode": mode}
+    for mode, law in configs:
+        run = {"spin_mode": mode, "spin_law": law, "label": run_label(mode, law),
+               "spin_coefficient": None if law is None else get_law(law).coefficient,
+               "phases_deg": list(phases)}
         for defect in ("inner", "outer"):
-            keys = ["amp_1x_mm_s", "amp_2x_mm_s"] + (["amp_3x_mm_s", "amp_4x_mm_s"] if defect == "outer" else [])
-            entry = {"temperature_K": _column(df, defect, mode, "temperature_K"),
-                     "defect_frequency_Hz": _column(df, defect, mode, "envelope_defect_frequency_Hz"),
-                     "defect_frequency_single_peak_Hz": _column(df, defect, mode, "envelope_single_peak_Hz"),
-                     "defect_frequency_raw_Hz": _column(df, defect, mode, "defect_frequency_Hz"),
-                     "kinematic_defect_frequency_Hz": _column(df, defect, mode, "kinematic_defect_Hz")}
-            for k in keys:
-                entry[k] = _column(df, defect, mode, k)
-            entry["amp_defect_mm_s"] = _column(df, defect, mode, "amp_defect_mm_s")
-            entry["omega_o_rpm"] = _column(df, defect, mode, "mean_omega_o_rpm")
-            entry["dominant_frequency_Hz"] = _column(df, defect, mode, "dominant_frequency_Hz")
-            entry["peak_velocity_mm_s"] = _column(df, defect, mode, "peak_velocity_mm_s")
-            entry["line_bins"] = {f"{k}x": [round(f / BIN_HZ) for f in _column(df, defect, mode, f"freq_{k}x_Hz")]
-                                  for k in (1, 2, 3, 4)}
-            run[defect] = entry
+            run[defect] = _entry(df, mode, law, defect, phases)
         runs.append(run)
-    return {"runs": runs, "paper": PAPER, "bin_Hz": BIN_HZ}
+    return {"runs": runs, "paper": PAPER, "bin_Hz": BIN_HZ, "load_N": float(load_N), "spin_laws": _laws_json()}
+
+
+def _laws_json() -> dict:
+    """The laws' constants and evidence, as computed from the paper's data (model.spin)."""
+    import dataclasses
+
+    from thermobearing.model.spin import experiment_fit, leave_out_checks, spin_laws
+
+    return {"laws": {k: dataclasses.asdict(v) for k, v in spin_laws().items()},
+            "leave_out": leave_out_checks(), "experiment_fit": experiment_fit()}
 
 
 @dataclass
@@ -102,7 +181,8 @@ class Reproduction:
 
 def reproduce(out_dir="reproduction", spin_modes=SPIN_MODES, workers=None, progress=None,
               temperatures=TEMPERATURES_K, duration_s=None, amplitude_study=True, figures=True,
-              base: RunParams | None = None, overwrite: bool = False) -> Reproduction:
+              base: RunParams | None = None, overwrite: bool = False, laws=PRESCRIBED_LAWS,
+              phases=PHASES_DEG) -> Reproduction:
     """Run the paper's case set and write ``tables.json``, ``report.md`` and figures into ``out_dir``.
 
     Parameters
@@ -110,6 +190,10 @@ def reproduce(out_dir="reproduction", spin_modes=SPIN_MODES, workers=None, progr
     out_dir : path
         Output folder; its ``store/`` subfolder is the resumable sweep store.
     spin_modes : sequence of {"prescribed", "dynamic"}
+    laws : sequence of str
+        Spin laws of the prescribed mode (model.spin), one run set each.
+    phases : sequence of float
+        Unbalance phases (deg) of every case; the spreads of tables.json are over them.
     workers : int, optional
         Worker processes (default: all cores).
     temperatures, duration_s : optional
@@ -124,9 +208,16 @@ def reproduce(out_dir="reproduction", spin_modes=SPIN_MODES, workers=None, progr
     from thermobearing.sweep.run import run_sweep
 
     t0 = time.perf_counter()
+    from thermobearing.model.spin import LAW_NAMES
+
     for m in spin_modes:
         if m not in SPIN_MODES:
             raise InputError(f"spin mode {m!r} is not allowed: prescribed, dynamic or both")
+    for law in laws:
+        if law not in LAW_NAMES:
+            raise InputError(f"spin law {law!r} is not allowed: one of " + ", ".join(LAW_NAMES))
+    if not phases or len(set(phases)) != len(phases):
+        raise InputError(f"phases {list(phases)} are not allowed: one or more different unbalance phases (deg)")
     out = Path(out_dir)
     if out.exists() and not out.is_dir():
         raise InputError(f"--out {str(out)!r} is a file: give a folder")
@@ -138,11 +229,14 @@ def reproduce(out_dir="reproduction", spin_modes=SPIN_MODES, workers=None, progr
     except OSError as exc:
         raise InputError(f"--out {str(out)!r} cannot be created: {' '.join(str(exc.strerror or exc).split())}") from None
     base = base or preset("paper2021")
-    tag = "-".join(spin_modes) + ("" if duration_s is None else f"-{duration_s:g}s") + \
-        ("" if tuple(temperatures) == TEMPERATURES_K else "-" + "_".join(f"{t:g}" for t in temperatures))
-    res = run_sweep(case_points(spin_modes, temperatures, duration_s), base, out / f"store-{tag}",
+    configs = run_configs(spin_modes, laws)
+    tag = "-".join(run_label(m, law).replace("/", "_") for m, law in configs) + \
+        ("" if duration_s is None else f"-{duration_s:g}s") + \
+        ("" if tuple(temperatures) == TEMPERATURES_K else "-" + "_".join(f"{t:g}" for t in temperatures)) + \
+        ("" if tuple(phases) == PHASES_DEG else "-ph" + "_".join(f"{p:g}" for p in phases))
+    res = run_sweep(case_points(configs, temperatures, duration_s, phases), base, out / f"store-{tag}",
                     workers=workers, progress=progress)
-    tables = build_tables(res.features, spin_modes)
+    tables = build_tables(res.features, configs, tuple(float(p) for p in phases), base.operating.load_N)
     study = None
     if amplitude_study:
         sres = run_sweep(study_points(duration_s), base, out / f"store-amplitude{'' if duration_s is None else f'-{duration_s:g}s'}",

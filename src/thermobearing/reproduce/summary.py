@@ -1,0 +1,168 @@
+"""The first screen of ``report.md``: what the model predicts, what is imposed, what matches.
+
+Every number is computed from ``tables.json`` (this very run) or from the parameters and the
+paper's data (:mod:`thermobearing.model.spin`); nothing is typed in.
+"""
+from __future__ import annotations
+
+import math
+
+from thermobearing.reproduce.paper import PAPER, TEMPERATURES_K
+
+
+def fmt(v, nd=2):
+    return "–" if v is None or (isinstance(v, float) and math.isnan(v)) else f"{v:.{nd}f}"
+
+
+def _run(tables, label):
+    return next((r for r in tables["runs"] if r.get("label", r["spin_mode"]) == label), None)
+
+
+def _count_text(c):
+    return f"{c[0]}/{c[2]} exact, {c[1]}/{c[2]} within 1 bin"
+
+
+def _both(acc, label, key):
+    """Counts of both defects together: [exact, within 1, n]."""
+    a, b = acc[f"{label}.inner.counts"][1].get(key), acc[f"{label}.outer.counts"][1].get(key)
+    if a is None or b is None:
+        return None
+    return [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+
+
+def _spin_listing(run):
+    """'T K: mean ± sd' of the spin, inner / outer defect."""
+    e_i, e_o = run["inner"], run["outer"]
+    parts = []
+    for k, t in enumerate(e_i["temperature_K"]):
+        si = (e_i.get("omega_o_rpm_sd") or [None] * (k + 1))[k]
+        so = (e_o.get("omega_o_rpm_sd") or [None] * (k + 1))[k]
+        parts.append(f"{t:g} K: {fmt(e_i['omega_o_rpm'][k])} ± {fmt(si)} / {fmt(e_o['omega_o_rpm'][k])} ± {fmt(so)}")
+    return "; ".join(parts)
+
+
+def summary(tables, acc) -> list[str]:
+    """Markdown lines of the summary section."""
+    from thermobearing.model.spin import count_bins, outer_spin_rpm
+
+    laws = tables["spin_laws"]["laws"]
+    n_ph = len(tables["runs"][0].get("phases_deg", [0.0]))
+    md = ["## Summary: what is predicted, what is imposed, what matches", ""]
+    dyn = _run(tables, "dynamic")
+    if dyn is not None:
+        c_env, c_raw = _both(acc, "dynamic", "envelope"), _both(acc, "dynamic", "raw")
+        t_hi = max(dyn["inner"]["temperature_K"])
+        roll = outer_spin_rpm("rolling", 2400.0, t_hi)
+        md += [f"* **Prediction (dynamic mode, eq 22: the model by itself).** Mean outer-ring spin, rpm, inner / outer "
+               f"defect, ± the spread over {n_ph} unbalance phases: {_spin_listing(dyn)}. "
+               f"For comparison, a ring rolling in its bore with a shaft-synchronous load spins at {roll:.2f} rpm at "
+               f"{t_hi:g} K (the `rolling` law); the paper's tables imply about "
+               f"{outer_spin_rpm('tables', 2400.0, t_hi):.0f} rpm. With the paper's load (the unbalance of eq 10 stays "
+               "below the static load, so the load does not turn) the ring hardly creeps, and the defect "
+               f"frequencies stay near the fixed-ring values: envelope estimate {_count_text(c_env)}, the paper's "
+               f"raw-FFT peak {_count_text(c_raw)} of the paper's bins.", ""]
+    tab = laws.get("tables")
+    if tab is not None:
+        ex, w1 = count_bins(tab["coefficient"])
+        md += [f"* **Imposed (prescribed mode).** The spin is not computed but imposed by a law "
+               f"ω_o = −c_s ω_i (δ_0′(T) − δ_0)/d_0 (docs/model.rst §10). The `tables` law's c_s = "
+               f"{tab['coefficient']:.4g} is *fitted to the very Tables 3–4 it is compared with* "
+               f"({tab['provenance']}). So the frequency match holds by construction: the law alone, without "
+               f"any simulation, puts {ex} of 12 bins exact and {w1} within one. What the simulation adds is only "
+               "whether the estimator reads that kinematic line back from the signal.", ""]
+    rows = ["| run set | c_s | law alone (kinematic) | envelope estimate | envelope, all phases | raw-FFT peak (the "
+            "paper's method) | raw, all phases | rise inner / outer (%) | largest mean pedestal force (× static) |",
+            "|---|---|---|---|---|---|---|---|---|"]
+    md += rows
+    for run in tables["runs"]:
+        label = run.get("label", run["spin_mode"])
+        c = run.get("spin_coefficient")
+        kin = "–" if c is None else "{}/12, {}/12".format(*count_bins(c))
+        cells = []
+        for key in ("envelope", "envelope_all_phases", "raw", "raw_all_phases"):
+            v = _both(acc, label, key)
+            cells.append("–" if v is None else f"{v[0]}/{v[2]}, {v[1]}/{v[2]}")
+        rise = f"{acc[f'{label}.inner.rise_percent'][1]:.2f} / {acc[f'{label}.outer.rise_percent'][1]:.2f}"
+        force = max(acc[f"{label}.{d}.pedestal_force"][1] for d in ("inner", "outer"))
+        md.append(f"| `{label}` | {fmt(c, 3)} | {kin} | " + " | ".join(cells) + f" | {rise} | {fmt(force)} |")
+    pf = PAPER["inner"]["defect_frequency_Hz"], PAPER["outer"]["defect_frequency_Hz"]
+    md += ["", "Counts are exact / within one bin (2500/2001 Hz) of the paper's Tables 3–4, both defects, at the "
+           f"paper's unbalance phase 0 and over all {n_ph} phases. Paper's rise: "
+           f"{100 * (pf[0][-1] / pf[0][0] - 1):.2f} % inner, {100 * (pf[1][-1] / pf[1][0] - 1):.2f} % outer "
+           "(kinematically the two must be equal; the difference is bin quantisation).", ""]
+    md += _what_does_not_match(tables, acc)
+    return md
+
+
+def _what_does_not_match(tables, acc) -> list[str]:
+    md = []
+    pres = _run(tables, "prescribed/tables") or next((r for r in tables["runs"] if r["spin_mode"] == "prescribed"),
+                                                     None)
+    if pres is not None:
+        label = pres.get("label", "prescribed")
+        for defect in ("inner", "outer"):
+            trend = acc[f"{label}.{defect}.amplitude_trend"][1]
+            e = pres[defect]
+            a1, ad = e["amp_1x_mm_s"], e["amp_defect_at_Hz"]
+            p1 = [PAPER[defect]["amp_1x_mm_s"][TEMPERATURES_K.index(t)] for t in e["temperature_K"]]
+            pd = [PAPER[defect]["amp_defect_mm_s"][TEMPERATURES_K.index(t)] for t in e["temperature_K"]]
+            ours, paper = trend["ours"], trend["paper"]
+            md.append(
+                f"* **Amplitudes, {defect} defect (`{label}`).** 1×: ours "
+                + ", ".join(fmt(v, 3) for v in a1) + " mm/s against the paper's " + ", ".join(f"{v:.2f}" for v in p1)
+                + f" ({ours['amp_1x_mm_s']['increasing_steps']} of {ours['amp_1x_mm_s']['steps']} steps up; paper "
+                f"{paper['amp_1x_mm_s']['increasing_steps']}); defect line at the estimated frequency: "
+                + ", ".join(fmt(v, 3) for v in ad) + " mm/s against " + ", ".join(f"{v:.2f}" for v in pd)
+                + f" ({ours['amp_defect_mm_s']['increasing_steps']} of {ours['amp_defect_mm_s']['steps']} steps up, "
+                f"Spearman ρ = {fmt(ours['amp_defect_mm_s']['spearman'])}; paper "
+                f"{paper['amp_defect_mm_s']['increasing_steps']}, ρ = {fmt(paper['amp_defect_mm_s']['spearman'])}). "
+                "The paper's FFT scaling, damping and impact mass are not given, so the scale is not a target; "
+                "the trend is: steps up as the paper's for both series: "
+                f"{acc[f'{label}.{defect}.amplitude_trend'][0]}.")
+        md.append("")
+    n_whirl = sum(1 for run in tables["runs"] for d in ("inner", "outer")
+                  if acc[f"{run.get('label', run['spin_mode'])}.{d}.pedestal_force"][0] is False)
+    md += [f"* **Energy.** The prescribed spin is left out of the pedestal slip (`model.prescribed_spin_slip = "
+           f"\"rolling\"`, docs/model.rst §10), so it injects no energy; run sets with a mean pedestal force above "
+           f"5 × the static load at some temperature: {n_whirl}. The earlier literal form (`\"sliding\"`) drove a "
+           "whirl at 500–600 K and is kept only as an option.", ""]
+    return md
+
+
+def spin_law_section(tables) -> list[str]:
+    """The laws, their constants' provenance, the leave-out checks and the experiment fit."""
+    import math as _m
+
+    sl = tables["spin_laws"]
+    md = ["## The spin laws and the evidence for them", "",
+          "| law | c_s | kind | where the constant comes from |", "|---|---|---|---|"]
+    for name, law in sl["laws"].items():
+        iv = law.get("interval")
+        rng = "" if iv is None else f" ({iv[0]:.3f}–{iv[1]:.3f})"
+        md.append(f"| `{name}` | {law['coefficient']:.4g}{rng} | {law['kind']} | {law['provenance']} |")
+    md += ["", "**Leave-out checks of the tables' law** (fit c_s on part of the twelve bins, predict the rest; "
+           "2π, which is fitted on nothing, scored on the same bins):", "",
+           "| fitted on | c_s (interval) | exact on the fitted bins | predicted | exact / within 1 | 2π: exact / "
+           "within 1 |", "|---|---|---|---|---|---|"]
+    for d in sl["leave_out"]:
+        md.append(f"| {d['fit_on']} | {d['c_s']:.3f} ({d['interval'][0]:.3f}–{d['interval'][1]:.3f}) | "
+                  f"{d['fit_exact']}/{d['n_fit']} | {d['predicted']} | {d['exact']}/{d['n']}, {d['within_1']}/{d['n']} "
+                  f"| {d['exact_2pi']}/{d['n']}, {d['within_1_2pi']}/{d['n']} |")
+    wins = sum(d["exact_2pi"] >= d["exact"] for d in sl["leave_out"])
+    ex = sl["experiment_fit"]
+    tab = sl["laws"]["tables"]
+    md += ["", f"On {wins} of {len(sl['leave_out'])} splits the parameter-free 2π predicts the left-out bins at least "
+           f"as well as the value fitted on the other part; the fitted interval of all twelve bins "
+           f"({tab['interval'][0]:.3f}–{tab['interval'][1]:.3f}) contains 2π = {2 * _m.pi:.4f}: "
+           f"{tab['interval'][0] <= 2 * _m.pi <= tab['interval'][1]}. That is what a rad/s–Hz slip in the paper's "
+           "closure (an orbit at 'ω_i in Hz' instead of f_r, so 2π × the rolling value) would give; it remains a "
+           "hypothesis, since the paper publishes no closure.", "",
+           f"**Experiment (Table 5).** Least squares through the measured 200 and 300 K shifts from 100 K: c_s = "
+           f"{ex['c_s']:.2f}, 95 % interval {ex['ci95'][0]:.2f}–{ex['ci95'][1]:.2f} ({ex['dof']} degrees of freedom, "
+           f"residual {ex['sd_Hz']:.2f} Hz); inner series alone {ex['inner']:.2f}, outer alone {ex['outer']:.2f}. "
+           "Rigid rolling (c_s = 1) lies "
+           + ("outside" if ex["ci95"][0] > 1 else "inside")
+           + " the interval: taken at face value (constant shaft speed) the measured shifts are several times what "
+           "rigid rings rolling in the bore can do; either the real ring creeps faster than the rigid model "
+           "allows or the shift has another cause (speed drift between tests). The paper cannot settle it.", ""]
+    return md

@@ -304,6 +304,8 @@ def _from_reproduction() -> list[dict] | None:
         bin_Hz = float(data.get("bin_Hz", 2500 / 2001))
         recs = []
         for run in data["runs"]:
+            if run["spin_mode"] == "prescribed" and run.get("spin_law", "tables") != "tables":
+                continue  # the deviation tables show the default law
             for defect in ("inner", "outer"):
                 e = run[defect]
                 for i, T in enumerate(e["temperature_K"]):
@@ -321,16 +323,11 @@ def _from_reproduction() -> list[dict] | None:
     return recs
 
 
-def _spin_bound_rpm(T: float) -> float:
-    """Rolling-without-slip bound n_i delta_0'/D_0' of the backward spin (docs/model.rst §10), rpm."""
-    from thermobearing.model.params import preset, with_overrides
-    from thermobearing.model.thermal import fit_clearance_for
+def _rolling_rpm(T: float) -> float:
+    """The rolling law of docs/model.rst §10 (load turning with the shaft), rpm."""
+    from thermobearing.model.spin import outer_spin_rpm
 
-    p = with_overrides(preset("paper2021"), temperature_K=T)
-    clearance = float(fit_clearance_for(p, T))
-    bore = p.bearing.outer_diameter_m * (1 + p.bearing_material.expansion_per_K
-                                         * (T - p.pedestal.reference_temperature_K)) + clearance
-    return p.operating.speed_rpm * clearance / bore
+    return outer_spin_rpm("rolling", 2400.0, T)
 
 
 def _simulate_all(jobs: int, use_cache: bool) -> tuple[list[dict], str]:
@@ -378,8 +375,11 @@ def generate_deviations(jobs: int, use_cache: bool) -> Path:
               "default duration and analysis (2001 samples at 2500 Hz, bin 1.2494 Hz). "
               "Defect frequency: the envelope-spectrum estimator of docs/model.rst §8; "
               "Δ bins = (measured − paper) / bin.", ""]
+    from thermobearing.model.spin import get_law
+
     lines += [".. _deviations-prescribed:", "", "**Prescribed spin** (``model.spin_mode = \"prescribed\"``, "
-              "``model.spin_coefficient`` = 6.35, one law for both defects):", ""]
+              f"the ``tables`` law, c_s = {get_law('tables').coefficient:.4g} fitted to these bins, one law for both "
+              "defects):", ""]
     rows = []
     worst = 0
     counts = {"inner": 0, "outer": 0}
@@ -422,11 +422,11 @@ def generate_deviations(jobs: int, use_cache: bool) -> Path:
             continue
         rows.append([f"{T}", _fmt(r["mean_omega_o_rpm"], "+.2f"),
                      _fmt(pres["mean_omega_o_rpm"], "+.1f") if pres else "\\-",
-                     _fmt(-_spin_bound_rpm(float(T)), "+.1f"),
+                     _fmt(_rolling_rpm(float(T)), "+.1f"),
                      _fmt(r["envelope_defect_frequency_Hz"]), f"{PAPER_TABLE3_INNER_HZ[i]:.2f}",
                      f"{round((float(r['envelope_defect_frequency_Hz']) - PAPER_TABLE3_INNER_HZ[i]) / float(r.get('bin_Hz', 2500 / 2001))):+d}"])
     lines += _list_table(["T (K)", "mean ω_o, dynamic (rpm)", "ω_o, prescribed law (rpm)",
-                          "rolling bound −n_i δ₀′/d₀′ (rpm)", "inner: measured (Hz)", "Table 3 (Hz)",
+                          "rolling law, turning load (rpm)", "inner: measured (Hz)", "Table 3 (Hz)",
                           "Δ bins"], rows)
     return _write("deviations.rst", "\n".join(lines) + "\n")
 

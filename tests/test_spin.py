@@ -155,3 +155,31 @@ def test_runaway_is_called_the_model_not_the_step():
     with pytest.raises(DivergenceError, match="not the step") as e:
         simulate(p)
     assert "traction_coefficient = 0.1" in str(e.value) and "\n" not in str(e.value)
+
+
+def test_diagnose_says_which_law_it_used(tmp_path, capsys):
+    import json
+
+    from thermobearing.cli import main
+    x = tmp_path / "noise.csv"
+    np.savetxt(x, np.random.default_rng(0).standard_normal(40000))
+    base = ["diagnose", str(x), "--fs", "20000", "--rpm", "2400", "--json"]
+    assert main(base + ["--bearing", "paper2021", "--temperature-K", "600", "--spin-law", "tables"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["spin_law"]["law"] == "tables"
+    assert out["spin_law"]["outer_rpm"] == pytest.approx(spin.outer_spin_rpm("tables", 2400.0, 600.0))
+    assert out["frequencies_Hz"]["outer_ring"] * 60 == pytest.approx(out["spin_law"]["outer_rpm"])
+    # default law: rolling; a steel bearing in a steel housing: no spin, and the output says why
+    assert main(base + ["--bearing", "paper2021", "--temperature-K", "600"]) == 0
+    assert json.loads(capsys.readouterr().out)["spin_law"]["law"] == "rolling"
+    assert main(base + ["--bearing", "6205-2RS", "--temperature-K", "600"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["spin_law"]["outer_rpm"] == 0.0 and "no spin" in out["spin_law"]["reason"]
+    # unknown materials: a one-line refusal, exit 2
+    b = tmp_path / "mine.toml"
+    b.write_text('[bearing]\nname = "mine"\n')
+    assert main(base + ["--bearing", str(b), "--temperature-K", "400"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("error: ") and "\n" not in err and "material is not known" in err
+    assert main(base + ["--bearing", "paper2021", "--temperature-K", "400", "--spin-law", "nope"]) == 2
+    assert "--spin-law 'nope'" in capsys.readouterr().err

@@ -3,7 +3,7 @@
 Usage: ``python benchmarks/bench_convergence.py [--temperatures-K 100 500] [--levels 3]``. For each
 temperature and case (prescribed ``tables`` law, inner defect; dynamic, inner defect) it halves
 numerics.time_step_s and pedestal.friction_velocity_m_s together ``levels - 1`` times from the
-defaults and prints the mean outer-ring spin, the 1x, 2x and defect-line amplitudes of z_i and the
+defaults (``--vary dt``: the step alone) and prints the mean outer-ring spin, the 1x, 2x and defect-line amplitudes of z_i and the
 envelope defect frequency, with the change from the previous level in percent. Prints figures;
 it asserts nothing (the unit tests do not time or refine).
 """
@@ -24,12 +24,15 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--temperatures-K", type=float, nargs="+", default=[100.0, 500.0])
     ap.add_argument("--levels", type=int, default=3)
+    ap.add_argument("--vary", choices=("both", "dt"), default="both",
+                    help="halve dt and v_eps_p together (docs/model.rst §8's check) or dt alone")
+    ap.add_argument("--modes", nargs="+", default=["prescribed", "dynamic"])
     args = ap.parse_args(argv)
     for T in args.temperatures_K:
-        for mode in ("prescribed", "dynamic"):
+        for mode in args.modes:
             prev = None
             for level in range(args.levels):
-                dt, vep = 1e-6 / 2 ** level, 5e-3 / 2 ** level
+                dt, vep = 1e-6 / 2 ** level, 5e-3 / 2 ** (level if args.vary == "both" else 0)
                 p = with_overrides(preset(), defect="inner", temperature_K=T, spin_mode=mode, keep_record=True,
                                    time_step_s=dt, friction_velocity_m_s=vep,
                                    record_rate_Hz=50000.0)

@@ -14,7 +14,7 @@ def test_reproduce_smoke_schema_summary_and_rise(tmp_path):
                "--quiet"])
     assert rc == 0
     t = json.loads((out / "tables.json").read_text())
-    assert set(t) == {"runs", "paper", "bin_Hz", "load_N", "spin_laws"}
+    assert set(t) == {"runs", "paper", "bin_Hz", "load_N", "speed_rpm", "spin_laws"}
     assert abs(t["bin_Hz"] - 2500 / 2001) < 1e-12 and abs(BIN_HZ - 1.2494) < 1e-4
     assert [r["label"] for r in t["runs"]] == ["prescribed/tables"]
     run = t["runs"][0]

@@ -101,6 +101,10 @@ def acceptance(tables: dict) -> dict:
             got = {"amp_1x_mm_s": trend(a1), "amp_defect_mm_s": trend(ad)}
             same = all(got[k]["increasing_steps"] == want[k]["increasing_steps"] for k in got)
             out[f"{mode}.{defect}.amplitude_trend"] = (same if len(T) > 2 else None, {"ours": got, "paper": want})
+            dom = [v for v in e.get("dominant_frequency_Hz", []) if v is not None]
+            # in the paper's spectra the 1x line is the largest at every temperature
+            n1 = sum(abs(v - tables.get("speed_rpm", 2400.0) / 60.0) < 0.6 * bin_hz for v in dom)
+            out[f"{mode}.{defect}.largest_is_1x"] = (n1 == len(dom) if dom else None, [n1, len(dom)])
             fp = [v for v in e.get("mean_pedestal_force_N", []) if v is not None]
             load = float(tables.get("load_N", 100.0))
             worst = max(fp) / load if fp else float("nan")

@@ -133,7 +133,7 @@ def _entry(df, mode, law, defect, phases):
     return entry
 
 
-def build_tables(df, configs, phases=PHASES_DEG, load_N: float = 100.0) -> dict:
+def build_tables(df, configs, phases=PHASES_DEG, load_N: float = 100.0, speed_rpm: float = 2400.0) -> dict:
     """``tables.json`` content from the sweep's features table.
 
     One run set per (spin mode, law); per defect, the paper's phase-0 values (``defect_frequency_Hz``
@@ -156,7 +156,8 @@ def build_tables(df, configs, phases=PHASES_DEG, load_N: float = 100.0) -> dict:
         for defect in ("inner", "outer"):
             run[defect] = _entry(df, mode, law, defect, phases)
         runs.append(run)
-    return {"runs": runs, "paper": PAPER, "bin_Hz": BIN_HZ, "load_N": float(load_N), "spin_laws": _laws_json()}
+    return {"runs": runs, "paper": PAPER, "bin_Hz": BIN_HZ, "load_N": float(load_N),
+            "speed_rpm": float(speed_rpm), "spin_laws": _laws_json()}
 
 
 def _laws_json() -> dict:
@@ -236,7 +237,8 @@ def reproduce(out_dir="reproduction", spin_modes=SPIN_MODES, workers=None, progr
         ("" if tuple(phases) == PHASES_DEG else "-ph" + "_".join(f"{p:g}" for p in phases))
     res = run_sweep(case_points(configs, temperatures, duration_s, phases), base, out / f"store-{tag}",
                     workers=workers, progress=progress)
-    tables = build_tables(res.features, configs, tuple(float(p) for p in phases), base.operating.load_N)
+    tables = build_tables(res.features, configs, tuple(float(p) for p in phases), base.operating.load_N,
+                          base.operating.speed_rpm)
     study = None
     if amplitude_study:
         sres = run_sweep(study_points(duration_s), base, out / f"store-amplitude{'' if duration_s is None else f'-{duration_s:g}s'}",

@@ -52,13 +52,17 @@ def summary(tables, acc) -> list[str]:
     if dyn is not None:
         c_env, c_raw = _both(acc, "dynamic", "envelope"), _both(acc, "dynamic", "raw")
         t_hi = max(dyn["inner"]["temperature_K"])
-        roll = outer_spin_rpm("rolling", 2400.0, t_hi)
+        rpm = tables.get("speed_rpm", 2400.0)
+        roll = outer_spin_rpm("rolling", rpm, t_hi)
+        k = dyn["inner"]["temperature_K"].index(t_hi)
+        share = 100 * (dyn["inner"]["omega_o_rpm"][k] + dyn["outer"]["omega_o_rpm"][k]) / 2 / roll
         md += [f"* **Prediction (dynamic mode, eq 22: the model by itself).** Mean outer-ring spin, rpm, inner / outer "
                f"defect, ± the spread over {n_ph} unbalance phases: {_spin_listing(dyn)}. "
                f"For comparison, a ring rolling in its bore with a shaft-synchronous load spins at {roll:.2f} rpm at "
                f"{t_hi:g} K (the `rolling` law); the paper's tables imply about "
-               f"{outer_spin_rpm('tables', 2400.0, t_hi):.0f} rpm. With the paper's load (the unbalance of eq 10 stays "
-               "below the static load, so the load does not turn) the ring hardly creeps, and the defect "
+               f"{outer_spin_rpm('tables', rpm, t_hi):.0f} rpm. With the paper's load (the unbalance of eq 10 stays "
+               f"below the static load, so the load does not turn) the ring creeps at {share:.0f} % of the rolling "
+               f"value at {t_hi:g} K (mean of both defects), and the defect "
                f"frequencies stay near the fixed-ring values: envelope estimate {_count_text(c_env)}, the paper's "
                f"raw-FFT peak {_count_text(c_raw)} of the paper's bins.", ""]
     tab = laws.get("tables")
@@ -119,6 +123,10 @@ def _what_does_not_match(tables, acc) -> list[str]:
                 "The paper's FFT scaling, damping and impact mass are not given, so the scale is not a target; "
                 "the trend is: steps up as the paper's for both series: "
                 f"{acc[f'{label}.{defect}.amplitude_trend'][0]}.")
+        n1 = [acc[f"{label}.{d}.largest_is_1x"][1] for d in ("inner", "outer")]
+        md.append(f"* **Largest line.** In the paper's spectra the 1× line is the largest; in ours (`{label}`) it is "
+                  f"the largest at {n1[0][0]} of {n1[0][1]} temperatures (inner defect) and {n1[1][0]} of {n1[1][1]} "
+                  "(outer defect).")
         md.append("")
     n_whirl = sum(1 for run in tables["runs"] for d in ("inner", "outer")
                   if acc[f"{run.get('label', run['spin_mode'])}.{d}.pedestal_force"][0] is False)

@@ -130,3 +130,56 @@ def test_dynamic_model_does_not_creep_under_a_standing_load():
     law = spin.outer_spin_rpm("rolling", 2400.0, 600.0)
     got = _dynamic_spin_rpm(600.0, 0.0)
     assert abs(got) < 0.05 * abs(law), (got, law)
+
+
+def test_prescribed_spin_injects_no_energy_at_600K():
+    """docs/model.rst §10: the imposed spin rolls (it is left out of the pedestal slip of eq 25),
+    so the pedestal friction only dissipates: no whirl, the mean pedestal force stays near the
+    static load (the sliding form drove a 226 Hz whirl at about 35 x the static load)."""
+    from thermobearing.model.params import preset, with_overrides
+    from thermobearing.model.simulate import simulate
+    p = with_overrides(preset(), defect="inner", spin_mode="prescribed", temperature_K=600.0, duration_s=0.6)
+    assert p.model.prescribed_spin_slip == "rolling"
+    ds = simulate(p)
+    t = ds["time"].values
+    q = ds["pedestal_force"].values[t > p.numerics.settle_time_s]
+    assert q.mean() < 5 * p.operating.load_N, q.mean()
+    assert ds.attrs["mean_omega_o_rpm"] == pytest.approx(spin.outer_spin_rpm("tables", 2400.0, 600.0), rel=1e-9)
+
+
+def test_runaway_is_called_the_model_not_the_step():
+    from thermobearing.errors import DivergenceError
+    from thermobearing.model.params import preset, with_overrides
+    from thermobearing.model.simulate import simulate
+    p = with_overrides(preset(), temperature_K=300.0, traction_coefficient=0.1, duration_s=0.15, settle_time_s=0.0)
+    with pytest.raises(DivergenceError, match="not the step") as e:
+        simulate(p)
+    assert "traction_coefficient = 0.1" in str(e.value) and "\n" not in str(e.value)
+
+
+def test_diagnose_says_which_law_it_used(tmp_path, capsys):
+    import json
+
+    from thermobearing.cli import main
+    x = tmp_path / "noise.csv"
+    np.savetxt(x, np.random.default_rng(0).standard_normal(40000))
+    base = ["diagnose", str(x), "--fs", "20000", "--rpm", "2400", "--json"]
+    assert main(base + ["--bearing", "paper2021", "--temperature-K", "600", "--spin-law", "tables"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["spin_law"]["law"] == "tables"
+    assert out["spin_law"]["outer_rpm"] == pytest.approx(spin.outer_spin_rpm("tables", 2400.0, 600.0))
+    assert out["frequencies"]["outer_Hz"] * 60 == pytest.approx(out["spin_law"]["outer_rpm"])
+    # default law: rolling; a steel bearing in a steel housing: no spin, and the output says why
+    assert main(base + ["--bearing", "paper2021", "--temperature-K", "600"]) == 0
+    assert json.loads(capsys.readouterr().out)["spin_law"]["law"] == "rolling"
+    assert main(base + ["--bearing", "6205-2RS", "--temperature-K", "600"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["spin_law"]["outer_rpm"] == 0.0 and "no spin" in out["spin_law"]["reason"]
+    # unknown materials: a one-line refusal, exit 2
+    b = tmp_path / "mine.toml"
+    b.write_text('[bearing]\nname = "mine"\n')
+    assert main(base + ["--bearing", str(b), "--temperature-K", "400"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("error: ") and "\n" not in err and "material is not known" in err
+    assert main(base + ["--bearing", "paper2021", "--temperature-K", "400", "--spin-law", "nope"]) == 2
+    assert "--spin-law 'nope'" in capsys.readouterr().err

@@ -277,6 +277,8 @@ class Numerics(_Validated):
     friction_regularization: str = _f("fixed", "pedestal friction sign: fixed v_eps_p, or adaptive (v_eps_p grows "
                                       "with Q_p to stay stable at larger steps)", choices=("fixed", "adaptive"))
     keep_record: bool = _f(False, "also return the internal-rate record of z-velocities")
+    event_substeps: int = _f(1, "RK4 sub-steps for a step in which the pedestal contact opens or closes or a ball "
+                             "crosses a defect-window edge (1: plain fixed-step RK4)", 1, 1000)
 
 
 @dataclass(frozen=True)

@@ -199,7 +199,7 @@ def integrate_record(p: RunParams, dv: Derived | None = None, progress: bool | N
     balls = np.empty((n_rows if n.store_ball_forces else 0, nb))
     events = np.array([-1.0, -1.0, 0.0, 0.0, -1.0, -1.0])
     events[0] = events[1] = -1e9
-    limit = DIVERGENCE_LIMIT_M + p.bearing.internal_clearance_m
+    limit = divergence_limit_m(p)
     rows_per_chunk = max(1, int(round(0.02 * n.record_rate_Hz)))
     bar = _progress(n.duration_s, progress)
     try:
@@ -209,15 +209,9 @@ def integrate_record(p: RunParams, dv: Derived | None = None, progress: bool | N
             t0 = row * spr * dt
             status, s = dyn.integrate(x, t0, rows * spr, dt, spr, c, cos_j, sin_j, events,
                                       record[row:row + rows], balls[row:row + rows] if balls.size else balls,
-                                      limit)
+                                      limit, n.event_substeps)
             if status != dyn.OK:
-                t_fail = t0 + (s + 1) * dt
-                what = "NaN or inf in the state" if status == dyn.DIVERGED_NAN else \
-                    f"a ring moved more than {limit * 1e3:.2g} mm beyond its clearance"
-                raise DivergenceError(
-                    f"integration diverged at t = {t_fail:.6f} s ({what}); reduce numerics.time_step_s "
-                    f"(now {dt:g} s) or raise pedestal.friction_velocity_m_s (now "
-                    f"{p.pedestal.friction_velocity_m_s:g} m/s)")
+                raise divergence_error(p, status, t0 + (s + 1) * dt)
             row += rows
             if bar is not None:
                 bar.update(rows / n.record_rate_Hz)
@@ -225,6 +219,21 @@ def integrate_record(p: RunParams, dv: Derived | None = None, progress: bool | N
         if bar is not None:
             bar.close()
     return record, balls, events, x
+
+
+def divergence_limit_m(p: RunParams) -> float:
+    """Excursion beyond the clearances (m) at which :func:`integrate_record` stops a run."""
+    return DIVERGENCE_LIMIT_M + p.bearing.internal_clearance_m
+
+
+def divergence_error(p: RunParams, status: int, t_fail: float) -> DivergenceError:
+    """The one-line error of a run whose integration stopped with ``status`` at ``t_fail`` (s)."""
+    what = "NaN or inf in the state" if status == dyn.DIVERGED_NAN else \
+        f"a ring moved more than {divergence_limit_m(p) * 1e3:.2g} mm beyond its clearance"
+    return DivergenceError(
+        f"integration diverged at t = {t_fail:.6f} s ({what}); reduce numerics.time_step_s "
+        f"(now {p.numerics.time_step_s:g} s) or raise pedestal.friction_velocity_m_s (now "
+        f"{p.pedestal.friction_velocity_m_s:g} m/s)")
 
 
 def _decimate(x, factor, output):
@@ -256,16 +265,17 @@ def _var(data, dims, units, long_name):
     return xr.Variable(dims, data, attrs={"units": units, "long_name": long_name})
 
 
-def simulate(p: RunParams, progress: bool | None = None) -> xr.Dataset:
+def simulate(p: RunParams, progress: bool | None = None, integrated=None) -> xr.Dataset:
     """Simulate one run of the model of docs/model.rst and return a labelled dataset.
 
     See :func:`simulate_unchecked` for the contents. Extreme but valid parameters that break the
     arithmetic (a singular filter, an overflow) become a one-line
     :class:`~thermobearing.errors.InputError`, and a result holding NaN or inf a
     :class:`~thermobearing.errors.DivergenceError`: never a traceback, never NaN in an output.
+    ``integrated``: see :func:`simulate_unchecked`.
     """
     try:
-        ds = simulate_unchecked(p, progress)
+        ds = simulate_unchecked(p, progress, integrated)
     except (ArithmeticError, np.linalg.LinAlgError) as exc:
         msg = " ".join(str(exc).split())
         raise InputError(f"these parameters make the computation fail ({type(exc).__name__}: {msg}); "
@@ -277,7 +287,7 @@ def simulate(p: RunParams, progress: bool | None = None) -> xr.Dataset:
     return ds
 
 
-def simulate_unchecked(p: RunParams, progress: bool | None = None) -> xr.Dataset:
+def simulate_unchecked(p: RunParams, progress: bool | None = None, integrated=None) -> xr.Dataset:
     """Simulate one run of the model of docs/model.rst and return a labelled dataset.
 
     Parameters
@@ -286,6 +296,9 @@ def simulate_unchecked(p: RunParams, progress: bool | None = None) -> xr.Dataset
         Validated parameters, e.g. ``with_overrides(preset("paper2021"), temperature_K=600)``.
     progress : bool, optional
         Show a progress bar; default: when stderr is a terminal and the run lasts over 3 s.
+    integrated : tuple, optional
+        The output of :func:`integrate_record` for ``p`` when it was already integrated (by the
+        batched integrator :mod:`thermobearing.model.batch`); None integrates here.
 
     Returns
     -------
@@ -297,7 +310,7 @@ def simulate_unchecked(p: RunParams, progress: bool | None = None) -> xr.Dataset
     """
     dv = derive(p)
     n = p.numerics
-    record, balls, events, _ = integrate_record(p, dv, progress)
+    record, balls, events, _ = integrate_record(p, dv, progress) if integrated is None else integrated
     fs_rec = n.record_rate_Hz
     t_rec = (np.arange(record.shape[0]) + 1) / fs_rec
     # Interval-mean accelerations: (v_k - v_{k-1}) / T_record is exact for each record interval.

@@ -1,0 +1,165 @@
+"""Batched integrator: many runs of one shape advanced together on all cores (docs/model.rst §8).
+
+A sweep, a training dataset or a calibration runs many points that differ only in their physical
+constants. :func:`simulate_many` groups the points whose arrays have the same shape (step, record
+rate, number of records, number of balls, ball forces stored or not) and advances each group with
+:func:`integrate_batch`, a numba ``prange`` loop over the points of the group that calls, for each
+point, the one-run integrator :func:`thermobearing.model.dynamics.integrate` on that point's own
+arrays, in the same chunks as :func:`thermobearing.model.simulate.integrate_record`. Each point
+therefore performs exactly the arithmetic of a single run: the results are bit-identical to
+:func:`~thermobearing.model.simulate.simulate` of the same point (a test checks it), and any change
+to the right-hand side applies to both. The gain over running points one by one in a process pool
+is that one process, with one set of compiled code and no per-point start-up or pickling, keeps
+every core busy.
+
+Memory: a group of ``batch_size`` points holds its records at once (about 5.6 MB per simulated
+second at the 50 kHz record rate), so :func:`simulate_many` works through a group ``batch_size``
+points at a time; the caller keeps the datasets it needs.
+"""
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+from thermobearing.errors import DivergenceError
+from thermobearing.model import dynamics as dyn
+from thermobearing.model.params import RunParams
+
+#: Points advanced together by default: enough lanes to balance the cores, small enough memory.
+DEFAULT_BATCH_SIZE = 16
+
+
+@njit(cache=True, parallel=True)
+def integrate_batch(x, t0, n_steps, dt, steps_per_record, c, cos_j, sin_j, events, record, ball_record,
+                    row, limit_m, substeps, active, status, fail_step):
+    """Advance every active lane ``k`` of ``x[k]`` by ``n_steps`` steps with :func:`dynamics.integrate`.
+
+    ``c[k]``, ``events[k]``, ``limit_m[k]`` are lane ``k``'s constants, event state and divergence
+    limit; its records go to ``record[k, row:...]`` (and ``ball_record[k, row:...]`` when that has
+    rows). A lane that diverges is deactivated with its ``status`` and the failing step index.
+    """
+    rows = n_steps // steps_per_record
+    for k in prange(x.shape[0]):
+        if active[k]:
+            st, s = dyn.integrate(x[k], t0, n_steps, dt, steps_per_record, c[k], cos_j, sin_j, events[k],
+                                  record[k, row:row + rows], ball_record[k, row:row + rows], limit_m[k], substeps)
+            if st != dyn.OK:
+                active[k] = False
+                status[k] = st
+                fail_step[k] = s
+
+
+def shape_key(p: RunParams) -> tuple:
+    """What points must share to be advanced together: the shapes and the time grid of the arrays."""
+    n = p.numerics
+    return (n.time_step_s, n.event_substeps, n.record_rate_Hz, n.duration_s, p.bearing.n_balls,
+            n.store_ball_forces)
+
+
+def _integrate_group(params: list[RunParams]) -> list:
+    """``integrate_record`` for points of one :func:`shape_key`: a tuple or an exception each."""
+    from thermobearing.model.simulate import constants, derive, divergence_error, divergence_limit_m, initial_state
+
+    p0 = params[0]
+    n = p0.numerics
+    dt = n.time_step_s
+    spr = int(round(1.0 / (dt * n.record_rate_Hz)))
+    n_rows = int(round(n.duration_s * n.record_rate_Hz))
+    nb = p0.bearing.n_balls
+    offsets = 2 * np.pi * np.arange(nb) / nb
+    cos_j, sin_j = np.cos(offsets), np.sin(offsets)
+    lanes = len(params)
+    out: list = [None] * lanes
+    c = np.zeros((lanes, dyn.N_CONST))
+    x = np.zeros((lanes, dyn.N_STATE))
+    limit = np.zeros(lanes)
+    active = np.zeros(lanes, dtype=np.bool_)
+    for k, p in enumerate(params):
+        try:
+            dv = derive(p)
+            c[k] = constants(p, dv)
+            x[k] = initial_state(p, dv)
+            limit[k] = divergence_limit_m(p)
+            active[k] = True
+        except Exception as exc:  # the one-run path reports it: see simulate_many
+            out[k] = exc
+    record = np.empty((lanes, n_rows, dyn.N_RECORD))
+    balls = np.empty((lanes, n_rows if n.store_ball_forces else 0, nb))
+    events = np.tile(np.array([-1e9, -1e9, 0.0, 0.0, -1.0, -1.0]), (lanes, 1))
+    status = np.zeros(lanes, dtype=np.int64)
+    fail_step = np.zeros(lanes, dtype=np.int64)
+    fail_t = np.zeros(lanes)
+    # The chunks of integrate_record, so that every lane sees the same t0 + s dt as a single run.
+    rows_per_chunk = max(1, int(round(0.02 * n.record_rate_Hz)))
+    row = 0
+    while row < n_rows and active.any():
+        rows = min(rows_per_chunk, n_rows - row)
+        t0 = row * spr * dt
+        was = active.copy()
+        integrate_batch(x, t0, rows * spr, dt, spr, c, cos_j, sin_j, events, record, balls, row, limit,
+                        n.event_substeps, active, status, fail_step)
+        for k in np.flatnonzero(was & ~active):
+            fail_t[k] = t0 + (fail_step[k] + 1) * dt
+        row += rows
+    for k, p in enumerate(params):
+        if out[k] is not None:
+            continue
+        if status[k] != dyn.OK:
+            out[k] = divergence_error(p, int(status[k]), float(fail_t[k]))
+        else:
+            out[k] = (record[k], balls[k], events[k], x[k])
+    return out
+
+
+def simulate_many(params: list[RunParams], batch_size: int = DEFAULT_BATCH_SIZE, on_result=None) -> list:
+    """Simulate many runs with the batched integrator; results bit-identical to :func:`simulate`.
+
+    Parameters
+    ----------
+    params : list of RunParams
+        The runs. Points of the same :func:`shape_key` are integrated together, ``batch_size`` at a
+        time, on all cores (numba threads; ``NUMBA_NUM_THREADS`` limits them).
+    batch_size : int
+        Points per batch (memory grows with it, see the module notes).
+    on_result : callable, optional
+        Called as ``on_result(i, result)`` as soon as point ``i`` is done; the returned list then
+        holds None for it (so a long list of points needs memory for one batch only).
+
+    Returns
+    -------
+    list
+        For each point, in order, its :class:`xarray.Dataset` or the exception
+        :func:`~thermobearing.model.simulate.simulate` would have raised for it
+        (:class:`~thermobearing.errors.InputError`, :class:`~thermobearing.errors.DivergenceError`).
+    """
+    from thermobearing.model.simulate import simulate
+
+    if batch_size < 1:
+        raise ValueError(f"batch_size = {batch_size} is not allowed: must be >= 1")
+    results: list = [None] * len(params)
+    groups: dict[tuple, list[int]] = {}
+    for i, p in enumerate(params):
+        groups.setdefault(shape_key(p), []).append(i)
+    for idx in groups.values():
+        for start in range(0, len(idx), batch_size):
+            chunk = idx[start:start + batch_size]
+            integrated = _integrate_group([params[i] for i in chunk])
+            for i, item in zip(chunk, integrated):
+                if isinstance(item, Exception) and not isinstance(item, DivergenceError):
+                    try:  # setup failed: the one-run path raises exactly what a single run would
+                        res = simulate(params[i], progress=False)
+                    except Exception as exc:
+                        res = exc
+                elif isinstance(item, Exception):
+                    res = item
+                else:
+                    try:
+                        res = simulate(params[i], progress=False, integrated=item)
+                    except Exception as exc:
+                        res = exc
+                if on_result is not None:
+                    on_result(i, res)
+                else:
+                    results[i] = res
+    return results
+

@@ -7,7 +7,7 @@ import pytest
 from thermobearing.model import dynamics as dyn
 from thermobearing.model import params as params_mod
 from thermobearing.errors import DivergenceError
-from thermobearing.model.params import ParameterError, preset, with_overrides
+from thermobearing.model.params import REFERENCE_NUMERICS, ParameterError, preset, with_overrides
 from thermobearing.model.simulate import constants, derive, initial_state, simulate
 from thermobearing.analysis.spectra import amplitude_spectrum, peak_near
 
@@ -107,7 +107,7 @@ def test_rk4_observed_order_is_four_on_a_smooth_case():
     """Standing bearing resting in the bore, a small kick: contacts never change state, so the
     right-hand side is smooth and the global error must fall as dt^4."""
     base = with_overrides(preset(), speed_rpm=0.0, defect="none", initial_condition="static", spin_mode="fixed",
-                          unbalance_mode="constant")
+                          unbalance_mode="constant", friction_regularization="fixed")
 
     def final(dt):
         p = with_overrides(base, time_step_s=dt, record_rate_Hz=1.0 / (dt * 10))
@@ -124,7 +124,7 @@ def test_rk4_observed_order_is_four_on_a_smooth_case():
 
 def _halving_pair(temperature_K):
     """The paper case (dynamic spin) at dt, v_eps_p and at dt/2, v_eps_p/2 (docs/model.rst §8)."""
-    p = with_overrides(preset(), temperature_K=temperature_K)
+    p = with_overrides(preset(), {"temperature_K": temperature_K, **REFERENCE_NUMERICS})
     q = with_overrides(p, time_step_s=5e-7, friction_velocity_m_s=2.5e-3)
     return simulate(p), simulate(q)
 
@@ -197,7 +197,7 @@ def test_adaptive_friction_at_4us_matches_the_1us_reference_at_100K():
     the 1 us reference where the motion is regular: spin, 1x/2x lines and the defect frequency."""
     from thermobearing.analysis.spectra import features
 
-    p = with_overrides(preset(), temperature_K=100.0, keep_record=True)
+    p = with_overrides(preset(), {"temperature_K": 100.0, "keep_record": True, **REFERENCE_NUMERICS})
     ref = features(simulate(p))
     fast = features(simulate(with_overrides(p, time_step_s=4e-6, friction_regularization="adaptive")))
     assert fast["envelope_defect_frequency_Hz"] == ref["envelope_defect_frequency_Hz"]
@@ -208,7 +208,7 @@ def test_adaptive_friction_at_4us_matches_the_1us_reference_at_100K():
 
 def test_adaptive_friction_lifts_only_the_friction_step_limit():
     with pytest.raises(ParameterError):
-        with_overrides(preset(), time_step_s=4e-6)
+        with_overrides(preset(), time_step_s=4e-6, friction_regularization="fixed")
     p = with_overrides(preset(), time_step_s=4e-6, friction_regularization="adaptive")
     assert p.numerics.time_step_s == 4e-6
     with pytest.raises(ParameterError, match="time_step_s"):  # the 25 kHz oscillation limit remains

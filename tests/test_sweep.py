@@ -142,7 +142,7 @@ def test_failing_points_are_recorded_and_the_rest_complete(tmp_path, monkeypatch
     monkeypatch.setattr(simmod, "simulate", flaky)
     points = [{"temperature_K": 300, "defect": "inner"},
               {"temperature_K": 500, "defect": "inner"},            # diverges
-              {"temperature_K": 300, "time_step_s": 1e-5},         # violates the stability limit
+              {"temperature_K": 300, "time_step_s": 2e-5},         # violates the stability limit
               {"temperature_K": -3},                               # invalid value
               {"temperature_K": 600, "defect": "outer", "keep_record": True, "duration_s": 0.1}]
     store = tmp_path / "s"
@@ -301,7 +301,7 @@ def test_cli_exit_codes_and_messages(tmp_path, capsys):
     assert "unknown parameter 'foo'" in capsys.readouterr().err
     assert main(["sweep", str(tmp_path / "missing.toml"), "--out", str(tmp_path / "x")]) == 2
     spec = write(tmp_path, "[base]\nduration_s = 0.05\nsettle_time_s = 0.02\n"
-                           "[grid]\ntime_step_s = [1e-6, 1e-5]\n")
+                           "[grid]\ntime_step_s = [5e-6, 2e-5]\n")
     assert main(["sweep", str(spec), "--out", str(tmp_path / "s"), "--workers", "0"]) == 1
     out = capsys.readouterr().out
     assert "2 points: 1 done, 1 failed, 0 skipped" in out and "points/s" in out and "stability limit" in out

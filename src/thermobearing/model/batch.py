@@ -31,7 +31,7 @@ DEFAULT_BATCH_SIZE = 16
 
 @njit(cache=True, parallel=True)
 def integrate_batch(x, t0, n_steps, dt, steps_per_record, c, cos_j, sin_j, events, record, ball_record,
-                    row, limit_m, substeps, active, status, fail_step):
+                    row, limit_m, active, status, fail_step):
     """Advance every active lane ``k`` of ``x[k]`` by ``n_steps`` steps with :func:`dynamics.integrate`.
 
     ``c[k]``, ``events[k]``, ``limit_m[k]`` are lane ``k``'s constants, event state and divergence
@@ -42,7 +42,7 @@ def integrate_batch(x, t0, n_steps, dt, steps_per_record, c, cos_j, sin_j, event
     for k in prange(x.shape[0]):
         if active[k]:
             st, s = dyn.integrate(x[k], t0, n_steps, dt, steps_per_record, c[k], cos_j, sin_j, events[k],
-                                  record[k, row:row + rows], ball_record[k, row:row + rows], limit_m[k], substeps)
+                                  record[k, row:row + rows], ball_record[k, row:row + rows], limit_m[k])
             if st != dyn.OK:
                 active[k] = False
                 status[k] = st
@@ -52,8 +52,7 @@ def integrate_batch(x, t0, n_steps, dt, steps_per_record, c, cos_j, sin_j, event
 def shape_key(p: RunParams) -> tuple:
     """What points must share to be advanced together: the shapes and the time grid of the arrays."""
     n = p.numerics
-    return (n.time_step_s, n.event_substeps, n.record_rate_Hz, n.duration_s, p.bearing.n_balls,
-            n.store_ball_forces)
+    return (n.time_step_s, n.record_rate_Hz, n.duration_s, p.bearing.n_balls, n.store_ball_forces)
 
 
 def _integrate_group(params: list[RunParams]) -> list:
@@ -96,8 +95,8 @@ def _integrate_group(params: list[RunParams]) -> list:
         rows = min(rows_per_chunk, n_rows - row)
         t0 = row * spr * dt
         was = active.copy()
-        integrate_batch(x, t0, rows * spr, dt, spr, c, cos_j, sin_j, events, record, balls, row, limit,
-                        n.event_substeps, active, status, fail_step)
+        integrate_batch(x, t0, rows * spr, dt, spr, c, cos_j, sin_j, events, record, balls, row, limit, active,
+                        status, fail_step)
         for k in np.flatnonzero(was & ~active):
             fail_t[k] = t0 + (fail_step[k] + 1) * dt
         row += rows

@@ -322,53 +322,15 @@ def _rk4_step(t, h, x, xs, k1, k2, k3, k4, q, c, cos_j, sin_j, t_in, t_out):
             (fy + 2.0 * fy2 + 2.0 * fy3 + fy4) / 6.0, qp > 0.0)
 
 
-#: Angular margin (rad) around an outer-defect window edge within which a step counts as crossing
-#: it: the window is tested on phi_j, which differs from psi_j by at most e_io / rho_i ~ 2e-3 rad.
-EDGE_MARGIN_OUT = 2.5e-3
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _edge_in_step(thc0, thc1, ref0, ref1, nb, halfw, margin):
-    """True if a ball's angle to a moving defect passes a window edge (+-halfw, widened by margin) in the step."""
-    base0 = _wrap(thc0 - ref0)
-    base1 = _wrap(thc1 - ref1)
-    step = TWO_PI / nb
-    lo = halfw - margin
-    hi = halfw + margin
-    for j in range(nb):
-        w0 = base0 + step * j
-        if w0 >= math.pi:
-            w0 -= TWO_PI
-        w1 = base1 + step * j
-        if w1 >= math.pi:
-            w1 -= TWO_PI
-        a0 = abs(w0)
-        a1 = abs(w1)
-        if a0 > math.pi * 0.5 and a1 > math.pi * 0.5:
-            continue
-        # Inside (< lo), outside (> hi) or in the uncertain band: any change, or the band, is an edge.
-        z0 = 0 if a0 < lo else (2 if a0 > hi else 1)
-        z1 = 0 if a1 < lo else (2 if a1 > hi else 1)
-        if z0 != z1 or z0 == 1:
-            return True
-    return False
-
-
 @njit(cache=True, error_model="numpy")
 def integrate(x, t0, n_steps, dt, steps_per_record, c, cos_j, sin_j, events, record, ball_record,
-              limit_m, substeps=1):
+              limit_m):
     """Advance ``x`` in place by ``n_steps`` RK4 steps of ``dt`` from ``t0``.
 
     Writes one row of ``record`` (see R_*) every ``steps_per_record`` steps; rows hold the state at
     the end of each record interval and the interval means of the pedestal forces and contact
     fraction. ``events`` = [t_in, t_out, n_inner_impacts, n_outer_impacts, t_first_in,
     t_first_out] is carried between calls. Returns (status, step index of failure).
-
-    ``substeps`` > 1: event-localised sub-stepping (docs/model.rst §8). A step in which the
-    right-hand side is not smooth (the pedestal contact opens or closes, or a ball crosses the
-    edge of a defect window, where the contact force jumps) is taken again as ``substeps`` RK4
-    steps of ``dt / substeps``, so those discontinuities are resolved at the small step while
-    every smooth step runs at ``dt``. With ``substeps = 1`` this is plain fixed-step RK4.
     """
     n = x.shape[0]
     k1 = np.empty(n)
@@ -376,7 +338,6 @@ def integrate(x, t0, n_steps, dt, steps_per_record, c, cos_j, sin_j, events, rec
     k3 = np.empty(n)
     k4 = np.empty(n)
     xs = np.empty(n)
-    x0 = np.empty(n)
     nb = cos_j.shape[0]
     q = np.empty(nb)
     acc_qp = 0.0
@@ -386,51 +347,18 @@ def integrate(x, t0, n_steps, dt, steps_per_record, c, cos_j, sin_j, events, rec
     row = 0
     defect = c[C_DEFECT]
     wi = c[C_WI]
-    cr = c[C_CR]
-    halfw = c[C_HALFW]
     store_balls = ball_record.shape[0] > 0
-    h_sub = dt / substeps
-    inv_sub = 1.0 / substeps
     for s in range(n_steps):
         t = t0 + s * dt
         t_in, t_out = events[0], events[1]
         thc0 = x[THC]
         tho0 = x[THO]
-        if substeps > 1:
-            for i in range(n):
-                x0[i] = x[i]
         qp_m, fz_m, fy_m, touch = _rk4_step(t, dt, x, xs, k1, k2, k3, k4, q, c, cos_j, sin_j, t_in, t_out)
-        contact = 1.0 if touch else 0.0
-        if substeps > 1:
-            e0 = math.sqrt(x0[YO] * x0[YO] + x0[ZO] * x0[ZO]) - cr
-            e1 = math.sqrt(x[YO] * x[YO] + x[ZO] * x[ZO]) - cr
-            redo = (e0 >= 0.0) != (e1 >= 0.0)
-            if not redo and defect == 1.0:
-                redo = _edge_in_step(thc0, x[THC], c[C_PSI_SI0] + wi * t, c[C_PSI_SI0] + wi * (t + dt), nb,
-                                     halfw, 0.0)
-            elif not redo and defect == 2.0:
-                redo = _edge_in_step(thc0, x[THC], c[C_PHI_SO0] + tho0, c[C_PHI_SO0] + x[THO], nb, halfw,
-                                     EDGE_MARGIN_OUT)
-            if redo:
-                for i in range(n):
-                    x[i] = x0[i]
-                qp_m = 0.0
-                fz_m = 0.0
-                fy_m = 0.0
-                contact = 0.0
-                for m in range(substeps):
-                    a, b, d, touch = _rk4_step(t + m * h_sub, h_sub, x, xs, k1, k2, k3, k4, q, c, cos_j, sin_j,
-                                               t_in, t_out)
-                    qp_m += a * inv_sub
-                    fz_m += b * inv_sub
-                    fy_m += d * inv_sub
-                    if touch:
-                        contact += inv_sub
-        # Simpson weights of RK4 give the step mean of the pedestal forces.
         acc_qp += qp_m
         acc_fz += fz_m
         acc_fy += fy_m
-        acc_contact += contact
+        if touch:
+            acc_contact += 1.0
         # Defect crossings start an impact pulse at the interpolated crossing time.
         if defect == 1.0:
             j, frac = _crossing(thc0, x[THC], c[C_PSI_SI0] + wi * t, c[C_PSI_SI0] + wi * (t + dt), nb, -1)

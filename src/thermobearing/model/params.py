@@ -266,7 +266,8 @@ class Numerics(_Validated):
     """Integrator and output (docs/model.rst §8)."""
 
     section = "numerics"
-    time_step_s: float = _f(1e-6, "fixed RK4 step dt", 1e-9, 1e-3)
+    time_step_s: float = _f(5e-6, "fixed RK4 step dt (the 1 us reference scheme: 1e-6 with fixed friction "
+                            "regularization)", 1e-9, 1e-3)
     duration_s: float = _f(1.0, "simulated time, settling included", 0.0, 1e4, lo_open=True)
     settle_time_s: float = _f(0.2, "initial transient, excluded from the spectra", 0.0, 1e4)
     record_rate_Hz: float = _f(50000.0, "internal record rate (divides 1/dt)", 1.0, 1e8)
@@ -274,11 +275,10 @@ class Numerics(_Validated):
     output: str = _f("decimate", "anti-alias decimation or plain sub-sampling", choices=("decimate", "sample"))
     n_fft: int = _f(2001, "samples in the analysed spectrum", 16, 10**8)
     store_ball_forces: bool = _f(False, "store per-ball contact forces in the result")
-    friction_regularization: str = _f("fixed", "pedestal friction sign: fixed v_eps_p, or adaptive (v_eps_p grows "
-                                      "with Q_p to stay stable at larger steps)", choices=("fixed", "adaptive"))
+    friction_regularization: str = _f("adaptive", "pedestal friction sign: adaptive (v_eps_p grows with Q_p so that "
+                                      "the step is set by the 25 kHz ring mode) or fixed v_eps_p (needs about 1 us)",
+                                      choices=("adaptive", "fixed"))
     keep_record: bool = _f(False, "also return the internal-rate record of z-velocities")
-    event_substeps: int = _f(1, "RK4 sub-steps for a step in which the pedestal contact opens or closes or a ball "
-                             "crosses a defect-window edge (1: plain fixed-step RK4)", 1, 1000)
 
 
 @dataclass(frozen=True)
@@ -306,6 +306,11 @@ SECTIONS: dict[str, type] = {
     "numerics": Numerics,
     "sensor": Sensor,
 }
+
+
+#: The reference scheme of docs/model.rst §8 (fixed-step RK4 at 1 us with the fixed friction
+#: regularisation), against which the default scheme's accuracy is checked.
+REFERENCE_NUMERICS = {"numerics.time_step_s": 1e-6, "numerics.friction_regularization": "fixed"}
 
 
 def outer_ring_mass_inertia(p: "RunParams") -> tuple[float, float]:

@@ -148,7 +148,10 @@ def constants(p: RunParams, dv: Derived) -> np.ndarray:
         c[dyn.C_FCENT] = m_b * omega_m**2 * dv.d_m / 2
     c[dyn.C_PSI_DIR] = 1.0 if m.outer_contact_direction == "psi" else 0.0
     if p.numerics.friction_regularization == "adaptive":
-        m_eff = 1.0 / (1.0 / dv.m_o + (b.outer_diameter_m * s / 2) ** 2 / dv.j_o)
+        # The friction acts on the slip through the ring's mass and, where the spin is a state
+        # (eq 22), its inertia too; a prescribed or fixed spin leaves only the mass.
+        m_eff = 1.0 / (1.0 / dv.m_o + (b.outer_diameter_m * s / 2) ** 2 / dv.j_o) if m.spin_mode == "dynamic" \
+            else dv.m_o
         c[dyn.C_VEP_PER_N] = ped.friction_coefficient * p.numerics.time_step_s / (ADAPTIVE_STABILITY * m_eff)
     c[dyn.C_SPIN_SLIP] = 0.0 if (m.spin_mode == "prescribed" and m.prescribed_spin_slip == "rolling") else 1.0
     return c
@@ -209,7 +212,7 @@ def integrate_record(p: RunParams, dv: Derived | None = None, progress: bool | N
             t0 = row * spr * dt
             status, s = dyn.integrate(x, t0, rows * spr, dt, spr, c, cos_j, sin_j, events,
                                       record[row:row + rows], balls[row:row + rows] if balls.size else balls,
-                                      limit, n.event_substeps)
+                                      limit)
             if status != dyn.OK:
                 raise divergence_error(p, status, t0 + (s + 1) * dt)
             row += rows

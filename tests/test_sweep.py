@@ -134,10 +134,10 @@ def test_failing_points_are_recorded_and_the_rest_complete(tmp_path, monkeypatch
 
     real = simmod.simulate
 
-    def flaky(p, progress=None):
+    def flaky(p, progress=None, **kw):
         if p.operating.temperature_K == 500:
             raise DivergenceError("integration diverged at t = 0.01 s (test)")
-        return real(p, progress)
+        return real(p, progress, **kw)
 
     monkeypatch.setattr(simmod, "simulate", flaky)
     points = [{"temperature_K": 300, "defect": "inner"},

@@ -19,9 +19,10 @@ from a TOML spec, as a full grid or as seeded Latin-hypercube samples::
     defect = ["inner", "outer"]     # categorical axis: a list of choices (not two numbers)
     noise_seed = {values = [1, 2]}  # categorical numeric axis
 
-:func:`run_sweep` runs the points on a local process pool (default), in this process
-(``workers=0``) or on a Dask cluster (``client=``), with the same task, :func:`run_point`, in
-every case. Each worker writes its point's dataset atomically into the store
+:func:`run_sweep` runs the points that share a shape with the batched integrator in this
+process, on all cores (:func:`run_batch`, bit-identical results), and the others on a local
+process pool (default), in this process (``workers=0``) or on a Dask cluster (``client=``), with
+the same task, :func:`run_point`, in every case. Each worker writes its point's dataset atomically into the store
 (:mod:`thermobearing.sweep.store`); the calling process records each finished point in the
 index. Running the same sweep again on the same store completes only the missing points; a
 store is bound to its points, so a spec change that alters them is refused with an error (use a
@@ -49,7 +50,7 @@ from thermobearing.sweep.spec import SweepSpec, grid_points, lhs_points, load_sp
 from thermobearing.sweep.store import FORMAT, Store, open_point, open_sweep, point_id, read_features
 
 __all__ = ["SweepSpec", "SweepResult", "load_spec", "loads_spec", "grid_points", "lhs_points", "run_spec",
-           "run_sweep", "run_point", "open_sweep", "open_point", "read_features", "point_id"]
+           "run_sweep", "run_point", "run_batch", "open_sweep", "open_point", "read_features", "point_id"]
 
 
 # ------------------------------------------------------------------------------------------ task
@@ -75,13 +76,24 @@ def run_point(pid: str, params: RunParams, path: str | None) -> dict:
         cannot be computed, e.g. a run too short for the defect band, the run is still kept and
         ``features`` holds only ``features_error``).
     """
-    from thermobearing.io.outputs import write_netcdf
     from thermobearing.model.simulate import simulate
-    from thermobearing.analysis.spectra import features
 
     t0 = time.perf_counter()
     try:
         ds = simulate(params, progress=False)
+    except Exception as exc:  # a point's failure is data, not a crash of the sweep
+        ds = exc
+    return _finish(pid, ds, path, t0)
+
+
+def _finish(pid: str, ds, path: str | None, t0: float) -> dict:
+    """The record of a point from its dataset (or the exception its simulation raised)."""
+    from thermobearing.analysis.spectra import features
+    from thermobearing.io.outputs import write_netcdf
+
+    try:
+        if isinstance(ds, Exception):
+            raise ds
         try:
             feats = features(ds)
         except ValueError as exc:  # e.g. a record too short for the defect band: keep the run
@@ -94,6 +106,39 @@ def run_point(pid: str, params: RunParams, path: str | None) -> dict:
         status, error, feats = "failed", f"{type(exc).__name__}: {msg}", {}
     return {"id": pid, "status": status, "error": error, "wall_s": time.perf_counter() - t0,
             "features": feats}
+
+
+def run_batch(items: list[tuple[str, RunParams, str | None]], threads: int | None = None,
+              on_record=None) -> list[dict]:
+    """Run points that share a shape with the batched integrator (:mod:`thermobearing.model.batch`).
+
+    ``items`` are ``(pid, params, path)`` as for :func:`run_point`; each point's record is what
+    :func:`run_point` would return (the results are bit-identical), with ``wall_s`` the point's
+    share of the batch's wall time. ``threads`` caps the numba threads (default: all cores);
+    ``on_record(record)`` is called as each point finishes. Never raises for a point's failure.
+    """
+    import numba
+
+    from thermobearing.model.batch import simulate_many
+
+    out: list[dict] = []
+    last = [time.perf_counter()]
+
+    def done(i, ds):
+        pid, _, path = items[i]
+        rec = _finish(pid, ds, path, last[0])
+        last[0] = time.perf_counter()
+        out.append(rec)
+        if on_record is not None:
+            on_record(rec)
+
+    old = numba.get_num_threads()
+    numba.set_num_threads(max(1, min(threads or old, numba.config.NUMBA_NUM_THREADS)))
+    try:
+        simulate_many([rp for _, rp, _ in items], on_result=done)
+    finally:
+        numba.set_num_threads(old)
+    return out
 
 
 # ---------------------------------------------------------------------------------------- result
@@ -244,7 +289,8 @@ def _progress_bar(total: int, enabled: bool | None):
 
 def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int | None = None,
               client=None, progress: bool | None = None, keep_datasets: bool = True,
-              retry_failed: bool = False, kind: str = "points", axes: dict | None = None) -> SweepResult:
+              retry_failed: bool = False, kind: str = "points", axes: dict | None = None,
+              batch: bool | None = None) -> SweepResult:
     """Run every point of a sweep into ``store``, skipping the points already finished there.
 
     Parameters
@@ -273,6 +319,11 @@ def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int
     kind, axes : str, dict, optional
         How :func:`open_sweep` lays the points out: ``"grid"`` with ``axes`` (key -> values)
         gives one dimension per axis; ``"random"`` or ``"points"`` a ``point`` dimension.
+    batch : bool, optional
+        Run points that share a shape (:func:`thermobearing.model.batch.shape_key`) with the
+        batched integrator in this process, on ``workers`` threads, instead of one by one in
+        worker processes; results are bit-identical. Default: whenever two or more points share
+        a shape and no Dask ``client`` is given. The points left over run as before.
 
     Returns
     -------
@@ -319,7 +370,7 @@ def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int
             todo.append((pid, rp, err))
         unique = len({pid for pid, _, _ in resolved})
         skipped = unique - len(todo)
-        res = _execute(st, manifest, records, todo, workers, client, progress, keep_datasets)
+        res = _execute(st, manifest, records, todo, workers, client, progress, keep_datasets, batch)
     finally:
         st.unlock()
     table = st.features_table(manifest, records)
@@ -327,7 +378,7 @@ def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int
                        skipped=skipped, wall_s=time.perf_counter() - t0, errors=res["errors"])
 
 
-def _execute(st: Store, manifest, records, todo, workers, client, progress, keep_datasets) -> dict:
+def _execute(st: Store, manifest, records, todo, workers, client, progress, keep_datasets, batch=None) -> dict:
     counts = {"done": 0, "failed": 0, "errors": {}}
     bar = _progress_bar(len(todo), progress)
     last_csv = [time.monotonic()]
@@ -357,13 +408,15 @@ def _execute(st: Store, manifest, records, todo, workers, client, progress, keep
             queue.append((pid, rp))
     ex = None
     try:
+        n = (os.cpu_count() or 1) if workers is None else int(workers)
+        if n < 0:
+            raise InputError(f"workers = {n} is not allowed: 0 (in this process) or more")
+        if queue and client is None and batch is not False:
+            queue = _run_batches(queue, st, keep_datasets, record, threads=max(1, n))
         if queue:
             if client is not None:
                 ex = _Dask(client)
             else:
-                n = (os.cpu_count() or 1) if workers is None else int(workers)
-                if n < 0:
-                    raise InputError(f"workers = {n} is not allowed: 0 (in this process) or more")
                 ex = _Local(min(n, len(queue)))
             _drive(ex, st, queue, keep_datasets, record)
     finally:
@@ -375,6 +428,29 @@ def _execute(st: Store, manifest, records, todo, workers, client, progress, keep
             st.rewrite_index(records)  # compact: one line per point (a retried point appended twice)
         st.write_features(manifest, records)
     return counts
+
+
+#: Points of one shape integrated together by the sweep (bounded memory: see model.batch).
+SWEEP_BATCH_SIZE = 16
+
+
+def _run_batches(queue, st: Store, keep_datasets, record, threads: int) -> list:
+    """Run the points that share a shape in batches; returns the points left for the executor."""
+    from thermobearing.model.batch import shape_key
+
+    groups: dict[tuple, list] = {}
+    for pid, rp in queue:
+        groups.setdefault(shape_key(rp), []).append((pid, rp))
+    rest = []
+    for items in groups.values():
+        if len(items) < 2:
+            rest.extend(items)
+            continue
+        for start in range(0, len(items), SWEEP_BATCH_SIZE):
+            chunk = [(pid, rp, str(st.point_path(pid)) if keep_datasets else None)
+                     for pid, rp in items[start:start + SWEEP_BATCH_SIZE]]
+            run_batch(chunk, threads=threads, on_record=lambda rec: record(rec["id"], rec))
+    return rest
 
 
 def _drive(ex, st: Store, queue, keep_datasets, record) -> None:

@@ -1,69 +1,69 @@
-"""Simulator speed: simulated seconds per wall second, and the ratio against scipy's solve_ivp.
+"""Simulator speed and accuracy: the default scheme against the 1 us reference, in one run.
 
-Paper case (inner defect, 300 K, 1 s, dynamic spin) at the default 1 us step after JIT warm-up,
-against ``scipy.integrate.solve_ivp`` (RK45, the same right-hand side run as plain Python: the
-numba functions' ``py_func`` originals, max_step 2 us as docs/model.rst §8 allows) on a short
-interval. Also the faster scheme (adaptive friction regularisation at 4 us) and its accuracy.
+1. Speed, per core (one process, JIT warm, best of ``--repeat``): the paper case (inner defect,
+   300 K, 1 s, dynamic spin) with the default scheme (RK4 at 5 us, adaptive friction
+   regularisation) and with the reference scheme (RK4 at 1 us, fixed regularisation), end to end
+   (``simulate``) and the integrator alone; and the reference against scipy's ``solve_ivp`` on a
+   short interval (the same right-hand side run as plain Python).
+2. Accuracy (``--accuracy``, default on): every temperature 100-600 K, both defects, both spin
+   modes, 1 s runs; each point as an ensemble over unbalance phases 0-3 degrees, run by both
+   schemes and compared feature by feature (:mod:`thermobearing.model.convergence`). Where the
+   default disagrees with the 1 us reference, a 0.5 us reference ensemble says which of the two
+   is off (the 1 us reference is not converged everywhere).
 
-Run: ``python benchmarks/bench_simulate.py [--duration-s 1.0] [--ref-interval-s 0.002]``
+Run: ``python benchmarks/bench_simulate.py [--duration-s 1.0] [--no-accuracy]``
 """
 import argparse
+import os
 import time
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
 from thermobearing.model import dynamics as dyn
-from thermobearing.model.params import preset, with_overrides
-from thermobearing.model.simulate import constants, derive, initial_state, simulate
+from thermobearing.model.convergence import compare_ensembles, ensemble_features, reference_features
+from thermobearing.model.params import REFERENCE_NUMERICS, preset, with_overrides
+from thermobearing.model.simulate import constants, derive, initial_state, integrate_record, simulate
 
 
-def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--duration-s", type=float, default=1.0)
-    ap.add_argument("--ref-interval-s", type=float, default=0.002)
-    ap.add_argument("--repeat", type=int, default=3)
-    a = ap.parse_args()
-    p = with_overrides(preset(), defect="inner", temperature_K=300.0, duration_s=a.duration_s)
-    simulate(with_overrides(p, duration_s=0.01, settle_time_s=0.0))  # JIT warm-up (or cache load)
+def _best(fn, repeat):
+    fn()
     walls = []
-    for _ in range(a.repeat):
+    for _ in range(repeat):
         t0 = time.perf_counter()
-        simulate(p)
+        fn()
         walls.append(time.perf_counter() - t0)
-    wall = min(walls)
-    rate = a.duration_s / wall
-    print(f"compiled RK4, dt = {p.numerics.time_step_s:g} s: {a.duration_s:g} s simulated in {wall:.3f} s wall "
-          f"(best of {a.repeat}) -> {rate:.2f} simulated s per wall s; {wall / (a.duration_s / p.numerics.time_step_s) * 1e9:.0f} ns per step")
+    return min(walls)
 
-    # Faster at equal accuracy: the adaptive friction regularisation lifts the friction step limit,
-    # so the step can grow to 4 us; accuracy is compared with the 1 us run where the motion is regular.
-    from thermobearing.analysis.spectra import features
 
-    fast_p = with_overrides(p, time_step_s=4e-6, friction_regularization="adaptive")
-    simulate(with_overrides(fast_p, duration_s=0.01, settle_time_s=0.0))
-    fast_walls = []
-    for _ in range(a.repeat):
-        t0 = time.perf_counter()
-        simulate(fast_p)
-        fast_walls.append(time.perf_counter() - t0)
-    fast_rate = a.duration_s / min(fast_walls)
-    print(f"adaptive friction, dt = 4 us: {fast_rate:.2f} simulated s per wall s ({fast_rate / rate:.1f}x the 1 us run)")
-    cold = with_overrides(p, temperature_K=100.0, keep_record=True)
-    f_ref = features(simulate(cold))
-    f_fast = features(simulate(with_overrides(cold, time_step_s=4e-6, friction_regularization="adaptive")))
-    for k in ("envelope_defect_frequency_Hz", "mean_omega_o_rpm", "amp_1x_mm_s", "amp_2x_mm_s", "amp_defect_mm_s"):
-        print(f"  100 K accuracy, {k}: 1 us {f_ref[k]:.4f}, 4 us adaptive {f_fast[k]:.4f}")
+def speed(a):
+    p = with_overrides(preset(), defect="inner", temperature_K=300.0, duration_s=a.duration_s)
+    ref = with_overrides(p, REFERENCE_NUMERICS)
+    rows = []
+    for name, q in (("default", p), ("1 us reference", ref)):
+        n = q.numerics
+        w_sim = _best(lambda: simulate(q), a.repeat)
+        w_int = _best(lambda: integrate_record(q), a.repeat)
+        steps = a.duration_s / n.time_step_s
+        rows.append((name, n.time_step_s, n.friction_regularization, w_sim, w_int, steps))
+        print(f"{name:15s}: dt = {n.time_step_s * 1e6:g} us, {n.friction_regularization} friction: simulate "
+              f"{w_sim:.3f} s ({a.duration_s / w_sim:.2f} sim s per wall s), integrator {w_int:.3f} s "
+              f"({w_int / steps * 1e9:.0f} ns per step)")
+    print(f"default vs 1 us reference, per core: {rows[1][3] / rows[0][3]:.1f}x end to end, "
+          f"{rows[1][4] / rows[0][4]:.1f}x the integrator alone")
+    return ref, rows[1][4]
 
-    dv = derive(p)
-    c = constants(p, dv)
-    x0 = initial_state(p, dv)
-    nb = p.bearing.n_balls
+
+def vs_solve_ivp(ref, ref_int_wall, a):
+    dv = derive(ref)
+    c = constants(ref, dv)
+    x0 = initial_state(ref, dv)
+    nb = ref.bearing.n_balls
     off = 2 * np.pi * np.arange(nb) / nb
     cos_j, sin_j = np.cos(off), np.sin(off)
     q = np.empty(nb)
-    # The reference runs the same right-hand side as plain Python: every compiled function of the
-    # dynamics module is swapped for its Python original while solve_ivp runs.
+    # The same right-hand side as plain Python: every compiled function of the dynamics module is
+    # swapped for its Python original while solve_ivp runs.
     compiled = {name: obj for name, obj in vars(dyn).items() if hasattr(obj, "py_func")}
     for name, obj in compiled.items():
         setattr(dyn, name, obj.py_func)
@@ -76,13 +76,61 @@ def main():
 
     t0 = time.perf_counter()
     sol = solve_ivp(fun, (0.0, a.ref_interval_s), x0, method="RK45", max_step=2e-6, rtol=1e-8, atol=1e-12)
-    ref_wall = time.perf_counter() - t0
+    wall = time.perf_counter() - t0
     for name, obj in compiled.items():
         setattr(dyn, name, obj)
-    ref_rate = a.ref_interval_s / ref_wall
-    print(f"solve_ivp RK45 (numpy RHS, max_step 2 us): {a.ref_interval_s:g} s in {ref_wall:.2f} s wall "
-          f"({sol.nfev} RHS calls) -> {ref_rate:.5f} simulated s per wall s")
-    print(f"speed-up of the compiled integrator over solve_ivp: {rate / ref_rate:.0f}x")
+    rate = a.ref_interval_s / wall
+    print(f"solve_ivp RK45 (Python RHS, max_step 2 us): {a.ref_interval_s:g} s in {wall:.2f} s ({sol.nfev} RHS "
+          f"calls) -> {rate:.5f} sim s per wall s; the compiled 1 us integrator is "
+          f"{a.duration_s / ref_int_wall / rate:.0f}x faster")
+
+
+def accuracy(a):
+    print(f"\naccuracy: default vs 1 us reference, ensembles over unbalance phases {a.phases} deg, "
+          f"{a.duration_s:g} s runs")
+    base = with_overrides(preset(), duration_s=a.duration_s)
+    n_bad = n_all = 0
+    t0 = time.perf_counter()
+    for mode in ("prescribed", "dynamic"):
+        for defect in ("inner", "outer"):
+            for temp in (100.0, 200.0, 300.0, 400.0, 500.0, 600.0):
+                p = with_overrides(base, spin_mode=mode, defect=defect, temperature_K=temp)
+                ref = reference_features(p, a.phases)
+                cmp = compare_ensembles(ref, ensemble_features(p, None, a.phases))
+                bad = [k for k, v in cmp.items() if not v["agree"]]
+                n_all += 1
+                line = f"  {mode:10s} {defect:5s} {temp:4.0f} K: "
+                if not bad:
+                    print(line + "all 8 features agree")
+                    continue
+                n_bad += 1
+                half = ensemble_features(p, {"numerics.time_step_s": 5e-7, "numerics.friction_regularization": "fixed"},
+                                         a.phases)
+                cmp_half = compare_ensembles(half, ensemble_features(p, None, a.phases))
+                cmp_ref = compare_ensembles(half, ref)
+                for k in bad:
+                    v = cmp[k]
+                    print(line + f"{k}: 1 us {v['reference']:.4g} (spread {v['spread_ref']:.3g}), default "
+                          f"{v['other']:.4g}, allowed +-{v['allowed']:.3g}; 0.5 us {cmp_half[k]['reference']:.4g}: "
+                          f"default {'agrees' if cmp_half[k]['agree'] else 'differs'}, 1 us "
+                          f"{'agrees' if cmp_ref[k]['agree'] else 'differs'}")
+    print(f"{n_all - n_bad} of {n_all} cases agree in all 8 features ({time.perf_counter() - t0:.0f} s)")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--duration-s", type=float, default=1.0)
+    ap.add_argument("--ref-interval-s", type=float, default=0.002)
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--phases", type=float, nargs="+", default=[0.0, 1.0, 2.0, 3.0])
+    ap.add_argument("--no-accuracy", dest="accuracy", action="store_false")
+    a = ap.parse_args()
+    print(f"{os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.2f} at the start")
+    ref, ref_int = speed(a)
+    vs_solve_ivp(ref, ref_int, a)
+    if a.accuracy:
+        accuracy(a)
+    print(f"load average at the end: {os.getloadavg()[0]:.2f}")
 
 
 if __name__ == "__main__":

@@ -44,7 +44,8 @@ def _energy(rows, c, nb):
 
 CONSERVATIVE = {"speed_rpm": 0.0, "gravity_m_s2": 0.0, "traction_coefficient": 0.0, "contact_damping_s": 0.0,
                 "friction_coefficient": 0.0, "unbalance_mode": "constant", "defect": "none",
-                "initial_condition": "centred", "temperature_K": 600.0, "outer_contact_direction": "psi"}
+                "initial_condition": "centred", "temperature_K": 600.0, "outer_contact_direction": "psi",
+                "time_step_s": 1e-6}  # RK4's own dissipation at the 20 kHz mode is ~2 % per 0.1 s at 5 us
 
 
 def _state_row(x):
@@ -107,7 +108,7 @@ def test_rk4_observed_order_is_four_on_a_smooth_case():
     """Standing bearing resting in the bore, a small kick: contacts never change state, so the
     right-hand side is smooth and the global error must fall as dt^4."""
     base = with_overrides(preset(), speed_rpm=0.0, defect="none", initial_condition="static", spin_mode="fixed",
-                          unbalance_mode="constant", friction_regularization="fixed")
+                          unbalance_mode="constant", friction_regularization="fixed", time_step_s=1e-6)
 
     def final(dt):
         p = with_overrides(base, time_step_s=dt, record_rate_Hz=1.0 / (dt * 10))

@@ -149,7 +149,10 @@ def constants(p: RunParams, dv: Derived) -> np.ndarray:
         c[dyn.C_FCENT] = m_b * omega_m**2 * dv.d_m / 2
     c[dyn.C_PSI_DIR] = 1.0 if m.outer_contact_direction == "psi" else 0.0
     if p.numerics.friction_regularization == "adaptive":
-        m_eff = 1.0 / (1.0 / dv.m_o + (b.outer_diameter_m * s / 2) ** 2 / dv.j_o)
+        # The friction acts on the slip through the ring's mass and, where the spin is a state
+        # (eq 22), its inertia too; a prescribed or fixed spin leaves only the mass.
+        m_eff = 1.0 / (1.0 / dv.m_o + (b.outer_diameter_m * s / 2) ** 2 / dv.j_o) if m.spin_mode == "dynamic" \
+            else dv.m_o
         c[dyn.C_VEP_PER_N] = ped.friction_coefficient * p.numerics.time_step_s / (ADAPTIVE_STABILITY * m_eff)
     c[dyn.C_SPIN_SLIP] = 0.0 if (m.spin_mode == "prescribed" and m.prescribed_spin_slip == "rolling") else 1.0
     return c
@@ -200,7 +203,7 @@ def integrate_record(p: RunParams, dv: Derived | None = None, progress: bool | N
     balls = np.empty((n_rows if n.store_ball_forces else 0, nb))
     events = np.array([-1.0, -1.0, 0.0, 0.0, -1.0, -1.0])
     events[0] = events[1] = -1e9
-    limit = DIVERGENCE_LIMIT_M + p.bearing.internal_clearance_m
+    limit = divergence_limit_m(p)
     rows_per_chunk = max(1, int(round(0.02 * n.record_rate_Hz)))
     bar = _progress(n.duration_s, progress)
     try:
@@ -212,15 +215,7 @@ def integrate_record(p: RunParams, dv: Derived | None = None, progress: bool | N
                                       record[row:row + rows], balls[row:row + rows] if balls.size else balls,
                                       limit)
             if status != dyn.OK:
-                t_fail = t0 + (s + 1) * dt
-                if status == dyn.DIVERGED_NAN or dt > ring_step_limit_s(p):
-                    raise DivergenceError(
-                        f"integration diverged at t = {t_fail:.6f} s ("
-                        + ("NaN or inf in the state" if status == dyn.DIVERGED_NAN else
-                           f"a ring moved more than {limit * 1e3:.2g} mm beyond its clearance") + "); reduce "
-                        f"numerics.time_step_s (now {dt:g} s) or raise pedestal.friction_velocity_m_s (now "
-                        f"{p.pedestal.friction_velocity_m_s:g} m/s)")
-                raise DivergenceError(_runaway_message(p, t_fail, limit))
+                raise divergence_error(p, status, t0 + (s + 1) * dt)
             row += rows
             if bar is not None:
                 bar.update(rows / n.record_rate_Hz)
@@ -249,6 +244,28 @@ def _runaway_message(p: RunParams, t_fail: float, limit: float) -> str:
         return (head + ": model.prescribed_spin_slip = \"sliding\" lets the imposed spin feed a whirl "
                 "(docs/model.rst §10); the default \"rolling\" does not")
     return head + ": check the parameters that feed energy into the rings (traction, unbalance, impact mass)"
+
+
+def divergence_limit_m(p: RunParams) -> float:
+    """Excursion beyond the clearances (m) at which :func:`integrate_record` stops a run."""
+    return DIVERGENCE_LIMIT_M + p.bearing.internal_clearance_m
+
+
+def divergence_error(p: RunParams, status: int, t_fail: float) -> DivergenceError:
+    """The one-line error of a run whose integration stopped with ``status`` at ``t_fail`` (s).
+
+    NaN, or a step beyond the RK4 stability limit, is the step's fault; a ring that leaves its
+    clearance with a stable step is the modelled motion (:func:`_runaway_message`).
+    """
+    limit = divergence_limit_m(p)
+    if status == dyn.DIVERGED_NAN or p.numerics.time_step_s > ring_step_limit_s(p):
+        what = "NaN or inf in the state" if status == dyn.DIVERGED_NAN else \
+            f"a ring moved more than {limit * 1e3:.2g} mm beyond its clearance"
+        return DivergenceError(
+            f"integration diverged at t = {t_fail:.6f} s ({what}); reduce numerics.time_step_s "
+            f"(now {p.numerics.time_step_s:g} s) or raise pedestal.friction_velocity_m_s (now "
+            f"{p.pedestal.friction_velocity_m_s:g} m/s)")
+    return DivergenceError(_runaway_message(p, t_fail, limit))
 
 
 def _decimate(x, factor, output):
@@ -280,16 +297,17 @@ def _var(data, dims, units, long_name):
     return xr.Variable(dims, data, attrs={"units": units, "long_name": long_name})
 
 
-def simulate(p: RunParams, progress: bool | None = None) -> xr.Dataset:
+def simulate(p: RunParams, progress: bool | None = None, integrated=None) -> xr.Dataset:
     """Simulate one run of the model of docs/model.rst and return a labelled dataset.
 
     See :func:`simulate_unchecked` for the contents. Extreme but valid parameters that break the
     arithmetic (a singular filter, an overflow) become a one-line
     :class:`~thermobearing.errors.InputError`, and a result holding NaN or inf a
     :class:`~thermobearing.errors.DivergenceError`: never a traceback, never NaN in an output.
+    ``integrated``: see :func:`simulate_unchecked`.
     """
     try:
-        ds = simulate_unchecked(p, progress)
+        ds = simulate_unchecked(p, progress, integrated)
     except (ArithmeticError, np.linalg.LinAlgError) as exc:
         msg = " ".join(str(exc).split())
         raise InputError(f"these parameters make the computation fail ({type(exc).__name__}: {msg}); "
@@ -301,7 +319,7 @@ def simulate(p: RunParams, progress: bool | None = None) -> xr.Dataset:
     return ds
 
 
-def simulate_unchecked(p: RunParams, progress: bool | None = None) -> xr.Dataset:
+def simulate_unchecked(p: RunParams, progress: bool | None = None, integrated=None) -> xr.Dataset:
     """Simulate one run of the model of docs/model.rst and return a labelled dataset.
 
     Parameters
@@ -310,6 +328,9 @@ def simulate_unchecked(p: RunParams, progress: bool | None = None) -> xr.Dataset
         Validated parameters, e.g. ``with_overrides(preset("paper2021"), temperature_K=600)``.
     progress : bool, optional
         Show a progress bar; default: when stderr is a terminal and the run lasts over 3 s.
+    integrated : tuple, optional
+        The output of :func:`integrate_record` for ``p`` when it was already integrated (by the
+        batched integrator :mod:`thermobearing.model.batch`); None integrates here.
 
     Returns
     -------
@@ -321,7 +342,7 @@ def simulate_unchecked(p: RunParams, progress: bool | None = None) -> xr.Dataset
     """
     dv = derive(p)
     n = p.numerics
-    record, balls, events, _ = integrate_record(p, dv, progress)
+    record, balls, events, _ = integrate_record(p, dv, progress) if integrated is None else integrated
     fs_rec = n.record_rate_Hz
     t_rec = (np.arange(record.shape[0]) + 1) / fs_rec
     # Interval-mean accelerations: (v_k - v_{k-1}) / T_record is exact for each record interval.

@@ -149,6 +149,11 @@ def simulated_campaign(temperatures=(100.0, 400.0, 600.0), snrs_dB=(None, 20.0, 
         stop = min(found) if found else None
         print(f"{defect}: every run right down to SNR {stop:g} dB" if stop is not None else
               f"{defect}: not every run right at any SNR tried")
+        noisy = [snr for snr in snrs_dB if snr is not None]
+        missed_at = [snr for snr in noisy if any(counts[(defect, T, snr, sd)] == "healthy"
+                                                 for T in temperatures for sd in seeds)]
+        print(f"{defect}: detection stops (a run called healthy) at SNR {max(missed_at):g} dB; none called "
+              f"healthy above it" if missed_at else f"{defect}: no run called healthy at any SNR tried")
 
 
 def campaign(data: Path):

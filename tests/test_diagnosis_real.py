@@ -106,15 +106,18 @@ def test_halves_of_a_record_agree_or_abstain():
 def test_the_healthy_fan_end_bearing_is_healthy():
     """In CWRU's drive-end fault records the fan-end bearing (SKF 6203-2RS) is the undamaged one.
     Its own channel, searched for its own frequencies, must read ``healthy`` although the signal
-    carries the drive-end fault's comb and sidebands (lines of another source: ``require_fundamental``)."""
+    carries the drive-end fault's comb and sidebands (lines of another source: ``require_fundamental``),
+    or, where the drive-end fault's impacts reach it without a periodic pattern (the ball fault of
+    222), ``not diagnosable`` at level ``impulsive``: never a fault family, never a suspect."""
     records = _cwru_fault_records()
     assert len(records) >= 8, "the CWRU manifest lists fewer records than expected"
     verdicts = {}
     for path, _label in records:
         sig = read_signal(path, channel="FE")
         d = diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing("6203-2RS"), rpm=sig.rpm)
-        verdicts[path.name] = d.verdict
-    assert set(verdicts.values()) == {"healthy"}, verdicts
+        verdicts[path.name] = d.level
+    assert set(verdicts.values()) <= {"healthy", "impulsive"}, verdicts
+    assert list(verdicts.values()).count("healthy") >= len(records) - 1, verdicts
 
 
 def test_the_drive_end_fault_is_not_a_fan_end_fault():
@@ -176,10 +179,13 @@ def _fan_end(fault):
 
 @pytest.mark.parametrize("path", _fan_end("ball"))
 def test_fan_end_ball_faults_are_never_a_race_fault(path):
-    """Fan-end ball faults (6203-2RS, FE channel): never named inner or outer; where the cage
-    modulation is significant (0.014 in: 286, 288) named ``ball`` (docs/diagnosis.rst §5)."""
+    """Fan-end ball faults (6203-2RS, FE channel): never named inner or outer, never healthy; where
+    the cage modulation is significant (0.014 in: 286, 288) named ``ball``, elsewhere ``not
+    diagnosable`` (impulsive, no periodic pattern) (docs/diagnosis.rst §5)."""
     sig = read_signal(path, channel="FE")
     d = diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing("6203-2RS"), rpm=sig.rpm)
     assert d.verdict not in ("inner", "outer"), d.reason
+    # Impacts are there in every record (kurtogram bands with excess kurtosis 12-175): never healthy.
+    assert d.verdict != "healthy", d.reason
     if path.name in ("286.mat", "288.mat"):
         assert d.verdict == "ball" and d.significance["ball"]["via"] == "cage", d.reason

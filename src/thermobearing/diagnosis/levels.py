@@ -116,3 +116,39 @@ def suspect_of(sig: dict) -> str | None:
     """The significant family of greatest strength, or None."""
     cands = [(v["strength"], k) for k, v in sig.items() if v["significant"]]
     return max(cands)[1] if cands else None
+
+
+def impulsive_band(kg, duration_s: float, s: Settings) -> tuple[bool, float]:
+    """Is the kurtogram's chosen band impulsive? (flag, z-score of its kurtosis).
+
+    Under stationary Gaussian noise the excess kurtosis of a band's complex envelope, estimated from
+    M = bandwidth x duration independent samples, has mean 0 and standard deviation 2 / sqrt(M)
+    (Antoni, MSSP 20 (2006) 282-307). The band is impulsive when its kurtosis is at least
+    ``impulsive_kurtosis`` (a size of effect: real machines are never exactly Gaussian) and
+    significant at ``false_alarm`` over the number of bands of the map (Bonferroni).
+    """
+    from scipy.stats import norm
+
+    if not kg.excess:
+        return False, 0.0
+    m = max(kg.bandwidth_Hz * duration_s, 1.0)
+    z = kg.kurtosis_max / (2.0 / m ** 0.5)
+    n_bands = int(sum(kg.n_bands))
+    return bool(kg.kurtosis_max >= s.impulsive_kurtosis and z >= norm.isf(s.false_alarm / n_bands)), float(z)
+
+
+def periodic_source(methods: dict, s: Settings) -> bool:
+    """Some periodic pattern is in the CPW or kurtogram SES: a family comb with ``min_harmonics``
+    harmonics and its fundamental (significant or not), a cage comb, or another source's comb."""
+    for name in SIGNIFICANCE_METHODS:
+        m = methods.get(name)
+        if m is None:
+            continue
+        if m.foreign:
+            return True
+        if any(e.detector == "comb" and e.n_significant >= s.min_harmonics and has_fundamental(e, s)
+               for e in m.evidence.values()):
+            return True
+        if m.cage is not None and m.cage.n_significant >= s.min_harmonics and m.cage.fundamental_dB >= s.threshold_dB:
+            return True
+    return False

@@ -131,6 +131,12 @@ class Settings:
         ``not diagnosable``: on CWRU's channels searched for the undamaged bearing, the other
         bearing's comb gives such weak but significant combs. A significant cage comb with no
         rival is always named ``ball`` (the cage modulation is what a smeared ball fault leaves).
+    impulsive_kurtosis : float
+        Excess kurtosis from which the kurtogram's band counts as impulsive (with significance over
+        Gaussian noise at ``false_alarm``, levels.impulsive_band). A record with an impulsive band
+        but no family and no periodic source in its SES is ``not diagnosable`` (level
+        ``impulsive``), not ``healthy``. 3 is the conventional mark of impulsive vibration (raw
+        kurtosis 6 of a real signal against 3 for Gaussian noise).
     cage_harmonics : int
         Harmonics of the cage frequency (FTF) searched as the cage comb of the ball family: a
         damaged ball passes through the load zone once per cage revolution, so its impacts are
@@ -178,6 +184,7 @@ class Settings:
     p_line_floor: float = 1e-4
     false_alarm: float = 1e-3
     name_significant: bool = False
+    impulsive_kurtosis: float = 3.0
     cage_harmonics: int = 3
     cage_false_alarm: float = 1e-5
 
@@ -247,7 +254,7 @@ _RANGES = {
     "edge_taper": (0, 0.5, False), "ball_harmonics": (1, 50, False), "ball_smear": (0, 0.05, True),
     "ball_cage_orders": (0, 50, False), "ball_line_dB": (0, 100, False), "ball_explain": (0, 0.05, False),
     "ball_min_cage": (0, 100, False), "ball_min_score": (0, 1e4, False),
-    "p_line_floor": (0, 1, True), "false_alarm": (0, 1, True), "cage_harmonics": (1, 50, False),
+    "p_line_floor": (0, 1, True), "false_alarm": (0, 1, True), "cage_harmonics": (1, 50, False), "impulsive_kurtosis": (0, 1e6, False),
     "cage_false_alarm": (0, 1, True),
 }
 

@@ -46,9 +46,7 @@ One set of defaults, :data:`DEFAULTS`, is used for every record; nothing depends
 from __future__ import annotations
 
 import dataclasses
-import json
 import math
-from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.fft as _fft
@@ -59,167 +57,16 @@ from thermobearing.analysis.envelope import (analytic_band, cepstral_prewhitenin
 from thermobearing.errors import InputError
 from thermobearing.model.catalogue import get_bearing, recording_bearing
 from thermobearing.model.kinematics import bearing_frequencies
-from thermobearing.analysis.kurtogram import Kurtogram, fast_kurtogram
+from thermobearing.analysis.kurtogram import Kurtogram, fast_kurtogram  # noqa: F401  (public here)
 from thermobearing.diagnosis.settings import CLASSES, DEFAULTS, FAULTS, METHODS, Settings  # noqa: F401  (public here)
 from thermobearing.diagnosis.evidence import (DECOY_RATIOS, FamilyEvidence, Line, ball_pattern_contrast,  # noqa: F401
                        ball_pattern_evidence, family_contrast, family_evidence, foreign_combs, running_floor,
                        search_tolerance, spin_Hz)
 from thermobearing.model.params import Bearing
-from thermobearing.diagnosis.levels import (family_significance, has_fundamental, method_verdict, qualifies,
-                                            suspect_of)
+from thermobearing.diagnosis.levels import (family_significance, has_fundamental, impulsive_band, method_verdict,
+                                            periodic_source, qualifies, suspect_of)
 from thermobearing.diagnosis.significance import band_metrics, fault_bands
-
-
-@dataclass(frozen=True)
-class MethodResult:
-    """One of Smith & Randall's three methods: its SES and the evidence of each family."""
-
-    method: str
-    band_Hz: tuple[float, float]
-    f_Hz: np.ndarray = field(repr=False)
-    ses: np.ndarray = field(repr=False)
-    floor: np.ndarray = field(repr=False)
-    evidence: dict          # fault -> FamilyEvidence
-    contrast: dict          # fault -> score less the decoys' median
-    verdict: str            # this method alone: a fault, "healthy" or "not diagnosable"
-    margin: float           # best score less the next family's (>= 0)
-    cage: FamilyEvidence | None = None  # the FTF comb (ball evidence through the cage modulation)
-
-
-@dataclass(frozen=True, eq=False)
-class Diagnosis:
-    """Result of :func:`diagnose` (docs/diagnosis.rst §3).
-
-    Attributes
-    ----------
-    verdict : str
-        ``healthy``, ``inner``, ``outer``, ``ball`` or ``not diagnosable``.
-    scores : dict
-        Score per class. Faults: the best decoy-corrected family score over the three methods
-        (sum of dB over the threshold of the significant harmonics, plus ``sideband_weight`` times
-        that of the sidebands, less the median of the same at decoy fundamentals). ``healthy``:
-        ``min_score`` less the best fault score, clipped at 0.
-    method : str or None
-        The method that carried the evidence of the verdict (``raw``, ``cpw``, ``kurtogram``).
-    band_Hz : (float, float)
-        Demodulation band of that method (the kurtogram's band for ``kurtogram``), Hz.
-    frequencies : dict
-        Kinematic frequencies used, :meth:`DefectFrequencies.as_dict
-        <thermobearing.model.kinematics.DefectFrequencies.as_dict>`: ``shaft_Hz``, ``outer_Hz``
-        (the outer-ring spin), ``ftf_Hz``, ``bpfo_Hz``, ``bpfi_Hz``, ``bsf_Hz``, ``bdf_Hz``.
-    tolerance : float
-        Relative half-width of the first-harmonic search window.
-    ratio, slip, apparent_outer_rpm : float or None
-        For the verdict family: measured / kinematic frequency, apparent slip 1 - ratio, and the
-        outer-ring speed (rpm) that would explain the ratio with no slip.
-    methods : dict
-        method -> :class:`MethodResult`.
-    kurtogram : Kurtogram
-    reason : str
-        One line saying why this verdict.
-    suspect : str or None
-        With ``not diagnosable``: the family with significant evidence (the strongest), if any.
-    significance : dict
-        fault -> {"strength" (-log10 of its combined p-value), "significant", "method", "via"}
-        (:func:`thermobearing.diagnosis.levels.family_significance`).
-    fault_bands, band_metrics : dict
-        Bands per family (outer, inner, ball, cage) and the SES metrics in them
-        (:mod:`thermobearing.diagnosis.significance`), in the ``band_metrics_method`` SES.
-    """
-
-    verdict: str
-    scores: dict
-    method: str | None
-    band_Hz: tuple
-    frequencies: dict
-    tolerance: float
-    ratio: float | None
-    slip: float | None
-    apparent_outer_rpm: float | None
-    methods: dict
-    kurtogram: Kurtogram
-    reason: str
-    fs_Hz: float
-    rpm: float
-    temperature_K: float | None
-    settings: Settings
-    suspect: str | None = None
-    significance: dict = field(default_factory=dict)
-    fault_bands: dict = field(default_factory=dict)
-    band_metrics: dict = field(default_factory=dict)
-    band_metrics_method: str | None = None
-
-    @property
-    def level(self) -> str:
-        """Evidence level (docs/diagnosis.rst §5): ``fault`` (a family named), ``suspect`` (not
-        diagnosable, with a significant family: :attr:`suspect`), ``ambiguous`` (not diagnosable,
-        no family significant on its own) or ``healthy`` (no family significant)."""
-        if self.verdict in FAULTS:
-            return "fault"
-        if self.verdict == "healthy":
-            return "healthy"
-        return "suspect" if self.suspect else "ambiguous"
-
-    def evidence(self) -> dict:
-        """fault -> evidence dict of the method that carried that fault's best score."""
-        out = {}
-        for fault in FAULTS:
-            best = max(self.methods.values(), key=lambda m: m.contrast[fault])
-            d = best.evidence[fault].to_dict()
-            d["contrast"] = best.contrast[fault]
-            d["found"] = [{"order": ln["order"], "kind": ln["kind"], "Hz": ln["found_Hz"],
-                           "prominence_dB": ln["prominence_dB"]} for ln in d["lines"] if ln["significant"]]
-            out[fault] = d
-        return out
-
-    def to_dict(self) -> dict:
-        """Plain JSON-able dict: verdict, scores, band_Hz, evidence, and the rest."""
-        kg = self.kurtogram
-        d = {
-            "verdict": self.verdict,
-            "level": self.level,
-            "suspect": self.suspect,
-            "significance": self.significance,
-            "fault_bands_Hz": self.fault_bands,
-            "band_metrics": {"method": self.band_metrics_method, **self.band_metrics},
-            "scores": {k: round(float(v), 3) for k, v in self.scores.items()},
-            "method": self.method,
-            "band_Hz": [float(self.band_Hz[0]), float(self.band_Hz[1])],
-            "reason": self.reason,
-            "rpm": self.rpm, "fs_Hz": self.fs_Hz, "temperature_K": self.temperature_K,
-            "frequencies": self.frequencies,
-            "tolerance": self.tolerance,
-            "ratio": self.ratio, "slip": self.slip, "apparent_outer_rpm": self.apparent_outer_rpm,
-            "kurtogram": {"centre_Hz": kg.centre_Hz, "bandwidth_Hz": kg.bandwidth_Hz,
-                          "level": kg.level, "kurtosis_max": kg.kurtosis_max,
-                          "kurtosis": "excess (Gaussian = 0)" if kg.excess else "raw (Gaussian = 2)"},
-            "methods": {m: {"verdict": r.verdict, "margin": r.margin, "band_Hz": list(r.band_Hz),
-                            "scores": r.contrast} for m, r in self.methods.items()},
-            "evidence": self.evidence(),
-            "settings": dataclasses.asdict(self.settings),
-        }
-        return _strict_json(json.loads(json.dumps(d, default=float)))
-
-    def plot(self, path=None, *, overwrite=False):
-        """SES with fault-frequency cursors and the kurtogram with the band, as a matplotlib Figure.
-
-        ``path`` (optional) also writes it there (format by suffix); an existing file is kept and
-        :class:`~thermobearing.errors.OutputExistsError` raised unless ``overwrite=True``.
-        See :func:`thermobearing.diagnosis.plots.plot_diagnosis`.
-        """
-        from thermobearing.diagnosis.plots import plot_diagnosis
-        return plot_diagnosis(self, path, overwrite=overwrite)
-
-
-def _strict_json(v):
-    """NaN and +-inf (a line over an all-zero floor, a family never located) as None: RFC 8259 JSON."""
-    if isinstance(v, float):
-        return v if math.isfinite(v) else None
-    if isinstance(v, dict):
-        return {k: _strict_json(x) for k, x in v.items()}
-    if isinstance(v, list):
-        return [_strict_json(x) for x in v]
-    return v
+from thermobearing.diagnosis.result import Diagnosis, MethodResult  # noqa: F401  (public here)
 
 
 #: Lowest defect frequency accepted, as a multiple of the shaft rate (any catalogue bearing with a
@@ -409,6 +256,7 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
             own = (*(k * fq.bsf_Hz for k in range(1, s.ball_harmonics + 1)), fq.bpfi_Hz, fq.bpfo_Hz)
             others = foreign_combs(f, S, floor, shaft_Hz=fr, tolerance=tol, settings=s, own_Hz=own) \
                 if s.ball_foreign else []
+            foreign = tuple(others)
             # Explaining lines also empties decoy windows, which could raise the contrast: the
             # foreign combs may only lower the ball evidence, never raise it.
             patterns = [ball_pattern_contrast(f, S, floor, bsf_Hz=fq.bsf_Hz, ftf_Hz=abs(fq.ftf_Hz), shaft_Hz=fr,
@@ -421,6 +269,8 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
             # raises the ball score against another family (ambiguity_ratio).
             if qualifies(bev, bcon, s) and (bcon > con["ball"] or not qualifies(ev["ball"], con["ball"], s)):
                 ev["ball"], con["ball"] = bev, bcon
+        else:
+            foreign = ()
         v, margin = method_verdict(ev, con, s)
         # The cage comb: a damaged ball crosses the load zone once per cage turn, so its impacts
         # are modulated at FTF even where slip smears the 2 x BSF lines away (levels.significant_cage).
@@ -428,7 +278,7 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
                                shaft_Hz=fr, tolerance=tol, method=name,
                                settings=dataclasses.replace(s, n_harmonics=s.cage_harmonics,
                                                             min_harmonics=min(s.min_harmonics, s.cage_harmonics)))
-        methods[name] = MethodResult(name, tuple(float(b) for b in band), f, S, floor, ev, con, v, margin, cage)
+        methods[name] = MethodResult(name, tuple(float(b) for b in band), f, S, floor, ev, con, v, margin, cage, foreign)
     # The raw SES still holds the discrete components (shaft-locked, electrical): a comb there that
     # neither method that removes them (CPW, DRS + CPW) shows is a beat of discrete lines, not a
     # bearing signal, which slips 1-2 % at random and so survives the removal (docs/diagnosis.rst
@@ -508,6 +358,15 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
                 why = (f"{', '.join(rivals)} also significant" if rivals else reason)
                 verdict, method = "not diagnosable", None
                 reason = f"suspect {sus}: {text}; not named: {why}"
+    impulsive, kz = impulsive_band(kg, x.size / fs, s)
+    unexplained = False
+    if verdict == "healthy" and impulsive and not periodic_source(methods, s):
+        # Impacts at random intervals: no family, but not healthy either (a ball defect that strikes
+        # only when its spin axis brings it into contact, looseness, electrical discharges).
+        verdict, method, unexplained = "not diagnosable", None, True
+        reason = (f"impulsive band {kg.band_Hz[0]:.0f}-{kg.band_Hz[1]:.0f} Hz (excess kurtosis "
+                  f"{kg.kurtosis_max:.3g}, {kz:.0f} standard errors over Gaussian noise) with no fault family "
+                  f"and no other periodic source in its SES: impacts at irregular intervals")
     if verdict == "healthy":
         # A fundamental this record cannot tell from a shaft harmonic is worth saying: a longer
         # record would resolve it (the paper's bearing: BPFO ~ 3.05 x shaft).
@@ -536,4 +395,4 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
                      kurtogram=kg, reason=reason, fs_Hz=float(fs), rpm=float(rpm),
                      temperature_K=None if temperature_K is None else float(temperature_K), settings=s,
                      suspect=suspect, significance=significance, fault_bands=bands, band_metrics=metrics,
-                     band_metrics_method=carrier.method)
+                     band_metrics_method=carrier.method, impulsive=unexplained)

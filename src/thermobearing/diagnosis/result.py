@@ -1,0 +1,173 @@
+"""Result types of the diagnosis: one method's SES and evidence, and the whole :class:`Diagnosis`.
+
+Built by :func:`thermobearing.diagnosis.verdict.diagnose` (docs/diagnosis.rst §3 and §5).
+"""
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from thermobearing.analysis.kurtogram import Kurtogram
+from thermobearing.diagnosis.evidence import FamilyEvidence
+from thermobearing.diagnosis.settings import FAULTS, Settings
+
+
+@dataclass(frozen=True)
+class MethodResult:
+    """One of Smith & Randall's three methods: its SES and the evidence of each family."""
+
+    method: str
+    band_Hz: tuple[float, float]
+    f_Hz: np.ndarray = field(repr=False)
+    ses: np.ndarray = field(repr=False)
+    floor: np.ndarray = field(repr=False)
+    evidence: dict          # fault -> FamilyEvidence
+    contrast: dict          # fault -> score less the decoys' median
+    verdict: str            # this method alone: a fault, "healthy" or "not diagnosable"
+    margin: float           # best score less the next family's (>= 0)
+    cage: FamilyEvidence | None = None  # the FTF comb (ball evidence through the cage modulation)
+    foreign: tuple = ()     # fundamentals of combs of another source (evidence.foreign_combs), Hz
+
+
+@dataclass(frozen=True, eq=False)
+class Diagnosis:
+    """Result of :func:`diagnose` (docs/diagnosis.rst §3).
+
+    Attributes
+    ----------
+    verdict : str
+        ``healthy``, ``inner``, ``outer``, ``ball`` or ``not diagnosable``.
+    scores : dict
+        Score per class. Faults: the best decoy-corrected family score over the three methods
+        (sum of dB over the threshold of the significant harmonics, plus ``sideband_weight`` times
+        that of the sidebands, less the median of the same at decoy fundamentals). ``healthy``:
+        ``min_score`` less the best fault score, clipped at 0.
+    method : str or None
+        The method that carried the evidence of the verdict (``raw``, ``cpw``, ``kurtogram``).
+    band_Hz : (float, float)
+        Demodulation band of that method (the kurtogram's band for ``kurtogram``), Hz.
+    frequencies : dict
+        Kinematic frequencies used, :meth:`DefectFrequencies.as_dict
+        <thermobearing.model.kinematics.DefectFrequencies.as_dict>`: ``shaft_Hz``, ``outer_Hz``
+        (the outer-ring spin), ``ftf_Hz``, ``bpfo_Hz``, ``bpfi_Hz``, ``bsf_Hz``, ``bdf_Hz``.
+    tolerance : float
+        Relative half-width of the first-harmonic search window.
+    ratio, slip, apparent_outer_rpm : float or None
+        For the verdict family: measured / kinematic frequency, apparent slip 1 - ratio, and the
+        outer-ring speed (rpm) that would explain the ratio with no slip.
+    methods : dict
+        method -> :class:`MethodResult`.
+    kurtogram : Kurtogram
+    reason : str
+        One line saying why this verdict.
+    suspect : str or None
+        With ``not diagnosable``: the family with significant evidence (the strongest), if any.
+    significance : dict
+        fault -> {"strength" (-log10 of its combined p-value), "significant", "method", "via"}
+        (:func:`thermobearing.diagnosis.levels.family_significance`).
+    fault_bands, band_metrics : dict
+        Bands per family (outer, inner, ball, cage) and the SES metrics in them
+        (:mod:`thermobearing.diagnosis.significance`), in the ``band_metrics_method`` SES.
+    """
+
+    verdict: str
+    scores: dict
+    method: str | None
+    band_Hz: tuple
+    frequencies: dict
+    tolerance: float
+    ratio: float | None
+    slip: float | None
+    apparent_outer_rpm: float | None
+    methods: dict
+    kurtogram: Kurtogram
+    reason: str
+    fs_Hz: float
+    rpm: float
+    temperature_K: float | None
+    settings: Settings
+    suspect: str | None = None
+    significance: dict = field(default_factory=dict)
+    fault_bands: dict = field(default_factory=dict)
+    band_metrics: dict = field(default_factory=dict)
+    band_metrics_method: str | None = None
+    impulsive: bool = False  # not diagnosable because of an unexplained impulsive band (levels.impulsive_band)
+
+    @property
+    def level(self) -> str:
+        """Evidence level (docs/diagnosis.rst §5): ``fault`` (a family named), ``suspect`` (not
+        diagnosable, with a significant family: :attr:`suspect`), ``impulsive`` (not diagnosable: no
+        family, but an impulsive band no periodic source explains), ``ambiguous`` (not diagnosable,
+        no family significant on its own) or ``healthy`` (no family significant)."""
+        if self.verdict in FAULTS:
+            return "fault"
+        if self.verdict == "healthy":
+            return "healthy"
+        if self.suspect:
+            return "suspect"
+        return "impulsive" if self.impulsive else "ambiguous"
+
+    def evidence(self) -> dict:
+        """fault -> evidence dict of the method that carried that fault's best score."""
+        out = {}
+        for fault in FAULTS:
+            best = max(self.methods.values(), key=lambda m: m.contrast[fault])
+            d = best.evidence[fault].to_dict()
+            d["contrast"] = best.contrast[fault]
+            d["found"] = [{"order": ln["order"], "kind": ln["kind"], "Hz": ln["found_Hz"],
+                           "prominence_dB": ln["prominence_dB"]} for ln in d["lines"] if ln["significant"]]
+            out[fault] = d
+        return out
+
+    def to_dict(self) -> dict:
+        """Plain JSON-able dict: verdict, scores, band_Hz, evidence, and the rest."""
+        kg = self.kurtogram
+        d = {
+            "verdict": self.verdict,
+            "level": self.level,
+            "suspect": self.suspect,
+            "significance": self.significance,
+            "fault_bands_Hz": self.fault_bands,
+            "band_metrics": {"method": self.band_metrics_method, **self.band_metrics},
+            "scores": {k: round(float(v), 3) for k, v in self.scores.items()},
+            "method": self.method,
+            "band_Hz": [float(self.band_Hz[0]), float(self.band_Hz[1])],
+            "reason": self.reason,
+            "rpm": self.rpm, "fs_Hz": self.fs_Hz, "temperature_K": self.temperature_K,
+            "frequencies": self.frequencies,
+            "tolerance": self.tolerance,
+            "ratio": self.ratio, "slip": self.slip, "apparent_outer_rpm": self.apparent_outer_rpm,
+            "kurtogram": {"centre_Hz": kg.centre_Hz, "bandwidth_Hz": kg.bandwidth_Hz,
+                          "level": kg.level, "kurtosis_max": kg.kurtosis_max,
+                          "kurtosis": "excess (Gaussian = 0)" if kg.excess else "raw (Gaussian = 2)"},
+            "methods": {m: {"verdict": r.verdict, "margin": r.margin, "band_Hz": list(r.band_Hz),
+                            "scores": r.contrast} for m, r in self.methods.items()},
+            "evidence": self.evidence(),
+            "settings": dataclasses.asdict(self.settings),
+        }
+        return _strict_json(json.loads(json.dumps(d, default=float)))
+
+    def plot(self, path=None, *, overwrite=False):
+        """SES with fault-frequency cursors and the kurtogram with the band, as a matplotlib Figure.
+
+        ``path`` (optional) also writes it there (format by suffix); an existing file is kept and
+        :class:`~thermobearing.errors.OutputExistsError` raised unless ``overwrite=True``.
+        See :func:`thermobearing.diagnosis.plots.plot_diagnosis`.
+        """
+        from thermobearing.diagnosis.plots import plot_diagnosis
+        return plot_diagnosis(self, path, overwrite=overwrite)
+
+
+def _strict_json(v):
+    """NaN and +-inf (a line over an all-zero floor, a family never located) as None: RFC 8259 JSON."""
+    if isinstance(v, float):
+        return v if math.isfinite(v) else None
+    if isinstance(v, dict):
+        return {k: _strict_json(x) for k, x in v.items()}
+    if isinstance(v, list):
+        return [_strict_json(x) for x in v]
+    return v

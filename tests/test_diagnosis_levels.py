@@ -44,17 +44,19 @@ def test_noise_is_healthy_with_no_significant_family():
 
 def test_weak_but_significant_outer_comb_is_not_healthy():
     """Three BPFO harmonics with the fundamental, p ~ 4e-8 against the floor, but a score under
-    min_score (the issue's simulated outer defect read `healthy` so): now the suspect of a
-    `not diagnosable`, and named with name_significant."""
+    min_score (the issue's simulated outer defect read `healthy` so): named `outer`, as the only
+    significant family with no other source's comb beside it; with name_significant=False the
+    suspect of a `not diagnosable`."""
     x = impulse_train(freqs().bpfo_Hz * 0.99, snr=0.17, seed=1, jitter=0.01, duration_s=4.0)
     d = diagnose(x, FS, bearing=B6205, rpm=RPM)
     assert d.scores["outer"] < DEFAULTS.min_score
-    assert (d.verdict, d.level, d.suspect) == ("not diagnosable", "suspect", "outer"), d.reason
+    assert (d.verdict, d.level) == ("outer", "fault"), d.reason
+    assert d.ratio == pytest.approx(0.99, abs=0.005)
     assert d.significance["outer"]["significant"] and d.significance["outer"]["strength"] > 5
-    out = d.to_dict()
+    held = diagnose(x, FS, bearing=B6205, rpm=RPM, settings=dataclasses.replace(DEFAULTS, name_significant=False))
+    assert (held.verdict, held.level, held.suspect) == ("not diagnosable", "suspect", "outer"), held.reason
+    out = held.to_dict()
     assert out["suspect"] == "outer" and out["level"] == "suspect"
-    named = diagnose(x, FS, bearing=B6205, rpm=RPM, settings=dataclasses.replace(DEFAULTS, name_significant=True))
-    assert named.verdict == "outer" and named.ratio == pytest.approx(0.99, abs=0.005)
 
 
 def test_cage_modulated_ball_with_smeared_lines_is_ball():

@@ -127,10 +127,12 @@ class Settings:
         families and methods tested (Bonferroni). ``healthy`` needs no significant family.
     name_significant : bool
         Name a race or ball family whose comb is the only significant one although its pattern
-        falls short of ``min_score``; by default (``False``) it is the suspect of a
-        ``not diagnosable``: on CWRU's channels searched for the undamaged bearing, the other
-        bearing's comb gives such weak but significant combs. A significant cage comb with no
-        rival is always named ``ball`` (the cage modulation is what a smeared ball fault leaves).
+        falls short of ``min_score`` (a weak but clean fault), provided no comb of another source
+        (:func:`foreign_combs`) is in the same SES; otherwise, or with ``False``, it is the suspect
+        of a ``not diagnosable``. On CWRU's channels searched for the undamaged bearing the other
+        bearing's comb gives weak, significant combs of the searched families: those are the
+        cases the proviso keeps from being named. A significant cage comb with no rival is always
+        named ``ball`` (the cage modulation is what a smeared ball fault leaves).
     impulsive_kurtosis : float
         Excess kurtosis from which the kurtogram's band counts as impulsive (with significance over
         Gaussian noise at ``false_alarm``, levels.impulsive_band). A record with an impulsive band
@@ -183,7 +185,7 @@ class Settings:
     ball_foreign: bool = True
     p_line_floor: float = 1e-4
     false_alarm: float = 1e-3
-    name_significant: bool = False
+    name_significant: bool = True
     impulsive_kurtosis: float = 3.0
     cage_harmonics: int = 3
     cage_false_alarm: float = 1e-5

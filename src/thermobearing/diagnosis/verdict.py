@@ -347,7 +347,10 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
             what = ("cage-rate (FTF) comb" if info["via"] == "cage" else f"{sus} comb")
             text = (f"{what} significant against the noise floor (p = {10 ** -info['strength']:.1g}: {lines}) "
                     f"in the {info['method']} SES")
-            if verdict == "healthy" and not rivals and (info["via"] == "cage" or s.name_significant):
+            # A weak comb is named only where no comb of another source shares its SES (another
+            # bearing's fault lends its harmonics and sidebands to any family searched near them).
+            clean = not m.foreign
+            if verdict == "healthy" and not rivals and (info["via"] == "cage" or (s.name_significant and clean)):
                 verdict, method = sus, info["method"]
                 ratio = e.ratio
                 slip = 1.0 - ratio

@@ -8,6 +8,8 @@ was excluded, the map's own maximum (dashed), and why (docs/diagnosis.rst §2, s
 """
 from __future__ import annotations
 
+import textwrap
+
 import numpy as np
 
 from thermobearing.io.outputs import check_figure, save_figure
@@ -54,6 +56,15 @@ def plot_diagnosis(d, path=None, *, overwrite: bool = False):
         if found:
             fi = np.array([ln.found_Hz for ln in found])
             ax1.plot(fi, np.interp(fi, m.f_Hz, m.ses), "o", mfc="none", color=COLOURS[fault], ms=7)
+    # The cage comb (ball evidence through the load-zone modulation, docs/diagnosis.rst §5).
+    ftf = abs(fq["ftf_Hz"])
+    for h in range(1, d.settings.cage_harmonics + 1):
+        ax1.axvline(h * ftf, color="tab:purple", lw=0.8, ls=":", alpha=0.7,
+                    label=f"cage: FTF = {ftf:.2f} Hz and harmonics" if h == 1 else None)
+    if m.cage is not None:
+        fi = np.array([ln.found_Hz for ln in m.cage.lines if ln.significant])
+        if fi.size:
+            ax1.plot(fi, np.interp(fi, m.f_Hz, m.ses), "s", mfc="none", color="tab:purple", ms=7)
     ax1.set_xlim(0, m.f_Hz[-1])
     ax1.set_yscale("log")
     pos = m.ses[1:][m.ses[1:] > 0]
@@ -61,8 +72,11 @@ def plot_diagnosis(d, path=None, *, overwrite: bool = False):
         ax1.set_ylim(np.percentile(pos, 0.5) / 2, pos.max() * 3)
     ax1.set_xlabel("frequency (Hz)")
     ax1.set_ylabel("squared-envelope amplitude\n(signal at unit peak)")
-    ax1.set_title(f"verdict: {d.verdict}  |  " + ", ".join(f"{k} {v:.0f}" for k, v in d.scores.items()),
-                  fontsize=10)
+    strengths = ", ".join(f"{k} {v['strength']:.1f}{'*' if v['significant'] else ''}"
+                          for k, v in d.significance.items())
+    ax1.set_title(f"verdict: {d.verdict} (level {d.level}{', suspect ' + d.suspect if d.suspect else ''})  |  "
+                  + "scores " + ", ".join(f"{k} {v:.0f}" for k, v in d.scores.items())
+                  + f"  |  strength -log10 p ({'*' if strengths else ''}significant) {strengths}", fontsize=9)
     ax1.legend(fontsize=7, loc="upper right")
     kg = d.kurtogram
     nb_max = kg.kurtosis.shape[1]
@@ -79,9 +93,9 @@ def plot_diagnosis(d, path=None, *, overwrite: bool = False):
     f_lo, f_hi, _ = kg.limits_Hz
     shade = dict(color="w", alpha=0.35, lw=0, hatch="//")
     if f_lo > 0:
-        ax2.axvspan(0, f_lo, **shade, label="not chosen: too close to DC")
+        ax2.axvspan(0, f_lo, **shade, label=f"not chosen: below {f_lo:.0f} Hz")
     if f_hi < kg.fs_Hz / 2:
-        ax2.axvspan(f_hi, kg.fs_Hz / 2, **{**shade, "hatch": "\\\\"}, label="not chosen: too close to fs/2")
+        ax2.axvspan(f_hi, kg.fs_Hz / 2, **{**shade, "hatch": "\\\\"}, label=f"not chosen: above {f_hi:.0f} Hz")
     ax2.add_patch(Rectangle((lo, row - 0.5), hi - lo, 1.0, fill=False, ec="r", lw=2,
                                                label="chosen band"))
     gc, gb, gl, gk = kg.global_max
@@ -92,9 +106,8 @@ def plot_diagnosis(d, path=None, *, overwrite: bool = False):
     ax2.legend(fontsize=7, loc="lower right")
     ax2.set_xlabel("frequency (Hz)")
     ax2.set_ylabel("level")
-    import textwrap
-    ax2.set_title(f"fast kurtogram (excess kurtosis); band {lo:.0f}-{hi:.0f} Hz, level {kg.level:.1f}: "
-                  + "\n".join(textwrap.wrap(kg.why, 130)), fontsize=8)
+    ax2.set_title("\n".join(textwrap.wrap(f"fast kurtogram (excess kurtosis); band {lo:.0f}-{hi:.0f} Hz, level "
+                                           f"{kg.level:.1f}: {kg.why}", 115)), fontsize=8)
     fig.colorbar(im, ax=ax2, label="excess kurtosis" if kg.excess else "kurtosis")
     fig.tight_layout()
     if path is not None:

@@ -142,20 +142,27 @@ def test_every_ims_channel_of_the_new_bearings_is_healthy():
     assert set(verdicts.values()) == {"healthy"}, verdicts
 
 
-@pytest.mark.parametrize("record", ["105.mat", "130.mat", "235.mat", pytest.param("222.mat", marks=pytest.mark.xfail(
+@pytest.mark.parametrize("record", ["105.mat", "130.mat", "235.mat", "fan_end/288.mat", "fan_end/290.mat",
+                                    pytest.param("222.mat", marks=pytest.mark.xfail(
     strict=True, reason="the weak ball pattern (Y2) is carried by the whole-band CPW SES, which at 48 kHz is "
                         "three quarters noise band: 'not diagnosable' for 5 of 6 noise seeds (ball for 6 of 6 "
                         "at 12 kHz)"))])
 def test_verdict_does_not_depend_on_the_sampling_rate(record):
     """CWRU's 48 kHz sets and other rigs sample faster: the same record resampled to 48 kHz (with a
-    sensor noise floor 40 dB down in the new band) gets the same verdict."""
+    sensor noise floor 40 dB down in the new band) gets the same verdict and level (fan-end ball
+    records: named by the cage comb, 288, or impulsive with no pattern, 290)."""
     from scipy.signal import resample_poly
-    sig = read_signal(DATA / "cwru" / record)
-    label = {f["file"]: f["fault_location"] for f in _manifest("cwru")["files"]}[record]
+    fan = record.startswith("fan_end/")
+    name = record.split("/")[-1]
+    sig = read_signal(DATA / ("cwru_fan_end" if fan else "cwru") / name, channel="FE" if fan else None)
+    bearing = get_bearing("6203-2RS" if fan else "6205-2RS")
+    d12 = diagnose(sig.samples, sig.fs_Hz, bearing=bearing, rpm=sig.rpm)
+    if not fan:
+        assert d12.verdict == {f["file"]: f["fault_location"] for f in _manifest("cwru")["files"]}[name]
     y = resample_poly(sig.samples, 4, 1)
     y = y + 0.01 * sig.samples.std() * np.random.default_rng(0).standard_normal(y.size)
-    d = diagnose(y, 4 * sig.fs_Hz, bearing=get_bearing("6205-2RS"), rpm=sig.rpm)
-    assert d.verdict == label, d.reason
+    d = diagnose(y, 4 * sig.fs_Hz, bearing=bearing, rpm=sig.rpm)
+    assert (d.verdict, d.level) == (d12.verdict, d12.level), d.reason
 
 
 def test_kurtogram_ses_is_read_only_within_its_bandwidth():

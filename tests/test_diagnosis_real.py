@@ -98,15 +98,18 @@ def test_halves_of_a_record_agree_or_abstain():
 def test_the_healthy_fan_end_bearing_is_healthy():
     """In CWRU's drive-end fault records the fan-end bearing (SKF 6203-2RS) is the undamaged one.
     Its own channel, searched for its own frequencies, must read ``healthy`` although the signal
-    carries the drive-end fault's comb and sidebands (lines of another source: ``require_fundamental``)."""
+    carries the drive-end fault's comb and sidebands (lines of another source: ``require_fundamental``),
+    or, where the drive-end fault's impacts reach it without a periodic pattern (the ball fault of
+    222), ``not diagnosable`` at level ``impulsive``: never a fault family, never a suspect."""
     records = _cwru_fault_records()
     assert len(records) >= 8, "the CWRU manifest lists fewer records than expected"
     verdicts = {}
     for path, _label in records:
         sig = read_signal(path, channel="FE")
         d = diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing("6203-2RS"), rpm=sig.rpm)
-        verdicts[path.name] = d.verdict
-    assert set(verdicts.values()) == {"healthy"}, verdicts
+        verdicts[path.name] = d.level
+    assert set(verdicts.values()) <= {"healthy", "impulsive"}, verdicts
+    assert list(verdicts.values()).count("healthy") >= len(records) - 1, verdicts
 
 
 def test_the_drive_end_fault_is_not_a_fan_end_fault():
@@ -131,20 +134,27 @@ def test_every_ims_channel_of_the_new_bearings_is_healthy():
     assert set(verdicts.values()) == {"healthy"}, verdicts
 
 
-@pytest.mark.parametrize("record", ["105.mat", "130.mat", "235.mat", pytest.param("222.mat", marks=pytest.mark.xfail(
+@pytest.mark.parametrize("record", ["105.mat", "130.mat", "235.mat", "fan_end/288.mat", "fan_end/290.mat",
+                                    pytest.param("222.mat", marks=pytest.mark.xfail(
     strict=True, reason="the weak ball pattern (Y2) is carried by the whole-band CPW SES, which at 48 kHz is "
                         "three quarters noise band: 'not diagnosable' for 5 of 6 noise seeds (ball for 6 of 6 "
                         "at 12 kHz)"))])
 def test_verdict_does_not_depend_on_the_sampling_rate(record):
     """CWRU's 48 kHz sets and other rigs sample faster: the same record resampled to 48 kHz (with a
-    sensor noise floor 40 dB down in the new band) gets the same verdict."""
+    sensor noise floor 40 dB down in the new band) gets the same verdict and level (fan-end ball
+    records: named by the cage comb, 288, or impulsive with no pattern, 290)."""
     from scipy.signal import resample_poly
-    sig = read_signal(DATA / "cwru" / record)
-    label = {f["file"]: f["fault_location"] for f in _manifest("cwru")["files"]}[record]
+    fan = record.startswith("fan_end/")
+    name = record.split("/")[-1]
+    sig = read_signal(DATA / ("cwru_fan_end" if fan else "cwru") / name, channel="FE" if fan else None)
+    bearing = get_bearing("6203-2RS" if fan else "6205-2RS")
+    d12 = diagnose(sig.samples, sig.fs_Hz, bearing=bearing, rpm=sig.rpm)
+    if not fan:
+        assert d12.verdict == {f["file"]: f["fault_location"] for f in _manifest("cwru")["files"]}[name]
     y = resample_poly(sig.samples, 4, 1)
     y = y + 0.01 * sig.samples.std() * np.random.default_rng(0).standard_normal(y.size)
-    d = diagnose(y, 4 * sig.fs_Hz, bearing=get_bearing("6205-2RS"), rpm=sig.rpm)
-    assert d.verdict == label, d.reason
+    d = diagnose(y, 4 * sig.fs_Hz, bearing=bearing, rpm=sig.rpm)
+    assert (d.verdict, d.level) == (d12.verdict, d12.level), d.reason
 
 
 def test_kurtogram_ses_is_read_only_within_its_bandwidth():
@@ -168,10 +178,13 @@ def _fan_end(fault):
 
 @pytest.mark.parametrize("path", _fan_end("ball"))
 def test_fan_end_ball_faults_are_never_a_race_fault(path):
-    """Fan-end ball faults (6203-2RS, FE channel): never named inner or outer; where the cage
-    modulation is significant (0.014 in: 286, 288) named ``ball`` (docs/diagnosis.rst §5)."""
+    """Fan-end ball faults (6203-2RS, FE channel): never named inner or outer, never healthy; where
+    the cage modulation is significant (0.014 in: 286, 288) named ``ball``, elsewhere ``not
+    diagnosable`` (impulsive, no periodic pattern) (docs/diagnosis.rst §5)."""
     sig = read_signal(path, channel="FE")
     d = diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing("6203-2RS"), rpm=sig.rpm)
     assert d.verdict not in ("inner", "outer"), d.reason
+    # Impacts are there in every record (kurtogram bands with excess kurtosis 12-175): never healthy.
+    assert d.verdict != "healthy", d.reason
     if path.name in ("286.mat", "288.mat"):
         assert d.verdict == "ball" and d.significance["ball"]["via"] == "cage", d.reason

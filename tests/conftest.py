@@ -8,3 +8,17 @@ def pytest_terminal_summary(terminalreporter, exitstatus, config):
     if fuzzstats.STATS:
         terminalreporter.write_sep("=", "fuzz cases per target")
         terminalreporter.write_line(fuzzstats.table())
+
+
+# --- benchmarks/bench_fuzz.py: cases under a time limit are not shrunk (a hang would repeat) -----
+def _bench_profile():
+    import os
+
+    if float(os.environ.get("THERMOBEARING_FUZZ_CASE_LIMIT_S", "0") or 0) > 0:
+        from hypothesis import Phase, settings
+
+        settings.register_profile("thermobearing-bench", phases=[Phase.explicit, Phase.reuse, Phase.generate])
+        settings.load_profile("thermobearing-bench")
+
+
+_bench_profile()

@@ -1,6 +1,7 @@
 """``thermobearing simulate``: one run of the dynamic model to a NetCDF file (and a plot)."""
 from __future__ import annotations
 
+import os
 import time
 
 from thermobearing.model.config import load_toml
@@ -40,6 +41,40 @@ def register(sub):
     ap.set_defaults(func=run)
 
 
+#: Memory a run needs per row of its internal record (``duration_s * record_rate_Hz`` rows),
+#: bytes: the record, the accelerations and the decimation (measured: 353 B), plus 8 per ball
+#: with ``store_ball_forces``.
+BYTES_PER_ROW, BYTES_PER_BALL_ROW = 360, 8
+
+
+def memory_estimate_bytes(p) -> float:
+    """Peak memory of ``simulate(p)``, bytes (see :data:`BYTES_PER_ROW`)."""
+    n = p.numerics
+    rows = n.duration_s * n.record_rate_Hz
+    return rows * (BYTES_PER_ROW + (BYTES_PER_BALL_ROW * p.bearing.n_balls if n.store_ball_forces else 0))
+
+
+def memory_limit_bytes() -> float:
+    """Half the physical memory of this machine (16 GiB where it cannot be read)."""
+    try:
+        return 0.5 * os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (ValueError, OSError, AttributeError):
+        return 16 * 1024.0**3
+
+
+def check_memory(p) -> None:
+    """Refuse, before it starts, a run that would need more than :func:`memory_limit_bytes`."""
+    from thermobearing.errors import InputError
+
+    need, limit = memory_estimate_bytes(p), memory_limit_bytes()
+    if need > limit:
+        n = p.numerics
+        raise InputError(f"this run would need about {need / 1e9:.3g} GB of memory ({n.duration_s:g} s x "
+                         f"{n.record_rate_Hz:g} Hz internal record x {need / (n.duration_s * n.record_rate_Hz):.0f} B): "
+                         f"at most {limit / 1e9:.3g} GB (half this machine's memory) are allowed; shorten "
+                         "--duration-s or lower numerics.record_rate_Hz")
+
+
 def parse_set(items) -> dict:
     """``KEY=VALUE`` strings to a dict, values parsed as TOML scalars (numbers, true/false, strings)."""
     import tomllib
@@ -65,6 +100,7 @@ def run(args) -> int:
     overrides = {key: getattr(args, opt) for opt, key in OPTIONS.items() if getattr(args, opt) is not None}
     overrides.update(parse_set(args.set))
     p = with_overrides(base, overrides)
+    check_memory(p)
     check_writable(args.out, args.overwrite)
     if args.plot is not None:
         check_figure(args.plot, args.overwrite)

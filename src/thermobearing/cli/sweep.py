@@ -55,8 +55,12 @@ def run(args) -> int:
     from thermobearing.errors import InputError
     from thermobearing.sweep.run import load_spec, run_spec
 
+    from thermobearing.io.outputs import check_distinct, check_folder
+
     _check_count("--workers", args.workers, 0)
     _check_count("--dask-local", args.dask_local, 1)
+    check_folder(args.out, "--out")
+    check_distinct({"--out": args.out}, {"SPEC.toml": args.spec})
     spec = load_spec(args.spec)
     progress = False if args.quiet else None
     kw = dict(progress=progress, keep_datasets=not args.no_datasets, retry_failed=args.retry_failed)

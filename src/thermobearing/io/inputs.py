@@ -86,8 +86,9 @@ def open_regular(path, what: str = "file"):
         raise
 
 
-def read_bytes_limited(path, what: str = "file", max_bytes: int = MAX_TEXT_BYTES) -> bytes:
-    """The bytes of the regular file ``path``, refused beyond ``max_bytes``."""
+def read_bytes_limited(path, what: str = "file", max_bytes: int | None = None) -> bytes:
+    """The bytes of the regular file ``path``, refused beyond ``max_bytes`` (default :data:`MAX_TEXT_BYTES`)."""
+    max_bytes = MAX_TEXT_BYTES if max_bytes is None else max_bytes
     with open_regular(path, what) as fh:
         size = os.fstat(fh.fileno()).st_size
         if size > max_bytes:
@@ -98,7 +99,7 @@ def read_bytes_limited(path, what: str = "file", max_bytes: int = MAX_TEXT_BYTES
     return data
 
 
-def read_text_limited(path, what: str = "file", max_bytes: int = MAX_TEXT_BYTES) -> str:
+def read_text_limited(path, what: str = "file", max_bytes: int | None = None) -> str:
     """The UTF-8 text of the regular file ``path`` (see :func:`read_bytes_limited`)."""
     data = read_bytes_limited(path, what, max_bytes)
     try:

@@ -17,10 +17,10 @@ _UMASK = os.umask(0)
 os.umask(_UMASK)
 
 
-def _check_name(path, what: str) -> None:
+def _check_name(path, what: str, kind: str = "file") -> None:
     from thermobearing.io.inputs import path_problem
     if not str(path).strip():
-        raise InputError(f"{what} {str(path)!r} is not allowed: give a {'folder' if what.endswith('folder') else 'file'} name")
+        raise InputError(f"{what} {str(path)!r} is not allowed: give a {kind} name")
     why = path_problem(path)
     if why:
         shown = str(path) if len(str(path)) <= 120 else str(path)[:117] + "..."
@@ -56,7 +56,7 @@ def check_writable(path, overwrite: bool = False) -> Path:
 
 def check_folder(path, what: str = "output folder") -> Path:
     """A folder to write into: not empty, a possible name, not an existing file. Created later."""
-    _check_name(path, what)
+    _check_name(path, what, "folder")
     p = Path(path)
     if os.path.lexists(p) and not p.is_dir():
         raise InputError(f"{what} {str(p)!r} exists and is not a folder: give a folder")

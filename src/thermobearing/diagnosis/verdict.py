@@ -235,7 +235,8 @@ def _block_spectra(x, fs, s, n_block, top, fmax):
     starts = np.linspace(0, x.size - n_block, n_blocks).round().astype(int) if n_blocks > 1 else [0]
     # One scale for every block (thresholds are ratios; unit peak keeps fourth powers finite); a
     # single block finds its own, as it always did.
-    scale = float(np.max(np.abs(x - x.mean()))) if n_blocks > 1 else None
+    mean = float(x.mean())
+    scale = max(float(x.max()) - mean, mean - float(x.min())) if n_blocks > 1 else None  # no full-size temporaries
     kgs, sums = [], {}
     for i0 in starts:
         kg, runs = _one_block(x[i0:i0 + n_block], fs, s, top, fmax, scale)

@@ -99,6 +99,8 @@ def _read(path: Path, channel, max_samples: int) -> dict:
 
 def _trial_in_child(path: Path, channel, max_samples: int) -> None:
     """Read ``path`` in a forked child under a time limit; refuse the file if the child hangs or dies."""
+    import h5py  # noqa: F401 - imported here, before the fork, so that the child does not import them again
+    import xarray  # noqa: F401
     limit = NETCDF_TIMEOUT_S + os.path.getsize(path) / 50e6
     r, w = os.pipe()
     pid = os.fork()

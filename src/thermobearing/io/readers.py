@@ -5,16 +5,26 @@ unknown, by the file's first bytes:
 
 * CWRU ``.mat``: variables ``X<rec>_DE_time``, ``_FE_time``, ``_BA_time`` and ``X<rec>RPM``,
   found by pattern (174.mat holds ``X173_*``); unit g; default channel DE; sampling rate from the
-  record number (:data:`CWRU_48K_RECORDS` at 48 kHz, others 12 kHz).
+  record number in the variable names (:data:`CWRU_48K_RECORDS` at 48 kHz, others 12 kHz). A file
+  name that says another rate (``48k``/``12k``, a record number of the other rate) is an error
+  naming both, unless ``fs_Hz`` is given.
 * MFPT ``.mat``: struct ``bearing`` with ``gs`` (g), ``sr`` (Hz), ``rate`` (shaft Hz), ``load``.
-* Any other ``.mat`` with one numeric vector (or several, chosen with ``channel``).
-* WAV: integer PCM in ``counts``, float WAV in ``FS`` (full scale); ``sensitivity`` (units per
-  count or per full scale) turns them into physical units. Never normalised silently.
+* Any other ``.mat`` with one numeric vector (or several, chosen with ``channel``); two
+  sampling-rate variables that disagree (``fs`` and ``Fs``) are an error.
+* WAV (:mod:`thermobearing.io.wav`): 8-, 16-, 24- and 32-bit integer PCM in ``counts``, float WAV
+  in ``FS`` (full scale); ``sensitivity`` (units per count or per full scale) turns them into
+  physical units. Never normalised silently; malformed headers and short data chunks are refused.
 * CSV/TXT: numeric columns, optional header, optional JSON sidecar ``<file>.json`` (or
-  ``<stem>.json``) with ``fs_Hz``, ``unit``, ``rpm``, ``channel``. IMS ASCII snapshots (tab
-  separated, 4 or 8 columns, 20,480 rows) are recognised: 20 kHz, 2000 rpm, channels ch1..ch8.
-* NetCDF simulations of this package: variable ``pedestal_acceleration`` on a ``time``
-  coordinate, rpm from the attribute ``operating.speed_rpm``.
+  ``<stem>.json``) with ``fs_Hz``, ``unit``, ``rpm``, ``channel``, ``bearing`` (a catalogue name or
+  a TOML file in the sidecar's folder). A time column and a sidecar rate that disagree are an
+  error. IMS ASCII snapshots are recognised by content and layout only (tab separated, 4 or 8
+  columns of three-decimal values, 20,480 rows, no sidecar): 20 kHz, 2000 rpm, channels ch1..ch8.
+* NetCDF simulations of this package (:mod:`thermobearing.io.netcdf`): variable
+  ``pedestal_acceleration`` on a ``time`` coordinate with time units, rpm from the attribute
+  ``operating.speed_rpm``.
+
+Only regular files are read, and no file may declare more than :data:`MAX_SAMPLES` samples per
+channel (checked before loading); see docs/howto/limits.rst for every limit.
 
 Every failure raises :class:`~thermobearing.errors.InputError` with a one-line message.
 """

@@ -51,7 +51,8 @@ def arm(parent_pid: int, coordinator_pid: int | None = None) -> None:
     """Make this process die with ``parent_pid`` (its parent; checked again after the call, in case
     the parent died first) and, where prctl is missing, with ``coordinator_pid``."""
     armed = _pdeathsig()
-    if os.getppid() != parent_pid:  # the parent is already gone: we were re-parented
+    # The parent (or the coordinator) died before the call took effect: we were re-parented.
+    if os.getppid() != parent_pid or (coordinator_pid is not None and not _alive(coordinator_pid)):
         os._exit(1)
     if not armed:
         _watch(coordinator_pid or parent_pid)

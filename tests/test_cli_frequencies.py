@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import json
-import pathlib
 
 import pytest
 
@@ -10,6 +9,8 @@ from thermobearing.model.catalogue import get_bearing
 from thermobearing.cli import main
 from thermobearing.model.kinematics import bearing_frequencies, spin_law_rpm
 from thermobearing.model.params import preset, with_overrides
+
+from datafiles import need
 
 
 def run_json(capsys, *args) -> dict:
@@ -24,38 +25,64 @@ def test_cwru_de_fixed_matches_published_multiples(capsys):
     assert r["shaft_Hz"] == pytest.approx(shaft)
     f = r["fixed"]
     assert f["outer_Hz"] == 0.0
-    for key, published in (("bpfi_Hz", 5.4152), ("bpfo_Hz", 3.5848), ("ftf_Hz", 0.39828), ("ball_defect_Hz", 4.7135)):
+    for key, published in (("bpfi_Hz", 5.4152), ("bpfo_Hz", 3.5848), ("ftf_Hz", 0.39828), ("bdf_Hz", 4.7135)):
         assert f[key] / shaft == pytest.approx(published, rel=5e-4)
-    assert f["bsf_Hz"] == pytest.approx(f["ball_defect_Hz"] / 2)
+    assert f["bsf_Hz"] == pytest.approx(f["bdf_Hz"] / 2)
     assert r["spinning"] is None and r["spin_factor"] is None
 
 
-def test_spin_rpm_scales_defect_frequencies(capsys):
-    r = run_json(capsys, "--bearing", "cwru-de", "--rpm", "1797", "--spin-rpm", "-40")
+def test_outer_rpm_scales_defect_frequencies(capsys):
+    r = run_json(capsys, "--bearing", "cwru-de", "--rpm", "1797", "--outer-rpm", "-40")
     s, f = r["spinning"], r["fixed"]
     factor = 1 + 40 / 1797
     assert r["spin_factor"] == pytest.approx(factor)
-    for key in ("bpfo_Hz", "bpfi_Hz", "bsf_Hz", "ball_defect_Hz"):
+    for key in ("bpfo_Hz", "bpfi_Hz", "bsf_Hz", "bdf_Hz"):
         assert s[key] == pytest.approx(f[key] * factor)
-    expect = bearing_frequencies(get_bearing("6205-2RS"), 1797 / 60, -40 / 60)
+    expect = bearing_frequencies(get_bearing("6205-2RS"), 1797, -40)
     assert s["ftf_Hz"] == pytest.approx(expect.ftf_Hz)
-    assert s["outer_Hz"] == pytest.approx(-40 / 60) and s["source"] == "--spin-rpm"
+    assert s["outer_Hz"] == pytest.approx(-40 / 60) and s["source"] == "--outer-rpm"
 
 
-def test_spin_law_paper2021(capsys):
-    r = run_json(capsys, "--bearing", "6205-2RS", "--rpm", "1797", "--temperature-K", "450",
-                 "--spin-law", "paper2021")
-    law = float(spin_law_rpm(with_overrides(preset("paper2021"), temperature_K=450, speed_rpm=1797), 450))
-    assert law < 0
-    assert r["spinning"]["outer_rpm"] == pytest.approx(law)
-    assert r["temperature_K"] == 450
-    # --temperature-K alone implies the paper's law
-    r2 = run_json(capsys, "--bearing", "6205-2RS", "--rpm", "1797", "--temperature-K", "450")
-    assert r2["spinning"]["outer_rpm"] == pytest.approx(law)
+def test_steel_bearing_in_steel_housing_does_not_spin(capsys):
+    # docs/model.rst §10: the laws act on the clearance growth of the actual materials.
+    for law in ([], ["--spin-law", "tables"], ["--spin-law", "paper2021"]):
+        r = run_json(capsys, "--bearing", "6205-2RS", "--rpm", "1797", "--temperature-K", "600", *law)
+        assert r["spinning"]["outer_rpm"] == 0.0 and r["spin_factor"] == 1.0
+        assert r["spin_law"]["ring_material"] == r["spin_law"]["housing_material"] == "steel"
+        assert "no spin" in r["spin_law"]["reason"]
+    # An aluminium housing expands faster than the steel rings: the clearance opens, backward spin.
+    r = run_json(capsys, "--bearing", "6205-2RS", "--rpm", "1797", "--temperature-K", "400",
+                 "--housing-material", "aluminium")
+    assert r["spinning"]["outer_rpm"] < 0
+
+
+def test_paper_bearing_spin_laws(capsys):
+    r = run_json(capsys, "--bearing", "paper2021", "--rpm", "2400", "--temperature-K", "600", "--spin-law", "rolling")
+    # rigid rolling with a shaft-synchronous load: -n_i g(T) / d_0 = -2400 x 243.0 um / 47 mm
+    assert r["spinning"]["outer_rpm"] == pytest.approx(-2400 * 243.01e-6 / 47e-3, rel=1e-3)
+    assert r["spin_law"]["law"] == "rolling" and r["spin_law"]["coefficient"] == 1.0
+    # --temperature-K alone: the default law is rolling, and the output says so
+    r2 = run_json(capsys, "--bearing", "paper2021", "--rpm", "2400", "--temperature-K", "600")
+    assert r2["spinning"]["outer_rpm"] == r["spinning"]["outer_rpm"] and "default law" in r2["spin_law"]["reason"]
+    # the tables' law (c_s fitted to Tables 3-4), under its earlier name too
+    t = run_json(capsys, "--bearing", "paper2021", "--rpm", "2400", "--temperature-K", "600", "--spin-law", "paper2021")
+    law = float(spin_law_rpm(with_overrides(preset("paper2021"), temperature_K=600), 600))
+    assert t["spin_law"]["law"] == "tables" and t["spinning"]["outer_rpm"] == pytest.approx(law)
+    assert t["spinning"]["outer_rpm"] / r["spinning"]["outer_rpm"] == pytest.approx(t["spin_law"]["coefficient"])
+
+
+def test_bearing_without_known_materials_is_refused_with_a_temperature(capsys, tmp_path):
+    p = tmp_path / "mine.toml"
+    p.write_text('[bearing]\nname = "mine"\nn_balls = 9\n')
+    assert main(["frequencies", "--bearing", str(p), "--rpm", "1797", "--temperature-K", "400"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("error: ") and "\n" not in err and "material is not known" in err
+    # a given spin needs no materials
+    assert run_json(capsys, "--bearing", str(p), "--rpm", "1797", "--outer-rpm", "-5")["spinning"]["outer_rpm"] == -5
 
 
 def test_harmonics_and_sidebands(capsys):
-    r = run_json(capsys, "--bearing", "MFPT", "--rpm", "1500", "--spin-rpm", "-30", "--harmonics", "4")
+    r = run_json(capsys, "--bearing", "MFPT", "--rpm", "1500", "--outer-rpm", "-30", "--harmonics", "4")
     for case in ("fixed", "spinning"):
         c = r[case]
         fam = c["families"]
@@ -63,8 +90,8 @@ def test_harmonics_and_sidebands(capsys):
         for h in fam["bpfi"]:
             assert h["Hz"] == pytest.approx(h["order"] * c["bpfi_Hz"])
             assert h["lower_Hz"] == [pytest.approx(h["Hz"] - 25.0)] and h["upper_Hz"] == [pytest.approx(h["Hz"] + 25.0)]
-        for h in fam["ball_defect"]:
-            assert h["Hz"] == pytest.approx(h["order"] * c["ball_defect_Hz"])
+        for h in fam["bdf"]:
+            assert h["Hz"] == pytest.approx(h["order"] * c["bdf_Hz"])
             assert h["upper_Hz"][0] - h["Hz"] == pytest.approx(abs(c["ftf_Hz"]))
     assert all(h["lower_Hz"] == [] for h in r["fixed"]["families"]["bpfo"])   # fixed ring: no BPFO sidebands
     for h in r["spinning"]["families"]["bpfo"]:
@@ -72,9 +99,9 @@ def test_harmonics_and_sidebands(capsys):
 
 
 def test_table_output(capsys):
-    assert main(["frequencies", "--bearing", "6205", "--rpm", "1797", "--spin-rpm", "-40"]) == 0
+    assert main(["frequencies", "--bearing", "6205", "--rpm", "1797", "--outer-rpm", "-40"]) == 0
     out = capsys.readouterr().out
-    for word in ("FTF", "BPFO", "BPFI", "BSF", "2xBSF", "SKF 6205-2RS", "spinning", "+- f_shaft", "+- FTF"):
+    for word in ("FTF", "BPFO", "BPFI", "BSF", "BDF", "SKF 6205-2RS", "spinning", "+- f_shaft", "+- FTF"):
         assert word in out
     assert "162.18" in out          # BPFI at 1797 rpm, fixed ring
 
@@ -94,11 +121,12 @@ def test_custom_toml_bearing(tmp_path, capsys):
     (["--rpm", "nan"], "--rpm"),
     (["--rpm", "1797", "--spin-law", "paper2021"], "needs --temperature-K"),
     (["--rpm", "1797", "--spin-law", "other", "--temperature-K", "300"], "--spin-law 'other'"),
-    (["--rpm", "1797", "--spin-rpm", "-40", "--spin-law", "paper2021", "--temperature-K", "300"], "not allowed together"),
+    (["--rpm", "1797", "--temperature-K", "300", "--housing-material", "wood"], "--housing-material 'wood'"),
+    (["--rpm", "1797", "--outer-rpm", "-40", "--spin-law", "paper2021", "--temperature-K", "300"], "not allowed together"),
     (["--rpm", "1797", "--temperature-K", "-1"], "--temperature-K"),
     (["--rpm", "1797", "--harmonics", "0"], "--harmonics"),
     (["--rpm", "1797", "--harmonics", "2.5"], "--harmonics"),
-    (["--rpm", "1797", "--spin-rpm", "1797"], "equal to the shaft speed"),
+    (["--rpm", "1797", "--outer-rpm", "1797"], "equal to the shaft speed"),
     (["--rpm", "1797", "--bearing", "/no/such.toml"], "does not exist"),
 ])
 def test_bad_input_exit_2_one_line(capsys, args, needle):
@@ -115,10 +143,23 @@ def test_bad_input_exit_2_one_line(capsys, args, needle):
     ("mfpt/OuterRaceFault_vload_1.mat", None, "MFPT NICE bearing", "outer"),
 ])
 def test_diagnose_takes_the_bearing_the_recording_names(rel, channel, bearing, verdict, capsys):
-    path = pathlib.Path(__file__).resolve().parents[1].parent / "shared" / "data" / rel
-    assert path.is_file(), f"real data missing: {path}"
+    path = need(rel)
     argv = ["diagnose", str(path), "--json"] + (["--channel", channel] if channel else [])
     assert main(argv) == 0
     out = json.loads(capsys.readouterr().out)
     assert (out["bearing"], out["verdict"]) == (bearing, verdict), out["reason"]
     assert out["bearing_source"] != "--bearing"
+
+
+def test_closed_pipe_is_a_quiet_exit():
+    """`thermobearing frequencies ... | head -1`: no BrokenPipeError traceback, nothing on stderr."""
+    import os
+    import subprocess
+    import sys
+
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
+    p = subprocess.Popen([sys.executable, "-m", "thermobearing", "frequencies", "--bearing", "6205-2RS",
+                          "--rpm", "1797"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env)
+    p.stdout.close()  # closed before the program starts writing: its first write meets a closed pipe
+    err = p.stderr.read().decode()
+    assert p.wait(timeout=60) == 141 and err == "", err

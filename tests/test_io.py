@@ -1,4 +1,4 @@
-"""Signal readers against the real recordings in ../shared/data and broken copies of them."""
+"""Signal readers against the real recordings (tests/datafiles.py finds them) and broken copies of them."""
 from __future__ import annotations
 
 import json
@@ -13,14 +13,7 @@ import scipy.io.wavfile
 from thermobearing.errors import InputError
 from thermobearing.io.readers import Signal, read_signal
 
-DATA = Path(__file__).resolve().parents[1] / ".." / "shared" / "data"
-
-
-def _manifest(dataset: str) -> dict:
-    path = DATA / dataset / "manifest.json"
-    if not path.is_file():  # fail loudly, never skip: these tests exist to check the real files
-        pytest.fail(f"real data missing: {path} (expected ../shared/data beside the checkout)")
-    return json.loads(path.read_text())
+from datafiles import DATA, manifest as _manifest
 
 
 def _files(dataset):
@@ -36,6 +29,7 @@ def _one_line_error(**kw) -> str:
 
 
 # --------------------------------------------------------------------------------- real data
+@pytest.mark.data
 @pytest.mark.parametrize("entry", _files("cwru"), ids=lambda e: e["file"])
 def test_cwru_real(entry):
     s = read_signal(DATA / "cwru" / entry["file"])
@@ -48,6 +42,7 @@ def test_cwru_real(entry):
     assert s.metadata["record"] == entry["cwru_record_number"]
 
 
+@pytest.mark.data
 def test_cwru_channels():
     path = DATA / "cwru" / "105.mat"
     raw = scipy.io.loadmat(path)
@@ -57,6 +52,7 @@ def test_cwru_channels():
         np.testing.assert_array_equal(s.samples, raw[key].ravel())
 
 
+@pytest.mark.data
 def test_cwru_variables_found_by_pattern_not_name(tmp_path):
     """174.mat holds X173_* variables; records 97-100 (and 174) are 48 kHz."""
     raw = scipy.io.loadmat(DATA / "cwru" / "105.mat")
@@ -77,6 +73,7 @@ def test_cwru_variables_found_by_pattern_not_name(tmp_path):
     assert "BA" in msg and "X105_DE_time" in msg
 
 
+@pytest.mark.data
 def test_cwru_two_records_prefers_file_number(tmp_path):
     raw = scipy.io.loadmat(DATA / "cwru" / "105.mat")
     x = raw["X105_DE_time"][:4000]
@@ -101,6 +98,7 @@ def test_sidecar_names_a_bearing_file_beside_it_and_cannot_fake_the_format(tmp_p
     assert bearing.n_balls == 7 and "sidecar" in why
 
 
+@pytest.mark.data
 def test_fan_end_file_and_the_bearing_it_names(tmp_path):
     """A CWRU fan-end fault file ("12k_Fan_End_...") opens on its FE channel, on the 6203-2RS;
     drive-end channels name the 6205-2RS, MFPT, IMS and simulation files their own bearing."""
@@ -125,6 +123,7 @@ def test_fan_end_file_and_the_bearing_it_names(tmp_path):
     assert recording_bearing({"format": "wav"}) is None
 
 
+@pytest.mark.data
 @pytest.mark.parametrize("entry", _files("mfpt"), ids=lambda e: e["file"])
 def test_mfpt_real(entry):
     s = read_signal(DATA / "mfpt" / entry["file"])
@@ -135,6 +134,7 @@ def test_mfpt_real(entry):
     assert s.metadata["load_lbs"] == entry["load_lbs"]
 
 
+@pytest.mark.data
 def test_ims_real():
     entry = _files("ims")[0]
     path = DATA / "ims" / entry["file"]
@@ -231,6 +231,7 @@ def test_missing_and_empty(tmp_path):
     assert "regular file" in _one_line_error(path=tmp_path)
 
 
+@pytest.mark.data
 @pytest.mark.parametrize("name", ["cwru/105.mat", "mfpt/InnerRaceFault_vload_1.mat"])
 @pytest.mark.parametrize("keep", [0.001, 0.3, 0.9])
 def test_truncated_mat(tmp_path, name, keep):
@@ -240,6 +241,7 @@ def test_truncated_mat(tmp_path, name, keep):
     _one_line_error(path=p)
 
 
+@pytest.mark.data
 def test_corrupt_files(tmp_path):
     src = (DATA / "cwru" / "105.mat").read_bytes()
     bad = bytearray(src)
@@ -256,6 +258,7 @@ def test_corrupt_files(tmp_path):
     assert "unknown file format" in _one_line_error(path=tmp_path / "bin.xyz")
 
 
+@pytest.mark.data
 def test_truncated_ims_and_text(tmp_path):
     src = DATA / "ims" / "1st_test_2003.10.22.12.06.24.txt"
     text = src.read_text()
@@ -297,11 +300,13 @@ def test_generic_mat_and_dtype(tmp_path):
     assert "dtype" in _one_line_error(path=tmp_path / "cplx.mat", channel="a", fs_Hz=100)
 
 
+@pytest.mark.data
 @pytest.mark.parametrize("fs", [0, -12000, float("nan"), float("inf"), 1e12, "fast"])
 def test_bad_fs(fs):
     assert "fs_Hz" in _one_line_error(path=DATA / "cwru" / "105.mat", fs_Hz=fs)
 
 
+@pytest.mark.data
 def test_overrides_and_missing_variable(tmp_path):
     s = read_signal(DATA / "cwru" / "105.mat", fs_Hz=48000, rpm=1800)
     assert (s.fs_Hz, s.rpm, s.metadata["fs_source"]) == (48000, 1800, "override")
@@ -317,3 +322,51 @@ def test_signal_in_memory():
         Signal(np.array([1.0, np.nan]), fs_Hz=10.0)
     with pytest.raises(InputError):
         Signal(np.arange(5.0), fs_Hz=0.0)
+
+
+def _mat73(path, variables: dict, structs: dict | None = None) -> None:
+    """A MATLAB v7.3 file as MATLAB writes it: HDF5 with a 512-byte user block holding the text
+    header, column-major data (dimensions reversed), MATLAB_class attributes, char arrays as uint16."""
+    import h5py
+
+    def put(group, name, value):
+        if isinstance(value, str):
+            ds = group.create_dataset(name, data=np.array([[ord(c)] for c in value], dtype=np.uint16))
+            ds.attrs["MATLAB_class"] = np.bytes_("char")
+        else:
+            a = np.atleast_2d(np.asarray(value, dtype=float))
+            ds = group.create_dataset(name, data=a.T.copy())  # HDF5 sees MATLAB's (n, 1) as (1, n)
+            ds.attrs["MATLAB_class"] = np.bytes_("double")
+
+    with h5py.File(path, "w", userblock_size=512) as f:
+        for k, v in variables.items():
+            put(f, k, np.asarray(v).reshape(-1, 1) if np.ndim(v) == 1 else v)
+        for name, fields in (structs or {}).items():
+            g = f.create_group(name)
+            g.attrs["MATLAB_class"] = np.bytes_("struct")
+            for k, v in fields.items():
+                put(g, k, np.asarray(v).reshape(-1, 1) if np.ndim(v) == 1 else v)
+    with open(path, "r+b") as f:
+        f.write(b"MATLAB 7.3 MAT-file, Platform: GLNXA64, Created on: Tue Dec 15 12:00:00 2026 HDF5 schema 1.00 .".ljust(116))
+        f.write(b"\x00" * 8 + b"\x00\x02IM")
+
+
+def test_mat73_files_read_like_v5(tmp_path):
+    """v7.3 (HDF5) files give the same Signal as the v5 file with the same variables."""
+    x = np.sin(np.arange(5000) / 7.0)
+    v5, v73 = tmp_path / "105.mat", tmp_path / "v73" / "105.mat"
+    v73.parent.mkdir()
+    scipy.io.savemat(v5, {"X105_DE_time": x.reshape(-1, 1), "X105_FE_time": 2 * x.reshape(-1, 1), "X105RPM": 1797.0})
+    _mat73(v73, {"X105_DE_time": x, "X105_FE_time": 2 * x, "X105RPM": 1797.0})
+    for channel in (None, "FE"):
+        a, b = read_signal(v5, channel=channel), read_signal(v73, channel=channel)
+        assert (a.channel, a.fs_Hz, a.rpm, a.unit) == (b.channel, b.fs_Hz, b.rpm, b.unit)
+        np.testing.assert_array_equal(a.samples, b.samples)
+    mfpt = tmp_path / "outer.mat"
+    _mat73(mfpt, {}, {"bearing": {"gs": x, "sr": 48828.0, "rate": 25.0, "load": "150"}})
+    s = read_signal(mfpt)
+    assert (s.fs_Hz, s.rpm, s.metadata["load_lbs"], s.n_samples) == (48828.0, 1500.0, 150.0, 5000)
+    np.testing.assert_array_equal(s.samples, x)
+    broken = tmp_path / "broken.mat"
+    broken.write_bytes(v73.read_bytes()[:3000])
+    assert "v7.3" in _one_line_error(path=broken)

@@ -15,7 +15,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
-from thermobearing.errors import InputError
+from thermobearing.errors import InputError, did_you_mean
 
 INCH = 25.4e-3
 GRAVITY_M_S2 = 9.81
@@ -230,10 +230,13 @@ class Model(_Validated):
     section = "model"
     spin_mode: str = _f("dynamic", "outer-ring spin: eq 22, prescribed law, or fixed",
                         choices=("dynamic", "prescribed", "fixed"))
-    spin_coefficient: float = _f(6.35, "c_s of the prescribed spin law (section 10)", 0.0, 100.0)
-    prescribed_spin_slip: str = _f("sliding", "prescribed spin in the pedestal slip velocity v_t (eq 25): "
-                                   "sliding (docs/model.rst literal; drives a whirl at 500-600 K) or rolling (left out)",
-                                   choices=("sliding", "rolling"))
+    spin_law: str = _f("tables", "named outer-ring spin law of the prescribed mode (section 10, model.spin)",
+                       choices=("rolling", "tables", "tables-2pi", "experiment"))
+    spin_coefficient: float | None = _f(None, "c_s of the prescribed spin law; unset: the constant of spin_law "
+                                        "(section 10)", 0.0, 100.0, optional=True)
+    prescribed_spin_slip: str = _f("rolling", "prescribed spin in the pedestal slip velocity v_t (eq 25): rolling "
+                                   "(left out: the friction only dissipates) or sliding (the literal eq 25; the imposed "
+                                   "spin then feeds a whirl at 500-600 K)", choices=("rolling", "sliding"))
     traction_coefficient: float = _f(0.002, "ball-raceway rolling-drag coefficient mu_t", 0.0, 1.0)
     friction_limit: float = _f(0.1, "ball-raceway Coulomb limit mu (|mu_t| <= mu)", 0.0, 1.0)
     traction_velocity_m_s: float = _f(1e-3, "regularisation velocity v_eps_b of the traction sign", 1e-6, 10.0)
@@ -439,7 +442,8 @@ def with_overrides(p: RunParams, overrides: dict[str, Any] | None = None, **kw) 
     changes: dict[str, dict[str, Any]] = {}
     for key, value in {**(overrides or {}), **kw}.items():
         if key not in FIELD_INDEX:
-            raise ParameterError(f"unknown parameter {key!r}: see `thermobearing config` for the keys")
+            raise ParameterError(f"unknown parameter {key!r}{did_you_mean(key, FIELD_INDEX)} "
+                                 "(`thermobearing config` lists every key)")
         sec, name = FIELD_INDEX[key]
         changes.setdefault(sec, {})[name] = value
     new = {sec: dataclasses.replace(getattr(p, sec), **vals) for sec, vals in changes.items()}
@@ -455,7 +459,8 @@ def from_dict(d: dict[str, Any], base: RunParams | None = None) -> RunParams:
             continue
         if sec not in SECTIONS:
             shown = sec if isinstance(sec, str) and sec.isprintable() else repr(sec)  # keep the message one line
-            raise ParameterError(f"unknown section [{shown}]: allowed are " + ", ".join(SECTIONS))
+            raise ParameterError(f"unknown section [{shown}]{did_you_mean(sec, SECTIONS)}: allowed are "
+                                 + ", ".join(SECTIONS))
         if not isinstance(vals, dict):
             raise ParameterError(f"[{sec}] must be a table of key = value pairs")
         for k, v in vals.items():

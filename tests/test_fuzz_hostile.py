@@ -132,7 +132,7 @@ def test_fifos_are_refused_without_blocking(tmp_path, where):
             "bearing": ["frequencies", "--bearing", fifo, "--rpm", "1800"],
             "spec": ["sweep", fifo, "--out", tmp_path / "store"],
             "sidecar_bearing": ["diagnose", rec],
-            "sidecar": ["diagnose", rec, "--fs", "12000", "--rpm", "1800"]}[where]
+            "sidecar": ["diagnose", rec, "--fs-Hz", "12000", "--rpm", "1800"]}[where]
     t0 = time.monotonic()
     with unblocker(fifo) as fired:
         refused(argv, "hostile.fifo", "not a regular file")
@@ -267,7 +267,7 @@ def test_outputs_may_not_collide_or_name_a_folder(tmp_path):
     rec = tmp_path / "rec.png"  # a text recording with a figure's name: read by its contents
     np.savetxt(rec, np.random.default_rng(0).standard_normal(5000))
     before = rec.read_bytes()
-    refused(["diagnose", rec, "--fs", "12000", "--rpm", "1800", "--plot", rec, "--overwrite"],
+    refused(["diagnose", rec, "--fs-Hz", "12000", "--rpm", "1800", "--plot", rec, "--overwrite"],
             "hostile.overwrite", "same file")
     assert rec.read_bytes() == before
 

@@ -414,7 +414,7 @@ def read_signal(path, channel=None, fs_Hz=None, sensitivity=None, *, rpm=None, u
     fs = r["fs"]
     conflict = meta.pop("fs_conflict", None)
     if conflict and fs_Hz is None:  # never resolved silently; an explicit rate settles it
-        raise InputError(f"{p}: {conflict}: correct the file or give the rate with fs_Hz (--fs)")
+        raise InputError(f"{p}: {conflict}: correct the file or give the rate with fs_Hz (--fs-Hz)")
     if fs_Hz is not None:
         meta["fs_source"], meta["fs_in_file_Hz"], fs = "override", fs, fs_Hz
     if fs is None:

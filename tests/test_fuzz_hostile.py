@@ -225,6 +225,7 @@ def test_drs_welch_estimate_equals_scipy_without_its_matrices():
 def test_long_records_are_diagnosed_block_by_block_with_the_same_verdict(monkeypatch):
     """A record longer than BLOCK_SAMPLES is cut into blocks whose spectra are averaged: CWRU 105
     (inner race fault, 10 s at 12 kHz) cut into 4 blocks is still an inner fault, at the same ratio."""
+    import thermobearing.diagnosis.blocks as blocks
     import thermobearing.diagnosis.verdict as verdict
     from thermobearing.model.catalogue import get_bearing
     path = DATA / "cwru" / "105.mat"
@@ -233,11 +234,11 @@ def test_long_records_are_diagnosed_block_by_block_with_the_same_verdict(monkeyp
     s = read_signal(path)
     b = get_bearing("6205-2RS")
     whole = verdict.diagnose(s.samples, s.fs_Hz, bearing=b, rpm=s.rpm)
-    monkeypatch.setattr(verdict, "BLOCK_SAMPLES", 2 ** 15)
-    blocks = verdict.diagnose(s.samples, s.fs_Hz, bearing=b, rpm=s.rpm)
-    assert whole.verdict == blocks.verdict == "inner"
-    assert blocks.ratio == pytest.approx(whole.ratio, abs=5e-3)
-    f = blocks.methods["raw"].f_Hz
+    monkeypatch.setattr(blocks, "BLOCK_SAMPLES", 2 ** 15)
+    cut = verdict.diagnose(s.samples, s.fs_Hz, bearing=b, rpm=s.rpm)
+    assert whole.verdict == cut.verdict == "inner"
+    assert cut.ratio == pytest.approx(whole.ratio, abs=5e-3)
+    f = cut.methods["raw"].f_Hz
     assert f[1] - f[0] == pytest.approx(s.fs_Hz / 2 ** 15, rel=1e-3)  # one block's resolution
 
 

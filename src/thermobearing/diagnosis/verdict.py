@@ -51,15 +51,15 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-import scipy.fft as _fft
-from scipy import signal as _sig
 
 from thermobearing.analysis.envelope import (analytic_band, cepstral_prewhitening,  # noqa: F401
                        discrete_random_separation, squared_envelope_spectrum)
 from thermobearing.errors import InputError
 from thermobearing.model.catalogue import get_bearing, recording_bearing
 from thermobearing.model.kinematics import bearing_frequencies
-from thermobearing.analysis.kurtogram import Kurtogram, fast_kurtogram, select_band
+from thermobearing.analysis.kurtogram import Kurtogram, fast_kurtogram  # noqa: F401
+from thermobearing.diagnosis import blocks as _blocks
+from thermobearing.diagnosis.blocks import block_spectra
 from thermobearing.diagnosis.settings import CLASSES, DEFAULTS, FAULTS, METHODS, Settings  # noqa: F401  (public here)
 from thermobearing.diagnosis.evidence import (DECOY_RATIOS, FamilyEvidence, Line, ball_pattern_contrast,  # noqa: F401
                        ball_pattern_evidence, family_contrast, family_evidence, foreign_combs, running_floor,
@@ -267,87 +267,6 @@ def _inputs(x, fs_Hz, bearing, rpm, temperature_K, outer_rpm):
     return np.asarray(x, dtype=float), fs, bearing, rpm, temperature_K
 
 
-#: Longest block analysed at once, samples (2^22: 87 s at 48 kHz, 350 s at 12 kHz). A longer
-#: record is cut into equal blocks of this length (the last one ending at the record's end, so
-#: every sample is used), each block goes through the whole chain (DRS, CPW, kurtogram, SES) and
-#: the kurtosis maps and the SES are averaged over the blocks: an averaged estimator in memory
-#: bounded by the block (about 100 bytes per sample of one block, plus the record itself), whatever
-#: the record length. A record no longer than this (or than the resolution asked needs) is one
-#: block, analysed exactly as before.
-BLOCK_SAMPLES = 2 ** 22
-
-
-def _block_spectra(x, fs, s, n_block, top, fmax):
-    """Kurtogram and SES (method -> (band, f, S)) of ``x``, averaged over blocks of ``n_block`` samples."""
-    n_blocks = math.ceil(x.size / n_block)
-    starts = np.linspace(0, x.size - n_block, n_blocks).round().astype(int) if n_blocks > 1 else [0]
-    # One scale for every block (thresholds are ratios; unit peak keeps fourth powers finite); a
-    # single block finds its own, as it always did.
-    mean = float(x.mean())
-    scale = max(float(x.max()) - mean, mean - float(x.min())) if n_blocks > 1 else None  # no full-size temporaries
-    kgs, sums = [], {}
-    for i0 in starts:
-        kg, runs = _one_block(x[i0:i0 + n_block], fs, s, top, fmax, scale)
-        kgs.append(kg)
-        for name, (sig, band) in runs.items():
-            if name == "kurtogram":
-                continue  # its band is the averaged kurtogram's, known after the last block
-            f, S = squared_envelope_spectrum(sig, fs, band)
-            sums[name] = (band, f, sums[name][2] + S if name in sums else S)
-        if n_blocks > 1:
-            del runs, sig  # the next block is computed before these names would be rebound
-    if len(kgs) == 1:
-        kg = kgs[0]
-        f, S = squared_envelope_spectrum(runs["kurtogram"][0], fs, kg.band_Hz)
-        return kg, {"raw": sums["raw"], "cpw": sums["cpw"], "kurtogram": (kg.band_Hz, f, S)}
-    kmap = np.mean([k.kurtosis for k in kgs], axis=0)
-    fc, bw, lv, kbest = select_band(kmap, kgs[0].n_bands, kgs[0].levels, fs,
-                                    min_bandwidth_Hz=s.min_band_factor * top,
-                                    min_frequency_Hz=s.kurtogram_min_factor * fmax,
-                                    max_frequency_Hz=s.kurtogram_max_fraction * fs / 2)
-    kg = dataclasses.replace(kgs[0], kurtosis=kmap, centre_Hz=fc, bandwidth_Hz=bw, level=lv, kurtosis_max=kbest)
-    total = None
-    for i0 in starts:  # the kurtogram band is now known: its SES, block by block (recomputed, not stored)
-        _, runs = _one_block(x[i0:i0 + n_block], fs, s, top, fmax, scale, kurtogram=False)
-        f, S = squared_envelope_spectrum(runs["kurtogram"][0], fs, kg.band_Hz)
-        total = S if total is None else total + S
-        del runs
-    out = {name: (band, f, S / n_blocks) for name, (band, f, S) in sums.items() if name in ("raw", "cpw")}
-    out["kurtogram"] = (kg.band_Hz, f, total / n_blocks)
-    return kg, {k: out[k] for k in ("raw", "cpw", "kurtogram")}
-
-
-def _one_block(x, fs, s, top, fmax, scale, kurtogram=True):
-    """Pre-processing, DRS/CPW and kurtogram of one block: (Kurtogram or None, method -> (signal, band))."""
-    # Trim to the longest 5-smooth length (a few samples at most): FFTs of a length with a large
-    # prime factor (CWRU: 121991 = 43 x 2837) are several times slower.
-    n_fast = x.size
-    while _fft.next_fast_len(n_fast, real=True) != n_fast:
-        n_fast -= 1
-    x = x[:n_fast] - x[:n_fast].mean()
-    # Every threshold is a ratio: work at unit peak so that 1e-160 g is as good as 1 g (fourth
-    # powers of the kurtogram underflow otherwise). The SES kept in the result are those of the
-    # signal at unit peak (the pre-whitened ones carry no unit anyway).
-    scale = float(np.max(np.abs(x))) if scale is None else scale
-    x = x / scale if scale > 0 else x
-    # Every step below is circular (FFT): the jump from the last sample back to the first would be
-    # an impulse, which pre-whitening magnifies into the most impulsive band of the kurtogram.
-    # A short Tukey taper brings both ends smoothly to zero.
-    x = x * _sig.windows.tukey(x.size, 2 * s.edge_taper)
-    y3 = cepstral_prewhitening(discrete_random_separation(x, fs)[0] if s.drs else x)
-    # The demodulation band must lie above the envelope frequencies searched (fmax): a band reaching
-    # down into them holds the shaft-rate harmonics and the fault lines themselves as base-band
-    # content, whose squared envelope is their beat, not a modulation of a resonance.
-    if not kurtogram:  # second pass of a long record: only the pre-whitened block is needed
-        return None, {"kurtogram": (y3, None)}
-    kg = fast_kurtogram(y3, fs, min_bandwidth_Hz=s.min_band_factor * top,
-                        min_frequency_Hz=s.kurtogram_min_factor * fmax,
-                        max_frequency_Hz=s.kurtogram_max_fraction * fs / 2)
-    runs = {"raw": (x, (0.0, fs / 2)), "cpw": (cepstral_prewhitening(x) if s.drs else y3, (0.0, fs / 2)),
-            "kurtogram": (y3, None if kg is None else kg.band_Hz)}
-    return kg, runs
-
-
 def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = None, rpm: float | None = None,
              temperature_K: float | None = None, outer_rpm: float | None = None, settings: Settings = DEFAULTS,
              resolution_Hz: float | None = None, spin_law=None) -> Diagnosis:
@@ -426,8 +345,8 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
                          f"asked, {need:.3g} Hz: at least {math.ceil(fs / need)} samples "
                          f"({1 / need:.3g} s) are needed")
     # A long record is analysed in blocks of n_block samples whose spectra are averaged
-    # (_block_spectra): the resolution is that of one block.
-    n_block = min(x.size, max(BLOCK_SAMPLES, math.ceil(fs / need)))
+    # (diagnosis.blocks): the resolution is that of one block.
+    n_block = min(x.size, max(_blocks.BLOCK_SAMPLES, math.ceil(fs / need)))
     # Spin sidebands closer than the record resolves are not searched.
     sb_outer = abs(fo) if abs(fo) >= s.resolution_factor * fs / n_block else 0.0
     fams = {"outer": (fq.bpfo_Hz, sb_outer), "inner": (fq.bpfi_Hz, fr), "ball": (fq.bdf_Hz, abs(fq.ftf_Hz))}
@@ -448,7 +367,7 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
         raise InputError(f"fs = {fs:g} Hz is too low for this bearing at {rpm:g} rpm: the SES must reach "
                          f"{fmax:.4g} Hz, i.e. fs > {2 * fmax:.4g} Hz (a simulation: re-run it with a higher "
                          f"--output-rate-Hz)")
-    kg, spectra = _block_spectra(x, fs, s, n_block, top, fmax)
+    kg, spectra = block_spectra(x, fs, s, n_block, top, fmax)
     methods = {}
     for name, (band, f, S) in spectra.items():
         # A band of width B demodulates envelope content up to B only: above it the SES holds

@@ -18,6 +18,7 @@ Run: ``python benchmarks/bench_creep.py [--seeds 10] [--snr-dB 0] [--cache DIR] 
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import time
 from pathlib import Path
@@ -67,6 +68,7 @@ def main():
     ap.add_argument("--duration-s", type=float, default=10.0)
     ap.add_argument("--cache", default="bench_creep_cache")
     ap.add_argument("--figure", help="estimated vs true temperature figure (PNG)")
+    ap.add_argument("--creep-figure", help="creep estimate minus simulated spin, per temperature (PNG)")
     ap.add_argument("--json", help="write all numbers here")
     a = ap.parse_args()
     cache = Path(a.cache)
@@ -90,6 +92,7 @@ def main():
     with_noise = simulate(with_overrides(pc, snr_dB=a.snr_dB, noise_seed=3), progress=False)
     assert np.array_equal(noisy(clean, a.snr_dB, 3), with_noise["pedestal_acceleration"].values), "noise model differs"
 
+    @functools.lru_cache(maxsize=None)
     def est(c_s, d, T, seed):
         clean, keep, fs, spin = recs[(c_s, d, T)]
         x = noisy(clean, a.snr_dB, seed)[keep]
@@ -209,6 +212,31 @@ def main():
     print(f"\ntotal wall {time.perf_counter() - t0:.0f} s")
     if a.json:
         Path(a.json).write_text(json.dumps(out, indent=1, default=float))
+    if a.creep_figure:
+        from matplotlib.figure import Figure
+
+        fig = Figure(figsize=(8, 3.6), layout="constrained")
+        axs = fig.subplots(1, 2, sharey=True)
+        for ax, d in zip(axs, ("outer", "inner")):
+            for name, off, mk in (("ratio", -8, "o"), ("sidebands", 8, "s")):
+                rr = [r for r in rows if r["c_s"] == 6.35 and r["defect"] == d and name in r]
+                if not rr:
+                    continue
+                xs = np.array([r["T"] + off + 0.8 * (r["seed"] - a.seeds / 2) for r in rr])
+                ys = np.array([r[name] - r["truth"] for r in rr])
+                z = 1.645
+                ax.errorbar(xs, ys, yerr=z * np.array([r[name + "_std"] for r in rr]), fmt=mk, ms=3, lw=0.6,
+                            label=f"{'fault-line ratio' if name == 'ratio' else 'load-zone sidebands'}")
+            ax.axhline(0, color="k", lw=0.6)
+            for y in (-1, 1):
+                ax.axhline(y, color="r", lw=0.6, ls=":")
+            ax.set_title(f"{d}-race defect, tables' law", fontsize=9)
+            ax.set_xlabel("temperature (K)")
+            ax.legend(fontsize=7)
+        axs[0].set_ylabel("estimate - simulated spin (rpm), 90 % interval")
+        fig.suptitle(f"creep on simulated 10 s records, {a.seeds} noise seeds, {a.snr_dB:g} dB SNR (red: +-1 rpm)",
+                     fontsize=9)
+        fig.savefig(a.creep_figure, dpi=120)
     if a.figure:
         from matplotlib.figure import Figure
 

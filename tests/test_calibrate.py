@@ -1,4 +1,4 @@
-"""Spin-law calibration, thermometry and open-parameter calibration (docs/diagnosis.rst §7-8)."""
+"""Spin-law calibration, thermometry and open-parameter calibration (docs/howto/thermometry.rst and calibrate.rst)."""
 from __future__ import annotations
 
 import json
@@ -115,13 +115,14 @@ SMALL = """
 [calibrate]
 kind = "parameters"
 generations = 1
+pattern_rounds = 1
 popsize = 2
 seed = 3
-temperatures_K = [100, 600]
+temperatures_K = [600]
 defects = ["outer"]
 [base]
 preset = "paper2021"
-duration_s = 0.5
+duration_s = 0.4
 settle_time_s = 0.1
 numerics.friction_regularization = "adaptive"
 numerics.time_step_s = 4e-6

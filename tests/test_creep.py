@@ -1,4 +1,4 @@
-"""Creep speed from a record (docs/diagnosis.rst §6): the tone estimator, both creep estimates, bad input.
+"""Creep speed from a record (docs/howto/creep.rst): the tone estimator, both creep estimates, bad input.
 
 Synthetic records (impact trains exciting a resonance) are cheap and have a known truth; one short
 simulation checks the estimator on the model's own pedestal signal.

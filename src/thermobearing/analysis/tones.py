@@ -1,8 +1,8 @@
 """Sub-bin frequency estimation of harmonic series, with its Cramér-Rao bound.
 
-The estimator (docs/diagnosis.rst §6) is the periodogram maximum-likelihood estimator of a
+The estimator (docs/howto/creep.rst) is the periodogram maximum-likelihood estimator of a
 harmonic series: the fundamental is first located on a zero-padded (8x) spectrum by the whitened
-harmonic sum sum_k |X(k f)|^2 / N_k (N_k the local noise level), then every significant harmonic
+harmonic sum sum_k abs(X(k f))^2 / N_k (N_k the local noise level), then every significant harmonic
 is refined on the exact discrete-time Fourier transform (a zoomed spectrum, evaluated at any
 frequency rather than on bins), and the per-harmonic values f_k / k are combined with weights
 k^2 eta_k (eta_k the harmonic's SNR). Why this and not bin interpolation: interpolating three FFT
@@ -124,14 +124,14 @@ class Spectrum:
         return self.n / self.fs
 
     def power(self, freqs_Hz):
-        """|X(f)|^2 interpolated on the padded grid (for coarse searches)."""
+        """abs(X(f))^2 interpolated on the padded grid (for coarse searches)."""
         return np.interp(freqs_Hz, self.f, self.P, left=0.0, right=0.0)
 
     def exact_power(self, f_Hz) -> float:
         return float(np.abs(dtft(self.xw, self.fs, [f_Hz])[0]) ** 2)
 
     def noise(self, f_Hz) -> float:
-        """Mean noise |X|^2 per bin around ``f_Hz``: median of independent bins / ln 2 (exponential law)."""
+        """Mean noise abs(X)^2 per bin around ``f_Hz``: median of independent bins / ln 2 (exponential law)."""
         k0 = int(round(f_Hz / self.df))
         lo, hi = max(1, k0 - NOISE_HALF_BINS), min(self.P_bins.size - 1, k0 + NOISE_HALF_BINS + 1)
         idx = np.arange(lo, hi)
@@ -159,7 +159,7 @@ class Spectrum:
         f = self.refine(f0_Hz, half_width_Hz)
         P = self.exact_power(f)
         N0 = self.noise(f)
-        # |X|^2 of a line = (A sum w / 2)^2 plus noise; eta = A^2 / (2 sigma^2), sigma^2 = N0 / sum w^2.
+        # abs(X)^2 of a line = (A sum w / 2)^2 plus noise; eta = A^2 / (2 sigma^2), sigma^2 = N0 / sum w^2.
         sig = max(P - N0, 0.0)
         A = 2.0 * math.sqrt(sig) / self.sw
         eta = 2.0 * sig * self.sw2 / (self.sw**2 * N0)
@@ -174,7 +174,7 @@ class Spectrum:
 
 
 def peak_threshold(n_cells: float, false_alarm: float) -> float:
-    """|X|^2 / noise that noise alone exceeds with probability ``false_alarm`` in ``n_cells`` bins."""
+    """abs(X)^2 / noise that noise alone exceeds with probability ``false_alarm`` in ``n_cells`` bins."""
     return -math.log(1.0 - (1.0 - false_alarm) ** (1.0 / max(n_cells, 1.0)))
 
 

@@ -1,10 +1,11 @@
-"""Open model parameters fitted to measured features by optimisation over simulations (docs/diagnosis.rst §8).
+"""Open model parameters fitted to measured features by optimisation over simulations (docs/howto/calibrate.rst).
 
 Each candidate parameter vector is a set of simulations (the operating points of the target);
 the candidates are evaluated in batches on the sweep machinery
 (:func:`thermobearing.sweep.run.run_sweep`: a local process pool by default, a Dask cluster with
 ``client=``). The optimiser is scipy's differential evolution, seeded, with deferred updating so
-that a whole generation is one batch; every batch is a sweep store named by the digest of its
+that a whole generation is one batch, followed by a compass (pattern) search from the best
+candidate, one batch of 2 x dim neighbours per round; every batch is a sweep store named by the digest of its
 points, inside the calibration folder. Running the same calibration again replays the same
 seeded search and finds every finished simulation in its store, so a run killed at any moment
 (SIGKILL included) resumes with no evaluation lost.
@@ -196,9 +197,34 @@ class _Evaluator:
         return out
 
 
-def calibrate_parameters(base: RunParams, params, target: Target, folder, *, generations=4, popsize=4, seed=1,
-                         workers=None, client=None, progress=None, sensitivity_step=0.1) -> CalibrationResult:
-    """Fit ``params`` (list of :class:`Parameter`, open parameters only) to ``target`` (see the module)."""
+def _unit(values: dict, params) -> np.ndarray:
+    out = []
+    for p in params:
+        v = values[p.key]
+        out.append((math.log(v) - math.log(p.low)) / (math.log(p.high) - math.log(p.low)) if p.scale == "log"
+                   else (v - p.low) / (p.high - p.low))
+    return np.clip(np.array(out), 0.0, 1.0)
+
+
+def _neighbours(u, step) -> list:
+    """The 2 x dim compass neighbours of ``u`` at ``step`` (unit-cube coordinates, clipped)."""
+    out = []
+    for j in range(len(u)):
+        for s in (-step, step):
+            v = np.array(u, dtype=float)
+            v[j] = min(1.0, max(0.0, v[j] + s))
+            out.append(v)
+    return out
+
+
+def calibrate_parameters(base: RunParams, params, target: Target, folder, *, generations=2, popsize=4, seed=1,
+                         pattern_rounds=6, pattern_step=0.1, workers=None, client=None, progress=None,
+                         sensitivity_step=0.05) -> CalibrationResult:
+    """Fit ``params`` (list of :class:`Parameter`, open parameters only) to ``target`` (see the module).
+
+    Seeded differential evolution (``generations`` after the Latin-hypercube start, ``popsize`` x
+    dim candidates each), then ``pattern_rounds`` rounds of compass search from the best.
+    """
     params = check_parameters(params)
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
@@ -210,21 +236,27 @@ def calibrate_parameters(base: RunParams, params, target: Target, folder, *, gen
         # DE hands over a whole generation: one sweep batch.
         return ev.batch(list(iterable))
 
-    res = optimize.differential_evolution(lambda u: ev.batch([u])[0], bounds=[(0.0, 1.0)] * dim, maxiter=generations,
-                                          popsize=popsize, seed=seed, workers=mapper, updating="deferred",
-                                          polish=False, init="latinhypercube", tol=0.0)
-    best_u = np.clip(res.x, 0, 1)
+    optimize.differential_evolution(lambda u: ev.batch([u])[0], bounds=[(0.0, 1.0)] * dim, maxiter=generations,
+                                    popsize=popsize, seed=seed, workers=mapper, updating="deferred",
+                                    polish=False, init="latinhypercube", tol=0.0)
+    # Local refinement: a compass (pattern) search from the best candidate, one batch of 2 x dim
+    # neighbours per round, the step halved when no neighbour improves.
     best = min(ev.evaluations, key=lambda e: e.objective)
+    best_u = _unit(best.values, params)
+    step = pattern_step
+    for _ in range(pattern_rounds):
+        cand = _neighbours(best_u, step)
+        objs = ev.batch(cand)
+        k = int(np.argmin(objs))
+        if objs[k] < best.objective:
+            best_u = cand[k]
+            best = min(ev.evaluations, key=lambda e: e.objective)
+        else:
+            step /= 2
     # Sensitivity: one batch of +- steps around the best vector.
     sens = {}
-    steps = []
-    for j in range(dim):
-        for s in (-sensitivity_step, sensitivity_step):
-            u = best_u.copy()
-            u[j] = min(1.0, max(0.0, u[j] + s))
-            steps.append(u)
     n_before = len(ev.evaluations)
-    ev.batch(steps)
+    ev.batch(_neighbours(best_u, sensitivity_step))
     sweep_ev = ev.evaluations[n_before:]
     for j, p in enumerate(params):
         lo, hi = sweep_ev[2 * j], sweep_ev[2 * j + 1]

@@ -1,4 +1,4 @@
-"""Calibration specs (TOML) for ``thermobearing calibrate`` (docs/diagnosis.rst §8).
+"""Calibration specs (TOML) for ``thermobearing calibrate`` (docs/howto/calibrate.rst).
 
 A spin-law calibration (``kind = "spin-law"``) lists points at known temperatures, either defect
 frequencies or recordings::
@@ -66,6 +66,7 @@ class ParameterSpec:
     generations: int
     popsize: int
     seed: int
+    pattern_rounds: int
 
 
 def _num(v, where, lo=None):
@@ -167,7 +168,8 @@ def _parameters(data, cal, src) -> ParameterSpec:
     if not (isinstance(defects, list) and defects and set(defects) <= {"inner", "outer"}):
         raise InputError(f"{src}: [calibrate] defects = {defects!r} is not allowed: a subset of inner, outer")
     return ParameterSpec(base=base, parameters=params, target=paper_tables_target(tuple(defects), tuple(temps)),
-                         generations=_int(cal.get("generations", 4), f"{src}: generations", 1),
+                         generations=_int(cal.get("generations", 2), f"{src}: generations", 1),
+                         pattern_rounds=_int(cal.get("pattern_rounds", 6), f"{src}: pattern_rounds", 0),
                          popsize=_int(cal.get("popsize", 4), f"{src}: popsize", 2),
                          seed=_int(cal.get("seed", 1), f"{src}: seed", 0))
 

@@ -1,4 +1,4 @@
-"""``thermobearing calibrate SPEC``: a spin-law constant, or open model parameters, fitted to a rig (docs/diagnosis.rst §8)."""
+"""``thermobearing calibrate SPEC``: a spin-law constant, or open model parameters, fitted to a rig (docs/howto/calibrate.rst)."""
 from __future__ import annotations
 
 import json
@@ -11,7 +11,7 @@ def register(sub):
                                     "frequencies or recordings at known temperatures, with an interval and leave-one-out "
                                     "predictions (SPEC = table5: the paper's Table 5 experiment). kind = \"parameters\": "
                                     "open model parameters by differential evolution over simulations on the sweep "
-                                    "machinery, resumable (docs/diagnosis.rst §8).")
+                                    "machinery, resumable (docs/howto/calibrate.rst).")
     ap.add_argument("spec", metavar="SPEC", help="calibration spec (TOML; see examples/calibrate_*.toml) or table5")
     ap.add_argument("--out", metavar="FOLDER", help="kind parameters: folder of the evaluations and report.json "
                                                      "(created; reused to resume)")
@@ -92,7 +92,8 @@ def _parameters(args, spec) -> int:
                              f"{' '.join(str(exc).split())}") from None
     try:
         res = calibrate_parameters(spec.base, spec.parameters, spec.target, args.out, generations=spec.generations,
-                                   popsize=spec.popsize, seed=spec.seed, workers=args.workers, client=client,
+                                   popsize=spec.popsize, seed=spec.seed, pattern_rounds=spec.pattern_rounds,
+                                   workers=args.workers, client=client,
                                    progress=False if args.quiet else None)
     finally:
         if client is not None:

@@ -1,4 +1,4 @@
-"""``thermobearing creep FILE``: the outer ring's creep speed from a recording (docs/diagnosis.rst §6)."""
+"""``thermobearing creep FILE``: the outer ring's creep speed from a recording (docs/howto/creep.rst)."""
 from __future__ import annotations
 
 import json
@@ -32,7 +32,7 @@ def register(sub):
                         description="Outer-ring speed from the fault lines' ratio to the shaft line and, for an "
                                     "outer-race defect, from the load-zone sidebands; two independent estimates with "
                                     "intervals, the Cramer-Rao bound and a verdict: creeping, not creeping, cannot "
-                                    "tell (docs/diagnosis.rst §6).")
+                                    "tell (docs/howto/creep.rst).")
     add_record_options(ap)
     ap.add_argument("--tolerance-rpm", dest="tolerance_rpm", type=float, default=1.0,
                     help="an interval within +-this means 'not creeping' (default 1 rpm)")

@@ -1,4 +1,4 @@
-"""``thermobearing thermometry FILE --law LAW``: temperature from the outer ring's creep (docs/diagnosis.rst §7)."""
+"""``thermobearing thermometry FILE --law LAW``: temperature from the outer ring's creep (docs/howto/thermometry.rst)."""
 from __future__ import annotations
 
 import json
@@ -11,7 +11,7 @@ def register(sub):
                         description="Creep speed (as `thermobearing creep`) -> clearance growth through a spin law -> "
                                     "temperature through the thermal fit model of the bearing's and housing's "
                                     "materials (docs/model.rst §2), with an interval that holds the law's own "
-                                    "uncertainty (docs/diagnosis.rst §7).")
+                                    "uncertainty (docs/howto/thermometry.rst).")
     add_record_options(ap)
     ap.add_argument("--law", required=True,
                     help="spin law: rolling, tables, table5, or a law file from `thermobearing calibrate`")

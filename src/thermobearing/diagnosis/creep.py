@@ -1,4 +1,4 @@
-"""Outer-ring creep speed from a vibration record (docs/diagnosis.rst §6).
+"""Outer-ring creep speed from a vibration record (docs/howto/creep.rst).
 
 Two independent estimates of the outer ring's speed n_o:
 
@@ -8,8 +8,8 @@ Two independent estimates of the outer ring's speed n_o:
   spectrum (SES) from several harmonics, f_i from the record's 1x line (or a tachometer).
 * **load-zone sidebands** (outer-race defect only): the defect turns with the outer ring, so the
   ring's turn modulates the impacts (the load zone and, for a one-axis sensor, the projection of
-  the impact direction) and the acceleration spectrum holds pairs k f_O +- |f_o|. Half the
-  spacing of each pair is |f_o|: it needs no shaft speed and no geometry, and it does not depend
+  the impact direction) and the acceleration spectrum holds pairs k f_O +- abs(f_o). Half the
+  spacing of each pair is abs(f_o): it needs no shaft speed and no geometry, and it does not depend
   on the carrier's estimate to first order (each pair member is refined on its own). It gives the
   magnitude; the sign is that of the fault-line estimate when that one is decided, otherwise
   backward (the thermal creep direction of docs/model.rst §10), and the report says which.
@@ -145,7 +145,7 @@ def shaft_speed(spec: Spectrum, hint_Hz=None, search_Hz=(5.0, 200.0), false_alar
 
 
 def sideband_spacing(spec: Spectrum, carrier_Hz, s_lo, s_hi, n_harmonics=10, false_alarm=1e-3):
-    """|f_o| from pairs k f_c +- s in the raw spectrum: (HarmonicFit-like combination, lines) or None."""
+    """abs(f_o) from pairs k f_c +- s in the raw spectrum: (HarmonicFit-like combination, lines) or None."""
     top = spec.fs / 2 - spec.df
     ks = [k for k in range(1, n_harmonics + 1) if k * carrier_Hz + s_hi < top]
     if not ks or s_hi <= s_lo:
@@ -279,14 +279,14 @@ def estimate_creep(x, fs, *, bearing: Bearing, rpm=None, rpm_std=0.0, rpm_source
         if res is None:
             why = (f"record too short to resolve sidebands (needs {2.5 / s_hi:.3g} s)" if s_hi <= s_lo else
                    f"no pairs k f_O +- s above the noise for s in {s_lo:.3g}-{s_hi:.3g} Hz: "
-                   f"|n_o| below {60 * s_lo:.3g} rpm or no modulation")
+                   f"abs(n_o) below {60 * s_lo:.3g} rpm or no modulation")
             side = Estimate(method="load-zone sidebands", available=False, verdict="cannot tell", reason=why)
         else:
             sf, lines = res
             if ratio.verdict == "creeping":
                 sign, ssrc = math.copysign(1.0, no), "the fault-line estimate"
             else:
-                sign, ssrc = -1.0, "assumed backward (thermal creep; the sidebands give only |n_o|)"
+                sign, ssrc = -1.0, "assumed backward (thermal creep; the sidebands give only abs(n_o))"
             side = _estimate("load-zone sidebands", sign * 60 * sf.frequency_Hz, 60 * sf.std_Hz, 60 * sf.crb_Hz,
                              z, tolerance_rpm, sign_source=ssrc, lines=lines)
     agree, combined = combine_estimates(ratio, side, z, tolerance_rpm)

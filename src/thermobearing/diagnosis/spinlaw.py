@@ -1,4 +1,4 @@
-"""Spin laws for thermometry and their calibration (docs/diagnosis.rst §7, docs/model.rst §10).
+"""Spin laws for thermometry and their calibration (docs/howto/thermometry.rst, docs/model.rst §10).
 
 A spin law gives the outer ring's creep from the clearance growth of the actual bearing and
 housing materials (docs/model.rst §2):

@@ -1,4 +1,4 @@
-"""Temperature from the outer ring's creep (docs/diagnosis.rst §7).
+"""Temperature from the outer ring's creep (docs/howto/thermometry.rst).
 
 creep speed n_o -> clearance growth g = -n_o d_0 / (c_s n_i) through a spin law
 (:mod:`thermobearing.diagnosis.spinlaw`) -> temperature T with delta_0'(T) - delta_0 = g, from the

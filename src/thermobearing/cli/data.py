@@ -57,6 +57,7 @@ def run(args) -> int:
 
     if args.data_command is None:
         args._parser.print_help()
+        print("error: an action is required: list, fetch, verify or path", file=sys.stderr)
         return 2
     if args.data_command == "path":
         if args.name is None:

@@ -159,3 +159,19 @@ def test_kurtogram_ses_is_read_only_within_its_bandwidth():
         assert d1.methods[m].contrast == d2.methods[m].contrast, m
     kg = d1.methods["kurtogram"]
     assert kg.f_Hz[-1] <= kg.band_Hz[1] - kg.band_Hz[0]
+
+
+def _fan_end(fault):
+    return [pytest.param(DATA / "cwru_fan_end" / f["file"], id=f["file"])
+            for f in _manifest("cwru_fan_end")["files"] if f["fault_location"] == fault]
+
+
+@pytest.mark.parametrize("path", _fan_end("ball"))
+def test_fan_end_ball_faults_are_never_a_race_fault(path):
+    """Fan-end ball faults (6203-2RS, FE channel): never named inner or outer; where the cage
+    modulation is significant (0.014 in: 286, 288) named ``ball`` (docs/diagnosis.rst §5)."""
+    sig = read_signal(path, channel="FE")
+    d = diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing("6203-2RS"), rpm=sig.rpm)
+    assert d.verdict not in ("inner", "outer"), d.reason
+    if path.name in ("286.mat", "288.mat"):
+        assert d.verdict == "ball" and d.significance["ball"]["via"] == "cage", d.reason

@@ -59,29 +59,15 @@ from thermobearing.analysis.envelope import (analytic_band, cepstral_prewhitenin
 from thermobearing.errors import InputError
 from thermobearing.model.catalogue import get_bearing, recording_bearing
 from thermobearing.model.kinematics import bearing_frequencies
-from thermobearing.analysis.kurtogram import Kurtogram, fast_kurtogram
+from thermobearing.analysis.kurtogram import Kurtogram, fast_kurtogram, select_band
 from thermobearing.diagnosis.settings import CLASSES, DEFAULTS, FAULTS, METHODS, Settings  # noqa: F401  (public here)
 from thermobearing.diagnosis.evidence import (DECOY_RATIOS, FamilyEvidence, Line, ball_pattern_contrast,  # noqa: F401
                        ball_pattern_evidence, family_contrast, family_evidence, foreign_combs, running_floor,
                        search_tolerance, spin_Hz)
 from thermobearing.model.params import Bearing
-
-
-def _qualifies(ev: FamilyEvidence, contrast: float, s: Settings) -> bool:
-    """Enough evidence for a fault verdict: harmonics and score (and cage lines for the ball pattern)."""
-    if ev.detector == "ball pattern":
-        return (ev.n_significant >= s.min_harmonics and ev.n_sidebands >= s.ball_min_cage
-                and contrast >= s.ball_min_score)
-    return ev.n_significant >= s.min_harmonics and contrast >= s.min_score and _has_fundamental(ev, s)
-
-
-def _has_fundamental(ev: FamilyEvidence, s: Settings) -> bool:
-    """require_fundamental: the comb's fundamental is there; on a shaft harmonic it cannot be told
-    from the shaft line, and one more significant harmonic stands in for it."""
-    if not s.require_fundamental or ev.detector != "comb":
-        return True
-    return ev.fundamental_dB >= s.threshold_dB and (
-        not ev.fundamental_on_shaft or ev.n_significant >= s.min_harmonics + 1)
+from thermobearing.diagnosis.levels import (family_significance, has_fundamental, method_verdict, qualifies,
+                                            suspect_of)
+from thermobearing.diagnosis.significance import band_metrics, fault_bands
 
 
 @dataclass(frozen=True)
@@ -97,6 +83,7 @@ class MethodResult:
     contrast: dict          # fault -> score less the decoys' median
     verdict: str            # this method alone: a fault, "healthy" or "not diagnosable"
     margin: float           # best score less the next family's (>= 0)
+    cage: FamilyEvidence | None = None  # the FTF comb (ball evidence through the cage modulation)
 
 
 @dataclass(frozen=True, eq=False)
@@ -130,6 +117,14 @@ class Diagnosis:
     kurtogram : Kurtogram
     reason : str
         One line saying why this verdict.
+    suspect : str or None
+        With ``not diagnosable``: the family with significant evidence (the strongest), if any.
+    significance : dict
+        fault -> {"strength" (-log10 of its combined p-value), "significant", "method", "via"}
+        (:func:`thermobearing.diagnosis.levels.family_significance`).
+    fault_bands, band_metrics : dict
+        Bands per family (outer, inner, ball, cage) and the SES metrics in them
+        (:mod:`thermobearing.diagnosis.significance`), in the ``band_metrics_method`` SES.
     """
 
     verdict: str
@@ -148,6 +143,22 @@ class Diagnosis:
     rpm: float
     temperature_K: float | None
     settings: Settings
+    suspect: str | None = None
+    significance: dict = field(default_factory=dict)
+    fault_bands: dict = field(default_factory=dict)
+    band_metrics: dict = field(default_factory=dict)
+    band_metrics_method: str | None = None
+
+    @property
+    def level(self) -> str:
+        """Evidence level (docs/diagnosis.rst §5): ``fault`` (a family named), ``suspect`` (not
+        diagnosable, with a significant family: :attr:`suspect`), ``ambiguous`` (not diagnosable,
+        no family significant on its own) or ``healthy`` (no family significant)."""
+        if self.verdict in FAULTS:
+            return "fault"
+        if self.verdict == "healthy":
+            return "healthy"
+        return "suspect" if self.suspect else "ambiguous"
 
     def evidence(self) -> dict:
         """fault -> evidence dict of the method that carried that fault's best score."""
@@ -166,6 +177,11 @@ class Diagnosis:
         kg = self.kurtogram
         d = {
             "verdict": self.verdict,
+            "level": self.level,
+            "suspect": self.suspect,
+            "significance": self.significance,
+            "fault_bands_Hz": self.fault_bands,
+            "band_metrics": {"method": self.band_metrics_method, **self.band_metrics},
             "scores": {k: round(float(v), 3) for k, v in self.scores.items()},
             "method": self.method,
             "band_Hz": [float(self.band_Hz[0]), float(self.band_Hz[1])],
@@ -204,19 +220,6 @@ def _strict_json(v):
     if isinstance(v, list):
         return [_strict_json(x) for x in v]
     return v
-
-
-def _method_verdict(ev, contrast, s: Settings):
-    qualified = {k: c for k, c in contrast.items() if _qualifies(ev[k], c, s)}
-    if not qualified:
-        single = any(ev[k].n_significant >= 1 and c >= s.min_score for k, c in contrast.items()
-                     if ev[k].detector == "comb")
-        return ("not diagnosable" if single else "healthy"), 0.0
-    best = max(qualified, key=qualified.get)
-    second = max([max(c, 0.0) for k, c in contrast.items() if k != best] or [0.0])
-    if second >= s.ambiguity_ratio * qualified[best]:
-        return "not diagnosable", 0.0
-    return best, float(qualified[best] - second)
 
 
 #: Lowest defect frequency accepted, as a multiple of the shaft rate (any catalogue bearing with a
@@ -264,9 +267,89 @@ def _inputs(x, fs_Hz, bearing, rpm, temperature_K, outer_rpm):
     return np.asarray(x, dtype=float), fs, bearing, rpm, temperature_K
 
 
+#: Longest block analysed at once, samples (2^22: 87 s at 48 kHz, 350 s at 12 kHz). A longer
+#: record is cut into equal blocks of this length (the last one ending at the record's end, so
+#: every sample is used), each block goes through the whole chain (DRS, CPW, kurtogram, SES) and
+#: the kurtosis maps and the SES are averaged over the blocks: an averaged estimator in memory
+#: bounded by the block (about 100 bytes per sample of one block, plus the record itself), whatever
+#: the record length. A record no longer than this (or than the resolution asked needs) is one
+#: block, analysed exactly as before.
+BLOCK_SAMPLES = 2 ** 22
+
+
+def _block_spectra(x, fs, s, n_block, top, fmax):
+    """Kurtogram and SES (method -> (band, f, S)) of ``x``, averaged over blocks of ``n_block`` samples."""
+    n_blocks = math.ceil(x.size / n_block)
+    starts = np.linspace(0, x.size - n_block, n_blocks).round().astype(int) if n_blocks > 1 else [0]
+    # One scale for every block (thresholds are ratios; unit peak keeps fourth powers finite); a
+    # single block finds its own, as it always did.
+    scale = float(np.max(np.abs(x - x.mean()))) if n_blocks > 1 else None
+    kgs, sums = [], {}
+    for i0 in starts:
+        kg, runs = _one_block(x[i0:i0 + n_block], fs, s, top, fmax, scale)
+        kgs.append(kg)
+        for name, (sig, band) in runs.items():
+            if name == "kurtogram":
+                continue  # its band is the averaged kurtogram's, known after the last block
+            f, S = squared_envelope_spectrum(sig, fs, band)
+            sums[name] = (band, f, sums[name][2] + S if name in sums else S)
+        if n_blocks > 1:
+            del runs, sig  # the next block is computed before these names would be rebound
+    if len(kgs) == 1:
+        kg = kgs[0]
+        f, S = squared_envelope_spectrum(runs["kurtogram"][0], fs, kg.band_Hz)
+        return kg, {"raw": sums["raw"], "cpw": sums["cpw"], "kurtogram": (kg.band_Hz, f, S)}
+    kmap = np.mean([k.kurtosis for k in kgs], axis=0)
+    fc, bw, lv, kbest = select_band(kmap, kgs[0].n_bands, kgs[0].levels, fs,
+                                    min_bandwidth_Hz=s.min_band_factor * top,
+                                    min_frequency_Hz=s.kurtogram_min_factor * fmax,
+                                    max_frequency_Hz=s.kurtogram_max_fraction * fs / 2)
+    kg = dataclasses.replace(kgs[0], kurtosis=kmap, centre_Hz=fc, bandwidth_Hz=bw, level=lv, kurtosis_max=kbest)
+    total = None
+    for i0 in starts:  # the kurtogram band is now known: its SES, block by block (recomputed, not stored)
+        _, runs = _one_block(x[i0:i0 + n_block], fs, s, top, fmax, scale, kurtogram=False)
+        f, S = squared_envelope_spectrum(runs["kurtogram"][0], fs, kg.band_Hz)
+        total = S if total is None else total + S
+        del runs
+    out = {name: (band, f, S / n_blocks) for name, (band, f, S) in sums.items() if name in ("raw", "cpw")}
+    out["kurtogram"] = (kg.band_Hz, f, total / n_blocks)
+    return kg, {k: out[k] for k in ("raw", "cpw", "kurtogram")}
+
+
+def _one_block(x, fs, s, top, fmax, scale, kurtogram=True):
+    """Pre-processing, DRS/CPW and kurtogram of one block: (Kurtogram or None, method -> (signal, band))."""
+    # Trim to the longest 5-smooth length (a few samples at most): FFTs of a length with a large
+    # prime factor (CWRU: 121991 = 43 x 2837) are several times slower.
+    n_fast = x.size
+    while _fft.next_fast_len(n_fast, real=True) != n_fast:
+        n_fast -= 1
+    x = x[:n_fast] - x[:n_fast].mean()
+    # Every threshold is a ratio: work at unit peak so that 1e-160 g is as good as 1 g (fourth
+    # powers of the kurtogram underflow otherwise). The SES kept in the result are those of the
+    # signal at unit peak (the pre-whitened ones carry no unit anyway).
+    scale = float(np.max(np.abs(x))) if scale is None else scale
+    x = x / scale if scale > 0 else x
+    # Every step below is circular (FFT): the jump from the last sample back to the first would be
+    # an impulse, which pre-whitening magnifies into the most impulsive band of the kurtogram.
+    # A short Tukey taper brings both ends smoothly to zero.
+    x = x * _sig.windows.tukey(x.size, 2 * s.edge_taper)
+    y3 = cepstral_prewhitening(discrete_random_separation(x, fs)[0] if s.drs else x)
+    # The demodulation band must lie above the envelope frequencies searched (fmax): a band reaching
+    # down into them holds the shaft-rate harmonics and the fault lines themselves as base-band
+    # content, whose squared envelope is their beat, not a modulation of a resonance.
+    if not kurtogram:  # second pass of a long record: only the pre-whitened block is needed
+        return None, {"kurtogram": (y3, None)}
+    kg = fast_kurtogram(y3, fs, min_bandwidth_Hz=s.min_band_factor * top,
+                        min_frequency_Hz=s.kurtogram_min_factor * fmax,
+                        max_frequency_Hz=s.kurtogram_max_fraction * fs / 2)
+    runs = {"raw": (x, (0.0, fs / 2)), "cpw": (cepstral_prewhitening(x) if s.drs else y3, (0.0, fs / 2)),
+            "kurtogram": (y3, None if kg is None else kg.band_Hz)}
+    return kg, runs
+
+
 def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = None, rpm: float | None = None,
              temperature_K: float | None = None, outer_rpm: float | None = None, settings: Settings = DEFAULTS,
-             resolution_Hz: float | None = None) -> Diagnosis:
+             resolution_Hz: float | None = None, spin_law=None) -> Diagnosis:
     """Diagnose one vibration record (docs/diagnosis.rst §2-3; Smith & Randall 2015).
 
     >>> from thermobearing import read_signal, diagnose            # doctest: +SKIP
@@ -289,8 +372,8 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
     rpm : float
         Shaft (inner-ring) speed, rpm; default with a Signal: the speed its file states.
     temperature_K : float, optional
-        Operating temperature: the outer-ring spin then follows ``kinematics.spin_law_rpm`` and its
-        spread over +- ``settings.temperature_uncertainty_K`` widens the search window. Default
+        Operating temperature: the outer-ring spin then follows ``spin_law`` and its spread over
+        +- ``settings.temperature_uncertainty_K`` widens the search window. Default
         with a Signal (and no ``outer_rpm``): the temperature its file states (a simulation).
     outer_rpm : float, optional
         Known outer-ring speed, rpm (instead of the spin law).
@@ -298,6 +381,9 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
         Thresholds; :data:`DEFAULTS` for every record.
     resolution_Hz : float, optional
         SES resolution asked, Hz; default the smallest sideband spacing / ``resolution_factor``.
+    spin_law : str or callable, optional
+        Named law of :mod:`thermobearing.model.spin` (default ``rolling``) for the bearing's own
+        materials, or ``(rpm, temperature_K) -> outer rpm`` (see ``evidence.spin_Hz``).
 
     Returns
     -------
@@ -326,7 +412,7 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
                          "(check the unit or the --sensitivity)")
     fr = rpm / 60.0
     tol, fo = search_tolerance(bearing, rpm, temperature_K, s,
-                               None if outer_rpm is None else outer_rpm / 60.0)
+                               None if outer_rpm is None else outer_rpm / 60.0, spin_law)
     fq = bearing_frequencies(bearing, rpm, 60.0 * fo)
     # Sidebands (docs/diagnosis.rst §1): the load zone is fixed to the ground, so an inner defect
     # is modulated at f_i, a ball defect at the (ground-frame) FTF, an outer defect at |f_o|.
@@ -338,8 +424,11 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
         raise InputError(f"signal of {x.size} samples ({x.size / fs:.3g} s) is too short for the resolution "
                          f"asked, {need:.3g} Hz: at least {math.ceil(fs / need)} samples "
                          f"({1 / need:.3g} s) are needed")
+    # A long record is analysed in blocks of n_block samples whose spectra are averaged
+    # (_block_spectra): the resolution is that of one block.
+    n_block = min(x.size, max(BLOCK_SAMPLES, math.ceil(fs / need)))
     # Spin sidebands closer than the record resolves are not searched.
-    sb_outer = abs(fo) if abs(fo) >= s.resolution_factor * fs / x.size else 0.0
+    sb_outer = abs(fo) if abs(fo) >= s.resolution_factor * fs / n_block else 0.0
     fams = {"outer": (fq.bpfo_Hz, sb_outer), "inner": (fq.bpfi_Hz, fr), "ball": (fq.bdf_Hz, abs(fq.ftf_Hz))}
     lowest = min(v for v, _ in fams.values())
     if not lowest >= MIN_DEFECT_ORDER * fr:
@@ -358,33 +447,9 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
         raise InputError(f"fs = {fs:g} Hz is too low for this bearing at {rpm:g} rpm: the SES must reach "
                          f"{fmax:.4g} Hz, i.e. fs > {2 * fmax:.4g} Hz (a simulation: re-run it with a higher "
                          f"--output-rate-Hz)")
-    # Trim to the longest 5-smooth length (a few samples at most): FFTs of a length with a large
-    # prime factor (CWRU: 121991 = 43 x 2837) are several times slower.
-    n_fast = x.size
-    while _fft.next_fast_len(n_fast, real=True) != n_fast:
-        n_fast -= 1
-    x = x[:n_fast] - x[:n_fast].mean()
-    # Every threshold is a ratio: work at unit peak so that 1e-160 g is as good as 1 g (fourth
-    # powers of the kurtogram underflow otherwise). The SES kept in the result are those of the
-    # signal at unit peak (the pre-whitened ones carry no unit anyway).
-    scale = float(np.max(np.abs(x)))
-    x = x / scale if scale > 0 else x
-    # Every step below is circular (FFT): the jump from the last sample back to the first would be
-    # an impulse, which pre-whitening magnifies into the most impulsive band of the kurtogram.
-    # A short Tukey taper brings both ends smoothly to zero.
-    x = x * _sig.windows.tukey(x.size, 2 * s.edge_taper)
-    y3 = cepstral_prewhitening(discrete_random_separation(x, fs)[0] if s.drs else x)
-    # The demodulation band must lie above the envelope frequencies searched (fmax): a band reaching
-    # down into them holds the shaft-rate harmonics and the fault lines themselves as base-band
-    # content, whose squared envelope is their beat, not a modulation of a resonance.
-    kg = fast_kurtogram(y3, fs, min_bandwidth_Hz=s.min_band_factor * top,
-                        min_frequency_Hz=s.kurtogram_min_factor * fmax,
-                        max_frequency_Hz=s.kurtogram_max_fraction * fs / 2)
-    runs = {"raw": (x, (0.0, fs / 2)), "cpw": (cepstral_prewhitening(x) if s.drs else y3, (0.0, fs / 2)),
-            "kurtogram": (y3, kg.band_Hz)}
+    kg, spectra = _block_spectra(x, fs, s, n_block, top, fmax)
     methods = {}
-    for name, (sig, band) in runs.items():
-        f, S = squared_envelope_spectrum(sig, fs, band)
+    for name, (band, f, S) in spectra.items():
         # A band of width B demodulates envelope content up to B only: above it the SES holds
         # rounding noise (1e-16 of the lines), which must not be read as lines or as their floor.
         keep = f <= min(fmax, band[1] - band[0])
@@ -396,7 +461,7 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
             ev[fault], con[fault] = family_contrast(f, S, floor, fault=fault, fundamental_Hz=f0,
                                                     sideband_Hz=sb, shaft_Hz=fr, tolerance=tol,
                                                     settings=s, method=name)
-            if not _has_fundamental(ev[fault], s):
+            if not has_fundamental(ev[fault], s):
                 # Lines of another source, not this family: no score, no rival (require_fundamental).
                 con[fault] = min(con[fault], 0.0)
         if s.ball_pattern and name != "raw":
@@ -418,10 +483,16 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
             bev, bcon = min(patterns, key=lambda pattern: pattern[1])
             # Kept only where it qualifies and beats the comb, so a sub-threshold pattern never
             # raises the ball score against another family (ambiguity_ratio).
-            if _qualifies(bev, bcon, s) and (bcon > con["ball"] or not _qualifies(ev["ball"], con["ball"], s)):
+            if qualifies(bev, bcon, s) and (bcon > con["ball"] or not qualifies(ev["ball"], con["ball"], s)):
                 ev["ball"], con["ball"] = bev, bcon
-        v, margin = _method_verdict(ev, con, s)
-        methods[name] = MethodResult(name, tuple(float(b) for b in band), f, S, floor, ev, con, v, margin)
+        v, margin = method_verdict(ev, con, s)
+        # The cage comb: a damaged ball crosses the load zone once per cage turn, so its impacts
+        # are modulated at FTF even where slip smears the 2 x BSF lines away (levels.significant_cage).
+        cage = family_evidence(f, S, floor, fault="cage", fundamental_Hz=abs(fq.ftf_Hz), sideband_Hz=0.0,
+                               shaft_Hz=fr, tolerance=tol, method=name,
+                               settings=dataclasses.replace(s, n_harmonics=s.cage_harmonics,
+                                                            min_harmonics=min(s.min_harmonics, s.cage_harmonics)))
+        methods[name] = MethodResult(name, tuple(float(b) for b in band), f, S, floor, ev, con, v, margin, cage)
     # The raw SES still holds the discrete components (shaft-locked, electrical): a comb there that
     # neither method that removes them (CPW, DRS + CPW) shows is a beat of discrete lines, not a
     # bearing signal, which slips 1-2 % at random and so survives the removal (docs/diagnosis.rst
@@ -429,7 +500,7 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
     uncorroborated = None
     raw = methods["raw"]
     if s.corroborate_raw and raw.verdict in FAULTS and not any(
-            _qualifies(methods[m].evidence[raw.verdict], methods[m].contrast[raw.verdict], s)
+            qualifies(methods[m].evidence[raw.verdict], methods[m].contrast[raw.verdict], s)
             for m in ("cpw", "kurtogram")):
         uncorroborated = raw.verdict
         methods["raw"] = dataclasses.replace(raw, verdict="not diagnosable", margin=0.0)
@@ -472,10 +543,39 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
         reason = "ambiguous: two families of similar strength, or a single harmonic only"
     else:
         verdict, method = "healthy", None
-        reason = "no family has significant harmonics with their fundamental in any of the three SES"
+        reason = "no family has significant evidence in any of the three SES"
+    # Levels (diagnosis.levels): no verdict is not yet 'healthy'. A family significant against the
+    # noise floor is named when it is the only one (name_significant) and the methods did not
+    # already find the evidence ambiguous; otherwise it is the suspect of a 'not diagnosable'.
+    significance = family_significance(methods, s)
+    suspect = None
+    if verdict not in FAULTS:
+        sus = suspect_of(significance)
+        rivals = [k for k in FAULTS if k != sus and significance[k]["significant"]]
+        if sus is not None:
+            info = significance[sus]
+            m = methods[info["method"]]
+            e = m.cage if info["via"] == "cage" else m.evidence[sus]
+            lines = ", ".join(f"{ln.order}x at {ln.found_Hz:.1f} Hz ({ln.prominence_dB:.0f} dB)"
+                              for ln in e.lines if ln.significant and ln.kind == "harmonic")
+            what = ("cage-rate (FTF) comb" if info["via"] == "cage" else f"{sus} comb")
+            text = (f"{what} significant against the noise floor (p = {10 ** -info['strength']:.1g}: {lines}) "
+                    f"in the {info['method']} SES")
+            if verdict == "healthy" and not rivals and (info["via"] == "cage" or s.name_significant):
+                verdict, method = sus, info["method"]
+                ratio = e.ratio
+                slip = 1.0 - ratio
+                spin = 60.0 * (fr - ratio * (fr - fo))
+                reason = f"{sus}: {text}, the only family that is"
+            else:
+                suspect = sus
+                why = (f"{', '.join(rivals)} also significant" if rivals else reason)
+                verdict, method = "not diagnosable", None
+                reason = f"suspect {sus}: {text}; not named: {why}"
+    if verdict == "healthy":
         # A fundamental this record cannot tell from a shaft harmonic is worth saying: a longer
         # record would resolve it (the paper's bearing: BPFO ~ 3.05 x shaft).
-        df_rec = fs / x.size
+        df_rec = fs / n_block
         close = [(fault, f0, round(f0 / fr)) for fault, (f0, _) in fams.items()
                  if round(f0 / fr) >= 1 and abs(f0 - round(f0 / fr) * fr) <= (s.min_bins + 1) * df_rec]
         if close:
@@ -487,7 +587,17 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
                           if gap > 1e-6 * fr else "it is a multiple of the shaft rate, no record separates them"))
     band = methods[method].band_Hz if method else kg.band_Hz
     freqs = fq.as_dict()
+    # Fault bands and their metrics (as MATLAB bearingFaultBands / faultBandMetrics), in the SES
+    # that carried the verdict (the CPW one otherwise), for trending.
+    carrier = methods[method or "cpw"]
+    bands = fault_bands({"outer": fq.bpfo_Hz, "inner": fq.bpfi_Hz, "ball": fq.bdf_Hz, "cage": abs(fq.ftf_Hz)},
+                        n_harmonics=s.n_harmonics, tolerance=tol,
+                        sidebands={"outer": sb_outer, "inner": fr, "ball": abs(fq.ftf_Hz)},
+                        min_width_Hz=2 * s.min_bins * fs / x.size)
+    metrics = band_metrics(carrier.f_Hz, carrier.ses, carrier.floor, bands)
     return Diagnosis(verdict=verdict, scores=scores, method=method, band_Hz=band, frequencies=freqs,
                      tolerance=tol, ratio=ratio, slip=slip, apparent_outer_rpm=spin, methods=methods,
                      kurtogram=kg, reason=reason, fs_Hz=float(fs), rpm=float(rpm),
-                     temperature_K=None if temperature_K is None else float(temperature_K), settings=s)
+                     temperature_K=None if temperature_K is None else float(temperature_K), settings=s,
+                     suspect=suspect, significance=significance, fault_bands=bands, band_metrics=metrics,
+                     band_metrics_method=carrier.method)

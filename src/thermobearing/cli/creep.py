@@ -1,0 +1,83 @@
+"""``thermobearing creep FILE``: the outer ring's creep speed from a recording (docs/diagnosis.rst §6)."""
+from __future__ import annotations
+
+import json
+import math
+
+
+def add_record_options(ap):
+    """Options shared by ``creep`` and ``thermometry``: the record, the bearing, the speed, the estimator."""
+    ap.add_argument("file", metavar="FILE", help="recording: CWRU/MFPT .mat, WAV, CSV/TXT, NetCDF")
+    ap.add_argument("--bearing", help="catalogue name or TOML file (default: the bearing the recording names, "
+                                      "else paper2021)")
+    ap.add_argument("--rpm", type=float, help="shaft speed from a tachometer, rpm (default: measured on the "
+                                              "record's 1x line, near the speed the file states)")
+    ap.add_argument("--rpm-std", dest="rpm_std", type=float, default=0.0,
+                    help="standard uncertainty of --rpm, rpm (default 0: exact)")
+    ap.add_argument("--defect", choices=("auto", "outer", "inner"), default="auto",
+                    help="fault series to use (default: the stronger of BPFO and BPFI)")
+    ap.add_argument("--level", type=float, default=0.9, help="two-sided confidence level (default 0.9)")
+    ap.add_argument("--slip", type=float,
+                    help="kinematic uncertainty of the fault multiple, a fraction (default: 0 for a simulation of "
+                         "this package, 0.01 for a recording)")
+    ap.add_argument("--band", type=float, nargs=2, metavar=("LOW_HZ", "HIGH_HZ"),
+                    help="demodulation band of the squared envelope (default: the whole band)")
+    ap.add_argument("--channel", help="channel or variable (see `io.read_signal`)")
+    ap.add_argument("--fs-Hz", dest="fs_Hz", type=float, help="sampling rate, Hz (default: from the file)")
+    ap.add_argument("--json", action="store_true", help="print one JSON object")
+
+
+def register(sub):
+    ap = sub.add_parser("creep", help="outer-ring creep speed from a vibration recording",
+                        description="Outer-ring speed from the fault lines' ratio to the shaft line and, for an "
+                                    "outer-race defect, from the load-zone sidebands; two independent estimates with "
+                                    "intervals, the Cramer-Rao bound and a verdict: creeping, not creeping, cannot "
+                                    "tell (docs/diagnosis.rst §6).")
+    add_record_options(ap)
+    ap.add_argument("--tolerance-rpm", dest="tolerance_rpm", type=float, default=1.0,
+                    help="an interval within +-this means 'not creeping' (default 1 rpm)")
+    ap.set_defaults(func=run)
+
+
+def measure(args, tolerance_rpm=1.0):
+    """Read the record named by ``args`` and estimate the creep: (CreepResult, signal, bearing, notes)."""
+    from thermobearing.diagnosis.creep import creep_from_file
+    from thermobearing.errors import InputError
+
+    if args.fs_Hz is not None and not args.fs_Hz > 0:
+        raise InputError(f"--fs-Hz {args.fs_Hz!r} is not allowed: the sampling rate must be > 0 Hz")
+    if args.rpm is not None and not (math.isfinite(args.rpm) and args.rpm > 0):
+        raise InputError(f"--rpm {args.rpm!r} is not allowed: the shaft speed must be > 0")
+    if not (math.isfinite(args.rpm_std) and args.rpm_std >= 0):
+        raise InputError(f"--rpm-std {args.rpm_std!r} is not allowed: a standard uncertainty >= 0 rpm")
+    return creep_from_file(args.file, bearing=args.bearing, rpm=args.rpm, rpm_std=args.rpm_std, defect=args.defect,
+                           level=args.level, tolerance_rpm=tolerance_rpm, slip=args.slip,
+                           band=None if args.band is None else tuple(args.band), channel=args.channel,
+                           fs_Hz=args.fs_Hz)
+
+
+def fmt_estimate(e, unit="rpm") -> str:
+    if not e.available:
+        return f"{e.method}: {e.verdict} ({e.reason})"
+    extra = f", +-{e.bound_rpm:.3g} {unit} kinematic bound" if e.bound_rpm else ""
+    sign = f"; sign: {e.sign_source}" if e.sign_source else ""
+    return (f"{e.method}: {e.outer_rpm:+.3f} {unit} [{e.low_rpm:+.3f}, {e.high_rpm:+.3f}] "
+            f"(std {e.std_rpm:.3g}{extra}; Cramer-Rao bound {e.crb_rpm:.3g}) -> {e.verdict}{sign}")
+
+
+def run(args) -> int:
+    res, sig, bearing, notes = measure(args, args.tolerance_rpm)
+    if args.json:
+        out = res.to_dict()
+        out.update(file=str(args.file), channel=sig.channel, **notes)
+        print(json.dumps(out))
+        return 0
+    print(f"{args.file}: {res.verdict}  (outer-ring creep, {100 * res.level:g} % intervals)")
+    print(f"bearing {bearing.name} ({notes['bearing_source']}); {res.defect}-race series ({res.defect_source}) at "
+          f"{res.fault_Hz:.4f} +- {res.fault_std_Hz:.2g} Hz; shaft {res.shaft_rpm:.3f} +- {res.shaft_std_rpm:.2g} rpm "
+          f"({notes['shaft_source']}); slip bound {notes['slip']:g} ({notes['slip_source']})")
+    for e in (res.ratio, res.sidebands, res.combined):
+        print("  " + fmt_estimate(e))
+    if notes["simulated_mean_omega_o_rpm"] is not None:
+        print(f"  (the simulation's own mean spin: {notes['simulated_mean_omega_o_rpm']:+.3f} rpm)")
+    return 0

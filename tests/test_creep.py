@@ -7,8 +7,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -18,8 +16,9 @@ from thermobearing.diagnosis.creep import estimate_creep, fault_multiples
 from thermobearing.errors import InputError
 from thermobearing.model.catalogue import get_bearing
 
+from datafiles import DATA, need
+
 BEARING = get_bearing("paper2021")
-DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data"
 
 
 def impact_train(defect="outer", fr=40.0, fo=-1.0, fs=5000.0, duration_s=10.0, noise=0.5, seed=0, shaft=0.0):
@@ -153,11 +152,7 @@ def test_cli_creep_refuses_a_short_record_in_one_line(tmp_path, capsys):
 
 
 def _real(path):
-    if not path.is_file():
-        if os.environ.get("THERMOBEARING_REQUIRE_DATA") == "1":
-            pytest.fail(f"real data missing: {path}")
-        pytest.skip(f"real data missing: {path} (fetch shared/data beside the repository)")
-    return path
+    return need(path)  # skip with the fetch instruction, or fail with THERMOBEARING_REQUIRE_DATA=1
 
 
 @pytest.mark.parametrize("rel", ["cwru/130.mat", "mfpt/OuterRaceFault_vload_1.mat"])

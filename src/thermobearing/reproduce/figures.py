@@ -158,6 +158,9 @@ def _spin(tables, out, base):
     rpm = base.operating.speed_rpm
     for law, ls in zip(LAW_NAMES, ("-", "--", "-.", ":")):
         ax.plot(t, outer_spin_rpm(law, rpm, t), "k", ls=ls, lw=1, label=f"{law} law")
+    lo, hi = tables["spin_laws"]["laws"]["experiment"]["interval"]
+    roll = outer_spin_rpm("rolling", rpm, t)
+    ax.fill_between(t, lo * roll, hi * roll, color="0.85", label="experiment law, 95 % interval of c_s")
     for run in tables["runs"]:
         if run["spin_mode"] != "dynamic":
             continue
@@ -168,7 +171,7 @@ def _spin(tables, out, base):
                         label=f"dynamic model, {defect} defect (± sd over phases)")
     ax.set_xlabel("temperature (K)")
     ax.set_ylabel("mean outer-ring spin $\\omega_o$ (rpm)")
-    ax.set_title("Outer-ring spin: the named laws (imposed in prescribed mode) and the dynamic model")
+    ax.set_title("Outer-ring spin: the named laws (imposed in prescribed mode) and the dynamic model", fontsize=10)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
     return _save(fig, out / "omega_o_vs_T.png")

@@ -62,7 +62,8 @@ def summary(tables, acc) -> list[str]:
                f"{t_hi:g} K (the `rolling` law); the paper's tables imply about "
                f"{outer_spin_rpm('tables', rpm, t_hi):.0f} rpm. With the paper's load (the unbalance of eq 10 stays "
                f"below the static load, so the load does not turn) the ring creeps at {share:.0f} % of the rolling "
-               f"value at {t_hi:g} K (mean of both defects), and the defect "
+               f"value at {t_hi:g} K (mean of both defects; a creep that shrinks as the friction regularisation "
+               "v_εp is refined, docs/model.rst deviation 6), and the defect "
                f"frequencies stay near the fixed-ring values: envelope estimate {_count_text(c_env)}, the paper's "
                f"raw-FFT peak {_count_text(c_raw)} of the paper's bins.", ""]
     tab = laws.get("tables")
@@ -121,7 +122,7 @@ def _what_does_not_match(tables, acc) -> list[str]:
                 f"Spearman ρ = {fmt(ours['amp_defect_mm_s']['spearman'])}; paper "
                 f"{paper['amp_defect_mm_s']['increasing_steps']}, ρ = {fmt(paper['amp_defect_mm_s']['spearman'])}). "
                 "The paper's FFT scaling, damping and impact mass are not given, so the scale is not a target; "
-                "the trend is: steps up as the paper's for both series: "
+                "the trend is. Rising steps equal to the paper's for both series: "
                 f"{acc[f'{label}.{defect}.amplitude_trend'][0]}.")
         n1 = [acc[f"{label}.{d}.largest_is_1x"][1] for d in ("inner", "outer")]
         md.append(f"* **Largest line.** In the paper's spectra the 1× line is the largest; in ours (`{label}`) it is "

@@ -3,7 +3,7 @@
 Usage: ``python benchmarks/bench_convergence.py [--temperatures-K 100 500] [--levels 3]``. For each
 temperature and case (prescribed ``tables`` law, inner defect; dynamic, inner defect) it halves
 numerics.time_step_s and pedestal.friction_velocity_m_s together ``levels - 1`` times from the
-defaults (``--vary dt``: the step alone) and prints the mean outer-ring spin, the 1x, 2x and defect-line amplitudes of z_i and the
+reference scheme (1 us, fixed friction regularisation) (``--vary dt``: the step alone) and prints the mean outer-ring spin, the 1x, 2x and defect-line amplitudes of z_i and the
 envelope defect frequency, with the change from the previous level in percent. Prints figures;
 it asserts nothing (the unit tests do not time or refine).
 """
@@ -34,7 +34,7 @@ def main(argv=None):
             for level in range(args.levels):
                 dt, vep = 1e-6 / 2 ** level, 5e-3 / 2 ** (level if args.vary == "both" else 0)
                 p = with_overrides(preset(), defect="inner", temperature_K=T, spin_mode=mode, keep_record=True,
-                                   time_step_s=dt, friction_velocity_m_s=vep,
+                                   time_step_s=dt, friction_velocity_m_s=vep, friction_regularization="fixed",
                                    record_rate_Hz=50000.0)
                 t0 = time.perf_counter()
                 f = features(simulate(p, progress=False))

@@ -1,13 +1,12 @@
 """Acceptance of the diagnosis on real recordings (issue 4; docs/diagnosis.rst §4).
 
-The data live in ``shared/data`` beside the repository (never copied into it); the labels and
-Smith & Randall grades come from its manifests. Missing data is a failure, not a skip. One set of
+The data are found by tests/datafiles.py (never copied into the repository); the labels and
+Smith & Randall grades come from the manifests (the package's data registry). Without the data the
+tests skip with how to fetch them; with THERMOBEARING_REQUIRE_DATA=1 they fail. One set of
 defaults (``diagnosis.DEFAULTS``) for every file; the code never sees file names.
 """
 from __future__ import annotations
 
-import json
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -16,7 +15,9 @@ from thermobearing.model.catalogue import get_bearing
 from thermobearing.diagnosis.verdict import diagnose
 from thermobearing.io.readers import read_signal
 
-DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data"
+from datafiles import DATA, manifest
+
+pytestmark = pytest.mark.data
 
 #: Records the method gets wrong today, with the reason (see the benchmark report). strict xfail:
 #: a fix turns them into failures until this entry is removed. Not used by the code under test.
@@ -31,10 +32,7 @@ KNOWN_WRONG = {
 }
 
 
-def _manifest(name):
-    path = DATA / name / "manifest.json"
-    assert path.is_file(), f"real data missing: {path} (tests need shared/data beside the repo)"
-    return json.loads(path.read_text())
+_manifest = manifest
 
 
 def _cases():
@@ -161,3 +159,19 @@ def test_kurtogram_ses_is_read_only_within_its_bandwidth():
         assert d1.methods[m].contrast == d2.methods[m].contrast, m
     kg = d1.methods["kurtogram"]
     assert kg.f_Hz[-1] <= kg.band_Hz[1] - kg.band_Hz[0]
+
+
+def _fan_end(fault):
+    return [pytest.param(DATA / "cwru_fan_end" / f["file"], id=f["file"])
+            for f in _manifest("cwru_fan_end")["files"] if f["fault_location"] == fault]
+
+
+@pytest.mark.parametrize("path", _fan_end("ball"))
+def test_fan_end_ball_faults_are_never_a_race_fault(path):
+    """Fan-end ball faults (6203-2RS, FE channel): never named inner or outer; where the cage
+    modulation is significant (0.014 in: 286, 288) named ``ball`` (docs/diagnosis.rst §5)."""
+    sig = read_signal(path, channel="FE")
+    d = diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing("6203-2RS"), rpm=sig.rpm)
+    assert d.verdict not in ("inner", "outer"), d.reason
+    if path.name in ("286.mat", "288.mat"):
+        assert d.verdict == "ball" and d.significance["ball"]["via"] == "cage", d.reason

@@ -31,7 +31,7 @@ def test_simulated_defect_is_diagnosed_with_its_spin(defect, temperature_K):
                  spin_law="tables")
     assert d.verdict == defect
     # At 600 K the prescribed (tables') law turns the ring at -78 rpm; the re-centred harmonics find it.
-    assert d.outer_spin_rpm == pytest.approx(ds.attrs["mean_omega_o_rpm"], abs=3.0)
+    assert d.apparent_outer_rpm == pytest.approx(ds.attrs["mean_omega_o_rpm"], abs=3.0)
 
 
 def test_healthy_simulation_is_not_called_faulty():
@@ -53,10 +53,10 @@ def test_diagnose_reads_a_simulated_netcdf_file(tmp_path, capsys):
     assert out["verdict"] == "inner"
     # the simulation's own prescribed law is the one used, and the output says so
     assert out["spin_law"]["law"] == "tables" and "simulation's own" in out["spin_law"]["reason"]
-    assert out["spin_law"]["outer_rpm"] == pytest.approx(out["frequencies_Hz"]["outer_ring"] * 60)
+    assert out["spin_law"]["outer_rpm"] == pytest.approx(out["frequencies"]["outer_Hz"] * 60)
     # Without flags the file's own bearing and temperature are used, and give the same diagnosis.
     assert main(["diagnose", str(nc), "--json"]) == 0
     bare = json.loads(capsys.readouterr().out)
     assert (bare["bearing_source"], bare["temperature_source"]) == ("the simulation's configuration", "file")
     assert bare["verdict"] == "inner" and bare["temperature_K"] == 600
-    assert bare["frequencies_Hz"] == out["frequencies_Hz"]
+    assert bare["frequencies"] == out["frequencies"]

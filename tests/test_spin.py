@@ -168,7 +168,7 @@ def test_diagnose_says_which_law_it_used(tmp_path, capsys):
     out = json.loads(capsys.readouterr().out)
     assert out["spin_law"]["law"] == "tables"
     assert out["spin_law"]["outer_rpm"] == pytest.approx(spin.outer_spin_rpm("tables", 2400.0, 600.0))
-    assert out["frequencies_Hz"]["outer_ring"] * 60 == pytest.approx(out["spin_law"]["outer_rpm"])
+    assert out["frequencies"]["outer_Hz"] * 60 == pytest.approx(out["spin_law"]["outer_rpm"])
     # default law: rolling; a steel bearing in a steel housing: no spin, and the output says why
     assert main(base + ["--bearing", "paper2021", "--temperature-K", "600"]) == 0
     assert json.loads(capsys.readouterr().out)["spin_law"]["law"] == "rolling"

@@ -134,15 +134,15 @@ def test_failing_points_are_recorded_and_the_rest_complete(tmp_path, monkeypatch
 
     real = simmod.simulate
 
-    def flaky(p, progress=None):
+    def flaky(p, progress=None, **kw):
         if p.operating.temperature_K == 500:
             raise DivergenceError("integration diverged at t = 0.01 s (test)")
-        return real(p, progress)
+        return real(p, progress, **kw)
 
     monkeypatch.setattr(simmod, "simulate", flaky)
     points = [{"temperature_K": 300, "defect": "inner"},
               {"temperature_K": 500, "defect": "inner"},            # diverges
-              {"temperature_K": 300, "time_step_s": 1e-5},         # violates the stability limit
+              {"temperature_K": 300, "time_step_s": 2e-5},         # violates the stability limit
               {"temperature_K": -3},                               # invalid value
               {"temperature_K": 600, "defect": "outer", "keep_record": True, "duration_s": 0.1}]
     store = tmp_path / "s"
@@ -246,7 +246,7 @@ def _arrays(store):
 
 
 def test_dask_local_cluster_equals_process_pool(tmp_path):
-    import distributed
+    distributed = pytest.importorskip("distributed", reason="the Dask extra: pip install 'thermobearing[dask]'")
 
     spec = sw.loads_spec(SPEC.replace("[100, 300, 600]", "[100, 600]"))
     pool = sw.run_spec(spec, tmp_path / "pool", workers=2, progress=False)
@@ -301,7 +301,7 @@ def test_cli_exit_codes_and_messages(tmp_path, capsys):
     assert "unknown parameter 'foo'" in capsys.readouterr().err
     assert main(["sweep", str(tmp_path / "missing.toml"), "--out", str(tmp_path / "x")]) == 2
     spec = write(tmp_path, "[base]\nduration_s = 0.05\nsettle_time_s = 0.02\n"
-                           "[grid]\ntime_step_s = [1e-6, 1e-5]\n")
+                           "[grid]\ntime_step_s = [5e-6, 2e-5]\n")
     assert main(["sweep", str(spec), "--out", str(tmp_path / "s"), "--workers", "0"]) == 1
     out = capsys.readouterr().out
     assert "2 points: 1 done, 1 failed, 0 skipped" in out and "points/s" in out and "stability limit" in out
@@ -319,3 +319,21 @@ def test_a_run_too_short_for_its_features_is_kept(tmp_path):
     assert res.done == 1 and res.features["status"][0] == "ok"
     assert "no spectral bin" in res.features["features_error"][0]
     assert res.dataset(0).sizes["time"] == 50
+
+
+def test_dask_missing_is_a_one_line_message(tmp_path, monkeypatch, capsys):
+    """Dask is an extra: without it, --dask-local says what to install (one line, exit 2)."""
+    import sys
+
+    spec = tmp_path / "s.toml"
+    spec.write_text(SPEC)
+    monkeypatch.setitem(sys.modules, "distributed", None)  # import distributed -> ImportError
+    assert main(["sweep", str(spec), "--out", str(tmp_path / "o.sweep"), "--dask-local", "1", "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "pip install 'thermobearing[dask]'" in err
+
+
+def test_progress_bar_names_its_phase(tmp_path, capsys):
+    sw.run_sweep([{"temperature_K": 300.0}], base_params(), tmp_path / "p", workers=0, progress=True,
+                 label="phase 1/2: warm-up")
+    assert "phase 1/2: warm-up" in capsys.readouterr().err

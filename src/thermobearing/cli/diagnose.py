@@ -1,8 +1,15 @@
-"""``thermobearing diagnose FILE``: automatic bearing diagnosis of a recorded signal (docs/diagnosis.rst 2-3)."""
+"""``thermobearing diagnose FILE``: automatic bearing diagnosis of a recorded signal (docs/diagnosis.rst §2-3)."""
 from __future__ import annotations
 
 import json
 import math
+
+
+EXAMPLES = """examples:
+  thermobearing data fetch cwru/130.mat && thermobearing diagnose "$(thermobearing data path cwru/130.mat)"
+  thermobearing diagnose recording.csv --fs-Hz 20000 --rpm 1800 --bearing 6205-2RS --json
+  thermobearing diagnose run.nc --plot diagnosis.png     # a simulation: bearing, speed, temperature from the file
+"""
 
 
 def register(sub):
@@ -12,8 +19,8 @@ def register(sub):
                                     "and a verdict: healthy, inner, outer, ball or not diagnosable.")
     ap.add_argument("file", metavar="FILE", help="recording: CWRU/MFPT .mat, WAV, CSV/TXT, NetCDF")
     ap.add_argument("--bearing", help="catalogue name or TOML file (default: the bearing the recording names: "
-                                      "CWRU drive-end/fan-end channel, MFPT, IMS, a simulation, a CSV sidecar; "
-                                      "otherwise paper2021)")
+                                      "CWRU drive-end/fan-end channel, MFPT, IMS, a simulation, a CSV sidecar); "
+                                      "required when the recording names none")
     ap.add_argument("--rpm", type=float, help="shaft speed, rpm (default: from the file)")
     ap.add_argument("--temperature-K", dest="temperature_K", type=float,
                     help="operating temperature, K: outer-ring spin from the spin law (default: the "
@@ -21,17 +28,19 @@ def register(sub):
     ap.add_argument("--spin-law", dest="spin_law", metavar="LAW",
                     help="named outer-ring spin law used with the temperature (docs/model.rst §10): rolling, "
                          "tables, tables-2pi or experiment (default: a simulation file's own law, else rolling)")
-    ap.add_argument("--outer-rpm", dest="outer_rpm", type=float, help="known outer-ring speed, rpm")
-    ap.add_argument("--channel", help="channel or variable (see `io.read_signal`)")
-    ap.add_argument("--fs", type=float, help="sampling rate, Hz (overrides the file)")
-    ap.add_argument("--sensitivity", type=float, help="physical units per count / full scale (WAV)")
+    ap.add_argument("--outer-rpm", dest="outer_rpm", type=float, help="known outer-ring speed, rpm, signed (negative: backward); default: from --temperature-K, "
+                         "else 0 (fixed)")
+    ap.add_argument("--channel", help="channel or variable: DE, FE, BA (CWRU), a column name or number, a NetCDF variable "
+                         "(default: the file's main channel; see `io.read_signal`)")
+    ap.add_argument("--fs-Hz", dest="fs_Hz", type=float, help="sampling rate, Hz (default: from the file)")
+    ap.add_argument("--sensitivity", type=float, help="physical units per count / full scale (WAV; default: 1)")
     ap.add_argument("--resolution-Hz", dest="resolution_Hz", type=float,
                     help="SES resolution asked, Hz (default: smallest sideband spacing / 4)")
     ap.add_argument("--setting", action="append", default=[], metavar="KEY=VALUE",
                     help="change one diagnosis threshold of diagnosis.Settings (repeatable), e.g. "
                          "threshold_dB=12 or drs=false; the defaults are the ones documented")
-    ap.add_argument("--json", action="store_true", help="print one JSON object")
-    ap.add_argument("--plot", metavar="PNG", help="write the SES and kurtogram figure")
+    ap.add_argument("--json", action="store_true", help="print one JSON object instead of text")
+    ap.add_argument("--plot", metavar="PNG", help="also write the SES and kurtogram figure (PNG, PDF, SVG by suffix)")
     ap.add_argument("--overwrite", action="store_true", help="replace an existing --plot file")
     ap.set_defaults(func=run)
 
@@ -41,10 +50,10 @@ def run(args) -> int:
     from thermobearing.diagnosis.verdict import Settings, diagnose
     from thermobearing.errors import InputError
     from thermobearing.io.readers import read_signal
-    from thermobearing.io.outputs import check_figure
+    from thermobearing.io.outputs import check_distinct, check_figure
 
-    if args.fs is not None and not args.fs > 0:
-        raise InputError(f"--fs {args.fs!r} is not allowed: the sampling rate must be > 0 Hz")
+    if args.fs_Hz is not None and not args.fs_Hz > 0:
+        raise InputError(f"--fs-Hz {args.fs_Hz!r} is not allowed: the sampling rate must be > 0 Hz")
     if args.rpm is not None and not args.rpm > 0:
         raise InputError(f"--rpm {args.rpm!r} is not allowed: the shaft speed must be > 0")
     if args.temperature_K is not None and args.outer_rpm is not None:
@@ -56,7 +65,8 @@ def run(args) -> int:
     bearing = None if args.bearing is None else get_bearing(args.bearing)
     if args.plot is not None:
         check_figure(args.plot, args.overwrite)
-    sig = read_signal(args.file, channel=args.channel, fs_Hz=args.fs, sensitivity=args.sensitivity,
+        check_distinct({"--plot": args.plot}, {"FILE": args.file})
+    sig = read_signal(args.file, channel=args.channel, fs_Hz=args.fs_Hz, sensitivity=args.sensitivity,
                       rpm=args.rpm)
     if sig.rpm is None:
         raise InputError(f"{args.file}: the file gives no shaft speed: pass --rpm")
@@ -64,7 +74,11 @@ def run(args) -> int:
         bearing_source = "--bearing"
     else:
         named = recording_bearing(sig.metadata, sig.channel)
-        bearing, bearing_source = named if named else (get_bearing("paper2021"), "default; pass --bearing")
+        if not named:
+            # A guessed geometry gives confident verdicts at the wrong frequencies: refuse instead.
+            raise InputError(f"{args.file}: the recording names no bearing: pass --bearing (a catalogue name "
+                             "such as 6205-2RS, or a TOML file with a [bearing] table)")
+        bearing, bearing_source = named
     temperature_K, temperature_source = args.temperature_K, "--temperature-K"
     stated = sig.metadata.get("temperature_K")
     if (temperature_K is None and args.outer_rpm is None and isinstance(stated, (int, float)) and not isinstance(stated, bool)
@@ -105,7 +119,7 @@ def run(args) -> int:
               f"excess kurtosis {kg.kurtosis_max:.2f}); search tolerance +-{100 * d.tolerance:.1f} %")
         if d.slip is not None:
             print(f"measured/kinematic ratio {d.ratio:.4f}: apparent slip {100 * d.slip:.2f} %, "
-                  f"or an outer-ring spin of {d.outer_spin_rpm:.1f} rpm")
+                  f"or an outer-ring spin of {d.apparent_outer_rpm:.1f} rpm")
         if args.plot is not None:
             print(f"plot: {args.plot}")
     return 0

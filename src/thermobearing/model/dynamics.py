@@ -288,6 +288,40 @@ def _crossing(thc0, thc1, ref0, ref1, nb, direction):
     return -1, 0.0
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def _rk4_step(t, h, x, xs, k1, k2, k3, k4, q, c, cos_j, sin_j, t_in, t_out):
+    """One classical RK4 step of ``h`` from ``t``, ``x`` updated in place.
+
+    Returns the Simpson (RK4-weight) means over the step of Q_p, F_pz and F_py and whether the
+    first stage was in pedestal contact.
+    """
+    n = x.shape[0]
+    wi = c[C_WI]
+    # Trigonometry once per step; the stages rotate from it (see _rotate).
+    ct, st = math.cos(x[THC]), math.sin(x[THC])
+    phe = wi * t + c[C_PHE0]
+    cph, sph = math.cos(phe), math.sin(phe)
+    cph2, sph2 = _rotate(cph, sph, 0.5 * wi * h)
+    cph4, sph4 = _rotate(cph, sph, wi * h)
+    qp, fz, fy = _rhs(t, x, c, cos_j, sin_j, t_in, t_out, k1, q, ct, st, cph, sph)
+    for i in range(n):
+        xs[i] = x[i] + 0.5 * h * k1[i]
+    c2, s2 = _rotate(ct, st, 0.5 * h * k1[THC])
+    qp2, fz2, fy2 = _rhs(t + 0.5 * h, xs, c, cos_j, sin_j, t_in, t_out, k2, q, c2, s2, cph2, sph2)
+    for i in range(n):
+        xs[i] = x[i] + 0.5 * h * k2[i]
+    c3, s3 = _rotate(ct, st, 0.5 * h * k2[THC])
+    qp3, fz3, fy3 = _rhs(t + 0.5 * h, xs, c, cos_j, sin_j, t_in, t_out, k3, q, c3, s3, cph2, sph2)
+    for i in range(n):
+        xs[i] = x[i] + h * k3[i]
+    c4, s4 = _rotate(ct, st, h * k3[THC])
+    qp4, fz4, fy4 = _rhs(t + h, xs, c, cos_j, sin_j, t_in, t_out, k4, q, c4, s4, cph4, sph4)
+    for i in range(n):
+        x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+    return ((qp + 2.0 * qp2 + 2.0 * qp3 + qp4) / 6.0, (fz + 2.0 * fz2 + 2.0 * fz3 + fz4) / 6.0,
+            (fy + 2.0 * fy2 + 2.0 * fy3 + fy4) / 6.0, qp > 0.0)
+
+
 @njit(cache=True, error_model="numpy")
 def integrate(x, t0, n_steps, dt, steps_per_record, c, cos_j, sin_j, events, record, ball_record,
               limit_m):
@@ -317,34 +351,13 @@ def integrate(x, t0, n_steps, dt, steps_per_record, c, cos_j, sin_j, events, rec
     for s in range(n_steps):
         t = t0 + s * dt
         t_in, t_out = events[0], events[1]
-        # Trigonometry once per step; the stages rotate from it (see _rotate).
-        ct, st = math.cos(x[THC]), math.sin(x[THC])
-        phe = wi * t + c[C_PHE0]
-        cph, sph = math.cos(phe), math.sin(phe)
-        cph2, sph2 = _rotate(cph, sph, 0.5 * wi * dt)
-        cph4, sph4 = _rotate(cph, sph, wi * dt)
-        qp, fz, fy = _rhs(t, x, c, cos_j, sin_j, t_in, t_out, k1, q, ct, st, cph, sph)
-        for i in range(n):
-            xs[i] = x[i] + 0.5 * dt * k1[i]
-        c2, s2 = _rotate(ct, st, 0.5 * dt * k1[THC])
-        qp2, fz2, fy2 = _rhs(t + 0.5 * dt, xs, c, cos_j, sin_j, t_in, t_out, k2, q, c2, s2, cph2, sph2)
-        for i in range(n):
-            xs[i] = x[i] + 0.5 * dt * k2[i]
-        c3, s3 = _rotate(ct, st, 0.5 * dt * k2[THC])
-        qp3, fz3, fy3 = _rhs(t + 0.5 * dt, xs, c, cos_j, sin_j, t_in, t_out, k3, q, c3, s3, cph2, sph2)
-        for i in range(n):
-            xs[i] = x[i] + dt * k3[i]
-        c4, s4 = _rotate(ct, st, dt * k3[THC])
-        qp4, fz4, fy4 = _rhs(t + dt, xs, c, cos_j, sin_j, t_in, t_out, k4, q, c4, s4, cph4, sph4)
         thc0 = x[THC]
         tho0 = x[THO]
-        for i in range(n):
-            x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-        # Simpson weights of RK4 give the step mean of the pedestal forces.
-        acc_qp += (qp + 2.0 * qp2 + 2.0 * qp3 + qp4) / 6.0
-        acc_fz += (fz + 2.0 * fz2 + 2.0 * fz3 + fz4) / 6.0
-        acc_fy += (fy + 2.0 * fy2 + 2.0 * fy3 + fy4) / 6.0
-        if qp > 0.0:
+        qp_m, fz_m, fy_m, touch = _rk4_step(t, dt, x, xs, k1, k2, k3, k4, q, c, cos_j, sin_j, t_in, t_out)
+        acc_qp += qp_m
+        acc_fz += fz_m
+        acc_fy += fy_m
+        if touch:
             acc_contact += 1.0
         # Defect crossings start an impact pulse at the interpolated crossing time.
         if defect == 1.0:

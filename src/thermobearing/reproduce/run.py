@@ -11,8 +11,8 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-from thermobearing.errors import InputError
-from thermobearing.io.outputs import atomic_path
+from thermobearing.errors import InputError, OutputExistsError
+from thermobearing.io.outputs import atomic_path, check_folder
 from thermobearing.reproduce.paper import BIN_HZ, PAPER, TEMPERATURES_K, acceptance  # noqa: F401  (re-exported)
 from thermobearing.model.params import RunParams, preset
 
@@ -180,6 +180,27 @@ class Reproduction:
     wall_s: float
 
 
+#: Names of the files a reproduction writes into its folder (tables, report, figures).
+OUTPUT_PATTERNS = ("tables.json", "report.md", "fig*_*.png", "waterfall_*.png", "omega_o_vs_T.png",
+                   "fit_clearance_vs_T.png", "defect_frequency_vs_T.png")
+
+
+def _check_outputs(out: Path, overwrite: bool) -> None:
+    """Before any run: refuse a folder that holds files this reproduction would replace (unless
+    ``overwrite``), and, even with it, such a name that is not a regular file (a FIFO, a folder)."""
+    if not out.is_dir():
+        return
+    for pattern in OUTPUT_PATTERNS:
+        for p in sorted(out.glob(pattern)):
+            if p.is_symlink() or not p.is_file():
+                if not p.is_symlink():
+                    raise InputError(f"--out {str(out)!r} holds {p.name!r}, which is not a regular file: remove it "
+                                     "or choose another --out")
+            if not overwrite:
+                raise InputError(f"--out {str(out)!r} already holds {p.name!r} from an earlier reproduction: choose "
+                                 "another --out or pass --overwrite (finished runs in its store are reused)")
+
+
 def reproduce(out_dir="reproduction", spin_modes=SPIN_MODES, workers=None, progress=None,
               temperatures=TEMPERATURES_K, duration_s=None, amplitude_study=True, figures=True,
               base: RunParams | None = None, overwrite: bool = False, laws=PRESCRIBED_LAWS,
@@ -219,30 +240,29 @@ def reproduce(out_dir="reproduction", spin_modes=SPIN_MODES, workers=None, progr
             raise InputError(f"spin law {law!r} is not allowed: one of " + ", ".join(LAW_NAMES))
     if not phases or len(set(phases)) != len(phases):
         raise InputError(f"phases {list(phases)} are not allowed: one or more different unbalance phases (deg)")
-    out = Path(out_dir)
-    if out.exists() and not out.is_dir():
-        raise InputError(f"--out {str(out)!r} is a file: give a folder")
-    if (out / "tables.json").exists() and not overwrite:
-        raise InputError(f"{str(out)!r} already holds a reproduction: choose another --out or pass --overwrite "
-                         "(finished runs in its store are reused)")
+    out = check_folder(out_dir, "--out")
+    _check_outputs(out, overwrite)
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise InputError(f"--out {str(out)!r} cannot be created: {' '.join(str(exc.strerror or exc).split())}") from None
+        raise InputError(f"output folder {str(out)!r} cannot be created: {' '.join(str(exc.strerror or exc).split())}") from None
     base = base or preset("paper2021")
     configs = run_configs(spin_modes, laws)
     tag = "-".join(run_label(m, law).replace("/", "_") for m, law in configs) + \
         ("" if duration_s is None else f"-{duration_s:g}s") + \
         ("" if tuple(temperatures) == TEMPERATURES_K else "-" + "_".join(f"{t:g}" for t in temperatures)) + \
         ("" if tuple(phases) == PHASES_DEG else "-ph" + "_".join(f"{p:g}" for p in phases))
+    n_phases = 2 if amplitude_study else 1
     res = run_sweep(case_points(configs, temperatures, duration_s, phases), base, out / f"store-{tag}",
-                    workers=workers, progress=progress)
+                    workers=workers, progress=progress,
+                    label=f"reproduce 1/{n_phases}: Tables 3-5 runs")
     tables = build_tables(res.features, configs, tuple(float(p) for p in phases), base.operating.load_N,
                           base.operating.speed_rpm)
     study = None
     if amplitude_study:
         sres = run_sweep(study_points(duration_s), base, out / f"store-amplitude{'' if duration_s is None else f'-{duration_s:g}s'}",
-                         workers=workers, progress=progress, keep_datasets=False)
+                         workers=workers, progress=progress, keep_datasets=False,
+                         label="reproduce 2/2: amplitude study")
         study = sres.features
     files = [out / "tables.json"]
     with atomic_path(out / "tables.json", overwrite=True) as tmp:

@@ -11,7 +11,10 @@
    default disagrees with the 1 us reference, a 0.5 us reference ensemble says which of the two
    is off (the 1 us reference is not converged everywhere).
 
-Run: ``python benchmarks/bench_simulate.py [--duration-s 1.0] [--no-accuracy]``
+3. Cost per step of every defect model (ball, several defects, distributed defects, speed
+   profiles) against the single race defect, integrator CPU time (target: at most 1.2 x).
+
+Run: ``python benchmarks/bench_simulate.py [--duration-s 1.0] [--no-accuracy] [--only-defects]``
 """
 import argparse
 import os
@@ -62,6 +65,7 @@ def vs_solve_ivp(ref, ref_int_wall, a):
     off = 2 * np.pi * np.arange(nb) / nb
     cos_j, sin_j = np.cos(off), np.sin(off)
     q = np.empty(nb)
+    events = dyn.new_events(c)
     # The same right-hand side as plain Python: every compiled function of the dynamics module is
     # swapped for its Python original while solve_ivp runs.
     compiled = {name: obj for name, obj in vars(dyn).items() if hasattr(obj, "py_func")}
@@ -71,7 +75,7 @@ def vs_solve_ivp(ref, ref_int_wall, a):
 
     def fun(t, x):
         dx = np.empty_like(x)
-        f(t, x, c, cos_j, sin_j, -1e9, -1e9, dx, q)
+        f(t, x, c, cos_j, sin_j, events, dx, q)
         return dx
 
     t0 = time.perf_counter()
@@ -117,6 +121,43 @@ def accuracy(a):
     print(f"{n_all - n_bad} of {n_all} cases agree in all 8 features ({time.perf_counter() - t0:.0f} s)")
 
 
+#: Defect models timed against the single inner-race defect (the paper's case).
+DEFECT_CASES = {
+    "inner (single race defect)": {"defect": "inner"},
+    "none": {"defect": "none"},
+    "outer": {"defect": "outer"},
+    "ball": {"defect": "ball"},
+    "inner + outer + ball": {"defect": "inner+outer+ball"},
+    "two inner + two outer": {"defect": "inner+outer", "inner_extra_positions_deg": [180.0],
+                              "outer_extra_positions_deg": [90.0]},
+    "outer waviness (order 10)": {"defect": "none", "distributed": "waviness"},
+    "inner defect + outer roughness": {"defect": "inner", "distributed": "roughness"},
+    "inner defect, ramp 1200-2400 rpm": {"defect": "inner", "speed_profile": "ramp", "speed_rpm": 1200.0},
+    "ball, 1 % cage slip": {"defect": "ball", "cage_slip_rms": 0.01},
+}
+
+
+def defect_costs(repeat: int, duration_s: float = 0.25) -> None:
+    """ns per RK4 step of each defect model (integrator only, CPU time, best of ``repeat``)."""
+    from thermobearing.model.simulate import integrate_record
+
+    rows = []
+    for name, kw in DEFECT_CASES.items():
+        p = with_overrides(preset(), temperature_K=300.0, duration_s=duration_s, settle_time_s=0.05, **kw)
+        integrate_record(with_overrides(p, duration_s=0.01, settle_time_s=0.0))  # JIT warm-up (or cache load)
+        dv = derive(p)
+        best = np.inf
+        for _ in range(repeat):
+            t0 = time.process_time()
+            integrate_record(p, dv)
+            best = min(best, time.process_time() - t0)
+        rows.append((name, best / (duration_s / p.numerics.time_step_s) * 1e9))
+    ref = rows[0][1]
+    print(f"cost per step by defect model (300 K, {duration_s:g} s, CPU time, best of {repeat}):")
+    for name, ns in rows:
+        print(f"  {name:34s} {ns:7.0f} ns/step  {ns / ref:5.2f} x the single race defect")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--duration-s", type=float, default=1.0)
@@ -124,8 +165,12 @@ def main():
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--phases", type=float, nargs="+", default=[0.0, 1.0, 2.0, 3.0])
     ap.add_argument("--no-accuracy", dest="accuracy", action="store_false")
+    ap.add_argument("--only-defects", action="store_true", help="only the per-defect cost table")
     a = ap.parse_args()
     print(f"{os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.2f} at the start")
+    defect_costs(a.repeat)
+    if a.only_defects:
+        return
     ref, ref_int = speed(a)
     vs_solve_ivp(ref, ref_int, a)
     if a.accuracy:

@@ -16,7 +16,7 @@ import sys
 from thermobearing._version import __version__
 from thermobearing.errors import OutputExistsError, ThermobearingError
 
-COMMANDS = ("config", "simulate", "reproduce", "sweep", "frequencies", "diagnose", "creep", "thermometry", "calibrate", "data")
+COMMANDS = ("config", "simulate", "reproduce", "sweep", "dataset", "frequencies", "diagnose", "creep", "thermometry", "calibrate", "data")
 
 
 class HelpFormatter(argparse.HelpFormatter):

@@ -69,22 +69,33 @@ def _integrate_group(params: list[RunParams]) -> list:
     cos_j, sin_j = np.cos(offsets), np.sin(offsets)
     lanes = len(params)
     out: list = [None] * lanes
-    c = np.zeros((lanes, dyn.N_CONST))
+    cs, evs = [None] * lanes, [None] * lanes
     x = np.zeros((lanes, dyn.N_STATE))
     limit = np.zeros(lanes)
     active = np.zeros(lanes, dtype=np.bool_)
     for k, p in enumerate(params):
         try:
             dv = derive(p)
-            c[k] = constants(p, dv)
+            cs[k] = constants(p, dv)
+            evs[k] = dyn.new_events(cs[k])
             x[k] = initial_state(p, dv)
             limit[k] = divergence_limit_m(p)
             active[k] = True
         except Exception as exc:  # the one-run path reports it: see simulate_many
             out[k] = exc
+    # Lanes with different defect sets have constant and event vectors of different lengths; the
+    # integrator reads a lane's entries only up to its own defect count (c[C_N_DEF]), so trailing
+    # zeros are never read and the lane's arithmetic is that of a single run.
+    n_c = max((len(v) for v in cs if v is not None), default=dyn.N_CONST)
+    n_e = max((len(v) for v in evs if v is not None), default=1)
+    c = np.zeros((lanes, n_c))
+    events = np.zeros((lanes, n_e))
+    for k in range(lanes):
+        if cs[k] is not None:
+            c[k, :len(cs[k])] = cs[k]
+            events[k, :len(evs[k])] = evs[k]
     record = np.empty((lanes, n_rows, dyn.N_RECORD))
     balls = np.empty((lanes, n_rows if n.store_ball_forces else 0, nb))
-    events = np.tile(np.array([-1e9, -1e9, 0.0, 0.0, -1.0, -1.0]), (lanes, 1))
     status = np.zeros(lanes, dtype=np.int64)
     fail_step = np.zeros(lanes, dtype=np.int64)
     fail_t = np.zeros(lanes)
@@ -106,7 +117,7 @@ def _integrate_group(params: list[RunParams]) -> list:
         if status[k] != dyn.OK:
             out[k] = divergence_error(p, int(status[k]), float(fail_t[k]))
         else:
-            out[k] = (record[k], balls[k], events[k], x[k])
+            out[k] = (record[k], balls[k], events[k, :len(evs[k])].copy(), x[k])
     return out
 
 

@@ -192,8 +192,9 @@ class SweepResult:
 class _Local:
     """ProcessPoolExecutor (or in-process for 0 workers), restarted if a worker process dies."""
 
-    def __init__(self, workers: int):
+    def __init__(self, workers: int, task=None):
         self.workers = workers
+        self.task = task or run_point
         self.pool = None
         if workers > 0:
             self._start()
@@ -221,9 +222,9 @@ class _Local:
         if self.pool is None:
             from concurrent.futures import Future
             fut = Future()
-            fut.set_result(run_point(*args))
+            fut.set_result(self.task(*args))
             return fut
-        return self.pool.submit(run_point, *args)
+        return self.pool.submit(self.task, *args)
 
     def wait(self, futures):
         from concurrent.futures import FIRST_COMPLETED, wait
@@ -251,12 +252,13 @@ class _Local:
 class _Dask:
     """A ``dask.distributed.Client``; the store path must be visible to its workers."""
 
-    def __init__(self, client):
+    def __init__(self, client, task=None):
         self.client = client
+        self.task = task or run_point
         self.slots = max(1, sum(client.nthreads().values()))
 
     def submit(self, *args):
-        return self.client.submit(run_point, *args, pure=False)
+        return self.client.submit(self.task, *args, pure=False)
 
     def wait(self, futures):
         from distributed import wait
@@ -295,7 +297,7 @@ def _progress_bar(total: int, enabled: bool | None, label: str = "sweep"):
 def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int | None = None,
               client=None, progress: bool | None = None, keep_datasets: bool = True,
               retry_failed: bool = False, kind: str = "points", axes: dict | None = None,
-              label: str = "sweep", batch: bool | None = None) -> SweepResult:
+              label: str = "sweep", batch: bool | None = None, task=None) -> SweepResult:
     """Run every point of a sweep into ``store``, skipping the points already finished there.
 
     Parameters
@@ -331,6 +333,9 @@ def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int
         batched integrator in this process, on ``workers`` threads, instead of one by one in
         worker processes; results are bit-identical. Default: whenever two or more points share
         a shape and no Dask ``client`` is given. The points left over run as before.
+    task : callable, optional
+        What each worker runs, ``task(pid, params, path) -> record`` as :func:`run_point` (the
+        default); :mod:`thermobearing.sweep.dataset` passes its labelled-record writer.
 
     Returns
     -------
@@ -385,7 +390,7 @@ def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int
             todo.append((pid, rp, err))
         unique = len({pid for pid, _, _ in resolved})
         skipped = unique - len(todo)
-        res = _execute(st, manifest, records, todo, workers, client, progress, keep_datasets, label, batch)
+        res = _execute(st, manifest, records, todo, workers, client, progress, keep_datasets, label, batch, task)
     finally:
         st.unlock()
     table = st.features_table(manifest, records)
@@ -394,7 +399,7 @@ def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int
 
 
 def _execute(st: Store, manifest, records, todo, workers, client, progress, keep_datasets,
-             label: str = "sweep", batch=None) -> dict:
+             label: str = "sweep", batch=None, task=None) -> dict:
     counts = {"done": 0, "failed": 0, "errors": {}}
     bar = _progress_bar(len(todo), progress, label)
     last_csv, csv_every = [time.monotonic()], [2.0]
@@ -430,13 +435,13 @@ def _execute(st: Store, manifest, records, todo, workers, client, progress, keep
         n = (os.cpu_count() or 1) if workers is None else int(workers)
         if n < 0:
             raise InputError(f"workers = {n} is not allowed: 0 (in this process) or more")
-        if queue and client is None and batch is not False:
+        if queue and client is None and batch is not False and task is None:
             queue = _run_batches(queue, st, keep_datasets, record, threads=max(1, n))
         if queue:
             if client is not None:
-                ex = _Dask(client)
+                ex = _Dask(client, task)
             else:
-                ex = _Local(min(n, len(queue)))
+                ex = _Local(min(n, len(queue)), task)
             _drive(ex, st, queue, keep_datasets, record)
     finally:
         if ex is not None:

@@ -30,23 +30,39 @@ DEFAULT_BATCH_SIZE = 16
 
 
 @njit(cache=True, parallel=True)
-def integrate_batch(x, t0, n_steps, dt, steps_per_record, c, cos_j, sin_j, events, record, ball_record,
-                    row, limit_m, active, status, fail_step):
-    """Advance every active lane ``k`` of ``x[k]`` by ``n_steps`` steps with :func:`dynamics.integrate`.
+def integrate_batch(x, n_rows, rows_per_chunk, dt, steps_per_record, c, cos_j, sin_j, events, record, ball_record,
+                    limit_m, status, fail_step):
+    """Integrate every lane ``k`` of ``x[k]`` over ``n_rows`` record rows with :func:`dynamics.integrate`.
 
+    Each lane runs the chunks of :func:`thermobearing.model.simulate.integrate_record` (the same
+    start times ``row * steps_per_record * dt``, so the same arithmetic) one after the other, and
+    the lanes are shared out between the threads: one synchronisation per batch, not per chunk.
     ``c[k]``, ``events[k]``, ``limit_m[k]`` are lane ``k``'s constants, event state and divergence
-    limit; its records go to ``record[k, row:...]`` (and ``ball_record[k, row:...]`` when that has
-    rows). A lane that diverges is deactivated with its ``status`` and the failing step index.
+    limit; its records go to ``record[k]`` (and ``ball_record[k]`` when that has rows). A lane
+    that diverges stops with its ``status`` and the index of the failing step in ``fail_step``
+    (counted from the start of its last chunk, whose first row is returned in ``fail_step[k, 1]``).
     """
-    rows = n_steps // steps_per_record
+    store_balls = ball_record.shape[1] > 0
     for k in prange(x.shape[0]):
-        if active[k]:
-            st, s = dyn.integrate(x[k], t0, n_steps, dt, steps_per_record, c[k], cos_j, sin_j, events[k],
-                                  record[k, row:row + rows], ball_record[k, row:row + rows], limit_m[k])
+        if status[k] != dyn.OK:
+            continue
+        row = 0
+        while row < n_rows:
+            rows = min(rows_per_chunk, n_rows - row)
+            t0 = row * steps_per_record * dt
+            if store_balls:
+                st, s = dyn.integrate(x[k], t0, rows * steps_per_record, dt, steps_per_record, c[k], cos_j, sin_j,
+                                      events[k], record[k, row:row + rows], ball_record[k, row:row + rows],
+                                      limit_m[k])
+            else:
+                st, s = dyn.integrate(x[k], t0, rows * steps_per_record, dt, steps_per_record, c[k], cos_j, sin_j,
+                                      events[k], record[k, row:row + rows], ball_record[k], limit_m[k])
             if st != dyn.OK:
-                active[k] = False
                 status[k] = st
-                fail_step[k] = s
+                fail_step[k, 0] = s
+                fail_step[k, 1] = row
+                break
+            row += rows
 
 
 def shape_key(p: RunParams) -> tuple:
@@ -85,26 +101,20 @@ def _integrate_group(params: list[RunParams]) -> list:
     record = np.empty((lanes, n_rows, dyn.N_RECORD))
     balls = np.empty((lanes, n_rows if n.store_ball_forces else 0, nb))
     events = np.tile(np.array([-1e9, -1e9, 0.0, 0.0, -1.0, -1.0]), (lanes, 1))
-    status = np.zeros(lanes, dtype=np.int64)
-    fail_step = np.zeros(lanes, dtype=np.int64)
-    fail_t = np.zeros(lanes)
+    # Lanes whose setup failed are marked done (any status but OK) and skipped.
+    status = np.where(active, dyn.OK, -1).astype(np.int64)
+    fail_step = np.zeros((lanes, 2), dtype=np.int64)
     # The chunks of integrate_record, so that every lane sees the same t0 + s dt as a single run.
     rows_per_chunk = max(1, int(round(0.02 * n.record_rate_Hz)))
-    row = 0
-    while row < n_rows and active.any():
-        rows = min(rows_per_chunk, n_rows - row)
-        t0 = row * spr * dt
-        was = active.copy()
-        integrate_batch(x, t0, rows * spr, dt, spr, c, cos_j, sin_j, events, record, balls, row, limit, active,
-                        status, fail_step)
-        for k in np.flatnonzero(was & ~active):
-            fail_t[k] = t0 + (fail_step[k] + 1) * dt
-        row += rows
+    if active.any():
+        integrate_batch(x, n_rows, rows_per_chunk, dt, spr, c, cos_j, sin_j, events, record, balls, limit, status,
+                        fail_step)
     for k, p in enumerate(params):
         if out[k] is not None:
             continue
         if status[k] != dyn.OK:
-            out[k] = divergence_error(p, int(status[k]), float(fail_t[k]))
+            t0 = fail_step[k, 1] * spr * dt
+            out[k] = divergence_error(p, int(status[k]), t0 + (int(fail_step[k, 0]) + 1) * dt)
         else:
             out[k] = (record[k], balls[k], events[k], x[k])
     return out

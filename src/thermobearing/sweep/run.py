@@ -19,10 +19,10 @@ from a TOML spec, as a full grid or as seeded Latin-hypercube samples::
     defect = ["inner", "outer"]     # categorical axis: a list of choices (not two numbers)
     noise_seed = {values = [1, 2]}  # categorical numeric axis
 
-:func:`run_sweep` runs the points that share a shape with the batched integrator in this
-process, on all cores (:func:`run_batch`, bit-identical results), and the others on a local
-process pool (default), in this process (``workers=0``) or on a Dask cluster (``client=``), with
-the same task, :func:`run_point`, in every case. Each worker writes its point's dataset atomically into the store
+:func:`run_sweep` runs the points on a local process pool (default), in this process
+(``workers=0``) or on a Dask cluster (``client=``), with the same tasks in every case: a batch of
+points that share a shape, run by the batched integrator (:func:`run_batch`), or a single point
+(:func:`run_point`); the results are bit-identical either way. Each worker writes its point's dataset atomically into the store
 (:mod:`thermobearing.sweep.store`); the calling process records each finished point in the
 index. Running the same sweep again on the same store completes only the missing points; a
 store is bound to its points, so a spec change that alters them is refused with an error (use a
@@ -108,29 +108,24 @@ def _finish(pid: str, ds, path: str | None, t0: float) -> dict:
             "features": feats}
 
 
-def run_batch(items: list[tuple[str, RunParams, str | None]], threads: int | None = None,
-              on_record=None) -> list[dict]:
+def run_batch(items: list[tuple[str, RunParams, str | None]], threads: int | None = None) -> list[dict]:
     """Run points that share a shape with the batched integrator (:mod:`thermobearing.model.batch`).
 
     ``items`` are ``(pid, params, path)`` as for :func:`run_point`; each point's record is what
     :func:`run_point` would return (the results are bit-identical), with ``wall_s`` the point's
-    share of the batch's wall time. ``threads`` caps the numba threads (default: all cores);
-    ``on_record(record)`` is called as each point finishes. Never raises for a point's failure.
+    share of the batch's wall time. ``threads`` caps the numba threads (default: all cores).
+    Never raises for a point's failure.
     """
     import numba
 
     from thermobearing.model.batch import simulate_many
 
-    out: list[dict] = []
-    last = [time.perf_counter()]
+    t0 = time.perf_counter()
+    out: list = [None] * len(items)
 
     def done(i, ds):
         pid, _, path = items[i]
-        rec = _finish(pid, ds, path, last[0])
-        last[0] = time.perf_counter()
-        out.append(rec)
-        if on_record is not None:
-            on_record(rec)
+        out[i] = _finish(pid, ds, path, time.perf_counter())
 
     old = numba.get_num_threads()
     numba.set_num_threads(max(1, min(threads or old, numba.config.NUMBA_NUM_THREADS)))
@@ -138,6 +133,9 @@ def run_batch(items: list[tuple[str, RunParams, str | None]], threads: int | Non
         simulate_many([rp for _, rp, _ in items], on_result=done)
     finally:
         numba.set_num_threads(old)
+    share = (time.perf_counter() - t0) / max(1, len(items))
+    for rec in out:
+        rec["wall_s"] = share
     return out
 
 
@@ -212,13 +210,13 @@ class _Local:
     def slots(self):
         return max(1, self.workers)
 
-    def submit(self, *args):
+    def submit(self, fn, *args):
         if self.pool is None:
             from concurrent.futures import Future
             fut = Future()
-            fut.set_result(run_point(*args))
+            fut.set_result(fn(*args))
             return fut
-        return self.pool.submit(run_point, *args)
+        return self.pool.submit(fn, *args)
 
     def wait(self, futures):
         from concurrent.futures import FIRST_COMPLETED, wait
@@ -250,8 +248,8 @@ class _Dask:
         self.client = client
         self.slots = max(1, sum(client.nthreads().values()))
 
-    def submit(self, *args):
-        return self.client.submit(run_point, *args, pure=False)
+    def submit(self, fn, *args):
+        return self.client.submit(fn, *args, pure=False)
 
     def wait(self, futures):
         from distributed import wait
@@ -320,10 +318,10 @@ def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int
         How :func:`open_sweep` lays the points out: ``"grid"`` with ``axes`` (key -> values)
         gives one dimension per axis; ``"random"`` or ``"points"`` a ``point`` dimension.
     batch : bool, optional
-        Run points that share a shape (:func:`thermobearing.model.batch.shape_key`) with the
-        batched integrator in this process, on ``workers`` threads, instead of one by one in
-        worker processes; results are bit-identical. Default: whenever two or more points share
-        a shape and no Dask ``client`` is given. The points left over run as before.
+        Send points that share a shape (:func:`thermobearing.model.batch.shape_key`) to the
+        workers in batches run by the batched integrator (:func:`run_batch`) instead of one by
+        one (:func:`run_point`); results are bit-identical. Default: batches wherever two or
+        more points share a shape; False: every point alone.
 
     Returns
     -------
@@ -411,14 +409,12 @@ def _execute(st: Store, manifest, records, todo, workers, client, progress, keep
         n = (os.cpu_count() or 1) if workers is None else int(workers)
         if n < 0:
             raise InputError(f"workers = {n} is not allowed: 0 (in this process) or more")
-        if queue and client is None and batch is not False:
-            queue = _run_batches(queue, st, keep_datasets, record, threads=max(1, n))
         if queue:
             if client is not None:
                 ex = _Dask(client)
             else:
                 ex = _Local(min(n, len(queue)))
-            _drive(ex, st, queue, keep_datasets, record)
+            _drive(ex, st, _tasks(queue, ex.slots, batch), keep_datasets, record)
     finally:
         if ex is not None:
             ex.close()
@@ -430,67 +426,80 @@ def _execute(st: Store, manifest, records, todo, workers, client, progress, keep
     return counts
 
 
-#: Points of one shape integrated together by the sweep (bounded memory: see model.batch).
+#: Most points of one shape in one batched task (bounded memory in a worker: see model.batch).
 SWEEP_BATCH_SIZE = 16
 
 
-def _run_batches(queue, st: Store, keep_datasets, record, threads: int) -> list:
-    """Run the points that share a shape in batches; returns the points left for the executor."""
+def _tasks(queue, slots: int, batch: bool | None) -> list[list]:
+    """The queue cut into tasks: points that share a shape go together, in batches small enough
+    that every worker gets at least two tasks; the other points (and all with ``batch=False``)
+    are tasks of one."""
     from thermobearing.model.batch import shape_key
 
+    if batch is False:
+        return [[item] for item in queue]
     groups: dict[tuple, list] = {}
     for pid, rp in queue:
         groups.setdefault(shape_key(rp), []).append((pid, rp))
-    rest = []
+    tasks = []
     for items in groups.values():
-        if len(items) < 2:
-            rest.extend(items)
-            continue
-        for start in range(0, len(items), SWEEP_BATCH_SIZE):
-            chunk = [(pid, rp, str(st.point_path(pid)) if keep_datasets else None)
-                     for pid, rp in items[start:start + SWEEP_BATCH_SIZE]]
-            run_batch(chunk, threads=threads, on_record=lambda rec: record(rec["id"], rec))
-    return rest
+        size = max(1, min(SWEEP_BATCH_SIZE, math.ceil(len(items) / (2 * slots))))
+        tasks.extend(items[i:i + size] for i in range(0, len(items), size))
+    return tasks
 
 
-def _drive(ex, st: Store, queue, keep_datasets, record) -> None:
+def _submit(ex, st: Store, task, keep_datasets):
+    items = [(pid, rp, str(st.point_path(pid)) if keep_datasets else None) for pid, rp in task]
+    if len(items) == 1:
+        return ex.submit(run_point, *items[0])
+    return ex.submit(run_batch, items, 1)  # one thread: the workers already use the cores
+
+
+def _drive(ex, st: Store, tasks, keep_datasets, record) -> None:
     """Keep at most two tasks per worker in flight (bounded memory for any number of points).
 
-    If a local worker process dies (the pool breaks), the pool is restarted and the points that
-    were in flight are run again; a point in flight during two deaths is recorded as failed.
+    A task is one point (:func:`run_point`) or a batch of points that share a shape
+    (:func:`run_batch`). If a local worker process dies (the pool breaks), the pool is restarted
+    and the points that were in flight are run again, each on its own; a point in flight during
+    two deaths is recorded as failed.
     """
     window = 2 * ex.slots
-    pending = list(reversed(queue))
-    in_flight: dict[Any, tuple[str, RunParams]] = {}
+    pending = list(reversed(tasks))
+    in_flight: dict[Any, list] = {}
     crashes: dict[str, int] = {}
 
-    def lost(pid, rp):
-        crashes[pid] = crashes.get(pid, 0) + 1
-        if crashes[pid] >= 2:
-            record(pid, {"status": "failed", "wall_s": math.nan, "features": {},
-                         "error": "WorkerDied: a worker process died twice while running this point"})
-        else:
-            pending.append((pid, rp))
+    def lost(task):
+        for pid, rp in task:
+            crashes[pid] = crashes.get(pid, 0) + 1
+            if crashes[pid] >= 2:
+                record(pid, {"status": "failed", "wall_s": math.nan, "features": {},
+                             "error": "WorkerDied: a worker process died twice while running this point"})
+            else:
+                pending.append([(pid, rp)])
+
+    def finished(task, rec):
+        recs = rec if isinstance(rec, list) else [rec] * len(task)
+        for (pid, _), r in zip(task, recs):
+            record(pid, r)
 
     while pending or in_flight:
         while pending and len(in_flight) < window:
-            pid, rp = pending.pop()
-            path = str(st.point_path(pid)) if keep_datasets else None
-            in_flight[ex.submit(pid, rp, path)] = (pid, rp)
+            task = pending.pop()
+            in_flight[_submit(ex, st, task, keep_datasets)] = task
         broken = False
         for fut in ex.wait(in_flight):
-            pid, rp = in_flight.pop(fut)
+            task = in_flight.pop(fut)
             rec, crashed = ex.result(fut)
             if crashed:
                 broken = True
-                lost(pid, rp)
+                lost(task)
             else:
-                record(pid, rec)
+                finished(task, rec)
         if broken:  # every task still in flight is lost with the pool
             ex.close()
-            for fut, (pid, rp) in in_flight.items():
+            for fut, task in in_flight.items():
                 rec, crashed = ex.result(fut)
-                lost(pid, rp) if crashed else record(pid, rec)
+                lost(task) if crashed else finished(task, rec)
             in_flight.clear()
             ex.restart()
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from thermobearing.model import dynamics as dyn
-from thermobearing.model.params import preset, with_overrides
+from thermobearing.model.params import REFERENCE_NUMERICS, preset, with_overrides
 from thermobearing.model.simulate import constants, derive, pedestal_acceleration
 
 QUIET = {"gravity_m_s2": 0.0, "unbalance_mode": "constant", "traction_coefficient": 0.0,
@@ -55,7 +55,8 @@ def test_outer_impact_pushes_the_outer_ring_outward_with_its_moment():
 
 
 def test_pedestal_contact_pushes_up_and_friction_opposes_the_spin():
-    p = with_overrides(preset(), {**QUIET, "defect": "none", "spin_mode": "dynamic"})
+    # The literal eq 25 (fixed v_eps_p = 5 mm/s): the reference scheme's friction regularisation.
+    p = with_overrides(preset(), {**QUIET, "defect": "none", "spin_mode": "dynamic", **REFERENCE_NUMERICS})
     dv = derive(p)
     cr = dv.fit_clearance_m / 2
     x = np.zeros(dyn.N_STATE)

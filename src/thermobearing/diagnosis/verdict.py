@@ -46,169 +46,27 @@ One set of defaults, :data:`DEFAULTS`, is used for every record; nothing depends
 from __future__ import annotations
 
 import dataclasses
-import json
 import math
-from dataclasses import dataclass, field
 
 import numpy as np
-import scipy.fft as _fft
-from scipy import signal as _sig
 
-from thermobearing.analysis.envelope import (windowed_amplitude_spectrum, analytic_band, cepstral_prewhitening,  # noqa: F401
+from thermobearing.analysis.envelope import (analytic_band, cepstral_prewhitening,  # noqa: F401
                        discrete_random_separation, squared_envelope_spectrum)
 from thermobearing.errors import InputError
+from thermobearing.model.catalogue import get_bearing, recording_bearing
 from thermobearing.model.kinematics import bearing_frequencies
-from thermobearing.analysis.kurtogram import Kurtogram, fast_kurtogram
+from thermobearing.analysis.kurtogram import Kurtogram, fast_kurtogram  # noqa: F401
+from thermobearing.diagnosis import blocks as _blocks
+from thermobearing.diagnosis.blocks import block_spectra
 from thermobearing.diagnosis.settings import CLASSES, DEFAULTS, FAULTS, METHODS, Settings  # noqa: F401  (public here)
 from thermobearing.diagnosis.evidence import (DECOY_RATIOS, FamilyEvidence, Line, ball_pattern_contrast,  # noqa: F401
                        ball_pattern_evidence, family_contrast, family_evidence, foreign_combs, running_floor,
                        search_tolerance, spin_Hz)
 from thermobearing.model.params import Bearing
-
-
-def _qualifies(ev: FamilyEvidence, contrast: float, s: Settings) -> bool:
-    """Enough evidence for a fault verdict: harmonics and score (and cage lines for the ball pattern)."""
-    if ev.detector == "ball pattern":
-        return (ev.n_significant >= s.min_harmonics and ev.n_sidebands >= s.ball_min_cage
-                and contrast >= s.ball_min_score)
-    return ev.n_significant >= s.min_harmonics and contrast >= s.min_score and _has_fundamental(ev, s)
-
-
-def _has_fundamental(ev: FamilyEvidence, s: Settings) -> bool:
-    """require_fundamental: the comb's fundamental is there; on a shaft harmonic it cannot be told
-    from the shaft line, and one more significant harmonic stands in for it."""
-    if not s.require_fundamental or ev.detector != "comb":
-        return True
-    return ev.fundamental_dB >= s.threshold_dB and (
-        not ev.fundamental_on_shaft or ev.n_significant >= s.min_harmonics + 1)
-
-
-@dataclass(frozen=True)
-class MethodResult:
-    """One of Smith & Randall's three methods: its SES and the evidence of each family."""
-
-    method: str
-    band_Hz: tuple[float, float]
-    f_Hz: np.ndarray = field(repr=False)
-    ses: np.ndarray = field(repr=False)
-    floor: np.ndarray = field(repr=False)
-    evidence: dict          # fault -> FamilyEvidence
-    contrast: dict          # fault -> score less the decoys' median
-    verdict: str            # this method alone: a fault, "healthy" or "not diagnosable"
-    margin: float           # best score less the next family's (>= 0)
-
-
-@dataclass(frozen=True, eq=False)
-class Diagnosis:
-    """Result of :func:`diagnose` (docs/diagnosis.rst §3).
-
-    Attributes
-    ----------
-    verdict : str
-        ``healthy``, ``inner``, ``outer``, ``ball`` or ``not diagnosable``.
-    scores : dict
-        Score per class. Faults: the best decoy-corrected family score over the three methods
-        (sum of dB over the threshold of the significant harmonics, plus ``sideband_weight`` times
-        that of the sidebands, less the median of the same at decoy fundamentals). ``healthy``:
-        ``min_score`` less the best fault score, clipped at 0.
-    method : str or None
-        The method that carried the evidence of the verdict (``raw``, ``cpw``, ``kurtogram``).
-    band_Hz : (float, float)
-        Demodulation band of that method (the kurtogram's band for ``kurtogram``), Hz.
-    frequencies : dict
-        Kinematic fault frequencies used (Hz), with the outer-ring spin.
-    tolerance : float
-        Relative half-width of the first-harmonic search window.
-    ratio, slip, outer_spin_rpm : float or None
-        For the verdict family: measured / kinematic frequency, apparent slip 1 - ratio, and the
-        outer-ring speed (rpm) that would explain the ratio with no slip.
-    methods : dict
-        method -> :class:`MethodResult`.
-    kurtogram : Kurtogram
-    reason : str
-        One line saying why this verdict.
-    """
-
-    verdict: str
-    scores: dict
-    method: str | None
-    band_Hz: tuple
-    frequencies: dict
-    tolerance: float
-    ratio: float | None
-    slip: float | None
-    outer_spin_rpm: float | None
-    methods: dict
-    kurtogram: Kurtogram
-    reason: str
-    fs_Hz: float
-    rpm: float
-    temperature_K: float | None
-    settings: Settings
-
-    def evidence(self) -> dict:
-        """fault -> evidence dict of the method that carried that fault's best score."""
-        out = {}
-        for fault in FAULTS:
-            best = max(self.methods.values(), key=lambda m: m.contrast[fault])
-            d = best.evidence[fault].to_dict()
-            d["contrast"] = best.contrast[fault]
-            d["found"] = [{"order": ln["order"], "kind": ln["kind"], "Hz": ln["found_Hz"],
-                           "prominence_dB": ln["prominence_dB"]} for ln in d["lines"] if ln["significant"]]
-            out[fault] = d
-        return out
-
-    def to_dict(self) -> dict:
-        """Plain JSON-able dict: verdict, scores, band_Hz, evidence, and the rest."""
-        kg = self.kurtogram
-        d = {
-            "verdict": self.verdict,
-            "scores": {k: round(float(v), 3) for k, v in self.scores.items()},
-            "method": self.method,
-            "band_Hz": [float(self.band_Hz[0]), float(self.band_Hz[1])],
-            "reason": self.reason,
-            "rpm": self.rpm, "fs_Hz": self.fs_Hz, "temperature_K": self.temperature_K,
-            "frequencies_Hz": self.frequencies,
-            "tolerance": self.tolerance,
-            "ratio": self.ratio, "slip": self.slip, "outer_spin_rpm": self.outer_spin_rpm,
-            "kurtogram": {"centre_Hz": kg.centre_Hz, "bandwidth_Hz": kg.bandwidth_Hz,
-                          "level": kg.level, "kurtosis_max": kg.kurtosis_max,
-                          "kurtosis": "excess (Gaussian = 0)" if kg.excess else "raw (Gaussian = 2)"},
-            "methods": {m: {"verdict": r.verdict, "margin": r.margin, "band_Hz": list(r.band_Hz),
-                            "scores": r.contrast} for m, r in self.methods.items()},
-            "evidence": self.evidence(),
-            "settings": dataclasses.asdict(self.settings),
-        }
-        return _strict_json(json.loads(json.dumps(d, default=float)))
-
-    def plot(self, path, *, overwrite=False):
-        """SES with fault-frequency cursors and the kurtogram with the band (diagnosis_plots)."""
-        from thermobearing.diagnosis.plots import plot_diagnosis
-        return plot_diagnosis(self, path, overwrite=overwrite)
-
-
-def _strict_json(v):
-    """NaN and +-inf (a line over an all-zero floor, a family never located) as None: RFC 8259 JSON."""
-    if isinstance(v, float):
-        return v if math.isfinite(v) else None
-    if isinstance(v, dict):
-        return {k: _strict_json(x) for k, x in v.items()}
-    if isinstance(v, list):
-        return [_strict_json(x) for x in v]
-    return v
-
-
-def _method_verdict(ev, contrast, s: Settings):
-    qualified = {k: c for k, c in contrast.items() if _qualifies(ev[k], c, s)}
-    if not qualified:
-        single = any(ev[k].n_significant >= 1 and c >= s.min_score for k, c in contrast.items()
-                     if ev[k].detector == "comb")
-        return ("not diagnosable" if single else "healthy"), 0.0
-    best = max(qualified, key=qualified.get)
-    second = max([max(c, 0.0) for k, c in contrast.items() if k != best] or [0.0])
-    if second >= s.ambiguity_ratio * qualified[best]:
-        return "not diagnosable", 0.0
-    return best, float(qualified[best] - second)
+from thermobearing.diagnosis.levels import (family_significance, has_fundamental, impulsive_band, method_verdict,
+                                            periodic_source, qualifies, suspect_of)
+from thermobearing.diagnosis.significance import band_metrics, fault_bands
+from thermobearing.diagnosis.result import Diagnosis, MethodResult  # noqa: F401  (public here)
 
 
 #: Lowest defect frequency accepted, as a multiple of the shaft rate (any catalogue bearing with a
@@ -219,30 +77,80 @@ MIN_DEFECT_ORDER = 0.1
 MAX_ABS_SAMPLE = 1e60
 
 
-def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None = None,
-             outer_rpm: float | None = None, settings: Settings = DEFAULTS,
-             resolution_Hz: float | None = None) -> Diagnosis:
+def _inputs(x, fs_Hz, bearing, rpm, temperature_K, outer_rpm):
+    """(samples, fs_Hz, Bearing, rpm, temperature_K) from a Signal or an array, a Bearing or a name."""
+    if hasattr(x, "samples") and hasattr(x, "fs_Hz"):  # a Signal (io.readers); duck-typed: io stays a leaf
+        sig = x
+        fs_Hz = sig.fs_Hz if fs_Hz is None else fs_Hz
+        rpm = sig.rpm if rpm is None else rpm
+        if bearing is None:
+            named = recording_bearing(sig.metadata, sig.channel)
+            if named is None:
+                raise InputError(f"the recording {sig.channel!r} names no bearing: pass bearing=, a catalogue "
+                                 "name such as '6205-2RS' or a Bearing")
+            bearing = named[0]
+        if rpm is None:
+            raise InputError("the recording states no shaft speed: pass rpm=")
+        stated = sig.metadata.get("temperature_K")
+        if (temperature_K is None and outer_rpm is None and isinstance(stated, (int, float))
+                and not isinstance(stated, bool) and math.isfinite(stated) and stated > 0):
+            temperature_K = float(stated)  # a simulation, a CSV sidecar: as the command line does
+        x = sig.samples
+    elif fs_Hz is None:
+        raise InputError("fs_Hz is required with an array: diagnose(x, fs_Hz, bearing=..., rpm=...), or pass a "
+                         "Signal from read_signal()")
+    if bearing is None:
+        raise InputError("bearing is required: a catalogue name such as '6205-2RS', a TOML file or a Bearing")
+    if isinstance(bearing, str):
+        bearing = get_bearing(bearing)
+    elif not isinstance(bearing, Bearing):
+        raise InputError(f"bearing = {bearing!r} is not allowed: a catalogue name, a TOML file or a Bearing")
+    if rpm is None:
+        raise InputError("rpm is required: the shaft speed, rpm")
+    try:
+        fs, rpm = float(fs_Hz), float(rpm)
+    except (TypeError, ValueError):
+        raise InputError(f"fs_Hz = {fs_Hz!r}, rpm = {rpm!r}: both must be numbers") from None
+    return np.asarray(x, dtype=float), fs, bearing, rpm, temperature_K
+
+
+def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = None, rpm: float | None = None,
+             temperature_K: float | None = None, outer_rpm: float | None = None, settings: Settings = DEFAULTS,
+             resolution_Hz: float | None = None, spin_law=None) -> Diagnosis:
     """Diagnose one vibration record (docs/diagnosis.rst §2-3; Smith & Randall 2015).
+
+    >>> from thermobearing import read_signal, diagnose            # doctest: +SKIP
+    >>> diagnose(read_signal("130.mat")).verdict                   # doctest: +SKIP
+    'outer'
+    >>> diagnose(samples, 12000.0, bearing="6205-2RS", rpm=1797)   # doctest: +SKIP
 
     Parameters
     ----------
-    x : array_like, shape (N,)
-        Acceleration in physical units (g or m/s^2), constant speed.
-    fs : float
-        Sampling rate, Hz.
-    bearing : Bearing
-        Geometry (e.g. ``catalogue.get_bearing("6205-2RS")``).
+    x : Signal or array_like, shape (N,)
+        A :class:`~thermobearing.io.readers.Signal` (from :func:`~thermobearing.io.readers.read_signal`),
+        whose sampling rate, shaft speed and, where the file names it, bearing are used unless given
+        here; or the acceleration in physical units (g or m/s^2), constant speed, with ``fs_Hz``.
+    fs_Hz : float
+        Sampling rate, Hz; required with an array.
+    bearing : Bearing or str
+        Geometry, or a catalogue name or TOML file for
+        :func:`~thermobearing.model.catalogue.get_bearing` (e.g. ``"6205-2RS"``). Default with a
+        Signal: the bearing its file names (CWRU, MFPT, IMS, a simulation).
     rpm : float
-        Shaft (inner-ring) speed, rpm.
+        Shaft (inner-ring) speed, rpm; default with a Signal: the speed its file states.
     temperature_K : float, optional
-        Operating temperature: the outer-ring spin then follows ``kinematics.spin_law_rpm`` and its
-        spread over +- ``settings.temperature_uncertainty_K`` widens the search window.
+        Operating temperature: the outer-ring spin then follows ``spin_law`` and its spread over
+        +- ``settings.temperature_uncertainty_K`` widens the search window. Default
+        with a Signal (and no ``outer_rpm``): the temperature its file states (a simulation).
     outer_rpm : float, optional
         Known outer-ring speed, rpm (instead of the spin law).
     settings : Settings
         Thresholds; :data:`DEFAULTS` for every record.
     resolution_Hz : float, optional
         SES resolution asked, Hz; default the smallest sideband spacing / ``resolution_factor``.
+    spin_law : str or callable, optional
+        Named law of :mod:`thermobearing.model.spin` (default ``rolling``) for the bearing's own
+        materials, or ``(rpm, temperature_K) -> outer rpm`` (see ``evidence.spin_Hz``).
 
     Returns
     -------
@@ -254,11 +162,11 @@ def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None
         fs <= 0, rpm <= 0, NaN/inf samples, a signal too short for the resolution asked.
     """
     s = settings
-    x = np.asarray(x, dtype=float)
+    x, fs, bearing, rpm, temperature_K = _inputs(x, fs_Hz, bearing, rpm, temperature_K, outer_rpm)
     if x.ndim != 1:
         raise InputError(f"signal shape {x.shape} is not allowed: one channel (1-D) is needed")
     if not (np.isfinite(fs) and fs > 0):
-        raise InputError(f"fs = {fs!r} is not allowed: the sampling rate must be a finite number > 0 Hz")
+        raise InputError(f"fs_Hz = {fs!r} is not allowed: the sampling rate must be a finite number > 0 Hz")
     if not (np.isfinite(rpm) and rpm > 0):
         raise InputError(f"rpm = {rpm!r} is not allowed: the shaft speed must be a finite number > 0")
     if not np.all(np.isfinite(x)):
@@ -271,8 +179,8 @@ def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None
                          "(check the unit or the --sensitivity)")
     fr = rpm / 60.0
     tol, fo = search_tolerance(bearing, rpm, temperature_K, s,
-                               None if outer_rpm is None else outer_rpm / 60.0)
-    fq = bearing_frequencies(bearing, fr, fo)
+                               None if outer_rpm is None else outer_rpm / 60.0, spin_law)
+    fq = bearing_frequencies(bearing, rpm, 60.0 * fo)
     # Sidebands (docs/diagnosis.rst §1): the load zone is fixed to the ground, so an inner defect
     # is modulated at f_i, a ball defect at the (ground-frame) FTF, an outer defect at |f_o|.
     spacing = min(fr, abs(fq.ftf_Hz))
@@ -283,9 +191,12 @@ def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None
         raise InputError(f"signal of {x.size} samples ({x.size / fs:.3g} s) is too short for the resolution "
                          f"asked, {need:.3g} Hz: at least {math.ceil(fs / need)} samples "
                          f"({1 / need:.3g} s) are needed")
+    # A long record is analysed in blocks of n_block samples whose spectra are averaged
+    # (diagnosis.blocks): the resolution is that of one block.
+    n_block = min(x.size, max(_blocks.BLOCK_SAMPLES, math.ceil(fs / need)))
     # Spin sidebands closer than the record resolves are not searched.
-    sb_outer = abs(fo) if abs(fo) >= s.resolution_factor * fs / x.size else 0.0
-    fams = {"outer": (fq.bpfo_Hz, sb_outer), "inner": (fq.bpfi_Hz, fr), "ball": (fq.ball_defect_Hz, abs(fq.ftf_Hz))}
+    sb_outer = abs(fo) if abs(fo) >= s.resolution_factor * fs / n_block else 0.0
+    fams = {"outer": (fq.bpfo_Hz, sb_outer), "inner": (fq.bpfi_Hz, fr), "ball": (fq.bdf_Hz, abs(fq.ftf_Hz))}
     lowest = min(v for v, _ in fams.values())
     if not lowest >= MIN_DEFECT_ORDER * fr:
         # Defect lines this close to DC (an outer ring turning almost with the shaft) lie inside the
@@ -303,33 +214,9 @@ def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None
         raise InputError(f"fs = {fs:g} Hz is too low for this bearing at {rpm:g} rpm: the SES must reach "
                          f"{fmax:.4g} Hz, i.e. fs > {2 * fmax:.4g} Hz (a simulation: re-run it with a higher "
                          f"--output-rate-Hz)")
-    # Trim to the longest 5-smooth length (a few samples at most): FFTs of a length with a large
-    # prime factor (CWRU: 121991 = 43 x 2837) are several times slower.
-    n_fast = x.size
-    while _fft.next_fast_len(n_fast, real=True) != n_fast:
-        n_fast -= 1
-    x = x[:n_fast] - x[:n_fast].mean()
-    # Every threshold is a ratio: work at unit peak so that 1e-160 g is as good as 1 g (fourth
-    # powers of the kurtogram underflow otherwise). The SES kept in the result are those of the
-    # signal at unit peak (the pre-whitened ones carry no unit anyway).
-    scale = float(np.max(np.abs(x)))
-    x = x / scale if scale > 0 else x
-    # Every step below is circular (FFT): the jump from the last sample back to the first would be
-    # an impulse, which pre-whitening magnifies into the most impulsive band of the kurtogram.
-    # A short Tukey taper brings both ends smoothly to zero.
-    x = x * _sig.windows.tukey(x.size, 2 * s.edge_taper)
-    y3 = cepstral_prewhitening(discrete_random_separation(x, fs)[0] if s.drs else x)
-    # The demodulation band must lie above the envelope frequencies searched (fmax): a band reaching
-    # down into them holds the shaft-rate harmonics and the fault lines themselves as base-band
-    # content, whose squared envelope is their beat, not a modulation of a resonance.
-    kg = fast_kurtogram(y3, fs, min_bandwidth_Hz=s.min_band_factor * top,
-                        min_frequency_Hz=s.kurtogram_min_factor * fmax,
-                        max_frequency_Hz=s.kurtogram_max_fraction * fs / 2)
-    runs = {"raw": (x, (0.0, fs / 2)), "cpw": (cepstral_prewhitening(x) if s.drs else y3, (0.0, fs / 2)),
-            "kurtogram": (y3, kg.band_Hz)}
+    kg, spectra = block_spectra(x, fs, s, n_block, top, fmax)
     methods = {}
-    for name, (sig, band) in runs.items():
-        f, S = squared_envelope_spectrum(sig, fs, band)
+    for name, (band, f, S) in spectra.items():
         # A band of width B demodulates envelope content up to B only: above it the SES holds
         # rounding noise (1e-16 of the lines), which must not be read as lines or as their floor.
         keep = f <= min(fmax, band[1] - band[0])
@@ -341,7 +228,7 @@ def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None
             ev[fault], con[fault] = family_contrast(f, S, floor, fault=fault, fundamental_Hz=f0,
                                                     sideband_Hz=sb, shaft_Hz=fr, tolerance=tol,
                                                     settings=s, method=name)
-            if not _has_fundamental(ev[fault], s):
+            if not has_fundamental(ev[fault], s):
                 # Lines of another source, not this family: no score, no rival (require_fundamental).
                 con[fault] = min(con[fault], 0.0)
         if s.ball_pattern and name != "raw":
@@ -353,6 +240,7 @@ def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None
             own = (*(k * fq.bsf_Hz for k in range(1, s.ball_harmonics + 1)), fq.bpfi_Hz, fq.bpfo_Hz)
             others = foreign_combs(f, S, floor, shaft_Hz=fr, tolerance=tol, settings=s, own_Hz=own) \
                 if s.ball_foreign else []
+            foreign = tuple(others)
             # Explaining lines also empties decoy windows, which could raise the contrast: the
             # foreign combs may only lower the ball evidence, never raise it.
             patterns = [ball_pattern_contrast(f, S, floor, bsf_Hz=fq.bsf_Hz, ftf_Hz=abs(fq.ftf_Hz), shaft_Hz=fr,
@@ -363,10 +251,18 @@ def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None
             bev, bcon = min(patterns, key=lambda pattern: pattern[1])
             # Kept only where it qualifies and beats the comb, so a sub-threshold pattern never
             # raises the ball score against another family (ambiguity_ratio).
-            if _qualifies(bev, bcon, s) and (bcon > con["ball"] or not _qualifies(ev["ball"], con["ball"], s)):
+            if qualifies(bev, bcon, s) and (bcon > con["ball"] or not qualifies(ev["ball"], con["ball"], s)):
                 ev["ball"], con["ball"] = bev, bcon
-        v, margin = _method_verdict(ev, con, s)
-        methods[name] = MethodResult(name, tuple(float(b) for b in band), f, S, floor, ev, con, v, margin)
+        else:
+            foreign = ()
+        v, margin = method_verdict(ev, con, s)
+        # The cage comb: a damaged ball crosses the load zone once per cage turn, so its impacts
+        # are modulated at FTF even where slip smears the 2 x BSF lines away (levels.significant_cage).
+        cage = family_evidence(f, S, floor, fault="cage", fundamental_Hz=abs(fq.ftf_Hz), sideband_Hz=0.0,
+                               shaft_Hz=fr, tolerance=tol, method=name,
+                               settings=dataclasses.replace(s, n_harmonics=s.cage_harmonics,
+                                                            min_harmonics=min(s.min_harmonics, s.cage_harmonics)))
+        methods[name] = MethodResult(name, tuple(float(b) for b in band), f, S, floor, ev, con, v, margin, cage, foreign)
     # The raw SES still holds the discrete components (shaft-locked, electrical): a comb there that
     # neither method that removes them (CPW, DRS + CPW) shows is a beat of discrete lines, not a
     # bearing signal, which slips 1-2 % at random and so survives the removal (docs/diagnosis.rst
@@ -374,7 +270,7 @@ def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None
     uncorroborated = None
     raw = methods["raw"]
     if s.corroborate_raw and raw.verdict in FAULTS and not any(
-            _qualifies(methods[m].evidence[raw.verdict], methods[m].contrast[raw.verdict], s)
+            qualifies(methods[m].evidence[raw.verdict], methods[m].contrast[raw.verdict], s)
             for m in ("cpw", "kurtogram")):
         uncorroborated = raw.verdict
         methods["raw"] = dataclasses.replace(raw, verdict="not diagnosable", margin=0.0)
@@ -417,10 +313,51 @@ def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None
         reason = "ambiguous: two families of similar strength, or a single harmonic only"
     else:
         verdict, method = "healthy", None
-        reason = "no family has significant harmonics with their fundamental in any of the three SES"
+        reason = "no family has significant evidence in any of the three SES"
+    # Levels (diagnosis.levels): no verdict is not yet 'healthy'. A family significant against the
+    # noise floor is named when it is the only one (name_significant) and the methods did not
+    # already find the evidence ambiguous; otherwise it is the suspect of a 'not diagnosable'.
+    significance = family_significance(methods, s)
+    suspect = None
+    if verdict not in FAULTS:
+        sus = suspect_of(significance)
+        rivals = [k for k in FAULTS if k != sus and significance[k]["significant"]]
+        if sus is not None:
+            info = significance[sus]
+            m = methods[info["method"]]
+            e = m.cage if info["via"] == "cage" else m.evidence[sus]
+            lines = ", ".join(f"{ln.order}x at {ln.found_Hz:.1f} Hz ({ln.prominence_dB:.0f} dB)"
+                              for ln in e.lines if ln.significant and ln.kind == "harmonic")
+            what = ("cage-rate (FTF) comb" if info["via"] == "cage" else f"{sus} comb")
+            text = (f"{what} significant against the noise floor (p = {10 ** -info['strength']:.1g}: {lines}) "
+                    f"in the {info['method']} SES")
+            # A weak comb is named only where no comb of another source shares its SES (another
+            # bearing's fault lends its harmonics and sidebands to any family searched near them).
+            clean = not m.foreign
+            if verdict == "healthy" and not rivals and (info["via"] == "cage" or (s.name_significant and clean)):
+                verdict, method = sus, info["method"]
+                ratio = e.ratio
+                slip = 1.0 - ratio
+                spin = 60.0 * (fr - ratio * (fr - fo))
+                reason = f"{sus}: {text}, the only family that is"
+            else:
+                suspect = sus
+                why = (f"{', '.join(rivals)} also significant" if rivals else reason)
+                verdict, method = "not diagnosable", None
+                reason = f"suspect {sus}: {text}; not named: {why}"
+    impulsive, kz = impulsive_band(kg, x.size / fs, s)
+    unexplained = False
+    if verdict == "healthy" and impulsive and not periodic_source(methods, s):
+        # Impacts at random intervals: no family, but not healthy either (a ball defect that strikes
+        # only when its spin axis brings it into contact, looseness, electrical discharges).
+        verdict, method, unexplained = "not diagnosable", None, True
+        reason = (f"impulsive band {kg.band_Hz[0]:.0f}-{kg.band_Hz[1]:.0f} Hz (excess kurtosis "
+                  f"{kg.kurtosis_max:.3g}, {kz:.0f} standard errors over Gaussian noise) with no fault family "
+                  f"and no other periodic source in its SES: impacts at irregular intervals")
+    if verdict == "healthy":
         # A fundamental this record cannot tell from a shaft harmonic is worth saying: a longer
         # record would resolve it (the paper's bearing: BPFO ~ 3.05 x shaft).
-        df_rec = fs / x.size
+        df_rec = fs / n_block
         close = [(fault, f0, round(f0 / fr)) for fault, (f0, _) in fams.items()
                  if round(f0 / fr) >= 1 and abs(f0 - round(f0 / fr) * fr) <= (s.min_bins + 1) * df_rec]
         if close:
@@ -431,9 +368,18 @@ def diagnose(x, fs, *, bearing: Bearing, rpm: float, temperature_K: float | None
                        + (f"a record longer than {(s.min_bins + 1) / gap:.2g} s would resolve it"
                           if gap > 1e-6 * fr else "it is a multiple of the shaft rate, no record separates them"))
     band = methods[method].band_Hz if method else kg.band_Hz
-    freqs = {"shaft": fr, "outer_ring": fo, "ftf": fq.ftf_Hz, "bpfo": fq.bpfo_Hz, "bpfi": fq.bpfi_Hz,
-             "bsf": fq.bsf_Hz, "ball_defect": fq.ball_defect_Hz}
+    freqs = fq.as_dict()
+    # Fault bands and their metrics (as MATLAB bearingFaultBands / faultBandMetrics), in the SES
+    # that carried the verdict (the CPW one otherwise), for trending.
+    carrier = methods[method or "cpw"]
+    bands = fault_bands({"outer": fq.bpfo_Hz, "inner": fq.bpfi_Hz, "ball": fq.bdf_Hz, "cage": abs(fq.ftf_Hz)},
+                        n_harmonics=s.n_harmonics, tolerance=tol,
+                        sidebands={"outer": sb_outer, "inner": fr, "ball": abs(fq.ftf_Hz)},
+                        min_width_Hz=2 * s.min_bins * fs / x.size)
+    metrics = band_metrics(carrier.f_Hz, carrier.ses, carrier.floor, bands)
     return Diagnosis(verdict=verdict, scores=scores, method=method, band_Hz=band, frequencies=freqs,
-                     tolerance=tol, ratio=ratio, slip=slip, outer_spin_rpm=spin, methods=methods,
+                     tolerance=tol, ratio=ratio, slip=slip, apparent_outer_rpm=spin, methods=methods,
                      kurtogram=kg, reason=reason, fs_Hz=float(fs), rpm=float(rpm),
-                     temperature_K=None if temperature_K is None else float(temperature_K), settings=s)
+                     temperature_K=None if temperature_K is None else float(temperature_K), settings=s,
+                     suspect=suspect, significance=significance, fault_bands=bands, band_metrics=metrics,
+                     band_metrics_method=carrier.method, impulsive=unexplained)

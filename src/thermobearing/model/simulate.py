@@ -20,7 +20,8 @@ from thermobearing.model.config import to_toml
 from thermobearing.model.contact import hertz_constants_for, static_deflection
 from thermobearing.errors import DivergenceError, InputError
 from thermobearing.model.kinematics import RPM, cage_speed, prescribed_spin_rad_s, race_frequencies
-from thermobearing.model.params import GRAVITY_M_S2, ParameterError, RunParams, outer_ring_mass_inertia
+from thermobearing.model.params import (GRAVITY_M_S2, ParameterError, RunParams, outer_ring_mass_inertia,
+                                        ring_step_limit_s)
 from thermobearing.model.thermal import bearing_scale_for, fit_clearance_for
 
 #: Bound on abs(lambda dt) kept by the adaptive friction regularisation (RK4 real-axis limit 2.78).
@@ -224,19 +225,47 @@ def integrate_record(p: RunParams, dv: Derived | None = None, progress: bool | N
     return record, balls, events, x
 
 
+def _runaway_message(p: RunParams, t_fail: float, limit: float) -> str:
+    """One line for a ring that left the clearance with a stable step: the model's motion, not the step.
+
+    The step has passed the RK4 stability check of docs/model.rst §8; a smaller one runs away at
+    the same time (measured: mu_t = 0.1 at 300 K leaves at 0.1232 s with 1 us and 0.1227 s with 0.5 us).
+    """
+    m = p.model
+    head = (f"the model ran away at t = {t_fail:.6f} s: a ring moved more than {limit * 1e3:.2g} mm beyond its "
+            f"clearance. This is the modelled motion, not the step (numerics.time_step_s = "
+            f"{p.numerics.time_step_s:g} s is within the stability limit of docs/model.rst §8; a smaller one "
+            "runs away too)")
+    if m.traction_coefficient > 0.01:
+        return (head + f": model.traction_coefficient = {m.traction_coefficient:g} drags the outer ring forward "
+                "with about 100 times a real running torque and drives a dry-friction whirl (docs/model.rst §4); "
+                "the default 0.002 matches a catalogue running torque")
+    if m.spin_mode == "prescribed" and m.prescribed_spin_slip == "sliding":
+        return (head + ": model.prescribed_spin_slip = \"sliding\" lets the imposed spin feed a whirl "
+                "(docs/model.rst §10); the default \"rolling\" does not")
+    return head + ": check the parameters that feed energy into the rings (traction, unbalance, impact mass)"
+
+
 def divergence_limit_m(p: RunParams) -> float:
     """Excursion beyond the clearances (m) at which :func:`integrate_record` stops a run."""
     return DIVERGENCE_LIMIT_M + p.bearing.internal_clearance_m
 
 
 def divergence_error(p: RunParams, status: int, t_fail: float) -> DivergenceError:
-    """The one-line error of a run whose integration stopped with ``status`` at ``t_fail`` (s)."""
-    what = "NaN or inf in the state" if status == dyn.DIVERGED_NAN else \
-        f"a ring moved more than {divergence_limit_m(p) * 1e3:.2g} mm beyond its clearance"
-    return DivergenceError(
-        f"integration diverged at t = {t_fail:.6f} s ({what}); reduce numerics.time_step_s "
-        f"(now {p.numerics.time_step_s:g} s) or raise pedestal.friction_velocity_m_s (now "
-        f"{p.pedestal.friction_velocity_m_s:g} m/s)")
+    """The one-line error of a run whose integration stopped with ``status`` at ``t_fail`` (s).
+
+    NaN, or a step beyond the RK4 stability limit, is the step's fault; a ring that leaves its
+    clearance with a stable step is the modelled motion (:func:`_runaway_message`).
+    """
+    limit = divergence_limit_m(p)
+    if status == dyn.DIVERGED_NAN or p.numerics.time_step_s > ring_step_limit_s(p):
+        what = "NaN or inf in the state" if status == dyn.DIVERGED_NAN else \
+            f"a ring moved more than {limit * 1e3:.2g} mm beyond its clearance"
+        return DivergenceError(
+            f"integration diverged at t = {t_fail:.6f} s ({what}); reduce numerics.time_step_s "
+            f"(now {p.numerics.time_step_s:g} s) or raise pedestal.friction_velocity_m_s (now "
+            f"{p.pedestal.friction_velocity_m_s:g} m/s)")
+    return DivergenceError(_runaway_message(p, t_fail, limit))
 
 
 def _decimate(x, factor, output):
@@ -388,9 +417,11 @@ def simulate_unchecked(p: RunParams, progress: bool | None = None, integrated=No
         "mean_omega_o_rad_s": mean_wo, "mean_omega_o_rpm": mean_wo / RPM,
         "f_inner_defect_Hz": f_in, "f_outer_defect_Hz": f_out, "shaft_Hz": dv.omega_i / (2 * np.pi),
         "n_impacts_inner": int(events[2]), "n_impacts_outer": int(events[3]),
-        "first_impact_inner_s": float(events[4]), "first_impact_outer_s": float(events[5]),
-        "last_impact_inner_s": float(events[0]) if events[2] else -1.0,
-        "last_impact_outer_s": float(events[1]) if events[3] else -1.0,
+        # No impact: NaN (the integrator's -1 sentinel stays inside it).
+        "first_impact_inner_s": float(events[4]) if events[2] else math.nan,
+        "first_impact_outer_s": float(events[5]) if events[3] else math.nan,
+        "last_impact_inner_s": float(events[0]) if events[2] else math.nan,
+        "last_impact_outer_s": float(events[1]) if events[3] else math.nan,
     })
     ds.attrs.update(attrs)
     return ds
@@ -407,8 +438,8 @@ def params_from_dataset(ds: xr.Dataset) -> RunParams:
 class BearingRun:
     """``ds.bearing``: the result-object view of a simulation dataset (from :func:`simulate` or a file).
 
-    ``ds.bearing.plot("run.png")``, ``ds.bearing.to_netcdf("run.nc")`` (atomic, no overwrite without
-    ``overwrite=True``), ``ds.bearing.params()`` (the :class:`RunParams` that re-create it) and
+    ``ds.bearing.plot()`` (a matplotlib Figure; ``ds.bearing.plot("run.png")`` also writes it),
+    ``ds.bearing.to_netcdf("run.nc")`` (atomic, no overwrite without ``overwrite=True``), ``ds.bearing.params()`` (the :class:`RunParams` that re-create it) and
     ``ds.bearing.features()`` (:func:`thermobearing.analysis.spectra.features`).
     """
 
@@ -416,19 +447,24 @@ class BearingRun:
         self._ds = ds
 
     def params(self) -> RunParams:
+        """The :class:`RunParams` that re-create this run."""
         return params_from_dataset(self._ds)
 
     def features(self) -> dict:
+        """Per-run summary (:func:`thermobearing.analysis.spectra.features`)."""
         from thermobearing.analysis.spectra import features
 
         return features(self._ds)
 
-    def plot(self, path, overwrite: bool = False):
+    def plot(self, path=None, overwrite: bool = False):
+        """The run over time as a matplotlib Figure (:func:`thermobearing.model.plots.plot_run`);
+        written to ``path`` too if given (an existing file only with ``overwrite=True``)."""
         from thermobearing.model.plots import plot_run
 
         return plot_run(self._ds, path, overwrite)
 
     def to_netcdf(self, path, overwrite: bool = False):
+        """Write the dataset to ``path`` (NetCDF4, h5netcdf), atomically; returns the path."""
         from thermobearing.io.outputs import write_netcdf
 
         return write_netcdf(self._ds, path, overwrite)

@@ -202,9 +202,14 @@ class _Local:
 
         methods = mp.get_all_start_methods()
         ctx = mp.get_context("forkserver" if "forkserver" in methods else "spawn")
+        from thermobearing.sweep.lifeline import worker_init
+
         if ctx.get_start_method() == "forkserver":
-            ctx.set_forkserver_preload(["thermobearing.model.simulate", "thermobearing.analysis.spectra"])
-        self.pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=ctx)
+            # _forkserver_lifeline: the forkserver dies with this process, whatever kills it (lifeline)
+            ctx.set_forkserver_preload(["thermobearing.sweep._forkserver_lifeline", "thermobearing.model.simulate",
+                                        "thermobearing.analysis.spectra"])
+        self.pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=ctx, initializer=worker_init,
+                                        initargs=(os.getpid(),))
 
     @property
     def slots(self):
@@ -271,7 +276,7 @@ class _Dask:
 
 
 # ------------------------------------------------------------------------------------------- run
-def _progress_bar(total: int, enabled: bool | None):
+def _progress_bar(total: int, enabled: bool | None, label: str = "sweep"):
     if enabled is None:
         enabled = sys.stderr.isatty()
     if not enabled or total == 0:
@@ -280,7 +285,7 @@ def _progress_bar(total: int, enabled: bool | None):
 
     from tqdm import tqdm
     size = shutil.get_terminal_size((0, 0))  # a pty without a size (0 x 0) would hide the bar
-    return tqdm(total=total, unit="pt", desc="sweep", file=sys.stderr, ncols=None if size.columns >= 40 else 100,
+    return tqdm(total=total, unit="pt", desc=label, file=sys.stderr, ncols=None if size.columns >= 40 else 100,
                 nrows=None if size.lines > 0 else 24,
                 bar_format="{l_bar}{bar}| {n}/{total} [{elapsed}<{remaining}, {rate_fmt}{postfix}]")
 
@@ -288,7 +293,7 @@ def _progress_bar(total: int, enabled: bool | None):
 def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int | None = None,
               client=None, progress: bool | None = None, keep_datasets: bool = True,
               retry_failed: bool = False, kind: str = "points", axes: dict | None = None,
-              batch: bool | None = None) -> SweepResult:
+              label: str = "sweep", batch: bool | None = None) -> SweepResult:
     """Run every point of a sweep into ``store``, skipping the points already finished there.
 
     Parameters
@@ -310,6 +315,8 @@ def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int
         point files, so ``store`` must be on a file system they share.
     progress : bool, optional
         A tqdm progress bar with ETA on stderr; default: when stderr is a terminal.
+    label : str
+        What the progress bar says it is doing (``reproduce`` names its phases).
     keep_datasets : bool
         Write each point's dataset to ``store/points/<id>.nc``; False keeps only the features.
     retry_failed : bool
@@ -337,12 +344,19 @@ def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int
                 raise InputError(f"point {i}: unknown parameter {k!r}: see `thermobearing config` for the keys")
     # Validate every point up front: invalid ones fail here and are never sent to a worker.
     resolved: list[tuple[str, RunParams | None, str | None]] = []
+    vbar = _progress_bar(len(points), progress) if len(points) >= 5000 else None
+    if vbar is not None:
+        vbar.set_description("validating")
     for p in points:
+        if vbar is not None:
+            vbar.update(1)
         try:
             rp = with_overrides(base, p)
             resolved.append((point_id(rp), rp, None))
         except InputError as exc:
             resolved.append((point_id(None, base, p), None, f"{type(exc).__name__}: {exc}"))
+    if vbar is not None:
+        vbar.close()
     manifest = {"format": FORMAT, "kind": kind, "axes": axes or {}, "thermobearing_version": __version__,
                 "base_toml": to_toml(base, comments=False),
                 "points": [{"id": pid, "overrides": p} for (pid, _, _), p in zip(resolved, points)]}
@@ -352,6 +366,7 @@ def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int
         st.create_or_check(manifest)
         st.clean_partial()
         records = st.read_index()
+        st.drop_unlisted(records)  # written after a coordinator died, never indexed
         st.rewrite_index(records)  # drop a torn last line before appending
         if not retry_failed:
             finished = {pid for pid, r in records.items() if r["status"] in ("ok", "failed")}
@@ -368,7 +383,7 @@ def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int
             todo.append((pid, rp, err))
         unique = len({pid for pid, _, _ in resolved})
         skipped = unique - len(todo)
-        res = _execute(st, manifest, records, todo, workers, client, progress, keep_datasets, batch)
+        res = _execute(st, manifest, records, todo, workers, client, progress, keep_datasets, label, batch)
     finally:
         st.unlock()
     table = st.features_table(manifest, records)
@@ -376,10 +391,11 @@ def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int
                        skipped=skipped, wall_s=time.perf_counter() - t0, errors=res["errors"])
 
 
-def _execute(st: Store, manifest, records, todo, workers, client, progress, keep_datasets, batch=None) -> dict:
+def _execute(st: Store, manifest, records, todo, workers, client, progress, keep_datasets,
+             label: str = "sweep", batch=None) -> dict:
     counts = {"done": 0, "failed": 0, "errors": {}}
-    bar = _progress_bar(len(todo), progress)
-    last_csv = [time.monotonic()]
+    bar = _progress_bar(len(todo), progress, label)
+    last_csv, csv_every = [time.monotonic()], [2.0]
 
     def record(pid, rec):
         rec = {"id": pid, **{k: v for k, v in rec.items() if k != "id"}}
@@ -394,9 +410,12 @@ def _execute(st: Store, manifest, records, todo, workers, client, progress, keep
         if bar is not None:
             bar.update(1)
             bar.set_postfix_str(f"{counts['failed']} failed" if counts["failed"] else "", refresh=False)
-        if time.monotonic() - last_csv[0] > 2.0:
+        if time.monotonic() - last_csv[0] > csv_every[0]:
+            t_csv = time.monotonic()
             st.write_features(manifest, records)
             last_csv[0] = time.monotonic()
+            # Every 2 s, or less often when the table is large: at most ~5 % of the wall time.
+            csv_every[0] = max(2.0, 20.0 * (last_csv[0] - t_csv))
 
     queue = []
     for pid, rp, err in todo:

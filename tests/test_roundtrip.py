@@ -38,9 +38,11 @@ def test_simulated_fault_is_diagnosed(defect, temperature_K):
                        snr_dB=SNR_DB, noise_seed=3)
     ds = simulate(p)
     x = ds["pedestal_acceleration"].values[ds["time"].values > 0.2]
-    r = diagnose(x, 12500.0, bearing=p.bearing, rpm=p.operating.speed_rpm, temperature_K=temperature_K)
+    # The simulation imposes its spin law (model.spin_law); the diagnosis is told which one.
+    r = diagnose(x, 12500.0, bearing=p.bearing, rpm=p.operating.speed_rpm, temperature_K=temperature_K,
+                 spin_law=p.model.spin_law)
     expected = "healthy" if defect == "none" else defect
     assert r.verdict == expected, r.to_dict()["reason"]
     if defect != "none":
-        spin = r.to_dict()["outer_spin_rpm"]
+        spin = r.to_dict()["apparent_outer_rpm"]
         assert spin == pytest.approx(ds.attrs["mean_omega_o_rpm"], abs=6.0)

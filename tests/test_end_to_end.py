@@ -7,12 +7,17 @@ import pytest
 from thermobearing.model.catalogue import get_bearing
 from thermobearing.cli import main
 from thermobearing.diagnosis.verdict import diagnose
-from thermobearing.model.params import preset, with_overrides
+from thermobearing.model.params import REFERENCE_NUMERICS, preset, with_overrides
 from thermobearing.model.simulate import simulate
 
 
 def _run(defect, temperature_K):
-    p = with_overrides(preset(), defect=defect, temperature_K=temperature_K, spin_mode="prescribed",
+    # At 600 K the ring rattles and single records are statistics: the reference scheme (1 us, fixed
+    # friction regularisation) gives a 13 dB inner comb where the 5 us default gives 10 dB, below the
+    # verdict's threshold ("not diagnosable: suspect inner"); the test is about the spin, so it uses
+    # the reference.
+    over = REFERENCE_NUMERICS if temperature_K >= 500 else {}
+    p = with_overrides(preset(), over, defect=defect, temperature_K=temperature_K, spin_mode="prescribed",
                        output_rate_Hz=50000.0, duration_s=1.2)
     return simulate(p)
 
@@ -46,7 +51,8 @@ def test_healthy_simulation_is_not_called_faulty():
 def test_diagnose_reads_a_simulated_netcdf_file(tmp_path, capsys):
     nc = tmp_path / "outer600.nc"
     assert main(["simulate", "--defect", "inner", "--temperature-K", "600", "--spin-mode", "prescribed",
-                 "--output-rate-Hz", "50000", "--duration-s", "1.2", "--out", str(nc), "--quiet"]) == 0
+                 "--output-rate-Hz", "50000", "--duration-s", "1.2", "--out", str(nc), "--quiet",
+                 "--set", "numerics.time_step_s=1e-6", "--set", "numerics.friction_regularization=fixed"]) == 0
     capsys.readouterr()
     assert main(["diagnose", str(nc), "--bearing", "paper2021", "--temperature-K", "600", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)

@@ -41,6 +41,14 @@ energy is integrated over a slip-wide window at every BSF harmonic, FTF harmonic
 with lines explained by the shaft, BPFI or BPFO left out, and those of any comb of another source
 (:func:`foreign_combs`).
 
+No verdict is not yet ``healthy`` (docs/diagnosis.rst §5; :mod:`thermobearing.diagnosis.levels`):
+each family's harmonics get a false-alarm probability against the local noise floor
+(:mod:`thermobearing.diagnosis.significance`), the cage comb (FTF harmonics) is searched as ball
+evidence, and a record is ``healthy`` only when no family is significant and no impulsive band is
+left unexplained; otherwise ``not diagnosable`` with its level (``suspect``, ``impulsive``,
+``ambiguous``), or the family when it is the only significant one. Fault bands and band metrics
+(as MATLAB's ``bearingFaultBands`` / ``faultBandMetrics``) are in the result.
+
 One set of defaults, :data:`DEFAULTS`, is used for every record; nothing depends on file names.
 """
 from __future__ import annotations

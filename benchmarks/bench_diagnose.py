@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import time
 from pathlib import Path
 
@@ -32,7 +33,8 @@ from thermobearing.model.catalogue import get_bearing
 from thermobearing.diagnosis.verdict import diagnose
 from thermobearing.io.readers import read_signal
 
-DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data"
+# The developers' copy beside the checkout, or THERMOBEARING_DATA (thermobearing data fetch --from ...).
+DATA = Path(os.environ.get("THERMOBEARING_DATA") or Path(__file__).resolve().parents[1].parent / "shared" / "data")
 LABELS = ("healthy", "inner", "outer", "ball")
 VERDICTS = LABELS + ("not diagnosable",)
 SETUP = {"cwru": ("6205-2RS", "DE", None), "cwru_fan_end": ("6203-2RS", "FE", None), "mfpt": ("MFPT", None, None),

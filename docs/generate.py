@@ -65,7 +65,10 @@ def _help_text(text: str) -> str:
     parts = str(text).split("`")
     if len(parts) % 2 == 0:  # unbalanced backticks: escape everything
         return _rst_escape(text)
-    return "".join(_literal(" ".join(p.split())) if i % 2 else _rst_escape(p) for i, p in enumerate(parts))
+    def plain(p: str) -> str:  # keep the spaces that separate a literal from its neighbours
+        return (" " if p[:1].isspace() else "") + _rst_escape(p) + (" " if p[-1:].isspace() and p.strip() else "")
+
+    return "".join(_literal(" ".join(p.split())) if i % 2 else plain(p) for i, p in enumerate(parts))
 
 
 def _literal(text) -> str:
@@ -189,6 +192,21 @@ def generate_cli() -> Path:
             for a in optionals:
                 lines += [f".. option:: {_option_signature(a)}", ""]
                 lines += ["   " + d for d in _action_details(a, exclusive)] + [""]
+        for action_name, nested, nested_help in _subparsers(sub):  # e.g. thermobearing data fetch
+            nested.prog = f"thermobearing {name} {action_name}"
+            head = f"thermobearing {name} {action_name}"
+            lines += [f".. _cli-{name}-{action_name}:", "", head, "~" * len(head), ""]
+            lines += [_help_text(nested.description or nested_help), ""]
+            lines += ["Usage:", "", ".. code-block:: text", ""]
+            lines += ["   " + u for u in nested.format_usage().strip().replace("usage: ", "").splitlines()] + [""]
+            lines += [f".. program:: {head}", ""]
+            for a in (a for a in nested._actions if a.dest != "help"):
+                lines += [f".. option:: {_option_signature(a)}", ""]
+                lines += ["   " + d for d in _action_details(a, {})] + [""]
+            lines += [f".. program:: thermobearing {name}", ""]
+        if sub.epilog:
+            lines += ["Examples:", "", ".. code-block:: bash", ""]
+            lines += ["   " + e.strip() for e in sub.epilog.splitlines()[1:] if e.strip()] + [""]
     return _write("cli.rst", "\n".join(lines) + "\n")
 
 
@@ -304,6 +322,8 @@ def _from_reproduction() -> list[dict] | None:
         bin_Hz = float(data.get("bin_Hz", 2500 / 2001))
         recs = []
         for run in data["runs"]:
+            if run["spin_mode"] == "prescribed" and run.get("spin_law", "tables") != "tables":
+                continue  # the deviation tables show the default law
             for defect in ("inner", "outer"):
                 e = run[defect]
                 for i, T in enumerate(e["temperature_K"]):
@@ -321,16 +341,11 @@ def _from_reproduction() -> list[dict] | None:
     return recs
 
 
-def _spin_bound_rpm(T: float) -> float:
-    """Rolling-without-slip bound n_i delta_0'/D_0' of the backward spin (docs/model.rst §10), rpm."""
-    from thermobearing.model.params import preset, with_overrides
-    from thermobearing.model.thermal import fit_clearance_for
+def _rolling_rpm(T: float) -> float:
+    """The rolling law of docs/model.rst §10 (load turning with the shaft), rpm."""
+    from thermobearing.model.spin import outer_spin_rpm
 
-    p = with_overrides(preset("paper2021"), temperature_K=T)
-    clearance = float(fit_clearance_for(p, T))
-    bore = p.bearing.outer_diameter_m * (1 + p.bearing_material.expansion_per_K
-                                         * (T - p.pedestal.reference_temperature_K)) + clearance
-    return p.operating.speed_rpm * clearance / bore
+    return outer_spin_rpm("rolling", 2400.0, T)
 
 
 def _simulate_all(jobs: int, use_cache: bool) -> tuple[list[dict], str]:
@@ -378,8 +393,11 @@ def generate_deviations(jobs: int, use_cache: bool) -> Path:
               "default duration and analysis (2001 samples at 2500 Hz, bin 1.2494 Hz). "
               "Defect frequency: the envelope-spectrum estimator of docs/model.rst §8; "
               "Δ bins = (measured − paper) / bin.", ""]
+    from thermobearing.model.spin import get_law
+
     lines += [".. _deviations-prescribed:", "", "**Prescribed spin** (``model.spin_mode = \"prescribed\"``, "
-              "``model.spin_coefficient`` = 6.35, one law for both defects):", ""]
+              f"the ``tables`` law, c_s = {get_law('tables').coefficient:.4g} fitted to these bins, one law for both "
+              "defects):", ""]
     rows = []
     worst = 0
     counts = {"inner": 0, "outer": 0}
@@ -422,11 +440,11 @@ def generate_deviations(jobs: int, use_cache: bool) -> Path:
             continue
         rows.append([f"{T}", _fmt(r["mean_omega_o_rpm"], "+.2f"),
                      _fmt(pres["mean_omega_o_rpm"], "+.1f") if pres else "\\-",
-                     _fmt(-_spin_bound_rpm(float(T)), "+.1f"),
+                     _fmt(_rolling_rpm(float(T)), "+.1f"),
                      _fmt(r["envelope_defect_frequency_Hz"]), f"{PAPER_TABLE3_INNER_HZ[i]:.2f}",
                      f"{round((float(r['envelope_defect_frequency_Hz']) - PAPER_TABLE3_INNER_HZ[i]) / float(r.get('bin_Hz', 2500 / 2001))):+d}"])
     lines += _list_table(["T (K)", "mean ω_o, dynamic (rpm)", "ω_o, prescribed law (rpm)",
-                          "rolling bound −n_i δ₀′/d₀′ (rpm)", "inner: measured (Hz)", "Table 3 (Hz)",
+                          "rolling law, turning load (rpm)", "inner: measured (Hz)", "Table 3 (Hz)",
                           "Δ bins"], rows)
     return _write("deviations.rst", "\n".join(lines) + "\n")
 
@@ -441,6 +459,7 @@ SUBPACKAGES = (
     ("analysis: signal processing", ("thermobearing.analysis",)),
     ("diagnosis", ("thermobearing.diagnosis",)),
     ("io: readers and safe outputs", ("thermobearing.io",)),
+    ("datasets: the public recordings", ("thermobearing.datasets",)),
     ("sweep", ("thermobearing.sweep",)),
     ("reproduce: the paper's results", ("thermobearing.reproduce",)),
     ("Infrastructure", ("thermobearing.errors", "thermobearing.cli")),
@@ -474,13 +493,41 @@ def generate_api() -> Path:
     return _write("api_modules.rst", "\n".join(lines) + "\n")
 
 
+# --------------------------------------------------------------------------------------------
+# figures of the reproduction report, where one has been generated
+# --------------------------------------------------------------------------------------------
+
+def generate_figures() -> Path:
+    """``figures.rst``: the PNG figures of ``reproduction/`` (``thermobearing reproduce``), copied
+    into ``_generated/figures/``; without a reproduction, a line saying how to get them."""
+    import shutil
+
+    src = ROOT / "reproduction"
+    pngs = sorted(src.glob("*.png")) if (src / "tables.json").is_file() else []
+    dest = OUT / "figures"
+    lines = [".. This file is generated by docs/generate.py from reproduction/*.png. Do not edit.", ""]
+    if not pngs:
+        lines += ["No reproduction has been run in this checkout, so its figures are not shown here: "
+                  "run ``thermobearing reproduce`` and build the documentation again.", ""]
+        return _write("figures.rst", "\n".join(lines) + "\n")
+    dest.mkdir(parents=True, exist_ok=True)
+    for png in pngs:
+        if not (dest / png.name).is_file() or (dest / png.name).read_bytes() != png.read_bytes():
+            shutil.copyfile(png, dest / png.name)
+    for png in pngs:
+        caption = png.stem.replace("_", " ")
+        lines += [f".. figure:: /_generated/figures/{png.name}", "   :width: 100%", "",
+                  f"   ``{png.name}``: {_rst_escape(caption)}", ""]
+    return _write("figures.rst", "\n".join(lines) + "\n")
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--no-cache", action="store_true", help="simulate even if cached runs match the sources")
     ap.add_argument("--jobs", type=int, default=min(4, os.cpu_count() or 1), help="simulation processes")
     args = ap.parse_args(argv)
     t0 = time.perf_counter()
-    for path in (generate_cli(), generate_config_keys(), generate_api(),
+    for path in (generate_cli(), generate_config_keys(), generate_api(), generate_figures(),
                  generate_deviations(args.jobs, not args.no_cache)):
         print(f"generated {path.relative_to(ROOT)}")
     print(f"docs/generate.py: {time.perf_counter() - t0:.1f} s")

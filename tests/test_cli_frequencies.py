@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import json
-import pathlib
 
 import pytest
 
@@ -10,6 +9,8 @@ from thermobearing.model.catalogue import get_bearing
 from thermobearing.cli import main
 from thermobearing.model.kinematics import bearing_frequencies, spin_law_rpm
 from thermobearing.model.params import preset, with_overrides
+
+from datafiles import need
 
 
 def run_json(capsys, *args) -> dict:
@@ -142,10 +143,23 @@ def test_bad_input_exit_2_one_line(capsys, args, needle):
     ("mfpt/OuterRaceFault_vload_1.mat", None, "MFPT NICE bearing", "outer"),
 ])
 def test_diagnose_takes_the_bearing_the_recording_names(rel, channel, bearing, verdict, capsys):
-    path = pathlib.Path(__file__).resolve().parents[1].parent / "shared" / "data" / rel
-    assert path.is_file(), f"real data missing: {path}"
+    path = need(rel)
     argv = ["diagnose", str(path), "--json"] + (["--channel", channel] if channel else [])
     assert main(argv) == 0
     out = json.loads(capsys.readouterr().out)
     assert (out["bearing"], out["verdict"]) == (bearing, verdict), out["reason"]
     assert out["bearing_source"] != "--bearing"
+
+
+def test_closed_pipe_is_a_quiet_exit():
+    """`thermobearing frequencies ... | head -1`: no BrokenPipeError traceback, nothing on stderr."""
+    import os
+    import subprocess
+    import sys
+
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
+    p = subprocess.Popen([sys.executable, "-m", "thermobearing", "frequencies", "--bearing", "6205-2RS",
+                          "--rpm", "1797"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env)
+    p.stdout.close()  # closed before the program starts writing: its first write meets a closed pipe
+    err = p.stderr.read().decode()
+    assert p.wait(timeout=60) == 141 and err == "", err

@@ -139,11 +139,14 @@ def cheap(p) -> bool:
 def finite_dataset(ds) -> list[str]:
     """Names of data variables, coordinates and numeric attributes that hold NaN or inf."""
     bad = [k for k in list(ds.data_vars) + list(ds.coords) if not np.all(np.isfinite(ds[k].values))]
-    # Impact times are NaN by definition when the defect never struck (no impact, no time).
-    bad += [k for k, v in ds.attrs.items()
-            if isinstance(v, (float, np.floating)) and not math.isfinite(float(v))
-            and not (k.endswith("_impact_inner_s") or k.endswith("_impact_outer_s"))
-            or (k.endswith("_impact_inner_s") or k.endswith("_impact_outer_s")) and math.isinf(float(v))]
+    # Impact times are NaN exactly when there was no impact on that race (documented: no -1 sentinel).
+    no_impact = {f"{w}_impact_{d}_s" for d in ("inner", "outer") if ds.attrs.get(f"n_impacts_{d}") == 0
+                 for w in ("first", "last")}
+    for k in no_impact:
+        if not math.isnan(ds.attrs[k]):
+            bad.append(f"{k} (no impact, not NaN)")
+    bad += [k for k, v in ds.attrs.items() if k not in no_impact
+            and isinstance(v, (float, np.floating)) and not math.isfinite(float(v))]
     return bad
 
 
@@ -202,9 +205,10 @@ def test_every_field_invalid_values_rejected_in_one_line():
     base = with_overrides(preset(), TINY)
     for sec, name, f in FIELDS:
         md = f.metadata
-        bad = [math.nan, math.inf, -math.inf, [1.0], {"a": 1}]
+        bad = [math.nan, math.inf, -math.inf, {"a": 1}]
+        bad += [[math.nan], [md["lo"] - 1.0], 1.0] if md["kind"] == "list" else [[1.0]]
         bad += ["", "  ", 3] if md["kind"] == "str" else ["x"]
-        if md["choices"] is None and md["kind"] == "":
+        if md["choices"] is None and md["kind"] == "":  # (list fields: not None, they default to [])
             bad += [10**400, -(10**400)] + ([] if md["optional"] else [None])
         for v in bad:
             with fuzzstats.case("params.invalid_sweep") as c:

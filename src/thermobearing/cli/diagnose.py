@@ -1,8 +1,15 @@
-"""``thermobearing diagnose FILE``: automatic bearing diagnosis of a recorded signal (docs/diagnosis.rst 2-3)."""
+"""``thermobearing diagnose FILE``: automatic bearing diagnosis of a recorded signal (docs/diagnosis.rst §2-3)."""
 from __future__ import annotations
 
 import json
 import math
+
+
+EXAMPLES = """examples:
+  thermobearing data fetch cwru/130.mat && thermobearing diagnose "$(thermobearing data path cwru/130.mat)"
+  thermobearing diagnose recording.csv --fs-Hz 20000 --rpm 1800 --bearing 6205-2RS --json
+  thermobearing diagnose run.nc --plot diagnosis.png     # a simulation: bearing, speed, temperature from the file
+"""
 
 
 def register(sub):
@@ -21,17 +28,19 @@ def register(sub):
     ap.add_argument("--spin-law", dest="spin_law", metavar="LAW",
                     help="named outer-ring spin law used with the temperature (docs/model.rst §10): rolling, "
                          "tables, tables-2pi or experiment (default: a simulation file's own law, else rolling)")
-    ap.add_argument("--outer-rpm", dest="outer_rpm", type=float, help="known outer-ring speed, rpm")
-    ap.add_argument("--channel", help="channel or variable (see `io.read_signal`)")
+    ap.add_argument("--outer-rpm", dest="outer_rpm", type=float, help="known outer-ring speed, rpm, signed (negative: backward); default: from --temperature-K, "
+                         "else 0 (fixed)")
+    ap.add_argument("--channel", help="channel or variable: DE, FE, BA (CWRU), a column name or number, a NetCDF variable "
+                         "(default: the file's main channel; see `io.read_signal`)")
     ap.add_argument("--fs-Hz", dest="fs_Hz", type=float, help="sampling rate, Hz (default: from the file)")
-    ap.add_argument("--sensitivity", type=float, help="physical units per count / full scale (WAV)")
+    ap.add_argument("--sensitivity", type=float, help="physical units per count / full scale (WAV; default: 1)")
     ap.add_argument("--resolution-Hz", dest="resolution_Hz", type=float,
                     help="SES resolution asked, Hz (default: smallest sideband spacing / 4)")
     ap.add_argument("--setting", action="append", default=[], metavar="KEY=VALUE",
                     help="change one diagnosis threshold of diagnosis.Settings (repeatable), e.g. "
                          "threshold_dB=12 or drs=false; the defaults are the ones documented")
-    ap.add_argument("--json", action="store_true", help="print one JSON object")
-    ap.add_argument("--plot", metavar="PNG", help="write the SES and kurtogram figure")
+    ap.add_argument("--json", action="store_true", help="print one JSON object instead of text")
+    ap.add_argument("--plot", metavar="PNG", help="also write the SES and kurtogram figure (PNG, PDF, SVG by suffix)")
     ap.add_argument("--overwrite", action="store_true", help="replace an existing --plot file")
     ap.set_defaults(func=run)
 
@@ -41,7 +50,7 @@ def run(args) -> int:
     from thermobearing.diagnosis.verdict import Settings, diagnose
     from thermobearing.errors import InputError
     from thermobearing.io.readers import read_signal
-    from thermobearing.io.outputs import check_figure
+    from thermobearing.io.outputs import check_distinct, check_figure
 
     if args.fs_Hz is not None and not args.fs_Hz > 0:
         raise InputError(f"--fs-Hz {args.fs_Hz!r} is not allowed: the sampling rate must be > 0 Hz")
@@ -56,6 +65,7 @@ def run(args) -> int:
     bearing = None if args.bearing is None else get_bearing(args.bearing)
     if args.plot is not None:
         check_figure(args.plot, args.overwrite)
+        check_distinct({"--plot": args.plot}, {"FILE": args.file})
     sig = read_signal(args.file, channel=args.channel, fs_Hz=args.fs_Hz, sensitivity=args.sensitivity,
                       rpm=args.rpm)
     if sig.rpm is None:

@@ -57,15 +57,15 @@ import dataclasses
 import math
 
 import numpy as np
-import scipy.fft as _fft
-from scipy import signal as _sig
 
 from thermobearing.analysis.envelope import (analytic_band, cepstral_prewhitening,  # noqa: F401
                        discrete_random_separation, squared_envelope_spectrum)
 from thermobearing.errors import InputError
 from thermobearing.model.catalogue import get_bearing, recording_bearing
 from thermobearing.model.kinematics import bearing_frequencies
-from thermobearing.analysis.kurtogram import Kurtogram, fast_kurtogram  # noqa: F401  (public here)
+from thermobearing.analysis.kurtogram import Kurtogram, fast_kurtogram  # noqa: F401
+from thermobearing.diagnosis import blocks as _blocks
+from thermobearing.diagnosis.blocks import block_spectra
 from thermobearing.diagnosis.settings import CLASSES, DEFAULTS, FAULTS, METHODS, Settings  # noqa: F401  (public here)
 from thermobearing.diagnosis.evidence import (DECOY_RATIOS, FamilyEvidence, Line, ball_pattern_contrast,  # noqa: F401
                        ball_pattern_evidence, family_contrast, family_evidence, foreign_combs, running_floor,
@@ -85,8 +85,8 @@ MIN_DEFECT_ORDER = 0.1
 MAX_ABS_SAMPLE = 1e60
 
 
-def _inputs(x, fs_Hz, bearing, rpm):
-    """(samples, fs_Hz, Bearing, rpm) from a Signal or an array, a Bearing or a name."""
+def _inputs(x, fs_Hz, bearing, rpm, temperature_K, outer_rpm):
+    """(samples, fs_Hz, Bearing, rpm, temperature_K) from a Signal or an array, a Bearing or a name."""
     if hasattr(x, "samples") and hasattr(x, "fs_Hz"):  # a Signal (io.readers); duck-typed: io stays a leaf
         sig = x
         fs_Hz = sig.fs_Hz if fs_Hz is None else fs_Hz
@@ -99,6 +99,10 @@ def _inputs(x, fs_Hz, bearing, rpm):
             bearing = named[0]
         if rpm is None:
             raise InputError("the recording states no shaft speed: pass rpm=")
+        stated = sig.metadata.get("temperature_K")
+        if (temperature_K is None and outer_rpm is None and isinstance(stated, (int, float))
+                and not isinstance(stated, bool) and math.isfinite(stated) and stated > 0):
+            temperature_K = float(stated)  # a simulation, a CSV sidecar: as the command line does
         x = sig.samples
     elif fs_Hz is None:
         raise InputError("fs_Hz is required with an array: diagnose(x, fs_Hz, bearing=..., rpm=...), or pass a "
@@ -115,7 +119,7 @@ def _inputs(x, fs_Hz, bearing, rpm):
         fs, rpm = float(fs_Hz), float(rpm)
     except (TypeError, ValueError):
         raise InputError(f"fs_Hz = {fs_Hz!r}, rpm = {rpm!r}: both must be numbers") from None
-    return np.asarray(x, dtype=float), fs, bearing, rpm
+    return np.asarray(x, dtype=float), fs, bearing, rpm, temperature_K
 
 
 def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = None, rpm: float | None = None,
@@ -144,7 +148,8 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
         Shaft (inner-ring) speed, rpm; default with a Signal: the speed its file states.
     temperature_K : float, optional
         Operating temperature: the outer-ring spin then follows ``spin_law`` and its spread over
-        +- ``settings.temperature_uncertainty_K`` widens the search window.
+        +- ``settings.temperature_uncertainty_K`` widens the search window. Default
+        with a Signal (and no ``outer_rpm``): the temperature its file states (a simulation).
     outer_rpm : float, optional
         Known outer-ring speed, rpm (instead of the spin law).
     settings : Settings
@@ -165,7 +170,7 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
         fs <= 0, rpm <= 0, NaN/inf samples, a signal too short for the resolution asked.
     """
     s = settings
-    x, fs, bearing, rpm = _inputs(x, fs_Hz, bearing, rpm)
+    x, fs, bearing, rpm, temperature_K = _inputs(x, fs_Hz, bearing, rpm, temperature_K, outer_rpm)
     if x.ndim != 1:
         raise InputError(f"signal shape {x.shape} is not allowed: one channel (1-D) is needed")
     if not (np.isfinite(fs) and fs > 0):
@@ -194,8 +199,11 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
         raise InputError(f"signal of {x.size} samples ({x.size / fs:.3g} s) is too short for the resolution "
                          f"asked, {need:.3g} Hz: at least {math.ceil(fs / need)} samples "
                          f"({1 / need:.3g} s) are needed")
+    # A long record is analysed in blocks of n_block samples whose spectra are averaged
+    # (diagnosis.blocks): the resolution is that of one block.
+    n_block = min(x.size, max(_blocks.BLOCK_SAMPLES, math.ceil(fs / need)))
     # Spin sidebands closer than the record resolves are not searched.
-    sb_outer = abs(fo) if abs(fo) >= s.resolution_factor * fs / x.size else 0.0
+    sb_outer = abs(fo) if abs(fo) >= s.resolution_factor * fs / n_block else 0.0
     fams = {"outer": (fq.bpfo_Hz, sb_outer), "inner": (fq.bpfi_Hz, fr), "ball": (fq.bdf_Hz, abs(fq.ftf_Hz))}
     lowest = min(v for v, _ in fams.values())
     if not lowest >= MIN_DEFECT_ORDER * fr:
@@ -214,33 +222,9 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
         raise InputError(f"fs = {fs:g} Hz is too low for this bearing at {rpm:g} rpm: the SES must reach "
                          f"{fmax:.4g} Hz, i.e. fs > {2 * fmax:.4g} Hz (a simulation: re-run it with a higher "
                          f"--output-rate-Hz)")
-    # Trim to the longest 5-smooth length (a few samples at most): FFTs of a length with a large
-    # prime factor (CWRU: 121991 = 43 x 2837) are several times slower.
-    n_fast = x.size
-    while _fft.next_fast_len(n_fast, real=True) != n_fast:
-        n_fast -= 1
-    x = x[:n_fast] - x[:n_fast].mean()
-    # Every threshold is a ratio: work at unit peak so that 1e-160 g is as good as 1 g (fourth
-    # powers of the kurtogram underflow otherwise). The SES kept in the result are those of the
-    # signal at unit peak (the pre-whitened ones carry no unit anyway).
-    scale = float(np.max(np.abs(x)))
-    x = x / scale if scale > 0 else x
-    # Every step below is circular (FFT): the jump from the last sample back to the first would be
-    # an impulse, which pre-whitening magnifies into the most impulsive band of the kurtogram.
-    # A short Tukey taper brings both ends smoothly to zero.
-    x = x * _sig.windows.tukey(x.size, 2 * s.edge_taper)
-    y3 = cepstral_prewhitening(discrete_random_separation(x, fs)[0] if s.drs else x)
-    # The demodulation band must lie above the envelope frequencies searched (fmax): a band reaching
-    # down into them holds the shaft-rate harmonics and the fault lines themselves as base-band
-    # content, whose squared envelope is their beat, not a modulation of a resonance.
-    kg = fast_kurtogram(y3, fs, min_bandwidth_Hz=s.min_band_factor * top,
-                        min_frequency_Hz=s.kurtogram_min_factor * fmax,
-                        max_frequency_Hz=s.kurtogram_max_fraction * fs / 2)
-    runs = {"raw": (x, (0.0, fs / 2)), "cpw": (cepstral_prewhitening(x) if s.drs else y3, (0.0, fs / 2)),
-            "kurtogram": (y3, kg.band_Hz)}
+    kg, spectra = block_spectra(x, fs, s, n_block, top, fmax)
     methods = {}
-    for name, (sig, band) in runs.items():
-        f, S = squared_envelope_spectrum(sig, fs, band)
+    for name, (band, f, S) in spectra.items():
         # A band of width B demodulates envelope content up to B only: above it the SES holds
         # rounding noise (1e-16 of the lines), which must not be read as lines or as their floor.
         keep = f <= min(fmax, band[1] - band[0])
@@ -381,7 +365,7 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
     if verdict == "healthy":
         # A fundamental this record cannot tell from a shaft harmonic is worth saying: a longer
         # record would resolve it (the paper's bearing: BPFO ~ 3.05 x shaft).
-        df_rec = fs / x.size
+        df_rec = fs / n_block
         close = [(fault, f0, round(f0 / fr)) for fault, (f0, _) in fams.items()
                  if round(f0 / fr) >= 1 and abs(f0 - round(f0 / fr) * fr) <= (s.min_bins + 1) * df_rec]
         if close:
@@ -399,7 +383,7 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
     bands = fault_bands({"outer": fq.bpfo_Hz, "inner": fq.bpfi_Hz, "ball": fq.bdf_Hz, "cage": abs(fq.ftf_Hz)},
                         n_harmonics=s.n_harmonics, tolerance=tol,
                         sidebands={"outer": sb_outer, "inner": fr, "ball": abs(fq.ftf_Hz)},
-                        min_width_Hz=2 * s.min_bins * fs_Hz / x.size)
+                        min_width_Hz=2 * s.min_bins * fs / x.size)
     metrics = band_metrics(carrier.f_Hz, carrier.ses, carrier.floor, bands)
     return Diagnosis(verdict=verdict, scores=scores, method=method, band_Hz=band, frequencies=freqs,
                      tolerance=tol, ratio=ratio, slip=slip, apparent_outer_rpm=spin, methods=methods,

@@ -375,7 +375,7 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
     bands = fault_bands({"outer": fq.bpfo_Hz, "inner": fq.bpfi_Hz, "ball": fq.bdf_Hz, "cage": abs(fq.ftf_Hz)},
                         n_harmonics=s.n_harmonics, tolerance=tol,
                         sidebands={"outer": sb_outer, "inner": fr, "ball": abs(fq.ftf_Hz)},
-                        min_width_Hz=2 * s.min_bins * fs / x.size)
+                        min_width_Hz=2 * s.min_bins * fs / n_block)  # the SES resolution: one block
     metrics = band_metrics(carrier.f_Hz, carrier.ses, carrier.floor, bands)
     return Diagnosis(verdict=verdict, scores=scores, method=method, band_Hz=band, frequencies=freqs,
                      tolerance=tol, ratio=ratio, slip=slip, apparent_outer_rpm=spin, methods=methods,

@@ -1,7 +1,7 @@
 """Creep and thermometry campaigns of docs/howto/creep.rst and thermometry.rst (the issue's targets).
 
 1. Creep: 10 s records (``thermobearing simulate`` defaults, prescribed spin with the tables' law
-   c_s = 6.35, inner and outer defect, pedestal acceleration with white sensor noise at
+   (model.spin), inner and outer defect, pedestal acceleration with white sensor noise at
    ``--snr-dB``) at 100-600 K and ``--seeds`` noise seeds: both estimates against the simulated
    mean spin, their agreement, interval coverage.
 2. Thermometry: per seed, a law calibrated (``fit_creep``) on the records at 100, 300 and 500 K,
@@ -28,22 +28,28 @@ import numpy as np
 from thermobearing.diagnosis.creep import estimate_creep
 from thermobearing.diagnosis.spinlaw import fit_creep
 from thermobearing.diagnosis.thermometry import temperature_from_creep
+from thermobearing.errors import InputError
 from thermobearing.model.catalogue import get_bearing
 from thermobearing.model.params import preset, with_overrides
 from thermobearing.model.simulate import simulate
+from thermobearing.model.spin import spin_laws
+
+#: The laws' constants (docs/model.rst §10).
+C = {k: v.coefficient for k, v in spin_laws().items()}
 
 TEMPS = (100.0, 200.0, 300.0, 400.0, 500.0, 600.0)
 CAL_T, TEST_T = (100.0, 300.0, 500.0), (200.0, 400.0, 600.0)
 DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data"
 
 
-def record(cache: Path, defect, T, c_s, duration_s):
+def record(cache: Path, defect, T, law, duration_s, slip_mode):
     """(clean acceleration of the whole record, analysed mask, fs, mean spin rpm), cached as .npz."""
-    f = cache / f"{defect}_{T:g}K_cs{c_s:g}_{duration_s:g}s.npz"
+    f = cache / f"{defect}_{T:g}K_{law}_{slip_mode}_{duration_s:g}s.npz"
     if f.is_file():
         z = np.load(f)
         return z["a"], z["keep"], float(z["fs"]), float(z["spin"])
-    p = with_overrides(preset(), defect=defect, temperature_K=T, spin_mode="prescribed", spin_coefficient=c_s,
+    p = with_overrides(preset(), defect=defect, temperature_K=T, spin_mode="prescribed", spin_law=law,
+                       prescribed_spin_slip=slip_mode,
                        duration_s=duration_s + 0.2, settle_time_s=0.2)
     ds = simulate(p, progress=False)
     keep = ds["time"].values > 0.2
@@ -67,6 +73,10 @@ def main():
     ap.add_argument("--snr-dB", type=float, default=0.0)
     ap.add_argument("--duration-s", type=float, default=10.0)
     ap.add_argument("--cache", default="bench_creep_cache")
+    ap.add_argument("--prescribed-spin-slip", default=preset().model.prescribed_spin_slip, choices=("rolling", "sliding"),
+                    help="model.prescribed_spin_slip of the records (default: the model's)")
+    ap.add_argument("--rolling-defects", nargs="+", default=["outer", "inner"], choices=("outer", "inner"),
+                    help="defects simulated with c_s = 1 (the rolling value)")
     ap.add_argument("--figure", help="estimated vs true temperature figure (PNG)")
     ap.add_argument("--creep-figure", help="creep estimate minus simulated spin, per temperature (PNG)")
     ap.add_argument("--json", help="write all numbers here")
@@ -75,15 +85,16 @@ def main():
     cache.mkdir(exist_ok=True)
     b = get_bearing("paper2021")
     p0 = preset()
-    out = {"snr_dB": a.snr_dB, "duration_s": a.duration_s, "seeds": a.seeds}
+    out = {"snr_dB": a.snr_dB, "duration_s": a.duration_s, "seeds": a.seeds, "prescribed_spin_slip": a.prescribed_spin_slip}
+    print(f"records: prescribed spin, model.prescribed_spin_slip = {a.prescribed_spin_slip!r}")
     t0 = time.perf_counter()
     # The noise of the whole record (settling included) is what simulate adds; the analysed part
     # is after the settling time. Reproduce it on the full record.
     recs = {}
-    for c_s in (6.35, 1.0):
-        for d in ("outer", "inner"):
+    cases = [("tables", "outer"), ("tables", "inner")] + [("rolling", d) for d in a.rolling_defects]
+    for c_s, d in cases:
             for T in TEMPS:
-                recs[(c_s, d, T)] = record(cache, d, T, c_s, a.duration_s)
+                recs[(c_s, d, T)] = record(cache, d, T, c_s, a.duration_s, a.prescribed_spin_slip)
     print(f"simulations ready ({time.perf_counter() - t0:.0f} s)")
     # The noise model is simulate()'s own: one short case, simulated with noise, must match bit for bit.
     pc = with_overrides(preset(), defect="outer", temperature_K=300.0, spin_mode="prescribed", duration_s=0.3,
@@ -96,14 +107,19 @@ def main():
     def est(c_s, d, T, seed):
         clean, keep, fs, spin = recs[(c_s, d, T)]
         x = noisy(clean, a.snr_dB, seed)[keep]
-        return estimate_creep(x, fs, bearing=b, rpm=2400.0, defect=d, slip=0.0), spin
+        try:
+            return estimate_creep(x, fs, bearing=b, rpm=2400.0, defect=d, slip=0.0), spin
+        except InputError as exc:  # no fault line: the record is refused (exit 2 on the command line)
+            return str(exc), spin
 
     rows = []
-    for c_s in (6.35, 1.0):
-        for d in ("outer", "inner"):
+    for c_s, d in cases:
             for T in TEMPS:
                 for s in range(1, a.seeds + 1):
                     r, spin = est(c_s, d, T, s)
+                    if isinstance(r, str):
+                        rows.append(dict(c_s=c_s, defect=d, T=T, seed=s, truth=spin, verdict="refused", error=r))
+                        continue
                     row = dict(c_s=c_s, defect=d, T=T, seed=s, truth=spin, verdict=r.verdict, agree=r.agree)
                     for name, e in (("ratio", r.ratio), ("sidebands", r.sidebands), ("combined", r.combined)):
                         if e.available:
@@ -114,21 +130,25 @@ def main():
                     rows.append(row)
     out["creep"] = rows
     print(f"creep estimates done ({time.perf_counter() - t0:.0f} s)")
-    print("\n1. creep, tables' law (c_s = 6.35), 10 s records, snr %g dB, %d seeds" % (a.snr_dB, a.seeds))
+    print("\n1. creep, tables' law (c_s = %.5g), 10 s records, snr %g dB, %d seeds" % (C["tables"], a.snr_dB, a.seeds))
     print("defect  T(K)  truth(rpm)  ratio: max|err|  90%-cover  sidebands: found  max|err|  cover  agree  CRB/std(ratio)")
-    for c_s in (6.35, 1.0):
-        if c_s == 1.0:
-            print("   ... the same with c_s = 1 (rolling value):")
-        for d in ("outer", "inner"):
+    for c_s, d in cases:
+            if c_s == "rolling" and d == a.rolling_defects[0]:
+                print("   ... the same with the rolling law (c_s = 1):")
             for T in TEMPS:
-                rr = [r for r in rows if r["c_s"] == c_s and r["defect"] == d and r["T"] == T]
+                allr = [r for r in rows if r["c_s"] == c_s and r["defect"] == d and r["T"] == T]
+                rr = [r for r in allr if r["verdict"] != "refused"]
+                if not rr:
+                    print(f"{d:6s} {T:5.0f}  {allr[0]['truth']:9.3f}   refused in {len(allr)}/{len(allr)}: no fault line found")
+                    continue
                 er = [abs(r["ratio"] - r["truth"]) for r in rr]
                 cov = sum(r["ratio_in"] for r in rr)
                 sb = [r for r in rr if "sidebands" in r]
                 es = [abs(r["sidebands"] - r["truth"]) for r in sb]
                 ag = sum(bool(r["agree"]) for r in sb)
                 ratio_crb = np.mean([r["ratio_crb"] / r["ratio_std"] for r in rr])
-                print(f"{d:6s} {T:5.0f}  {rr[0]['truth']:9.3f}   {max(er):10.3f}  {cov:3d}/{len(rr)}     "
+                print(f"{d:6s} {T:5.0f}  {rr[0]['truth']:9.3f}   {max(er):10.3f}  {cov:3d}/{len(rr)}"
+                      f"{'' if len(rr) == len(allr) else f' ({len(allr) - len(rr)} refused)'}     "
                       f"{len(sb):3d}/{len(rr)}  " + (f"{max(es):8.3f}  {sum(r['sidebands_in'] for r in sb):3d}  "
                                                      f"{ag:3d}" if sb else "       -    -    -")
                       + f"   {ratio_crb:.2f}")
@@ -136,17 +156,23 @@ def main():
     # 2. thermometry
     print("\n2. thermometry: law fitted per seed on 100/300/500 K records, temperature of 200/400/600 K")
     therm = []
-    for c_s in (6.35, 1.0):
-        for d in ("outer", "inner"):
+    for c_s, d in cases:
             for s in range(1, a.seeds + 1):
                 pts = []
                 for T in CAL_T:
                     r, spin = est(c_s, d, T, s)
+                    if isinstance(r, str):
+                        continue
                     e = r.combined if r.combined.available else r.ratio
                     pts.append((f"{T:g}", T, r.shaft_rpm, e.outer_rpm, e.std_rpm))
+                if len({pt[1] for pt in pts if pt[1] != 100.0}) < 1 or len(pts) < 2:
+                    continue
                 fit = fit_creep(pts, p0, level=0.9, name=f"cal-seed{s}", loo=False)
                 for T in TEST_T:
                     r, spin = est(c_s, d, T, s)
+                    if isinstance(r, str):
+                        therm.append(dict(c_s=c_s, defect=d, seed=s, T=T, refused=True))
+                        continue
                     e = r.combined if r.combined.available else r.ratio
                     th = temperature_from_creep(e.outer_rpm, e.std_rpm, e.bound_rpm, r.shaft_rpm, r.shaft_std_rpm,
                                                 fit.law, p0, level=0.9, seed=s)
@@ -155,34 +181,40 @@ def main():
                                       inside=bool(th.low_K <= T <= th.high_K)))
     out["thermometry"] = therm
     print("law    defect  T(K)  max|T_est - T|  mean 90%-width  covered  c_s fitted (mean +- sd over seeds)")
-    for c_s in (6.35, 1.0):
-        for d in ("outer", "inner"):
+    for c_s, d in cases:
             for T in TEST_T:
-                tt = [t for t in therm if t["c_s"] == c_s and t["defect"] == d and t["T"] == T]
+                tt = [t for t in therm if t["c_s"] == c_s and t["defect"] == d and t["T"] == T and not t.get("refused")]
+                if not tt:
+                    print(f"{c_s:7s} {d:6s} {T:5.0f}  no estimate (calibration or test record refused)")
+                    continue
                 err = max(abs(t["est"] - T) for t in tt)
                 w = np.mean([t["high"] - t["low"] for t in tt])
                 cf = [t["c_fit"] for t in tt]
-                print(f"{c_s:5.2f}  {d:6s} {T:5.0f}  {err:12.2f}  {w:12.2f}  {sum(t['inside'] for t in tt):3d}/{len(tt)}"
+                print(f"{c_s:7s} {d:6s} {T:5.0f}  {err:12.2f}  {w:12.2f}  {sum(t['inside'] for t in tt):3d}/{len(tt)}"
                       f"   {np.mean(cf):.4f} +- {np.std(cf):.4f}")
     # 3a recovery: the law simulated with a known constant is recovered within its interval
     rec = []
-    for c_s in (6.35, 1.0):
-        for d in ("outer", "inner"):
+    for c_s, d in cases:
             for s in range(1, a.seeds + 1):
                 pts = []
                 for T in TEMPS:
                     r, spin = est(c_s, d, T, s)
+                    if isinstance(r, str):
+                        continue
                     e = r.combined if r.combined.available else r.ratio
                     pts.append((f"{T:g}", T, r.shaft_rpm, e.outer_rpm, e.std_rpm))
+                if len(pts) < 2:
+                    continue
                 fit = fit_creep(pts, p0, level=0.9, loo=False)
                 rec.append(dict(c_s=c_s, defect=d, seed=s, c=fit.law.coefficient, low=fit.low, high=fit.high,
-                                inside=bool(fit.low <= c_s <= fit.high)))
+                                inside=bool(fit.low <= C[c_s] <= fit.high)))
     out["recovery"] = rec
     print("\n3a. law recovery from all six temperatures (90 % interval holds the simulated c_s):")
-    for c_s in (6.35, 1.0):
-        for d in ("outer", "inner"):
+    for c_s, d in cases:
             rr = [r for r in rec if r["c_s"] == c_s and r["defect"] == d]
-            print(f"  c_s = {c_s:g}, {d}: fitted {np.mean([r['c'] for r in rr]):.4f} (seed spread "
+            if not rr:
+                continue
+            print(f"  {c_s} (c_s = {C[c_s]:.5g}), {d}: fitted {np.mean([r['c'] for r in rr]):.4f} (seed spread "
                   f"{np.std([r['c'] for r in rr]):.2g}), inside {sum(r['inside'] for r in rr)}/{len(rr)}")
 
     # 4. real recordings
@@ -219,7 +251,7 @@ def main():
         axs = fig.subplots(1, 2, sharey=True)
         for ax, d in zip(axs, ("outer", "inner")):
             for name, off, mk in (("ratio", -8, "o"), ("sidebands", 8, "s")):
-                rr = [r for r in rows if r["c_s"] == 6.35 and r["defect"] == d and name in r]
+                rr = [r for r in rows if r["c_s"] == "tables" and r["defect"] == d and name in r]
                 if not rr:
                     continue
                 xs = np.array([r["T"] + off + 0.8 * (r["seed"] - a.seeds / 2) for r in rr])
@@ -242,9 +274,12 @@ def main():
 
         fig = Figure(figsize=(8, 3.6), layout="constrained")
         axs = fig.subplots(1, 2, sharey=True)
-        for ax, c_s, title in zip(axs, (6.35, 1.0), ("tables' law (c_s = 6.35)", "rolling value (c_s = 1)")):
+        for ax, c_s, title in zip(axs, ("tables", "rolling"), (f"tables' law (c_s = {C['tables']:.4g})",
+                                                               "rolling law (c_s = 1)")):
             for d, mk in (("outer", "o"), ("inner", "s")):
-                tt = [t for t in therm if t["c_s"] == c_s and t["defect"] == d]
+                tt = [t for t in therm if t["c_s"] == c_s and t["defect"] == d and not t.get("refused")]
+                if not tt:
+                    continue
                 off = -6 if d == "outer" else 6
                 xs = np.array([t["T"] + off + 0.6 * (t["seed"] - a.seeds / 2) for t in tt])
                 ys = np.array([t["est"] for t in tt])

@@ -12,8 +12,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from thermobearing.diagnosis.spinlaw import (TABLE5, SpinLaw, fit_creep, fit_frequencies, get_law, growth_m,
-                                             table5_fit)
+from thermobearing.diagnosis.spinlaw import TABLE5, LawConstant, fit_creep, fit_frequencies, law_constant, table5_fit
+from thermobearing.diagnosis.spinlaw import run_clearance_growth_m as growth_m
 from thermobearing.diagnosis.thermometry import temperature_from_creep
 from thermobearing.errors import InputError
 from thermobearing.model.params import preset, with_overrides
@@ -64,16 +64,16 @@ def test_single_temperature_and_no_growth_are_refused():
     with pytest.raises(InputError, match="grow no fit clearance"):
         fit_creep([("a", 200, 2400, -3, 0.1), ("b", 300, 2400, -6, 0.1)], steel)
     with pytest.raises(InputError, match="unknown law"):
-        get_law("nonsense")
+        law_constant("nonsense")
 
 
 def test_thermometry_inverts_the_law_and_carries_its_uncertainty():
-    law = SpinLaw("t", 6.35, 0.1, "test")
+    law = LawConstant("t", 6.35, 0.1, "test")
     no = float(-6.35 * 2400 * growth_m(P, 450.0) / D0)
     th = temperature_from_creep(no, 0.02, 0.0, 2400.0, 0.0, law, P)
     assert th.temperature_K == pytest.approx(450.0, abs=0.01)
     assert th.low_K < 450 < th.high_K
-    exact = temperature_from_creep(no, 0.02, 0.0, 2400.0, 0.0, SpinLaw("t", 6.35, 0.0, "test"), P)
+    exact = temperature_from_creep(no, 0.02, 0.0, 2400.0, 0.0, LawConstant("t", 6.35, 0.0, "test"), P)
     assert exact.high_K - exact.low_K < 0.2 * (th.high_K - th.low_K)  # the law's 1.6 % dominates
     zero = temperature_from_creep(0.3, 0.1, 0.0, 2400.0, 0.0, law, P)
     assert zero.below_reference and zero.temperature_K == pytest.approx(100.0)
@@ -85,7 +85,7 @@ def test_law_file_round_trip_through_the_cli(tmp_path, capsys):
     out = tmp_path / "law.toml"
     assert main(["calibrate", "table5", "--law-out", str(out), "--json"]) == 0
     d = json.loads(capsys.readouterr().out)
-    law = get_law(str(out))
+    law = law_constant(str(out))
     assert law.coefficient == pytest.approx(d["law"]["coefficient"]) and law.dof == 3
     assert main(["calibrate", "table5", "--law-out", str(out)]) == 2  # no overwrite without consent
     assert "already exists" in capsys.readouterr().err

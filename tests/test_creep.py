@@ -118,14 +118,14 @@ def test_bad_input_is_one_line():
 
 @pytest.fixture(scope="module")
 def simulated(tmp_path_factory):
-    """A 3 s prescribed-spin record at 600 K (outer defect, 0 dB sensor noise), written by simulate."""
+    """A 5 s prescribed-spin record at 300 K (outer defect, 0 dB sensor noise), written by simulate."""
     from thermobearing.model.params import preset, with_overrides
     from thermobearing.model.simulate import simulate
 
-    p = with_overrides(preset(), defect="outer", temperature_K=600.0, spin_mode="prescribed", duration_s=3.2,
+    p = with_overrides(preset(), defect="outer", temperature_K=300.0, spin_mode="prescribed", duration_s=5.2,
                        settle_time_s=0.2, snr_dB=0.0, noise_seed=1, time_step_s=4e-6,
                        friction_regularization="adaptive")
-    path = tmp_path_factory.mktemp("creep") / "outer600.nc"
+    path = tmp_path_factory.mktemp("creep") / "outer300.nc"
     simulate(p, progress=False).bearing.to_netcdf(path)
     return path
 
@@ -139,6 +139,27 @@ def test_creep_of_a_simulated_record_within_one_rpm(simulated, capsys):
     assert d["slip"] == 0.0 and d["verdict"] == "creeping"
     assert abs(d["ratio"]["outer_rpm"] - truth) < 1.0
     assert abs(d["combined"]["outer_rpm"] - truth) < 1.0
+    assert d["sidebands"]["available"] and abs(d["sidebands"]["outer_rpm"] - truth) < 1.0
+
+
+def test_thermometry_of_a_simulated_record(simulated, capsys):
+    from thermobearing.cli import main
+
+    assert main(["thermometry", str(simulated), "--law", "tables", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    th = d["thermometry"]
+    assert abs(th["temperature_K"] - 300.0) < 20.0 and th["low_K"] < th["temperature_K"] < th["high_K"]
+    assert th["materials"] == "Si3N4 in steel"
+
+
+def test_thermometry_refuses_a_bearing_without_clearance_growth(simulated, capsys):
+    from thermobearing.cli import main
+
+    assert main(["thermometry", str(simulated), "--law", "tables", "--bearing", "6205-2RS"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "grows no fit clearance" in err
+    assert main(["thermometry", str(simulated), "--law", "nonsense"]) == 2
+    assert "unknown law" in capsys.readouterr().err
 
 
 def test_cli_creep_refuses_a_short_record_in_one_line(tmp_path, capsys):

@@ -9,7 +9,7 @@ from thermobearing.io.outputs import atomic_path, check_figure, figure_format
 
 
 def plot_law_fit(fit, p, path, overwrite=False):
-    from thermobearing.diagnosis.spinlaw import growth_m
+    from thermobearing.diagnosis.spinlaw import run_clearance_growth_m as growth_m
 
     check_figure(path, overwrite)
     fig = Figure(figsize=(6.4, 4.2), layout="constrained")

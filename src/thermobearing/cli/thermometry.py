@@ -14,64 +14,60 @@ def register(sub):
                                     "uncertainty (docs/howto/thermometry.rst).")
     add_record_options(ap)
     ap.add_argument("--law", required=True,
-                    help="spin law: rolling, tables, table5, or a law file from `thermobearing calibrate`")
+                    help="spin law: rolling, tables, tables-2pi, experiment (docs/model.rst §10), or a law file "
+                         "from `thermobearing calibrate --law-out`")
     ap.add_argument("--config", metavar="TOML",
                     help="run configuration giving the materials, pedestal and fit clearance (default: a "
-                         "simulation's own, or the paper2021 preset for the paper's bearing)")
+                         "simulation's own, or the catalogue bearing's materials with the paper's housing)")
     ap.set_defaults(func=run)
 
 
-def materials(args, sig, bearing):
-    """RunParams holding the thermal fit model: (params, source). One-line refusal when unknown."""
+def thermal_fit(args, sig, bearing):
+    """The bearing's thermal fit model (materials, housing, fit): from --config, a simulation's own
+    configuration, or the catalogue's materials; one-line refusal when unknown."""
     import dataclasses
 
-    from thermobearing.errors import InputError
+    from thermobearing.diagnosis.thermometry import thermal_fit_of_bearing, thermal_fit_of_run
     from thermobearing.model.config import load_toml, loads_toml
-    from thermobearing.model.params import preset
 
     if args.config is not None:
         p = load_toml(args.config)
-        return dataclasses.replace(p, bearing=bearing), f"--config {args.config}"
-    cfg = sig.metadata.get("attrs", {}).get("config_toml")
-    if isinstance(cfg, str):
-        return loads_toml(cfg), "the simulation's configuration"
-    if bearing == preset().bearing:
-        return preset(), "paper2021 preset (Si3N4 in steel, docs/model.rst §1)"
-    raise InputError(f"bearing {bearing.name!r}: the materials of its rings and housing are unknown: pass --config "
-                     "with bearing_material, pedestal_material and pedestal")
+        return thermal_fit_of_run(dataclasses.replace(p, bearing=bearing), f"--config {args.config}")
+    cfg = sig.metadata.get("attrs", {}).get("config_toml") if sig is not None else None
+    if isinstance(cfg, str) and args.bearing is None:
+        return thermal_fit_of_run(loads_toml(cfg), "the simulation's configuration")
+    return thermal_fit_of_bearing(bearing)
 
 
 def run(args) -> int:
-    from thermobearing.diagnosis.spinlaw import check_growth, get_law
-    from thermobearing.diagnosis.thermometry import temperature_from_creep
+    from thermobearing.diagnosis.spinlaw import law_constant
+    from thermobearing.diagnosis.thermometry import check_fit, temperature_from_creep
     from thermobearing.errors import InputError
-    from thermobearing.io.readers import read_signal
     from thermobearing.model.catalogue import get_bearing
 
-    law = get_law(args.law)
+    law = law_constant(args.law)
     if args.bearing is not None:
-        # Refuse a bearing without clearance growth before any signal processing.
+        # Refuse a bearing without known materials or without clearance growth before any signal processing.
         bearing = get_bearing(args.bearing)
-        sig0 = read_signal(args.file, channel=args.channel, fs_Hz=args.fs_Hz)
-        p, _ = materials(args, sig0, bearing)
-        check_growth(p, f"bearing {bearing.name!r}")
+        check_fit(thermal_fit(args, None, bearing), f"bearing {bearing.name!r}")
     res, sig, bearing, notes = measure(args)
-    p, psrc = materials(args, sig, bearing)
+    fit = thermal_fit(args, sig, bearing)
+    check_fit(fit, f"bearing {bearing.name!r}")
     est = res.combined if res.combined.available else res.ratio
     if not est.available:
         raise InputError("no creep estimate: " + est.reason)
-    th = temperature_from_creep(est.outer_rpm, est.std_rpm, est.bound_rpm, res.shaft_rpm, res.shaft_std_rpm, law, p,
+    th = temperature_from_creep(est.outer_rpm, est.std_rpm, est.bound_rpm, res.shaft_rpm, res.shaft_std_rpm, law, fit,
                                 level=args.level)
     if args.json:
-        out = {"thermometry": th.to_dict(), "creep": res.to_dict(), "materials_source": psrc, "file": str(args.file),
-               "stated_temperature_K": sig.metadata.get("temperature_K"), **notes}
+        out = {"thermometry": th.to_dict(), "creep": res.to_dict(), "materials_source": fit.source,
+               "file": str(args.file), "stated_temperature_K": sig.metadata.get("temperature_K"), **notes}
         print(json.dumps(out))
         return 0
     print(f"{args.file}: T = {th.temperature_K:.1f} K [{th.low_K:.1f}, {th.high_K:.1f}] ({100 * th.level:g} %)"
           + (" -- at or below the reference temperature" if th.below_reference else ""))
     print(f"  creep {fmt_estimate(est)}")
     print(f"  clearance growth {th.growth_um:.2f} um [{th.growth_low_um:.2f}, {th.growth_high_um:.2f}]; {th.note}")
-    print(f"  materials: {p.bearing_material.name} in {p.pedestal_material.name} ({psrc})")
+    print(f"  materials: {fit.materials} ({fit.source})")
     stated = sig.metadata.get("temperature_K")
     if notes["simulated_mean_omega_o_rpm"] is not None and stated is not None:
         print(f"  (the simulation's own temperature: {stated:g} K)")

@@ -1,27 +1,21 @@
-"""Spin laws for thermometry and their calibration (docs/howto/thermometry.rst, docs/model.rst §10).
+"""Spin-law constants with their uncertainty, and their calibration (docs/howto/thermometry.rst, calibrate.rst).
 
-A spin law gives the outer ring's creep from the clearance growth of the actual bearing and
-housing materials (docs/model.rst §2):
+The named spin laws of :mod:`thermobearing.model.spin` (docs/model.rst §10) all read
 
     n_o = -c_s n_i (delta_0'(T) - delta_0) / d_0
 
-with one constant c_s and its uncertainty. Built in:
-
-* ``rolling``: c_s = 1, the ring rolling without slip in its bore under a load turning with the
-  shaft (docs/model.rst §10; 0 for a standing load, which gives no thermometry);
-* ``tables``: c_s = 6.35, backed out of the paper's Tables 3-4 (6.30-6.40 reproduce all six inner
-  bins; taken as a uniform law on that range);
-* ``table5``: c_s fitted here (:func:`fit_frequencies`) to the paper's Table 5 experiment, the
-  inner and outer series with their own zero-creep frequency and one shared c_s.
-
-This is the package's own small law interface; the named laws of the spin-law work (docs/model.rst
-§10) plug in through :class:`SpinLaw` (a constant, its standard uncertainty, its degrees of
-freedom, where it comes from). A law file (TOML, written by ``thermobearing calibrate``) holds the
-same fields.
+with the clearance growth of the actual ring and housing materials. Thermometry and calibration
+need the constant as a random quantity: :class:`LawConstant` holds c_s, its standard uncertainty
+and its degrees of freedom. :func:`law_constant` gives it for a named law (``rolling`` and
+``tables-2pi``: exact; ``tables``: uniform over its fitted interval; ``experiment``: Student t from
+its 95 % interval, 3 degrees of freedom) or reads a law file (TOML ``[law]``, written by
+``thermobearing calibrate --law-out``).
 
 Calibration (:func:`fit_frequencies`, :func:`fit_creep`): least squares with the residual
 variance (or the measurement uncertainties, whichever is larger), a Student-t interval with n - p
-degrees of freedom, and leave-one-out predictions.
+degrees of freedom, and leave-one-out predictions. :func:`table5_fit` is the built-in example: the
+paper's Table 5 experiment with the zero-creep frequency of each series fitted, not taken from its
+100 K point (the ``experiment`` law of :mod:`~thermobearing.model.spin` takes it from that point).
 """
 from __future__ import annotations
 
@@ -39,8 +33,8 @@ from thermobearing.model.thermal import fit_clearance_for
 
 
 @dataclass(frozen=True)
-class SpinLaw:
-    """n_o = -c_s n_i growth / d_0 with c_s = ``coefficient`` +- ``std`` (Student t, ``dof``; None: normal)."""
+class LawConstant:
+    """c_s of n_o = -c_s n_i growth / d_0: ``coefficient`` +- ``std`` (Student t with ``dof``; None: normal)."""
 
     name: str
     coefficient: float
@@ -70,7 +64,7 @@ TABLE5 = ((100.0, 197.80, 122.80), (200.0, 199.00, 123.20), (300.0, 200.40, 124.
 TABLE5_RPM = 2400.0
 
 
-def growth_m(p: RunParams, temperature_K):
+def run_clearance_growth_m(p: RunParams, temperature_K):
     """Clearance growth delta_0'(T) - delta_0 of the run's materials (docs/model.rst eqs 1-3), m."""
     return np.asarray(fit_clearance_for(p, np.asarray(temperature_K, dtype=float))) - p.pedestal.fit_clearance_m
 
@@ -102,7 +96,7 @@ class LeaveOneOut:
 class LawFit:
     """Result of a spin-law calibration."""
 
-    law: SpinLaw
+    law: LawConstant
     level: float
     low: float
     high: float
@@ -140,7 +134,7 @@ def fit_frequencies(points, p: RunParams, rpm, level=0.9, name="calibrated", sou
     y = np.array([f for *_, f, _ in pts], dtype=float)
     sy = np.array([s for *_, s in pts], dtype=float)
     d0 = p.bearing.outer_diameter_m
-    x = growth_m(p, temps) / d0
+    x = run_clearance_growth_m(p, temps) / d0
     idx = np.array([series.index(s) for s, *_ in pts])
     n, k = len(pts), len(series) + 1
     if n <= k:
@@ -162,7 +156,7 @@ def fit_frequencies(points, p: RunParams, rpm, level=0.9, name="calibrated", sou
     q, cov, dof, s2 = solve(np.ones(n, bool))
     c, sc = float(q[-1]), float(math.sqrt(cov[-1, -1]))
     tq = stats.t.ppf(0.5 + level / 2, dof)
-    law = SpinLaw(name=name, coefficient=c, std=sc, dof=dof, source=source or f"fitted on {n} defect frequencies")
+    law = LawConstant(name=name, coefficient=c, std=sc, dof=dof, source=source or f"fitted on {n} defect frequencies")
     resid = [float(r) for r in (q[idx] * (1 + c * x) - y)]
     out = []
     if loo and n - 1 > k:
@@ -192,7 +186,7 @@ def fit_creep(points, p: RunParams, level=0.9, name="calibrated", source="", loo
     temps = np.array([pt[1] for pt in points], dtype=float)
     _series_check(temps)
     d0 = p.bearing.outer_diameter_m
-    xs = np.array([pt[2] for pt in points]) * growth_m(p, temps) / d0
+    xs = np.array([pt[2] for pt in points]) * run_clearance_growth_m(p, temps) / d0
     ys = -np.array([pt[3] for pt in points], dtype=float)
     ss = np.maximum(np.array([pt[4] for pt in points], dtype=float), 1e-12)
     n = len(points)
@@ -211,7 +205,7 @@ def fit_creep(points, p: RunParams, level=0.9, name="calibrated", source="", loo
 
     c, sc, dof = solve(np.ones(n, bool))
     tq = stats.t.ppf(0.5 + level / 2, max(dof, 1))
-    law = SpinLaw(name=name, coefficient=c, std=sc, dof=max(dof, 1), source=source or f"fitted on {n} creep estimates")
+    law = LawConstant(name=name, coefficient=c, std=sc, dof=max(dof, 1), source=source or f"fitted on {n} creep estimates")
     out = []
     if loo and n > 2:
         for i in range(n):
@@ -238,31 +232,28 @@ def table5_fit(level=0.9, loo=True) -> LawFit:
                            source="fitted on the paper's Table 5 experiment (inner and outer, 100-300 K)")
 
 
-def builtin_laws() -> dict[str, SpinLaw]:
-    return {
-        "rolling": SpinLaw("rolling", 1.0, 0.0, "ring rolling without slip in its bore under a load turning with "
-                                                "the shaft (docs/model.rst §10); exact for that motion"),
-        "tables": SpinLaw("tables", 6.35, 0.05 / math.sqrt(3), "backed out of the paper's Tables 3-4 "
-                                                                "(6.30-6.40 reproduce the inner bins; docs/model.rst §10)"),
-        "table5": table5_fit(loo=False).law,
-    }
+def law_constant(name_or_path) -> LawConstant:
+    """A named law of :mod:`thermobearing.model.spin` as a :class:`LawConstant`, or a law file (TOML ``[law]``)."""
+    from thermobearing.model.spin import LAW_NAMES, get_law
 
-
-LAW_NAMES = ("rolling", "tables", "table5")
-
-
-def get_law(name_or_path) -> SpinLaw:
-    """A built-in law by name, or a law file (TOML ``[law]`` table) written by ``thermobearing calibrate``."""
     key = str(name_or_path).strip()
-    if key in LAW_NAMES:
-        return builtin_laws()[key]
+    if key.lower() in LAW_NAMES:
+        law = get_law(key)
+        std, dof = 0.0, None
+        if law.name == "tables" and law.interval:
+            # Every c_s in the fitted interval reproduces the same bins: a uniform law on it.
+            std = (law.interval[1] - law.interval[0]) / (2 * math.sqrt(3))
+        elif law.name == "experiment" and law.interval:
+            dof = 3
+            std = (law.interval[1] - law.interval[0]) / 2 / float(stats.t.ppf(0.975, dof))
+        return LawConstant(law.name, float(law.coefficient), float(std), f"{law.summary}; {law.provenance}", dof)
     path = Path(key)
     if key.lower().endswith(".toml") or path.is_file():
         try:
             d = tomllib.loads(path.read_text())["law"]
-            law = SpinLaw(name=str(d.get("name", path.stem)), coefficient=float(d["coefficient"]),
-                          std=float(d["std"]), source=str(d.get("source", str(path))),
-                          dof=int(d["dof"]) if d.get("dof") else None)
+            law = LawConstant(name=str(d.get("name", path.stem)), coefficient=float(d["coefficient"]),
+                              std=float(d["std"]), source=str(d.get("source", str(path))),
+                              dof=int(d["dof"]) if d.get("dof") else None)
         except (OSError, KeyError, ValueError, TypeError, tomllib.TOMLDecodeError) as exc:
             raise InputError(f"law file {key!r} is not readable: {type(exc).__name__}: "
                              f"{' '.join(str(exc).split())[:120]} (a [law] table with coefficient and std)") from None
@@ -271,4 +262,4 @@ def get_law(name_or_path) -> SpinLaw:
                              "coefficient > 0, std >= 0")
         return law
     raise InputError(f"unknown law {key!r}: one of {', '.join(LAW_NAMES)} or a law file (.toml) from "
-                     "`thermobearing calibrate`")
+                     "`thermobearing calibrate --law-out`")

@@ -11,17 +11,66 @@ then at or below the reference T_0 at which delta_0 holds, and the estimate says
 """
 from __future__ import annotations
 
-import math
 from dataclasses import asdict, dataclass
+from typing import Callable
 
 import numpy as np
 
+from thermobearing.diagnosis.spinlaw import LawConstant, run_clearance_growth_m
 from thermobearing.errors import InputError
-from thermobearing.diagnosis.spinlaw import SpinLaw, check_growth, growth_m
-from thermobearing.model.params import RunParams
+from thermobearing.model.params import Bearing, RunParams
 
 #: Temperature range searched (K), relative to T_0 at the top end.
 T_MAX_K = 3000.0
+
+
+@dataclass(frozen=True)
+class ThermalFit:
+    """The ring-housing fit of one bearing: growth g(T) = delta_0'(T) - delta_0 (m) and its constants."""
+
+    growth: Callable
+    outer_diameter_m: float
+    reference_temperature_K: float
+    fit_clearance_m: float
+    materials: str
+    source: str
+    expand_alike: bool = False  # ring and housing with the same expansion: no creep under any law
+
+
+def thermal_fit_of_run(p: RunParams, source: str) -> ThermalFit:
+    """The fit model of a run's parameters (materials, pedestal, eq 2 form)."""
+    return ThermalFit(growth=lambda T: run_clearance_growth_m(p, T), outer_diameter_m=p.bearing.outer_diameter_m,
+                      reference_temperature_K=p.pedestal.reference_temperature_K,
+                      fit_clearance_m=p.pedestal.fit_clearance_m,
+                      materials=f"{p.bearing_material.name} in {p.pedestal_material.name}", source=source,
+                      expand_alike=p.bearing_material.expansion_per_K == p.pedestal_material.expansion_per_K)
+
+
+def thermal_fit_of_bearing(bearing: Bearing) -> ThermalFit:
+    """The fit model of a catalogue bearing with its catalogue materials and the paper's housing
+    (:func:`thermobearing.model.spin.clearance_growth_m`); one-line refusal for unknown materials."""
+    from thermobearing.model.catalogue import bearing_materials
+    from thermobearing.model.params import preset
+    from thermobearing.model.spin import MATERIALS, clearance_growth_m
+
+    clearance_growth_m(300.0, bearing=bearing)  # refuses a bearing whose materials are unknown
+    known = bearing_materials(bearing)
+    ped = preset().pedestal
+    return ThermalFit(growth=lambda T: clearance_growth_m(np.asarray(T, dtype=float), bearing=bearing),
+                      outer_diameter_m=bearing.outer_diameter_m, reference_temperature_K=ped.reference_temperature_K,
+                      fit_clearance_m=ped.fit_clearance_m, materials=f"{known.ring} in {known.housing}",
+                      source=f"catalogue: {known.source}",
+                      expand_alike=MATERIALS[known.ring].expansion_per_K == MATERIALS[known.housing].expansion_per_K)
+
+
+def check_fit(fit: ThermalFit, what: str) -> None:
+    """One-line refusal when the materials open no clearance with temperature."""
+    # The linear form scales even a steel-in-steel fit with T (delta_0 lambda dT, nm): that is not a
+    # clearance that lets the ring creep (model.spin gives such a bearing no spin under any law).
+    g = float(np.max(np.abs(fit.growth(np.array([fit.reference_temperature_K + 500.0])))))
+    if fit.expand_alike or g < 1e-12:
+        raise InputError(f"{what}: {fit.materials} (ring and housing expand alike) grows no fit clearance with "
+                         "temperature: no creep law, no thermometry")
 
 
 @dataclass(frozen=True)
@@ -37,50 +86,52 @@ class Thermometry:
     reference_temperature_K: float
     below_reference: bool
     outer_rpm: float
+    materials: str
     note: str
 
     def to_dict(self) -> dict:
         return asdict(self)
 
 
-def temperature_of_growth(p: RunParams, g_m):
-    """Inverse of the growth curve on a dense grid (monotonic when lambda_p > lambda_o)."""
-    T0 = p.pedestal.reference_temperature_K
+def temperature_of_growth(fit: ThermalFit, g_m):
+    """Inverse of the growth curve on a dense grid (monotonic when the housing expands more)."""
+    T0 = fit.reference_temperature_K
     Ts = np.linspace(T0, T_MAX_K, 6000)
-    gs = growth_m(p, Ts)
+    gs = np.asarray(fit.growth(Ts), dtype=float)
     if gs[-1] < 0:  # a housing that expands less than the ring: the fit tightens with T
-        Ts, gs = Ts[::-1], -gs[::-1]
-        g_m = -np.asarray(g_m)
+        gs, g_m = -gs, -np.asarray(g_m)
     return np.interp(g_m, gs, Ts, left=T0, right=np.nan)
 
 
-def temperature_from_creep(outer_rpm, std_rpm, bound_rpm, shaft_rpm, shaft_std_rpm, law: SpinLaw, p: RunParams,
-                           level=0.9, n_draws=20000, seed=0) -> Thermometry:
+def temperature_from_creep(outer_rpm, std_rpm, bound_rpm, shaft_rpm, shaft_std_rpm, law: LawConstant,
+                           fit: ThermalFit | RunParams, level=0.9, n_draws=20000, seed=0) -> Thermometry:
     """Temperature and its ``level`` interval from one creep estimate through ``law`` (see the module)."""
-    check_growth(p, f"bearing {p.bearing.name!r}")
+    if isinstance(fit, RunParams):
+        fit = thermal_fit_of_run(fit, "run parameters")
+    check_fit(fit, "this bearing")
     if law.coefficient <= 0:
         raise InputError(f"law {law.name!r} has c_s = {law.coefficient:g}: no creep, no thermometry")
     rng = np.random.default_rng(seed)
-    d0 = p.bearing.outer_diameter_m
+    d0 = fit.outer_diameter_m
     no = outer_rpm + std_rpm * rng.standard_normal(n_draws) + bound_rpm * rng.uniform(-1, 1, n_draws)
     ni = shaft_rpm + shaft_std_rpm * rng.standard_normal(n_draws)
     c = law.draws(n_draws, rng)
     g = np.maximum(-no * d0 / (c * ni), 0.0)
-    T = temperature_of_growth(p, g)
+    T = temperature_of_growth(fit, g)
     if np.mean(np.isnan(T)) > (1 - level) / 2:
         raise InputError(f"a creep of {outer_rpm:.3g} rpm needs a clearance growth beyond that of {T_MAX_K:g} K "
                          f"with law {law.name!r}: outside the thermal model")
     T = np.where(np.isnan(T), T_MAX_K, T)
     q = [(1 - level) / 2, (1 + level) / 2]
     g0 = max(-outer_rpm * d0 / (law.coefficient * shaft_rpm), 0.0)
-    t0 = float(temperature_of_growth(p, g0))
+    t0 = float(temperature_of_growth(fit, g0))
     lo, hi = (float(v) for v in np.quantile(T, q))
     glo, ghi = (float(v) * 1e6 for v in np.quantile(g, q))
-    T0 = p.pedestal.reference_temperature_K
+    T0 = fit.reference_temperature_K
     below = outer_rpm >= 0 or g0 == 0.0
     note = (f"no backward creep: the temperature is at or below the reference {T0:g} K, where the fit clearance is "
-            f"{p.pedestal.fit_clearance_m * 1e6:g} um" if below else
-            f"through law {law.name!r} (c_s = {law.coefficient:.4g} +- {law.std:.2g}, {law.source})")
+            f"{fit.fit_clearance_m * 1e6:g} um" if below else
+            f"through law {law.name!r} (c_s = {law.coefficient:.4g} +- {law.std:.2g}: {law.source})")
     return Thermometry(temperature_K=t0, low_K=lo, high_K=hi, level=level, growth_um=g0 * 1e6,
                        growth_low_um=glo, growth_high_um=ghi, law=asdict(law), reference_temperature_K=T0,
-                       below_reference=bool(below), outer_rpm=float(outer_rpm), note=note)
+                       below_reference=bool(below), outer_rpm=float(outer_rpm), materials=fit.materials, note=note)

@@ -18,6 +18,7 @@ points at a time; the caller keeps the datasets it needs.
 """
 from __future__ import annotations
 
+import numba
 import numpy as np
 from numba import njit, prange
 
@@ -27,6 +28,31 @@ from thermobearing.model.params import RunParams
 
 #: Points advanced together by default: enough lanes to balance the cores, small enough memory.
 DEFAULT_BATCH_SIZE = 16
+
+
+@njit(cache=True, error_model="numpy")
+def _integrate_lane(k, x, n_rows, rows_per_chunk, dt, steps_per_record, c, cos_j, sin_j, events, record,
+                    ball_record, limit_m, status, fail_step):
+    """Lane ``k`` of :func:`integrate_batch`: the chunks of ``integrate_record``, one after the other."""
+    if status[k] != dyn.OK:
+        return
+    store_balls = ball_record.shape[1] > 0
+    row = 0
+    while row < n_rows:
+        rows = min(rows_per_chunk, n_rows - row)
+        t0 = row * steps_per_record * dt
+        if store_balls:
+            st, s = dyn.integrate(x[k], t0, rows * steps_per_record, dt, steps_per_record, c[k], cos_j, sin_j,
+                                  events[k], record[k, row:row + rows], ball_record[k, row:row + rows], limit_m[k])
+        else:
+            st, s = dyn.integrate(x[k], t0, rows * steps_per_record, dt, steps_per_record, c[k], cos_j, sin_j,
+                                  events[k], record[k, row:row + rows], ball_record[k], limit_m[k])
+        if st != dyn.OK:
+            status[k] = st
+            fail_step[k, 0] = s
+            fail_step[k, 1] = row
+            return
+        row += rows
 
 
 @njit(cache=True, parallel=True)
@@ -39,30 +65,23 @@ def integrate_batch(x, n_rows, rows_per_chunk, dt, steps_per_record, c, cos_j, s
     the lanes are shared out between the threads: one synchronisation per batch, not per chunk.
     ``c[k]``, ``events[k]``, ``limit_m[k]`` are lane ``k``'s constants, event state and divergence
     limit; its records go to ``record[k]`` (and ``ball_record[k]`` when that has rows). A lane
-    that diverges stops with its ``status`` and the index of the failing step in ``fail_step``
-    (counted from the start of its last chunk, whose first row is returned in ``fail_step[k, 1]``).
+    whose ``status`` is not OK on entry is skipped; one that diverges stops with its status, the
+    index of the failing step within its last chunk (``fail_step[k, 0]``) and that chunk's first
+    row (``fail_step[k, 1]``).
     """
-    store_balls = ball_record.shape[1] > 0
     for k in prange(x.shape[0]):
-        if status[k] != dyn.OK:
-            continue
-        row = 0
-        while row < n_rows:
-            rows = min(rows_per_chunk, n_rows - row)
-            t0 = row * steps_per_record * dt
-            if store_balls:
-                st, s = dyn.integrate(x[k], t0, rows * steps_per_record, dt, steps_per_record, c[k], cos_j, sin_j,
-                                      events[k], record[k, row:row + rows], ball_record[k, row:row + rows],
-                                      limit_m[k])
-            else:
-                st, s = dyn.integrate(x[k], t0, rows * steps_per_record, dt, steps_per_record, c[k], cos_j, sin_j,
-                                      events[k], record[k, row:row + rows], ball_record[k], limit_m[k])
-            if st != dyn.OK:
-                status[k] = st
-                fail_step[k, 0] = s
-                fail_step[k, 1] = row
-                break
-            row += rows
+        _integrate_lane(k, x, n_rows, rows_per_chunk, dt, steps_per_record, c, cos_j, sin_j, events, record,
+                        ball_record, limit_m, status, fail_step)
+
+
+@njit(cache=True)
+def integrate_lanes(x, n_rows, rows_per_chunk, dt, steps_per_record, c, cos_j, sin_j, events, record, ball_record,
+                    limit_m, status, fail_step):
+    """:func:`integrate_batch` on one thread: the same lanes one after the other, without loading
+    numba's parallel machinery (seconds in a fresh worker process)."""
+    for k in range(x.shape[0]):
+        _integrate_lane(k, x, n_rows, rows_per_chunk, dt, steps_per_record, c, cos_j, sin_j, events, record,
+                        ball_record, limit_m, status, fail_step)
 
 
 def shape_key(p: RunParams) -> tuple:
@@ -107,8 +126,8 @@ def _integrate_group(params: list[RunParams]) -> list:
     # The chunks of integrate_record, so that every lane sees the same t0 + s dt as a single run.
     rows_per_chunk = max(1, int(round(0.02 * n.record_rate_Hz)))
     if active.any():
-        integrate_batch(x, n_rows, rows_per_chunk, dt, spr, c, cos_j, sin_j, events, record, balls, limit, status,
-                        fail_step)
+        kernel = integrate_lanes if numba.get_num_threads() == 1 or lanes == 1 else integrate_batch
+        kernel(x, n_rows, rows_per_chunk, dt, spr, c, cos_j, sin_j, events, record, balls, limit, status, fail_step)
     for k, p in enumerate(params):
         if out[k] is not None:
             continue

@@ -207,7 +207,7 @@ class _Local:
         if ctx.get_start_method() == "forkserver":
             # _forkserver_lifeline: the forkserver dies with this process, whatever kills it (lifeline)
             ctx.set_forkserver_preload(["thermobearing.sweep._forkserver_lifeline", "thermobearing.model.simulate",
-                                        "thermobearing.analysis.spectra"])
+                                        "thermobearing.model.batch", "thermobearing.analysis.spectra"])
         self.pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=ctx, initializer=worker_init,
                                         initargs=(os.getpid(),))
 

@@ -1,8 +1,15 @@
-"""``thermobearing diagnose FILE``: automatic bearing diagnosis of a recorded signal (docs/diagnosis.rst 2-3)."""
+"""``thermobearing diagnose FILE``: automatic bearing diagnosis of a recorded signal (docs/diagnosis.rst §2-3)."""
 from __future__ import annotations
 
 import json
 import math
+
+
+EXAMPLES = """examples:
+  thermobearing data fetch cwru/130.mat && thermobearing diagnose "$(thermobearing data path cwru/130.mat)"
+  thermobearing diagnose recording.csv --fs-Hz 20000 --rpm 1800 --bearing 6205-2RS --json
+  thermobearing diagnose run.nc --plot diagnosis.png     # a simulation: bearing, speed, temperature from the file
+"""
 
 
 def register(sub):
@@ -12,23 +19,28 @@ def register(sub):
                                     "and a verdict: healthy, inner, outer, ball or not diagnosable.")
     ap.add_argument("file", metavar="FILE", help="recording: CWRU/MFPT .mat, WAV, CSV/TXT, NetCDF")
     ap.add_argument("--bearing", help="catalogue name or TOML file (default: the bearing the recording names: "
-                                      "CWRU drive-end/fan-end channel, MFPT, IMS, a simulation, a CSV sidecar; "
-                                      "otherwise paper2021)")
+                                      "CWRU drive-end/fan-end channel, MFPT, IMS, a simulation, a CSV sidecar); "
+                                      "required when the recording names none")
     ap.add_argument("--rpm", type=float, help="shaft speed, rpm (default: from the file)")
     ap.add_argument("--temperature-K", dest="temperature_K", type=float,
                     help="operating temperature, K: outer-ring spin from the spin law (default: the "
                          "temperature a simulation file or a CSV sidecar states, else none: outer ring fixed)")
-    ap.add_argument("--outer-rpm", dest="outer_rpm", type=float, help="known outer-ring speed, rpm")
-    ap.add_argument("--channel", help="channel or variable (see `io.read_signal`)")
-    ap.add_argument("--fs", type=float, help="sampling rate, Hz (overrides the file)")
-    ap.add_argument("--sensitivity", type=float, help="physical units per count / full scale (WAV)")
+    ap.add_argument("--spin-law", dest="spin_law", metavar="LAW",
+                    help="named outer-ring spin law used with the temperature (docs/model.rst §10): rolling, "
+                         "tables, tables-2pi or experiment (default: a simulation file's own law, else rolling)")
+    ap.add_argument("--outer-rpm", dest="outer_rpm", type=float, help="known outer-ring speed, rpm, signed (negative: backward); default: from --temperature-K, "
+                         "else 0 (fixed)")
+    ap.add_argument("--channel", help="channel or variable: DE, FE, BA (CWRU), a column name or number, a NetCDF variable "
+                         "(default: the file's main channel; see `io.read_signal`)")
+    ap.add_argument("--fs-Hz", dest="fs_Hz", type=float, help="sampling rate, Hz (default: from the file)")
+    ap.add_argument("--sensitivity", type=float, help="physical units per count / full scale (WAV; default: 1)")
     ap.add_argument("--resolution-Hz", dest="resolution_Hz", type=float,
                     help="SES resolution asked, Hz (default: smallest sideband spacing / 4)")
     ap.add_argument("--setting", action="append", default=[], metavar="KEY=VALUE",
                     help="change one diagnosis threshold of diagnosis.Settings (repeatable), e.g. "
                          "threshold_dB=12 or drs=false; the defaults are the ones documented")
-    ap.add_argument("--json", action="store_true", help="print one JSON object")
-    ap.add_argument("--plot", metavar="PNG", help="write the SES and kurtogram figure")
+    ap.add_argument("--json", action="store_true", help="print one JSON object instead of text")
+    ap.add_argument("--plot", metavar="PNG", help="also write the SES and kurtogram figure (PNG, PDF, SVG by suffix)")
     ap.add_argument("--overwrite", action="store_true", help="replace an existing --plot file")
     ap.set_defaults(func=run)
 
@@ -38,10 +50,10 @@ def run(args) -> int:
     from thermobearing.diagnosis.verdict import Settings, diagnose
     from thermobearing.errors import InputError
     from thermobearing.io.readers import read_signal
-    from thermobearing.io.outputs import check_figure
+    from thermobearing.io.outputs import check_distinct, check_figure
 
-    if args.fs is not None and not args.fs > 0:
-        raise InputError(f"--fs {args.fs!r} is not allowed: the sampling rate must be > 0 Hz")
+    if args.fs_Hz is not None and not args.fs_Hz > 0:
+        raise InputError(f"--fs-Hz {args.fs_Hz!r} is not allowed: the sampling rate must be > 0 Hz")
     if args.rpm is not None and not args.rpm > 0:
         raise InputError(f"--rpm {args.rpm!r} is not allowed: the shaft speed must be > 0")
     if args.temperature_K is not None and args.outer_rpm is not None:
@@ -53,7 +65,8 @@ def run(args) -> int:
     bearing = None if args.bearing is None else get_bearing(args.bearing)
     if args.plot is not None:
         check_figure(args.plot, args.overwrite)
-    sig = read_signal(args.file, channel=args.channel, fs_Hz=args.fs, sensitivity=args.sensitivity,
+        check_distinct({"--plot": args.plot}, {"FILE": args.file})
+    sig = read_signal(args.file, channel=args.channel, fs_Hz=args.fs_Hz, sensitivity=args.sensitivity,
                       rpm=args.rpm)
     if sig.rpm is None:
         raise InputError(f"{args.file}: the file gives no shaft speed: pass --rpm")
@@ -61,7 +74,11 @@ def run(args) -> int:
         bearing_source = "--bearing"
     else:
         named = recording_bearing(sig.metadata, sig.channel)
-        bearing, bearing_source = named if named else (get_bearing("paper2021"), "default; pass --bearing")
+        if not named:
+            # A guessed geometry gives confident verdicts at the wrong frequencies: refuse instead.
+            raise InputError(f"{args.file}: the recording names no bearing: pass --bearing (a catalogue name "
+                             "such as 6205-2RS, or a TOML file with a [bearing] table)")
+        bearing, bearing_source = named
     temperature_K, temperature_source = args.temperature_K, "--temperature-K"
     stated = sig.metadata.get("temperature_K")
     if (temperature_K is None and args.outer_rpm is None and isinstance(stated, (int, float)) and not isinstance(stated, bool)
@@ -74,8 +91,10 @@ def run(args) -> int:
         if not (math.isfinite(args.outer_rpm) and abs(args.outer_rpm) < 1e5):
             raise InputError(f"--outer-rpm {args.outer_rpm!r} is not allowed: a finite speed below 1e5 rpm in "
                              "magnitude")
+    spin_law, spin = _spin_law(args, sig, bearing, temperature_K)
     d = diagnose(sig.samples, sig.fs_Hz, bearing=bearing, rpm=sig.rpm, temperature_K=temperature_K,
-                 outer_rpm=args.outer_rpm, resolution_Hz=args.resolution_Hz, settings=settings)
+                 outer_rpm=args.outer_rpm, resolution_Hz=args.resolution_Hz, settings=settings,
+                 spin_law=spin_law)
     if args.plot is not None:
         d.plot(args.plot, overwrite=args.overwrite)
     if args.json:
@@ -86,18 +105,64 @@ def run(args) -> int:
         out["bearing"] = bearing.name
         out["bearing_source"] = bearing_source
         out["temperature_source"] = temperature_source
+        out["spin_law"] = spin
         print(json.dumps(out))
     else:
         print(f"{args.file}: {d.verdict}  ({d.reason})")
         temp = "" if temperature_K is None else f", {temperature_K:g} K ({temperature_source})"
         print(f"bearing {bearing.name} ({bearing_source}), channel {sig.channel}, {sig.rpm:g} rpm{temp}")
+        if spin is not None:
+            print(f"spin law {spin['law']}: {spin['outer_rpm']:+.2f} rpm at {temperature_K:g} K; {spin['reason']}")
         print("scores: " + ", ".join(f"{k} {v:.1f}" for k, v in d.scores.items()))
         kg = d.kurtogram
         print(f"kurtogram band {kg.band_Hz[0]:.0f}-{kg.band_Hz[1]:.0f} Hz (level {kg.level:.1f}, "
               f"excess kurtosis {kg.kurtosis_max:.2f}); search tolerance +-{100 * d.tolerance:.1f} %")
         if d.slip is not None:
             print(f"measured/kinematic ratio {d.ratio:.4f}: apparent slip {100 * d.slip:.2f} %, "
-                  f"or an outer-ring spin of {d.outer_spin_rpm:.1f} rpm")
+                  f"or an outer-ring spin of {d.apparent_outer_rpm:.1f} rpm")
         if args.plot is not None:
             print(f"plot: {args.plot}")
     return 0
+
+
+def _spin_law(args, sig, bearing, temperature_K):
+    """The spin law for diagnose() and its account for the output: (law or callable, dict or None).
+
+    A simulation file carries its own materials and, in prescribed mode, its own law; otherwise the
+    named law (default ``rolling``) is evaluated for the bearing's catalogue materials.
+    """
+    from thermobearing.errors import InputError
+    from thermobearing.model.spin import DEFAULT_LAW, LAW_NAMES, get_law, spin_for_bearing, spin_rpm_for
+
+    law = None
+    if args.spin_law is not None:
+        law = args.spin_law.strip().lower()
+        if law not in LAW_NAMES:
+            raise InputError(f"--spin-law {args.spin_law!r} is not allowed: one of " + ", ".join(LAW_NAMES))
+        if args.outer_rpm is not None:
+            raise InputError("--spin-law and --outer-rpm are not allowed together: the outer-ring spin comes "
+                             "from one of them")
+    if temperature_K is None or args.outer_rpm is not None:
+        return law, None
+    config = sig.metadata.get("attrs", {}).get("config_toml") if sig.metadata.get("format") == "netcdf" else None
+    if isinstance(config, str):
+        import dataclasses
+
+        from thermobearing.model.config import loads_toml
+        from thermobearing.model.params import with_overrides
+
+        p = dataclasses.replace(loads_toml(config), bearing=bearing)
+        own = p.model.spin_mode == "prescribed" and law in (None, p.model.spin_law)
+        name = p.model.spin_law if own else (law or DEFAULT_LAW)
+        c = p.model.spin_coefficient if own and p.model.spin_coefficient is not None else get_law(name).coefficient
+
+        def from_run(rpm, T):
+            return float(spin_rpm_for(with_overrides(p, speed_rpm=rpm), T, name, c))
+
+        why = ("the simulation's own prescribed law" if own else
+               ("--spin-law" if law else "default law")) + f", with its materials ({p.bearing_material.name} in "             f"{p.pedestal_material.name}): {get_law(name).describe()}"
+        return from_run, {"outer_rpm": from_run(sig.rpm, temperature_K), "law": name, "coefficient": c,
+                          "ring_material": p.bearing_material.name, "housing_material": p.pedestal_material.name,
+                          "reason": why}
+    est = spin_for_bearing(bearing, sig.rpm, temperature_K, law)
+    return est.law, est.as_dict()

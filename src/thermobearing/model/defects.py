@@ -163,7 +163,7 @@ def defect_rows(p: RunParams, dv) -> list[list[float]]:
 def impact_summary(p: RunParams, events: np.ndarray) -> dict:
     """Impact counts and first/last impact times per kind from the integrator's ``events``.
 
-    Keys ``n_impacts_K``, ``first_impact_K_s``, ``last_impact_K_s`` (-1 when none) for K = inner,
+    Keys ``n_impacts_K``, ``first_impact_K_s``, ``last_impact_K_s`` (NaN when none) for K = inner,
     outer (race defects, all of a race together), ball_on_inner and ball_on_outer (ball spots
     striking each race); ``n_impacts_ball`` counts both strikes of every spot.
     """
@@ -185,7 +185,7 @@ def impact_summary(p: RunParams, events: np.ndarray) -> dict:
     out = {}
     for name, (n_hit, first, last) in acc.items():
         out[f"n_impacts_{name}"] = n_hit
-        out[f"first_impact_{name}_s"] = first if n_hit else -1.0
-        out[f"last_impact_{name}_s"] = last if n_hit else -1.0
+        out[f"first_impact_{name}_s"] = first if n_hit else math.nan
+        out[f"last_impact_{name}_s"] = last if n_hit else math.nan
     out["n_impacts_ball"] = out["n_impacts_ball_on_inner"] + out["n_impacts_ball_on_outer"]
     return out

@@ -15,7 +15,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
-from thermobearing.errors import InputError
+from thermobearing.errors import InputError, did_you_mean
 
 INCH = 25.4e-3
 GRAVITY_M_S2 = 9.81
@@ -383,10 +383,13 @@ class Model(_Validated):
     section = "model"
     spin_mode: str = _f("dynamic", "outer-ring spin: eq 22, prescribed law, or fixed",
                         choices=("dynamic", "prescribed", "fixed"))
-    spin_coefficient: float = _f(6.35, "c_s of the prescribed spin law (section 10)", 0.0, 100.0)
-    prescribed_spin_slip: str = _f("sliding", "prescribed spin in the pedestal slip velocity v_t (eq 25): "
-                                   "sliding (docs/model.rst literal; drives a whirl at 500-600 K) or rolling (left out)",
-                                   choices=("sliding", "rolling"))
+    spin_law: str = _f("tables", "named outer-ring spin law of the prescribed mode (section 10, model.spin)",
+                       choices=("rolling", "tables", "tables-2pi", "experiment"))
+    spin_coefficient: float | None = _f(None, "c_s of the prescribed spin law; unset: the constant of spin_law "
+                                        "(section 10)", 0.0, 100.0, optional=True)
+    prescribed_spin_slip: str = _f("rolling", "prescribed spin in the pedestal slip velocity v_t (eq 25): rolling "
+                                   "(left out: the friction only dissipates) or sliding (the literal eq 25; the imposed "
+                                   "spin then feeds a whirl at 500-600 K)", choices=("rolling", "sliding"))
     traction_coefficient: float = _f(0.002, "ball-raceway rolling-drag coefficient mu_t", 0.0, 1.0)
     friction_limit: float = _f(0.1, "ball-raceway Coulomb limit mu (|mu_t| <= mu)", 0.0, 1.0)
     traction_velocity_m_s: float = _f(1e-3, "regularisation velocity v_eps_b of the traction sign", 1e-6, 10.0)
@@ -424,7 +427,8 @@ class Numerics(_Validated):
     """Integrator and output (docs/model.rst §8)."""
 
     section = "numerics"
-    time_step_s: float = _f(1e-6, "fixed RK4 step dt", 1e-9, 1e-3)
+    time_step_s: float = _f(5e-6, "fixed RK4 step dt (the 1 us reference scheme: 1e-6 with fixed friction "
+                            "regularization)", 1e-9, 1e-3)
     duration_s: float = _f(1.0, "simulated time, settling included", 0.0, 1e4, lo_open=True)
     settle_time_s: float = _f(0.2, "initial transient, excluded from the spectra", 0.0, 1e4)
     record_rate_Hz: float = _f(50000.0, "internal record rate (divides 1/dt)", 1.0, 1e8)
@@ -432,8 +436,9 @@ class Numerics(_Validated):
     output: str = _f("decimate", "anti-alias decimation or plain sub-sampling", choices=("decimate", "sample"))
     n_fft: int = _f(2001, "samples in the analysed spectrum", 16, 10**8)
     store_ball_forces: bool = _f(False, "store per-ball contact forces in the result")
-    friction_regularization: str = _f("fixed", "pedestal friction sign: fixed v_eps_p, or adaptive (v_eps_p grows "
-                                      "with Q_p to stay stable at larger steps)", choices=("fixed", "adaptive"))
+    friction_regularization: str = _f("adaptive", "pedestal friction sign: adaptive (v_eps_p grows with Q_p so that "
+                                      "the step is set by the 25 kHz ring mode) or fixed v_eps_p (needs about 1 us)",
+                                      choices=("adaptive", "fixed"))
     keep_record: bool = _f(False, "also return the internal-rate record of z-velocities")
 
 
@@ -466,6 +471,11 @@ SECTIONS: dict[str, type] = {
     "numerics": Numerics,
     "sensor": Sensor,
 }
+
+
+#: The reference scheme of docs/model.rst §8 (fixed-step RK4 at 1 us with the fixed friction
+#: regularisation), against which the default scheme's accuracy is checked.
+REFERENCE_NUMERICS = {"numerics.time_step_s": 1e-6, "numerics.friction_regularization": "fixed"}
 
 
 def outer_ring_mass_inertia(p: "RunParams") -> tuple[float, float]:
@@ -647,7 +657,8 @@ def with_overrides(p: RunParams, overrides: dict[str, Any] | None = None, **kw) 
     changes: dict[str, dict[str, Any]] = {}
     for key, value in {**(overrides or {}), **kw}.items():
         if key not in FIELD_INDEX:
-            raise ParameterError(f"unknown parameter {key!r}: see `thermobearing config` for the keys")
+            raise ParameterError(f"unknown parameter {key!r}{did_you_mean(key, FIELD_INDEX)} "
+                                 "(`thermobearing config` lists every key)")
         sec, name = FIELD_INDEX[key]
         changes.setdefault(sec, {})[name] = value
     new = {sec: dataclasses.replace(getattr(p, sec), **vals) for sec, vals in changes.items()}
@@ -663,7 +674,8 @@ def from_dict(d: dict[str, Any], base: RunParams | None = None) -> RunParams:
             continue
         if sec not in SECTIONS:
             shown = sec if isinstance(sec, str) and sec.isprintable() else repr(sec)  # keep the message one line
-            raise ParameterError(f"unknown section [{shown}]: allowed are " + ", ".join(SECTIONS))
+            raise ParameterError(f"unknown section [{shown}]{did_you_mean(sec, SECTIONS)}: allowed are "
+                                 + ", ".join(SECTIONS))
         if not isinstance(vals, dict):
             raise ParameterError(f"[{sec}] must be a table of key = value pairs")
         for k, v in vals.items():

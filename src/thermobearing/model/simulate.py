@@ -21,7 +21,8 @@ from thermobearing.model.config import _toml_value, to_toml
 from thermobearing.model.contact import hertz_constants_for, static_deflection
 from thermobearing.errors import DivergenceError, InputError
 from thermobearing.model.kinematics import RPM, cage_speed, prescribed_spin_rad_s, race_frequencies
-from thermobearing.model.params import GRAVITY_M_S2, ParameterError, RunParams, outer_ring_mass_inertia
+from thermobearing.model.params import (GRAVITY_M_S2, ParameterError, RunParams, outer_ring_mass_inertia,
+                                        ring_step_limit_s)
 from thermobearing.model.thermal import bearing_scale_for, fit_clearance_for
 from thermobearing.model.defects import (cage_slip, defect_rows, geometric_drops_m, impact_summary,  # noqa: F401
                                          race_profile_m, shaft_motion_np, speed_table)
@@ -154,7 +155,10 @@ def constants(p: RunParams, dv: Derived) -> np.ndarray:
         c[dyn.C_FCENT] = m_b * omega_m**2 * dv.d_m / 2
     c[dyn.C_PSI_DIR] = 1.0 if m.outer_contact_direction == "psi" else 0.0
     if p.numerics.friction_regularization == "adaptive":
-        m_eff = 1.0 / (1.0 / dv.m_o + (b.outer_diameter_m * s / 2) ** 2 / dv.j_o)
+        # The friction acts on the slip through the ring's mass and, where the spin is a state
+        # (eq 22), its inertia too; a prescribed or fixed spin leaves only the mass.
+        m_eff = 1.0 / (1.0 / dv.m_o + (b.outer_diameter_m * s / 2) ** 2 / dv.j_o) if m.spin_mode == "dynamic" \
+            else dv.m_o
         c[dyn.C_VEP_PER_N] = ped.friction_coefficient * p.numerics.time_step_s / (ADAPTIVE_STABILITY * m_eff)
     c[dyn.C_SPIN_SLIP] = 0.0 if (m.spin_mode == "prescribed" and m.prescribed_spin_slip == "rolling") else 1.0
     rows = defect_rows(p, dv)
@@ -224,7 +228,7 @@ def integrate_record(p: RunParams, dv: Derived | None = None, progress: bool | N
     record = np.empty((n_rows, dyn.N_RECORD))
     balls = np.empty((n_rows if n.store_ball_forces else 0, nb))
     events = dyn.new_events(c)
-    limit = DIVERGENCE_LIMIT_M + p.bearing.internal_clearance_m
+    limit = divergence_limit_m(p)
     rows_per_chunk = max(1, int(round(0.02 * n.record_rate_Hz)))
     bar = _progress(n.duration_s, progress)
     try:
@@ -236,13 +240,7 @@ def integrate_record(p: RunParams, dv: Derived | None = None, progress: bool | N
                                       record[row:row + rows], balls[row:row + rows] if balls.size else balls,
                                       limit)
             if status != dyn.OK:
-                t_fail = t0 + (s + 1) * dt
-                what = "NaN or inf in the state" if status == dyn.DIVERGED_NAN else \
-                    f"a ring moved more than {limit * 1e3:.2g} mm beyond its clearance"
-                raise DivergenceError(
-                    f"integration diverged at t = {t_fail:.6f} s ({what}); reduce numerics.time_step_s "
-                    f"(now {dt:g} s) or raise pedestal.friction_velocity_m_s (now "
-                    f"{p.pedestal.friction_velocity_m_s:g} m/s)")
+                raise divergence_error(p, status, t0 + (s + 1) * dt)
             row += rows
             if bar is not None:
                 bar.update(rows / n.record_rate_Hz)
@@ -250,6 +248,49 @@ def integrate_record(p: RunParams, dv: Derived | None = None, progress: bool | N
         if bar is not None:
             bar.close()
     return record, balls, events, x
+
+
+def _runaway_message(p: RunParams, t_fail: float, limit: float) -> str:
+    """One line for a ring that left the clearance with a stable step: the model's motion, not the step.
+
+    The step has passed the RK4 stability check of docs/model.rst §8; a smaller one runs away at
+    the same time (measured: mu_t = 0.1 at 300 K leaves at 0.1232 s with 1 us and 0.1227 s with 0.5 us).
+    """
+    m = p.model
+    head = (f"the model ran away at t = {t_fail:.6f} s: a ring moved more than {limit * 1e3:.2g} mm beyond its "
+            f"clearance. This is the modelled motion, not the step (numerics.time_step_s = "
+            f"{p.numerics.time_step_s:g} s is within the stability limit of docs/model.rst §8; a smaller one "
+            "runs away too)")
+    if m.traction_coefficient > 0.01:
+        return (head + f": model.traction_coefficient = {m.traction_coefficient:g} drags the outer ring forward "
+                "with about 100 times a real running torque and drives a dry-friction whirl (docs/model.rst §4); "
+                "the default 0.002 matches a catalogue running torque")
+    if m.spin_mode == "prescribed" and m.prescribed_spin_slip == "sliding":
+        return (head + ": model.prescribed_spin_slip = \"sliding\" lets the imposed spin feed a whirl "
+                "(docs/model.rst §10); the default \"rolling\" does not")
+    return head + ": check the parameters that feed energy into the rings (traction, unbalance, impact mass)"
+
+
+def divergence_limit_m(p: RunParams) -> float:
+    """Excursion beyond the clearances (m) at which :func:`integrate_record` stops a run."""
+    return DIVERGENCE_LIMIT_M + p.bearing.internal_clearance_m
+
+
+def divergence_error(p: RunParams, status: int, t_fail: float) -> DivergenceError:
+    """The one-line error of a run whose integration stopped with ``status`` at ``t_fail`` (s).
+
+    NaN, or a step beyond the RK4 stability limit, is the step's fault; a ring that leaves its
+    clearance with a stable step is the modelled motion (:func:`_runaway_message`).
+    """
+    limit = divergence_limit_m(p)
+    if status == dyn.DIVERGED_NAN or p.numerics.time_step_s > ring_step_limit_s(p):
+        what = "NaN or inf in the state" if status == dyn.DIVERGED_NAN else \
+            f"a ring moved more than {limit * 1e3:.2g} mm beyond its clearance"
+        return DivergenceError(
+            f"integration diverged at t = {t_fail:.6f} s ({what}); reduce numerics.time_step_s "
+            f"(now {p.numerics.time_step_s:g} s) or raise pedestal.friction_velocity_m_s (now "
+            f"{p.pedestal.friction_velocity_m_s:g} m/s)")
+    return DivergenceError(_runaway_message(p, t_fail, limit))
 
 
 def _decimate(x, factor, output):
@@ -281,16 +322,17 @@ def _var(data, dims, units, long_name):
     return xr.Variable(dims, data, attrs={"units": units, "long_name": long_name})
 
 
-def simulate(p: RunParams, progress: bool | None = None) -> xr.Dataset:
+def simulate(p: RunParams, progress: bool | None = None, integrated=None) -> xr.Dataset:
     """Simulate one run of the model of docs/model.rst and return a labelled dataset.
 
     See :func:`simulate_unchecked` for the contents. Extreme but valid parameters that break the
     arithmetic (a singular filter, an overflow) become a one-line
     :class:`~thermobearing.errors.InputError`, and a result holding NaN or inf a
     :class:`~thermobearing.errors.DivergenceError`: never a traceback, never NaN in an output.
+    ``integrated``: see :func:`simulate_unchecked`.
     """
     try:
-        ds = simulate_unchecked(p, progress)
+        ds = simulate_unchecked(p, progress, integrated)
     except (ArithmeticError, np.linalg.LinAlgError) as exc:
         msg = " ".join(str(exc).split())
         raise InputError(f"these parameters make the computation fail ({type(exc).__name__}: {msg}); "
@@ -302,7 +344,7 @@ def simulate(p: RunParams, progress: bool | None = None) -> xr.Dataset:
     return ds
 
 
-def simulate_unchecked(p: RunParams, progress: bool | None = None) -> xr.Dataset:
+def simulate_unchecked(p: RunParams, progress: bool | None = None, integrated=None) -> xr.Dataset:
     """Simulate one run of the model of docs/model.rst and return a labelled dataset.
 
     Parameters
@@ -311,6 +353,9 @@ def simulate_unchecked(p: RunParams, progress: bool | None = None) -> xr.Dataset
         Validated parameters, e.g. ``with_overrides(preset("paper2021"), temperature_K=600)``.
     progress : bool, optional
         Show a progress bar; default: when stderr is a terminal and the run lasts over 3 s.
+    integrated : tuple, optional
+        The output of :func:`integrate_record` for ``p`` when it was already integrated (by the
+        batched integrator :mod:`thermobearing.model.batch`); None integrates here.
 
     Returns
     -------
@@ -322,7 +367,7 @@ def simulate_unchecked(p: RunParams, progress: bool | None = None) -> xr.Dataset
     """
     dv = derive(p)
     n = p.numerics
-    record, balls, events, _ = integrate_record(p, dv, progress)
+    record, balls, events, _ = integrate_record(p, dv, progress) if integrated is None else integrated
     fs_rec = n.record_rate_Hz
     t_rec = (np.arange(record.shape[0]) + 1) / fs_rec
     # Interval-mean accelerations: (v_k - v_{k-1}) / T_record is exact for each record interval.
@@ -428,8 +473,8 @@ def params_from_dataset(ds: xr.Dataset) -> RunParams:
 class BearingRun:
     """``ds.bearing``: the result-object view of a simulation dataset (from :func:`simulate` or a file).
 
-    ``ds.bearing.plot("run.png")``, ``ds.bearing.to_netcdf("run.nc")`` (atomic, no overwrite without
-    ``overwrite=True``), ``ds.bearing.params()`` (the :class:`RunParams` that re-create it) and
+    ``ds.bearing.plot()`` (a matplotlib Figure; ``ds.bearing.plot("run.png")`` also writes it),
+    ``ds.bearing.to_netcdf("run.nc")`` (atomic, no overwrite without ``overwrite=True``), ``ds.bearing.params()`` (the :class:`RunParams` that re-create it) and
     ``ds.bearing.features()`` (:func:`thermobearing.analysis.spectra.features`).
     """
 
@@ -437,19 +482,24 @@ class BearingRun:
         self._ds = ds
 
     def params(self) -> RunParams:
+        """The :class:`RunParams` that re-create this run."""
         return params_from_dataset(self._ds)
 
     def features(self) -> dict:
+        """Per-run summary (:func:`thermobearing.analysis.spectra.features`)."""
         from thermobearing.analysis.spectra import features
 
         return features(self._ds)
 
-    def plot(self, path, overwrite: bool = False):
+    def plot(self, path=None, overwrite: bool = False):
+        """The run over time as a matplotlib Figure (:func:`thermobearing.model.plots.plot_run`);
+        written to ``path`` too if given (an existing file only with ``overwrite=True``)."""
         from thermobearing.model.plots import plot_run
 
         return plot_run(self._ds, path, overwrite)
 
     def to_netcdf(self, path, overwrite: bool = False):
+        """Write the dataset to ``path`` (NetCDF4, h5netcdf), atomically; returns the path."""
         from thermobearing.io.outputs import write_netcdf
 
         return write_netcdf(self._ds, path, overwrite)

@@ -20,8 +20,9 @@ from a TOML spec, as a full grid or as seeded Latin-hypercube samples::
     noise_seed = {values = [1, 2]}  # categorical numeric axis
 
 :func:`run_sweep` runs the points on a local process pool (default), in this process
-(``workers=0``) or on a Dask cluster (``client=``), with the same task, :func:`run_point`, in
-every case. Each worker writes its point's dataset atomically into the store
+(``workers=0``) or on a Dask cluster (``client=``), with the same tasks in every case: a batch of
+points that share a shape, run by the batched integrator (:func:`run_batch`), or a single point
+(:func:`run_point`); the results are bit-identical either way. Each worker writes its point's dataset atomically into the store
 (:mod:`thermobearing.sweep.store`); the calling process records each finished point in the
 index. Running the same sweep again on the same store completes only the missing points; a
 store is bound to its points, so a spec change that alters them is refused with an error (use a
@@ -49,7 +50,7 @@ from thermobearing.sweep.spec import SweepSpec, grid_points, lhs_points, load_sp
 from thermobearing.sweep.store import FORMAT, Store, open_point, open_sweep, point_id, read_features
 
 __all__ = ["SweepSpec", "SweepResult", "load_spec", "loads_spec", "grid_points", "lhs_points", "run_spec",
-           "run_sweep", "run_point", "open_sweep", "open_point", "read_features", "point_id"]
+           "run_sweep", "run_point", "run_batch", "open_sweep", "open_point", "read_features", "point_id"]
 
 
 # ------------------------------------------------------------------------------------------ task
@@ -75,13 +76,24 @@ def run_point(pid: str, params: RunParams, path: str | None) -> dict:
         cannot be computed, e.g. a run too short for the defect band, the run is still kept and
         ``features`` holds only ``features_error``).
     """
-    from thermobearing.io.outputs import write_netcdf
     from thermobearing.model.simulate import simulate
-    from thermobearing.analysis.spectra import features
 
     t0 = time.perf_counter()
     try:
         ds = simulate(params, progress=False)
+    except Exception as exc:  # a point's failure is data, not a crash of the sweep
+        ds = exc
+    return _finish(pid, ds, path, t0)
+
+
+def _finish(pid: str, ds, path: str | None, t0: float) -> dict:
+    """The record of a point from its dataset (or the exception its simulation raised)."""
+    from thermobearing.analysis.spectra import features
+    from thermobearing.io.outputs import write_netcdf
+
+    try:
+        if isinstance(ds, Exception):
+            raise ds
         try:
             feats = features(ds)
         except ValueError as exc:  # e.g. a record too short for the defect band: keep the run
@@ -94,6 +106,37 @@ def run_point(pid: str, params: RunParams, path: str | None) -> dict:
         status, error, feats = "failed", f"{type(exc).__name__}: {msg}", {}
     return {"id": pid, "status": status, "error": error, "wall_s": time.perf_counter() - t0,
             "features": feats}
+
+
+def run_batch(items: list[tuple[str, RunParams, str | None]], threads: int | None = None) -> list[dict]:
+    """Run points that share a shape with the batched integrator (:mod:`thermobearing.model.batch`).
+
+    ``items`` are ``(pid, params, path)`` as for :func:`run_point`; each point's record is what
+    :func:`run_point` would return (the results are bit-identical), with ``wall_s`` the point's
+    share of the batch's wall time. ``threads`` caps the numba threads (default: all cores).
+    Never raises for a point's failure.
+    """
+    import numba
+
+    from thermobearing.model.batch import simulate_many
+
+    t0 = time.perf_counter()
+    out: list = [None] * len(items)
+
+    def done(i, ds):
+        pid, _, path = items[i]
+        out[i] = _finish(pid, ds, path, time.perf_counter())
+
+    old = numba.get_num_threads()
+    numba.set_num_threads(max(1, min(threads or old, numba.config.NUMBA_NUM_THREADS)))
+    try:
+        simulate_many([rp for _, rp, _ in items], on_result=done)
+    finally:
+        numba.set_num_threads(old)
+    share = (time.perf_counter() - t0) / max(1, len(items))
+    for rec in out:
+        rec["wall_s"] = share
+    return out
 
 
 # ---------------------------------------------------------------------------------------- result
@@ -147,9 +190,8 @@ class SweepResult:
 class _Local:
     """ProcessPoolExecutor (or in-process for 0 workers), restarted if a worker process dies."""
 
-    def __init__(self, workers: int, task=None):
+    def __init__(self, workers: int):
         self.workers = workers
-        self.task = task or run_point
         self.pool = None
         if workers > 0:
             self._start()
@@ -160,21 +202,26 @@ class _Local:
 
         methods = mp.get_all_start_methods()
         ctx = mp.get_context("forkserver" if "forkserver" in methods else "spawn")
+        from thermobearing.sweep.lifeline import worker_init
+
         if ctx.get_start_method() == "forkserver":
-            ctx.set_forkserver_preload(["thermobearing.model.simulate", "thermobearing.analysis.spectra"])
-        self.pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=ctx)
+            # _forkserver_lifeline: the forkserver dies with this process, whatever kills it (lifeline)
+            ctx.set_forkserver_preload(["thermobearing.sweep._forkserver_lifeline", "thermobearing.model.simulate",
+                                        "thermobearing.model.batch", "thermobearing.analysis.spectra"])
+        self.pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=ctx, initializer=worker_init,
+                                        initargs=(os.getpid(),))
 
     @property
     def slots(self):
         return max(1, self.workers)
 
-    def submit(self, *args):
+    def submit(self, fn, *args):
         if self.pool is None:
             from concurrent.futures import Future
             fut = Future()
-            fut.set_result(self.task(*args))
+            fut.set_result(fn(*args))
             return fut
-        return self.pool.submit(self.task, *args)
+        return self.pool.submit(fn, *args)
 
     def wait(self, futures):
         from concurrent.futures import FIRST_COMPLETED, wait
@@ -202,13 +249,12 @@ class _Local:
 class _Dask:
     """A ``dask.distributed.Client``; the store path must be visible to its workers."""
 
-    def __init__(self, client, task=None):
+    def __init__(self, client):
         self.client = client
-        self.task = task or run_point
         self.slots = max(1, sum(client.nthreads().values()))
 
-    def submit(self, *args):
-        return self.client.submit(self.task, *args, pure=False)
+    def submit(self, fn, *args):
+        return self.client.submit(fn, *args, pure=False)
 
     def wait(self, futures):
         from distributed import wait
@@ -230,7 +276,7 @@ class _Dask:
 
 
 # ------------------------------------------------------------------------------------------- run
-def _progress_bar(total: int, enabled: bool | None):
+def _progress_bar(total: int, enabled: bool | None, label: str = "sweep"):
     if enabled is None:
         enabled = sys.stderr.isatty()
     if not enabled or total == 0:
@@ -239,7 +285,7 @@ def _progress_bar(total: int, enabled: bool | None):
 
     from tqdm import tqdm
     size = shutil.get_terminal_size((0, 0))  # a pty without a size (0 x 0) would hide the bar
-    return tqdm(total=total, unit="pt", desc="sweep", file=sys.stderr, ncols=None if size.columns >= 40 else 100,
+    return tqdm(total=total, unit="pt", desc=label, file=sys.stderr, ncols=None if size.columns >= 40 else 100,
                 nrows=None if size.lines > 0 else 24,
                 bar_format="{l_bar}{bar}| {n}/{total} [{elapsed}<{remaining}, {rate_fmt}{postfix}]")
 
@@ -247,7 +293,7 @@ def _progress_bar(total: int, enabled: bool | None):
 def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int | None = None,
               client=None, progress: bool | None = None, keep_datasets: bool = True,
               retry_failed: bool = False, kind: str = "points", axes: dict | None = None,
-              task=None) -> SweepResult:
+              label: str = "sweep", batch: bool | None = None, task=None) -> SweepResult:
     """Run every point of a sweep into ``store``, skipping the points already finished there.
 
     Parameters
@@ -269,6 +315,8 @@ def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int
         point files, so ``store`` must be on a file system they share.
     progress : bool, optional
         A tqdm progress bar with ETA on stderr; default: when stderr is a terminal.
+    label : str
+        What the progress bar says it is doing (``reproduce`` names its phases).
     keep_datasets : bool
         Write each point's dataset to ``store/points/<id>.nc``; False keeps only the features.
     retry_failed : bool
@@ -276,9 +324,15 @@ def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int
     kind, axes : str, dict, optional
         How :func:`open_sweep` lays the points out: ``"grid"`` with ``axes`` (key -> values)
         gives one dimension per axis; ``"random"`` or ``"points"`` a ``point`` dimension.
+    batch : bool, optional
+        Send points that share a shape (:func:`thermobearing.model.batch.shape_key`) to the
+        workers in batches run by the batched integrator (:func:`run_batch`) instead of one by
+        one (:func:`run_point`); results are bit-identical. Default: batches wherever two or
+        more points share a shape; False: every point alone.
     task : callable, optional
         What each worker runs, ``task(pid, params, path) -> record`` as :func:`run_point` (the
-        default); :mod:`thermobearing.sweep.dataset` passes its labelled-record writer.
+        default); :mod:`thermobearing.sweep.dataset` passes its labelled-record writer. A custom
+        task runs every point alone (no batches).
 
     Returns
     -------
@@ -294,12 +348,19 @@ def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int
                 raise InputError(f"point {i}: unknown parameter {k!r}: see `thermobearing config` for the keys")
     # Validate every point up front: invalid ones fail here and are never sent to a worker.
     resolved: list[tuple[str, RunParams | None, str | None]] = []
+    vbar = _progress_bar(len(points), progress) if len(points) >= 5000 else None
+    if vbar is not None:
+        vbar.set_description("validating")
     for p in points:
+        if vbar is not None:
+            vbar.update(1)
         try:
             rp = with_overrides(base, p)
             resolved.append((point_id(rp), rp, None))
         except InputError as exc:
             resolved.append((point_id(None, base, p), None, f"{type(exc).__name__}: {exc}"))
+    if vbar is not None:
+        vbar.close()
     manifest = {"format": FORMAT, "kind": kind, "axes": axes or {}, "thermobearing_version": __version__,
                 "base_toml": to_toml(base, comments=False),
                 "points": [{"id": pid, "overrides": p} for (pid, _, _), p in zip(resolved, points)]}
@@ -309,6 +370,7 @@ def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int
         st.create_or_check(manifest)
         st.clean_partial()
         records = st.read_index()
+        st.drop_unlisted(records)  # written after a coordinator died, never indexed
         st.rewrite_index(records)  # drop a torn last line before appending
         if not retry_failed:
             finished = {pid for pid, r in records.items() if r["status"] in ("ok", "failed")}
@@ -325,7 +387,7 @@ def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int
             todo.append((pid, rp, err))
         unique = len({pid for pid, _, _ in resolved})
         skipped = unique - len(todo)
-        res = _execute(st, manifest, records, todo, workers, client, progress, keep_datasets, task)
+        res = _execute(st, manifest, records, todo, workers, client, progress, keep_datasets, label, batch, task)
     finally:
         st.unlock()
     table = st.features_table(manifest, records)
@@ -333,10 +395,11 @@ def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int
                        skipped=skipped, wall_s=time.perf_counter() - t0, errors=res["errors"])
 
 
-def _execute(st: Store, manifest, records, todo, workers, client, progress, keep_datasets, task=None) -> dict:
+def _execute(st: Store, manifest, records, todo, workers, client, progress, keep_datasets,
+             label: str = "sweep", batch=None, task=None) -> dict:
     counts = {"done": 0, "failed": 0, "errors": {}}
-    bar = _progress_bar(len(todo), progress)
-    last_csv = [time.monotonic()]
+    bar = _progress_bar(len(todo), progress, label)
+    last_csv, csv_every = [time.monotonic()], [2.0]
 
     def record(pid, rec):
         rec = {"id": pid, **{k: v for k, v in rec.items() if k != "id"}}
@@ -351,9 +414,12 @@ def _execute(st: Store, manifest, records, todo, workers, client, progress, keep
         if bar is not None:
             bar.update(1)
             bar.set_postfix_str(f"{counts['failed']} failed" if counts["failed"] else "", refresh=False)
-        if time.monotonic() - last_csv[0] > 2.0:
+        if time.monotonic() - last_csv[0] > csv_every[0]:
+            t_csv = time.monotonic()
             st.write_features(manifest, records)
             last_csv[0] = time.monotonic()
+            # Every 2 s, or less often when the table is large: at most ~5 % of the wall time.
+            csv_every[0] = max(2.0, 20.0 * (last_csv[0] - t_csv))
 
     queue = []
     for pid, rp, err in todo:
@@ -363,15 +429,16 @@ def _execute(st: Store, manifest, records, todo, workers, client, progress, keep
             queue.append((pid, rp))
     ex = None
     try:
+        n = (os.cpu_count() or 1) if workers is None else int(workers)
+        if n < 0:
+            raise InputError(f"workers = {n} is not allowed: 0 (in this process) or more")
         if queue:
             if client is not None:
-                ex = _Dask(client, task)
+                ex = _Dask(client)
             else:
-                n = (os.cpu_count() or 1) if workers is None else int(workers)
-                if n < 0:
-                    raise InputError(f"workers = {n} is not allowed: 0 (in this process) or more")
-                ex = _Local(min(n, len(queue)), task)
-            _drive(ex, st, queue, keep_datasets, record)
+                ex = _Local(min(n, len(queue)))
+            _drive(ex, st, _tasks(queue, ex.slots, False if task is not None else batch), keep_datasets, record,
+                   point_fn=run_point if task is None else task)
     finally:
         if ex is not None:
             ex.close()
@@ -383,44 +450,80 @@ def _execute(st: Store, manifest, records, todo, workers, client, progress, keep
     return counts
 
 
-def _drive(ex, st: Store, queue, keep_datasets, record) -> None:
+#: Most points of one shape in one batched task (bounded memory in a worker: see model.batch).
+SWEEP_BATCH_SIZE = 16
+
+
+def _tasks(queue, slots: int, batch: bool | None) -> list[list]:
+    """The queue cut into tasks: points that share a shape go together, in batches small enough
+    that every worker gets at least two tasks; the other points (and all with ``batch=False``)
+    are tasks of one."""
+    from thermobearing.model.batch import shape_key
+
+    if batch is False:
+        return [[item] for item in queue]
+    groups: dict[tuple, list] = {}
+    for pid, rp in queue:
+        groups.setdefault(shape_key(rp), []).append((pid, rp))
+    tasks = []
+    for items in groups.values():
+        size = max(1, min(SWEEP_BATCH_SIZE, math.ceil(len(items) / (2 * slots))))
+        tasks.extend(items[i:i + size] for i in range(0, len(items), size))
+    return tasks
+
+
+def _submit(ex, st: Store, task, keep_datasets, point_fn=run_point):
+    items = [(pid, rp, str(st.point_path(pid)) if keep_datasets else None) for pid, rp in task]
+    if len(items) == 1:
+        return ex.submit(point_fn, *items[0])
+    return ex.submit(run_batch, items, 1)  # one thread: the workers already use the cores
+
+
+def _drive(ex, st: Store, tasks, keep_datasets, record, point_fn=run_point) -> None:
     """Keep at most two tasks per worker in flight (bounded memory for any number of points).
 
-    If a local worker process dies (the pool breaks), the pool is restarted and the points that
-    were in flight are run again; a point in flight during two deaths is recorded as failed.
+    A task is one point (:func:`run_point`) or a batch of points that share a shape
+    (:func:`run_batch`). If a local worker process dies (the pool breaks), the pool is restarted
+    and the points that were in flight are run again, each on its own; a point in flight during
+    two deaths is recorded as failed.
     """
     window = 2 * ex.slots
-    pending = list(reversed(queue))
-    in_flight: dict[Any, tuple[str, RunParams]] = {}
+    pending = list(reversed(tasks))
+    in_flight: dict[Any, list] = {}
     crashes: dict[str, int] = {}
 
-    def lost(pid, rp):
-        crashes[pid] = crashes.get(pid, 0) + 1
-        if crashes[pid] >= 2:
-            record(pid, {"status": "failed", "wall_s": math.nan, "features": {},
-                         "error": "WorkerDied: a worker process died twice while running this point"})
-        else:
-            pending.append((pid, rp))
+    def lost(task):
+        for pid, rp in task:
+            crashes[pid] = crashes.get(pid, 0) + 1
+            if crashes[pid] >= 2:
+                record(pid, {"status": "failed", "wall_s": math.nan, "features": {},
+                             "error": "WorkerDied: a worker process died twice while running this point"})
+            else:
+                pending.append([(pid, rp)])
+
+    def finished(task, rec):
+        recs = rec if isinstance(rec, list) else [rec] * len(task)
+        for (pid, _), r in zip(task, recs):
+            record(pid, r)
 
     while pending or in_flight:
         while pending and len(in_flight) < window:
-            pid, rp = pending.pop()
-            path = str(st.point_path(pid)) if keep_datasets else None
-            in_flight[ex.submit(pid, rp, path)] = (pid, rp)
+            task = pending.pop()
+            in_flight[_submit(ex, st, task, keep_datasets, point_fn)] = task
         broken = False
         for fut in ex.wait(in_flight):
-            pid, rp = in_flight.pop(fut)
+            task = in_flight.pop(fut)
             rec, crashed = ex.result(fut)
             if crashed:
                 broken = True
-                lost(pid, rp)
+                lost(task)
             else:
-                record(pid, rec)
+                finished(task, rec)
         if broken:  # every task still in flight is lost with the pool
             ex.close()
-            for fut, (pid, rp) in in_flight.items():
+            for fut, task in in_flight.items():
                 rec, crashed = ex.result(fut)
-                lost(pid, rp) if crashed else record(pid, rec)
+                lost(task) if crashed else finished(task, rec)
             in_flight.clear()
             ex.restart()
 

@@ -215,24 +215,22 @@ def _mark_windows(c, ct, st, cos_j, sin_j, ry, rz, th_s, tho, thc, flags):
         if kind == KIND_BALL:
             j = int(c[b + D_POS])
             chi = c[b + D_CHI0] + (th_s - thc) * c[b + D_RATIO]
-            if abs(_wrap(chi)) < halfw:
-                h = c[b + D_H_A]
-            elif abs(_wrap(chi - math.pi)) < halfw:
-                h = c[b + D_H_B]
-            else:
+            # The nearest contact: chi = 2 m pi (inner race) or (2 m + 1) pi (outer race).
+            k = math.floor(chi / math.pi + 0.5)
+            if abs(chi - k * math.pi) >= halfw:
                 continue
+            h = c[b + D_H_A] if k % 2.0 == 0.0 else c[b + D_H_B]
             if not geometric:
                 flags[j] = -1.0
             elif flags[j] >= 0.0:
                 flags[j] += h
             continue
         # Window widths are below the ball spacing, so only the ball nearest the defect can be in it.
-        a = _wrap(thc - c[b + D_POS] - (th_s if kind == KIND_INNER else tho))
+        # Unwrapped: the nearest ball's index and offset follow from one floor, without fmod.
+        a = thc - c[b + D_POS] - (th_s if kind == KIND_INNER else tho)
         j0 = int(math.floor(0.5 - a / step))
         w = a + step * j0  # in [-step/2, step/2]
-        j = j0 + nb if j0 < 0 else j0
-        if j >= nb:
-            j -= nb
+        j = j0 % nb
         if kind == KIND_OUTER:
             if abs(w) >= halfw + 0.05:
                 continue
@@ -460,30 +458,16 @@ def _crossing(thc0, thc1, ref0, ref1, nb, direction):
     start-time offset under 20 us against tau_imp = 400 us, and the rate is unaffected; the
     contact-loss window itself uses the exact phi_j.
     """
-    base0 = _wrap(thc0 - ref0)
-    base1 = _wrap(thc1 - ref1)
+    # Only the ball nearest the reference at the end of the step can have crossed it: the step
+    # moves the balls by far less than half their spacing (the step limit of docs/model.rst §8).
+    base1 = thc1 - ref1
     step = TWO_PI / nb
-    for j in range(nb):
-        w0 = base0 + step * j
-        if w0 >= math.pi:
-            w0 -= TWO_PI
-        w1 = base1 + step * j
-        if w1 >= math.pi:
-            w1 -= TWO_PI
-        if abs(w1 - w0) < math.pi:
-            if (direction < 0 and w0 > 0.0 and w1 <= 0.0) or (direction > 0 and w0 < 0.0 and w1 >= 0.0):
-                return j, w0 / (w0 - w1)
+    j0 = int(math.floor(0.5 - base1 / step))
+    w1 = base1 + step * j0
+    w0 = w1 - (base1 - (thc0 - ref0))
+    if (direction < 0 and w0 > 0.0 and w1 <= 0.0) or (direction > 0 and w0 < 0.0 and w1 >= 0.0):
+        return j0 % nb, w0 / (w0 - w1)
     return -1, 0.0
-
-
-@njit(cache=True, inline="always")
-def _zero_up(a0, a1):
-    """Fraction of the step at which the wrapped angle goes from - to + through 0, or -1."""
-    w0 = _wrap(a0)
-    w1 = _wrap(a1)
-    if w0 < 0.0 <= w1 and w1 - w0 < math.pi:
-        return w0 / (w0 - w1)
-    return -1.0
 
 
 @njit(cache=True, inline="always")
@@ -511,12 +495,11 @@ def detect_impacts(c, events, nb, t, dt, thc0, thc1, tho0, tho1, ths0, ths1):
         if kind == KIND_BALL:
             chi0 = c[b + D_CHI0] + (ths0 - thc0) * c[b + D_RATIO]
             chi1 = c[b + D_CHI0] + (ths1 - thc1) * c[b + D_RATIO]
-            frac = _zero_up(chi0, chi1)
-            if frac >= 0.0:
-                _start_pulse(events, e, 0, t + frac * dt)
-            frac = _zero_up(chi0 - math.pi, chi1 - math.pi)
-            if frac >= 0.0:
-                _start_pulse(events, e, 1, t + frac * dt)
+            # A multiple of pi passed upwards: even, the inner-race contact (A); odd, the outer (B).
+            k = math.floor(chi1 / math.pi)
+            if chi0 < k * math.pi <= chi1:
+                _start_pulse(events, e, 0 if k % 2.0 == 0.0 else 1,
+                             t + (k * math.pi - chi0) / (chi1 - chi0) * dt)
         elif kind == KIND_INNER:
             j, frac = _crossing(thc0, thc1, pos + ths0, pos + ths1, nb, -1)
             if j >= 0:

@@ -140,7 +140,8 @@ def finite_dataset(ds) -> list[str]:
     """Names of data variables, coordinates and numeric attributes that hold NaN or inf."""
     bad = [k for k in list(ds.data_vars) + list(ds.coords) if not np.all(np.isfinite(ds[k].values))]
     # Impact times are NaN exactly when there was no impact on that race (documented: no -1 sentinel).
-    no_impact = {f"{w}_impact_{d}_s" for d in ("inner", "outer") if ds.attrs.get(f"n_impacts_{d}") == 0
+    no_impact = {f"{w}_impact_{d}_s" for d in ("inner", "outer", "ball_on_inner", "ball_on_outer")
+                 if ds.attrs.get(f"n_impacts_{d}") == 0
                  for w in ("first", "last")}
     for k in no_impact:
         if not math.isnan(ds.attrs[k]):

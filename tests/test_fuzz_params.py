@@ -140,8 +140,9 @@ def finite_dataset(ds) -> list[str]:
     """Names of data variables, coordinates and numeric attributes that hold NaN or inf."""
     bad = [k for k in list(ds.data_vars) + list(ds.coords) if not np.all(np.isfinite(ds[k].values))]
     # Impact times are NaN exactly when there was no impact on that race (documented: no -1 sentinel).
-    no_impact = {f"{w}_impact_{d}_s" for d in ("inner", "outer") if ds.attrs.get(f"n_impacts_{d}") == 0
-                 for w in ("first", "last")}
+    races = [k[len("n_impacts_"):] for k in ds.attrs if k.startswith("n_impacts_")]  # inner, ball_on_outer, ...
+    no_impact = {f"{w}_impact_{d}_s" for d in races if ds.attrs.get(f"n_impacts_{d}") == 0
+                 and f"first_impact_{d}_s" in ds.attrs for w in ("first", "last")}
     for k in no_impact:
         if not math.isnan(ds.attrs[k]):
             bad.append(f"{k} (no impact, not NaN)")

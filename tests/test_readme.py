@@ -28,11 +28,11 @@ def test_readme_python_snippet_runs_as_written(tmp_path, monkeypatch, capsys):
     exec(compile(snippet, "README.md", "exec"), scope)
     out = capsys.readouterr().out.splitlines()
     # what the snippet says it shows: a backward spin at 600 K, the frequencies, the right verdict
-    assert re.fullmatch(r"outer ring -7\d\.\d rpm, f_O = 12\d\.\d\d Hz", out[0]), out[0]
+    assert re.fullmatch(r"outer ring -7\d\.\d rpm, f_I = 20\d\.\d\d Hz", out[0]), out[0]
     assert out[1] == "BPFO 108.56 Hz, BPFI 163.99 Hz, BDF 142.74 Hz"
-    assert out[2].startswith("outer | outer: ")
-    assert isinstance(scope["fig"], matplotlib.figure.Figure) and scope["d"].verdict == "outer"
-    assert (tmp_path / "outer600.nc").is_file()
+    assert out[2].startswith("inner | inner: ")
+    assert isinstance(scope["fig"], matplotlib.figure.Figure) and scope["d"].verdict == "inner"
+    assert (tmp_path / "inner600.nc").is_file()
 
 
 def test_readme_quickstart_is_the_two_commands():

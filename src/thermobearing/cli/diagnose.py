@@ -126,43 +126,17 @@ def run(args) -> int:
 
 
 def _spin_law(args, sig, bearing, temperature_K):
-    """The spin law for diagnose() and its account for the output: (law or callable, dict or None).
-
-    A simulation file carries its own materials and, in prescribed mode, its own law; otherwise the
-    named law (default ``rolling``) is evaluated for the bearing's catalogue materials.
-    """
+    """The spin law for diagnose() and its account for the output: (law or callable, dict or None)
+    (:func:`thermobearing.diagnosis.spin_source.recording_spin_law`)."""
+    from thermobearing.diagnosis.spin_source import recording_spin_law
     from thermobearing.errors import InputError
-    from thermobearing.model.spin import DEFAULT_LAW, LAW_NAMES, get_law, spin_for_bearing, spin_rpm_for
 
-    law = None
-    if args.spin_law is not None:
-        law = args.spin_law.strip().lower()
-        if law not in LAW_NAMES:
-            raise InputError(f"--spin-law {args.spin_law!r} is not allowed: one of " + ", ".join(LAW_NAMES))
-        if args.outer_rpm is not None:
-            raise InputError("--spin-law and --outer-rpm are not allowed together: the outer-ring spin comes "
-                             "from one of them")
-    if temperature_K is None or args.outer_rpm is not None:
-        return law, None
-    config = sig.metadata.get("attrs", {}).get("config_toml") if sig.metadata.get("format") == "netcdf" else None
-    if isinstance(config, str):
-        import dataclasses
-
-        from thermobearing.model.config import loads_toml
-        from thermobearing.model.params import with_overrides
-
-        p = dataclasses.replace(loads_toml(config), bearing=bearing)
-        own = p.model.spin_mode == "prescribed" and law in (None, p.model.spin_law)
-        name = p.model.spin_law if own else (law or DEFAULT_LAW)
-        c = p.model.spin_coefficient if own and p.model.spin_coefficient is not None else get_law(name).coefficient
-
-        def from_run(rpm, T):
-            return float(spin_rpm_for(with_overrides(p, speed_rpm=rpm), T, name, c))
-
-        why = ("the simulation's own prescribed law" if own else
-               ("--spin-law" if law else "default law")) + f", with its materials ({p.bearing_material.name} in "             f"{p.pedestal_material.name}): {get_law(name).describe()}"
-        return from_run, {"outer_rpm": from_run(sig.rpm, temperature_K), "law": name, "coefficient": c,
-                          "ring_material": p.bearing_material.name, "housing_material": p.pedestal_material.name,
-                          "reason": why}
-    est = spin_for_bearing(bearing, sig.rpm, temperature_K, law)
-    return est.law, est.as_dict()
+    if args.spin_law is not None and args.outer_rpm is not None:
+        raise InputError("--spin-law and --outer-rpm are not allowed together: the outer-ring spin comes "
+                         "from one of them")
+    if args.outer_rpm is not None:
+        return None, None
+    try:
+        return recording_spin_law(sig.metadata, bearing, sig.rpm, temperature_K, args.spin_law)
+    except InputError as exc:
+        raise InputError(str(exc).replace("spin law ", "--spin-law ", 1)) from None

@@ -66,6 +66,7 @@ from thermobearing.model.kinematics import bearing_frequencies
 from thermobearing.analysis.kurtogram import Kurtogram, fast_kurtogram  # noqa: F401
 from thermobearing.diagnosis import blocks as _blocks
 from thermobearing.diagnosis.blocks import block_spectra
+from thermobearing.diagnosis.spin_source import recording_spin_law
 from thermobearing.diagnosis.settings import CLASSES, DEFAULTS, FAULTS, METHODS, Settings  # noqa: F401  (public here)
 from thermobearing.diagnosis.evidence import (DECOY_RATIOS, FamilyEvidence, Line, ball_pattern_contrast,  # noqa: F401
                        ball_pattern_evidence, family_contrast, family_evidence, foreign_combs, running_floor,
@@ -170,7 +171,13 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
         fs <= 0, rpm <= 0, NaN/inf samples, a signal too short for the resolution asked.
     """
     s = settings
-    x, fs, bearing, rpm, temperature_K = _inputs(x, fs_Hz, bearing, rpm, temperature_K, outer_rpm)
+    if hasattr(x, "samples") and spin_law is None and outer_rpm is None:
+        # A Signal: its own spin law where it is a simulation, as the command line does.
+        sig = x
+        x, fs, bearing, rpm, temperature_K = _inputs(x, fs_Hz, bearing, rpm, temperature_K, outer_rpm)
+        spin_law = recording_spin_law(sig.metadata, bearing, rpm, temperature_K)[0]
+    else:
+        x, fs, bearing, rpm, temperature_K = _inputs(x, fs_Hz, bearing, rpm, temperature_K, outer_rpm)
     if x.ndim != 1:
         raise InputError(f"signal shape {x.shape} is not allowed: one channel (1-D) is needed")
     if not (np.isfinite(fs) and fs > 0):

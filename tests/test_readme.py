@@ -27,12 +27,14 @@ def test_readme_python_snippet_runs_as_written(tmp_path, monkeypatch, capsys):
     scope: dict = {}
     exec(compile(snippet, "README.md", "exec"), scope)
     out = capsys.readouterr().out.splitlines()
-    # what the snippet says it shows: a backward spin at 600 K, the frequencies, the right verdict
-    assert re.fullmatch(r"outer ring -7\d\.\d rpm, f_O = 12\d\.\d\d Hz", out[0]), out[0]
+    # what the snippet says it shows: a backward spin at 200 K (-14.9 rpm under the tables' law), the
+    # frequencies, the right verdict. Not 600 K: there the energy-free prescribed spin leaves the ring
+    # rattling in the clearance and the outer defect does not reach the pedestal (docs/model.rst §10).
+    assert re.fullmatch(r"outer ring -14\.\d rpm, f_O = 122\.\d\d Hz", out[0]), out[0]
     assert out[1] == "BPFO 108.56 Hz, BPFI 163.99 Hz, BDF 142.74 Hz"
     assert out[2].startswith("outer | outer: ")
     assert isinstance(scope["fig"], matplotlib.figure.Figure) and scope["d"].verdict == "outer"
-    assert (tmp_path / "outer600.nc").is_file()
+    assert (tmp_path / "outer200.nc").is_file()
 
 
 def test_readme_quickstart_is_the_two_commands():

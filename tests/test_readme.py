@@ -27,7 +27,9 @@ def test_readme_python_snippet_runs_as_written(tmp_path, monkeypatch, capsys):
     scope: dict = {}
     exec(compile(snippet, "README.md", "exec"), scope)
     out = capsys.readouterr().out.splitlines()
-    # what the snippet says it shows: a backward spin at 600 K, the frequencies, the right verdict
+    # what the snippet says it shows: a backward spin at 600 K, the frequencies, the right verdict. An inner
+    # defect: at 600 K the energy-free prescribed spin leaves the ring rattling in the clearance and an
+    # outer defect does not reach the pedestal as a comb (docs/model.rst §10).
     assert re.fullmatch(r"outer ring -7\d\.\d rpm, f_I = 20\d\.\d\d Hz", out[0]), out[0]
     assert out[1] == "BPFO 108.56 Hz, BPFI 163.99 Hz, BDF 142.74 Hz"
     assert out[2].startswith("inner | inner: ")

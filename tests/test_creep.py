@@ -122,8 +122,7 @@ def simulated(tmp_path_factory):
     from thermobearing.model.simulate import simulate
 
     p = with_overrides(preset(), defect="outer", temperature_K=300.0, spin_mode="prescribed", duration_s=5.2,
-                       settle_time_s=0.2, snr_dB=0.0, noise_seed=1, time_step_s=4e-6,
-                       friction_regularization="adaptive")
+                       settle_time_s=0.2, snr_dB=0.0, noise_seed=1)  # the default scheme (5 us, adaptive)
     path = tmp_path_factory.mktemp("creep") / "outer300.nc"
     simulate(p, progress=False).bearing.to_netcdf(path)
     return path

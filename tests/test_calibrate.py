@@ -164,3 +164,13 @@ def test_parameter_calibration_resumes_after_sigkill_with_no_evaluation_lost(tmp
     assert d["best"] == full["best"] and d["best_objective"] == full["best_objective"]
     assert set(d["sensitivity"]) == {"model.unbalance_offset_m", "model.contact_damping_s"}
     assert (out / "report.json").is_file()
+
+
+def test_the_examples_parse_and_the_frequency_example_is_table5():
+    from thermobearing.calibrate.spec import ParameterSpec, load, run_spin_law
+
+    root = Path(__file__).resolve().parents[1] / "examples"
+    spec = load(root / "calibrate_tables34.toml")
+    assert isinstance(spec, ParameterSpec) and len(spec.parameters) >= 3 and spec.target.n_values == 48
+    fit = run_spin_law(load(root / "calibrate_frequencies.toml"))
+    assert fit.law.coefficient == pytest.approx(table5_fit().law.coefficient, rel=1e-9)

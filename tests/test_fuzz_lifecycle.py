@@ -14,14 +14,14 @@ import pytest
 from thermobearing.errors import InputError
 from thermobearing.sweep.store import Store
 
+# Four points of four shapes (record lengths): none shares a batch of the batched integrator, so
+# they run on the local process pool whose lifecycle is tested here.
 SPEC = """
 [base]
 preset = "paper2021"
-duration_s = 0.3
 settle_time_s = 0.02
 [grid]
-temperature_K = [100, 600]
-defect = ["inner", "outer"]
+duration_s = [0.30, 0.32, 0.34, 0.36]
 """
 
 

@@ -8,7 +8,8 @@ not diagnosable (with a suspect family or without) / healthy. Times exclude read
 target is < 1 s for a 10 s, 12 kHz record, kurtogram included.
 
 ``--simulated`` adds a simulated campaign: ``thermobearing.simulate`` pedestal acceleration
-(prescribed spin, 25 kHz output, 1.2 s) for each defect type the simulator offers x temperature,
+(prescribed spin, 1 % cage slip, 12.5 kHz output, 1 s after 0.2 s settling) for the inner, outer
+and ball defects x temperature,
 with the simulator's sensor noise model (white noise at ``sensor.snr_dB`` of the acceleration RMS,
 applied here to the one noise-free run at each SNR and seed), diagnosed with the temperature
 given; it prints how many faults were called ``healthy`` and the lowest SNR at which every run
@@ -106,34 +107,37 @@ def main(argv=None):
         simulated_campaign()
 
 
-def simulated_campaign(temperatures=(100.0, 400.0, 600.0), snrs_dB=(None, 20.0, 10.0, 0.0, -5.0, -10.0, -15.0),
-                       seeds=(0, 1)):
-    """Defect type x temperature x SNR with the simulator (see the module docstring)."""
+def simulated_campaign(temperatures=(100.0, 300.0, 500.0), snrs_dB=(None, 20.0, 10.0, 0.0, -5.0, -10.0),
+                       seeds=(0, 1), defects=("inner", "outer", "ball")):
+    """Defect type x temperature x SNR with the simulator (see the module docstring).
+
+    Conditions of tests/test_roundtrip.py: prescribed spin, 1 % random cage slip (without it a
+    simulated fault is strictly periodic and pre-whitening removes it as a discrete component),
+    1 s analysed after 0.2 s settling at 12.5 kHz; diagnosed with the temperature given.
+    """
     import numpy as np
 
-    from thermobearing.model.params import Defect, preset, with_overrides
+    from thermobearing.model.params import preset, with_overrides
     from thermobearing.model.simulate import simulate
 
-    defects = [d for d in Defect.__dataclass_fields__["location"].metadata.get("choices", ()) if d != "none"] \
-        or ["inner", "outer"]
-    bearing = get_bearing("paper2021")
     counts: dict[tuple, str] = {}
     t0 = time.perf_counter()
     for defect in defects:
         for T in temperatures:
             p = with_overrides(preset(), defect=defect, temperature_K=T, spin_mode="prescribed",
-                               output_rate_Hz=25000.0, duration_s=1.2)
+                               cage_slip_rms=0.01, duration_s=1.2, settle_time_s=0.2, output_rate_Hz=12500.0)
             ds = simulate(p)
-            x = ds["pedestal_acceleration"].values
+            x = ds["pedestal_acceleration"].values[ds["time"].values > 0.2]
             fs = 1.0 / float(ds["time"].values[1] - ds["time"].values[0])
             rms = float(np.sqrt(np.mean((x - x.mean()) ** 2)))
             for snr in snrs_dB:
                 for seed in seeds if snr is not None else (0,):
                     y = x if snr is None else x + rms / 10 ** (snr / 20) * np.random.default_rng(seed).standard_normal(x.size)
-                    d = diagnose(y, fs, bearing=bearing, rpm=float(p.operating.speed_rpm), temperature_K=T)
+                    d = diagnose(y, fs, bearing=p.bearing, rpm=float(p.operating.speed_rpm), temperature_K=T)
                     counts[(defect, T, snr, seed)] = kind_of(d.verdict, d.suspect, defect)
     print(f"\nsimulated campaign: {len(counts)} diagnoses in {time.perf_counter() - t0:.0f} s "
-          f"(paper2021 bearing, 2400 rpm, prescribed spin; SNR of the acceleration RMS, 'clean' = no noise)")
+          f"(paper2021 bearing, 2400 rpm, prescribed spin, 1 % cage slip; SNR of the acceleration RMS, "
+          "'clean' = no noise)")
     print(f"{'defect':8s} {'T_K':>6s} " + "".join(f"{'clean' if s is None else f'{s:g} dB':>10s}" for s in snrs_dB))
     short = {"right": "R", "wrong fault": "W", "suspect": "S", "not diagnosable": "N", "healthy": "H"}
     for defect in defects:
@@ -146,9 +150,11 @@ def simulated_campaign(temperatures=(100.0, 400.0, 600.0), snrs_dB=(None, 20.0, 
     missed = sum(1 for k in counts.values() if k == "healthy")
     print(f"faults called healthy: {missed} of {len(counts)}")
     for defect in defects:
-        found = [snr for snr in snrs_dB if snr is not None and all(
-            counts[(defect, T, snr, sd)] == "right" for T in temperatures for sd in seeds)]
-        stop = min(found) if found else None
+        stop = None
+        for snr in sorted((v for v in snrs_dB if v is not None), reverse=True):
+            if not all(counts[(defect, T, snr, sd)] == "right" for T in temperatures for sd in seeds):
+                break
+            stop = snr
         print(f"{defect}: every run right down to SNR {stop:g} dB" if stop is not None else
               f"{defect}: not every run right at any SNR tried")
         noisy = [snr for snr in snrs_dB if snr is not None]

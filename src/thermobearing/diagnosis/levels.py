@@ -70,16 +70,16 @@ def significant_comb(ev, contrast: float, s: Settings) -> bool:
             and has_fundamental(ev, s) and contrast > 0.0)
 
 
-def significant_cage(cage, outer_ev, s: Settings) -> bool:
+def significant_cage(cage, outer_ev, outer_contrast: float, s: Settings) -> bool:
     """The cage comb (FTF harmonics) is significant ball evidence: p under the cage level, at least
     ``min_harmonics`` lines over ``threshold_dB`` with the fundamental, and no significant BPFO comb
-    in the same SES, which would explain cage-rate lines (BPFO = Z x FTF for a fixed outer ring)."""
+    (:func:`significant_comb`) in the same SES, which would explain cage-rate lines (BPFO = Z x FTF
+    for a fixed outer ring)."""
     if cage is None:
         return False
-    outer_sig = outer_ev.detector == "comb" and outer_ev.p_value < family_alpha(s) and \
-        outer_ev.n_significant >= s.min_harmonics
     return (cage.p_value < cage_alpha(s) and cage.n_significant >= s.min_harmonics
-            and cage.fundamental_dB >= s.threshold_dB and not cage.fundamental_on_shaft and not outer_sig)
+            and cage.fundamental_dB >= s.threshold_dB and not cage.fundamental_on_shaft
+            and not significant_comb(outer_ev, outer_contrast, s))
 
 
 def family_significance(methods: dict, s: Settings) -> dict:
@@ -104,7 +104,8 @@ def family_significance(methods: dict, s: Settings) -> dict:
             else:
                 cands.append((significant_comb(ev, con, s), strength(ev.p_value), "comb"))
             if fault == "ball" and m.cage is not None:
-                cands.append((significant_cage(m.cage, m.evidence["outer"], s), strength(m.cage.p_value), "cage"))
+                cands.append((significant_cage(m.cage, m.evidence["outer"], m.contrast["outer"], s),
+                              strength(m.cage.p_value), "cage"))
             for sig, st, via in cands:
                 if (sig, st) > (best["significant"], best["strength"]):
                     best = {"strength": st, "significant": bool(sig), "method": name, "via": via}

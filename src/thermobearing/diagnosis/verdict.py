@@ -346,8 +346,10 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
                 verdict, method = sus, info["method"]
                 ratio = e.ratio
                 slip = 1.0 - ratio
-                spin = 60.0 * (fr - ratio * (fr - fo))
-                reason = f"{sus}: {text}, the only family that is"
+                # The cage comb's ratio is the cage's slip, which no outer-ring spin can be told from.
+                spin = None if info["via"] == "cage" else 60.0 * (fr - ratio * (fr - fo))
+                reason = f"{sus}: {text}, the only family that is" + (
+                    " (its ratio is the cage's slip, not an outer-ring spin)" if info["via"] == "cage" else "")
             else:
                 suspect = sus
                 why = (f"{', '.join(rivals)} also significant" if rivals else reason)

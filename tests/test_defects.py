@@ -28,14 +28,14 @@ def test_ball_spot_strikes_each_race_at_the_ball_spin_frequency(temperature_K):
     p = with_overrides(preset(), defect="ball", spin_mode="prescribed", temperature_K=temperature_K,
                        duration_s=0.6, settle_time_s=0.0)
     a = simulate(p).attrs
-    fq = bearing_frequencies(p.bearing, p.operating.speed_rpm / 60, a["mean_omega_o_rpm"] / 60)
+    fq = bearing_frequencies(p.bearing, p.operating.speed_rpm, a["mean_omega_o_rpm"])
     for name in ("ball_on_inner", "ball_on_outer"):
         assert _rate(a, name) == pytest.approx(fq.bsf_Hz, rel=1e-3)
     both = (a["n_impacts_ball"] - 2) / (max(a["last_impact_ball_on_inner_s"], a["last_impact_ball_on_outer_s"])
                                          - min(a["first_impact_ball_on_inner_s"], a["first_impact_ball_on_outer_s"]))
-    assert both == pytest.approx(fq.ball_defect_Hz, rel=2e-2)  # the two sequences interleave
+    assert both == pytest.approx(fq.bdf_Hz, rel=2e-2)  # the two sequences interleave
     if temperature_K == 600.0:  # the spin matters: the fixed-ring BSF is off by more than 3 %
-        fixed = bearing_frequencies(p.bearing, p.operating.speed_rpm / 60, 0.0).bsf_Hz
+        fixed = bearing_frequencies(p.bearing, p.operating.speed_rpm, 0.0).bsf_Hz
         assert abs(_rate(a, "ball_on_inner") / fixed - 1) > 0.03
     # The spot at 90 deg from the inner contact reaches the outer race first, a quarter turn later.
     assert a["first_impact_ball_on_outer_s"] == pytest.approx(0.25 / fq.bsf_Hz, rel=2e-2)
@@ -50,10 +50,10 @@ def test_ball_fault_spectrum_shows_the_2bsf_family_with_cage_sidebands():
     ds = simulate(p)
     a = ds.attrs
     x = ds["pedestal_acceleration"].values[ds["time"].values > 0.2]
-    f, S = squared_envelope_spectrum(x, 10000.0, band=(1000.0, 4500.0))
+    f, S = squared_envelope_spectrum(x, 10000.0, band_Hz=(1000.0, 4500.0))
     floor = np.median(S[(f > 20) & (f < 600)])
     bsf, ftf = a["f_ball_spin_Hz"], a["f_cage_Hz"]
-    fq = bearing_frequencies(p.bearing, 40.0, a["mean_omega_o_rpm"] / 60)
+    fq = bearing_frequencies(p.bearing, 2400.0, a["mean_omega_o_rpm"])
     assert bsf == pytest.approx(fq.bsf_Hz, rel=1e-3) and ftf == pytest.approx(fq.ftf_Hz, rel=1e-3)
     for f0 in (2 * bsf, 4 * bsf, 2 * bsf - ftf, 2 * bsf + ftf):
         i = np.argmin(abs(f - f0))

@@ -18,14 +18,13 @@ KNOWN_MISSES = {
     # Both misses found with the diagnosis of issue 14 read right since issue 12: the 100 K ball spot
     # (its 2 x BSF carriers sit on shaft harmonics, 159.2 Hz against 4 x 40 Hz, but its cage comb is
     # significant) and the healthy 100 K record (its BPFI lines from the unbalance load under the
-    # passing balls are not significant against the floor). At 500 K no family stands over the floor
-    # in any SES (the diagnosis says 'not diagnosable': an impulsive band with no periodic source),
-    # even with the simulated spin given as outer_rpm; and the diagnosis's default spin law gives
-    # -9.8 rpm at 500 K where the prescribed spin of the simulation turns the ring at -61.9 rpm.
-    # Measured in issue 12 on main as merged (the simulation's impacts at 500 K, not the diagnosis).
-    ("inner", 500.0): "no family over the floor at 500 K (impulsive, no periodic source); spin laws differ",
-    ("outer", 500.0): "no family over the floor at 500 K (impulsive, no periodic source); spin laws differ",
-    ("ball", 500.0): "no family over the floor at 500 K (impulsive, no periodic source); spin laws differ",
+    # passing balls are not significant against the floor). At 500 K, with the simulation's own spin
+    # law given, no family stands over the floor in any SES: the diagnosis says 'not diagnosable'
+    # (an impulsive band with no periodic source); measured in issue 12 on main as merged (they fail
+    # there too), a property of the simulated 500 K impacts, not of the diagnosis.
+    ("inner", 500.0): "no family over the floor at 500 K (impulsive band, no periodic source)",
+    ("outer", 500.0): "no family over the floor at 500 K (impulsive band, no periodic source)",
+    ("ball", 500.0): "no family over the floor at 500 K (impulsive band, no periodic source)",
 }
 
 
@@ -43,7 +42,9 @@ def test_simulated_fault_is_diagnosed(defect, temperature_K):
                        snr_dB=SNR_DB, noise_seed=3)
     ds = simulate(p)
     x = ds["pedestal_acceleration"].values[ds["time"].values > 0.2]
-    r = diagnose(x, 12500.0, bearing=p.bearing, rpm=p.operating.speed_rpm, temperature_K=temperature_K)
+    # The simulation imposes its spin law (model.spin_law); the diagnosis is told which one.
+    r = diagnose(x, 12500.0, bearing=p.bearing, rpm=p.operating.speed_rpm, temperature_K=temperature_K,
+                 spin_law=p.model.spin_law)
     expected = "healthy" if defect == "none" else defect
     assert r.verdict == expected, r.to_dict()["reason"]
     if defect != "none" and r.significance["ball"]["via"] == "cage" and defect == "ball":

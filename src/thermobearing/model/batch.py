@@ -18,6 +18,7 @@ points at a time; the caller keeps the datasets it needs.
 """
 from __future__ import annotations
 
+import numba
 import numpy as np
 from numba import njit, prange
 
@@ -29,24 +30,58 @@ from thermobearing.model.params import RunParams
 DEFAULT_BATCH_SIZE = 16
 
 
-@njit(cache=True, parallel=True)
-def integrate_batch(x, t0, n_steps, dt, steps_per_record, c, cos_j, sin_j, events, record, ball_record,
-                    row, limit_m, active, status, fail_step):
-    """Advance every active lane ``k`` of ``x[k]`` by ``n_steps`` steps with :func:`dynamics.integrate`.
+@njit(cache=True, error_model="numpy")
+def _integrate_lane(k, x, n_rows, rows_per_chunk, dt, steps_per_record, c, cos_j, sin_j, events, record,
+                    ball_record, limit_m, status, fail_step):
+    """Lane ``k`` of :func:`integrate_batch`: the chunks of ``integrate_record``, one after the other."""
+    if status[k] != dyn.OK:
+        return
+    store_balls = ball_record.shape[1] > 0
+    row = 0
+    while row < n_rows:
+        rows = min(rows_per_chunk, n_rows - row)
+        t0 = row * steps_per_record * dt
+        if store_balls:
+            st, s = dyn.integrate(x[k], t0, rows * steps_per_record, dt, steps_per_record, c[k], cos_j, sin_j,
+                                  events[k], record[k, row:row + rows], ball_record[k, row:row + rows], limit_m[k])
+        else:
+            st, s = dyn.integrate(x[k], t0, rows * steps_per_record, dt, steps_per_record, c[k], cos_j, sin_j,
+                                  events[k], record[k, row:row + rows], ball_record[k], limit_m[k])
+        if st != dyn.OK:
+            status[k] = st
+            fail_step[k, 0] = s
+            fail_step[k, 1] = row
+            return
+        row += rows
 
+
+@njit(cache=True, parallel=True)
+def integrate_batch(x, n_rows, rows_per_chunk, dt, steps_per_record, c, cos_j, sin_j, events, record, ball_record,
+                    limit_m, status, fail_step):
+    """Integrate every lane ``k`` of ``x[k]`` over ``n_rows`` record rows with :func:`dynamics.integrate`.
+
+    Each lane runs the chunks of :func:`thermobearing.model.simulate.integrate_record` (the same
+    start times ``row * steps_per_record * dt``, so the same arithmetic) one after the other, and
+    the lanes are shared out between the threads: one synchronisation per batch, not per chunk.
     ``c[k]``, ``events[k]``, ``limit_m[k]`` are lane ``k``'s constants, event state and divergence
-    limit; its records go to ``record[k, row:...]`` (and ``ball_record[k, row:...]`` when that has
-    rows). A lane that diverges is deactivated with its ``status`` and the failing step index.
+    limit; its records go to ``record[k]`` (and ``ball_record[k]`` when that has rows). A lane
+    whose ``status`` is not OK on entry is skipped; one that diverges stops with its status, the
+    index of the failing step within its last chunk (``fail_step[k, 0]``) and that chunk's first
+    row (``fail_step[k, 1]``).
     """
-    rows = n_steps // steps_per_record
     for k in prange(x.shape[0]):
-        if active[k]:
-            st, s = dyn.integrate(x[k], t0, n_steps, dt, steps_per_record, c[k], cos_j, sin_j, events[k],
-                                  record[k, row:row + rows], ball_record[k, row:row + rows], limit_m[k])
-            if st != dyn.OK:
-                active[k] = False
-                status[k] = st
-                fail_step[k] = s
+        _integrate_lane(k, x, n_rows, rows_per_chunk, dt, steps_per_record, c, cos_j, sin_j, events, record,
+                        ball_record, limit_m, status, fail_step)
+
+
+@njit(cache=True)
+def integrate_lanes(x, n_rows, rows_per_chunk, dt, steps_per_record, c, cos_j, sin_j, events, record, ball_record,
+                    limit_m, status, fail_step):
+    """:func:`integrate_batch` on one thread: the same lanes one after the other, without loading
+    numba's parallel machinery (seconds in a fresh worker process)."""
+    for k in range(x.shape[0]):
+        _integrate_lane(k, x, n_rows, rows_per_chunk, dt, steps_per_record, c, cos_j, sin_j, events, record,
+                        ball_record, limit_m, status, fail_step)
 
 
 def shape_key(p: RunParams) -> tuple:
@@ -96,26 +131,20 @@ def _integrate_group(params: list[RunParams]) -> list:
             events[k, :len(evs[k])] = evs[k]
     record = np.empty((lanes, n_rows, dyn.N_RECORD))
     balls = np.empty((lanes, n_rows if n.store_ball_forces else 0, nb))
-    status = np.zeros(lanes, dtype=np.int64)
-    fail_step = np.zeros(lanes, dtype=np.int64)
-    fail_t = np.zeros(lanes)
+    # Lanes whose setup failed are marked done (any status but OK) and skipped.
+    status = np.where(active, dyn.OK, -1).astype(np.int64)
+    fail_step = np.zeros((lanes, 2), dtype=np.int64)
     # The chunks of integrate_record, so that every lane sees the same t0 + s dt as a single run.
     rows_per_chunk = max(1, int(round(0.02 * n.record_rate_Hz)))
-    row = 0
-    while row < n_rows and active.any():
-        rows = min(rows_per_chunk, n_rows - row)
-        t0 = row * spr * dt
-        was = active.copy()
-        integrate_batch(x, t0, rows * spr, dt, spr, c, cos_j, sin_j, events, record, balls, row, limit, active,
-                        status, fail_step)
-        for k in np.flatnonzero(was & ~active):
-            fail_t[k] = t0 + (fail_step[k] + 1) * dt
-        row += rows
+    if active.any():
+        kernel = integrate_lanes if numba.get_num_threads() == 1 or lanes == 1 else integrate_batch
+        kernel(x, n_rows, rows_per_chunk, dt, spr, c, cos_j, sin_j, events, record, balls, limit, status, fail_step)
     for k, p in enumerate(params):
         if out[k] is not None:
             continue
         if status[k] != dyn.OK:
-            out[k] = divergence_error(p, int(status[k]), float(fail_t[k]))
+            t0 = fail_step[k, 1] * spr * dt
+            out[k] = divergence_error(p, int(status[k]), t0 + (int(fail_step[k, 0]) + 1) * dt)
         else:
             out[k] = (record[k], balls[k], events[k, :len(evs[k])].copy(), x[k])
     return out

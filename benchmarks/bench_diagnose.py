@@ -113,7 +113,8 @@ def simulated_campaign(temperatures=(100.0, 300.0, 500.0), snrs_dB=(None, 20.0, 
 
     Conditions of tests/test_roundtrip.py: prescribed spin, 1 % random cage slip (without it a
     simulated fault is strictly periodic and pre-whitening removes it as a discrete component),
-    1 s analysed after 0.2 s settling at 12.5 kHz; diagnosed with the temperature given.
+    1 s analysed after 0.2 s settling at 12.5 kHz; diagnosed with the temperature and the
+    simulation's spin law given (as `thermobearing diagnose` does for a simulation file).
     """
     import numpy as np
 
@@ -133,7 +134,8 @@ def simulated_campaign(temperatures=(100.0, 300.0, 500.0), snrs_dB=(None, 20.0, 
             for snr in snrs_dB:
                 for seed in seeds if snr is not None else (0,):
                     y = x if snr is None else x + rms / 10 ** (snr / 20) * np.random.default_rng(seed).standard_normal(x.size)
-                    d = diagnose(y, fs, bearing=p.bearing, rpm=float(p.operating.speed_rpm), temperature_K=T)
+                    d = diagnose(y, fs, bearing=p.bearing, rpm=float(p.operating.speed_rpm), temperature_K=T,
+                                 spin_law=p.model.spin_law)
                     counts[(defect, T, snr, seed)] = kind_of(d.verdict, d.suspect, defect)
     print(f"\nsimulated campaign: {len(counts)} diagnoses in {time.perf_counter() - t0:.0f} s "
           f"(paper2021 bearing, 2400 rpm, prescribed spin, 1 % cage slip; SNR of the acceleration RMS, "

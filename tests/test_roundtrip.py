@@ -49,8 +49,9 @@ def test_simulated_fault_is_diagnosed(defect, temperature_K):
                  spin_law=p.model.spin_law)
     expected = "healthy" if defect == "none" else defect
     assert r.verdict == expected, r.to_dict()["reason"]
-    if defect in ("inner", "outer"):
-        # (a ball verdict rests on the cage comb, whose half bin is about 50 rpm of spin: not checked;
-        # at 100 K it reads -12 rpm against the simulated 0)
+    if defect != "none" and r.significance["ball"]["via"] == "cage" and defect == "ball":
+        # Named by its cage comb, whose ratio is the cage's slip: no outer-ring spin is claimed.
+        assert r.to_dict()["apparent_outer_rpm"] is None and r.slip is not None
+    elif defect != "none":
         spin = r.to_dict()["apparent_outer_rpm"]
         assert spin == pytest.approx(ds.attrs["mean_omega_o_rpm"], abs=6.0)

@@ -252,7 +252,9 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
             # slip-wide windows; there the peak comb alone is used, and needs corroboration anyway.
             # Combs of another source (ball_foreign). Not one whose fundamental could be this
             # bearing's BSF harmonic (its ratio is not known yet: within tol) or race fundamental.
-            own = (*(k * fq.bsf_Hz for k in range(1, s.ball_harmonics + 1)), fq.bpfi_Hz, fq.bpfo_Hz)
+            # The cage comb's own harmonics (up to twice those searched) are not another source.
+            own = (*(k * fq.bsf_Hz for k in range(1, s.ball_harmonics + 1)), fq.bpfi_Hz, fq.bpfo_Hz,
+                   *(k * abs(fq.ftf_Hz) for k in range(2, 2 * s.cage_harmonics + 1)))
             others = foreign_combs(f, S, floor, shaft_Hz=fr, tolerance=tol, settings=s, own_Hz=own) \
                 if s.ball_foreign else []
             foreign = tuple(others)
@@ -347,9 +349,16 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
             text = (f"{what} significant against the noise floor (p = {10 ** -info['strength']:.1g}: {lines}) "
                     f"in the {info['method']} SES")
             # A weak comb is named only where no comb of another source shares its SES (another
-            # bearing's fault lends its harmonics and sidebands to any family searched near them).
-            clean = not m.foreign
-            if verdict == "healthy" and not rivals and (info["via"] == "cage" or (s.name_significant and clean)):
+            # bearing's fault lends its harmonics and sidebands to any family searched near them);
+            # a cage comb only where no such comb is a multiple of it (another bearing's outer-race
+            # fault, BPFO = Z x FTF, brings its own cage-rate lines).
+            if info["via"] == "cage":
+                fc = e.ratio * e.fundamental_Hz
+                clean = not any(round(q / fc) >= 2 and abs(q / fc - round(q / fc)) <= 2 * s.local_tolerance * round(q / fc)
+                                for q in m.foreign)
+            else:
+                clean = s.name_significant and not m.foreign
+            if verdict == "healthy" and not rivals and clean:
                 verdict, method = sus, info["method"]
                 ratio = e.ratio
                 slip = 1.0 - ratio

@@ -3,6 +3,7 @@
 Short runs and a few cases only; ``benchmarks/bench_simulate.py`` runs the full check (every
 temperature 100-600 K, both defects, both spin modes, 1 s runs) and prints it.
 """
+import re
 import math
 
 import numpy as np
@@ -44,11 +45,19 @@ def test_the_comparison_can_fail():
     assert not cmp["mean_omega_o_rpm"]["agree"], cmp["mean_omega_o_rpm"]
 
 
+IMPACT_TIME = re.compile(r"^(first|last)_impact_\w+_s$")
+
+
 def _assert_identical(a, b):
     assert sorted(a.data_vars) == sorted(b.data_vars)
     for k in list(a.data_vars) + list(a.coords):
         assert a[k].values.tobytes() == b[k].values.tobytes(), k
     for k, v in a.attrs.items():
+        if IMPACT_TIME.match(k) and v == v:
+            # The crossing time interpolated inside a step (dynamics._crossing) is compiled in another
+            # context in the batch kernel and may differ in its last bit; the state never does.
+            assert b.attrs[k] == pytest.approx(v, rel=1e-12, abs=1e-15), k
+            continue
         assert b.attrs[k] == v or (v != v and b.attrs[k] != b.attrs[k]), k
 
 

@@ -229,7 +229,10 @@ def test_a_damaged_store_is_repaired_on_resume(tmp_path):
     # as if killed: the last point's index line torn, another point's file half-written
     (store / "index.jsonl").write_text("".join(lines[:-2]) + lines[-2][:25])
     (st.points_dir / f".{ids[0]}.nc.abc.part.nc").write_bytes(b"\x89HDF garbage")
-    st.point_path(ids[1]).unlink()  # an ok point whose file was lost is run again
+    # an ok point whose file was lost is run again: one whose index line survived (the index is in
+    # completion order, which batches change, so it is read from the index, not the manifest)
+    kept = [json.loads(line)["id"] for line in lines[:-2]]
+    st.point_path(kept[0]).unlink()
     res = sw.run_spec(spec, store, workers=0, progress=False)
     assert (res.done, res.failed, res.skipped) == (3, 0, 3)
     assert_complete(store, 6)

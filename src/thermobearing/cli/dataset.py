@@ -8,7 +8,6 @@ completes only the missing records. Exit code 0 when every record was written, 1
 """
 from __future__ import annotations
 
-import os
 
 
 def register(sub):
@@ -36,8 +35,7 @@ def register(sub):
 
 def run(args) -> int:
     """Build the dataset of ``args.spec`` in ``args.out``; 0 when every record is written, else 1."""
-    from thermobearing.cli.sweep import _check_count
-    from thermobearing.errors import InputError
+    from thermobearing.cli.sweep import _check_count, run_on_executor
     from thermobearing.sweep.dataset import build_dataset
     from thermobearing.sweep.run import load_spec
 
@@ -45,33 +43,7 @@ def run(args) -> int:
     _check_count("--dask-local", args.dask_local, 1)
     spec = load_spec(args.spec)
     kw = dict(progress=False if args.quiet else None, retry_failed=args.retry_failed)
-    if args.dask_local or args.scheduler:
-        import logging
-
-        from distributed import Client, LocalCluster
-
-        cluster = None
-        if args.dask_local:
-            cluster = LocalCluster(n_workers=args.dask_local, threads_per_worker=1, processes=True,
-                                   dashboard_address=None, silence_logs=logging.ERROR)
-            client = Client(cluster)
-        else:
-            try:
-                client = Client(args.scheduler, timeout="10s")
-            except (OSError, TimeoutError, ValueError) as exc:
-                msg = " ".join(str(exc).split())
-                raise InputError(f"cannot connect to the Dask scheduler at {args.scheduler!r}: {msg}") from None
-        try:
-            result = build_dataset(spec, args.out, client=client, **kw)
-        finally:
-            client.close()
-            if cluster is not None:
-                cluster.close()
-        where = f"Dask ({args.scheduler or f'local cluster, {args.dask_local} workers'})"
-    else:
-        result = build_dataset(spec, args.out, workers=args.workers, **kw)
-        n = args.workers if args.workers is not None else os.cpu_count()
-        where = "this process" if n == 0 else f"{n} local worker process(es)"
+    result, where = run_on_executor(args, build_dataset, spec, args.out, **kw)
     failed = (result.features["status"] == "failed").any()
     if not args.quiet:
         print(f"dataset {args.out} on {where}: {result.summary().replace('points', 'records')}")

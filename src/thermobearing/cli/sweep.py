@@ -58,7 +58,6 @@ def run(args) -> int:
     int
         0 when every point succeeded, 1 when some are recorded as failed.
     """
-    from thermobearing.errors import InputError
     from thermobearing.sweep.run import load_spec, run_spec
 
     from thermobearing.io.outputs import check_distinct, check_folder
@@ -70,36 +69,7 @@ def run(args) -> int:
     spec = load_spec(args.spec)
     progress = False if args.quiet else None
     kw = dict(progress=progress, keep_datasets=not args.no_datasets, retry_failed=args.retry_failed)
-    if args.dask_local or args.scheduler:
-        import logging
-
-        from thermobearing.errors import require
-
-        distributed = require("distributed", "dask", "--dask-local / --scheduler (a Dask cluster)")
-        Client, LocalCluster = distributed.Client, distributed.LocalCluster
-
-        if args.dask_local:
-            cluster = LocalCluster(n_workers=args.dask_local, threads_per_worker=1, processes=True,
-                                   dashboard_address=None, silence_logs=logging.ERROR)
-            client = Client(cluster)
-        else:
-            cluster = None
-            try:
-                client = Client(args.scheduler, timeout="10s")
-            except (OSError, TimeoutError, ValueError) as exc:
-                msg = " ".join(str(exc).split())
-                raise InputError(f"cannot connect to the Dask scheduler at {args.scheduler!r}: {msg}") from None
-        try:
-            result = run_spec(spec, args.out, client=client, **kw)
-        finally:
-            client.close()
-            if cluster is not None:
-                cluster.close()
-        where = f"Dask ({args.scheduler or f'local cluster, {args.dask_local} workers'})"
-    else:
-        result = run_spec(spec, args.out, workers=args.workers, **kw)
-        n = args.workers if args.workers is not None else os.cpu_count()
-        where = "this process" if n == 0 else f"{n} local worker process(es)"
+    result, where = run_on_executor(args, run_spec, spec, args.out, **kw)
     if not args.quiet:
         print(f"sweep {args.out} on {where}: {result.summary()}")
         for pid, err in list(result.errors.items())[:5]:
@@ -112,3 +82,38 @@ def run(args) -> int:
         print("some points failed in an earlier run (see features.csv; --retry-failed runs them again)",
               file=sys.stderr)
     return 1 if failed else 0
+
+
+def run_on_executor(args, fn, *fn_args, **kw):
+    """``fn(*fn_args, **kw)`` on a local process pool (``--workers``) or a Dask cluster
+    (``--dask-local N`` or ``--scheduler ADDRESS``), closed afterwards: (result, where in words)."""
+
+    from thermobearing.errors import InputError
+
+    if not (args.dask_local or args.scheduler):
+        result = fn(*fn_args, workers=args.workers, **kw)
+        n = args.workers if args.workers is not None else os.cpu_count()
+        return result, "this process" if n == 0 else f"{n} local worker process(es)"
+    import logging
+
+    from thermobearing.errors import require
+
+    distributed = require("distributed", "dask", "--dask-local / --scheduler (a Dask cluster)")
+    cluster = None
+    if args.dask_local:
+        cluster = distributed.LocalCluster(n_workers=args.dask_local, threads_per_worker=1, processes=True,
+                                           dashboard_address=None, silence_logs=logging.ERROR)
+        client = distributed.Client(cluster)
+    else:
+        try:
+            client = distributed.Client(args.scheduler, timeout="10s")
+        except (OSError, TimeoutError, ValueError) as exc:
+            msg = " ".join(str(exc).split())
+            raise InputError(f"cannot connect to the Dask scheduler at {args.scheduler!r}: {msg}") from None
+    try:
+        result = fn(*fn_args, client=client, **kw)
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+    return result, f"Dask ({args.scheduler or f'local cluster, {args.dask_local} workers'})"

@@ -222,7 +222,6 @@ def main():
     real = []
     if DATA.is_dir():
         from thermobearing.diagnosis.creep import creep_from_file
-        from thermobearing.errors import InputError
 
         files = [(DATA / "cwru" / f["file"], None) for f in json.loads((DATA / "cwru" / "manifest.json").read_text())["files"]]
         files += [(DATA / "mfpt" / f["file"], None) for f in json.loads((DATA / "mfpt" / "manifest.json").read_text())["files"]]

@@ -178,8 +178,12 @@ def peak_threshold(n_cells: float, false_alarm: float) -> float:
     return -math.log(1.0 - (1.0 - false_alarm) ** (1.0 / max(n_cells, 1.0)))
 
 
-def harmonic_fit(spec: Spectrum, lo_Hz, hi_Hz, n_harmonics=5, false_alarm=1e-3, min_lines=2) -> HarmonicFit | None:
+def harmonic_fit(spec: Spectrum, lo_Hz, hi_Hz, n_harmonics=5, false_alarm=1e-3, min_lines=2, avoid_Hz=None,
+                 guard_bins=3.0) -> HarmonicFit | None:
     """Fundamental of the strongest harmonic series with fundamental in [lo_Hz, hi_Hz].
+
+    ``avoid_Hz``: fundamentals within ``guard_bins`` bins of a whole multiple of it are not
+    candidates (the shaft comb, whose harmonics would pose as a fault series).
 
     Coarse: maximise the whitened harmonic sum over a grid of a tenth of the finest line width.
     Fine: each harmonic refined on the DTFT within +- half a bin of k f_coarse; a harmonic counts
@@ -192,6 +196,11 @@ def harmonic_fit(spec: Spectrum, lo_Hz, hi_Hz, n_harmonics=5, false_alarm=1e-3, 
         return None
     step = spec.df / (4 * max(ks))
     grid = np.arange(lo_Hz, hi_Hz + step, step)
+    if avoid_Hz:
+        near = np.abs(grid - np.round(grid / avoid_Hz) * avoid_Hz) < guard_bins * spec.df
+        grid = grid[~near]
+        if grid.size == 0:
+            return None
     noise = {k: spec.noise(k * 0.5 * (lo_Hz + hi_Hz)) for k in ks}
     score = sum(spec.power(k * grid) / noise[k] for k in ks)
     fc = float(grid[int(np.argmax(score))])

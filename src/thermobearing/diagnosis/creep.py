@@ -247,7 +247,9 @@ def estimate_creep(x, fs, *, bearing: Bearing, rpm=None, rpm_std=0.0, rpm_source
     fits = {}
     for d in wanted:
         lo, hi = mult[d] * fr * (1 - MAX_FORWARD), mult[d] * fr * (1 + MAX_BACKWARD)
-        f = harmonic_fit(ses, lo, hi, n_harmonics=n_harmonics, false_alarm=false_alarm)
+        # The shaft comb (k f_i, strong when a loose ring rattles) is not a fault series: fundamentals
+        # within 3 bins of a shaft harmonic are not searched (a creep of about 60 (f_i - k f_i / m) rpm).
+        f = harmonic_fit(ses, lo, hi, n_harmonics=n_harmonics, false_alarm=false_alarm, avoid_Hz=fr)
         if f is not None:
             fits[d] = f
     if not fits:

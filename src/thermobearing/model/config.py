@@ -10,7 +10,8 @@ import dataclasses
 import tomllib
 
 from thermobearing.errors import InputError
-from thermobearing.model.params import SECTIONS, RunParams, _range_text, from_dict, preset
+from thermobearing.model.params import SECTIONS, RunParams, from_dict, preset
+from thermobearing.model.validated import _range_text
 
 
 def _toml_value(v) -> str:

@@ -15,120 +15,13 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
-from thermobearing.errors import InputError, did_you_mean
+from thermobearing.errors import did_you_mean
+from thermobearing.model.limits import (MIN_STEPS_PER_WINDOW, ball_spot_size_deg,  # noqa: F401  (public here)
+                                      outer_ring_mass_inertia, ring_step_limit_s, speed_step_limit)
+from thermobearing.model.validated import (INCH, ParameterError, _f, _range_text,  # noqa: F401  (public here)
+                                         _Validated, allowed_range)
 
-INCH = 25.4e-3
 GRAVITY_M_S2 = 9.81
-
-
-class ParameterError(InputError):
-    """A parameter value outside its allowed range; the message is one line for the user."""
-
-
-def _f(default, doc, lo=None, hi=None, *, lo_open=False, hi_open=False, choices=None, optional=False,
-       max_len=None):
-    """A dataclass field with its documentation and allowed range in the metadata.
-
-    A tuple default makes a list field (TOML array): each element is checked against the range,
-    and there may be at most ``max_len`` elements.
-    """
-    kind = "bool" if isinstance(default, bool) else ("str" if isinstance(default, str) and choices is None else
-                                                     "list" if isinstance(default, tuple) else "")
-    return field(default=default, metadata=dict(doc=doc, lo=lo, hi=hi, lo_open=lo_open,
-                                                hi_open=hi_open, choices=choices,
-                                                optional=optional, kind=kind, max_len=max_len))
-
-
-def _range_text(md) -> str:
-    if md.get("kind") == "str":
-        return "any text"
-    if md.get("kind") == "bool":
-        return "true or false"
-    if md.get("kind") == "list":
-        bounds = dict(md, kind="")
-        return f"a list of at most {md['max_len']} numbers, each {_range_text(bounds)}"
-    if md["choices"] is not None:
-        return "one of " + ", ".join(repr(c) for c in md["choices"])
-    parts = []
-    if md["lo"] is not None:
-        parts.append(("> " if md["lo_open"] else ">= ") + f"{md['lo']:g}")
-    if md["hi"] is not None:
-        parts.append(("< " if md["hi_open"] else "<= ") + f"{md['hi']:g}")
-    text = " and ".join(parts) if parts else "any finite number"
-    return text + (" (or unset)" if md["optional"] else "")
-
-
-def allowed_range(cls, name: str) -> str:
-    """Human-readable allowed range of field ``name`` of parameter group ``cls``."""
-    return _range_text(cls.__dataclass_fields__[name].metadata)
-
-
-def _check_list(value, where: str, md) -> tuple[float, ...]:
-    """A list field's value as a tuple of floats, each inside the field's range."""
-    if not isinstance(value, (list, tuple)) or len(value) > md["max_len"]:
-        raise ParameterError(f"{where} = {value!r} is not allowed: {_range_text(md)}")
-    out = []
-    for v in value:
-        bad = isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v)
-        lo, hi = md["lo"], md["hi"]
-        if not bad:
-            bad = (lo is not None and (v <= lo if md["lo_open"] else v < lo)) or \
-                  (hi is not None and (v >= hi if md["hi_open"] else v > hi))
-        if bad:
-            raise ParameterError(f"{where} = {list(value)!r} is not allowed: {_range_text(md)} ({v!r} is not)")
-        out.append(float(v))
-    return tuple(out)
-
-
-class _Validated:
-    """Mixin: checks every field against the range in its metadata after construction."""
-
-    section: str = ""
-
-    def __post_init__(self):
-        for f in dataclasses.fields(self):
-            md = f.metadata
-            if not md:
-                continue
-            value = getattr(self, f.name)
-            where = f"{self.section}.{f.name}"
-            if value is None:
-                if md["optional"]:
-                    continue
-                raise ParameterError(f"{where} must be set ({_range_text(md)})")
-            if md["choices"] is not None:
-                if value not in md["choices"]:
-                    raise ParameterError(f"{where} = {value!r} is not allowed: {_range_text(md)}")
-                continue
-            if isinstance(f.default, str):
-                if not isinstance(value, str) or not value.strip():
-                    raise ParameterError(f"{where} = {value!r} is not allowed: a non-empty string")
-                continue
-            if isinstance(f.default, bool):
-                if not isinstance(value, bool):
-                    raise ParameterError(f"{where} = {value!r} is not allowed: true or false")
-                continue
-            if isinstance(f.default, tuple):
-                object.__setattr__(self, f.name, _check_list(value, where, md))
-                continue
-            if isinstance(value, bool) or not isinstance(value, (int, float)):
-                raise ParameterError(f"{where} = {value!r} is not allowed: a number, {_range_text(md)}")
-            if isinstance(f.default, int) and not isinstance(f.default, bool) and not isinstance(value, int):
-                if float(value).is_integer():
-                    object.__setattr__(self, f.name, int(value))
-                else:
-                    raise ParameterError(f"{where} = {value!r} is not allowed: an integer, {_range_text(md)}")
-            if not isinstance(value, int) and not math.isfinite(value):  # ints are finite (and may be huge)
-                raise ParameterError(f"{where} = {value!r} is not allowed: {_range_text(md)}")
-            lo, hi = md["lo"], md["hi"]
-            bad = (lo is not None and (value <= lo if md["lo_open"] else value < lo)) or \
-                  (hi is not None and (value >= hi if md["hi_open"] else value > hi))
-            if bad:
-                raise ParameterError(f"{where} = {value!r} is not allowed: {_range_text(md)}")
-        self._check()
-
-    def _check(self):
-        """Constraints between fields of one group."""
 
 
 @dataclass(frozen=True)
@@ -366,16 +259,6 @@ class Defect(_Validated):
         return (self.ball_number, *(int(n) for n in self.ball_extra_numbers))
 
 
-def ball_spot_size_deg(p: "RunParams") -> float:
-    """The ball spot's angular width: ``defect.ball_size_deg``, or unset the chord of
-    ``defect.size_deg`` on the inner race seen from the ball centre (2 theta_i, eq 13)."""
-    d, b = p.defect, p.bearing
-    if d.ball_size_deg is not None:
-        return d.ball_size_deg
-    ratio = b.inner_race_diameter_m / b.ball_diameter_m * math.sin(math.radians(d.size_deg) / 2)
-    return 2 * math.degrees(math.asin(min(ratio, 1.0)))
-
-
 @dataclass(frozen=True)
 class Model(_Validated):
     """Open modelling choices (docs/model.rst §3-5, 10, 13)."""
@@ -476,87 +359,6 @@ SECTIONS: dict[str, type] = {
 #: The reference scheme of docs/model.rst §8 (fixed-step RK4 at 1 us with the fixed friction
 #: regularisation), against which the default scheme's accuracy is checked.
 REFERENCE_NUMERICS = {"numerics.time_step_s": 1e-6, "numerics.friction_regularization": "fixed"}
-
-
-def outer_ring_mass_inertia(p: "RunParams") -> tuple[float, float]:
-    """Outer-ring mass m_o and polar inertia J_o (docs/model.rst §1).
-
-    A hollow cylinder of OD d_0, bore D_2 (the shoulder) and width B: m_o = rho pi (d_0^2 - D_2^2) B / 4,
-    J_o = m_o (d_0^2 + D_2^2) / 8, unless given in ``model``.
-    """
-    b = p.bearing
-    d0, d2 = b.outer_diameter_m, b.outer_ring_bore_m
-    m_o = p.model.outer_ring_mass_kg
-    if m_o is None:
-        m_o = p.bearing_material.density_kg_m3 * math.pi * (d0 * d0 - d2 * d2) * b.width_m / 4
-    j_o = p.model.outer_ring_inertia_kg_m2
-    if j_o is None:
-        j_o = m_o * (d0 * d0 + d2 * d2) / 8
-    return m_o, j_o
-
-
-def ring_step_limit_s(p: "RunParams", contact_force_N: float | None = None) -> float:
-    """Largest stable RK4 step (docs/model.rst §8).
-
-    Two limits: the highest mode (outer ring between balls and pedestal, taken as 25 kHz, the
-    design value f_max, or sqrt(2 k_p / m_o) if higher; abs(lambda dt) < 2.83 on the imaginary axis) and the regularised pedestal
-    friction, a real eigenvalue f_p Q_p / (v_eps_p m_eff) with abs(lambda dt) < 2.78. The pedestal
-    force is taken as 5 W (the rattling peaks seen at 600 K), which gives about 1.3 us for the
-    paper's case; with ``numerics.friction_regularization = "adaptive"`` the regularisation keeps
-    that eigenvalue stable at any step and only the oscillation limit remains. The 5 W figure is
-    a design value: while the outer ring rattles (200-600 K) Q_p peaks at 600-850 N (300 K) and
-    above, where the fixed regularisation at 1 us is briefly outside RK4's real-axis stability
-    region; the adaptive form does not have that weakness. Pedestal contact damping c_p adds the real eigenvalue c_p / m_o.
-    """
-    m_o, j_o = outer_ring_mass_inertia(p)
-    # sqrt(2 k_p / m_o) is the outer ring between pedestal and balls (k_b <= k_p at kN loads); it
-    # equals the design value for the paper's case and follows a user's stiffer pedestal.
-    omega_max = max(2 * math.pi * 25e3, math.sqrt(2 * p.pedestal.contact_stiffness_N_m / m_o))
-    dt_osc = 2.83 / omega_max
-    r = p.bearing.outer_diameter_m / 2
-    m_eff = 1.0 / (1.0 / m_o + r * r / j_o)
-    q = 5.0 * p.operating.load_N if contact_force_N is None else contact_force_N
-    fp = p.pedestal.friction_coefficient
-    adaptive = p.numerics.friction_regularization == "adaptive"
-    dt_fric = math.inf if fp == 0 or adaptive else 2.78 * p.pedestal.friction_velocity_m_s * m_eff / (fp * q)
-    # Contact damping c_p adds a real eigenvalue -c_p/m_o.
-    cp = p.pedestal.contact_damping_N_s_m
-    dt_damp = math.inf if cp == 0 else 2.78 * m_o / cp
-    return min(dt_osc, dt_fric, dt_damp)
-
-
-#: Fewest steps in which a ball may cross a localized defect window (docs/model.rst §8): fewer and the
-#: loss of contact inside the window is not resolved by the fixed step.
-MIN_STEPS_PER_WINDOW = 2.0
-
-
-def speed_step_limit(p: "RunParams") -> tuple[float, str]:
-    """Largest step that resolves every localized defect window at the run's highest speed.
-
-    A ball crosses a race defect of width theta_s at the relative speed of the race and the cage
-    (inner: omega_i - omega_m, outer: omega_m - omega_o), and a ball spot of width theta_b passes a
-    race contact at the ball's spin relative to the cage, omega_b = (omega_i - omega_m) d_i / d_b
-    (rolling, both rings turning). Each crossing must last at least :data:`MIN_STEPS_PER_WINDOW`
-    steps. Returns (step limit in s, which window sets it); inf without localized defects or at rest.
-    The outer ring's spin is taken as zero here (its few-percent shift does not matter for a bound).
-    """
-    b, d = p.bearing, p.defect
-    w = p.operating.max_speed_rpm * 2 * math.pi / 60
-    if w <= 0.0:
-        return math.inf, ""
-    d_i, d_o = b.inner_race_diameter_m, b.outer_race_diameter_m
-    wm = w * d_i / (d_i + d_o)
-    rates = {"inner": (w - wm, math.radians(d.size_deg), "the inner defect (defect.size_deg)"),
-             "outer": (wm, math.radians(d.size_deg), "the outer defect (defect.size_deg)"),
-             "ball": ((w - wm) * d_i / b.ball_diameter_m, math.radians(ball_spot_size_deg(p)),
-                      "the ball spot (defect.ball_size_deg)")}
-    best, what = math.inf, ""
-    for kind in d.parts:
-        rate, width, name = rates[kind]
-        limit = width / rate / MIN_STEPS_PER_WINDOW
-        if limit < best:
-            best, what = limit, name
-    return best, what
 
 
 @dataclass(frozen=True)

@@ -28,7 +28,6 @@ from thermobearing.io.readers import read_signal
 
 ROOT = Path(__file__).resolve().parents[1]
 RELIABILITY = ROOT / ".." / "shared" / "reliability"
-DATA = ROOT / ".." / "shared" / "data"
 TINY = ["--duration-s", "0.02", "--set", "settle_time_s=0", "--set", "record_rate_Hz=50000",
         "--output-rate-Hz", "2500", "--quiet"]
 LONG = "a" * 300  # a path component over the 255-byte name limit
@@ -228,10 +227,9 @@ def test_long_records_are_diagnosed_block_by_block_with_the_same_verdict(monkeyp
     import thermobearing.diagnosis.blocks as blocks
     import thermobearing.diagnosis.verdict as verdict
     from thermobearing.model.catalogue import get_bearing
-    path = DATA / "cwru" / "105.mat"
-    if not path.is_file():
-        pytest.fail(f"real data missing: {path}")
-    s = read_signal(path)
+    import datafiles
+
+    s = read_signal(datafiles.need("cwru/105.mat"))  # skips with the fetch instruction, or fails in CI
     b = get_bearing("6205-2RS")
     whole = verdict.diagnose(s.samples, s.fs_Hz, bearing=b, rpm=s.rpm)
     monkeypatch.setattr(blocks, "BLOCK_SAMPLES", 2 ** 15)

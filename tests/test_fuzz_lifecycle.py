@@ -72,7 +72,9 @@ def test_sigkill_of_the_coordinator_alone_leaves_no_process_and_no_unlisted_file
         proc.send_signal(signal.SIGKILL)  # the coordinator only, not its process group
     finally:
         proc.wait()
-    deadline = time.monotonic() + 20
+    # Workers die at once (PR_SET_PDEATHSIG); the resource tracker exits when the last of them has
+    # closed its pipe, which takes longer on a loaded machine.
+    deadline = time.monotonic() + 60
     while time.monotonic() < deadline and any(_alive(p) for p in family):
         time.sleep(0.1)
     left = [p for p in family if _alive(p)]

@@ -8,6 +8,7 @@ completes only the missing records. Exit code 0 when every record was written, 1
 """
 from __future__ import annotations
 
+from thermobearing.cli.sweep import add_executor_arguments
 
 
 def register(sub):
@@ -21,13 +22,7 @@ def register(sub):
                     "killed build.")
     ap.add_argument("spec", metavar="SPEC.toml", help="dataset spec (see examples/dataset_cwru_like.toml)")
     ap.add_argument("--out", required=True, metavar="DIR", help="dataset folder (created; reused to resume)")
-    ap.add_argument("--workers", type=int, metavar="N",
-                    help="local worker processes (default: the number of CPUs; 0: in this process)")
-    dask = ap.add_mutually_exclusive_group()
-    dask.add_argument("--dask-local", type=int, metavar="N", dest="dask_local",
-                      help="run on a dask.distributed.LocalCluster of N single-threaded workers")
-    dask.add_argument("--scheduler", metavar="ADDRESS",
-                      help="run on the Dask scheduler at ADDRESS, e.g. tcp://HOST:8786 (its workers must see DIR)")
+    add_executor_arguments(ap, "DIR")
     ap.add_argument("--retry-failed", action="store_true", help="run again the records recorded as failed")
     ap.add_argument("--quiet", action="store_true", help="no progress bar, no summary")
     ap.set_defaults(func=run)

@@ -28,13 +28,7 @@ def register(sub):
                     "points differ (a changed axis or base value) is refused: use a new --out folder.")
     ap.add_argument("spec", metavar="SPEC.toml", help="sweep spec (see examples/sweep_small.toml)")
     ap.add_argument("--out", required=True, metavar="STORE", help="store folder (created; reused to resume)")
-    ap.add_argument("--workers", type=int, metavar="N",
-                    help="local worker processes (default: the number of CPUs; 0: in this process)")
-    dask = ap.add_mutually_exclusive_group()
-    dask.add_argument("--dask-local", type=int, metavar="N", dest="dask_local",
-                      help="run on a dask.distributed.LocalCluster of N single-threaded workers (the [dask] extra)")
-    dask.add_argument("--scheduler", metavar="ADDRESS",
-                      help="run on the Dask scheduler at ADDRESS, e.g. tcp://HOST:8786 (the [dask] extra)")
+    add_executor_arguments(ap)
     ap.add_argument("--retry-failed", action="store_true", help="run again the points recorded as failed")
     ap.add_argument("--no-datasets", action="store_true",
                     help="keep only the features table, not each point's NetCDF file")
@@ -82,6 +76,18 @@ def run(args) -> int:
         print("some points failed in an earlier run (see features.csv; --retry-failed runs them again)",
               file=sys.stderr)
     return 1 if failed else 0
+
+
+def add_executor_arguments(ap, folder: str = "STORE") -> None:
+    """``--workers``, ``--dask-local``, ``--scheduler``: where :func:`run_on_executor` runs the points."""
+    ap.add_argument("--workers", type=int, metavar="N",
+                    help="local worker processes (default: the number of CPUs; 0: in this process)")
+    dask = ap.add_mutually_exclusive_group()
+    dask.add_argument("--dask-local", type=int, metavar="N", dest="dask_local",
+                      help="run on a dask.distributed.LocalCluster of N single-threaded workers (the [dask] extra)")
+    dask.add_argument("--scheduler", metavar="ADDRESS",
+                      help=f"run on the Dask scheduler at ADDRESS, e.g. tcp://HOST:8786 (the [dask] extra; its "
+                           f"workers must see {folder})")
 
 
 def run_on_executor(args, fn, *fn_args, **kw):

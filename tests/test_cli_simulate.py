@@ -57,6 +57,8 @@ def test_netcdf_attributes_reproduce_the_run(tmp_path):
     (["--set", "model.spin_mode=\"sideways\""], "model.spin_mode"),
     (["--set", "no_such_key=1"], "no_such_key"),
     (["--config", "/nonexistent/run.toml"], "does not exist"),
+    (["--defect", "wood"], "defect.location"),
+    (["--defect", "ball+ball"], "defect.location"),
 ])
 def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys, argv, needle):
     rc = main(["simulate", "--out", str(tmp_path / "x.nc")] + argv + SHORT)
@@ -97,3 +99,11 @@ def test_unknown_config_key_suggests_the_close_one(tmp_path, capsys, text, sugge
     assert suggestion in err and err.count("\n") == 1
     assert main(["simulate", "--set", "bearing.nballs=9", "--out", str(tmp_path / "x.nc")]) == 2
     assert "did you mean 'bearing.n_balls'?" in capsys.readouterr().err
+
+
+def test_every_defect_kind_from_the_command_line(tmp_path):
+    """--defect takes every kind of defect.location, several joined by '+' (docs/model.rst §6)."""
+    out = tmp_path / "ib.nc"
+    assert main(["simulate", "--defect", "inner+ball", "--out", str(out)] + SHORT) == 0
+    with xr.open_dataset(out, engine="h5netcdf") as ds:
+        assert ds.attrs["n_impacts_inner"] > 0 and ds.attrs["n_impacts_ball"] > 0

@@ -37,8 +37,9 @@ def register(sub):
     src = ap.add_mutually_exclusive_group()
     src.add_argument("--preset", default="paper2021", choices=PRESETS, help="parameter preset (default paper2021)")
     src.add_argument("--config", metavar="TOML", help="configuration file (see `thermobearing config`)")
-    ap.add_argument("--defect", choices=("inner", "outer", "none"),
-                    help=f"localized raceway defect {default(p.defect.location)}")
+    ap.add_argument("--defect", metavar="KIND",
+                    help="localized defect: inner, outer, ball, none, or several joined by + (e.g. inner+ball) "
+                         f"{default(p.defect.location)}")
     ap.add_argument("--temperature-K", dest="temperature_K", type=float, metavar="K",
                     help=f"operating temperature, K {default(p.operating.temperature_K, ' K')}")
     ap.add_argument("--speed-rpm", dest="speed_rpm", type=float, metavar="RPM",

@@ -33,7 +33,6 @@ from __future__ import annotations
 
 import math
 import os
-import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -46,6 +45,7 @@ from thermobearing._version import __version__
 from thermobearing.model.config import to_toml
 from thermobearing.errors import InputError
 from thermobearing.model.params import FIELD_INDEX, RunParams, with_overrides
+from thermobearing.sweep.executors import DaskExecutor, LocalExecutor, progress_bar
 from thermobearing.sweep.spec import SweepSpec, grid_points, lhs_points, load_spec, loads_spec
 from thermobearing.sweep.store import FORMAT, Store, open_point, open_sweep, point_id, read_features
 
@@ -186,110 +186,7 @@ class SweepResult:
         return open_sweep(self.store, lazy=lazy)
 
 
-# ------------------------------------------------------------------------------------ executors
-class _Local:
-    """ProcessPoolExecutor (or in-process for 0 workers), restarted if a worker process dies."""
-
-    def __init__(self, workers: int):
-        self.workers = workers
-        self.pool = None
-        if workers > 0:
-            self._start()
-
-    def _start(self):
-        import multiprocessing as mp
-        from concurrent.futures import ProcessPoolExecutor
-
-        methods = mp.get_all_start_methods()
-        ctx = mp.get_context("forkserver" if "forkserver" in methods else "spawn")
-        from thermobearing.sweep.lifeline import worker_init
-
-        if ctx.get_start_method() == "forkserver":
-            # _forkserver_lifeline: the forkserver dies with this process, whatever kills it (lifeline)
-            ctx.set_forkserver_preload(["thermobearing.sweep._forkserver_lifeline", "thermobearing.model.simulate",
-                                        "thermobearing.model.batch", "thermobearing.analysis.spectra"])
-        self.pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=ctx, initializer=worker_init,
-                                        initargs=(os.getpid(),))
-
-    @property
-    def slots(self):
-        return max(1, self.workers)
-
-    def submit(self, fn, *args):
-        if self.pool is None:
-            from concurrent.futures import Future
-            fut = Future()
-            fut.set_result(fn(*args))
-            return fut
-        return self.pool.submit(fn, *args)
-
-    def wait(self, futures):
-        from concurrent.futures import FIRST_COMPLETED, wait
-        return wait(futures, return_when=FIRST_COMPLETED)[0]
-
-    def result(self, fut):
-        """(record, crashed): crashed is True when the pool broke under this task."""
-        from concurrent.futures.process import BrokenProcessPool
-        try:
-            return fut.result(), False
-        except BrokenProcessPool:
-            return None, True
-
-    def restart(self):
-        self.close()
-        if self.workers > 0:
-            self._start()
-
-    def close(self):
-        if self.pool is not None:
-            self.pool.shutdown(wait=True, cancel_futures=True)
-            self.pool = None
-
-
-class _Dask:
-    """A ``dask.distributed.Client``; the store path must be visible to its workers."""
-
-    def __init__(self, client):
-        self.client = client
-        self.slots = max(1, sum(client.nthreads().values()))
-
-    def submit(self, fn, *args):
-        return self.client.submit(fn, *args, pure=False)
-
-    def wait(self, futures):
-        from distributed import wait
-        return wait(list(futures), return_when="FIRST_COMPLETED").done
-
-    def result(self, fut):
-        try:
-            return fut.result(), False
-        except Exception as exc:  # KilledWorker and the like: the task could not run
-            msg = " ".join(str(exc).split())
-            return {"status": "failed", "error": f"{type(exc).__name__}: {msg}", "wall_s": math.nan,
-                    "features": {}}, False
-
-    def restart(self):  # pragma: no cover - Dask reschedules by itself
-        pass
-
-    def close(self):
-        pass
-
-
 # ------------------------------------------------------------------------------------------- run
-def _progress_bar(total: int, enabled: bool | None, label: str = "sweep"):
-    if enabled is None:
-        enabled = sys.stderr.isatty()
-    if not enabled or total == 0:
-        return None
-    import shutil
-
-    from tqdm import tqdm
-    size = shutil.get_terminal_size((0, 0))  # a pty without a size (0 x 0) would hide the bar
-    return tqdm(total=total, unit="pt", desc=label, file=sys.stderr, ncols=None if size.columns >= 40 else 100,
-                nrows=None if size.lines > 0 else 24,
-                bar_format="{l_bar}{bar}| {n}/{total} [{elapsed}<{remaining}, {rate_fmt}{postfix}]")
-
-
 def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int | None = None,
               client=None, progress: bool | None = None, keep_datasets: bool = True,
               retry_failed: bool = False, kind: str = "points", axes: dict | None = None,
@@ -348,7 +245,7 @@ def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int
                 raise InputError(f"point {i}: unknown parameter {k!r}: see `thermobearing config` for the keys")
     # Validate every point up front: invalid ones fail here and are never sent to a worker.
     resolved: list[tuple[str, RunParams | None, str | None]] = []
-    vbar = _progress_bar(len(points), progress) if len(points) >= 5000 else None
+    vbar = progress_bar(len(points), progress) if len(points) >= 5000 else None
     if vbar is not None:
         vbar.set_description("validating")
     for p in points:
@@ -398,7 +295,7 @@ def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int
 def _execute(st: Store, manifest, records, todo, workers, client, progress, keep_datasets,
              label: str = "sweep", batch=None, task=None) -> dict:
     counts = {"done": 0, "failed": 0, "errors": {}}
-    bar = _progress_bar(len(todo), progress, label)
+    bar = progress_bar(len(todo), progress, label)
     last_csv, csv_every = [time.monotonic()], [2.0]
 
     def record(pid, rec):
@@ -434,9 +331,9 @@ def _execute(st: Store, manifest, records, todo, workers, client, progress, keep
             raise InputError(f"workers = {n} is not allowed: 0 (in this process) or more")
         if queue:
             if client is not None:
-                ex = _Dask(client)
+                ex = DaskExecutor(client)
             else:
-                ex = _Local(min(n, len(queue)))
+                ex = LocalExecutor(min(n, len(queue)))
             _drive(ex, st, _tasks(queue, ex.slots, False if task is not None else batch), keep_datasets, record,
                    point_fn=run_point if task is None else task)
     finally:

@@ -157,23 +157,48 @@ def family_evidence(f, S, floor, *, fault, fundamental_Hz, sideband_Hz, shaft_Hz
     s = settings
     df = f[1] - f[0]
     thr = s.threshold_dB
+
+    def on_shaft(fk):
+        k = round(fk / shaft_Hz) if shaft_Hz > 0 else 0
+        return k >= 1 and abs(fk - k * shaft_Hz) <= max(s.shaft_exclusion * fk, s.min_bins * df)
+
+    # A fundamental this record cannot tell from a shaft harmonic (shaft_resolved): the harmonics
+    # that also coincide are skipped and replaced by the next ones, and each window is searched
+    # beside the shaft harmonics (their bins masked), so that the comb is judged on the lines the
+    # record resolves from the shaft (the paper's bearing: BPFI ~ 5.01 x shaft, its 5th and 6th
+    # harmonics 2-3 Hz from the shaft lines in a 1 s record).
+    resolve = s.shaft_resolved and on_shaft(fundamental_Hz)
+    S_search = S
+    if resolve:
+        ks = np.arange(1, int(f[-1] / shaft_Hz) + 2) * shaft_Hz
+        near = np.abs(f[:, None] - ks[None, :]).min(axis=1) <= np.maximum(s.shaft_exclusion * f, s.min_bins * df)
+        S_search = np.where(near, 0.0, S)
     ratio, located = 1.0, False
     lines, n_sig, n_sb, score = [], 0, 0, 0.0
-    for h in range(1, s.n_harmonics + 1):
+    n_searched, h = 0, 0
+    while n_searched < s.n_harmonics and h < s.n_harmonics + s.shaft_extra_harmonics:
+        h += 1
         centre = h * fundamental_Hz * ratio
         tol = s.local_tolerance if located else tolerance
         half = max(tol * h * fundamental_Hz, s.min_bins * df)
         if (centre + half) / df >= S.size - 1:
             break
-        i = _window_max(S, np.floor((centre - half) / df), np.ceil((centre + half) / df))
+        if resolve and (h == 1 or on_shaft(centre)):
+            continue  # on a shaft harmonic at this resolution: no evidence either way
+        n_searched += 1
+        i = _window_max(S_search, np.floor((centre - half) / df), np.ceil((centre + half) / df))
         if i is None:
             break
+        if resolve and S_search[i] <= 0:
+            i = _window_max(S, np.floor((centre - half) / df), np.ceil((centre + half) / df))
         prom = 20 * math.log10(S[i] / floor[i]) if S[i] > 0 else -np.inf
         fk = f[i]
-        k = round(fk / shaft_Hz) if shaft_Hz > 0 else 0
-        coincident = k >= 1 and abs(fk - k * shaft_Hz) <= max(s.shaft_exclusion * fk, s.min_bins * df)
+        coincident = on_shaft(fk)
         sig = prom >= thr and not coincident
         w_bins = int(np.ceil((centre + half) / df)) - max(int(np.floor((centre - half) / df)), 1) + 1
+        if resolve:
+            w_bins = max(int(np.count_nonzero(S_search[max(int(np.floor((centre - half) / df)), 1):
+                                                       int(np.ceil((centre + half) / df)) + 1])), 1)
         p_line = 1.0 if coincident else line_p_value(prom, w_bins)
         lines.append(Line("harmonic", h, float(centre), float(fk), float(prom), bool(sig), bool(coincident),
                           w_bins, p_line))
@@ -198,20 +223,21 @@ def family_evidence(f, S, floor, *, fault, fundamental_Hz, sideband_Hz, shaft_Hz
                     score += s.sideband_weight * (p - thr)
     # The fundamental where the comb's measured ratio puts it (require_fundamental); on a shaft
     # harmonic it cannot be told from the shaft line, which the verdict then has to allow for.
-    fund_dB, on_shaft = -math.inf, False
+    fund_dB, fund_on_shaft = -math.inf, False
     if located:
         c1 = ratio * fundamental_Hz
         half = max(s.local_tolerance * fundamental_Hz, s.min_bins * df)
         i = _window_max(S, np.floor((c1 - half) / df), np.ceil((c1 + half) / df))
         if i is not None and S[i] > 0:
             fund_dB = 20 * math.log10(S[i] / floor[i])
-            k = round(f[i] / shaft_Hz) if shaft_Hz > 0 else 0
-            on_shaft = k >= 1 and abs(f[i] - k * shaft_Hz) <= max(s.shaft_exclusion * f[i], s.min_bins * df)
+            # With shaft_resolved the fundamental is on a shaft harmonic by construction, whatever
+            # bin beside it the carried ratio points to.
+            fund_on_shaft = resolve or on_shaft(f[i])
     p_fam = combined_p_value([ln.p_value for ln in lines if ln.kind == "harmonic"], s.p_line_floor)
     return FamilyEvidence(fault=fault, method=method, fundamental_Hz=float(fundamental_Hz),
                           tolerance=float(tolerance), lines=tuple(lines), n_significant=n_sig,
                           n_sidebands=n_sb, score=float(score), ratio=float(ratio), fundamental_dB=float(fund_dB),
-                          fundamental_on_shaft=bool(on_shaft), p_value=float(p_fam))
+                          fundamental_on_shaft=bool(fund_on_shaft), p_value=float(p_fam))
 
 
 #: Decoy fundamentals, as ratios to the kinematic one: off every physical ratio of the families and

@@ -151,6 +151,27 @@ class Settings:
         Lines of a comb that belongs to no searched family (:func:`foreign_combs`: another bearing's
         fault, a gear, an electrical family), and their shaft-rate sidebands, are explained and not
         used by the ball-pattern detector, like the searched bearing's own BPFI and BPFO.
+    shaft_resolved : bool
+        A family whose kinematic fundamental lies on a shaft harmonic at the record's resolution
+        (within ``shaft_exclusion`` and ``min_bins`` bins) is judged on the harmonics the record
+        resolves from the shaft lines: harmonics that also lie on a shaft harmonic are skipped and
+        replaced by the next ones (at most ``shaft_extra_harmonics`` more, within the SES), and each
+        window is searched with the shaft-harmonic bins left out. Its fundamental then counts only
+        as the shaft-coincident one of ``require_fundamental`` (one more significant harmonic
+        needed). A family whose fundamental is off the shaft harmonics is searched as before.
+    shaft_extra_harmonics : int
+        Harmonics searched beyond ``n_harmonics`` to replace those that lie on shaft harmonics
+        (``shaft_resolved``).
+    carriers : bool
+        A family's comb whose every significant harmonic lies on another family's measured pattern
+        (that family's harmonics and their modulation sidebands, up to ``pattern_sidebands``
+        orders), while the other's harmonics do not lie on its own, is the other family's and gives
+        neither a score nor a rival (:func:`thermobearing.diagnosis.patterns.explained_by`). On the
+        6203 BPFI - f_i lies within 1 % of 2 x BSF: an inner-race fault's shaft sidebands form a
+        2 x BSF comb, but its carriers are the BPFI harmonics, which no ball pattern explains.
+    pattern_sidebands : int
+        Sideband orders of a family's pattern in ``carriers``: the load zone is not a sinusoid, so
+        an inner fault's shaft modulation (a ball fault's cage modulation) has harmonics.
     """
 
     n_harmonics: int = 5
@@ -189,6 +210,10 @@ class Settings:
     impulsive_kurtosis: float = 3.0
     cage_harmonics: int = 3
     cage_false_alarm: float = 1e-5
+    shaft_resolved: bool = True
+    shaft_extra_harmonics: int = 5
+    carriers: bool = True
+    pattern_sidebands: int = 2
 
     def __post_init__(self):
         for f in dataclasses.fields(self):
@@ -258,7 +283,8 @@ _RANGES = {
     "ball_cage_orders": (0, 50, False), "ball_line_dB": (0, 100, False), "ball_explain": (0, 0.05, False),
     "ball_min_cage": (0, 100, False), "ball_min_score": (0, 1e4, False),
     "p_line_floor": (0, 1, True), "false_alarm": (0, 1, True), "cage_harmonics": (1, 50, False), "impulsive_kurtosis": (0, 1e6, False),
-    "cage_false_alarm": (0, 1, True),
+    "cage_false_alarm": (0, 1, True), "pattern_sidebands": (0, 50, False),
+    "shaft_extra_harmonics": (0, 50, False),
 }
 
 

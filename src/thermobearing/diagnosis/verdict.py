@@ -74,6 +74,7 @@ from thermobearing.diagnosis.evidence import (DECOY_RATIOS, FamilyEvidence, Line
 from thermobearing.model.params import Bearing
 from thermobearing.diagnosis.levels import (family_significance, has_fundamental, impulsive_band, method_verdict,
                                             periodic_source, qualifies, suspect_of)
+from thermobearing.diagnosis.patterns import explained_by
 from thermobearing.diagnosis.significance import band_metrics, fault_bands
 from thermobearing.diagnosis.result import Diagnosis, MethodResult  # noqa: F401  (public here)
 
@@ -246,6 +247,14 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
             if not has_fundamental(ev[fault], s):
                 # Lines of another source, not this family: no score, no rival (require_fundamental).
                 con[fault] = min(con[fault], 0.0)
+        if s.carriers:
+            # A comb made of another family's lines (its harmonics and their modulation sidebands)
+            # is that family's: which carriers are there tells them apart (diagnosis.patterns).
+            # The explaining family must be a verdict-grade comb, and the stronger one.
+            explained = [a for a in fams for b in fams if a != b and qualifies(ev[b], con[b], s)
+                         and con[b] > con[a] and explained_by(ev[a], ev[b], fams[a][1], fams[b][1], s, df)]
+            for a in explained:
+                con[a] = min(con[a], 0.0)
         if s.ball_pattern and name != "raw":
             # Ball lines are slip-smeared and weak: integrate their energy (ball_pattern_evidence).
             # Not in the raw SES, whose discrete lines (shaft harmonics, their beats) fill the
@@ -380,9 +389,9 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
         reason = (f"impulsive band {kg.band_Hz[0]:.0f}-{kg.band_Hz[1]:.0f} Hz (excess kurtosis "
                   f"{kg.kurtosis_max:.3g}, {kz:.0f} standard errors over Gaussian noise) with no fault family "
                   f"and no other periodic source in its SES: impacts at irregular intervals")
-    if verdict == "healthy":
+    if verdict in ("healthy", "not diagnosable"):
         # A fundamental this record cannot tell from a shaft harmonic is worth saying: a longer
-        # record would resolve it (the paper's bearing: BPFO ~ 3.05 x shaft).
+        # record would resolve it (the paper's bearing: BPFO ~ 3.05 x shaft, BPFI ~ 5.01 x shaft).
         df_rec = fs / n_block
         close = [(fault, f0, round(f0 / fr)) for fault, (f0, _) in fams.items()
                  if round(f0 / fr) >= 1 and abs(f0 - round(f0 / fr) * fr) <= (s.min_bins + 1) * df_rec]

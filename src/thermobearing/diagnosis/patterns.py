@@ -1,0 +1,62 @@
+"""Which family's pattern a line belongs to (docs/diagnosis.rst §5, "Families whose lines coincide").
+
+A comb found at one family's frequency may be made of another family's lines. On the 6203 (CWRU fan
+end) BPFI - f_i lies within 1 % of 2 x BSF, and the harmonics of that line keep falling on the
+inner-race pattern m x BPFI + j x f_i: an inner-race fault, modulated by the shaft through the load
+zone, then also "has" a 2 x BSF comb. The two are told apart by their **carriers**: an inner fault's
+lines are the BPFI harmonics with shaft-rate sidebands around them; a ball fault's the 2k x BSF
+harmonics with cage-rate (FTF) sidebands. A comb every significant harmonic of which lies on the
+other family's pattern (its carriers measured in the same SES, with sidebands up to
+``pattern_sidebands`` orders) while that family's own harmonics do not lie on the first one's, is
+the other family's (:func:`explained_by`).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from thermobearing.diagnosis.levels import has_fundamental
+from thermobearing.diagnosis.settings import Settings
+
+
+def pattern_lines(ev, sideband_Hz: float, orders: int, f_max: float) -> np.ndarray:
+    """Lines of a family's pattern as measured: h x f0 x ratio + j x sideband, |j| <= orders, Hz."""
+    f0 = ev.fundamental_Hz * ev.ratio
+    if not f0 > 0:
+        return np.empty(0)
+    hs = np.arange(1, int(f_max / f0) + 2)
+    js = np.arange(-orders, orders + 1) if sideband_Hz > 0 else np.zeros(1)
+    return (hs[:, None] * f0 + js[None, :] * sideband_Hz).ravel()
+
+
+def on_pattern(freqs, lines: np.ndarray, s: Settings, df: float) -> np.ndarray:
+    """Which of ``freqs`` lie on one of ``lines`` (within the narrow window: ``local_tolerance``,
+    at least ``min_bins`` bins)."""
+    freqs = np.atleast_1d(np.asarray(freqs, dtype=float))
+    if lines.size == 0 or freqs.size == 0:
+        return np.zeros(freqs.shape, dtype=bool)
+    gap = np.min(np.abs(freqs[:, None] - lines[None, :]), axis=1)
+    return gap <= np.maximum(s.local_tolerance * freqs, s.min_bins * df)
+
+
+def _harmonics(ev):
+    return [ln.found_Hz for ln in ev.lines if ln.kind == "harmonic" and ln.significant]
+
+
+def explained_by(ev, other, sideband_Hz: float, other_sideband_Hz: float, s: Settings, df: float) -> bool:
+    """Is the comb ``ev`` made of the lines of the family ``other``?
+
+    True when ``other`` is a comb in its own right (its fundamental and ``min_harmonics``
+    significant harmonics: ``levels.has_fundamental``), every significant harmonic of ``ev`` lies on
+    ``other``'s measured pattern (harmonics with ``other_sideband_Hz`` sidebands up to
+    ``pattern_sidebands`` orders), and not every significant harmonic of ``other`` lies on ``ev``'s
+    pattern (then neither explains the other and both stand).
+    """
+    mine, theirs = _harmonics(ev), _harmonics(other)
+    if ev.detector != "comb" or other.detector != "comb" or not mine:
+        return False
+    if len(theirs) < s.min_harmonics or not has_fundamental(other, s) or other.fundamental_dB < s.threshold_dB:
+        return False
+    top = max(mine + theirs) * 1.1
+    if not np.all(on_pattern(mine, pattern_lines(other, other_sideband_Hz, s.pattern_sidebands, top), s, df)):
+        return False
+    return not np.all(on_pattern(theirs, pattern_lines(ev, sideband_Hz, s.pattern_sidebands, top), s, df))

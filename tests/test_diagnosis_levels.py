@@ -14,6 +14,7 @@ from thermobearing.analysis.envelope import analytic_band
 from thermobearing.cli import main
 from thermobearing.diagnosis.significance import combined_p_value, line_p_value
 from thermobearing.diagnosis.verdict import DEFAULTS, diagnose
+from thermobearing.model.kinematics import bearing_frequencies
 
 
 def test_line_p_value_matches_rayleigh_noise_over_its_median():
@@ -146,3 +147,50 @@ def test_kurtogram_defaults_keep_away_from_dc_and_nyquist():
     assert "reaches above" in kg.why
     everything = fast_kurtogram(s + w + edge, fs, min_frequency_Hz=0.0, max_frequency_Hz=fs / 2, min_bandwidth_Hz=0.0)
     assert everything.band_Hz[1] > 0.9 * fs / 2
+
+
+def _paper_inner(seed, *, fault=True, fs=12500.0, duration_s=1.0):
+    """1 s of the paper's bearing at 2400 rpm with a creeping outer ring (BPFI = 199.2 Hz, within one
+    1-Hz bin of the 5th shaft harmonic): shaft-modulated inner-race impacts with 1 % random slip
+    ringing a 2.5 kHz resonance (or none), noise and strong shaft harmonics (tones at 1x-10x)."""
+    rng = np.random.default_rng(seed)
+    n = int(duration_s * fs)
+    t = np.arange(n) / fs
+    fr, bpfi = 40.0, 199.2
+    x = rng.standard_normal(n) * 0.5
+    if fault:
+        times, tt = [], rng.uniform() / bpfi
+        while tt < duration_s - 0.01:
+            times.append(tt)
+            tt += (1 + 0.01 * rng.standard_normal()) / bpfi
+        times = np.array(times)
+        amp = 1 + 0.8 * np.cos(2 * np.pi * fr * times)
+        imp = np.zeros(n)
+        np.add.at(imp, (times * fs).astype(int), amp)
+        tau = np.arange(int(0.01 * fs)) / fs
+        ring = np.convolve(imp, np.exp(-800 * tau) * np.sin(2 * np.pi * 2500 * tau))[:n]
+        x = x + ring / ring.std()
+    return x + sum(1.0 / k * np.sin(2 * np.pi * k * fr * t + k) for k in range(1, 11))
+
+
+def test_a_fundamental_on_a_shaft_harmonic_is_judged_on_the_resolved_harmonics():
+    """BPFI within a bin of 5 x shaft (the paper's bearing in 1 s records): the harmonics that the
+    record resolves from the shaft lines (the 3rd to 6th, 2-5 Hz away) carry the family
+    (``shaft_resolved``); without the rule the comb is discounted with its fundamental. The same
+    shaft harmonics and noise with no fault stay ``healthy``."""
+    from thermobearing.model.params import preset
+
+    b = preset().bearing
+    outer_rpm = 60 * 40.0 * (1 - 199.2 / bearing_frequencies(b, 2400.0, 0.0).bpfi_Hz)
+    assert bearing_frequencies(b, 2400.0, outer_rpm).bpfi_Hz == pytest.approx(199.2, abs=1e-6)
+    x = _paper_inner(0)
+    d = diagnose(x, 12500.0, bearing=b, rpm=2400.0, outer_rpm=outer_rpm)
+    assert d.verdict == "inner", d.reason
+    ev = d.methods[d.method].evidence["inner"]
+    assert ev.fundamental_on_shaft
+    assert all(ln.order >= 2 for ln in ev.lines if ln.kind == "harmonic" and ln.significant)
+    off = dataclasses.replace(DEFAULTS, shaft_resolved=False)
+    assert diagnose(x, 12500.0, bearing=b, rpm=2400.0, outer_rpm=outer_rpm, settings=off).verdict != "inner"
+    for seed in (1, 2):
+        h = diagnose(_paper_inner(seed, fault=False), 12500.0, bearing=b, rpm=2400.0, outer_rpm=outer_rpm)
+        assert h.verdict == "healthy", h.reason

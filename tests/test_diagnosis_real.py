@@ -188,3 +188,23 @@ def test_fan_end_ball_faults_are_never_a_race_fault(path):
     assert d.verdict != "healthy", d.reason
     if path.name in ("286.mat", "288.mat"):
         assert d.verdict == "ball" and d.significance["ball"]["via"] == "cage", d.reason
+
+
+@pytest.mark.parametrize("path", _fan_end("inner"))
+def test_fan_end_inner_faults_are_inner(path):
+    """Fan-end inner-race faults (6203-2RS, FE channel) are ``inner``. On the 6203 BPFI - f_i lies
+    within 1 % of 2 x BSF, so in 272 (0.021 in, 2 hp) the shaft sidebands of the BPFI harmonics form
+    a 2 x BSF comb whose lines all lie on the inner-race pattern, while the BPFI carriers lie on no
+    ball pattern: it is the inner fault's (``carriers``; docs/diagnosis.rst §5), not a ball fault."""
+    import dataclasses
+
+    from thermobearing.diagnosis.settings import DEFAULTS
+
+    sig = read_signal(path, channel="FE")
+    d = diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing("6203-2RS"), rpm=sig.rpm)
+    assert d.verdict == "inner", d.reason
+    if path.name == "272.mat":
+        # without the carrier rule the record is called 'ball' (the confusion this rule removes)
+        loose = dataclasses.replace(DEFAULTS, carriers=False)
+        assert diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing("6203-2RS"), rpm=sig.rpm,
+                        settings=loose).verdict == "ball"

@@ -132,7 +132,7 @@ def _window_max(S, lo, hi):
 
 
 def family_evidence(f, S, floor, *, fault, fundamental_Hz, sideband_Hz, shaft_Hz, tolerance,
-                    settings: Settings = DEFAULTS, method="") -> FamilyEvidence:
+                    settings: Settings = DEFAULTS, method="", resolve_shaft=False) -> FamilyEvidence:
     """Search harmonics (and sidebands) of one fault frequency in an SES (docs/diagnosis.rst §2 step 5).
 
     Parameters
@@ -149,6 +149,9 @@ def family_evidence(f, S, floor, *, fault, fundamental_Hz, sideband_Hz, shaft_Hz
         Shaft frequency, Hz: peaks on its harmonics do not count.
     tolerance : float
         Relative half-width of the window for the first harmonic found (:func:`search_tolerance`).
+    resolve_shaft : bool
+        Apply ``settings.shaft_resolved`` (a fundamental on a shaft harmonic is judged on the
+        harmonics resolved from the shaft lines); the kinematic search only, not the decoys.
 
     Returns
     -------
@@ -167,7 +170,7 @@ def family_evidence(f, S, floor, *, fault, fundamental_Hz, sideband_Hz, shaft_Hz
     # beside the shaft harmonics (their bins masked), so that the comb is judged on the lines the
     # record resolves from the shaft (the paper's bearing: BPFI ~ 5.01 x shaft, its 5th and 6th
     # harmonics 2-3 Hz from the shaft lines in a 1 s record).
-    resolve = s.shaft_resolved and on_shaft(fundamental_Hz)
+    resolve = resolve_shaft and s.shaft_resolved and on_shaft(fundamental_Hz)
     S_search = S
     if resolve:
         ks = np.arange(1, int(f[-1] / shaft_Hz) + 2) * shaft_Hz
@@ -249,6 +252,7 @@ DECOY_RATIOS = (0.79, 0.84, 0.89, 0.94, 1.06, 1.11, 1.16, 1.21)
 def family_contrast(f, S, floor, *, fundamental_Hz, decoys=DECOY_RATIOS, **kw):
     """:func:`family_evidence` at the kinematic fundamental, and its score less the decoys' median."""
     ev = family_evidence(f, S, floor, fundamental_Hz=fundamental_Hz, **kw)
+    kw.pop("resolve_shaft", None)  # decoys are searched as always (they measure chance hits)
     dec = [family_evidence(f, S, floor, fundamental_Hz=fundamental_Hz * r, **kw).score for r in decoys]
     return ev, float(ev.score - np.median(dec))
 

@@ -19,7 +19,7 @@ from thermobearing.diagnosis.settings import Settings
 
 
 def pattern_lines(ev, sideband_Hz: float, orders: int, f_max: float) -> np.ndarray:
-    """Lines of a family's pattern as measured: h x f0 x ratio + j x sideband, |j| <= orders, Hz."""
+    """Lines of a family's pattern as measured: h x f0 x ratio + j x sideband, abs(j) <= orders, Hz."""
     f0 = ev.fundamental_Hz * ev.ratio
     if not f0 > 0:
         return np.empty(0)

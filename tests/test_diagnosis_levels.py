@@ -184,7 +184,8 @@ def test_a_fundamental_on_a_shaft_harmonic_is_judged_on_the_resolved_harmonics()
     outer_rpm = 60 * 40.0 * (1 - 199.2 / bearing_frequencies(b, 2400.0, 0.0).bpfi_Hz)
     assert bearing_frequencies(b, 2400.0, outer_rpm).bpfi_Hz == pytest.approx(199.2, abs=1e-6)
     x = _paper_inner(0)
-    d = diagnose(x, 12500.0, bearing=b, rpm=2400.0, outer_rpm=outer_rpm)
+    on = dataclasses.replace(DEFAULTS, shaft_resolved=True)
+    d = diagnose(x, 12500.0, bearing=b, rpm=2400.0, outer_rpm=outer_rpm, settings=on)
     assert d.verdict == "inner", d.reason
     ev = d.methods[d.method].evidence["inner"]
     assert ev.fundamental_on_shaft
@@ -192,5 +193,6 @@ def test_a_fundamental_on_a_shaft_harmonic_is_judged_on_the_resolved_harmonics()
     off = dataclasses.replace(DEFAULTS, shaft_resolved=False)
     assert diagnose(x, 12500.0, bearing=b, rpm=2400.0, outer_rpm=outer_rpm, settings=off).verdict != "inner"
     for seed in (1, 2):
-        h = diagnose(_paper_inner(seed, fault=False), 12500.0, bearing=b, rpm=2400.0, outer_rpm=outer_rpm)
+        h = diagnose(_paper_inner(seed, fault=False), 12500.0, bearing=b, rpm=2400.0, outer_rpm=outer_rpm,
+                     settings=on)
         assert h.verdict == "healthy", h.reason

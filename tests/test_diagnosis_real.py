@@ -201,10 +201,10 @@ def test_fan_end_inner_faults_are_inner(path):
     from thermobearing.diagnosis.settings import DEFAULTS
 
     sig = read_signal(path, channel="FE")
-    d = diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing("6203-2RS"), rpm=sig.rpm)
+    on = dataclasses.replace(DEFAULTS, carriers=True)
+    d = diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing("6203-2RS"), rpm=sig.rpm, settings=on)
     assert d.verdict == "inner", d.reason
     if path.name == "272.mat":
-        # without the carrier rule the record is called 'ball' (the confusion this rule removes)
-        loose = dataclasses.replace(DEFAULTS, carriers=False)
-        assert diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing("6203-2RS"), rpm=sig.rpm,
-                        settings=loose).verdict == "ball"
+        # with the default (carriers off: it names a healthy simulation's stray comb, see the
+        # docs) the record is called 'ball', the confusion the rule removes
+        assert diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing("6203-2RS"), rpm=sig.rpm).verdict == "ball"

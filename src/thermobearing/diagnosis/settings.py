@@ -210,9 +210,9 @@ class Settings:
     impulsive_kurtosis: float = 3.0
     cage_harmonics: int = 3
     cage_false_alarm: float = 1e-5
-    shaft_resolved: bool = True
+    shaft_resolved: bool = False
     shaft_extra_harmonics: int = 5
-    carriers: bool = True
+    carriers: bool = False
     pattern_sidebands: int = 2
 
     def __post_init__(self):

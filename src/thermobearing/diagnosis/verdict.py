@@ -253,8 +253,8 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
             # The explaining family must be a verdict-grade comb, and the stronger one.
             explained = [a for a in fams for b in fams if a != b and qualifies(ev[b], con[b], s)
                          and con[b] > con[a] and explained_by(ev[a], ev[b], fams[a][1], fams[b][1], s, df)]
-            for a in explained:
-                con[a] = min(con[a], 0.0)
+        else:
+            explained = []
         if s.ball_pattern and name != "raw":
             # Ball lines are slip-smeared and weak: integrate their energy (ball_pattern_evidence).
             # Not in the raw SES, whose discrete lines (shaft harmonics, their beats) fill the
@@ -281,7 +281,10 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
                 ev["ball"], con["ball"] = bev, bcon
         else:
             foreign = ()
-        v, margin = method_verdict(ev, con, s)
+        # The explained combs are left out of this method's verdict only; as evidence against the
+        # noise floor (levels.family_significance) they still count, so a family named on
+        # significance alone still needs no other significant family.
+        v, margin = method_verdict(ev, {k: (min(c, 0.0) if k in explained else c) for k, c in con.items()}, s)
         # The cage comb: a damaged ball crosses the load zone once per cage turn, so its impacts
         # are modulated at FTF even where slip smears the 2 x BSF lines away (levels.significant_cage).
         cage = family_evidence(f, S, floor, fault="cage", fundamental_Hz=abs(fq.ftf_Hz), sideband_Hz=0.0,

@@ -1,6 +1,8 @@
 """Confusion table and wall time of ``diagnosis.diagnose`` over every record in ../shared/data.
 
-Usage: ``python benchmarks/bench_diagnose.py [--data DIR] [--repeat N] [--campaign] [--simulated]``.
+Usage: ``python benchmarks/bench_diagnose.py [--data DIR] [--repeat N] [--campaign] [--simulated]
+[--setting KEY=VALUE ...]`` (``--setting`` as ``thermobearing diagnose --setting``: every diagnosis of
+the run uses those settings, e.g. ``--setting carriers=true``).
 Labels come from the manifests (``normal`` is counted as ``healthy``); bearings: CWRU 6205-2RS
 (drive end, DE channel, rpm from the file), CWRU fan end 6203-2RS (FE channel), MFPT, IMS ZA-2115
 (2000 rpm, channel 1 = ch1). Per data set the records are counted as right / wrong fault /
@@ -31,6 +33,7 @@ import time
 from pathlib import Path
 
 from thermobearing.model.catalogue import get_bearing
+from thermobearing.diagnosis.settings import DEFAULTS, Settings
 from thermobearing.diagnosis.verdict import diagnose
 from thermobearing.io.readers import read_signal
 
@@ -70,7 +73,12 @@ def main(argv=None):
     ap.add_argument("--repeat", type=int, default=3, help="timing repeats (best is reported)")
     ap.add_argument("--campaign", action="store_true", help="also run the channel/segment specificity campaign")
     ap.add_argument("--simulated", action="store_true", help="also run the simulated defect x temperature x SNR campaign")
+    ap.add_argument("--setting", action="append", default=[], metavar="KEY=VALUE",
+                    help="diagnosis setting for every diagnosis of the run (repeatable)")
     args = ap.parse_args(argv)
+    settings = Settings.from_strings(args.setting)
+    if args.setting:
+        print("settings: " + ", ".join(args.setting))
     table = {lab: {v: 0 for v in VERDICTS} for lab in LABELS}
     per_set: dict[str, dict[str, int]] = {}
     print(f"{'record':40s} {'label':8s} {'grade':5s} {'verdict':16s} {'suspect':8s} {'method':9s} {'N':>7s} "
@@ -82,7 +90,7 @@ def main(argv=None):
         best = float("inf")
         for _ in range(max(1, args.repeat)):
             t0 = time.perf_counter()
-            d = diagnose(sig.samples, sig.fs_Hz, bearing=b, rpm=sig.rpm)
+            d = diagnose(sig.samples, sig.fs_Hz, bearing=b, rpm=sig.rpm, settings=settings)
             best = min(best, time.perf_counter() - t0)
         table[label][d.verdict] += 1
         group = per_set.setdefault(name if label != "ball" else f"{name} (ball)", {k: 0 for k in KINDS})
@@ -102,13 +110,13 @@ def main(argv=None):
     for group, row in per_set.items():
         print(f"{group:22s}" + "".join(f"{row[k]:17d}" for k in KINDS))
     if args.campaign:
-        campaign(args.data)
+        campaign(args.data, settings)
     if args.simulated:
-        simulated_campaign()
+        simulated_campaign(settings=settings)
 
 
 def simulated_campaign(temperatures=(100.0, 300.0, 500.0), snrs_dB=(None, 20.0, 10.0, 0.0, -5.0, -10.0),
-                       seeds=(0, 1), defects=("inner", "outer", "ball")):
+                       seeds=(0, 1), defects=("inner", "outer", "ball"), settings=DEFAULTS):
     """Defect type x temperature x SNR with the simulator (see the module docstring).
 
     Conditions of tests/test_roundtrip.py: prescribed spin, 1 % random cage slip (without it a
@@ -135,7 +143,7 @@ def simulated_campaign(temperatures=(100.0, 300.0, 500.0), snrs_dB=(None, 20.0, 
                 for seed in seeds if snr is not None else (0,):
                     y = x if snr is None else x + rms / 10 ** (snr / 20) * np.random.default_rng(seed).standard_normal(x.size)
                     d = diagnose(y, fs, bearing=p.bearing, rpm=float(p.operating.speed_rpm), temperature_K=T,
-                                 spin_law=p.model.spin_law)
+                                 spin_law=p.model.spin_law, settings=settings)
                     counts[(defect, T, snr, seed)] = kind_of(d.verdict, d.suspect, defect)
     print(f"\nsimulated campaign: {len(counts)} diagnoses in {time.perf_counter() - t0:.0f} s "
           f"(paper2021 bearing, 2400 rpm, prescribed spin, 1 % cage slip; SNR of the acceleration RMS, "
@@ -166,7 +174,7 @@ def simulated_campaign(temperatures=(100.0, 300.0, 500.0), snrs_dB=(None, 20.0, 
               f"healthy above it" if missed_at else f"{defect}: no run called healthy at any SNR tried")
 
 
-def campaign(data: Path):
+def campaign(data: Path, settings=DEFAULTS):
     """Verdicts on other channels and on independent segments (see the module docstring)."""
     counts: dict[tuple[str, str], int] = {}
     t0, n = time.perf_counter(), 0
@@ -181,7 +189,8 @@ def campaign(data: Path):
                 for n_seg in (1, 2, 4) if name == "cwru" else (1, 2):
                     size = sig.n_samples // n_seg
                     for k in range(n_seg):
-                        d = diagnose(sig.samples[k * size:(k + 1) * size], sig.fs_Hz, bearing=b, rpm=sig.rpm)
+                        d = diagnose(sig.samples[k * size:(k + 1) * size], sig.fs_Hz, bearing=b, rpm=sig.rpm,
+                                     settings=settings)
                         n += 1
                         kind = ("right" if d.verdict == truth else
                                 "wrong fault" if d.verdict in LABELS[1:] else d.verdict)

@@ -176,8 +176,9 @@ def _paper_inner(seed, *, fault=True, fs=12500.0, duration_s=1.0):
 def test_a_fundamental_on_a_shaft_harmonic_is_judged_on_the_resolved_harmonics():
     """BPFI within a bin of 5 x shaft (the paper's bearing in 1 s records): the harmonics that the
     record resolves from the shaft lines (the 3rd to 6th, 2-5 Hz away) carry the family
-    (``shaft_resolved``); without the rule the comb is discounted with its fundamental. The same
-    shaft harmonics and noise with no fault stay ``healthy``."""
+    (``shaft_resolved``, off by default); without the rule the comb is discounted with its
+    fundamental. The same shaft harmonics (tones up to 10x, whose lines leak over several bins) and
+    noise with no fault stay ``healthy``."""
     from thermobearing.model.params import preset
 
     b = preset().bearing

@@ -195,7 +195,8 @@ def test_fan_end_inner_faults_are_inner(path):
     """Fan-end inner-race faults (6203-2RS, FE channel) are ``inner``. On the 6203 BPFI - f_i lies
     within 1 % of 2 x BSF, so in 272 (0.021 in, 2 hp) the shaft sidebands of the BPFI harmonics form
     a 2 x BSF comb whose lines all lie on the inner-race pattern, while the BPFI carriers lie on no
-    ball pattern: it is the inner fault's (``carriers``; docs/diagnosis.rst §5), not a ball fault."""
+    ball pattern: it is the inner fault's (``carriers``, off by default; docs/diagnosis.rst §5), not a
+    ball fault. The other five are ``inner`` with the rule as without it."""
     import dataclasses
 
     from thermobearing.diagnosis.settings import DEFAULTS
@@ -208,3 +209,9 @@ def test_fan_end_inner_faults_are_inner(path):
         # with the default (carriers off: it names a healthy simulation's stray comb, see the
         # docs) the record is called 'ball', the confusion the rule removes
         assert diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing("6203-2RS"), rpm=sig.rpm).verdict == "ball"
+        # and the same at 48 kHz (resampled, a sensor floor 40 dB down in the new band)
+        from scipy.signal import resample_poly
+        y = resample_poly(sig.samples, 4, 1)
+        y = y + 0.01 * sig.samples.std() * np.random.default_rng(0).standard_normal(y.size)
+        d48 = diagnose(y, 4 * sig.fs_Hz, bearing=get_bearing("6203-2RS"), rpm=sig.rpm, settings=on)
+        assert (d48.verdict, d48.level) == (d.verdict, d.level), d48.reason

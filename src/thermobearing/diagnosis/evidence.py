@@ -131,6 +131,30 @@ def _window_max(S, lo, hi):
     return lo + int(np.argmax(S[lo:hi + 1]))
 
 
+def shaft_line_bins(f, S, shaft_Hz, settings: Settings = DEFAULTS):
+    """Bins of an SES that belong to the shaft harmonics' lines: those within the coincidence
+    distance of k x shaft (``shaft_exclusion``, ``min_bins`` bins), and the monotone skirt on either
+    side (the leakage of a strong line falls off over several bins; a line of its own beside it
+    rises again)."""
+    s = settings
+    df = f[1] - f[0]
+    mask = np.zeros(S.size, dtype=bool)
+    if not shaft_Hz > 0:
+        return mask
+    for k in range(1, int(f[-1] / shaft_Hz) + 1):
+        c = k * shaft_Hz
+        d = max(s.shaft_exclusion * c, s.min_bins * df)
+        lo, hi = max(int(np.ceil((c - d) / df)), 0), min(int(np.floor((c + d) / df)), S.size - 1)
+        if hi < lo:
+            continue
+        while lo > 0 and S[lo - 1] < S[lo]:
+            lo -= 1
+        while hi < S.size - 1 and S[hi + 1] < S[hi]:
+            hi += 1
+        mask[lo:hi + 1] = True
+    return mask
+
+
 def family_evidence(f, S, floor, *, fault, fundamental_Hz, sideband_Hz, shaft_Hz, tolerance,
                     settings: Settings = DEFAULTS, method="", resolve_shaft=False) -> FamilyEvidence:
     """Search harmonics (and sidebands) of one fault frequency in an SES (docs/diagnosis.rst §2 step 5).
@@ -173,9 +197,7 @@ def family_evidence(f, S, floor, *, fault, fundamental_Hz, sideband_Hz, shaft_Hz
     resolve = resolve_shaft and s.shaft_resolved and on_shaft(fundamental_Hz)
     S_search = S
     if resolve:
-        ks = np.arange(1, int(f[-1] / shaft_Hz) + 2) * shaft_Hz
-        near = np.abs(f[:, None] - ks[None, :]).min(axis=1) <= np.maximum(s.shaft_exclusion * f, s.min_bins * df)
-        S_search = np.where(near, 0.0, S)
+        S_search = np.where(shaft_line_bins(f, S, shaft_Hz, s), 0.0, S)
     ratio, located = 1.0, False
     lines, n_sig, n_sb, score = [], 0, 0, 0.0
     n_searched, h = 0, 0
@@ -196,7 +218,10 @@ def family_evidence(f, S, floor, *, fault, fundamental_Hz, sideband_Hz, shaft_Hz
             i = _window_max(S, np.floor((centre - half) / df), np.ceil((centre + half) / df))
         prom = 20 * math.log10(S[i] / floor[i]) if S[i] > 0 else -np.inf
         fk = f[i]
-        coincident = on_shaft(fk)
+        # Beside a shaft line, only a peak of its own (a local maximum outside the line's skirt)
+        # is a line of the family.
+        coincident = on_shaft(fk) or (resolve and (S_search[i] <= 0 or S[i] < S[i - 1]
+                                                   or (i + 1 < S.size and S[i] < S[i + 1])))
         sig = prom >= thr and not coincident
         w_bins = int(np.ceil((centre + half) / df)) - max(int(np.floor((centre - half) / df)), 1) + 1
         if resolve:

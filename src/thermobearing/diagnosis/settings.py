@@ -156,9 +156,13 @@ class Settings:
         (within ``shaft_exclusion`` and ``min_bins`` bins) is judged on the harmonics the record
         resolves from the shaft lines: harmonics that also lie on a shaft harmonic are skipped and
         replaced by the next ones (at most ``shaft_extra_harmonics`` more, within the SES), and each
-        window is searched with the shaft-harmonic bins left out. Its fundamental then counts only
+        window is searched with the shaft lines left out (the bins within that distance and the
+        monotone skirt beside them: ``evidence.shaft_line_bins``). Its fundamental then counts only
         as the shaft-coincident one of ``require_fundamental`` (one more significant harmonic
         needed). A family whose fundamental is off the shaft harmonics is searched as before.
+        Off by default: on a healthy simulation of the paper's bearing (100 K, 1.2 s) whose SES
+        holds a comb 1.4 % over the shaft rate, it removes the raw-SES rival that keeps the record
+        ``not diagnosable`` (docs/diagnosis.rst §5).
     shaft_extra_harmonics : int
         Harmonics searched beyond ``n_harmonics`` to replace those that lie on shaft harmonics
         (``shaft_resolved``).
@@ -169,6 +173,11 @@ class Settings:
         neither a score nor a rival (:func:`thermobearing.diagnosis.patterns.explained_by`). On the
         6203 BPFI - f_i lies within 1 % of 2 x BSF: an inner-race fault's shaft sidebands form a
         2 x BSF comb, but its carriers are the BPFI harmonics, which no ball pattern explains.
+        The explaining family must qualify for a verdict and have the higher decoy-corrected
+        score; the explained comb is left out of the method's verdict (not of the significance).
+        Off by default: on a healthy simulation of the paper's bearing (100 K, 1.2 s) whose SES
+        holds a comb 1.4 % over the shaft rate, read as all three families, it names ``inner``
+        (docs/diagnosis.rst §5).
     pattern_sidebands : int
         Sideband orders of a family's pattern in ``carriers``: the load zone is not a sinusoid, so
         an inner fault's shaft modulation (a ball fault's cage modulation) has harmonics.

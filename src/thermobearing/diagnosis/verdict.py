@@ -243,7 +243,10 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
         for fault, (f0, sb) in fams.items():
             ev[fault], con[fault] = family_contrast(f, S, floor, fault=fault, fundamental_Hz=f0,
                                                     sideband_Hz=sb, shaft_Hz=fr, tolerance=tol,
-                                                    settings=s, method=name, resolve_shaft=True)
+                                                    settings=s, method=name,
+                                                    # not in the raw SES: beside its shaft lines
+                                                    # stand their sidebands and beats
+                                                    resolve_shaft=name != "raw")
             if not has_fundamental(ev[fault], s):
                 # Lines of another source, not this family: no score, no rival (require_fundamental).
                 con[fault] = min(con[fault], 0.0)

@@ -159,9 +159,10 @@ class Settings:
         window is searched with the shaft lines left out (the bins within that distance and the
         monotone skirt beside them: ``evidence.shaft_line_bins``). Its fundamental then counts only
         as the shaft-coincident one of ``require_fundamental`` (one more significant harmonic
-        needed). A family whose fundamental is off the shaft harmonics is searched as before.
+        needed). A family whose fundamental is off the shaft harmonics, and every family in the
+        raw SES (whose shaft lines carry sidebands and beats), is searched as before.
         Off by default: on a healthy simulation of the paper's bearing (100 K, 1.2 s) whose SES
-        holds a comb 1.4 % over the shaft rate, it removes the raw-SES rival that keeps the record
+        holds a comb 1.4 % over the shaft rate, it removes the rival that keeps the record
         ``not diagnosable`` (docs/diagnosis.rst §5).
     shaft_extra_harmonics : int
         Harmonics searched beyond ``n_harmonics`` to replace those that lie on shaft harmonics

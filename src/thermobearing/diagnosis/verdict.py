@@ -49,6 +49,11 @@ left unexplained; otherwise ``not diagnosable`` with its level (``suspect``, ``i
 ``ambiguous``), or the family when it is the only significant one. Fault bands and band metrics
 (as MATLAB's ``bearingFaultBands`` / ``faultBandMetrics``) are in the result.
 
+Two rules are available but off by default (docs/diagnosis.rst §5): ``carriers`` (a comb made of a
+stronger family's harmonics and sidebands is that family's: :mod:`thermobearing.diagnosis.patterns`)
+and ``shaft_resolved`` (a fundamental on a shaft harmonic is judged on the harmonics the record
+resolves from the shaft lines).
+
 One set of defaults, :data:`DEFAULTS`, is used for every record; nothing depends on file names.
 """
 from __future__ import annotations

@@ -20,9 +20,27 @@ raises the variance of the periodogram maximum by c_w = N^3/12 sum w_n^2 n'^2 / 
 (n' = n - centre); c_w = 1 without a window, about 1.9 for Hann. The interval uses c_w x CRB,
 inflated by the scatter of the per-harmonic values when they disagree more than that allows
 (Birge ratio), because real fault lines are not pure sinusoids.
+
+Two effects the bound for one tone in white noise leaves out, and which the standard error
+includes (docs/howto/creep.rst, "Honest intervals"):
+
+* **Correlated harmonics.** The noise of a squared envelope spectrum is cyclostationary: the
+  products of the impacts with the sensor noise put noise at f and f + f_def that is correlated,
+  so the errors of the harmonics of one series are correlated (0.5-0.97 on the simulated records)
+  and averaging them gains less than independent lines would. :meth:`Spectrum.error_correlation`
+  measures the correlation of the quantity that moves each line's maximum (the imaginary part of
+  the time-weighted transform in the phase of the line) off the lines, at the same offsets from
+  every harmonic, and :func:`combine` uses the full covariance.
+* **Neighbouring lines.** A second line Delta bins away moves a line's maximum by at most
+  (r abs(W'(Delta)) + r^2 abs(W(Delta) W'(Delta))) / abs(W''(0)) bins (r the amplitude ratio, W the window's
+  transform normalised to W(0) = 1, first order in the shift): the load-zone comb of a creeping outer
+  ring puts lines of nearly the carrier's amplitude 2-5 bins away. :meth:`Spectrum.neighbour_bias`
+  sums this bound over the significant local maxima within +- ``NEIGHBOUR_BINS``; it is a bias
+  (the same in every noise realisation), so it enters the interval as a bound, not a variance.
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import asdict, dataclass
 
@@ -39,6 +57,12 @@ PAD = 8
 NOISE_HALF_BINS = 60
 #: Bins either side of a line left out of its noise estimate.
 GUARD_BINS = 4
+#: Neighbouring lines within this many bins enter a line's interference bound.
+NEIGHBOUR_BINS = 12
+#: Neighbours closer than this (bins) are not resolved from the line's main lobe (Hann: 2 bins).
+RESOLVED_BINS = 1.5
+#: Offsets (bins) from every harmonic at which the noise correlation between harmonics is measured.
+CORRELATION_BINS = (8, 60)
 
 
 def dtft(x, fs, freqs_Hz):
@@ -75,6 +99,7 @@ class Line:
     snr_dB: float  # 10 log10 eta, eta = A^2 / (2 sigma^2) per sample (what the bound uses)
     std_Hz: float  # sqrt(c_w) x CRB of this line
     significant: bool
+    bias_Hz: float = 0.0  # bound on the shift of the maximum by significant neighbouring lines
 
 
 @dataclass(frozen=True)
@@ -82,10 +107,13 @@ class HarmonicFit:
     """A harmonic series' fundamental, its standard error and the Cramér-Rao bound."""
 
     frequency_Hz: float
-    std_Hz: float  # standard error used for intervals (window and Birge ratio included)
+    std_Hz: float  # standard error used for intervals (window, correlation and Birge ratio included)
     crb_Hz: float  # Cramér-Rao bound of the record length and SNR (no window, no inflation)
     birge_ratio: float
     lines: tuple[Line, ...]
+    bias_Hz: float = 0.0  # bound on the neighbouring lines' shift of the combined value (added to each side)
+    std_independent_Hz: float = 0.0  # what the standard error would be with independent harmonics
+    mean_correlation: float = 0.0  # mean correlation of the harmonics' errors (off-diagonal)
 
     @property
     def orders(self) -> tuple[int, ...]:
@@ -122,6 +150,80 @@ class Spectrum:
     @property
     def duration_s(self) -> float:
         return self.n / self.fs
+
+    @functools.cached_property
+    def _complex(self):
+        """Zero-padded transforms of the windowed record and of the record weighted by time."""
+        t = (np.arange(self.n) - (self.n - 1) / 2) / self.fs
+        nfft = 2 * (self.f.size - 1)
+        return _fft.rfft(self.xw, n=nfft), _fft.rfft(self.xw * t, n=nfft)
+
+    def _window_transform(self, nu_bins):
+        """(W, W') of the window at ``nu_bins`` (bins), normalised to W(0) = 1; W real for a symmetric window."""
+        c = np.arange(self.n) - (self.n - 1) / 2
+        ph = 2 * np.pi * nu_bins * c / self.n
+        W = float(np.dot(self.w, np.cos(ph))) / self.sw
+        dW = -2 * np.pi / self.n * float(np.dot(self.w * c, np.sin(ph))) / self.sw
+        return W, dW
+
+    @functools.cached_property
+    def _curvature(self) -> float:
+        """abs(W''(0)) in 1/bin^2."""
+        c = np.arange(self.n) - (self.n - 1) / 2
+        return (2 * np.pi / self.n) ** 2 * float(np.dot(self.w, c * c)) / self.sw
+
+    def neighbour_bias(self, f_Hz, threshold) -> float:
+        """Bound (Hz) on the shift of the maximum at ``f_Hz`` by the lines around it (see the module).
+
+        A neighbour is a local maximum of the padded spectrum between ``RESOLVED_BINS`` and
+        ``NEIGHBOUR_BINS`` bins away whose power exceeds ``threshold`` x the local noise.
+        """
+        N0 = self.noise(f_Hz)
+        P0 = self.exact_power(f_Hz) - N0
+        if P0 <= 0:
+            return 0.0
+        i0 = int(round(f_Hz / self.fine))
+        h = int(round(NEIGHBOUR_BINS * self.df / self.fine))
+        lo, hi = max(1, i0 - h), min(self.P.size - 1, i0 + h)
+        seg = self.P[lo - 1:hi + 2]
+        peak = (seg[1:-1] > seg[:-2]) & (seg[1:-1] >= seg[2:])
+        bound = 0.0
+        for j in np.flatnonzero(peak) + lo:
+            nu = (self.f[j] - f_Hz) / self.df
+            if abs(nu) < RESOLVED_BINS or self.P[j] <= threshold * N0:
+                continue
+            r = math.sqrt(max(self.P[j] - N0, 0.0) / P0)
+            W, dW = self._window_transform(nu)
+            bound += (r * abs(dW) + r * r * abs(W * dW)) / self._curvature
+        return bound * self.df
+
+    def error_correlation(self, lines) -> np.ndarray:
+        """Correlation matrix of the frequency errors of ``lines`` (see the module).
+
+        The error of a line's maximum is proportional to Im(exp(-i phi) Y(f)), phi the line's phase
+        and Y the transform of the record weighted by time. Sampled at the same offsets from every
+        line, away from every line (offsets where any line's spectrum exceeds the noise by the
+        1e-2 false-alarm threshold are left out), it gives the correlation that the noise carries
+        from one line to the others.
+        """
+        k = len(lines)
+        if k < 2:
+            return np.ones((k, k))
+        X, Y = self._complex
+        a, b = CORRELATION_BINS
+        off = np.concatenate([np.arange(-b, -a + 1), np.arange(a, b + 1)]) * self.df
+        thr = peak_threshold(off.size, 1e-2)
+        U, ok = [], np.ones(off.size, bool)
+        for ln in lines:
+            f = ln.frequency_Hz
+            phase = np.angle(dtft(self.xw, self.fs, [f])[0])
+            idx = np.clip(np.round((f + off) / self.fine).astype(int), 0, X.size - 1)
+            ok &= np.abs(X[idx]) ** 2 < thr * self.noise(f)
+            U.append(np.imag(np.exp(-1j * phase) * Y[idx]))
+        U = np.array(U)[:, ok]
+        if U.shape[1] < 8:
+            return np.eye(k)
+        return np.corrcoef(U)
 
     def power(self, freqs_Hz):
         """abs(X(f))^2 interpolated on the padded grid (for coarse searches)."""
@@ -169,8 +271,10 @@ class Spectrum:
             # A line is a local maximum: a carrier's skirt, falling away from it, is not.
             side = max(self.exact_power(f - self.df), self.exact_power(f + self.df))
             ok = P > peak_contrast * side
+        bias = self.neighbour_bias(f, threshold if threshold is not None else peak_threshold(
+            2 * NEIGHBOUR_BINS, 1e-3)) if ok else 0.0
         return Line(order=int(order), frequency_Hz=f, amplitude=A, snr_dB=10 * math.log10(max(eta, 1e-30)),
-                    std_Hz=std, significant=bool(ok))
+                    std_Hz=std, significant=bool(ok), bias_Hz=bias)
 
 
 def peak_threshold(n_cells: float, false_alarm: float) -> float:
@@ -215,19 +319,35 @@ def harmonic_fit(spec: Spectrum, lo_Hz, hi_Hz, n_harmonics=5, false_alarm=1e-3, 
     return combine(good, lines, spec)
 
 
-def combine(good, lines, spec: Spectrum) -> HarmonicFit:
-    """Weighted mean of f_k / k with weights k^2 / std_k^2, inflated by the Birge ratio."""
+def combine(good, lines, spec: Spectrum, covariance=None) -> HarmonicFit:
+    """Weighted mean of f_k / k with weights k^2 / std_k^2; honest standard error and bias bound.
+
+    The standard error is sqrt(w' C w) with C = rho_kl std_k std_l, rho the correlation of the
+    harmonics' errors (:meth:`Spectrum.error_correlation`; ``covariance`` (Hz^2, of the values
+    f_k / k) replaces C when given), never below the independent form, and inflated by the Birge
+    ratio of the independent form when the harmonics scatter more than their own standard
+    deviations allow. The bias bound is the weighted mean of the harmonics' neighbour bounds
+    bias_k / k, taken as fully correlated (the worst case).
+    """
     vals = np.array([ln.frequency_Hz / ln.order for ln in good])
     sd = np.array([ln.std_Hz / ln.order for ln in good])
+    b = np.array([ln.bias_Hz / ln.order for ln in good])
     w = 1.0 / sd**2
-    f = float(np.sum(w * vals) / np.sum(w))
-    se = float(1.0 / math.sqrt(np.sum(w)))
+    w = w / np.sum(w)
+    f = float(np.sum(w * vals))
+    se_ind = float(1.0 / math.sqrt(np.sum(1.0 / sd**2)))
+    C = spec.error_correlation(good) * np.outer(sd, sd) if covariance is None else np.asarray(covariance, float)
+    se = float(math.sqrt(max(w @ C @ w, se_ind**2)))
+    rho = C / np.sqrt(np.outer(np.diag(C), np.diag(C)))
     birge = 1.0
+    mean_rho = 0.0
     if len(good) > 1:
-        chi2 = float(np.sum(w * (vals - f) ** 2))
+        chi2 = float(np.sum((vals - f) ** 2 / sd**2))
         birge = max(1.0, math.sqrt(chi2 / (len(good) - 1)))
+        mean_rho = float((np.sum(rho) - np.trace(rho)) / (len(good) * (len(good) - 1)))
     crb = float(1.0 / math.sqrt(np.sum((1.0 / (sd / math.sqrt(spec.c_w))) ** 2)))
-    return HarmonicFit(frequency_Hz=f, std_Hz=se * birge, crb_Hz=crb, birge_ratio=birge, lines=tuple(lines))
+    return HarmonicFit(frequency_Hz=f, std_Hz=se * birge, crb_Hz=crb, birge_ratio=birge, lines=tuple(lines),
+                       bias_Hz=float(np.sum(w * b)), std_independent_Hz=se_ind * birge, mean_correlation=mean_rho)
 
 
 def student_quantile(level: float, dof: int | None = None) -> float:

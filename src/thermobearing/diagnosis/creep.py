@@ -63,7 +63,8 @@ class Estimate:
     high_rpm: float | None = None
     crb_rpm: float | None = None
     sign_source: str | None = None
-    bound_rpm: float = 0.0  # systematic bound added to each side of the interval (kinematic slip)
+    bound_rpm: float = 0.0  # systematic bound added to each side of the interval (kinematic slip + lines)
+    interference_rpm: float = 0.0  # the part of bound_rpm due to neighbouring lines (analysis.tones)
     lines: list = field(default_factory=list)
 
     def to_dict(self) -> dict:
@@ -121,12 +122,12 @@ def _verdict(low, high, tol):
     return "cannot tell", f"the interval holds 0 but is wider than +-{tol:g} rpm"
 
 
-def _estimate(method, value, std, crb, z, tol, sign_source=None, lines=(), bound=0.0):
+def _estimate(method, value, std, crb, z, tol, sign_source=None, lines=(), bound=0.0, interference=0.0):
     lo, hi = value - z * std - bound, value + z * std + bound
     v, why = _verdict(lo, hi, tol)
     return Estimate(method=method, available=True, verdict=v, reason=why, outer_rpm=value, std_rpm=std,
                     low_rpm=lo, high_rpm=hi, crb_rpm=crb, sign_source=sign_source, bound_rpm=bound,
-                    lines=[asdict(ln) for ln in lines])
+                    interference_rpm=interference, lines=[asdict(ln) for ln in lines])
 
 
 def squared_envelope(x, fs, band=None, max_Hz=None):
@@ -156,7 +157,7 @@ def sideband_spacing(spec: Spectrum, carrier_Hz, s_lo, s_hi, n_harmonics=10, fal
     score = sum((spec.power(k * carrier_Hz + grid) + spec.power(k * carrier_Hz - grid)) / noise[k] for k in ks)
     s = float(grid[int(np.argmax(score))])
     thr = peak_threshold((s_hi - s_lo) / spec.df + 1, false_alarm)
-    pairs, lines = [], []
+    pairs, lines, members = [], [], []
     for k in ks:
         up = spec.line(k, k * carrier_Hz + s, threshold=thr, peak_contrast=PEAK_CONTRAST)
         dn = spec.line(-k, k * carrier_Hz - s, threshold=thr, peak_contrast=PEAK_CONTRAST)
@@ -164,12 +165,22 @@ def sideband_spacing(spec: Spectrum, carrier_Hz, s_lo, s_hi, n_harmonics=10, fal
         if up.significant and dn.significant:
             half = (up.frequency_Hz - dn.frequency_Hz) / 2
             std = 0.5 * math.hypot(up.std_Hz, dn.std_Hz)
-            # A pseudo-line of order 1 at the half spacing, for the weighted combination.
+            # A pseudo-line of order 1 at the half spacing, for the weighted combination; each
+            # member's neighbour bound enters it by half.
             pairs.append(Line(order=1, frequency_Hz=half, amplitude=min(up.amplitude, dn.amplitude),
-                              snr_dB=min(up.snr_dB, dn.snr_dB), std_Hz=std, significant=True))
+                              snr_dB=min(up.snr_dB, dn.snr_dB), std_Hz=std, significant=True,
+                              bias_Hz=0.5 * (up.bias_Hz + dn.bias_Hz)))
+            members += [up, dn]
     if len(pairs) < 2:
         return None
-    return combine(pairs, pairs, spec), lines
+    # Covariance of the half spacings from that of the pair members (their noise is correlated:
+    # analysis.tones.Spectrum.error_correlation): half = (f_up - f_dn) / 2.
+    sd = np.array([ln.std_Hz for ln in members])
+    cov = spec.error_correlation(members) * np.outer(sd, sd)
+    A = np.zeros((len(pairs), len(members)))
+    for i in range(len(pairs)):
+        A[i, 2 * i], A[i, 2 * i + 1] = 0.5, -0.5
+    return combine(pairs, pairs, spec, covariance=A @ cov @ A.T), lines
 
 
 def estimate_creep(x, fs, *, bearing: Bearing, rpm=None, rpm_std=0.0, rpm_source="tachometer",
@@ -269,8 +280,11 @@ def estimate_creep(x, fs, *, bearing: Bearing, rpm=None, rpm_std=0.0, rpm_source
     no = 60.0 * (fr - fit.frequency_Hz / m)
     std = 60.0 * math.hypot(fr_std, fit.std_Hz / m)
     crb = 60.0 * fit.crb_Hz / m
+    # Systematic bounds, added to each side: the kinematic slip and the neighbouring lines' shift
+    # of the fault line (analysis.tones.Spectrum.neighbour_bias).
     ratio = _estimate("fault-line ratio", no, std, crb, z, tolerance_rpm, lines=fit.lines,
-                      bound=slip * 60.0 * fit.frequency_Hz / m)
+                      bound=slip * 60.0 * fit.frequency_Hz / m + 60.0 * fit.bias_Hz / m,
+                      interference=60.0 * fit.bias_Hz / m)
     # Sidebands
     if d_found != "outer":
         side = Estimate(method="load-zone sidebands", available=False, verdict="cannot tell",
@@ -290,7 +304,8 @@ def estimate_creep(x, fs, *, bearing: Bearing, rpm=None, rpm_std=0.0, rpm_source
             else:
                 sign, ssrc = -1.0, "assumed backward (thermal creep; the sidebands give only abs(n_o))"
             side = _estimate("load-zone sidebands", sign * 60 * sf.frequency_Hz, 60 * sf.std_Hz, 60 * sf.crb_Hz,
-                             z, tolerance_rpm, sign_source=ssrc, lines=lines)
+                             z, tolerance_rpm, sign_source=ssrc, lines=lines, bound=60 * sf.bias_Hz,
+                             interference=60 * sf.bias_Hz)
     agree, combined = combine_estimates(ratio, side, z, tolerance_rpm)
     return CreepResult(defect=d_found, defect_source=d_src, shaft_rpm=60 * fr, shaft_std_rpm=60 * fr_std,
                        shaft_source=src, fault_Hz=fit.frequency_Hz, fault_std_Hz=fit.std_Hz, level=level,
@@ -307,8 +322,9 @@ def combine_estimates(ratio: Estimate, side: Estimate, z, tol):
     if not side.available:
         return None, ratio
     var_r = ratio.std_rpm**2 + ratio.bound_rpm**2 / 3
+    var_s = side.std_rpm**2 + side.bound_rpm**2 / 3
     gap = abs(ratio.outer_rpm - side.outer_rpm)
-    agree = bool(gap <= z * math.sqrt(var_r + side.std_rpm**2) + ratio.bound_rpm)
+    agree = bool(gap <= z * math.sqrt(ratio.std_rpm**2 + side.std_rpm**2) + ratio.bound_rpm + side.bound_rpm)
     if not agree:
         return agree, Estimate(method="combined", available=False, verdict="cannot tell",
                                reason=f"the two estimates disagree by {gap:.3g} rpm, more than their intervals allow")
@@ -316,10 +332,14 @@ def combine_estimates(ratio: Estimate, side: Estimate, z, tol):
         return agree, dataclasses.replace(ratio, method="combined", reason=(
             ratio.reason + f"; the sidebands alone say {abs(side.outer_rpm):.3g} rpm, which the fault-line "
             "estimate cannot confirm"))
-    w1, w2 = 1 / var_r, 1 / side.std_rpm**2
+    w1, w2 = 1 / var_r, 1 / var_s
     v = (w1 * ratio.outer_rpm + w2 * side.outer_rpm) / (w1 + w2)
-    return agree, _estimate("combined", v, 1 / math.sqrt(w1 + w2),
-                            1 / math.sqrt(1 / ratio.crb_rpm**2 + 1 / side.crb_rpm**2), z, tol)
+    # The bounds are biases, not noise: the mean carries their weighted mean, added to each side.
+    bound = (w1 * ratio.bound_rpm + w2 * side.bound_rpm) / (w1 + w2)
+    lines = (w1 * ratio.interference_rpm + w2 * side.interference_rpm) / (w1 + w2)
+    std = math.sqrt((w1**2 * ratio.std_rpm**2 + w2**2 * side.std_rpm**2)) / (w1 + w2)
+    return agree, _estimate("combined", v, std, 1 / math.sqrt(1 / ratio.crb_rpm**2 + 1 / side.crb_rpm**2), z, tol,
+                            bound=bound, interference=lines)
 
 
 def creep_from_file(path, *, bearing=None, rpm=None, rpm_std=0.0, defect="auto", level=0.9, tolerance_rpm=1.0,

@@ -61,6 +61,8 @@ GUARD_BINS = 4
 NEIGHBOUR_BINS = 12
 #: Neighbours closer than this (bins) are not resolved from the line's main lobe (Hann: 2 bins).
 RESOLVED_BINS = 1.5
+#: Candidate fundamentals (highest maxima of the harmonic sum) examined for the series.
+CANDIDATES = 3
 #: Offsets (bins) from every harmonic at which the noise correlation between harmonics is measured.
 CORRELATION_BINS = (8, 60)
 
@@ -307,16 +309,32 @@ def harmonic_fit(spec: Spectrum, lo_Hz, hi_Hz, n_harmonics=5, false_alarm=1e-3, 
             return None
     noise = {k: spec.noise(k * 0.5 * (lo_Hz + hi_Hz)) for k in ks}
     score = sum(spec.power(k * grid) / noise[k] for k in ks)
-    fc = float(grid[int(np.argmax(score))])
-    lines = []
-    for k in ks:
-        # The search window of harmonic k holds k (hi - lo) / df + 1 bins.
-        thr = peak_threshold(k * (hi_Hz - lo_Hz) / spec.df + 1, false_alarm)
-        lines.append(spec.line(k, k * fc, threshold=thr))
-    good = [ln for ln in lines if ln.significant]
-    if len(good) < min_lines:
+    # Candidates: the highest local maxima of the score, at least a bin apart. The series is the
+    # candidate with the most significant harmonics (then the highest score): one strong line
+    # with a weak second harmonic is not taken for a series whose every harmonic stands out.
+    peaks = np.flatnonzero((score[1:-1] >= score[:-2]) & (score[1:-1] >= score[2:])) + 1 if score.size > 2 else \
+        np.array([int(np.argmax(score))])
+    cands = []
+    for i in peaks[np.argsort(score[peaks])[::-1]]:
+        if all(abs(grid[i] - grid[j]) > spec.df for j in cands):
+            cands.append(i)
+        if len(cands) == CANDIDATES:
+            break
+    best = None
+    for i in cands:
+        fc = float(grid[i])
+        lines = []
+        for k in ks:
+            # The search window of harmonic k holds k (hi - lo) / df + 1 bins.
+            thr = peak_threshold(k * (hi_Hz - lo_Hz) / spec.df + 1, false_alarm)
+            lines.append(spec.line(k, k * fc, threshold=thr))
+        good = [ln for ln in lines if ln.significant]
+        key = (len(good), float(score[i]))
+        if len(good) >= min_lines and (best is None or key > best[0]):
+            best = (key, good, lines)
+    if best is None:
         return None
-    return combine(good, lines, spec)
+    return combine(best[1], best[2], spec)
 
 
 def combine(good, lines, spec: Spectrum, covariance=None) -> HarmonicFit:

@@ -70,6 +70,47 @@ def test_harmonic_fit_is_sub_bin_and_uses_every_harmonic():
     assert fit.std_Hz < 0.2 / 100 and fit.crb_Hz <= fit.std_Hz
 
 
+def test_intervals_cover_a_series_whose_harmonics_share_their_noise():
+    """Noise carried by the impacts (cyclostationary, as in a squared envelope) correlates the
+    harmonics' errors: the standard error uses that correlation, and the 90 % interval covers the
+    known frequency in at least 34 of 40 seeds without being more than 1.6 times the spread."""
+    fs, n, f0 = 1000.0, 4000, 61.2345
+    t = np.arange(n) / fs
+    pulse = np.maximum(np.cos(2 * np.pi * f0 * t), 0) ** 8
+    err, std, ind, rho = [], [], [], []
+    for s in range(40):
+        rng = np.random.default_rng(s)
+        x = pulse * (1 + rng.standard_normal(n)) + 0.3 * rng.standard_normal(n)
+        fit = harmonic_fit(Spectrum(x, fs), 60.0, 63.0, n_harmonics=5)
+        err.append(fit.frequency_Hz - f0)
+        std.append(fit.std_Hz)
+        ind.append(fit.std_independent_Hz)
+        rho.append(fit.mean_correlation)
+    err, std = np.array(err), np.array(std)
+    assert np.mean(rho) > 0.2 and np.mean(std) > 1.2 * np.mean(ind)
+    assert np.sum(np.abs(err) <= 1.645 * std) >= 34
+    assert 0.6 < np.std(err) / np.mean(std) < 1.25
+
+
+def test_neighbour_bound_holds_the_shift_of_the_maximum():
+    """A second line r = 0.8 at 2.5 bins (the load-zone comb of a creeping ring) moves the DTFT
+    maximum; at every relative phase the shift stays within its first-order bound (5 %), and the
+    bound is not more than 1.6 times the worst shift."""
+    fs, n, f0 = 1000.0, 4000, 100.03
+    t = np.arange(n) / fs
+    df = fs / n
+    for d_bins, r in ((2.5, 0.8), (3.3, 0.5), (5.0, 1.0)):
+        shifts, bounds = [], []
+        for ph in np.linspace(0, 2 * np.pi, 12, endpoint=False):
+            x = np.cos(2 * np.pi * f0 * t) + r * np.cos(2 * np.pi * (f0 + d_bins * df) * t + ph)
+            x += 1e-6 * np.random.default_rng(0).standard_normal(n)
+            ln = Spectrum(x, fs).line(1, f0, threshold=10.0)
+            shifts.append(abs(ln.frequency_Hz - f0))
+            bounds.append(ln.bias_Hz)
+        assert all(sh <= 1.05 * b for sh, b in zip(shifts, bounds)), (d_bins, r)
+        assert max(bounds) <= 1.6 * max(shifts), (d_bins, r)
+
+
 def test_outer_race_creep_two_estimates_agree_with_the_truth():
     fo = -1.0  # Hz = -60 rpm
     x, fs = impact_train("outer", fo=fo)

@@ -60,6 +60,12 @@ def record(cache: Path, defect, T, law, duration_s, slip_mode):
     return a, keep, fs, spin
 
 
+def cal_point(T, r, e):
+    """A calibration point as ``thermobearing calibrate`` makes it (calibrate.spec.record_creep): the
+    estimate's systematic bound enters as a uniform law, variance bound^2 / 3."""
+    return (f"{T:g}", T, r.shaft_rpm, e.outer_rpm, float(np.hypot(e.std_rpm, e.bound_rpm / np.sqrt(3))))
+
+
 def noisy(a_full_clean, snr_dB, seed):
     """simulate()'s sensor noise: sigma = rms / 10^(snr/20), default_rng(seed).normal."""
     rng = np.random.default_rng(seed)
@@ -125,13 +131,16 @@ def main():
                         if e.available:
                             row[name] = e.outer_rpm
                             row[name + "_std"] = e.std_rpm
+                            row[name + "_width"] = e.high_rpm - e.low_rpm
+                            row[name + "_low"], row[name + "_high"] = e.low_rpm, e.high_rpm
                             row[name + "_crb"] = e.crb_rpm
                             row[name + "_in"] = bool(e.low_rpm <= spin <= e.high_rpm)
                     rows.append(row)
     out["creep"] = rows
     print(f"creep estimates done ({time.perf_counter() - t0:.0f} s)")
     print("\n1. creep, tables' law (c_s = %.5g), 10 s records, snr %g dB, %d seeds" % (C["tables"], a.snr_dB, a.seeds))
-    print("defect  T(K)  truth(rpm)  ratio: max|err|  90%-cover  sidebands: found  max|err|  cover  agree  CRB/std(ratio)")
+    print("defect  T(K)  truth(rpm)  ratio: max|err|  90%-cover  sidebands: found  max|err|  cover  agree  CRB/std(ratio)"
+          "  mean 90%-width ratio, sidebands (rpm)")
     for c_s, d in cases:
             if c_s == "rolling" and d == a.rolling_defects[0]:
                 print("   ... the same with the rolling law (c_s = 1):")
@@ -151,7 +160,8 @@ def main():
                       f"{'' if len(rr) == len(allr) else f' ({len(allr) - len(rr)} refused)'}     "
                       f"{len(sb):3d}/{len(rr)}  " + (f"{max(es):8.3f}  {sum(r['sidebands_in'] for r in sb):3d}  "
                                                      f"{ag:3d}" if sb else "       -    -    -")
-                      + f"   {ratio_crb:.2f}")
+                      + f"   {ratio_crb:.2f}   {np.mean([r['ratio_width'] for r in rr]):.3f}"
+                      + (f", {np.mean([r['sidebands_width'] for r in sb]):.3f}" if sb else ""))
 
     # 2. thermometry
     print("\n2. thermometry: law fitted per seed on 100/300/500 K records, temperature of 200/400/600 K")
@@ -164,7 +174,7 @@ def main():
                     if isinstance(r, str):
                         continue
                     e = r.combined if r.combined.available else r.ratio
-                    pts.append((f"{T:g}", T, r.shaft_rpm, e.outer_rpm, e.std_rpm))
+                    pts.append(cal_point(T, r, e))
                 if len({pt[1] for pt in pts if pt[1] != 100.0}) < 1 or len(pts) < 2:
                     continue
                 fit = fit_creep(pts, p0, level=0.9, name=f"cal-seed{s}", loo=False)
@@ -202,7 +212,7 @@ def main():
                     if isinstance(r, str):
                         continue
                     e = r.combined if r.combined.available else r.ratio
-                    pts.append((f"{T:g}", T, r.shaft_rpm, e.outer_rpm, e.std_rpm))
+                    pts.append(cal_point(T, r, e))
                 if len(pts) < 2:
                     continue
                 fit = fit_creep(pts, p0, level=0.9, loo=False)
@@ -255,8 +265,8 @@ def main():
                     continue
                 xs = np.array([r["T"] + off + 0.8 * (r["seed"] - a.seeds / 2) for r in rr])
                 ys = np.array([r[name] - r["truth"] for r in rr])
-                z = 1.645
-                ax.errorbar(xs, ys, yerr=z * np.array([r[name + "_std"] for r in rr]), fmt=mk, ms=3, lw=0.6,
+                yerr = [[r[name] - r[name + "_low"] for r in rr], [r[name + "_high"] - r[name] for r in rr]]
+                ax.errorbar(xs, ys, yerr=yerr, fmt=mk, ms=3, lw=0.6,
                             label=f"{'fault-line ratio' if name == 'ratio' else 'load-zone sidebands'}")
             ax.axhline(0, color="k", lw=0.6)
             for y in (-1, 1):

@@ -133,7 +133,7 @@ def test_a_fixed_ring_is_not_creeping_and_shows_no_sidebands():
 def test_the_kinematic_bound_turns_a_small_creep_into_cannot_tell():
     x, fs = impact_train("outer", fo=-0.05)  # -3 rpm, inside 1 % of 2400 rpm
     r = estimate_creep(x, fs, bearing=BEARING, rpm=2400.0, slip=0.01)
-    assert r.ratio.bound_rpm == pytest.approx(0.01 * 2403, rel=1e-3)
+    assert r.ratio.bound_rpm - r.ratio.interference_rpm == pytest.approx(0.01 * 2403, rel=1e-3)
     assert r.ratio.verdict == "cannot tell"
 
 

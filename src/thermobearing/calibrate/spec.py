@@ -197,6 +197,6 @@ def record_creep(path, T, p: dict):
     res, *_ = creep_from_file(path, bearing=p.get("bearing"), rpm=p.get("rpm"), rpm_std=float(p.get("rpm_std", 0.0)),
                               defect=p.get("defect", "auto"), slip=p.get("slip"), channel=p.get("channel"))
     est = res.combined if res.combined.available else res.ratio
-    # The kinematic bound enters as a uniform law (variance bound^2 / 3).
+    # The systematic bound (kinematic slip, neighbouring lines) enters as a uniform law (variance bound^2 / 3).
     std = math.sqrt(est.std_rpm**2 + est.bound_rpm**2 / 3)
     return (Path(path).name, T, res.shaft_rpm, est.outer_rpm, std)

@@ -59,7 +59,10 @@ def measure(args, tolerance_rpm=1.0):
 def fmt_estimate(e, unit="rpm") -> str:
     if not e.available:
         return f"{e.method}: {e.verdict} ({e.reason})"
-    extra = f", +-{e.bound_rpm:.3g} {unit} kinematic bound" if e.bound_rpm else ""
+    kin = e.bound_rpm - e.interference_rpm
+    parts = ([f"kinematic {kin:.3g}"] if kin > 1e-12 else []) + \
+        ([f"neighbouring lines {e.interference_rpm:.3g}"] if e.interference_rpm > 1e-12 else [])
+    extra = f", +-{e.bound_rpm:.3g} {unit} bound ({', '.join(parts)})" if parts else ""
     sign = f"; sign: {e.sign_source}" if e.sign_source else ""
     return (f"{e.method}: {e.outer_rpm:+.3f} {unit} [{e.low_rpm:+.3f}, {e.high_rpm:+.3f}] "
             f"(std {e.std_rpm:.3g}{extra}; Cramer-Rao bound {e.crb_rpm:.3g}) -> {e.verdict}{sign}")

@@ -4,9 +4,11 @@ creep speed n_o -> clearance growth g = -n_o d_0 / (c_s n_i) through a spin law
 (:mod:`thermobearing.diagnosis.spinlaw`) -> temperature T with delta_0'(T) - delta_0 = g, from the
 thermal fit model of the bearing's and housing's materials (docs/model.rst §2, eqs 1-3).
 
-The interval is a Monte-Carlo propagation of the creep estimate (normal, plus the kinematic bound
-as a uniform law), the shaft speed and the law's constant (Student t with its degrees of freedom),
-so it holds the law's own uncertainty. A forward or zero creep gives no growth: the temperature is
+The interval is a Monte-Carlo propagation of the creep estimate (normal), the shaft speed and the
+law's constant (Student t with its degrees of freedom), so it holds the law's own uncertainty; the
+creep estimate's systematic bound (kinematic slip, neighbouring lines: a bias, not noise) is added
+to each side as in the creep interval: the low end is taken with the creep shifted by + bound, the
+high end with it shifted by - bound (the temperature grows with backward creep). A forward or zero creep gives no growth: the temperature is
 then at or below the reference T_0 at which delta_0 holds, and the estimate says so.
 """
 from __future__ import annotations
@@ -113,20 +115,21 @@ def temperature_from_creep(outer_rpm, std_rpm, bound_rpm, shaft_rpm, shaft_std_r
         raise InputError(f"law {law.name!r} has c_s = {law.coefficient:g}: no creep, no thermometry")
     rng = np.random.default_rng(seed)
     d0 = fit.outer_diameter_m
-    no = outer_rpm + std_rpm * rng.standard_normal(n_draws) + bound_rpm * rng.uniform(-1, 1, n_draws)
+    no = outer_rpm + std_rpm * rng.standard_normal(n_draws)
     ni = shaft_rpm + shaft_std_rpm * rng.standard_normal(n_draws)
     c = law.draws(n_draws, rng)
-    g = np.maximum(-no * d0 / (c * ni), 0.0)
-    T = temperature_of_growth(fit, g)
-    if np.mean(np.isnan(T)) > (1 - level) / 2:
-        raise InputError(f"a creep of {outer_rpm:.3g} rpm needs a clearance growth beyond that of {T_MAX_K:g} K "
-                         f"with law {law.name!r}: outside the thermal model")
-    T = np.where(np.isnan(T), T_MAX_K, T)
     q = [(1 - level) / 2, (1 + level) / 2]
+    ends = []
+    for shift, qi in ((bound_rpm, q[0]), (-bound_rpm, q[1])):
+        g = np.maximum(-(no + shift) * d0 / (c * ni), 0.0)
+        T = temperature_of_growth(fit, g)
+        if qi == q[1] and np.mean(np.isnan(T)) > (1 - level) / 2:
+            raise InputError(f"a creep of {outer_rpm:.3g} rpm needs a clearance growth beyond that of {T_MAX_K:g} K "
+                             f"with law {law.name!r}: outside the thermal model")
+        ends.append((float(np.quantile(np.where(np.isnan(T), T_MAX_K, T), qi)), float(np.quantile(g, qi)) * 1e6))
     g0 = max(-outer_rpm * d0 / (law.coefficient * shaft_rpm), 0.0)
     t0 = float(temperature_of_growth(fit, g0))
-    lo, hi = (float(v) for v in np.quantile(T, q))
-    glo, ghi = (float(v) * 1e6 for v in np.quantile(g, q))
+    (lo, glo), (hi, ghi) = ends
     T0 = fit.reference_temperature_K
     below = outer_rpm >= 0 or g0 == 0.0
     note = (f"no backward creep: the temperature is at or below the reference {T0:g} K, where the fit clearance is "

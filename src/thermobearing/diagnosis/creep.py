@@ -15,7 +15,9 @@ Two independent estimates of the outer ring's speed n_o:
   backward (the thermal creep direction of docs/model.rst §10), and the report says which.
 
 Frequencies come from :mod:`thermobearing.analysis.tones` (DTFT maximum-likelihood estimate over
-several harmonics, with its Cramér-Rao bound). Intervals are two-sided at ``level``; the verdict
+several harmonics, with its Cramér-Rao bound; the standard error holds the correlation of the
+harmonics' errors, and a bound for the neighbouring lines' shift of each maximum is added to each
+side). Intervals are two-sided at ``level``; the verdict
 per estimate is ``creeping`` (the interval excludes 0), ``not creeping`` (the interval lies within
 +- ``tolerance_rpm``) or ``cannot tell``.
 """
@@ -316,8 +318,11 @@ def combine_estimates(ratio: Estimate, side: Estimate, z, tol):
     """(agree, combined): inverse-variance mean when the sideband estimate exists and agrees.
 
     Conservative: the combination says ``creeping`` only when both estimates do; a sideband
-    estimate alone never decides (an unexplained modulation could fake it). The fault-line
-    estimate's kinematic bound enters its weight as a uniform law, variance bound^2 / 3.
+    estimate alone never decides (an unexplained modulation could fake it). Each estimate's
+    systematic bound (kinematic slip, neighbouring lines) enters its weight as a uniform law,
+    variance bound^2 / 3; the combination carries the weighted mean of the bounds, added to each
+    side of its interval. They agree when they differ by less than the quadrature sum of their
+    standard errors (times the quantile) plus both bounds.
     """
     if not side.available:
         return None, ratio

@@ -42,15 +42,20 @@ CAL_T, TEST_T = (100.0, 300.0, 500.0), (200.0, 400.0, 600.0)
 DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data"
 
 
-def record(cache: Path, defect, T, law, duration_s, slip_mode):
-    """(clean acceleration of the whole record, analysed mask, fs, mean spin rpm), cached as .npz."""
-    f = cache / f"{defect}_{T:g}K_{law}_{slip_mode}_{duration_s:g}s.npz"
+def record(cache: Path, defect, T, law, duration_s, slip_mode, unbalance_m=None):
+    """(clean acceleration of the whole record, analysed mask, fs, mean spin rpm), cached as .npz.
+
+    ``unbalance_m``: None for the model's unbalance law (model.unbalance_mode, "ei"), or a constant
+    unbalance eccentricity e_u0 (a balanced rotor; docs/model.rst §10, "The rattle")."""
+    rotor = "" if unbalance_m is None else f"_eu{unbalance_m:g}m"
+    f = cache / f"{defect}_{T:g}K_{law}_{slip_mode}{rotor}_{duration_s:g}s.npz"
     if f.is_file():
         z = np.load(f)
         return z["a"], z["keep"], float(z["fs"]), float(z["spin"])
     p = with_overrides(preset(), defect=defect, temperature_K=T, spin_mode="prescribed", spin_law=law,
                        prescribed_spin_slip=slip_mode,
-                       duration_s=duration_s + 0.2, settle_time_s=0.2)
+                       duration_s=duration_s + 0.2, settle_time_s=0.2,
+                       **({} if unbalance_m is None else dict(unbalance_mode="constant", unbalance_offset_m=unbalance_m)))
     ds = simulate(p, progress=False)
     keep = ds["time"].values > 0.2
     a = ds["pedestal_acceleration"].values
@@ -75,6 +80,10 @@ def main():
     ap.add_argument("--cache", default="bench_creep_cache")
     ap.add_argument("--prescribed-spin-slip", default=preset().model.prescribed_spin_slip, choices=("rolling", "sliding"),
                     help="model.prescribed_spin_slip of the records (default: the model's)")
+    ap.add_argument("--unbalance-offset-m", type=float, default=None,
+                    help="simulate a balanced rotor: a constant unbalance e_u0 (m; 1e-5 is ISO 1940 G2.5 at 2400 "
+                         "rpm) instead of the model's unbalance law, which makes the ring rattle at 400-600 K "
+                         "(docs/model.rst §10)")
     ap.add_argument("--rolling-defects", nargs="+", default=["outer", "inner"], choices=("outer", "inner"),
                     help="defects simulated with c_s = 1 (the rolling value)")
     ap.add_argument("--figure", help="estimated vs true temperature figure (PNG)")
@@ -85,8 +94,11 @@ def main():
     cache.mkdir(exist_ok=True)
     b = get_bearing("paper2021")
     p0 = preset()
-    out = {"snr_dB": a.snr_dB, "duration_s": a.duration_s, "seeds": a.seeds, "prescribed_spin_slip": a.prescribed_spin_slip}
-    print(f"records: prescribed spin, model.prescribed_spin_slip = {a.prescribed_spin_slip!r}")
+    out = {"snr_dB": a.snr_dB, "duration_s": a.duration_s, "seeds": a.seeds, "prescribed_spin_slip": a.prescribed_spin_slip,
+           "unbalance_offset_m": a.unbalance_offset_m}
+    rotor = ("the model's unbalance law" if a.unbalance_offset_m is None else
+             f"a balanced rotor (constant unbalance e_u0 = {a.unbalance_offset_m:g} m)")
+    print(f"records: prescribed spin, model.prescribed_spin_slip = {a.prescribed_spin_slip!r}, {rotor}")
     t0 = time.perf_counter()
     # The noise of the whole record (settling included) is what simulate adds; the analysed part
     # is after the settling time. Reproduce it on the full record.
@@ -94,7 +106,8 @@ def main():
     cases = [("tables", "outer"), ("tables", "inner")] + [("rolling", d) for d in a.rolling_defects]
     for c_s, d in cases:
             for T in TEMPS:
-                recs[(c_s, d, T)] = record(cache, d, T, c_s, a.duration_s, a.prescribed_spin_slip)
+                recs[(c_s, d, T)] = record(cache, d, T, c_s, a.duration_s, a.prescribed_spin_slip,
+                                          a.unbalance_offset_m)
     print(f"simulations ready ({time.perf_counter() - t0:.0f} s)")
     # The noise model is simulate()'s own: one short case, simulated with noise, must match bit for bit.
     pc = with_overrides(preset(), defect="outer", temperature_K=300.0, spin_mode="prescribed", duration_s=0.3,

@@ -43,7 +43,8 @@ def _energy(rows, c, nb):
 
 
 CONSERVATIVE = {"speed_rpm": 0.0, "gravity_m_s2": 0.0, "traction_coefficient": 0.0, "contact_damping_s": 0.0,
-                "friction_coefficient": 0.0, "unbalance_mode": "constant", "defect": "none",
+                "friction_coefficient": 0.0, "unbalance_mode": "constant", "unbalance_offset_m": 0.0,
+                "defect": "none",
                 "initial_condition": "centred", "temperature_K": 600.0, "outer_contact_direction": "psi",
                 "time_step_s": 1e-6}  # RK4's own dissipation at the 20 kHz mode is ~2 % per 0.1 s at 5 us
 
@@ -82,7 +83,7 @@ def test_energy_conserved_without_dissipation():
 
 
 def test_concentric_rings_without_load_stay_put():
-    p = with_overrides(preset(), gravity_m_s2=0.0, unbalance_mode="constant", defect="none",
+    p = with_overrides(preset(), gravity_m_s2=0.0, unbalance_mode="constant", unbalance_offset_m=0.0, defect="none",
                        initial_condition="centred", duration_s=0.05, settle_time_s=0.0)
     ds = simulate(p)
     for v in ("y_inner", "z_inner", "y_outer", "z_outer", "omega_o"):
@@ -91,7 +92,8 @@ def test_concentric_rings_without_load_stay_put():
 
 def test_static_load_settles_to_static_solution():
     p = with_overrides(preset(), speed_rpm=0.0, defect="none", initial_condition="static", spin_mode="fixed",
-                       unbalance_mode="constant", duration_s=0.4, settle_time_s=0.0, store_ball_forces=True)
+                       unbalance_mode="constant", unbalance_offset_m=0.0, duration_s=0.4, settle_time_s=0.0,
+                       store_ball_forces=True)
     ds = simulate(p)
     rel = ds["z_inner"].values[-1] - ds["z_outer"].values[-1]
     assert -rel == pytest.approx(8.24e-6, rel=0.01)
@@ -108,7 +110,8 @@ def test_rk4_observed_order_is_four_on_a_smooth_case():
     """Standing bearing resting in the bore, a small kick: contacts never change state, so the
     right-hand side is smooth and the global error must fall as dt^4."""
     base = with_overrides(preset(), speed_rpm=0.0, defect="none", initial_condition="static", spin_mode="fixed",
-                          unbalance_mode="constant", friction_regularization="fixed", time_step_s=1e-6)
+                          unbalance_mode="constant", unbalance_offset_m=0.0, friction_regularization="fixed",
+                          time_step_s=1e-6)
 
     def final(dt):
         p = with_overrides(base, time_step_s=dt, record_rate_Hz=1.0 / (dt * 10))

@@ -9,7 +9,7 @@ from thermobearing.model import dynamics as dyn
 from thermobearing.model.params import REFERENCE_NUMERICS, preset, with_overrides
 from thermobearing.model.simulate import constants, derive, pedestal_acceleration
 
-QUIET = {"gravity_m_s2": 0.0, "unbalance_mode": "constant", "traction_coefficient": 0.0,
+QUIET = {"gravity_m_s2": 0.0, "unbalance_mode": "constant", "unbalance_offset_m": 0.0, "traction_coefficient": 0.0,
          "contact_damping_s": 0.0, "initial_condition": "centred"}
 
 

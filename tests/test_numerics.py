@@ -79,7 +79,8 @@ def test_batched_integrator_reports_what_a_single_run_raises(monkeypatch):
     base = with_overrides(preset(), duration_s=0.05, settle_time_s=0.0)
     bad = with_overrides(base, time_step_s=4e-5, record_rate_Hz=25000.0)
     good = with_overrides(base, time_step_s=4e-5, record_rate_Hz=25000.0, temperature_K=100.0, speed_rpm=0.0,
-                          defect="none", gravity_m_s2=0.0, unbalance_mode="constant", initial_condition="centred")
+                          defect="none", gravity_m_s2=0.0, unbalance_mode="constant", unbalance_offset_m=0.0,
+                          initial_condition="centred")
     results = simulate_many([bad, good])
     with pytest.raises(DivergenceError) as single:
         simulate(bad)

@@ -8,13 +8,13 @@ after 0.2 s settling at 12.5 kHz, white noise at 20 dB SNR, the default integrat
 spin that diagnose() estimates from race-fault lines must lie within 6 rpm of the simulated one
 (half an SES bin of BPFO, 0.5 Hz at 1 s).
 
-Two rotors. The model's default unbalance law (``model.unbalance_mode = "ei"``) makes the unbalance
-grow with the fit clearance, to 0.68 of the rotor weight at 500 K: the rotor then swings and
-rattles in the clearance (docs/model.rst §10, "The rattle"), a converged motion of the model, and
-the 500 K records read ``not diagnosable (impulsive)``: honest strict xfails. A balanced rotor (a
-constant unbalance of ISO 1940 grade G2.5 at 2400 rpm, ``model.unbalance_mode = "constant"``,
-``model.unbalance_offset_m = 1e-5``: 6.4 N) stays on the bore at every temperature, and every
-round trip is right at 100 and 500 K.
+Two rotors. The default is a balanced rotor (a constant unbalance of ISO 1940 grade G2.5 at
+2400 rpm, ``model.unbalance_mode = "constant"``, ``model.unbalance_offset_m = 1e-5``: 6.4 N); it
+stays on the bore at every temperature and every round trip is right at 100 and 500 K. The
+``"ei"`` unbalance law (requested explicitly) makes the unbalance grow with the fit clearance, to
+0.68 of the rotor weight at 500 K: the rotor then swings and rattles in the clearance
+(docs/model.rst §10, "The rattle"), a converged motion of the model, and the 500 K records with a
+defect read ``not diagnosable (impulsive)``: honest strict xfails.
 """
 import pytest
 
@@ -23,15 +23,15 @@ from thermobearing.model.params import preset, with_overrides
 from thermobearing.model.simulate import simulate
 
 SNR_DB = 20.0
-RATTLE = ("500 K with a defect and the default unbalance law (0.68 W at the bore): the rotor swings through "
+RATTLE = ("500 K with a defect and the 'ei' unbalance law (0.68 W at the bore): the rotor swings through "
           "the clearance and the ring strikes the bore (in contact 24 % of the time, docs/model.rst §10, 'The "
           "rattle'); the diagnosis finds an impulsive band with no fault family in its SES (excess kurtosis "
           "40-160, also without slip) and answers not diagnosable; the healthy 500 K record is read healthy")
-#: A balanced rotor: constant unbalance e_u0 = 10 um, ISO 1940 G2.5 at 2400 rpm (docs/model.rst §10).
-BALANCED = {"unbalance_mode": "constant", "unbalance_offset_m": 1e-5}
+#: The unbalance law that grows with the clearance (docs/model.rst §5); the default rotor is balanced.
+EI = {"unbalance_mode": "ei", "unbalance_offset_m": 0.0}
 KNOWN_MISSES = {
-    # Found with the diagnosis of this version (reported in issue 14). Before the impulsive level of
-    # the diagnosis came in, these three were read right (inner, outer, ball, spin within 2 rpm).
+    # "ei" law only (reported in issue 14). Before the impulsive level of the diagnosis came in, these
+    # three were read right (inner, outer, ball, spin within 2 rpm).
     ("inner", 500.0): RATTLE,
     ("outer", 500.0): RATTLE,
     ("ball", 500.0): RATTLE,
@@ -42,18 +42,18 @@ KNOWN_MISSES = {
 
 
 def _case(defect, temperature_K, rotor):
-    reason = KNOWN_MISSES.get((defect, temperature_K)) if rotor == "default" else None
+    reason = KNOWN_MISSES.get((defect, temperature_K)) if rotor == "ei" else None
     marks = [pytest.mark.xfail(strict=True, reason=reason)] if reason else []
     return pytest.param(defect, temperature_K, rotor, marks=marks, id=f"{defect}-{temperature_K:g}K-{rotor}")
 
 
-@pytest.mark.parametrize("defect, temperature_K, rotor", [_case(d, t, r) for r in ("default", "balanced")
+@pytest.mark.parametrize("defect, temperature_K, rotor", [_case(d, t, r) for r in ("default", "ei")
                                                           for t in (100.0, 500.0)
                                                           for d in ("none", "inner", "outer", "ball")])
 def test_simulated_fault_is_diagnosed(defect, temperature_K, rotor):
     p = with_overrides(preset(), defect=defect, temperature_K=temperature_K, spin_mode="prescribed",
                        cage_slip_rms=0.01, duration_s=1.2, settle_time_s=0.2, output_rate_Hz=12500.0,
-                       snr_dB=SNR_DB, noise_seed=3, **(BALANCED if rotor == "balanced" else {}))
+                       snr_dB=SNR_DB, noise_seed=3, **(EI if rotor == "ei" else {}))
     ds = simulate(p)
     x = ds["pedestal_acceleration"].values[ds["time"].values > 0.2]
     # The simulation imposes its spin law (model.spin_law); the diagnosis is told which one.

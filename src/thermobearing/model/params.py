@@ -277,8 +277,11 @@ class Model(_Validated):
     friction_limit: float = _f(0.1, "ball-raceway Coulomb limit mu (|mu_t| <= mu)", 0.0, 1.0)
     traction_velocity_m_s: float = _f(1e-3, "regularisation velocity v_eps_b of the traction sign", 1e-6, 10.0)
     contact_damping_s: float = _f(1e-5, "stiffness-proportional Hertz contact damping beta", 0.0, 1e-2)
-    unbalance_mode: str = _f("ei", "unbalance eccentricity law F_e (section 5)", choices=("ei", "clearance", "constant"))
-    unbalance_offset_m: float = _f(0.0, "constant eccentricity e_u0", 0.0, 1e-2)
+    unbalance_mode: str = _f("constant", "unbalance eccentricity law F_e (section 5): constant (e_F = e_u0, a "
+                             "balanced rotor by default), ei (e_i(t) + e_u0, grows with the clearance and makes the "
+                             "ring rattle at 400-600 K) or clearance", choices=("ei", "clearance", "constant"))
+    unbalance_offset_m: float = _f(1e-5, "constant eccentricity e_u0 (default 10 um: ISO 1940 G2.5 at 2400 rpm, "
+                                   "6.4 N at 100 N; a choice the paper leaves open, section 5)", 0.0, 1e-2)
     unbalance_phase_deg: float = _f(0.0, "unbalance phase phi_e0", -360.0, 360.0)
     clearance_formula: str = _f("paper", "fit clearance vs temperature (eq 2)", choices=("paper", "linear"))
     eq14_literal: bool = _f(False, "apply the printed (1 + lambda_o dT) factor of eq 14")

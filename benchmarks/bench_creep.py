@@ -42,20 +42,20 @@ CAL_T, TEST_T = (100.0, 300.0, 500.0), (200.0, 400.0, 600.0)
 DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data"
 
 
-def record(cache: Path, defect, T, law, duration_s, slip_mode, unbalance_m=None):
+def record(cache: Path, defect, T, law, duration_s, slip_mode, unbalance_mode, unbalance_m):
     """(clean acceleration of the whole record, analysed mask, fs, mean spin rpm), cached as .npz.
 
-    ``unbalance_m``: None for the model's unbalance law (model.unbalance_mode, "ei"), or a constant
-    unbalance eccentricity e_u0 (a balanced rotor; docs/model.rst §10, "The rattle")."""
-    rotor = "" if unbalance_m is None else f"_eu{unbalance_m:g}m"
-    f = cache / f"{defect}_{T:g}K_{law}_{slip_mode}{rotor}_{duration_s:g}s.npz"
+    ``unbalance_mode``, ``unbalance_m``: model.unbalance_mode and model.unbalance_offset_m (the default,
+    "constant" with 1e-5 m, is a balanced rotor; "ei" makes the ring rattle at 400-600 K, docs/model.rst
+    §10, "The rattle")."""
+    f = cache / f"{defect}_{T:g}K_{law}_{slip_mode}_{unbalance_mode}{unbalance_m:g}m_{duration_s:g}s.npz"
     if f.is_file():
         z = np.load(f)
         return z["a"], z["keep"], float(z["fs"]), float(z["spin"])
     p = with_overrides(preset(), defect=defect, temperature_K=T, spin_mode="prescribed", spin_law=law,
                        prescribed_spin_slip=slip_mode,
                        duration_s=duration_s + 0.2, settle_time_s=0.2,
-                       **({} if unbalance_m is None else dict(unbalance_mode="constant", unbalance_offset_m=unbalance_m)))
+                       unbalance_mode=unbalance_mode, unbalance_offset_m=unbalance_m)
     ds = simulate(p, progress=False)
     keep = ds["time"].values > 0.2
     a = ds["pedestal_acceleration"].values
@@ -80,10 +80,11 @@ def main():
     ap.add_argument("--cache", default="bench_creep_cache")
     ap.add_argument("--prescribed-spin-slip", default=preset().model.prescribed_spin_slip, choices=("rolling", "sliding"),
                     help="model.prescribed_spin_slip of the records (default: the model's)")
-    ap.add_argument("--unbalance-offset-m", type=float, default=None,
-                    help="simulate a balanced rotor: a constant unbalance e_u0 (m; 1e-5 is ISO 1940 G2.5 at 2400 "
-                         "rpm) instead of the model's unbalance law, which makes the ring rattle at 400-600 K "
-                         "(docs/model.rst §10)")
+    ap.add_argument("--unbalance-mode", default=preset().model.unbalance_mode, choices=("constant", "ei", "clearance"),
+                    help="model.unbalance_mode of the records (default: the model's, a balanced rotor; ei makes the "
+                         "ring rattle at 400-600 K, docs/model.rst §10)")
+    ap.add_argument("--unbalance-offset-m", type=float, default=preset().model.unbalance_offset_m,
+                    help="model.unbalance_offset_m e_u0 (default: the model's, 1e-5 m, ISO 1940 G2.5 at 2400 rpm)")
     ap.add_argument("--rolling-defects", nargs="+", default=["outer", "inner"], choices=("outer", "inner"),
                     help="defects simulated with c_s = 1 (the rolling value)")
     ap.add_argument("--figure", help="estimated vs true temperature figure (PNG)")
@@ -95,9 +96,8 @@ def main():
     b = get_bearing("paper2021")
     p0 = preset()
     out = {"snr_dB": a.snr_dB, "duration_s": a.duration_s, "seeds": a.seeds, "prescribed_spin_slip": a.prescribed_spin_slip,
-           "unbalance_offset_m": a.unbalance_offset_m}
-    rotor = ("the model's unbalance law" if a.unbalance_offset_m is None else
-             f"a balanced rotor (constant unbalance e_u0 = {a.unbalance_offset_m:g} m)")
+           "unbalance_mode": a.unbalance_mode, "unbalance_offset_m": a.unbalance_offset_m}
+    rotor = f"model.unbalance_mode = {a.unbalance_mode!r}, e_u0 = {a.unbalance_offset_m:g} m"
     print(f"records: prescribed spin, model.prescribed_spin_slip = {a.prescribed_spin_slip!r}, {rotor}")
     t0 = time.perf_counter()
     # The noise of the whole record (settling included) is what simulate adds; the analysed part
@@ -107,7 +107,7 @@ def main():
     for c_s, d in cases:
             for T in TEMPS:
                 recs[(c_s, d, T)] = record(cache, d, T, c_s, a.duration_s, a.prescribed_spin_slip,
-                                          a.unbalance_offset_m)
+                                          a.unbalance_mode, a.unbalance_offset_m)
     print(f"simulations ready ({time.perf_counter() - t0:.0f} s)")
     # The noise model is simulate()'s own: one short case, simulated with noise, must match bit for bit.
     pc = with_overrides(preset(), defect="outer", temperature_K=300.0, spin_mode="prescribed", duration_s=0.3,
@@ -143,7 +143,8 @@ def main():
                     rows.append(row)
     out["creep"] = rows
     print(f"creep estimates done ({time.perf_counter() - t0:.0f} s)")
-    print("\n1. creep, tables' law (c_s = %.5g), 10 s records, snr %g dB, %d seeds" % (C["tables"], a.snr_dB, a.seeds))
+    print("\n1. creep, tables' law (c_s = %.5g), %g s records, snr %g dB, %d seeds" % (C["tables"], a.duration_s,
+                                                                                   a.snr_dB, a.seeds))
     print("defect  T(K)  truth(rpm)  ratio: max|err|  90%-cover  sidebands: found  max|err|  cover  agree  CRB/std(ratio)")
     for c_s, d in cases:
             if c_s == "rolling" and d == a.rolling_defects[0]:
@@ -278,7 +279,7 @@ def main():
             ax.set_xlabel("temperature (K)")
             ax.legend(fontsize=7)
         axs[0].set_ylabel("estimate - simulated spin (rpm), 90 % interval")
-        fig.suptitle(f"creep on simulated 10 s records, {a.seeds} noise seeds, {a.snr_dB:g} dB SNR (red: +-1 rpm)",
+        fig.suptitle(f"creep on simulated {a.duration_s:g} s records, {a.seeds} noise seeds, {a.snr_dB:g} dB SNR (red: +-1 rpm)",
                      fontsize=9)
         fig.savefig(a.creep_figure, dpi=120)
     if a.figure:
@@ -302,7 +303,7 @@ def main():
             ax.set_xlabel("true temperature (K)")
         axs[0].set_ylabel("estimated temperature, 90 % interval (K)")
         axs[0].legend(fontsize=7)
-        fig.suptitle(f"thermometry on simulated 10 s records ({a.seeds} noise seeds, law fitted at 100/300/500 K)",
+        fig.suptitle(f"thermometry on simulated {a.duration_s:g} s records ({a.seeds} noise seeds, law fitted at 100/300/500 K)",
                      fontsize=9)
         fig.savefig(a.figure, dpi=120)
 

@@ -19,7 +19,8 @@ def test_reproduce_smoke_schema_summary_and_rise(tmp_path, monkeypatch):
     assert rc == 0
     assert labels == ["reproduce 1/1: Tables 3-5 runs"]  # the progress bar names its phase
     t = json.loads((out / "tables.json").read_text())
-    assert set(t) == {"runs", "paper", "bin_Hz", "load_N", "speed_rpm", "spin_laws"}
+    assert set(t) == {"runs", "paper", "bin_Hz", "load_N", "speed_rpm", "spin_laws", "unbalance"}
+    assert t["unbalance"]["mode"] == "constant" and t["unbalance"]["force_N"] == pytest.approx(6.44, rel=0.01)
     assert abs(t["bin_Hz"] - 2500 / 2001) < 1e-12 and abs(BIN_HZ - 1.2494) < 1e-4
     assert [r["label"] for r in t["runs"]] == ["prescribed/tables"]
     run = t["runs"][0]

@@ -133,13 +133,15 @@ def _entry(df, mode, law, defect, phases):
     return entry
 
 
-def build_tables(df, configs, phases=PHASES_DEG, load_N: float = 100.0, speed_rpm: float = 2400.0) -> dict:
+def build_tables(df, configs, phases=PHASES_DEG, load_N: float = 100.0, speed_rpm: float = 2400.0,
+                 unbalance: dict | None = None) -> dict:
     """``tables.json`` content from the sweep's features table.
 
     One run set per (spin mode, law); per defect, the paper's phase-0 values (``defect_frequency_Hz``
     the envelope estimate, ``amp_defect_at_Hz`` the raw amplitude at that frequency,
     ``defect_frequency_raw_Hz`` / ``amp_defect_mm_s`` the raw-spectrum peak of the paper's method),
-    ``<key>_sd`` over ``phases`` and ``by_phase`` estimates for the counts.
+    ``<key>_sd`` over ``phases`` and ``by_phase`` estimates for the counts. ``unbalance``: the runs'
+    unbalance law (:func:`unbalance_summary`), stored as ``tables["unbalance"]`` when given.
     """
     from thermobearing.model.spin import get_law
 
@@ -156,8 +158,22 @@ def build_tables(df, configs, phases=PHASES_DEG, load_N: float = 100.0, speed_rp
         for defect in ("inner", "outer"):
             run[defect] = _entry(df, mode, law, defect, phases)
         runs.append(run)
-    return {"runs": runs, "paper": PAPER, "bin_Hz": BIN_HZ, "load_N": float(load_N),
-            "speed_rpm": float(speed_rpm), "spin_laws": _laws_json()}
+    out = {"runs": runs, "paper": PAPER, "bin_Hz": BIN_HZ, "load_N": float(load_N),
+           "speed_rpm": float(speed_rpm), "spin_laws": _laws_json()}
+    if unbalance is not None:
+        out["unbalance"] = unbalance
+    return out
+
+
+def unbalance_summary(p: RunParams) -> dict:
+    """The unbalance law of the runs (docs/model.rst §5): mode, e_u0 and, for the constant law, the
+    force m_i e_u0 ω_i² and its ratio to the static load (the other laws grow with the clearance)."""
+    from thermobearing.model.simulate import derive
+
+    m, dv = p.model, derive(p)
+    force = dv.m_i * m.unbalance_offset_m * dv.omega_i ** 2 if m.unbalance_mode == "constant" else None
+    return {"mode": m.unbalance_mode, "offset_m": m.unbalance_offset_m, "force_N": force,
+            "force_over_load": None if force is None else force / p.operating.load_N}
 
 
 def _laws_json() -> dict:
@@ -257,7 +273,7 @@ def reproduce(out_dir="reproduction", spin_modes=SPIN_MODES, workers=None, progr
                     workers=workers, progress=progress,
                     label=f"reproduce 1/{n_phases}: Tables 3-5 runs")
     tables = build_tables(res.features, configs, tuple(float(p) for p in phases), base.operating.load_N,
-                          base.operating.speed_rpm)
+                          base.operating.speed_rpm, unbalance_summary(base))
     study = None
     if amplitude_study:
         sres = run_sweep(study_points(duration_s), base, out / f"store-amplitude{'' if duration_s is None else f'-{duration_s:g}s'}",

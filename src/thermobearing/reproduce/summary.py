@@ -41,6 +41,21 @@ def _spin_listing(run):
     return "; ".join(parts)
 
 
+def _unbalance_text(tables) -> str:
+    """The unbalance law of the runs (``tables["unbalance"]``, docs/model.rst §5), as the start of a sentence."""
+    u = tables.get("unbalance")
+    if u is None:
+        return "With the paper's load"
+    if u["mode"] == "constant":
+        return (f"With the paper's load and a constant unbalance (e_u0 = {u['offset_m'] * 1e6:g} µm, "
+                f"m_i e_u0 ω_i² = {u['force_N']:.1f} N = {u['force_over_load']:.3f} × the static load; the default "
+                "10 µm is a balanced rotor, ISO 1940 G2.5, docs/model.rst §5) the load "
+                + ("does not turn and" if u["force_over_load"] < 1 else "turns with the shaft and"))
+    return (f"With the paper's load and the `{u['mode']}` unbalance law (a force that grows with the fit clearance, to "
+            "0.5-0.85 of the static load at 400-600 K, where the ring rattles in the bore; its creep shrinks as the "
+            "friction regularisation v_εp is refined, docs/model.rst §10 and deviation 6)")
+
+
 def summary(tables, acc) -> list[str]:
     """Markdown lines of the summary section."""
     from thermobearing.model.spin import count_bins, outer_spin_rpm
@@ -60,10 +75,8 @@ def summary(tables, acc) -> list[str]:
                f"defect, ± the spread over {n_ph} unbalance phases: {_spin_listing(dyn)}. "
                f"For comparison, a ring rolling in its bore with a shaft-synchronous load spins at {roll:.2f} rpm at "
                f"{t_hi:g} K (the `rolling` law); the paper's tables imply about "
-               f"{outer_spin_rpm('tables', rpm, t_hi):.0f} rpm. With the paper's load (the unbalance of eq 10 stays "
-               f"below the static load, so the load does not turn) the ring creeps at {share:.0f} % of the rolling "
-               f"value at {t_hi:g} K (mean of both defects; a creep that shrinks as the friction regularisation "
-               "v_εp is refined, docs/model.rst deviation 6), and the defect "
+               f"{outer_spin_rpm('tables', rpm, t_hi):.0f} rpm. {_unbalance_text(tables)} the mean spin at "
+               f"{t_hi:g} K is {share:+.1f} % of the rolling value (mean of both defects), and the defect "
                f"frequencies stay near the fixed-ring values: envelope estimate {_count_text(c_env)}, the paper's "
                f"raw-FFT peak {_count_text(c_raw)} of the paper's bins.", ""]
     tab = laws.get("tables")

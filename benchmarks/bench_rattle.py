@@ -1,8 +1,9 @@
 """The outer ring's rattle in its fit clearance at 400-600 K: what drives it (docs/model.rst §10, "The rattle").
 
-Usage: ``python benchmarks/bench_rattle.py [--duration-s 0.6]``. Prescribed spin (``tables`` law,
-``model.prescribed_spin_slip = "rolling"``), inner defect unless said, the analysed window after
-0.2 s. It prints, per case:
+Usage: ``python benchmarks/bench_rattle.py [--duration-s 0.6]``. The ``"ei"`` unbalance law unless
+said (it makes the ring rattle; the model's default is the balanced rotor, ``BALANCED`` below),
+prescribed spin (``tables`` law, ``model.prescribed_spin_slip = "rolling"``), inner defect unless
+said, the analysed window after 0.2 s. It prints, per case:
 
 * ``F_u/W``: the unbalance force on the rotor at the bore, m_i e_F omega_i^2 / W (the ``"ei"`` law
   with e_F = c_r + the static sag; the ``"constant"`` law with e_u0), and ``f_pend``: the rotor's
@@ -31,11 +32,13 @@ from thermobearing.model.params import preset, with_overrides
 from thermobearing.model.simulate import constants, derive, integrate_record
 
 REF = dict(time_step_s=1e-6, friction_regularization="fixed")
-BALANCED = dict(unbalance_mode="constant", unbalance_offset_m=1e-5)  # ISO 1940 G2.5 at 2400 rpm
+BALANCED = dict(unbalance_mode="constant", unbalance_offset_m=1e-5)  # ISO 1940 G2.5 at 2400 rpm: the default
+EI = dict(unbalance_mode="ei", unbalance_offset_m=0.0)  # the law that grows with the clearance
 
 
 def _params(T, duration_s, **kw):
-    over = dict(defect="inner", temperature_K=T, spin_mode="prescribed", duration_s=duration_s, settle_time_s=0.2)
+    over = dict(defect="inner", temperature_K=T, spin_mode="prescribed", duration_s=duration_s, settle_time_s=0.2,
+                **EI)
     over.update(kw)
     return with_overrides(preset(), **over)
 
@@ -123,7 +126,7 @@ def main(argv=None):
         ("500 K, no defect", 500.0, dict(defect="none")),
         ("500 K, c_p = 1000 N s/m", 500.0, dict(contact_damping_N_s_m=1000.0)),
         ("500 K, c_p = 5000 N s/m", 500.0, dict(contact_damping_N_s_m=5000.0)),
-        ("500 K, no unbalance", 500.0, dict(unbalance_mode="constant")),
+        ("500 K, no unbalance", 500.0, dict(unbalance_mode="constant", unbalance_offset_m=0.0)),
         ("500 K, e_u0 = 25 um", 500.0, dict(unbalance_mode="constant", unbalance_offset_m=2.5e-5)),
         ("500 K, e_u0 = 50 um", 500.0, dict(unbalance_mode="constant", unbalance_offset_m=5e-5)),
         ("500 K, balanced (10 um)", 500.0, BALANCED),

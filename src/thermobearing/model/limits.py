@@ -35,8 +35,8 @@ def ring_step_limit_s(p: "RunParams", contact_force_N: float | None = None) -> f
     force is taken as 5 W (the rattling peaks seen at 600 K), which gives about 1.3 us for the
     paper's case; with ``numerics.friction_regularization = "adaptive"`` the regularisation keeps
     that eigenvalue stable at any step and only the oscillation limit remains. The 5 W figure is
-    a design value: while the outer ring rattles (200-600 K) Q_p peaks at 600-850 N (300 K) and
-    above, where the fixed regularisation at 1 us is briefly outside RK4's real-axis stability
+    a design value: while the outer ring rattles (200-600 K under the ``"ei"`` unbalance law) Q_p
+    peaks at 600-850 N (300 K) and above, where the fixed regularisation at 1 us is briefly outside RK4's real-axis stability
     region; the adaptive form does not have that weakness. Pedestal contact damping c_p adds the real eigenvalue c_p / m_o.
     """
     m_o, j_o = outer_ring_mass_inertia(p)

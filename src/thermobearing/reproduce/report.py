@@ -130,9 +130,10 @@ def write_report(tables, study, variants, out, wall_s, figures):
            "* The paper's own figures are inconsistent in places (docs/model.rst §11): the Discussion swaps the inner "
            "and outer deviations (the tables give 3.80 % inner, 3.06 % outer), Table 4's 3× and 400 K defect "
            "amplitudes are not monotonic, and Table 5 prints 122.43 for the 122.44 Hz bin.", "",
-           "* Convergence: where the outer ring rattles in the clearance (from about 400 K) single amplitudes and "
-           "single-window spins are statistics, not converged numbers; the spreads over the unbalance phases above "
-           "say how far one window is to be trusted (docs/model.rst §8).", "",
+           "* Convergence: where the outer ring moves irregularly (under the `ei` unbalance law it rattles in the "
+           "clearance from about 400 K; in the dynamic mode a balanced rotor's ring rolls to and fro along the bore) "
+           "single amplitudes and single-window spins are statistics, not converged numbers; the spreads over the "
+           "unbalance phases above say how far one window is to be trusted (docs/model.rst §8, §10).", "",
            "## Beyond the paper: which parameters change the amplitude scale", "",
            "Prescribed spin (default law), 1× and defect-line amplitudes (mm/s) at 100 and 600 K for each documented "
            "parameter changed alone from the defaults; the last column is the range of ours / paper over the four "

@@ -43,7 +43,8 @@ def _energy(rows, c, nb):
 
 
 CONSERVATIVE = {"speed_rpm": 0.0, "gravity_m_s2": 0.0, "traction_coefficient": 0.0, "contact_damping_s": 0.0,
-                "friction_coefficient": 0.0, "unbalance_mode": "constant", "defect": "none",
+                "friction_coefficient": 0.0, "unbalance_mode": "constant", "unbalance_offset_m": 0.0,
+                "defect": "none",
                 "initial_condition": "centred", "temperature_K": 600.0, "outer_contact_direction": "psi",
                 "time_step_s": 1e-6}  # RK4's own dissipation at the 20 kHz mode is ~2 % per 0.1 s at 5 us
 
@@ -82,7 +83,7 @@ def test_energy_conserved_without_dissipation():
 
 
 def test_concentric_rings_without_load_stay_put():
-    p = with_overrides(preset(), gravity_m_s2=0.0, unbalance_mode="constant", defect="none",
+    p = with_overrides(preset(), gravity_m_s2=0.0, unbalance_mode="constant", unbalance_offset_m=0.0, defect="none",
                        initial_condition="centred", duration_s=0.05, settle_time_s=0.0)
     ds = simulate(p)
     for v in ("y_inner", "z_inner", "y_outer", "z_outer", "omega_o"):
@@ -91,7 +92,8 @@ def test_concentric_rings_without_load_stay_put():
 
 def test_static_load_settles_to_static_solution():
     p = with_overrides(preset(), speed_rpm=0.0, defect="none", initial_condition="static", spin_mode="fixed",
-                       unbalance_mode="constant", duration_s=0.4, settle_time_s=0.0, store_ball_forces=True)
+                       unbalance_mode="constant", unbalance_offset_m=0.0, duration_s=0.4, settle_time_s=0.0,
+                       store_ball_forces=True)
     ds = simulate(p)
     rel = ds["z_inner"].values[-1] - ds["z_outer"].values[-1]
     assert -rel == pytest.approx(8.24e-6, rel=0.01)
@@ -108,7 +110,8 @@ def test_rk4_observed_order_is_four_on_a_smooth_case():
     """Standing bearing resting in the bore, a small kick: contacts never change state, so the
     right-hand side is smooth and the global error must fall as dt^4."""
     base = with_overrides(preset(), speed_rpm=0.0, defect="none", initial_condition="static", spin_mode="fixed",
-                          unbalance_mode="constant", friction_regularization="fixed", time_step_s=1e-6)
+                          unbalance_mode="constant", unbalance_offset_m=0.0, friction_regularization="fixed",
+                          time_step_s=1e-6)
 
     def final(dt):
         p = with_overrides(base, time_step_s=dt, record_rate_Hz=1.0 / (dt * 10))
@@ -195,16 +198,26 @@ def test_divergence_stops_with_time_and_advice(monkeypatch):
 
 def test_adaptive_friction_at_4us_matches_the_1us_reference_at_100K():
     """The faster scheme (numerics.friction_regularization = "adaptive", dt = 4 us) agrees with
-    the 1 us reference where the motion is regular: spin, 1x/2x lines and the defect frequency."""
-    from thermobearing.analysis.spectra import features
+    the 1 us reference where the motion is regular: spin, 1x/2x lines and the defect frequency.
 
-    p = with_overrides(preset(), {"temperature_K": 100.0, "keep_record": True, **REFERENCE_NUMERICS})
-    ref = features(simulate(p))
-    fast = features(simulate(with_overrides(p, time_step_s=4e-6, friction_regularization="adaptive")))
-    assert fast["envelope_defect_frequency_Hz"] == ref["envelope_defect_frequency_Hz"]
-    assert abs(fast["mean_omega_o_rpm"] - ref["mean_omega_o_rpm"]) < 0.05
+    The line amplitudes are compared as means over the unbalance phases 0-3 deg
+    (:func:`~thermobearing.model.convergence.ensemble_features`): with the balanced rotor the raw-FFT
+    defect-line amplitude moves by up to 20 % between phases 1 deg apart in the reference itself
+    (0.039-0.051 mm/s), so one run's difference (9 % at phase 0) says nothing about the scheme;
+    the means agree to 1 %."""
+    from thermobearing.model.convergence import ensemble_features, reference_features
+
+    p = with_overrides(preset(), temperature_K=100.0)
+    ref = reference_features(p)
+    fast = ensemble_features(p, {"numerics.time_step_s": 4e-6, "numerics.friction_regularization": "adaptive"})
+    assert fast[0]["envelope_defect_frequency_Hz"] == ref[0]["envelope_defect_frequency_Hz"]
+
+    def mean(runs, k):
+        return float(np.mean([r[k] for r in runs]))
+
+    assert abs(mean(fast, "mean_omega_o_rpm") - mean(ref, "mean_omega_o_rpm")) < 0.05
     for k in ("amp_1x_mm_s", "amp_2x_mm_s", "amp_defect_mm_s"):
-        assert fast[k] == pytest.approx(ref[k], rel=0.05), k
+        assert mean(fast, k) == pytest.approx(mean(ref, k), rel=0.05), k
 
 
 def test_adaptive_friction_lifts_only_the_friction_step_limit():

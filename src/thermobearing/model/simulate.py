@@ -7,6 +7,7 @@ record to the output rate (section 8) and adds the pedestal accelerometer signal
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import sys
 from dataclasses import dataclass
@@ -19,6 +20,7 @@ from thermobearing._version import __version__
 from thermobearing.model import dynamics as dyn
 from thermobearing.model.config import _toml_value, to_toml
 from thermobearing.model.contact import hertz_constants_for, static_deflection
+from thermobearing.model.decimation import decimate
 from thermobearing.errors import DivergenceError, InputError
 from thermobearing.model.kinematics import RPM, cage_speed, prescribed_spin_rad_s, race_frequencies
 from thermobearing.model.params import (GRAVITY_M_S2, ParameterError, RunParams, outer_ring_mass_inertia,
@@ -27,8 +29,10 @@ from thermobearing.model.thermal import bearing_scale_for, fit_clearance_for
 from thermobearing.model.defects import (cage_slip, defect_rows, geometric_drops_m, impact_summary,  # noqa: F401
                                          race_profile_m, shaft_motion_np, speed_table)
 
-#: Bound on abs(lambda dt) kept by the adaptive friction regularisation (RK4 real-axis limit 2.78).
-ADAPTIVE_STABILITY = 2.0
+#: Bound on abs(lambda dt) kept by the adaptive friction regularisation (RK4 real-axis limit 2.78;
+#: at 2.5 the friction mode's amplification per step is 0.65). With the default step it leaves
+#: v_eps_p at the static load (Q_p ~ 100 N) within 7 % of its value at 5 us and bound 2.0.
+ADAPTIVE_STABILITY = 2.5
 #: Largest excursion (m) beyond the clearances before a run counts as diverged.
 DIVERGENCE_LIMIT_M = 5e-4
 
@@ -127,11 +131,13 @@ def constants(p: RunParams, dv: Derived) -> np.ndarray:
     s = dv.scale
     c = np.zeros(dyn.N_CONST)
     c[dyn.C_MI], c[dyn.C_MO], c[dyn.C_JO] = dv.m_i, dv.m_o, dv.j_o
+    c[dyn.C_INV_MI], c[dyn.C_INV_MO], c[dyn.C_INV_JO] = 1.0 / dv.m_i, 1.0 / dv.m_o, 1.0 / dv.j_o
     c[dyn.C_K], c[dyn.C_BETA], c[dyn.C_PD2] = dv.hertz_K, m.contact_damping_s, b.internal_clearance_m * s / 2
     c[dyn.C_RHO_I] = (dv.d_i + dv.d_b) / 2
     c[dyn.C_WI] = dv.omega_i
     c[dyn.C_DI], c[dyn.C_DO] = dv.d_i, dv.d_o
     c[dyn.C_DM] = dv.d_m / s if m.eq14_literal else dv.d_m
+    c[dyn.C_WM_GAIN] = 1.0 / (2.0 * c[dyn.C_DM])
     c[dyn.C_RACE_O] = (dv.d_m + dv.d_b) / 2  # eq 22 lever arm
     c[dyn.C_D0] = b.outer_diameter_m * s
     c[dyn.C_CR] = dv.fit_clearance_m / 2
@@ -298,7 +304,7 @@ def _decimate(x, factor, output):
         return x
     if output == "sample":
         return x[factor - 1::factor]
-    return signal.resample_poly(x, 1, factor, axis=0, window=("kaiser", 8.0), padtype="line")
+    return decimate(x, factor)  # resample_poly's filter and "line" ends, only the kept samples computed
 
 
 def pedestal_acceleration(force_N, fs_Hz, mass_kg, resonance_Hz, damping_ratio):
@@ -310,12 +316,22 @@ def pedestal_acceleration(force_N, fs_Hz, mass_kg, resonance_Hz, damping_ratio):
     starts in its steady state for the first force sample, so the static weight causes no start-up
     transient.
     """
+    b, a, zi = _sensor_filter(float(fs_Hz), float(mass_kg), float(resonance_Hz), float(damping_ratio))
+    out, _ = signal.lfilter(b, a, force_N, zi=zi * force_N[0])
+    return out
+
+
+@functools.lru_cache(maxsize=64)
+def _sensor_filter(fs_Hz, mass_kg, resonance_Hz, damping_ratio):
+    """(b, a, steady-state initial conditions per unit input) of :func:`pedestal_acceleration`
+    (the same for every run of a sweep point's sensor: designed once)."""
     w = 2 * math.pi * resonance_Hz
     ww = 2 * fs_Hz * math.tan(w / (2 * fs_Hz)) if resonance_Hz < fs_Hz / 2 else w
     b, a = signal.bilinear([1.0 / mass_kg, 0.0, 0.0], [1.0, 2 * damping_ratio * ww, ww * ww], fs=fs_Hz)
-    zi = signal.lfilter_zi(b, a) * force_N[0]
-    out, _ = signal.lfilter(b, a, force_N, zi=zi)
-    return out
+    zi = signal.lfilter_zi(b, a)
+    for arr in (b, a, zi):
+        arr.setflags(write=False)
+    return b, a, zi
 
 
 def _var(data, dims, units, long_name):

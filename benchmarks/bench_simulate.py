@@ -13,8 +13,16 @@
 
 3. Cost per step of every defect model (ball, several defects, distributed defects, speed
    profiles) against the single race defect, integrator CPU time (target: at most 1.2 x).
+4. Many runs (``--points``, default 16 points of 0.2 s, 100-600 K, inner and outer defect, default
+   scheme): one by one in this process, one by one on a warm process pool of ``--workers`` (the
+   one-run integrator), and batched (:func:`thermobearing.model.batch.simulate_many` on that many
+   numba threads) at several batch sizes: the per-point cost and the ratios, datasets built each
+   time (post-processing included).
 
-Run: ``python benchmarks/bench_simulate.py [--duration-s 1.0] [--no-accuracy] [--only-defects]``
+The script uses only the public model API, so the same file measures another checkout:
+``PYTHONPATH=/path/to/other/src python benchmarks/bench_simulate.py`` (before/after in one run).
+
+Run: ``python benchmarks/bench_simulate.py [--duration-s 1.0] [--no-accuracy] [--only-defects] [--no-many]``
 """
 import argparse
 import os
@@ -51,7 +59,7 @@ def speed(a):
         rows.append((name, n.time_step_s, n.friction_regularization, w_sim, w_int, steps))
         print(f"{name:15s}: dt = {n.time_step_s * 1e6:g} us, {n.friction_regularization} friction: simulate "
               f"{w_sim:.3f} s ({a.duration_s / w_sim:.2f} sim s per wall s), integrator {w_int:.3f} s "
-              f"({w_int / steps * 1e9:.0f} ns per step)")
+              f"({w_int / steps * 1e9:.0f} ns per step), post-processing {(w_sim - w_int) * 1e3:.1f} ms")
     print(f"default vs 1 us reference, per core: {rows[1][3] / rows[0][3]:.1f}x end to end, "
           f"{rows[1][4] / rows[0][4]:.1f}x the integrator alone")
     return ref, rows[1][4]
@@ -158,6 +166,60 @@ def defect_costs(repeat: int, duration_s: float = 0.25) -> None:
         print(f"  {name:34s} {ns:7.0f} ns/step  {ns / ref:5.2f} x the single race defect")
 
 
+def _pool_init():
+    from thermobearing.model.params import preset, with_overrides
+    from thermobearing.model.simulate import simulate as sim
+    sim(with_overrides(preset(), duration_s=0.01, settle_time_s=0.0), progress=False)  # JIT cache load
+
+
+def _one(p):
+    from thermobearing.model.simulate import simulate as sim
+    sim(p, progress=False)
+    return 0
+
+
+def many(a):
+    """Throughput of many runs: one by one (in process, process pool) and batched, per-point cost."""
+    import concurrent.futures as cf
+    import multiprocessing as mp
+
+    import numba
+
+    from thermobearing.model.batch import simulate_many
+
+    base = with_overrides(preset(), duration_s=a.many_duration_s, settle_time_s=a.many_duration_s / 2)
+    temps = np.linspace(100.0, 600.0, max(1, a.points // 2))
+    pts = [with_overrides(base, temperature_K=float(t), defect=d) for t in temps for d in ("inner", "outer")]
+    n = len(pts)
+    sim_s = n * a.many_duration_s
+    print(f"\nmany runs: {n} points of {a.many_duration_s:g} s (default scheme, 100-600 K, inner and outer), "
+          f"load average {os.getloadavg()[0]:.2f}")
+    _pool_init()
+    simulate_many(pts[:2], batch_size=2)  # JIT warm-up (or cache load)
+    serial = _best(lambda: [simulate(p, progress=False) for p in pts], max(1, a.repeat - 1))
+    print(f"  one by one, this process      : {serial / n * 1e3:7.1f} ms per point "
+          f"({sim_s / serial:.2f} sim s per wall s)")
+    with cf.ProcessPoolExecutor(a.workers, mp_context=mp.get_context("spawn"), initializer=_pool_init) as ex:
+        list(ex.map(_one, pts[:a.workers]))  # every worker started and warm
+        pool = _best(lambda: list(ex.map(_one, pts)), max(1, a.repeat - 1))
+    print(f"  one by one, pool of {a.workers} workers: {pool / n * 1e3:7.1f} ms per point "
+          f"({sim_s / pool:.2f} sim s per wall s, {serial / pool:.2f}x one process)")
+    threads = min(a.workers, numba.config.NUMBA_NUM_THREADS)
+    old = numba.get_num_threads()
+    numba.set_num_threads(threads)
+    best_b = None
+    try:
+        for b in a.batch_sizes:
+            w = _best(lambda: simulate_many(pts, batch_size=b, on_result=lambda i, r: None), max(1, a.repeat - 1))
+            best_b = w if best_b is None else min(best_b, w)
+            print(f"  batched, {threads} threads, batch {b:>3}: {w / n * 1e3:7.1f} ms per point "
+                  f"({sim_s / w:.2f} sim s per wall s, {pool / w:.2f}x the pool)")
+    finally:
+        numba.set_num_threads(old)
+    print(f"batched vs one by one on a pool of {a.workers} (best batch size): {pool / best_b:.2f}x the throughput; "
+          f"vs one by one in one process: {serial / best_b:.2f}x")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--duration-s", type=float, default=1.0)
@@ -166,6 +228,11 @@ def main():
     ap.add_argument("--phases", type=float, nargs="+", default=[0.0, 1.0, 2.0, 3.0])
     ap.add_argument("--no-accuracy", dest="accuracy", action="store_false")
     ap.add_argument("--only-defects", action="store_true", help="only the per-defect cost table")
+    ap.add_argument("--no-many", dest="many", action="store_false", help="skip the many-runs section")
+    ap.add_argument("--points", type=int, default=16)
+    ap.add_argument("--many-duration-s", type=float, default=0.2)
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--batch-sizes", type=int, nargs="+", default=[1, 2, 4, 8, 16])
     a = ap.parse_args()
     print(f"{os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.2f} at the start")
     defect_costs(a.repeat)
@@ -173,6 +240,8 @@ def main():
         return
     ref, ref_int = speed(a)
     vs_solve_ivp(ref, ref_int, a)
+    if a.many:
+        many(a)
     if a.accuracy:
         accuracy(a)
     print(f"load average at the end: {os.getloadavg()[0]:.2f}")

@@ -53,3 +53,28 @@ def ensure_cache_dir() -> str | None:
 
 
 ensure_cache_dir()
+
+
+def depends_on(dispatcher, *modules) -> None:
+    """Make the on-disk cache of ``dispatcher`` stale when the source of any of ``modules`` changes.
+
+    numba checks only the file that defines a cached function, but the batched kernels compile the
+    dynamics into themselves: after an edit of dynamics.py (or a merge) their cached code would still
+    run the old right-hand side, silently. Their cache stamp therefore also carries the modules'
+    file stamps. Uses numba internals; if those change, caching of ``dispatcher`` is turned off
+    rather than risk stale code.
+    """
+    try:
+        cache_file = dispatcher._cache._cache_file
+        stamps = [cache_file._source_stamp]
+        for mod in modules:
+            st = os.stat(mod.__file__)
+            stamps.append((st.st_mtime, st.st_size))
+        cache_file._source_stamp = tuple(stamps)
+    except (AttributeError, OSError):
+        try:
+            from numba.core.caching import NullCache
+
+            dispatcher._cache = NullCache()
+        except ImportError:  # pragma: no cover - numba without its cache classes
+            pass

@@ -24,6 +24,7 @@ from numba import njit, prange
 
 from thermobearing.errors import DivergenceError
 from thermobearing.model import dynamics as dyn
+from thermobearing.model._numba_cache import depends_on
 from thermobearing.model.params import RunParams
 
 #: Points advanced together by default: enough lanes to balance the cores, small enough memory.
@@ -82,6 +83,11 @@ def integrate_lanes(x, n_rows, rows_per_chunk, dt, steps_per_record, c, cos_j, s
     for k in range(x.shape[0]):
         _integrate_lane(k, x, n_rows, rows_per_chunk, dt, steps_per_record, c, cos_j, sin_j, events, record,
                         ball_record, limit_m, status, fail_step)
+
+
+# The kernels compile the dynamics into themselves: their cache must go stale with dynamics.py.
+for _kernel in (_integrate_lane, integrate_batch, integrate_lanes):
+    depends_on(_kernel, dyn)
 
 
 def shape_key(p: RunParams) -> tuple:

@@ -29,10 +29,10 @@ from thermobearing.model.thermal import bearing_scale_for, fit_clearance_for
 from thermobearing.model.defects import (cage_slip, defect_rows, geometric_drops_m, impact_summary,  # noqa: F401
                                          race_profile_m, shaft_motion_np, speed_table)
 
-#: Bound on abs(lambda dt) kept by the adaptive friction regularisation (RK4 real-axis limit 2.78;
-#: at 2.5 the friction mode's amplification per step is 0.65). With the default step it leaves
-#: v_eps_p at the static load (Q_p ~ 100 N) within 7 % of its value at 5 us and bound 2.0.
-ADAPTIVE_STABILITY = 2.5
+#: Bound on abs(lambda dt) kept by the adaptive friction regularisation (RK4 real-axis limit 2.78).
+#: At 2.0 RK4 damps the friction mode by 3 per step; at 2.5 only by 1.5, which shows in regular
+#: motion (measured at 100 K, 4 us: the 2x line 6 % and the defect line 9 % off the 1 us reference).
+ADAPTIVE_STABILITY = 2.0
 #: Largest excursion (m) beyond the clearances before a run counts as diverged.
 DIVERGENCE_LIMIT_M = 5e-4
 

@@ -30,8 +30,9 @@ from thermobearing.model.defects import (cage_slip, defect_rows, geometric_drops
                                          race_profile_m, shaft_motion_np, speed_table)
 
 #: Bound on abs(lambda dt) kept by the adaptive friction regularisation (RK4 real-axis limit 2.78).
-#: At 2.0 RK4 damps the friction mode by 3 per step; at 2.5 only by 1.5, which shows in regular
-#: motion (measured at 100 K, 4 us: the 2x line 6 % and the defect line 9 % off the 1 us reference).
+#: At 2.0 RK4 damps the friction mode by 3 per step; a bound of 2.5 damps it by only 1.5, which
+#: shows in regular motion (measured at 100 K, 4 us: the 2x line 6 % and the defect line 9 % off the
+#: 1 us reference, against 0.2 % and 1 % at 2.0).
 ADAPTIVE_STABILITY = 2.0
 #: Largest excursion (m) beyond the clearances before a run counts as diverged.
 DIVERGENCE_LIMIT_M = 5e-4

@@ -22,7 +22,8 @@
 The script uses only the public model API, so the same file measures another checkout:
 ``PYTHONPATH=/path/to/other/src python benchmarks/bench_simulate.py`` (before/after in one run).
 
-Run: ``python benchmarks/bench_simulate.py [--duration-s 1.0] [--no-accuracy] [--only-defects] [--no-many]``
+Run: ``python benchmarks/bench_simulate.py [--duration-s 1.0] [--no-accuracy] [--only-defects] [--no-many]
+[--only-accuracy]``
 """
 import argparse
 import os
@@ -50,19 +51,21 @@ def _best(fn, repeat):
 def speed(a):
     p = with_overrides(preset(), defect="inner", temperature_K=300.0, duration_s=a.duration_s)
     ref = with_overrides(p, REFERENCE_NUMERICS)
+    alt = with_overrides(p, time_step_s=1.0 / 150000.0)  # the measured alternative of docs/model.rst §8
     rows = []
-    for name, q in (("default", p), ("1 us reference", ref)):
+    for name, q in (("default", p), ("6.67 us adaptive", alt), ("1 us reference", ref)):
         n = q.numerics
         w_sim = _best(lambda: simulate(q), a.repeat)
         w_int = _best(lambda: integrate_record(q), a.repeat)
         steps = a.duration_s / n.time_step_s
         rows.append((name, n.time_step_s, n.friction_regularization, w_sim, w_int, steps))
-        print(f"{name:15s}: dt = {n.time_step_s * 1e6:g} us, {n.friction_regularization} friction: simulate "
+        print(f"{name:16s}: dt = {n.time_step_s * 1e6:.3g} us, {n.friction_regularization} friction: simulate "
               f"{w_sim:.3f} s ({a.duration_s / w_sim:.2f} sim s per wall s), integrator {w_int:.3f} s "
               f"({w_int / steps * 1e9:.0f} ns per step), post-processing {(w_sim - w_int) * 1e3:.1f} ms")
-    print(f"default vs 1 us reference, per core: {rows[1][3] / rows[0][3]:.1f}x end to end, "
-          f"{rows[1][4] / rows[0][4]:.1f}x the integrator alone")
-    return ref, rows[1][4]
+    for r in rows[:2]:
+        print(f"{r[0]} vs 1 us reference, per core: {rows[2][3] / r[3]:.2f}x end to end, "
+              f"{rows[2][4] / r[4]:.2f}x the integrator alone")
+    return ref, rows[2][4]
 
 
 def vs_solve_ivp(ref, ref_int_wall, a):
@@ -229,12 +232,17 @@ def main():
     ap.add_argument("--no-accuracy", dest="accuracy", action="store_false")
     ap.add_argument("--only-defects", action="store_true", help="only the per-defect cost table")
     ap.add_argument("--no-many", dest="many", action="store_false", help="skip the many-runs section")
+    ap.add_argument("--only-accuracy", action="store_true", help="only the accuracy section")
     ap.add_argument("--points", type=int, default=16)
     ap.add_argument("--many-duration-s", type=float, default=0.2)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--batch-sizes", type=int, nargs="+", default=[1, 2, 4, 8, 16])
     a = ap.parse_args()
     print(f"{os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.2f} at the start")
+    if a.only_accuracy:
+        accuracy(a)
+        print(f"load average at the end: {os.getloadavg()[0]:.2f}")
+        return
     defect_costs(a.repeat)
     if a.only_defects:
         return

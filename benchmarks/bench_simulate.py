@@ -1,8 +1,9 @@
 """Simulator speed and accuracy: the default scheme against the 1 us reference, in one run.
 
-1. Speed, per core (one process, JIT warm, best of ``--repeat``): the paper case (inner defect,
-   300 K, 1 s, dynamic spin) with the default scheme (RK4 at 5 us, adaptive friction
-   regularisation) and with the reference scheme (RK4 at 1 us, fixed regularisation), end to end
+1. Speed, per core (CPU time of one process, JIT warm, schemes interleaved, best of ``--repeat``):
+   the paper case (inner defect, 300 K, 1 s, dynamic spin) with the default scheme (RK4 at 5 us,
+   adaptive friction regularisation), with 6.67 us (the measured alternative of docs/model.rst §8)
+   and with the reference scheme (RK4 at 1 us, fixed regularisation), end to end
    (``simulate``) and the integrator alone; and the reference against scipy's ``solve_ivp`` on a
    short interval (the same right-hand side run as plain Python).
 2. Accuracy (``--accuracy``, default on): every temperature 100-600 K, both defects, both spin
@@ -49,18 +50,29 @@ def _best(fn, repeat):
 
 
 def speed(a):
+    """Per core: CPU time of this process (robust to other processes on a shared machine), the
+    schemes interleaved in every repeat so that a change of load hits them alike; best of repeats."""
     p = with_overrides(preset(), defect="inner", temperature_K=300.0, duration_s=a.duration_s)
     ref = with_overrides(p, REFERENCE_NUMERICS)
     alt = with_overrides(p, time_step_s=1.0 / 150000.0)  # the measured alternative of docs/model.rst §8
+    cases = (("default", p), ("6.67 us adaptive", alt), ("1 us reference", ref))
+    best = {name: [np.inf, np.inf] for name, _ in cases}
+    for _, q in cases:
+        simulate(q)  # JIT warm-up (or cache load)
+    for _ in range(a.repeat):
+        for name, q in cases:
+            for i, fn in enumerate((lambda: simulate(q), lambda: integrate_record(q))):
+                t0 = time.process_time()
+                fn()
+                best[name][i] = min(best[name][i], time.process_time() - t0)
     rows = []
-    for name, q in (("default", p), ("6.67 us adaptive", alt), ("1 us reference", ref)):
+    for name, q in cases:
         n = q.numerics
-        w_sim = _best(lambda: simulate(q), a.repeat)
-        w_int = _best(lambda: integrate_record(q), a.repeat)
+        w_sim, w_int = best[name]
         steps = a.duration_s / n.time_step_s
         rows.append((name, n.time_step_s, n.friction_regularization, w_sim, w_int, steps))
         print(f"{name:16s}: dt = {n.time_step_s * 1e6:.3g} us, {n.friction_regularization} friction: simulate "
-              f"{w_sim:.3f} s ({a.duration_s / w_sim:.2f} sim s per wall s), integrator {w_int:.3f} s "
+              f"{w_sim:.3f} s ({a.duration_s / w_sim:.2f} sim s per CPU s), integrator {w_int:.3f} s "
               f"({w_int / steps * 1e9:.0f} ns per step), post-processing {(w_sim - w_int) * 1e3:.1f} ms")
     for r in rows[:2]:
         print(f"{r[0]} vs 1 us reference, per core: {rows[2][3] / r[3]:.2f}x end to end, "

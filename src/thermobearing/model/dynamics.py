@@ -544,6 +544,7 @@ def integrate(x, t0, n_steps, dt, steps_per_record, c, cos_j, sin_j, events, rec
     profile = c[C_PROF_N] > 0.0
     store_balls = ball_record.shape[0] > 0
     has_defects = c[C_N_DEF] > 0.0
+    to_record = steps_per_record  # steps left to the next record row (a countdown, not a modulo)
     for s in range(n_steps):
         t = t0 + s * dt
         # Trigonometry once per step; the stages rotate from it (see _rotate).
@@ -584,7 +585,9 @@ def integrate(x, t0, n_steps, dt, steps_per_record, c, cos_j, sin_j, events, rec
         # Defect crossings start an impact pulse at the interpolated crossing time.
         if has_defects:
             detect_impacts(c, events, nb, t, dt, thc0, x[THC], tho0, x[THO], ths0, ths1)
-        if (s + 1) % steps_per_record == 0:
+        to_record -= 1
+        if to_record == 0:
+            to_record = steps_per_record
             finite = True
             for i in range(n):
                 if not math.isfinite(x[i]):

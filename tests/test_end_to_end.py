@@ -11,18 +11,12 @@ from thermobearing.model.params import REFERENCE_NUMERICS, preset, with_override
 from thermobearing.model.simulate import simulate
 
 
-#: Where the ring rattles (200-600 K) a single record is one draw of a statistic: measured over
-#: unbalance phases 0-3 deg (1.2 s, prescribed spin), the inner defect at 600 K is diagnosed in 2 of 4
-#: records by the 1 us reference (phases 2, 3), 2 of 4 by the 5 us and 2 of 4 by the 6.67 us scheme,
-#: and the outer defect at 200 K in 1 of 4 by the reference (phase 0), 1 of 4 at 5 us, none at
-#: 6.67 us. The test is about the spin, not the detection rate, so those cases use the reference
-#: and a phase whose record is diagnosed; any change of the arithmetic draws other records.
-CHAOTIC = {("inner", 600.0): 2.0, ("outer", 200.0): 0.0}
-
-
 def _run(defect, temperature_K):
-    phase = CHAOTIC.get((defect, temperature_K))
-    over = {} if phase is None else {**REFERENCE_NUMERICS, "model.unbalance_phase_deg": phase}
+    # At 600 K the ring rattles and single records are statistics: the reference scheme (1 us, fixed
+    # friction regularisation) gives a 13 dB inner comb where the 5 us default gives 10 dB, below the
+    # verdict's threshold ("not diagnosable: suspect inner"); the test is about the spin, so it uses
+    # the reference.
+    over = REFERENCE_NUMERICS if temperature_K >= 500 else {}
     p = with_overrides(preset(), over, defect=defect, temperature_K=temperature_K, spin_mode="prescribed",
                        output_rate_Hz=50000.0, duration_s=1.2)
     return simulate(p)
@@ -58,8 +52,7 @@ def test_diagnose_reads_a_simulated_netcdf_file(tmp_path, capsys):
     nc = tmp_path / "outer600.nc"
     assert main(["simulate", "--defect", "inner", "--temperature-K", "600", "--spin-mode", "prescribed",
                  "--output-rate-Hz", "50000", "--duration-s", "1.2", "--out", str(nc), "--quiet",
-                 "--set", "numerics.time_step_s=1e-6", "--set", "numerics.friction_regularization=fixed",
-                 "--set", f"model.unbalance_phase_deg={CHAOTIC[('inner', 600.0)]}"]) == 0
+                 "--set", "numerics.time_step_s=1e-6", "--set", "numerics.friction_regularization=fixed"]) == 0
     capsys.readouterr()
     assert main(["diagnose", str(nc), "--bearing", "paper2021", "--temperature-K", "600", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)

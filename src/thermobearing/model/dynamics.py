@@ -31,12 +31,8 @@ N_STATE = 11
  C_KP, C_CP, C_FP, C_VEP, C_MUT, C_VEB, C_G, C_FE_MODE, C_EU0, C_PHE0, C_FE_CLEAR,
  C_SPIN_MODE, C_WO_PRESC, C_TAU, C_SHAPE, C_CONTACT, C_MOMENT, C_FCENT,
  C_PSI_DIR, C_SPIN_SLIP, C_VEP_PER_N, C_N_DEF, C_PROF_N, C_PROF_OFF, C_DIST, C_DIST_N,
- C_DIST_OFF, C_SLIP_N, C_SLIP_OFF, C_SLIP_DT,
- C_INV_MI, C_INV_MO, C_INV_JO, C_WM_GAIN) = range(48)
-N_CONST = 48
-# C_INV_*: 1/m_i, 1/m_o, 1/J_o and C_WM_GAIN = 1/(2 d_m) (eq 14), filled from the slots above by
-# simulate.constants: the right-hand side multiplies where it would divide (a division costs the
-# step several times a multiplication).
+ C_DIST_OFF, C_SLIP_N, C_SLIP_OFF, C_SLIP_DT) = range(44)
+N_CONST = 44
 # Cage slip (model.cage_slip_rms): C_SLIP_N values of the relative slip s(t) on a uniform grid of
 # C_SLIP_DT from t = 0, at C_SLIP_OFF; the ball set turns at omega_m (1 - s(t)).
 # C_WI is the shaft speed at constant speed; under a speed profile (C_PROF_N > 0 points, table at
@@ -81,10 +77,9 @@ def _wrap(a):
 
 
 @njit(cache=True, inline="always")
-def _sigma_v(u, v_eps):
-    """Regularised sign sigma(u / v_eps) = (u / v_eps) / sqrt(1 + (u / v_eps)^2) of docs/model.rst §4,
-    written u / sqrt(v_eps^2 + u^2): one division instead of two."""
-    return u / math.sqrt(v_eps * v_eps + u * u)
+def _sigma(v):
+    """Regularised sign v / sqrt(1 + v^2) of docs/model.rst §4."""
+    return v / math.sqrt(1.0 + v * v)
 
 
 @njit(cache=True, inline="always")
@@ -310,15 +305,15 @@ def _rhs(t, x, c, cos_j, sin_j, events, dx, ball_q, ct, st, cphe, sphe):
     else:
         wi = c[C_WI]
         th_s, acc_s, s2 = wi * t, 0.0, 1.0
-    wm = (wi * c[C_DI] + wo * c[C_DO]) * c[C_WM_GAIN]  # eq 14
+    wm = (wi * c[C_DI] + wo * c[C_DO]) / (2.0 * c[C_DM])  # eq 14
     ry, rz = yi - yo, zi - zo
     rvy, rvz = vyi - vyo, vzi - vzo
     K, beta, pd2 = c[C_K], c[C_BETA], c[C_PD2]
     rho_i = c[C_RHO_I]
     # Ball-raceway traction (section 4): the slip speeds are set by the kinematics, not the state.
     mut = c[C_MUT]
-    f_ri = mut * _sigma_v((wm - wi) * c[C_DI] * 0.5, c[C_VEB])
-    f_ro = mut * _sigma_v((wm - wo) * c[C_DO] * 0.5, c[C_VEB])
+    f_ri = mut * _sigma((wm - wi) * c[C_DI] * 0.5 / c[C_VEB])
+    f_ro = mut * _sigma((wm - wo) * c[C_DO] * 0.5 / c[C_VEB])
     # ball_q first holds the defect-window flags of each ball, then Q_j.
     if c[C_N_DEF] > 0.0:
         _mark_windows(c, ct, st, cos_j, sin_j, ry, rz, th_s, tho, thc, ball_q)
@@ -416,8 +411,7 @@ def _rhs(t, x, c, cos_j, sin_j, events, dx, ball_q, ct, st, cphe, sphe):
     cpo = 1.0
     spo = 0.0
     if eo >= c[C_CR] and eo > 0.0:
-        inv_eo = 1.0 / eo
-        cpo, spo = yo * inv_eo, zo * inv_eo
+        cpo, spo = yo / eo, zo / eo
         deo = vyo * cpo + vzo * spo
         qp = c[C_KP] * (eo - c[C_CR]) + c[C_CP] * deo
         if qp < 0.0:
@@ -431,21 +425,21 @@ def _rhs(t, x, c, cos_j, sin_j, events, dx, ball_q, ct, st, cphe, sphe):
         vep_q = c[C_VEP_PER_N] * qp
         if vep_q > vep:
             vep = vep_q
-        fp = c[C_FP] * qp * _sigma_v(vt, vep)
+        fp = c[C_FP] * qp * _sigma(vt / vep)
         fyo += -qp * cpo + fp * spo
         fzo += -qp * spo - fp * cpo
         torque -= fp * c[C_D0] * 0.5
     g = c[C_G]
     dx[YI] = vyi
     dx[ZI] = vzi
-    dx[VYI] = fyi * c[C_INV_MI]
-    dx[VZI] = fzi * c[C_INV_MI] - g
+    dx[VYI] = fyi / c[C_MI]
+    dx[VZI] = fzi / c[C_MI] - g
     dx[YO] = vyo
     dx[ZO] = vzo
-    dx[VYO] = fyo * c[C_INV_MO]
-    dx[VZO] = fzo * c[C_INV_MO] - g
+    dx[VYO] = fyo / c[C_MO]
+    dx[VZO] = fzo / c[C_MO] - g
     dx[THO] = wo
-    dx[WO] = torque * c[C_INV_JO] if c[C_SPIN_MODE] == 0.0 else 0.0
+    dx[WO] = torque / c[C_JO] if c[C_SPIN_MODE] == 0.0 else 0.0
     if c[C_SLIP_N] > 0.0:
         dx[THC] = wm * (1.0 - _slip(t, c))
     else:

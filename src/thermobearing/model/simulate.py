@@ -132,13 +132,11 @@ def constants(p: RunParams, dv: Derived) -> np.ndarray:
     s = dv.scale
     c = np.zeros(dyn.N_CONST)
     c[dyn.C_MI], c[dyn.C_MO], c[dyn.C_JO] = dv.m_i, dv.m_o, dv.j_o
-    c[dyn.C_INV_MI], c[dyn.C_INV_MO], c[dyn.C_INV_JO] = 1.0 / dv.m_i, 1.0 / dv.m_o, 1.0 / dv.j_o
     c[dyn.C_K], c[dyn.C_BETA], c[dyn.C_PD2] = dv.hertz_K, m.contact_damping_s, b.internal_clearance_m * s / 2
     c[dyn.C_RHO_I] = (dv.d_i + dv.d_b) / 2
     c[dyn.C_WI] = dv.omega_i
     c[dyn.C_DI], c[dyn.C_DO] = dv.d_i, dv.d_o
     c[dyn.C_DM] = dv.d_m / s if m.eq14_literal else dv.d_m
-    c[dyn.C_WM_GAIN] = 1.0 / (2.0 * c[dyn.C_DM])
     c[dyn.C_RACE_O] = (dv.d_m + dv.d_b) / 2  # eq 22 lever arm
     c[dyn.C_D0] = b.outer_diameter_m * s
     c[dyn.C_CR] = dv.fit_clearance_m / 2

@@ -188,3 +188,30 @@ def test_fan_end_ball_faults_are_never_a_race_fault(path):
     assert d.verdict != "healthy", d.reason
     if path.name in ("286.mat", "288.mat"):
         assert d.verdict == "ball" and d.significance["ball"]["via"] == "cage", d.reason
+
+
+@pytest.mark.parametrize("path", _fan_end("inner"))
+def test_fan_end_inner_faults_are_inner(path):
+    """Fan-end inner-race faults (6203-2RS, FE channel) are ``inner``. On the 6203 BPFI - f_i lies
+    within 1 % of 2 x BSF, so in 272 (0.021 in, 2 hp) the shaft sidebands of the BPFI harmonics form
+    a 2 x BSF comb whose lines all lie on the inner-race pattern, while the BPFI carriers lie on no
+    ball pattern: it is the inner fault's (``carriers``, off by default; docs/diagnosis.rst §5), not a
+    ball fault. The other five are ``inner`` with the rule as without it."""
+    import dataclasses
+
+    from thermobearing.diagnosis.settings import DEFAULTS
+
+    sig = read_signal(path, channel="FE")
+    on = dataclasses.replace(DEFAULTS, carriers=True)
+    d = diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing("6203-2RS"), rpm=sig.rpm, settings=on)
+    assert d.verdict == "inner", d.reason
+    if path.name == "272.mat":
+        # with the default (carriers off: it names a healthy simulation's stray comb, see the
+        # docs) the record is called 'ball', the confusion the rule removes
+        assert diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing("6203-2RS"), rpm=sig.rpm).verdict == "ball"
+        # and the same at 48 kHz (resampled, a sensor floor 40 dB down in the new band)
+        from scipy.signal import resample_poly
+        y = resample_poly(sig.samples, 4, 1)
+        y = y + 0.01 * sig.samples.std() * np.random.default_rng(0).standard_normal(y.size)
+        d48 = diagnose(y, 4 * sig.fs_Hz, bearing=get_bearing("6203-2RS"), rpm=sig.rpm, settings=on)
+        assert (d48.verdict, d48.level) == (d.verdict, d.level), d48.reason

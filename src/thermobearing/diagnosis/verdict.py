@@ -49,6 +49,11 @@ left unexplained; otherwise ``not diagnosable`` with its level (``suspect``, ``i
 ``ambiguous``), or the family when it is the only significant one. Fault bands and band metrics
 (as MATLAB's ``bearingFaultBands`` / ``faultBandMetrics``) are in the result.
 
+Two rules are available but off by default (docs/diagnosis.rst §5): ``carriers`` (a comb made of a
+stronger family's harmonics and sidebands is that family's: :mod:`thermobearing.diagnosis.patterns`)
+and ``shaft_resolved`` (a fundamental on a shaft harmonic is judged on the harmonics the record
+resolves from the shaft lines).
+
 One set of defaults, :data:`DEFAULTS`, is used for every record; nothing depends on file names.
 """
 from __future__ import annotations
@@ -74,6 +79,7 @@ from thermobearing.diagnosis.evidence import (DECOY_RATIOS, FamilyEvidence, Line
 from thermobearing.model.params import Bearing
 from thermobearing.diagnosis.levels import (family_significance, has_fundamental, impulsive_band, method_verdict,
                                             periodic_source, qualifies, suspect_of)
+from thermobearing.diagnosis.patterns import explained_by
 from thermobearing.diagnosis.significance import band_metrics, fault_bands
 from thermobearing.diagnosis.result import Diagnosis, MethodResult  # noqa: F401  (public here)
 
@@ -242,10 +248,21 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
         for fault, (f0, sb) in fams.items():
             ev[fault], con[fault] = family_contrast(f, S, floor, fault=fault, fundamental_Hz=f0,
                                                     sideband_Hz=sb, shaft_Hz=fr, tolerance=tol,
-                                                    settings=s, method=name)
+                                                    settings=s, method=name,
+                                                    # not in the raw SES: beside its shaft lines
+                                                    # stand their sidebands and beats
+                                                    resolve_shaft=name != "raw")
             if not has_fundamental(ev[fault], s):
                 # Lines of another source, not this family: no score, no rival (require_fundamental).
                 con[fault] = min(con[fault], 0.0)
+        if s.carriers:
+            # A comb made of another family's lines (its harmonics and their modulation sidebands)
+            # is that family's: which carriers are there tells them apart (diagnosis.patterns).
+            # The explaining family must be a verdict-grade comb, and the stronger one.
+            explained = [a for a in fams for b in fams if a != b and qualifies(ev[b], con[b], s)
+                         and con[b] > con[a] and explained_by(ev[a], ev[b], fams[a][1], fams[b][1], s, df)]
+        else:
+            explained = []
         if s.ball_pattern and name != "raw":
             # Ball lines are slip-smeared and weak: integrate their energy (ball_pattern_evidence).
             # Not in the raw SES, whose discrete lines (shaft harmonics, their beats) fill the
@@ -272,7 +289,10 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
                 ev["ball"], con["ball"] = bev, bcon
         else:
             foreign = ()
-        v, margin = method_verdict(ev, con, s)
+        # The explained combs are left out of this method's verdict only; as evidence against the
+        # noise floor (levels.family_significance) they still count, so a family named on
+        # significance alone still needs no other significant family.
+        v, margin = method_verdict(ev, {k: (min(c, 0.0) if k in explained else c) for k, c in con.items()}, s)
         # The cage comb: a damaged ball crosses the load zone once per cage turn, so its impacts
         # are modulated at FTF even where slip smears the 2 x BSF lines away (levels.significant_cage).
         cage = family_evidence(f, S, floor, fault="cage", fundamental_Hz=abs(fq.ftf_Hz), sideband_Hz=0.0,
@@ -380,9 +400,9 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
         reason = (f"impulsive band {kg.band_Hz[0]:.0f}-{kg.band_Hz[1]:.0f} Hz (excess kurtosis "
                   f"{kg.kurtosis_max:.3g}, {kz:.0f} standard errors over Gaussian noise) with no fault family "
                   f"and no other periodic source in its SES: impacts at irregular intervals")
-    if verdict == "healthy":
+    if verdict in ("healthy", "not diagnosable"):
         # A fundamental this record cannot tell from a shaft harmonic is worth saying: a longer
-        # record would resolve it (the paper's bearing: BPFO ~ 3.05 x shaft).
+        # record would resolve it (the paper's bearing: BPFO ~ 3.05 x shaft, BPFI ~ 5.01 x shaft).
         df_rec = fs / n_block
         close = [(fault, f0, round(f0 / fr)) for fault, (f0, _) in fams.items()
                  if round(f0 / fr) >= 1 and abs(f0 - round(f0 / fr) * fr) <= (s.min_bins + 1) * df_rec]

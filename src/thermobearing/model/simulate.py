@@ -7,6 +7,7 @@ record to the output rate (section 8) and adds the pedestal accelerometer signal
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import sys
 from dataclasses import dataclass
@@ -19,6 +20,7 @@ from thermobearing._version import __version__
 from thermobearing.model import dynamics as dyn
 from thermobearing.model.config import _toml_value, to_toml
 from thermobearing.model.contact import hertz_constants_for, static_deflection
+from thermobearing.model.decimation import decimate
 from thermobearing.errors import DivergenceError, InputError
 from thermobearing.model.kinematics import RPM, cage_speed, prescribed_spin_rad_s, race_frequencies
 from thermobearing.model.params import (GRAVITY_M_S2, ParameterError, RunParams, outer_ring_mass_inertia,
@@ -28,6 +30,9 @@ from thermobearing.model.defects import (cage_slip, defect_rows, geometric_drops
                                          race_profile_m, shaft_motion_np, speed_table)
 
 #: Bound on abs(lambda dt) kept by the adaptive friction regularisation (RK4 real-axis limit 2.78).
+#: At 2.0 RK4 damps the friction mode by 3 per step; a bound of 2.5 damps it by only 1.5, which
+#: shows in regular motion (measured at 100 K, 4 us: the 2x line 6 % and the defect line 9 % off the
+#: 1 us reference, against 0.2 % and 1 % at 2.0).
 ADAPTIVE_STABILITY = 2.0
 #: Largest excursion (m) beyond the clearances before a run counts as diverged.
 DIVERGENCE_LIMIT_M = 5e-4
@@ -298,7 +303,7 @@ def _decimate(x, factor, output):
         return x
     if output == "sample":
         return x[factor - 1::factor]
-    return signal.resample_poly(x, 1, factor, axis=0, window=("kaiser", 8.0), padtype="line")
+    return decimate(x, factor)  # resample_poly's filter and "line" ends, only the kept samples computed
 
 
 def pedestal_acceleration(force_N, fs_Hz, mass_kg, resonance_Hz, damping_ratio):
@@ -310,12 +315,22 @@ def pedestal_acceleration(force_N, fs_Hz, mass_kg, resonance_Hz, damping_ratio):
     starts in its steady state for the first force sample, so the static weight causes no start-up
     transient.
     """
+    b, a, zi = _sensor_filter(float(fs_Hz), float(mass_kg), float(resonance_Hz), float(damping_ratio))
+    out, _ = signal.lfilter(b, a, force_N, zi=zi * force_N[0])
+    return out
+
+
+@functools.lru_cache(maxsize=64)
+def _sensor_filter(fs_Hz, mass_kg, resonance_Hz, damping_ratio):
+    """(b, a, steady-state initial conditions per unit input) of :func:`pedestal_acceleration`
+    (the same for every run of a sweep point's sensor: designed once)."""
     w = 2 * math.pi * resonance_Hz
     ww = 2 * fs_Hz * math.tan(w / (2 * fs_Hz)) if resonance_Hz < fs_Hz / 2 else w
     b, a = signal.bilinear([1.0 / mass_kg, 0.0, 0.0], [1.0, 2 * damping_ratio * ww, ww * ww], fs=fs_Hz)
-    zi = signal.lfilter_zi(b, a) * force_N[0]
-    out, _ = signal.lfilter(b, a, force_N, zi=zi)
-    return out
+    zi = signal.lfilter_zi(b, a)
+    for arr in (b, a, zi):
+        arr.setflags(write=False)
+    return b, a, zi
 
 
 def _var(data, dims, units, long_name):

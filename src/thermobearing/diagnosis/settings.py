@@ -82,6 +82,12 @@ class Settings:
         A fault found in the raw SES alone (method 1, discrete components still in) counts only if
         the same family qualifies (``min_harmonics``, ``min_score``) in the CPW or the DRS +
         kurtogram SES, where the discrete components are removed; otherwise ``not diagnosable``.
+    corroborate_verdict : bool
+        With ``corroborate_raw``, the CPW or DRS + kurtogram SES must give the raw SES's family as
+        its own verdict, not merely let it qualify beside a rival as strong (an ambiguous verdict
+        there). A comb of beats of discrete components qualifies as several families at once
+        (varying compliance at BPFO harmonics and its shaft intermodulation lie on the inner and
+        ball patterns too); a bearing signal, which survives the removal, gives one.
     edge_taper : float
         Fraction of the record, at each end, tapered to zero (Tukey) before the circular (FFT)
         processing, so that the wrap-around from the last sample to the first is not an impulse.
@@ -179,6 +185,16 @@ class Settings:
         Off by default: on a healthy simulation of the paper's bearing (100 K, 1.2 s) whose SES
         holds a comb 1.4 % over the shaft rate, read as all three families, it names ``inner``
         (docs/diagnosis.rst §5).
+    require_impulsive : bool
+        A fault verdict needs an impulsive band (``levels.impulsive_band``: the kurtogram's band,
+        excess kurtosis at least ``impulsive_kurtosis`` and significant over Gaussian noise). A
+        localized defect is a train of impacts, each of which rings the structure's resonances: its
+        signal is impulsive, and its envelope carries the family. A healthy bearing's deterministic
+        lines (the varying-compliance vibration at the BPFO harmonics, shaft harmonics and their
+        intermodulation, which on any bearing fall on the inner family: BPFI + BPFO = Z x f_i, and a
+        rotating load sees the balls pass at BPFI) form combs in the SES too, but carry no impacts.
+        Without an impulsive band a family's comb is ``not diagnosable`` (its family the suspect),
+        with the reason, never a fault verdict (docs/diagnosis.rst §5). ``False``: combs alone decide.
     pattern_sidebands : int
         Sideband orders of a family's pattern in ``carriers``: the load zone is not a sinusoid, so
         an inner fault's shaft modulation (a ball fault's cage modulation) has harmonics.
@@ -204,6 +220,7 @@ class Settings:
     resolution_factor: float = 4.0
     drs: bool = True
     corroborate_raw: bool = True
+    corroborate_verdict: bool = True
     edge_taper: float = 0.01
     ball_pattern: bool = True
     ball_harmonics: int = 6
@@ -223,6 +240,7 @@ class Settings:
     shaft_resolved: bool = False
     shaft_extra_harmonics: int = 5
     carriers: bool = False
+    require_impulsive: bool = True
     pattern_sidebands: int = 2
 
     def __post_init__(self):

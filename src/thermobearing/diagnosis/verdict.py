@@ -306,8 +306,12 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
     # section 2 step 2). Such a raw verdict stands only when corroborated.
     uncorroborated = None
     raw = methods["raw"]
+    # A method in which the family qualifies but a rival family comes as near (its own verdict
+    # ambiguous) does not tell the family from the beats of discrete lines: with
+    # corroborate_verdict it must give the family as its own verdict (docs/diagnosis.rst §5).
     if s.corroborate_raw and raw.verdict in FAULTS and not any(
             qualifies(methods[m].evidence[raw.verdict], methods[m].contrast[raw.verdict], s)
+            and (methods[m].verdict == raw.verdict or not s.corroborate_verdict)
             for m in ("cpw", "kurtogram")):
         uncorroborated = raw.verdict
         methods["raw"] = dataclasses.replace(raw, verdict="not diagnosable", margin=0.0)
@@ -344,7 +348,7 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
         reason = (f"the raw SES shows {article} {uncorroborated} comb ({e.n_significant} harmonics at "
                   f"{e.ratio:.4f} x the kinematic value) that neither the CPW nor the "
                   f"{'DRS + ' if s.drs else ''}kurtogram "
-                  f"SES confirms: discrete components, not a bearing signal")
+                  f"SES confirms as its verdict: discrete components, not a bearing signal")
     elif any(m.verdict == "not diagnosable" for m in methods.values()):
         verdict, method = "not diagnosable", None
         reason = "ambiguous: two families of similar strength, or a single harmonic only"
@@ -392,6 +396,17 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
                 verdict, method = "not diagnosable", None
                 reason = f"suspect {sus}: {text}; not named: {why}"
     impulsive, kz = impulsive_band(kg, x.size / fs, s)
+    if verdict in FAULTS and s.require_impulsive and not impulsive:
+        # A localized defect is a train of impacts: no impulsive band, no impacts. The comb is then
+        # made of deterministic lines (varying compliance at the BPFO harmonics, shaft harmonics and
+        # their intermodulation, which land on the inner family: BPFI + BPFO = Z x f_i).
+        suspect, method = verdict, None
+        reason = (f"suspect {verdict}: {reason}; not named: no impulsive band (kurtogram band "
+                  f"{kg.band_Hz[0]:.0f}-{kg.band_Hz[1]:.0f} Hz, excess kurtosis {kg.kurtosis_max:.3g}, "
+                  f"under {s.impulsive_kurtosis:g} or not significant over Gaussian noise): a comb without "
+                  f"impacts is deterministic lines (varying compliance, shaft harmonics and their "
+                  f"intermodulation), not a localized defect")
+        verdict, ratio, slip, spin = "not diagnosable", None, None, None
     unexplained = False
     if verdict == "healthy" and impulsive and not periodic_source(methods, s):
         # Impacts at random intervals: no family, but not healthy either (a ball defect that strikes

@@ -22,6 +22,8 @@ def qualifies(ev, contrast: float, s: Settings) -> bool:
     if ev.detector == "ball pattern":
         return (ev.n_significant >= s.min_harmonics and ev.n_sidebands >= s.ball_min_cage
                 and contrast >= s.ball_min_score)
+    if ev.fault == "ball" and s.ball_comb_cage and ev.n_sidebands < s.ball_min_cage:
+        return False  # no cage modulation: a comb near 2 x BSF, not a ball orbiting the load zone
     return ev.n_significant >= s.min_harmonics and contrast >= s.min_score and has_fundamental(ev, s)
 
 

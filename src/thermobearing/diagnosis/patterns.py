@@ -9,6 +9,11 @@ harmonics with cage-rate (FTF) sidebands. A comb every significant harmonic of w
 other family's pattern (its carriers measured in the same SES, with sidebands up to
 ``pattern_sidebands`` orders) while that family's own harmonics do not lie on the first one's, is
 the other family's (:func:`explained_by`).
+
+On every bearing BPFI + BPFO = Z (f_i - f_o), so the shaft's intermodulation of the BPFO comb that
+a healthy bearing makes (varying compliance) falls on the inner family's pattern; such an inner
+comb is told from an inner-race defect by the cage speed that both would share
+(:func:`intermodulation_of`).
 """
 from __future__ import annotations
 
@@ -60,3 +65,27 @@ def explained_by(ev, other, sideband_Hz: float, other_sideband_Hz: float, s: Set
     if not np.all(on_pattern(mine, pattern_lines(other, other_sideband_Hz, s.pattern_sidebands, top), s, df)):
         return False
     return not np.all(on_pattern(theirs, pattern_lines(ev, sideband_Hz, s.pattern_sidebands, top), s, df))
+
+
+def intermodulation_of(inner, outer, shaft_Hz: float, pass_sum_Hz: float, s: Settings, df: float) -> bool:
+    """Is the inner-race comb ``inner`` made of the outer comb's lines modulated by the shaft?
+
+    The balls pass the outer race at BPFO = Z (f_c - f_o) and the inner race at BPFI = Z (f_i - f_c):
+    BPFI + BPFO = Z (f_i - f_o) (``pass_sum_Hz``) whatever the cage's slip, so an inner-race
+    defect and the varying-compliance (or an outer-race) comb of the same bearing have measured
+    fundamentals that add up to it. The same relation puts every intermodulation product
+    b x BPFO + a x f_i of that comb with the shaft on the inner family's pattern. An inner comb is
+    such products, not a defect, when both combs are located (``min_harmonics`` significant
+    harmonics each), their measured fundamentals do not add up to ``pass_sum_Hz`` (within the
+    narrow window), and every significant harmonic of the inner comb lies on b x F_o + a x f_i,
+    abs(a) <= ``pattern_sidebands`` (docs/diagnosis.rst §5).
+    """
+    mine, theirs = _harmonics(inner), _harmonics(outer)
+    if (inner.detector != "comb" or outer.detector != "comb" or not mine or len(theirs) < s.min_harmonics
+            or not shaft_Hz > 0):
+        return False
+    fi, fo = inner.ratio * inner.fundamental_Hz, outer.ratio * outer.fundamental_Hz
+    if abs(fi + fo - pass_sum_Hz) <= max(s.local_tolerance * pass_sum_Hz, s.min_bins * df):
+        return False  # one cage speed for both: an inner-race defect beside the outer comb
+    lines = pattern_lines(outer, shaft_Hz, s.pattern_sidebands, max(mine) * 1.1)
+    return bool(np.all(on_pattern(mine, lines, s, df)))

@@ -119,6 +119,13 @@ class Settings:
     ball_min_cage : int
         Cage lines (m x FTF or +-FTF sidebands of 2k x BSF) over ``ball_line_dB`` the pattern needs,
         besides ``min_harmonics`` BSF lines: the cage modulation is what tells a ball from a comb.
+    ball_comb_cage : bool
+        The ball family's peak comb (:func:`family_evidence` at 2 x BSF) qualifies for a verdict only
+        with ``ball_min_cage`` significant +-FTF sidebands, as the ball pattern does: a damaged ball
+        orbits with the cage through the load zone, so its impacts are modulated at FTF. A comb near
+        2 x BSF without them is another source's: on the paper's bearing 2 x BSF lies within 2 % of
+        4 x shaft and BPFI within 1 % of 5 x shaft, and a healthy simulation's comb of shaft-rate
+        and intermodulation lines reads as both (docs/diagnosis.rst §5).
     ball_min_score : float
         Smallest decoy-corrected ball-pattern score (sum of ``ball_line_dB`` excesses) for a ball
         verdict. Calibrated on synthetic signals only (tests/test_diagnosis.py): white and coloured
@@ -185,6 +192,15 @@ class Settings:
         Off by default: on a healthy simulation of the paper's bearing (100 K, 1.2 s) whose SES
         holds a comb 1.4 % over the shaft rate, read as all three families, it names ``inner``
         (docs/diagnosis.rst §5).
+    intermodulation : bool
+        An inner-race comb made of the outer comb's lines modulated by the shaft gives neither a
+        score nor a rival (:func:`thermobearing.diagnosis.patterns.intermodulation_of`): both combs
+        located, their measured fundamentals not adding up to Z (f_i - f_o) = BPFI + BPFO (the
+        relation an inner-race defect and the outer comb of one bearing keep whatever the cage
+        slips), and every significant inner harmonic on b x F_o + a x f_i, abs(a) <=
+        ``pattern_sidebands``. A healthy bearing's varying-compliance comb at the BPFO harmonics,
+        modulated by the shaft (a rotating load), lands on the inner pattern; its inner comb is
+        then measured where those products are, 2-3 % off the kinematic BPFI (docs/diagnosis.rst §5).
     require_impulsive : bool
         A fault verdict needs an impulsive band (``levels.impulsive_band``: the kurtogram's band,
         excess kurtosis at least ``impulsive_kurtosis`` and significant over Gaussian noise). A
@@ -230,6 +246,7 @@ class Settings:
     ball_explain: float = 0.01
     ball_min_cage: int = 1
     ball_min_score: float = 10.0
+    ball_comb_cage: bool = True
     ball_foreign: bool = True
     p_line_floor: float = 1e-4
     false_alarm: float = 1e-3
@@ -240,7 +257,8 @@ class Settings:
     shaft_resolved: bool = False
     shaft_extra_harmonics: int = 5
     carriers: bool = False
-    require_impulsive: bool = True
+    intermodulation: bool = True
+    require_impulsive: bool = False
     pattern_sidebands: int = 2
 
     def __post_init__(self):

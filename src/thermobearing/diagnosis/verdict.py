@@ -79,7 +79,7 @@ from thermobearing.diagnosis.evidence import (DECOY_RATIOS, FamilyEvidence, Line
 from thermobearing.model.params import Bearing
 from thermobearing.diagnosis.levels import (family_significance, has_fundamental, impulsive_band, method_verdict,
                                             periodic_source, qualifies, suspect_of)
-from thermobearing.diagnosis.patterns import explained_by
+from thermobearing.diagnosis.patterns import explained_by, intermodulation_of
 from thermobearing.diagnosis.significance import band_metrics, fault_bands
 from thermobearing.diagnosis.result import Diagnosis, MethodResult  # noqa: F401  (public here)
 
@@ -255,6 +255,9 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
             if not has_fundamental(ev[fault], s):
                 # Lines of another source, not this family: no score, no rival (require_fundamental).
                 con[fault] = min(con[fault], 0.0)
+        if s.intermodulation and intermodulation_of(ev["inner"], ev["outer"], fr, fq.bpfi_Hz + fq.bpfo_Hz, s, df):
+            # The outer comb's lines modulated by the shaft, not an inner-race defect (patterns).
+            con["inner"] = min(con["inner"], 0.0)
         if s.carriers:
             # A comb made of another family's lines (its harmonics and their modulation sidebands)
             # is that family's: which carriers are there tells them apart (diagnosis.patterns).

@@ -22,9 +22,18 @@ def qualifies(ev, contrast: float, s: Settings) -> bool:
     if ev.detector == "ball pattern":
         return (ev.n_significant >= s.min_harmonics and ev.n_sidebands >= s.ball_min_cage
                 and contrast >= s.ball_min_score)
-    if ev.fault == "ball" and s.ball_comb_cage and ev.n_sidebands < s.ball_min_cage:
+    if ev.fault == "ball" and s.ball_comb_cage and cage_sidebands(ev) < s.ball_min_cage:
         return False  # no cage modulation: a comb near 2 x BSF, not a ball orbiting the load zone
     return ev.n_significant >= s.min_harmonics and contrast >= s.min_score and has_fundamental(ev, s)
+
+
+def cage_sidebands(ev) -> int:
+    """Significant sidebands of a comb no more prominent than the harmonic they flank: the load
+    zone's modulation q(t) >= 0 has Fourier coefficients no larger in modulus than its mean, so a
+    modulation sideband never exceeds its carrier line (``ball_comb_cage``)."""
+    carrier = {ln.order: ln.prominence_dB for ln in ev.lines if ln.kind == "harmonic" and ln.significant}
+    return sum(1 for ln in ev.lines if ln.kind.endswith("sideband") and ln.significant
+               and ln.order in carrier and ln.prominence_dB <= carrier[ln.order])
 
 
 def has_fundamental(ev, s: Settings) -> bool:

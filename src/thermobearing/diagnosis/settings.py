@@ -122,7 +122,10 @@ class Settings:
     ball_comb_cage : bool
         The ball family's peak comb (:func:`family_evidence` at 2 x BSF) qualifies for a verdict only
         with ``ball_min_cage`` significant +-FTF sidebands, as the ball pattern does: a damaged ball
-        orbits with the cage through the load zone, so its impacts are modulated at FTF. A comb near
+        orbits with the cage through the load zone, so its impacts are modulated at FTF. A sideband
+        more prominent than the harmonic it flanks is not that modulation (the load zone's
+        q(t) >= 0 has no Fourier coefficient larger than its mean) and does not count
+        (``levels.cage_sidebands``). A comb near
         2 x BSF without them is another source's: on the paper's bearing 2 x BSF lies within 2 % of
         4 x shaft and BPFI within 1 % of 5 x shaft, and a healthy simulation's comb of shaft-rate
         and intermodulation lines reads as both (docs/diagnosis.rst §5).

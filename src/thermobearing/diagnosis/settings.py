@@ -179,7 +179,9 @@ class Settings:
         raw SES (whose shaft lines carry sidebands and beats), is searched as before.
         Off by default: on a healthy simulation of the paper's bearing (100 K, 1.2 s) whose SES
         holds a comb 1.4 % over the shaft rate, it removes the rival that keeps the record
-        ``not diagnosable`` (docs/diagnosis.rst §5).
+        ``not diagnosable`` (docs/diagnosis.rst §5). With ``carriers`` and ``shaft_resolved`` both on, 7 of 27 healthy simulations
+        (100-500 K, 10-40 dB and noise-free, settling dropped) are named a fault (3 without) and
+        the simulated inner fault at 500 K, 20 dB, reads ``outer``.
     shaft_extra_harmonics : int
         Harmonics searched beyond ``n_harmonics`` to replace those that lie on shaft harmonics
         (``shaft_resolved``).
@@ -194,7 +196,9 @@ class Settings:
         score; the explained comb is left out of the method's verdict (not of the significance).
         Off by default: on a healthy simulation of the paper's bearing (100 K, 1.2 s) whose SES
         holds a comb 1.4 % over the shaft rate, read as all three families, it names ``inner``
-        (docs/diagnosis.rst §5).
+        (docs/diagnosis.rst §5). With ``carriers`` and ``shaft_resolved`` both on, 7 of 27 healthy simulations
+        (100-500 K, 10-40 dB and noise-free, settling dropped) are named a fault (3 without) and
+        the simulated inner fault at 500 K, 20 dB, reads ``outer``.
     intermodulation : bool
         An inner-race comb made of the outer comb's lines modulated by the shaft gives neither a
         score nor a rival (:func:`thermobearing.diagnosis.patterns.intermodulation_of`): both combs

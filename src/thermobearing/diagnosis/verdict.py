@@ -49,10 +49,18 @@ left unexplained; otherwise ``not diagnosable`` with its level (``suspect``, ``i
 ``ambiguous``), or the family when it is the only significant one. Fault bands and band metrics
 (as MATLAB's ``bearingFaultBands`` / ``faultBandMetrics``) are in the result.
 
-Two rules are available but off by default (docs/diagnosis.rst §5): ``carriers`` (a comb made of a
-stronger family's harmonics and sidebands is that family's: :mod:`thermobearing.diagnosis.patterns`)
-and ``shaft_resolved`` (a fundamental on a shaft harmonic is judged on the harmonics the record
-resolves from the shaft lines).
+A healthy bearing's deterministic lines (varying compliance at the BPFO harmonics, shaft harmonics
+and their intermodulation, which fall on the inner family since BPFI + BPFO = Z (f_i - f_o)) are
+kept from being named by two rules (docs/diagnosis.rst §5): a raw-SES verdict needs the CPW or
+DRS + kurtogram SES to give the same family as its own verdict (``corroborate_verdict``), and the
+2 x BSF comb needs cage-rate sidebands no stronger than their carriers (``ball_comb_cage``).
+
+Four rules are available but off by default (docs/diagnosis.rst §5, with the measurements that keep
+them off): ``carriers`` (a comb made of a stronger family's harmonics and sidebands is that
+family's: :mod:`thermobearing.diagnosis.patterns`), ``shaft_resolved`` (a fundamental on a shaft
+harmonic is judged on the harmonics the record resolves from the shaft lines), ``intermodulation``
+(an inner comb made of the outer comb's shaft intermodulation products) and ``require_impulsive``
+(a fault verdict needs an impulsive band).
 
 One set of defaults, :data:`DEFAULTS`, is used for every record; nothing depends on file names.
 """

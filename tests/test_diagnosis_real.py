@@ -206,9 +206,11 @@ def test_fan_end_inner_faults_are_inner(path):
     d = diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing("6203-2RS"), rpm=sig.rpm, settings=on)
     assert d.verdict == "inner", d.reason
     if path.name == "272.mat":
-        # with the default (carriers off: it names a healthy simulation's stray comb, see the
-        # docs) the record is called 'ball', the confusion the rule removes
-        assert diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing("6203-2RS"), rpm=sig.rpm).verdict == "ball"
+        # with the default (carriers off: it names healthy simulations' stray combs, see the
+        # docs) the record is not called 'ball' any more (its 2 x BSF comb in the kurtogram's band
+        # has no cage sideband: ball_comb_cage), but not 'inner' either: the confusion the rule removes
+        d0 = diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing("6203-2RS"), rpm=sig.rpm)
+        assert (d0.verdict, d0.suspect) == ("not diagnosable", "ball"), d0.reason
         # and the same at 48 kHz (resampled, a sensor floor 40 dB down in the new band)
         from scipy.signal import resample_poly
         y = resample_poly(sig.samples, 4, 1)

@@ -208,9 +208,9 @@ class Settings:
         ``pattern_sidebands``. A healthy bearing's varying-compliance comb at the BPFO harmonics,
         modulated by the shaft (a rotating load), lands on the inner pattern; its inner comb is
         then measured where those products are, 2-3 % off the kinematic BPFI (docs/diagnosis.rst §5).
-        Off by default: with the inner rival gone, the varying-compliance comb itself qualifies as
-        ``outer`` (healthy simulations of the paper's bearing at 100 K, 30-40 dB), and nothing in
-        its SES yet tells it from an outer-race defect's.
+        That SES then names neither race (``not diagnosable``): the comb and its products are one
+        source, the varying-compliance comb or an outer-race defect's under a load turning with
+        the shaft, which nothing in the SES yet tells apart.
     require_impulsive : bool
         A fault verdict needs an impulsive band (``levels.impulsive_band``: the kurtogram's band,
         excess kurtosis at least ``impulsive_kurtosis`` and significant over Gaussian noise). A

@@ -263,8 +263,12 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
             if not has_fundamental(ev[fault], s):
                 # Lines of another source, not this family: no score, no rival (require_fundamental).
                 con[fault] = min(con[fault], 0.0)
-        if s.intermodulation and intermodulation_of(ev["inner"], ev["outer"], fr, fq.bpfi_Hz + fq.bpfo_Hz, s, df):
-            # The outer comb's lines modulated by the shaft, not an inner-race defect (patterns).
+        # The outer comb's lines modulated by the shaft, not an inner-race defect (patterns): one
+        # source, which this SES cannot name (varying compliance or an outer-race defect, both
+        # under a load turning with the shaft).
+        intermod = s.intermodulation and intermodulation_of(ev["inner"], ev["outer"], fr,
+                                                            fq.bpfi_Hz + fq.bpfo_Hz, s, df)
+        if intermod:
             con["inner"] = min(con["inner"], 0.0)
         if s.carriers:
             # A comb made of another family's lines (its harmonics and their modulation sidebands)
@@ -304,6 +308,8 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
         # noise floor (levels.family_significance) they still count, so a family named on
         # significance alone still needs no other significant family.
         v, margin = method_verdict(ev, {k: (min(c, 0.0) if k in explained else c) for k, c in con.items()}, s)
+        if intermod and v in ("outer", "inner"):
+            v, margin = "not diagnosable", 0.0
         # The cage comb: a damaged ball crosses the load zone once per cage turn, so its impacts
         # are modulated at FTF even where slip smears the 2 x BSF lines away (levels.significant_cage).
         cage = family_evidence(f, S, floor, fault="cage", fundamental_Hz=abs(fq.ftf_Hz), sideband_Hz=0.0,

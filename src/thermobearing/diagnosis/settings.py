@@ -210,7 +210,10 @@ class Settings:
         then measured where those products are, 2-3 % off the kinematic BPFI (docs/diagnosis.rst §5).
         That SES then names neither race (``not diagnosable``): the comb and its products are one
         source, the varying-compliance comb or an outer-race defect's under a load turning with
-        the shaft, which nothing in the SES yet tells apart.
+        the shaft, which nothing in the SES yet tells apart. Off by default: where BPFO lies near a
+        multiple of the shaft rate (the paper's bearing, the 6203-2RS) the products cover the
+        neighbourhood of every shaft harmonic, BPFI's harmonics included; it turns CWRU fan-end
+        race records from 14/0/3 (right / wrong / not diagnosable) into 5/2/10 (docs/diagnosis.rst §5).
     require_impulsive : bool
         A fault verdict needs an impulsive band (``levels.impulsive_band``: the kurtogram's band,
         excess kurtosis at least ``impulsive_kurtosis`` and significant over Gaussian noise). A
@@ -220,7 +223,9 @@ class Settings:
         intermodulation, which on any bearing fall on the inner family: BPFI + BPFO = Z x f_i, and a
         rotating load sees the balls pass at BPFI) form combs in the SES too, but carry no impacts.
         Without an impulsive band a family's comb is ``not diagnosable`` (its family the suspect),
-        with the reason, never a fault verdict (docs/diagnosis.rst §5). ``False``: combs alone decide.
+        with the reason, never a fault verdict (docs/diagnosis.rst §5). Off by default: real faults
+        named right have excess kurtosis under 3 in the kurtogram's band too (CWRU 105: 2.7, MFPT
+        outer 0.9, CWRU fan end 1.1-1.7), 8 of them would become ``not diagnosable``.
     pattern_sidebands : int
         Sideband orders of a family's pattern in ``carriers``: the load zone is not a sinusoid, so
         an inner fault's shaft modulation (a ball fault's cage modulation) has harmonics.

@@ -82,6 +82,12 @@ class Settings:
         A fault found in the raw SES alone (method 1, discrete components still in) counts only if
         the same family qualifies (``min_harmonics``, ``min_score``) in the CPW or the DRS +
         kurtogram SES, where the discrete components are removed; otherwise ``not diagnosable``.
+    corroborate_verdict : bool
+        With ``corroborate_raw``, the CPW or DRS + kurtogram SES must give the raw SES's family as
+        its own verdict, not merely let it qualify beside a rival as strong (an ambiguous verdict
+        there). A comb of beats of discrete components qualifies as several families at once
+        (varying compliance at BPFO harmonics and its shaft intermodulation lie on the inner and
+        ball patterns too); a bearing signal, which survives the removal, gives one.
     edge_taper : float
         Fraction of the record, at each end, tapered to zero (Tukey) before the circular (FFT)
         processing, so that the wrap-around from the last sample to the first is not an impulse.
@@ -113,6 +119,16 @@ class Settings:
     ball_min_cage : int
         Cage lines (m x FTF or +-FTF sidebands of 2k x BSF) over ``ball_line_dB`` the pattern needs,
         besides ``min_harmonics`` BSF lines: the cage modulation is what tells a ball from a comb.
+    ball_comb_cage : bool
+        The ball family's peak comb (:func:`family_evidence` at 2 x BSF) qualifies for a verdict only
+        with ``ball_min_cage`` significant +-FTF sidebands, as the ball pattern does: a damaged ball
+        orbits with the cage through the load zone, so its impacts are modulated at FTF. A sideband
+        more prominent than the harmonic it flanks is not that modulation (the load zone's
+        q(t) >= 0 has no Fourier coefficient larger than its mean) and does not count
+        (``levels.cage_sidebands``). A comb near
+        2 x BSF without them is another source's: on the paper's bearing 2 x BSF lies within 2 % of
+        4 x shaft and BPFI within 1 % of 5 x shaft, and a healthy simulation's comb of shaft-rate
+        and intermodulation lines reads as both (docs/diagnosis.rst §5).
     ball_min_score : float
         Smallest decoy-corrected ball-pattern score (sum of ``ball_line_dB`` excesses) for a ball
         verdict. Calibrated on synthetic signals only (tests/test_diagnosis.py): white and coloured
@@ -163,7 +179,9 @@ class Settings:
         raw SES (whose shaft lines carry sidebands and beats), is searched as before.
         Off by default: on a healthy simulation of the paper's bearing (100 K, 1.2 s) whose SES
         holds a comb 1.4 % over the shaft rate, it removes the rival that keeps the record
-        ``not diagnosable`` (docs/diagnosis.rst §5).
+        ``not diagnosable`` (docs/diagnosis.rst §5). With ``carriers`` and ``shaft_resolved`` both on, 7 of 27 healthy simulations
+        (100-500 K, 10-40 dB and noise-free, settling dropped) are named a fault (3 without) and
+        the simulated inner fault at 500 K, 20 dB, reads ``outer``.
     shaft_extra_harmonics : int
         Harmonics searched beyond ``n_harmonics`` to replace those that lie on shaft harmonics
         (``shaft_resolved``).
@@ -178,7 +196,36 @@ class Settings:
         score; the explained comb is left out of the method's verdict (not of the significance).
         Off by default: on a healthy simulation of the paper's bearing (100 K, 1.2 s) whose SES
         holds a comb 1.4 % over the shaft rate, read as all three families, it names ``inner``
-        (docs/diagnosis.rst §5).
+        (docs/diagnosis.rst §5). With ``carriers`` and ``shaft_resolved`` both on, 7 of 27 healthy simulations
+        (100-500 K, 10-40 dB and noise-free, settling dropped) are named a fault (3 without) and
+        the simulated inner fault at 500 K, 20 dB, reads ``outer``.
+    intermodulation : bool
+        An inner-race comb made of the outer comb's lines modulated by the shaft gives neither a
+        score nor a rival (:func:`thermobearing.diagnosis.patterns.intermodulation_of`): both combs
+        located, their measured fundamentals not adding up to Z (f_i - f_o) = BPFI + BPFO (the
+        relation an inner-race defect and the outer comb of one bearing keep whatever the cage
+        slips), and every significant inner harmonic on b x F_o + a x f_i, abs(a) <=
+        ``pattern_sidebands``. A healthy bearing's varying-compliance comb at the BPFO harmonics,
+        modulated by the shaft (a rotating load), lands on the inner pattern; its inner comb is
+        then measured where those products are, 2-3 % off the kinematic BPFI (docs/diagnosis.rst §5).
+        That SES then names neither race (``not diagnosable``): the comb and its products are one
+        source, the varying-compliance comb or an outer-race defect's under a load turning with
+        the shaft, which nothing in the SES yet tells apart. Off by default: where BPFO lies near a
+        multiple of the shaft rate (the paper's bearing, the 6203-2RS) the products cover the
+        neighbourhood of every shaft harmonic, BPFI's harmonics included; it turns CWRU fan-end
+        race records from 14/0/3 (right / wrong / not diagnosable) into 5/2/10 (docs/diagnosis.rst §5).
+    require_impulsive : bool
+        A fault verdict needs an impulsive band (``levels.impulsive_band``: the kurtogram's band,
+        excess kurtosis at least ``impulsive_kurtosis`` and significant over Gaussian noise). A
+        localized defect is a train of impacts, each of which rings the structure's resonances: its
+        signal is impulsive, and its envelope carries the family. A healthy bearing's deterministic
+        lines (the varying-compliance vibration at the BPFO harmonics, shaft harmonics and their
+        intermodulation, which on any bearing fall on the inner family: BPFI + BPFO = Z x f_i, and a
+        rotating load sees the balls pass at BPFI) form combs in the SES too, but carry no impacts.
+        Without an impulsive band a family's comb is ``not diagnosable`` (its family the suspect),
+        with the reason, never a fault verdict (docs/diagnosis.rst §5). Off by default: real faults
+        named right have excess kurtosis under 3 in the kurtogram's band too (CWRU 105: 2.7, MFPT
+        outer 0.9, CWRU fan end 1.1-1.7), 8 of them would become ``not diagnosable``.
     pattern_sidebands : int
         Sideband orders of a family's pattern in ``carriers``: the load zone is not a sinusoid, so
         an inner fault's shaft modulation (a ball fault's cage modulation) has harmonics.
@@ -204,6 +251,7 @@ class Settings:
     resolution_factor: float = 4.0
     drs: bool = True
     corroborate_raw: bool = True
+    corroborate_verdict: bool = True
     edge_taper: float = 0.01
     ball_pattern: bool = True
     ball_harmonics: int = 6
@@ -213,6 +261,7 @@ class Settings:
     ball_explain: float = 0.01
     ball_min_cage: int = 1
     ball_min_score: float = 10.0
+    ball_comb_cage: bool = True
     ball_foreign: bool = True
     p_line_floor: float = 1e-4
     false_alarm: float = 1e-3
@@ -223,6 +272,8 @@ class Settings:
     shaft_resolved: bool = False
     shaft_extra_harmonics: int = 5
     carriers: bool = False
+    intermodulation: bool = False
+    require_impulsive: bool = False
     pattern_sidebands: int = 2
 
     def __post_init__(self):

@@ -49,10 +49,18 @@ left unexplained; otherwise ``not diagnosable`` with its level (``suspect``, ``i
 ``ambiguous``), or the family when it is the only significant one. Fault bands and band metrics
 (as MATLAB's ``bearingFaultBands`` / ``faultBandMetrics``) are in the result.
 
-Two rules are available but off by default (docs/diagnosis.rst §5): ``carriers`` (a comb made of a
-stronger family's harmonics and sidebands is that family's: :mod:`thermobearing.diagnosis.patterns`)
-and ``shaft_resolved`` (a fundamental on a shaft harmonic is judged on the harmonics the record
-resolves from the shaft lines).
+A healthy bearing's deterministic lines (varying compliance at the BPFO harmonics, shaft harmonics
+and their intermodulation, which fall on the inner family since BPFI + BPFO = Z (f_i - f_o)) are
+kept from being named by two rules (docs/diagnosis.rst §5): a raw-SES verdict needs the CPW or
+DRS + kurtogram SES to give the same family as its own verdict (``corroborate_verdict``), and the
+2 x BSF comb needs cage-rate sidebands no stronger than their carriers (``ball_comb_cage``).
+
+Four rules are available but off by default (docs/diagnosis.rst §5, with the measurements that keep
+them off): ``carriers`` (a comb made of a stronger family's harmonics and sidebands is that
+family's: :mod:`thermobearing.diagnosis.patterns`), ``shaft_resolved`` (a fundamental on a shaft
+harmonic is judged on the harmonics the record resolves from the shaft lines), ``intermodulation``
+(an inner comb made of the outer comb's shaft intermodulation products) and ``require_impulsive``
+(a fault verdict needs an impulsive band).
 
 One set of defaults, :data:`DEFAULTS`, is used for every record; nothing depends on file names.
 """
@@ -79,7 +87,7 @@ from thermobearing.diagnosis.evidence import (DECOY_RATIOS, FamilyEvidence, Line
 from thermobearing.model.params import Bearing
 from thermobearing.diagnosis.levels import (family_significance, has_fundamental, impulsive_band, method_verdict,
                                             periodic_source, qualifies, suspect_of)
-from thermobearing.diagnosis.patterns import explained_by
+from thermobearing.diagnosis.patterns import explained_by, intermodulation_of
 from thermobearing.diagnosis.significance import band_metrics, fault_bands
 from thermobearing.diagnosis.result import Diagnosis, MethodResult  # noqa: F401  (public here)
 
@@ -255,6 +263,13 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
             if not has_fundamental(ev[fault], s):
                 # Lines of another source, not this family: no score, no rival (require_fundamental).
                 con[fault] = min(con[fault], 0.0)
+        # The outer comb's lines modulated by the shaft, not an inner-race defect (patterns): one
+        # source, which this SES cannot name (varying compliance or an outer-race defect, both
+        # under a load turning with the shaft).
+        intermod = s.intermodulation and intermodulation_of(ev["inner"], ev["outer"], fr,
+                                                            fq.bpfi_Hz + fq.bpfo_Hz, s, df)
+        if intermod:
+            con["inner"] = min(con["inner"], 0.0)
         if s.carriers:
             # A comb made of another family's lines (its harmonics and their modulation sidebands)
             # is that family's: which carriers are there tells them apart (diagnosis.patterns).
@@ -293,6 +308,8 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
         # noise floor (levels.family_significance) they still count, so a family named on
         # significance alone still needs no other significant family.
         v, margin = method_verdict(ev, {k: (min(c, 0.0) if k in explained else c) for k, c in con.items()}, s)
+        if intermod and v in ("outer", "inner"):
+            v, margin = "not diagnosable", 0.0
         # The cage comb: a damaged ball crosses the load zone once per cage turn, so its impacts
         # are modulated at FTF even where slip smears the 2 x BSF lines away (levels.significant_cage).
         cage = family_evidence(f, S, floor, fault="cage", fundamental_Hz=abs(fq.ftf_Hz), sideband_Hz=0.0,
@@ -306,8 +323,12 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
     # section 2 step 2). Such a raw verdict stands only when corroborated.
     uncorroborated = None
     raw = methods["raw"]
+    # A method in which the family qualifies but a rival family comes as near (its own verdict
+    # ambiguous) does not tell the family from the beats of discrete lines: with
+    # corroborate_verdict it must give the family as its own verdict (docs/diagnosis.rst §5).
     if s.corroborate_raw and raw.verdict in FAULTS and not any(
             qualifies(methods[m].evidence[raw.verdict], methods[m].contrast[raw.verdict], s)
+            and (methods[m].verdict == raw.verdict or not s.corroborate_verdict)
             for m in ("cpw", "kurtogram")):
         uncorroborated = raw.verdict
         methods["raw"] = dataclasses.replace(raw, verdict="not diagnosable", margin=0.0)
@@ -344,7 +365,7 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
         reason = (f"the raw SES shows {article} {uncorroborated} comb ({e.n_significant} harmonics at "
                   f"{e.ratio:.4f} x the kinematic value) that neither the CPW nor the "
                   f"{'DRS + ' if s.drs else ''}kurtogram "
-                  f"SES confirms: discrete components, not a bearing signal")
+                  f"SES confirms as its verdict: discrete components, not a bearing signal")
     elif any(m.verdict == "not diagnosable" for m in methods.values()):
         verdict, method = "not diagnosable", None
         reason = "ambiguous: two families of similar strength, or a single harmonic only"
@@ -392,6 +413,17 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
                 verdict, method = "not diagnosable", None
                 reason = f"suspect {sus}: {text}; not named: {why}"
     impulsive, kz = impulsive_band(kg, x.size / fs, s)
+    if verdict in FAULTS and s.require_impulsive and not impulsive:
+        # A localized defect is a train of impacts: no impulsive band, no impacts. The comb is then
+        # made of deterministic lines (varying compliance at the BPFO harmonics, shaft harmonics and
+        # their intermodulation, which land on the inner family: BPFI + BPFO = Z x f_i).
+        suspect, method = verdict, None
+        reason = (f"suspect {verdict}: {reason}; not named: no impulsive band (kurtogram band "
+                  f"{kg.band_Hz[0]:.0f}-{kg.band_Hz[1]:.0f} Hz, excess kurtosis {kg.kurtosis_max:.3g}, "
+                  f"under {s.impulsive_kurtosis:g} or not significant over Gaussian noise): a comb without "
+                  f"impacts is deterministic lines (varying compliance, shaft harmonics and their "
+                  f"intermodulation), not a localized defect")
+        verdict, ratio, slip, spin = "not diagnosable", None, None, None
     unexplained = False
     if verdict == "healthy" and impulsive and not periodic_source(methods, s):
         # Impacts at random intervals: no family, but not healthy either (a ball defect that strikes

@@ -1,9 +1,8 @@
 """Simulator speed and accuracy: the default scheme against the 1 us reference, in one run.
 
 1. Speed, per core (CPU time of one process, JIT warm, schemes interleaved, best of ``--repeat``):
-   the paper case (inner defect, 300 K, 1 s, dynamic spin) with the default scheme (RK4 at 5 us,
-   adaptive friction regularisation), with 6.67 us (the measured alternative of docs/model.rst §8)
-   and with the reference scheme (RK4 at 1 us, fixed regularisation), end to end
+   the paper case (inner defect, 300 K, 1 s, dynamic spin) with the default scheme (RK4 at 6.67 us,
+   adaptive friction regularisation), with 5 us (the former default, docs/model.rst §8) and with the reference scheme (RK4 at 1 us, fixed regularisation), end to end
    (``simulate``) and the integrator alone; and the reference against scipy's ``solve_ivp`` on a
    short interval (the same right-hand side run as plain Python).
 2. Accuracy (``--accuracy``, default on): every temperature 100-600 K, both defects, both spin
@@ -54,8 +53,8 @@ def speed(a):
     schemes interleaved in every repeat so that a change of load hits them alike; best of repeats."""
     p = with_overrides(preset(), defect="inner", temperature_K=300.0, duration_s=a.duration_s)
     ref = with_overrides(p, REFERENCE_NUMERICS)
-    alt = with_overrides(p, time_step_s=1.0 / 150000.0)  # the measured alternative of docs/model.rst §8
-    cases = (("default", p), ("6.67 us adaptive", alt), ("1 us reference", ref))
+    alt = with_overrides(p, time_step_s=5e-6)  # the former default (docs/model.rst §8)
+    cases = (("default", p), ("5 us adaptive", alt), ("1 us reference", ref))
     best = {name: [np.inf, np.inf] for name, _ in cases}
     for _, q in cases:
         simulate(q)  # JIT warm-up (or cache load)

@@ -16,7 +16,7 @@ SHORT = ["--duration-s", "0.05", "--set", "numerics.settle_time_s=0.01", "--quie
 def test_config_prints_a_complete_commented_file_that_reads_back(tmp_path, capsys):
     assert main(["config", "--preset", "paper2021"]) == 0
     text = capsys.readouterr().out
-    assert text.count("\n# ") > 50 and "[numerics]" in text and "time_step_s = 5e-06" in text
+    assert text.count("\n# ") > 50 and "[numerics]" in text and "time_step_s = 6.666666666666667e-06" in text
     f = tmp_path / "run.toml"
     f.write_text(text)
     assert load_toml(f) == preset("paper2021")

@@ -151,7 +151,12 @@ def test_runaway_is_called_the_model_not_the_step():
     from thermobearing.errors import DivergenceError
     from thermobearing.model.params import preset, with_overrides
     from thermobearing.model.simulate import simulate
-    p = with_overrides(preset(), temperature_K=300.0, traction_coefficient=0.1, duration_s=0.15, settle_time_s=0.0)
+    # A run that leaves its clearance with a step inside the stability limit. The departure depends on
+    # the friction law's regularisation (measured at 300 K, mu_t = 0.1: the 1 us fixed reference leaves at
+    # 0.1372 s, the adaptive law at 5 us at 0.1365 s; at 1, 2.5 and 6.67 us adaptive it stays within 0.4 s),
+    # so the case pins the 5 us adaptive scheme: what is tested is the message.
+    p = with_overrides(preset(), temperature_K=300.0, traction_coefficient=0.1, duration_s=0.15, settle_time_s=0.0,
+                       time_step_s=5e-6)
     with pytest.raises(DivergenceError, match="not the step") as e:
         simulate(p)
     assert "traction_coefficient = 0.1" in str(e.value) and "\n" not in str(e.value)

@@ -313,8 +313,8 @@ class Numerics(_Validated):
     """Integrator and output (docs/model.rst §8)."""
 
     section = "numerics"
-    time_step_s: float = _f(5e-6, "fixed RK4 step dt (the 1 us reference scheme: 1e-6 with fixed friction "
-                            "regularization)", 1e-9, 1e-3)
+    time_step_s: float = _f(1.0 / 150000.0, "fixed RK4 step dt (default 1/150000 s = 6.67 us, three steps per record interval; the "
+                            "1 us reference scheme: 1e-6 with fixed friction regularization)", 1e-9, 1e-3)
     duration_s: float = _f(1.0, "simulated time, settling included", 0.0, 1e4, lo_open=True)
     settle_time_s: float = _f(0.2, "initial transient, excluded from the spectra", 0.0, 1e4)
     record_rate_Hz: float = _f(50000.0, "internal record rate (divides 1/dt)", 1.0, 1e8)

@@ -19,11 +19,14 @@ from __future__ import annotations
 
 import argparse
 import functools
+import hashlib
 import json
 import time
 from pathlib import Path
 
 import numpy as np
+
+import thermobearing
 
 from thermobearing.diagnosis.creep import estimate_creep
 from thermobearing.diagnosis.spinlaw import fit_creep
@@ -48,14 +51,17 @@ def record(cache: Path, defect, T, law, duration_s, slip_mode, unbalance_mode, u
     ``unbalance_mode``, ``unbalance_m``: model.unbalance_mode and model.unbalance_offset_m (the default,
     "constant" with 1e-5 m, is a balanced rotor; "ei" makes the ring rattle at 400-600 K, docs/model.rst
     §10, "The rattle")."""
-    f = cache / f"{defect}_{T:g}K_{law}_{slip_mode}_{unbalance_mode}{unbalance_m:g}m_{duration_s:g}s.npz"
-    if f.is_file():
-        z = np.load(f)
-        return z["a"], z["keep"], float(z["fs"]), float(z["spin"])
     p = with_overrides(preset(), defect=defect, temperature_K=T, spin_mode="prescribed", spin_law=law,
                        prescribed_spin_slip=slip_mode,
                        duration_s=duration_s + 0.2, settle_time_s=0.2,
                        unbalance_mode=unbalance_mode, unbalance_offset_m=unbalance_m)
+    # keyed by the whole configuration and the package version: a changed default (time step, rotor)
+    # must not reuse an old record
+    key = hashlib.sha256((repr(p.to_dict()) + thermobearing.__version__).encode()).hexdigest()[:12]
+    f = cache / f"{defect}_{T:g}K_{law}_{slip_mode}_{unbalance_mode}{unbalance_m:g}m_{duration_s:g}s_{key}.npz"
+    if f.is_file():
+        z = np.load(f)
+        return z["a"], z["keep"], float(z["fs"]), float(z["spin"])
     ds = simulate(p, progress=False)
     keep = ds["time"].values > 0.2
     a = ds["pedestal_acceleration"].values

@@ -124,8 +124,8 @@ class Operating(_Validated):
     section = "operating"
     temperature_K: float = _f(300.0, "operating temperature T", 0.0, 3000.0, lo_open=True)
     speed_rpm: float = _f(2400.0, "inner-ring (shaft) speed, anticlockwise; the start speed of a ramp", 0.0, 1e5)
-    load_N: float = _f(100.0, "radial load W (rotor weight, along -Z)", 1e-3, 1e6)
-    rotor_mass_kg: float | None = _f(None, "inner ring + lumped rotor m_i; unset: W/g", 1e-4, 1e5,
+    load_N: float = _f(100.0, "radial load W, applied as the rotor weight m_i g along -Z (m_i = W/g; not used when rotor_mass_kg is set)", 1e-3, 1e6)
+    rotor_mass_kg: float | None = _f(None, "inner ring + lumped rotor m_i; its weight m_i g is then the radial load and load_N is not used; unset: W/g", 1e-4, 1e5,
                                      optional=True)
     speed_profile: str = _f("constant", "shaft speed in time: constant speed_rpm; ramp from speed_rpm to "
                             "ramp_end_rpm; or the table speed_table_s / speed_table_rpm (linear between points)",

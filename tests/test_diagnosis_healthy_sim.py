@@ -2,7 +2,7 @@
 
 The paper's bearing at 2400 rpm (1.2 s at 50 kHz, the 0.2 s settling dropped, 1 % cage slip, sensor
 white noise): its varying-compliance comb at the BPFO harmonics and their intermodulation with
-the shaft fall on the inner family (BPFI + BPFO = Z x f_i) and near 2 x BSF; such a record is never
+the shaft fall on the inner family (BPFI + BPFO = Z (f_i - f_o)) and near 2 x BSF; such a record is never
 called faulty, while simulated faults at 20 dB keep their verdicts.
 """
 from __future__ import annotations
@@ -75,5 +75,5 @@ def test_an_inner_comb_of_shaft_intermodulation_products_is_told_from_an_inner_d
 def test_a_cage_sideband_stronger_than_its_carrier_is_not_cage_modulation():
     ev = _comb("ball", 159.2, [(1, 157.0), (3, 471.0)], 0.986,
                sidebands=[("lower sideband", 3, 25.0), ("upper sideband", 1, 15.0)])
-    assert cage_sidebands(ev) == 1  # the order-1 one (15 dB under a 20 dB line) counts
+    assert cage_sidebands(ev) == 1  # the order-1 one (15 dB, under its 20 dB line) counts
     assert cage_sidebands(dataclasses.replace(ev, lines=ev.lines[:-1])) == 0

@@ -191,7 +191,7 @@ def test_fan_end_ball_faults_are_never_a_race_fault(path):
 
 
 @pytest.mark.parametrize("path", _fan_end("inner"))
-def test_fan_end_inner_faults_are_inner(path):
+def test_fan_end_inner_faults_are_inner_with_carriers(path):
     """Fan-end inner-race faults (6203-2RS, FE channel) are ``inner``. On the 6203 BPFI - f_i lies
     within 1 % of 2 x BSF, so in 272 (0.021 in, 2 hp) the shaft sidebands of the BPFI harmonics form
     a 2 x BSF comb whose lines all lie on the inner-race pattern, while the BPFI carriers lie on no

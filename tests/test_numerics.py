@@ -99,3 +99,16 @@ def test_default_step_is_set_by_the_ring_mode_not_the_friction():
     assert params_mod.ring_step_limit_s(p) == pytest.approx(2.83 / (2 * math.pi * 25e3))
     with pytest.raises(ParameterError, match="time_step_s"):
         with_overrides(preset(), friction_regularization="fixed")  # 5 us is beyond the fixed form's limit
+
+
+def test_the_radial_load_is_the_rotor_weight():
+    """docs/model.rst §7: the load is applied as the rotor weight m_i g, so with rotor_mass_kg set the
+    load, and every limit derived from it, is m_i g and not operating.load_N."""
+    from thermobearing.model.limits import ring_step_limit_s
+    base = with_overrides(preset(), friction_regularization="fixed", time_step_s=1e-7)
+    assert base.static_load_N == pytest.approx(100.0)
+    heavy = with_overrides(base, rotor_mass_kg=20.0)
+    assert heavy.static_load_N == pytest.approx(20.0 * 9.81)
+    # the fixed regularisation's friction eigenvalue grows with the pedestal force: the limit follows m_i g
+    assert ring_step_limit_s(heavy) == pytest.approx(ring_step_limit_s(base) * 100.0 / (20.0 * 9.81), rel=1e-9)
+    assert with_overrides(heavy, load_N=5000.0).static_load_N == pytest.approx(20.0 * 9.81)

@@ -30,7 +30,9 @@ def qualifies(ev, contrast: float, s: Settings) -> bool:
 def cage_sidebands(ev) -> int:
     """Significant sidebands of a comb no more prominent than the harmonic they flank: the load
     zone's modulation q(t) >= 0 has Fourier coefficients no larger in modulus than its mean, so a
-    modulation sideband never exceeds its carrier line (``ball_comb_cage``)."""
+    modulation sideband never exceeds its carrier line (``ball_comb_cage``). The comparison is of
+    prominences over the local SES floor, an approximation of the amplitude comparison where the
+    floor differs little between the carrier and its +-FTF sidebands (FTF is a few bins)."""
     carrier = {ln.order: ln.prominence_dB for ln in ev.lines if ln.kind == "harmonic" and ln.significant}
     return sum(1 for ln in ev.lines if ln.kind.endswith("sideband") and ln.significant
                and ln.order in carrier and ln.prominence_dB <= carrier[ln.order])

@@ -180,8 +180,8 @@ class Settings:
         Off by default: on a healthy simulation of the paper's bearing (100 K, 1.2 s) whose SES
         holds a comb 1.4 % over the shaft rate, it removes the rival that keeps the record
         ``not diagnosable`` (docs/diagnosis.rst §5). With ``carriers`` and ``shaft_resolved`` both on, 7 of 27 healthy simulations
-        (100-500 K, 10-40 dB and noise-free, settling dropped) are named a fault (3 without) and
-        the simulated inner fault at 500 K, 20 dB, reads ``outer``.
+        (100-500 K, 10-40 dB and noise-free, settling dropped) are named a fault (2 without) and
+        the simulated inner fault at 500 K, 20 dB, seed 1 reads ``outer``.
     shaft_extra_harmonics : int
         Harmonics searched beyond ``n_harmonics`` to replace those that lie on shaft harmonics
         (``shaft_resolved``).
@@ -197,8 +197,8 @@ class Settings:
         Off by default: on a healthy simulation of the paper's bearing (100 K, 1.2 s) whose SES
         holds a comb 1.4 % over the shaft rate, read as all three families, it names ``inner``
         (docs/diagnosis.rst §5). With ``carriers`` and ``shaft_resolved`` both on, 7 of 27 healthy simulations
-        (100-500 K, 10-40 dB and noise-free, settling dropped) are named a fault (3 without) and
-        the simulated inner fault at 500 K, 20 dB, reads ``outer``.
+        (100-500 K, 10-40 dB and noise-free, settling dropped) are named a fault (2 without) and
+        the simulated inner fault at 500 K, 20 dB, seed 1 reads ``outer``.
     intermodulation : bool
         An inner-race comb made of the outer comb's lines modulated by the shaft gives neither a
         score nor a rival (:func:`thermobearing.diagnosis.patterns.intermodulation_of`): both combs
@@ -220,7 +220,7 @@ class Settings:
         localized defect is a train of impacts, each of which rings the structure's resonances: its
         signal is impulsive, and its envelope carries the family. A healthy bearing's deterministic
         lines (the varying-compliance vibration at the BPFO harmonics, shaft harmonics and their
-        intermodulation, which on any bearing fall on the inner family: BPFI + BPFO = Z x f_i, and a
+        intermodulation, which on any bearing fall on the inner family: BPFI + BPFO = Z (f_i - f_o), and a
         rotating load sees the balls pass at BPFI) form combs in the SES too, but carry no impacts.
         Without an impulsive band a family's comb is ``not diagnosable`` (its family the suspect),
         with the reason, never a fault verdict (docs/diagnosis.rst §5). Off by default: real faults

@@ -416,7 +416,7 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
     if verdict in FAULTS and s.require_impulsive and not impulsive:
         # A localized defect is a train of impacts: no impulsive band, no impacts. The comb is then
         # made of deterministic lines (varying compliance at the BPFO harmonics, shaft harmonics and
-        # their intermodulation, which land on the inner family: BPFI + BPFO = Z x f_i).
+        # their intermodulation, which land on the inner family: BPFI + BPFO = Z (f_i - f_o)).
         suspect, method = verdict, None
         reason = (f"suspect {verdict}: {reason}; not named: no impulsive band (kurtogram band "
                   f"{kg.band_Hz[0]:.0f}-{kg.band_Hz[1]:.0f} Hz, excess kurtosis {kg.kurtosis_max:.3g}, "

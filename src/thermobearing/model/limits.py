@@ -46,10 +46,10 @@ def ring_step_limit_s(p: "RunParams", contact_force_N: float | None = None) -> f
     dt_osc = 2.83 / omega_max
     r = p.bearing.outer_diameter_m / 2
     m_eff = 1.0 / (1.0 / m_o + r * r / j_o)
-    q = 5.0 * p.operating.load_N if contact_force_N is None else contact_force_N
+    q = 5.0 * p.static_load_N if contact_force_N is None else contact_force_N
     fp = p.pedestal.friction_coefficient
     adaptive = p.numerics.friction_regularization == "adaptive"
-    dt_fric = math.inf if fp == 0 or adaptive else 2.78 * p.pedestal.friction_velocity_m_s * m_eff / (fp * q)
+    dt_fric = math.inf if fp == 0 or adaptive or q == 0 else 2.78 * p.pedestal.friction_velocity_m_s * m_eff / (fp * q)
     # Contact damping c_p adds a real eigenvalue -c_p/m_o.
     cp = p.pedestal.contact_damping_N_s_m
     dt_damp = math.inf if cp == 0 else 2.78 * m_o / cp

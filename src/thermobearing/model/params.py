@@ -124,7 +124,7 @@ class Operating(_Validated):
     section = "operating"
     temperature_K: float = _f(300.0, "operating temperature T", 0.0, 3000.0, lo_open=True)
     speed_rpm: float = _f(2400.0, "inner-ring (shaft) speed, anticlockwise; the start speed of a ramp", 0.0, 1e5)
-    load_N: float = _f(100.0, "radial load W, applied as the rotor weight m_i g along -Z (m_i = W/g; not used when rotor_mass_kg is set)", 1e-3, 1e6)
+    load_N: float = _f(100.0, "radial load W, applied as the rotor weight m_i g along -Z (m_i = W / 9.81 m/s^2); with rotor_mass_kg set the load is m_i g and load_N is not used", 1e-3, 1e6)
     rotor_mass_kg: float | None = _f(None, "inner ring + lumped rotor m_i; its weight m_i g is then the radial load and load_N is not used; unset: W/g", 1e-4, 1e5,
                                      optional=True)
     speed_profile: str = _f("constant", "shaft speed in time: constant speed_rpm; ramp from speed_rpm to "
@@ -424,6 +424,18 @@ class RunParams:
             raise ParameterError(f"numerics.time_step_s = {n.time_step_s:g} is not allowed: must be <= "
                                  f"{dt_max:.3g} s, the RK4 stability limit of docs/model.rst §8 for this case"
                                  + hint)
+
+    @property
+    def rotor_mass_kg(self) -> float:
+        """m_i: ``operating.rotor_mass_kg``, or W/g with g = 9.81 m/s² (docs/model.rst §7)."""
+        op = self.operating
+        return op.rotor_mass_kg if op.rotor_mass_kg is not None else op.load_N / GRAVITY_M_S2
+
+    @property
+    def static_load_N(self) -> float:
+        """The radial load the dynamics apply: the rotor weight m_i g (``model.gravity_m_s2``). It is
+        ``operating.load_N`` unless ``operating.rotor_mass_kg`` or ``model.gravity_m_s2`` is changed."""
+        return self.rotor_mass_kg * self.model.gravity_m_s2
 
     def to_dict(self) -> dict[str, dict[str, Any]]:
         """Nested plain dict, one entry per section (unset optional values omitted)."""

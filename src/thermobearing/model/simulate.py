@@ -23,7 +23,7 @@ from thermobearing.model.contact import hertz_constants_for, static_deflection
 from thermobearing.model.decimation import decimate
 from thermobearing.errors import DivergenceError, InputError
 from thermobearing.model.kinematics import RPM, cage_speed, prescribed_spin_rad_s, race_frequencies
-from thermobearing.model.params import (GRAVITY_M_S2, ParameterError, RunParams, outer_ring_mass_inertia,
+from thermobearing.model.params import (ParameterError, RunParams, outer_ring_mass_inertia,
                                         ring_step_limit_s)
 from thermobearing.model.thermal import bearing_scale_for, fit_clearance_for
 from thermobearing.model.defects import (cage_slip, defect_rows, geometric_drops_m, impact_summary,  # noqa: F401
@@ -71,7 +71,7 @@ def derive(p: RunParams) -> Derived:
     d_i, d_o = b.inner_race_diameter_m * s, b.outer_race_diameter_m * s
     d_m, d_b = b.pitch_diameter_m * s, b.ball_diameter_m * s
     _, _, k = hertz_constants_for(p)
-    m_i = op.rotor_mass_kg if op.rotor_mass_kg is not None else op.load_N / GRAVITY_M_S2
+    m_i = p.rotor_mass_kg
     m_o, j_o = outer_ring_mass_inertia(p)
     # Under a speed profile the constants are those at its highest speed (the reference speed);
     # the integrator scales the speed-dependent forces from there (docs/model.rst §3).

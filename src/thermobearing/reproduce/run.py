@@ -173,7 +173,7 @@ def unbalance_summary(p: RunParams) -> dict:
     m, dv = p.model, derive(p)
     force = dv.m_i * m.unbalance_offset_m * dv.omega_i ** 2 if m.unbalance_mode == "constant" else None
     return {"mode": m.unbalance_mode, "offset_m": m.unbalance_offset_m, "force_N": force,
-            "force_over_load": None if force is None else force / p.operating.load_N}
+            "force_over_load": None if force is None or p.static_load_N == 0 else force / p.static_load_N}
 
 
 def _laws_json() -> dict:

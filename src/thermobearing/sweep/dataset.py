@@ -76,7 +76,7 @@ def labels(p: RunParams) -> dict:
     snr = p.sensor.snr_dB
     return {"fault_type": kind, "fault_size_deg": float(size_deg), "fault_size_mm": float(size_mm),
             "fault_position": "+".join(pos), "temperature_K": float(p.operating.temperature_K),
-            "speed_rpm": float(p.operating.max_speed_rpm), "load_N": float(p.operating.load_N),
+            "speed_rpm": float(p.operating.max_speed_rpm), "load_N": float(p.static_load_N),
             "snr_dB": math.nan if snr is None else float(snr)}
 
 

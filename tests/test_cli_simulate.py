@@ -50,6 +50,7 @@ def test_netcdf_attributes_reproduce_the_run(tmp_path):
     (["--temperature-K", "0"], "operating.temperature_K"),
     (["--temperature-K", "-20"], "operating.temperature_K"),
     (["--time-step-s", "2e-5"], "numerics.time_step_s"),
+    (["--time-step-s", "6.67e-6"], "time_step_s = 6.666666666666667e-06, i.e. 1/150000 s"),  # the nearest valid step
     (["--set", "bearing.ball_diameter_m=0.04"], "bearing.ball_diameter_m"),
     (["--set", "bearing.ball_diameter_m=-1"], "bearing.ball_diameter_m"),
     (["--set", "bearing.n_balls=14"], "bearing.n_balls"),

@@ -388,8 +388,10 @@ class RunParams:
                                  f"duration_s = {n.duration_s:g}")
         steps_per_record = 1.0 / (n.time_step_s * n.record_rate_Hz)
         if abs(steps_per_record - round(steps_per_record)) > 1e-6 or round(steps_per_record) < 1:
+            k = max(1, round(steps_per_record))
             raise ParameterError(f"numerics.record_rate_Hz = {n.record_rate_Hz:g} is not allowed: 1/time_step_s = "
-                                 f"{1 / n.time_step_s:g} must be a whole multiple of it")
+                                 f"{1 / n.time_step_s:g} must be a whole multiple of it (the nearest step that is: "
+                                 f"time_step_s = {1.0 / (k * n.record_rate_Hz)!r}, i.e. 1/{k * n.record_rate_Hz:g} s)")
         ratio = n.record_rate_Hz / n.output_rate_Hz
         if abs(ratio - round(ratio)) > 1e-6 or round(ratio) < 1:
             raise ParameterError(f"numerics.output_rate_Hz = {n.output_rate_Hz:g} is not allowed: must divide "

@@ -26,7 +26,9 @@ class LocalExecutor:
 
         methods = mp.get_all_start_methods()
         ctx = mp.get_context("forkserver" if "forkserver" in methods else "spawn")
-        from thermobearing.sweep.lifeline import worker_init
+        from thermobearing.sweep.lifeline import COORDINATOR_ENV, worker_init
+
+        os.environ[COORDINATOR_ENV] = str(os.getpid())  # inherited by the forkserver (_forkserver_lifeline)
 
         if ctx.get_start_method() == "forkserver":
             # _forkserver_lifeline: the forkserver dies with this process, whatever kills it (lifeline)

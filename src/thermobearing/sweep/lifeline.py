@@ -17,6 +17,8 @@ import time
 
 _PR_SET_PDEATHSIG = 1
 POLL_S = 1.0  #: seconds between two looks at the coordinator where prctl is not available
+#: Environment variable through which a coordinator gives its pid to the forkserver it starts.
+COORDINATOR_ENV = "THERMOBEARING_SWEEP_COORDINATOR_PID"
 
 
 def _pdeathsig() -> bool:

@@ -27,7 +27,9 @@ from thermobearing.errors import InputError
 from thermobearing.io.readers import read_signal
 
 ROOT = Path(__file__).resolve().parents[1]
-RELIABILITY = ROOT / ".." / "shared" / "reliability"
+# ../shared/reliability beside the checkout, or the folder THERMOBEARING_RELIABILITY names (.ci/run
+# sets it beside the data it found, for a clone in a temporary folder)
+RELIABILITY = Path(os.environ.get("THERMOBEARING_RELIABILITY") or ROOT / ".." / "shared" / "reliability")
 TINY = ["--duration-s", "0.02", "--set", "settle_time_s=0", "--set", "record_rate_Hz=50000",
         "--output-rate-Hz", "2500", "--quiet"]
 LONG = "a" * 300  # a path component over the 255-byte name limit
@@ -36,8 +38,8 @@ LONG = "a" * 300  # a path component over the 255-byte name limit
 def reliability_file(name: str) -> Path:
     path = RELIABILITY / name
     if not path.is_file():
-        msg = (f"adversarial file {path} missing: fetch ../shared/reliability beside the checkout "
-               "(issue 17's regression files)")
+        msg = (f"adversarial file {path} missing: fetch ../shared/reliability beside the checkout or set "
+               "THERMOBEARING_RELIABILITY=DIR (issue 17's regression files)")
         if os.environ.get("THERMOBEARING_REQUIRE_DATA") == "1":
             pytest.fail(msg)
         pytest.skip(msg)

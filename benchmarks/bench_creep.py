@@ -71,6 +71,11 @@ def record(cache: Path, defect, T, law, duration_s, slip_mode, unbalance_mode, u
     return a, keep, fs, spin
 
 
+def best(r):
+    """The estimate a reading uses: the combined one where it exists, else the fault-line ratio."""
+    return r.combined if r.combined.available else r.ratio
+
+
 def cal_point(T, r, e):
     """A calibration point as ``thermobearing calibrate`` makes it (calibrate.spec.record_creep): the
     estimate's systematic bound enters as a uniform law, variance bound^2 / 3."""
@@ -137,6 +142,15 @@ def main():
         except InputError as exc:  # no fault line: the record is refused (exit 2 on the command line)
             return str(exc), spin
 
+    def cal_points(c_s, d, temps, seed):
+        """The calibration points of one seed's records at ``temps`` (refused records left out)."""
+        pts = []
+        for T in temps:
+            r, _ = est(c_s, d, T, seed)
+            if not isinstance(r, str):
+                pts.append(cal_point(T, r, best(r)))
+        return pts
+
     rows = []
     for c_s, d in cases:
             for T in TEMPS:
@@ -188,13 +202,7 @@ def main():
     therm = []
     for c_s, d in cases:
             for s in range(1, a.seeds + 1):
-                pts = []
-                for T in CAL_T:
-                    r, spin = est(c_s, d, T, s)
-                    if isinstance(r, str):
-                        continue
-                    e = r.combined if r.combined.available else r.ratio
-                    pts.append(cal_point(T, r, e))
+                pts = cal_points(c_s, d, CAL_T, s)
                 if len({pt[1] for pt in pts if pt[1] != 100.0}) < 1 or len(pts) < 2:
                     continue
                 fit = fit_creep(pts, p0, level=0.9, name=f"cal-seed{s}", loo=False)
@@ -203,7 +211,7 @@ def main():
                     if isinstance(r, str):
                         therm.append(dict(c_s=c_s, defect=d, seed=s, T=T, refused=True))
                         continue
-                    e = r.combined if r.combined.available else r.ratio
+                    e = best(r)
                     th = temperature_from_creep(e.outer_rpm, e.std_rpm, e.bound_rpm, r.shaft_rpm, r.shaft_std_rpm,
                                                 fit.law, p0, level=0.9, seed=s)
                     therm.append(dict(c_s=c_s, defect=d, seed=s, T=T, est=th.temperature_K, low=th.low_K,
@@ -226,13 +234,7 @@ def main():
     rec = []
     for c_s, d in cases:
             for s in range(1, a.seeds + 1):
-                pts = []
-                for T in TEMPS:
-                    r, spin = est(c_s, d, T, s)
-                    if isinstance(r, str):
-                        continue
-                    e = r.combined if r.combined.available else r.ratio
-                    pts.append(cal_point(T, r, e))
+                pts = cal_points(c_s, d, TEMPS, s)
                 if len(pts) < 2:
                     continue
                 fit = fit_creep(pts, p0, level=0.9, loo=False)

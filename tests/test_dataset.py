@@ -2,11 +2,7 @@
 from __future__ import annotations
 
 import math
-import os
-import signal
-import subprocess
 import sys
-import time
 
 import numpy as np
 import pandas as pd
@@ -17,6 +13,8 @@ from thermobearing.io.readers import read_signal
 from thermobearing.model.params import preset, with_overrides
 from thermobearing.sweep.dataset import build_dataset, labels, open_record
 from thermobearing.sweep.store import Store
+
+from procs import sigkill_after_indexed
 
 SPEC = """
 [base]
@@ -81,18 +79,7 @@ def test_dataset_sigkill_then_resume_loses_and_duplicates_nothing(tmp_path):
     out = tmp_path / "ds"
     cmd = [sys.executable, "-m", "thermobearing", "dataset", str(spec), "--out", str(out), "--workers", "1",
            "--quiet"]
-    proc = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    index = out / "index.jsonl"
-    deadline = time.monotonic() + 90
-    try:
-        while time.monotonic() < deadline and proc.poll() is None:
-            if index.is_file() and index.read_text().count("\n") >= 3:
-                break
-            time.sleep(0.01)
-        assert proc.poll() is None, proc.stderr.read().decode()
-        os.killpg(proc.pid, signal.SIGKILL)  # the build and its worker
-    finally:
-        proc.wait()
+    sigkill_after_indexed(cmd, out / "index.jsonl", lines=3, timeout_s=90)
     before = Store(out).read_index()
     assert 3 <= len(before) < 12
     assert main(cmd[3:]) == 0

@@ -3,11 +3,7 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import signal
-import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -19,6 +15,8 @@ from thermobearing.cli import main
 from thermobearing.errors import DivergenceError, InputError
 from thermobearing.model.params import preset, with_overrides
 from thermobearing.sweep.store import Store
+
+from procs import sigkill_after_indexed
 
 #: Short runs: 0.05 s simulated (125 output samples, 20 Hz bins) take about 0.1 s each.
 BASE = {"duration_s": 0.05, "settle_time_s": 0.02}
@@ -272,18 +270,7 @@ def test_sigkill_half_way_then_resume(tmp_path):
     store = tmp_path / "store"
     cmd = [sys.executable, "-m", "thermobearing", "sweep", str(spec), "--out", str(store), "--workers", "1",
            "--quiet"]
-    proc = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    index = store / "index.jsonl"
-    deadline = time.monotonic() + 60
-    try:
-        while time.monotonic() < deadline and proc.poll() is None:
-            if index.is_file() and index.read_text().count("\n") >= 3:
-                break
-            time.sleep(0.01)
-        assert proc.poll() is None, proc.stderr.read().decode()
-        os.killpg(proc.pid, signal.SIGKILL)  # the sweep and its worker processes
-    finally:
-        proc.wait()
+    sigkill_after_indexed(cmd, store / "index.jsonl", lines=3, timeout_s=60)
     finished = Store(store).read_index()
     assert 3 <= len(finished) < n
     assert all(r["status"] == "ok" for r in finished.values())

@@ -7,7 +7,7 @@ import pytest
 from thermobearing.errors import InputError
 from thermobearing.model import spin
 from thermobearing.model.catalogue import BEARINGS, bearing_materials
-from thermobearing.model.thermal import fit_clearance_m
+from thermobearing.model.thermal import fit_clearance_for, fit_clearance_m
 
 
 def test_registry_names_and_kinds():
@@ -188,3 +188,32 @@ def test_diagnose_says_which_law_it_used(tmp_path, capsys):
     assert err.startswith("error: ") and "\n" not in err and "material is not known" in err
     assert main(base + ["--bearing", "paper2021", "--temperature-K", "400", "--spin-law", "nope"]) == 2
     assert "--spin-law 'nope'" in capsys.readouterr().err
+
+
+def test_an_interference_fit_does_not_creep_and_holds_the_ring():
+    """Below the temperature at which delta_0'(T) closes (eq 2; 93.4 K for the paper's bearing and
+    pedestal) the fit is an interference fit. No law turns the ring (forwards or backwards); the
+    simulator holds the ring line-to-line in the bore, whatever the spin mode, so the bore carries
+    the rotor's weight without the preload chatter that a negative radial room used to cause
+    (mean Q_p 2.67 kN for a 100 N rotor at 50 K), or refuses with model.interference_fit = 'refuse'."""
+    from thermobearing.model.params import ParameterError, preset, with_overrides
+    from thermobearing.model.simulate import fit_closing_temperature_K, simulate
+
+    p = preset()
+    t_close = fit_closing_temperature_K(p)
+    assert float(fit_clearance_for(p, t_close)) == pytest.approx(0.0, abs=1e-12)
+    assert 90.0 < t_close < p.pedestal.reference_temperature_K
+    for law in spin.LAW_NAMES:
+        assert spin.outer_spin_rpm(law, 2400.0, 50.0) == 0.0
+        assert spin.outer_spin_rpm(law, 2400.0, 600.0) < 0.0
+    for mode in ("dynamic", "prescribed"):
+        ds = simulate(with_overrides(p, defect="none", temperature_K=50.0, spin_mode=mode, duration_s=0.15,
+                                     settle_time_s=0.05))
+        assert ds.attrs["fit_clearance_m"] < 0 and ds.attrs["outer_ring_fit"].startswith("interference")
+        assert ds["omega_o"].values.max() == ds["omega_o"].values.min() == 0.0
+        late = ds["time"].values > 0.05
+        weight = (ds.attrs["inner_mass_kg"] + ds.attrs["outer_mass_kg"]) * p.model.gravity_m_s2
+        assert ds["pedestal_force"].values[late].mean() == pytest.approx(weight, rel=0.02)
+    with pytest.raises(ParameterError, match=r"temperature_K = 50 .*-19.6 um.*closes at 93.4"):
+        simulate(with_overrides(p, temperature_K=50.0, interference_fit="refuse", duration_s=0.15,
+                                settle_time_s=0.05))

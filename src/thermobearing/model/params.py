@@ -284,6 +284,10 @@ class Model(_Validated):
                                    "6.4 N at 100 N; a choice the paper leaves open, section 5)", 0.0, 1e-2)
     unbalance_phase_deg: float = _f(0.0, "unbalance phase phi_e0", -360.0, 360.0)
     clearance_formula: str = _f("paper", "fit clearance vs temperature (eq 2)", choices=("paper", "linear"))
+    interference_fit: str = _f("held", "below the temperature at which the fit clearance delta_0'(T) closes (eq 2; "
+                               "an interference fit, outside the paper's 100-600 K): held (the ring sits line-to-line "
+                               "in the bore and does not spin, whatever spin_mode) or refuse (an error)",
+                               choices=("held", "refuse"))
     eq14_literal: bool = _f(False, "apply the printed (1 + lambda_o dT) factor of eq 14")
     ball_centrifugal: bool = _f(False, "add the ball centrifugal force to the outer contacts")
     initial_condition: str = _f("paper", "initial state (section 9); centred: both rings at O, at rest",

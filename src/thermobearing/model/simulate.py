@@ -62,6 +62,14 @@ class Derived:
     impact_ball_outer_N: float  # ... the outer race
     sag_m: float  # static relative deflection under W
     pedestal_mass_kg: float
+    #: delta_0' < 0 (an interference fit) with model.interference_fit = "held": the ring sits
+    #: line-to-line in the bore (radial room 0) and does not spin.
+    ring_held: bool = False
+
+    @property
+    def radial_room_m(self) -> float:
+        """delta_0' / 2, the ring's radial room in the bore (eqs 23-24); 0 for a held ring."""
+        return max(self.fit_clearance_m, 0.0) / 2
 
 
 def derive(p: RunParams) -> Derived:
@@ -111,11 +119,33 @@ def derive(p: RunParams) -> Derived:
     m_p = p.sensor.mass_kg
     if m_p is None:
         m_p = p.pedestal_material.density_kg_m3 * math.pi * (ped.outer_diameter_m**2 - bore**2) * ped.width_m / 4
-    return Derived(scale=s, fit_clearance_m=float(fit_clearance_for(p)), d_i=d_i, d_o=d_o, d_m=d_m, d_b=d_b,
+    fit = float(fit_clearance_for(p))
+    held = fit < 0.0
+    if held and p.model.interference_fit == "refuse":
+        raise ParameterError(
+            f"operating.temperature_K = {op.temperature_K:g} is not allowed with model.interference_fit = 'refuse': "
+            f"the fit clearance delta_0' is {fit * 1e6:.3g} um there (an interference fit, eq 2); it closes at "
+            f"{fit_closing_temperature_K(p):.4g} K, so allowed: temperature_K above that, or interference_fit = 'held' "
+            "(docs/model.rst §2)")
+    return Derived(scale=s, fit_clearance_m=fit, ring_held=held, d_i=d_i, d_o=d_o, d_m=d_m, d_b=d_b,
                    hertz_K=k, m_i=m_i, m_o=m_o, j_o=j_o, omega_i=omega_i, omega_o_nominal=omega_o,
                    theta_i=th_i, theta_o=th_o, impact_inner_N=f_in, impact_outer_N=f_out,
                    impact_ball_inner_N=f_bi, impact_ball_outer_N=f_bo, sag_m=sag,
                    pedestal_mass_kg=m_p)
+
+
+def fit_closing_temperature_K(p: RunParams) -> float:
+    """The temperature below which delta_0'(T) < 0 (eq 2), or nan when the fit does not close above 1 K."""
+    from scipy.optimize import brentq
+
+    t0 = p.pedestal.reference_temperature_K
+
+    def f(t):
+        return float(fit_clearance_for(p, t))
+
+    if f(t0) < 0.0 or f(1.0) >= 0.0:
+        return float("nan") if f(t0) >= 0.0 else t0
+    return float(brentq(f, 1.0, t0, xtol=1e-6))
 
 
 def _at_constant_speed(p: RunParams, speed_rpm: float) -> RunParams:
@@ -139,7 +169,7 @@ def constants(p: RunParams, dv: Derived) -> np.ndarray:
     c[dyn.C_DM] = dv.d_m / s if m.eq14_literal else dv.d_m
     c[dyn.C_RACE_O] = (dv.d_m + dv.d_b) / 2  # eq 22 lever arm
     c[dyn.C_D0] = b.outer_diameter_m * s
-    c[dyn.C_CR] = dv.fit_clearance_m / 2
+    c[dyn.C_CR] = dv.radial_room_m
     c[dyn.C_KP], c[dyn.C_CP] = ped.contact_stiffness_N_m, ped.contact_damping_N_s_m
     c[dyn.C_FP], c[dyn.C_VEP] = ped.friction_coefficient, ped.friction_velocity_m_s
     c[dyn.C_MUT] = min(m.traction_coefficient, m.friction_limit)
@@ -147,8 +177,10 @@ def constants(p: RunParams, dv: Derived) -> np.ndarray:
     c[dyn.C_G] = m.gravity_m_s2
     c[dyn.C_FE_MODE] = dyn.FE_CODES[m.unbalance_mode]
     c[dyn.C_EU0], c[dyn.C_PHE0] = m.unbalance_offset_m, math.radians(m.unbalance_phase_deg)
-    c[dyn.C_FE_CLEAR] = (dv.fit_clearance_m + b.internal_clearance_m * s) / 2
-    c[dyn.C_SPIN_MODE] = dyn.SPIN_CODES[m.spin_mode]
+    c[dyn.C_FE_CLEAR] = dv.radial_room_m + b.internal_clearance_m * s / 2
+    # A held ring (an interference fit, model.interference_fit) does not spin in any mode.
+    spin_mode = "fixed" if dv.ring_held else m.spin_mode
+    c[dyn.C_SPIN_MODE] = dyn.SPIN_CODES[spin_mode]
     c[dyn.C_WO_PRESC] = dv.omega_o_nominal
     c[dyn.C_TAU] = d.impact_duration_s
     c[dyn.C_SHAPE] = dyn.SHAPE_CODES[d.impulse_shape]
@@ -162,10 +194,10 @@ def constants(p: RunParams, dv: Derived) -> np.ndarray:
     if p.numerics.friction_regularization == "adaptive":
         # The friction acts on the slip through the ring's mass and, where the spin is a state
         # (eq 22), its inertia too; a prescribed or fixed spin leaves only the mass.
-        m_eff = 1.0 / (1.0 / dv.m_o + (b.outer_diameter_m * s / 2) ** 2 / dv.j_o) if m.spin_mode == "dynamic" \
+        m_eff = 1.0 / (1.0 / dv.m_o + (b.outer_diameter_m * s / 2) ** 2 / dv.j_o) if spin_mode == "dynamic" \
             else dv.m_o
         c[dyn.C_VEP_PER_N] = ped.friction_coefficient * p.numerics.time_step_s / (ADAPTIVE_STABILITY * m_eff)
-    c[dyn.C_SPIN_SLIP] = 0.0 if (m.spin_mode == "prescribed" and m.prescribed_spin_slip == "rolling") else 1.0
+    c[dyn.C_SPIN_SLIP] = 0.0 if (spin_mode == "prescribed" and m.prescribed_spin_slip == "rolling") else 1.0
     rows = defect_rows(p, dv)
     tables = [np.asarray(rows, dtype=float).ravel()]
     c[dyn.C_N_DEF] = len(rows)
@@ -192,7 +224,7 @@ def constants(p: RunParams, dv: Derived) -> np.ndarray:
 def initial_state(p: RunParams, dv: Derived) -> np.ndarray:
     """Initial state of docs/model.rst §9 (``paper``, ``static``) or all zero (``centred``)."""
     x = np.zeros(dyn.N_STATE)
-    cr = dv.fit_clearance_m / 2
+    cr = dv.radial_room_m
     ic = p.model.initial_condition
     if ic == "paper":
         x[dyn.YO] = cr
@@ -465,6 +497,8 @@ def simulate_unchecked(p: RunParams, progress: bool | None = None, integrated=No
         "title": "thermobearing simulation", "thermobearing_version": __version__,
         "config_toml": to_toml(p, comments=False),
         "fit_clearance_m": dv.fit_clearance_m, "hertz_constant_N_m1_5": dv.hertz_K,
+        "outer_ring_fit": ("interference: held line-to-line in the bore, no spin (model.interference_fit, "
+                           "docs/model.rst §2)") if dv.ring_held else "clearance",
         "inner_mass_kg": dv.m_i, "outer_mass_kg": dv.m_o, "outer_inertia_kg_m2": dv.j_o,
         "impact_force_inner_N": dv.impact_inner_N, "impact_force_outer_N": dv.impact_outer_N,
         "impact_force_ball_inner_N": dv.impact_ball_inner_N, "impact_force_ball_outer_N": dv.impact_ball_outer_N,

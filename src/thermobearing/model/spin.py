@@ -121,6 +121,12 @@ def _growth_ratio(p: RunParams, temperature_K) -> np.ndarray:
     return g / p.bearing.outer_diameter_m
 
 
+def _creep_ratio(p: RunParams, temperature_K) -> np.ndarray:
+    """The laws' g(T) / d_0, zero below T_0: a fit tighter than the reference one (an interference fit
+    below the temperature at which it closes) does not creep, and no law turns the ring forwards."""
+    return np.maximum(_growth_ratio(p, temperature_K), 0.0)
+
+
 def _fixed_ring_Hz(p: RunParams, defect: str) -> float:
     """Eq 14 defect rate of a fixed outer ring with the simulator's race diameters (§10)."""
     b = p.bearing
@@ -140,7 +146,7 @@ def _predicted_bins(c_s, cases, p: RunParams | None = None) -> np.ndarray:
     p = p or _paper()
     c = np.atleast_1d(np.asarray(c_s, dtype=float))[:, None]
     f0 = np.array([_fixed_ring_Hz(p, d) for d, _, _ in cases])
-    g = np.array([float(_growth_ratio(p, t)) for _, t, _ in cases])
+    g = np.array([float(_creep_ratio(p, t)) for _, t, _ in cases])
     return np.rint(f0 * (1.0 + c * g) / TABLE_BIN_HZ).astype(int)
 
 
@@ -208,7 +214,7 @@ def experiment_fit() -> dict:
     for d in ("inner", "outer"):
         f0 = _fixed_ring_Hz(p, d)
         hz = EXPERIMENT_HZ[d]
-        x = np.array([f0 * float(_growth_ratio(p, t)) for t in EXPERIMENT_TEMPERATURES_K[1:]])
+        x = np.array([f0 * float(_creep_ratio(p, t)) for t in EXPERIMENT_TEMPERATURES_K[1:]])
         y = np.array(hz[1:]) - hz[0]
         per[d] = float(x @ y / (x @ x))
         xs.append(x)
@@ -356,7 +362,7 @@ def outer_spin_rpm(law: str, shaft_rpm: float, temperature_K, *, bearing: Bearin
     b, ring, housing, known = _resolve(bearing, ring_material, housing_material)
     p = _params_for(b, ring, housing, pedestal, _formula(formula, known), shaft_rpm)
     c = orbit_ratio if lw.name == "rolling" else lw.coefficient
-    out = -c * float(shaft_rpm) * _growth_ratio(p, temperature_K)
+    out = -c * float(shaft_rpm) * _creep_ratio(p, temperature_K) + 0.0  # no -0.0 rpm below T_0
     if ring.expansion_per_K == housing.expansion_per_K and p.model.clearance_formula == "linear":
         # Only the fit delta_0 itself scales (delta_0 lambda dT: 2e-8 m for 3 um at 500 K, 1e-3 rpm);
         # no clearance opens between materials that expand alike.
@@ -382,7 +388,7 @@ def temperature_for_spin_K(law: str, shaft_rpm: float, outer_rpm: float, *, bear
     c = orbit_ratio if lw.name == "rolling" else lw.coefficient
 
     def f(t):
-        return -c * float(shaft_rpm) * float(_growth_ratio(p, t)) - outer_rpm
+        return -c * float(shaft_rpm) * float(_creep_ratio(p, t)) - outer_rpm
 
     lo, hi = f(t0), f(t_max_K)
     if c == 0 or ring.expansion_per_K == housing.expansion_per_K or lo * hi > 0:
@@ -434,7 +440,7 @@ def spin_rpm_for(p: RunParams, temperature_K=None, law: str | None = None, coeff
     c = coefficient if coefficient is not None else p.model.spin_coefficient
     if c is None:
         c = get_law(name).coefficient
-    return -c * p.operating.speed_rpm * _growth_ratio(p, T)
+    return -c * p.operating.speed_rpm * _creep_ratio(p, T) + 0.0
 
 
 def _check_registry() -> None:

@@ -75,3 +75,21 @@ def test_reproduce_never_replaces_an_earlier_reproduction_without_overwrite(tmp_
     err = capsys.readouterr().err
     assert err.startswith("error: ") and "--overwrite" in err and err.count("\n") == 1
     assert (out / "tables.json").read_text() == "{\"mine\": true}"
+
+
+def test_raw_peak_on_a_shaft_harmonic_is_marked():
+    """The paper's raw-FFT search band (-2 %...+6 % of the fixed-ring value) holds 3 f_r near BPFO at
+    2400 rpm: a raw peak in the bin of a shaft harmonic is marked, since there the raw spectrum
+    cannot tell the defect's line from the shaft's; one a bin away is not."""
+    from thermobearing.reproduce.report import _table
+
+    bin_hz = 2500 / 2001
+    n = 2
+    e = {"temperature_K": [100.0, 600.0], "defect_frequency_Hz": [122.44, 126.19],
+         "defect_frequency_raw_Hz": [119.94, 119.94 + bin_hz], "mean_pedestal_force_N": [100.0, 100.0]}
+    for k in ("amp_defect_at_Hz", "amp_defect_mm_s", "omega_o_rpm", "amp_1x_mm_s", "amp_2x_mm_s", "amp_3x_mm_s",
+              "amp_4x_mm_s"):
+        e[k], e[k + "_sd"] = [0.01] * n, [0.0] * n
+    rows = _table({"outer": e}, "outer", bin_hz, 40.0).splitlines()[2:]
+    assert "119.94 (3×f_r)" in rows[0]
+    assert "×f_r" not in rows[1]

@@ -13,7 +13,7 @@ def _pm(v, sd, nd=3):
     return _fmt(v, nd) if sd is None else f"{_fmt(v, nd)} ± {_fmt(sd, nd)}"
 
 
-def _table(run, defect, bin_hz):
+def _table(run, defect, bin_hz, shaft_hz):
     e = run[defect]
     p = PAPER[defect]
     keys = ["amp_1x_mm_s", "amp_2x_mm_s"] + (["amp_3x_mm_s", "amp_4x_mm_s"] if defect == "outer" else [])
@@ -28,9 +28,13 @@ def _table(run, defect, bin_hz):
         fp, fo, fr = p["defect_frequency_Hz"][j], e["defect_frequency_Hz"][i], e["defect_frequency_raw_Hz"][i]
         nb = "–" if fo is None else f"{round((fo - fp) / bin_hz):+d}"
         nbr = "–" if fr is None else f"{round((fr - fp) / bin_hz):+d}"
+        # The paper's search band (-2 %...+6 %) holds a shaft harmonic (3 f_r near BPFO, 5 f_r near
+        # BPFI at 2400 rpm): in its bin the raw peak cannot tell the defect's line from the shaft's; say so.
+        k_r = None if fr is None else round(fr / shaft_hz)
+        on_shaft = fr is not None and abs(fr - k_r * shaft_hz) < 0.5 * bin_hz
         amps = " | ".join(f"{p[k][j]:.2f} / {_pm(e[k][i], sd[k][i])}" for k in keys)
         lines.append(f"| {t:g} | {fp:.2f} | {_fmt(fo)} | {nb} | {_pm(e['amp_defect_at_Hz'][i], sd['amp_defect_at_Hz'][i])} "
-                     f"| {_fmt(fr)} | {nbr} | {_pm(e['amp_defect_mm_s'][i], sd['amp_defect_mm_s'][i])} | "
+                     f"| {_fmt(fr)}{f' ({k_r}×f_r)' if on_shaft else ''} | {nbr} | {_pm(e['amp_defect_mm_s'][i], sd['amp_defect_mm_s'][i])} | "
                      f"{p['amp_defect_mm_s'][j]:.2f} | {_pm(e['omega_o_rpm'][i], sd['omega_o_rpm'][i], 2)} | {amps} | "
                      f"{_fmt((e.get('mean_pedestal_force_N') or [None] * (i + 1))[i], 0)} |")
     return "\n".join(lines)
@@ -66,7 +70,7 @@ def _study(study, variants):
     return "\n".join(lines)
 
 
-def _run_section(run, acc, bin_hz):
+def _run_section(run, acc, bin_hz, shaft_hz):
     label = run.get("label", run["spin_mode"])
     law = run.get("spin_law")
     head = (f"## Run set `{label}`: " + ("the dynamic model (eq 22), nothing imposed" if law is None else
@@ -81,7 +85,7 @@ def _run_section(run, acc, bin_hz):
         paper_rise = 100 * (pf[TEMPERATURES_K.index(t1)] / pf[TEMPERATURES_K.index(t0)] - 1)
         band = "" if rise_ok is None else f"; within docs/model.rst §12's band: {rise_ok}"
         md += [f"### Table {tab}: {defect}-race defect ({'ż_i' if defect == 'inner' else 'ż_o'})", "",
-               _table(run, defect, bin_hz), "",
+               _table(run, defect, bin_hz, shaft_hz), "",
                f"{t0:g} → {t1:g} K rise of the envelope estimate: **{rise:.2f} %** (paper: {paper_rise:.2f} %{band}). "
                f"Envelope estimate: {counts['envelope'][0]}/{counts['envelope'][2]} bins exact, "
                f"{counts['envelope'][1]} within 1; raw-FFT peak (the paper's method): {counts['raw'][0]} exact, "
@@ -120,12 +124,14 @@ def write_report(tables, study, variants, out, wall_s, figures):
            "the 50 kHz record, searched ±3 bins around the kinematic value of the run's mean spin, first three "
            "harmonics summed) and *amp at f ours* the raw velocity amplitude in that same bin, so frequency and "
            "amplitude belong to one line. *raw peak* is the paper's method: the largest bin of the raw velocity "
-           "spectrum in −2 %…+6 % of the fixed-ring value, with its own amplitude. Amplitudes are 2|X|/N of the "
+           "spectrum in −2 %…+6 % of the fixed-ring value, with its own amplitude; that band holds a shaft harmonic "
+           "(3 f_r near BPFO, 5 f_r near BPFI at 2400 rpm), and a raw peak in the bin of one is marked (k×f_r): "
+           "there the raw spectrum cannot tell the defect's line from the shaft's. Amplitudes are 2|X|/N of the "
            "ring velocity in mm/s at the bin nearest k·f_r. Line-by-line spectra: the dB figures below, with "
            "cursors at the kinematic lines.", ""]
     md += spin_law_section(tables)
     for run in tables["runs"]:
-        md += _run_section(run, acc, bin_hz)
+        md += _run_section(run, acc, bin_hz, tables.get("speed_rpm", 2400.0) / 60.0)
     md += ["## Other points", "",
            "* The paper's own figures are inconsistent in places (docs/model.rst §11): the Discussion swaps the inner "
            "and outer deviations (the tables give 3.80 % inner, 3.06 % outer), Table 4's 3× and 400 K defect "

@@ -363,3 +363,18 @@ def test_foreign_combs_finds_another_sources_comb_only():
     # the searched family's own fundamental is not foreign, and noise holds no comb
     assert not any(abs(v - p) <= 0.005 * p for v in foreign_combs(f, S, floor, shaft_Hz=fr, own_Hz=(p,)))
     assert foreign_combs(f, noise, running_floor(noise, 151), shaft_Hz=fr) == []
+
+
+def test_a_record_shorter_than_one_outer_ring_turn_says_so():
+    """A creeping outer ring carries an outer-race defect through the load zone once per turn: a
+    verdict without a fault on a record shorter than one turn says how long a record would hold one
+    (at -30 rpm a turn lasts 2 s; a fixed ring or a 3 s record: no such remark)."""
+    fs = 12000.0
+    x = np.random.default_rng(3).standard_normal(int(1.0 * fs))
+    b = get_bearing("6205-2RS")
+    d = diagnose(x, fs, bearing=b, rpm=1797.0, outer_rpm=-30.0)
+    assert d.verdict == "healthy"
+    assert "once every 2 s" in d.reason and "record at least one turn" in d.reason
+    assert "turn" not in diagnose(x, fs, bearing=b, rpm=1797.0).reason
+    x3 = np.random.default_rng(3).standard_normal(int(3.0 * fs))
+    assert "record at least one turn" not in diagnose(x3, fs, bearing=b, rpm=1797.0, outer_rpm=-30.0).reason

@@ -445,6 +445,13 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
                        f"{k}x shaft line at this resolution ({df_rec:.2g} Hz): "
                        + (f"a record longer than {(s.min_bins + 1) / gap:.2g} s would resolve it"
                           if gap > 1e-6 * fr else "it is a multiple of the shaft rate, no record separates them"))
+        # A creeping outer ring carries an outer-race defect through the load zone once per turn: a
+        # record shorter than one turn can hold none of its impacts (docs/diagnosis.rst §5).
+        duration = x.size / fs
+        if fo != 0.0 and duration < 1.0 / abs(fo):
+            reason += (f"; the outer ring turns at {60.0 * fo:.3g} rpm, once every {1.0 / abs(fo):.3g} s: an "
+                       f"outer-race defect passes the load zone once per turn, so this {duration:.3g} s record "
+                       "can miss it; record at least one turn")
     band = methods[method].band_Hz if method else kg.band_Hz
     freqs = fq.as_dict()
     # Fault bands and their metrics (as MATLAB bearingFaultBands / faultBandMetrics), in the SES

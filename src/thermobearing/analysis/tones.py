@@ -65,6 +65,11 @@ RESOLVED_BINS = 1.5
 CANDIDATES = 3
 #: Offsets (bins) from every harmonic at which the noise correlation between harmonics is measured.
 CORRELATION_BINS = (8, 60)
+#: Fewest line-free offsets from which a correlation is estimated; with fewer it is unknown.
+MIN_CLEAN_OFFSETS = 8
+#: Eigenvalue floor (relative to the largest) of a measured correlation matrix when it is inverted
+#: for the Birge statistic: its smallest eigenvalues are the least well measured.
+EIGEN_FLOOR = 1e-3
 
 
 def dtft(x, fs, freqs_Hz):
@@ -116,6 +121,7 @@ class HarmonicFit:
     bias_Hz: float = 0.0  # bound on the neighbouring lines' shift of the combined value (added to each side)
     std_independent_Hz: float = 0.0  # what the standard error would be with independent harmonics
     mean_correlation: float = 0.0  # mean correlation of the harmonics' errors (off-diagonal)
+    correlation: str = "measured"  # how the standard error holds that correlation (CORRELATION_*)
 
     @property
     def orders(self) -> tuple[int, ...]:
@@ -199,21 +205,15 @@ class Spectrum:
             bound += (r * abs(dW) + r * r * abs(W * dW)) / self._curvature
         return bound * self.df
 
-    def error_correlation(self, lines) -> np.ndarray:
-        """Correlation matrix of the frequency errors of ``lines`` (see the module).
+    def error_samples(self, lines, offsets_Hz=None):
+        """(U, ok): Im(exp(-i phi) Y(f + offset)) of every line at ``offsets_Hz`` (default
+        ``CORRELATION_BINS`` either side) and the offsets where no line's spectrum stands out.
 
-        The error of a line's maximum is proportional to Im(exp(-i phi) Y(f)), phi the line's phase
-        and Y the transform of the record weighted by time. Sampled at the same offsets from every
-        line, away from every line (offsets where any line's spectrum exceeds the noise by the
-        1e-2 false-alarm threshold are left out), it gives the correlation that the noise carries
-        from one line to the others.
+        ``ok`` is False where any line's spectrum exceeds its noise by the 1e-2 false-alarm
+        threshold of the offsets (another line there, not noise).
         """
-        k = len(lines)
-        if k < 2:
-            return np.ones((k, k))
         X, Y = self._complex
-        a, b = CORRELATION_BINS
-        off = np.concatenate([np.arange(-b, -a + 1), np.arange(a, b + 1)]) * self.df
+        off = correlation_offsets_Hz(self.df) if offsets_Hz is None else np.asarray(offsets_Hz, float)
         thr = peak_threshold(off.size, 1e-2)
         U, ok = [], np.ones(off.size, bool)
         for ln in lines:
@@ -222,10 +222,24 @@ class Spectrum:
             idx = np.clip(np.round((f + off) / self.fine).astype(int), 0, X.size - 1)
             ok &= np.abs(X[idx]) ** 2 < thr * self.noise(f)
             U.append(np.imag(np.exp(-1j * phase) * Y[idx]))
-        U = np.array(U)[:, ok]
-        if U.shape[1] < 8:
-            return np.eye(k)
-        return np.corrcoef(U)
+        return np.array(U).reshape(len(lines), off.size), ok
+
+    def error_correlation(self, lines) -> np.ndarray | None:
+        """Correlation matrix of the frequency errors of ``lines`` (see the module), or None.
+
+        The error of a line's maximum is proportional to Im(exp(-i phi) Y(f)), phi the line's phase
+        and Y the transform of the record weighted by time. Sampled at the same offsets from every
+        line, away from every line (:meth:`error_samples`), it gives the correlation that the noise
+        carries from one line to the others. None when fewer than ``MIN_CLEAN_OFFSETS`` offsets are
+        free of lines: the correlation is then unknown, and the caller takes the worst case for what
+        it computes (:func:`worst_case_covariance`), not the identity (optimistic for a mean of
+        positively correlated lines and for a difference of anti-correlated ones).
+        """
+        k = len(lines)
+        if k < 2:
+            return np.ones((k, k))
+        U, ok = self.error_samples(lines)
+        return correlation_of(U[:, ok])
 
     def power(self, freqs_Hz):
         """abs(X(f))^2 interpolated on the padded grid (for coarse searches)."""
@@ -337,15 +351,79 @@ def harmonic_fit(spec: Spectrum, lo_Hz, hi_Hz, n_harmonics=5, false_alarm=1e-3, 
     return combine(best[1], best[2], spec)
 
 
-def combine(good, lines, spec: Spectrum, covariance=None) -> HarmonicFit:
+def correlation_offsets_Hz(df_Hz) -> np.ndarray:
+    """Offsets (Hz) at which error correlations are sampled: ``CORRELATION_BINS`` bins either side."""
+    a, b = CORRELATION_BINS
+    return np.concatenate([np.arange(-b, -a + 1), np.arange(a, b + 1)]) * df_Hz
+
+
+def correlation_of(U) -> np.ndarray | None:
+    """Correlation of the rows of ``U`` (lines x clean offsets); None with fewer than
+    ``MIN_CLEAN_OFFSETS`` columns (unknown)."""
+    if U.shape[1] < MIN_CLEAN_OFFSETS:
+        return None
+    return np.atleast_2d(np.corrcoef(U))
+
+
+def cross_correlation(spec_a: Spectrum, lines_a, spec_b: Spectrum, lines_b) -> np.ndarray | None:
+    """Correlation (len(lines_a) x len(lines_b)) of the frequency errors of lines of two spectra of
+    the same record (e.g. the squared envelope and the raw spectrum), sampled at the same offsets
+    in Hz as :meth:`Spectrum.error_correlation`; None when it cannot be measured (fewer than
+    ``MIN_CLEAN_OFFSETS`` offsets free of lines in both)."""
+    off = correlation_offsets_Hz(max(spec_a.df, spec_b.df))
+    Ua, oka = spec_a.error_samples(lines_a, off)
+    Ub, okb = spec_b.error_samples(lines_b, off)
+    ok = oka & okb
+    R = correlation_of(np.vstack([Ua, Ub])[:, ok])
+    return None if R is None else R[:len(lines_a), len(lines_a):]
+
+
+def worst_case_covariance(sd, signs=None) -> np.ndarray:
+    """The covariance that maximises the variance of sum a_i x_i given only the standard deviations
+    ``sd`` of the x_i and the signs of the a_i: rho_ij = sign(a_i) sign(a_j) (Cauchy-Schwarz,
+    abs(cov_ij) <= sd_i sd_j), giving var = (sum abs(a_i) sd_i)^2. ``signs`` default all +1 (a
+    weighted mean: full positive correlation); a difference f_up - f_dn takes -1 for f_dn
+    (full anti-correlation)."""
+    sd = np.asarray(sd, float)
+    s = sd if signs is None else sd * np.sign(np.asarray(signs, float))
+    return np.outer(s, s)
+
+
+def gls_chi2(vals, C) -> float:
+    """min_f (v - f 1)' C^-1 (v - f 1): the chi-square of values with covariance ``C`` about their
+    common mean (n - 1 degrees of freedom). The inverse is taken on the correlation matrix with its
+    eigenvalues floored at ``EIGEN_FLOOR`` x the largest (a measured correlation near 1 is
+    near-singular, and its smallest eigenvalues are the least well measured)."""
+    v = np.asarray(vals, float)
+    v = v - v.mean()  # the statistic does not change with a common shift; this keeps its precision
+    d = np.sqrt(np.diag(C))
+    R = C / np.outer(d, d)
+    lam, V = np.linalg.eigh(0.5 * (R + R.T))
+    lam = np.maximum(lam, EIGEN_FLOOR * max(float(lam.max()), 1e-300))
+    Ri = (V / lam) @ V.T
+    z, one = v / d, 1.0 / d
+    a, bb, c = float(z @ Ri @ z), float(one @ Ri @ z), float(one @ Ri @ one)
+    return max(a - bb * bb / c, 0.0)
+
+
+#: How a standard error holds the correlation of the lines' errors (``HarmonicFit.correlation``).
+CORRELATION_MEASURED = "measured"
+CORRELATION_WORST = "unknown (too few line-free offsets): worst case taken"
+
+
+def combine(good, lines, spec: Spectrum, covariance=None, correlation=CORRELATION_MEASURED) -> HarmonicFit:
     """Weighted mean of f_k / k with weights k^2 / std_k^2; honest standard error and bias bound.
 
     The standard error is sqrt(w' C w) with C = rho_kl std_k std_l, rho the correlation of the
     harmonics' errors (:meth:`Spectrum.error_correlation`; ``covariance`` (Hz^2, of the values
-    f_k / k) replaces C when given), never below the independent form, and inflated by the Birge
-    ratio of the independent form when the harmonics scatter more than their own standard
-    deviations allow. The bias bound is the weighted mean of the harmonics' neighbour bounds
-    bias_k / k, taken as fully correlated (the worst case).
+    f_k / k) replaces C when given, ``correlation`` then says how it was obtained), never below the
+    independent form. When the correlation cannot be measured it is taken as 1 between every pair
+    (the worst case for a mean with positive weights, :func:`worst_case_covariance`) and
+    ``correlation`` says so. The standard error is inflated by the Birge ratio
+    sqrt(chi2 / (n - 1)) when the harmonics scatter more than C allows: chi2 = r' C^-1 r about
+    their common mean (:func:`gls_chi2`) with a measured C; with the worst-case C (rank one, which
+    allows no scatter at all) the diagonal chi2 sum r_k^2 / std_k^2. The bias bound is the weighted
+    mean of the harmonics' neighbour bounds bias_k / k, taken as fully correlated (the worst case).
     """
     vals = np.array([ln.frequency_Hz / ln.order for ln in good])
     sd = np.array([ln.std_Hz / ln.order for ln in good])
@@ -354,18 +432,26 @@ def combine(good, lines, spec: Spectrum, covariance=None) -> HarmonicFit:
     w = w / np.sum(w)
     f = float(np.sum(w * vals))
     se_ind = float(1.0 / math.sqrt(np.sum(1.0 / sd**2)))
-    C = spec.error_correlation(good) * np.outer(sd, sd) if covariance is None else np.asarray(covariance, float)
+    if covariance is None:
+        rho = spec.error_correlation(good)
+        if rho is None:
+            rho, correlation = np.ones((len(good), len(good))), CORRELATION_WORST
+        C = rho * np.outer(sd, sd)
+    else:
+        C = np.asarray(covariance, float)
     se = float(math.sqrt(max(w @ C @ w, se_ind**2)))
     rho = C / np.sqrt(np.outer(np.diag(C), np.diag(C)))
     birge = 1.0
     mean_rho = 0.0
     if len(good) > 1:
-        chi2 = float(np.sum((vals - f) ** 2 / sd**2))
+        chi2 = (gls_chi2(vals, C) if correlation == CORRELATION_MEASURED else
+                float(np.sum((vals - f) ** 2 / sd**2)))
         birge = max(1.0, math.sqrt(chi2 / (len(good) - 1)))
         mean_rho = float((np.sum(rho) - np.trace(rho)) / (len(good) * (len(good) - 1)))
     crb = float(1.0 / math.sqrt(np.sum((1.0 / (sd / math.sqrt(spec.c_w))) ** 2)))
     return HarmonicFit(frequency_Hz=f, std_Hz=se * birge, crb_Hz=crb, birge_ratio=birge, lines=tuple(lines),
-                       bias_Hz=float(np.sum(w * b)), std_independent_Hz=se_ind * birge, mean_correlation=mean_rho)
+                       bias_Hz=float(np.sum(w * b)), std_independent_Hz=se_ind * birge, mean_correlation=mean_rho,
+                       correlation=correlation)
 
 
 def student_quantile(level: float, dof: int | None = None) -> float:

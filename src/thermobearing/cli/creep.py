@@ -64,8 +64,9 @@ def fmt_estimate(e, unit="rpm") -> str:
         ([f"neighbouring lines {e.interference_rpm:.3g}"] if e.interference_rpm > 1e-12 else [])
     extra = f", +-{e.bound_rpm:.3g} {unit} bound ({', '.join(parts)})" if parts else ""
     sign = f"; sign: {e.sign_source}" if e.sign_source else ""
+    corr = f"; correlation of the lines' errors {e.correlation}" if e.correlation not in ("", "measured") else ""
     return (f"{e.method}: {e.outer_rpm:+.3f} {unit} [{e.low_rpm:+.3f}, {e.high_rpm:+.3f}] "
-            f"(std {e.std_rpm:.3g}{extra}; Cramer-Rao bound {e.crb_rpm:.3g}) -> {e.verdict}{sign}")
+            f"(std {e.std_rpm:.3g}{extra}; Cramer-Rao bound {e.crb_rpm:.3g}{corr}) -> {e.verdict}{sign}")
 
 
 def run(args) -> int:

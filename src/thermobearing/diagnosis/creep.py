@@ -31,8 +31,9 @@ import numpy as np
 from scipy import signal as _sig
 
 from thermobearing.analysis.envelope import analytic_band
-from thermobearing.analysis.tones import (Line, Spectrum, combine, harmonic_fit, peak_threshold,
-                                          student_quantile)
+from thermobearing.analysis.tones import (CORRELATION_MEASURED, CORRELATION_WORST, HarmonicFit, Line, Spectrum,
+                                          combine, cross_correlation, harmonic_fit, peak_threshold, student_quantile,
+                                          worst_case_covariance)
 from thermobearing.errors import InputError
 from thermobearing.model.kinematics import bearing_frequencies
 from thermobearing.model.params import Bearing
@@ -67,6 +68,7 @@ class Estimate:
     sign_source: str | None = None
     bound_rpm: float = 0.0  # systematic bound added to each side of the interval (kinematic slip + lines)
     interference_rpm: float = 0.0  # the part of bound_rpm due to neighbouring lines (analysis.tones)
+    correlation: str = ""  # how std_rpm holds the correlation of the lines' errors: measured, or unknown
     lines: list = field(default_factory=list)
 
     def to_dict(self) -> dict:
@@ -124,12 +126,13 @@ def _verdict(low, high, tol):
     return "cannot tell", f"the interval holds 0 but is wider than +-{tol:g} rpm"
 
 
-def _estimate(method, value, std, crb, z, tol, sign_source=None, lines=(), bound=0.0, interference=0.0):
+def _estimate(method, value, std, crb, z, tol, sign_source=None, lines=(), bound=0.0, interference=0.0,
+              correlation=CORRELATION_MEASURED):
     lo, hi = value - z * std - bound, value + z * std + bound
     v, why = _verdict(lo, hi, tol)
     return Estimate(method=method, available=True, verdict=v, reason=why, outer_rpm=value, std_rpm=std,
                     low_rpm=lo, high_rpm=hi, crb_rpm=crb, sign_source=sign_source, bound_rpm=bound,
-                    interference_rpm=interference, lines=[asdict(ln) for ln in lines])
+                    interference_rpm=interference, correlation=correlation, lines=[asdict(ln) for ln in lines])
 
 
 def squared_envelope(x, fs, band=None, max_Hz=None):
@@ -147,8 +150,22 @@ def shaft_speed(spec: Spectrum, hint_Hz=None, search_Hz=(5.0, 200.0), false_alar
     return harmonic_fit(spec, lo, hi, n_harmonics=4, false_alarm=false_alarm, min_lines=2)
 
 
+def mean_coefficients(fit: HarmonicFit):
+    """(lines, a): the significant lines of a :func:`~thermobearing.analysis.tones.harmonic_fit` and
+    the coefficients a_k of the fundamental on their frequencies, f = sum a_k f_k (a_k = w_k / k,
+    w_k proportional to k^2 / std_k^2, as :func:`~thermobearing.analysis.tones.combine` weights)."""
+    good = [ln for ln in fit.lines if ln.significant]
+    k = np.array([ln.order for ln in good], float)
+    w = (k / np.array([ln.std_Hz for ln in good])) ** 2
+    return good, w / w.sum() / k
+
+
 def sideband_spacing(spec: Spectrum, carrier_Hz, s_lo, s_hi, n_harmonics=10, false_alarm=1e-3):
-    """abs(f_o) from pairs k f_c +- s in the raw spectrum: (HarmonicFit-like combination, lines) or None."""
+    """abs(f_o) from pairs k f_c +- s in the raw spectrum, or None.
+
+    Returns (fit, lines, members, a): the combination (a HarmonicFit of pseudo-lines at the half
+    spacings), every line examined, the pair members used (up, down, up, down, ...) and the
+    coefficients of the estimate on the members' frequencies (half spacing = sum a_j f_j)."""
     top = spec.fs / 2 - spec.df
     ks = [k for k in range(1, n_harmonics + 1) if k * carrier_Hz + s_hi < top]
     if not ks or s_hi <= s_lo:
@@ -176,13 +193,35 @@ def sideband_spacing(spec: Spectrum, carrier_Hz, s_lo, s_hi, n_harmonics=10, fal
     if len(pairs) < 2:
         return None
     # Covariance of the half spacings from that of the pair members (their noise is correlated:
-    # analysis.tones.Spectrum.error_correlation): half = (f_up - f_dn) / 2.
+    # analysis.tones.Spectrum.error_correlation): half = (f_up - f_dn) / 2. When the correlation
+    # cannot be measured, the worst case for this estimate: each pair's members fully
+    # anti-correlated (the difference's variance is largest) and the pairs fully correlated.
     sd = np.array([ln.std_Hz for ln in members])
-    cov = spec.error_correlation(members) * np.outer(sd, sd)
     A = np.zeros((len(pairs), len(members)))
     for i in range(len(pairs)):
         A[i, 2 * i], A[i, 2 * i + 1] = 0.5, -0.5
-    return combine(pairs, pairs, spec, covariance=A @ cov @ A.T), lines
+    rho = spec.error_correlation(members)
+    if rho is None:
+        cov, how = worst_case_covariance(sd, np.tile([1.0, -1.0], len(pairs))), CORRELATION_WORST
+    else:
+        cov, how = rho * np.outer(sd, sd), CORRELATION_MEASURED
+    fit = combine(pairs, pairs, spec, covariance=A @ cov @ A.T, correlation=how)
+    w = 1.0 / np.array([p.std_Hz for p in pairs]) ** 2
+    return fit, lines, members, A.T @ (w / w.sum())
+
+
+def line_covariance(spec_a: Spectrum, lines_a, spec_b: Spectrum, lines_b):
+    """Covariance (Hz^2) of the frequency errors of two sets of lines, from their standard
+    deviations and measured correlation (:meth:`Spectrum.error_correlation` within one spectrum,
+    :func:`~thermobearing.analysis.tones.cross_correlation` across two); None when unknown."""
+    if spec_a is spec_b:
+        R = spec_a.error_correlation(list(lines_a) + list(lines_b))
+        R = None if R is None else R[:len(lines_a), len(lines_a):]
+    else:
+        R = cross_correlation(spec_a, lines_a, spec_b, lines_b)
+    if R is None:
+        return None
+    return R * np.outer([ln.std_Hz for ln in lines_a], [ln.std_Hz for ln in lines_b])
 
 
 def estimate_creep(x, fs, *, bearing: Bearing, rpm=None, rpm_std=0.0, rpm_source="tachometer",
@@ -237,7 +276,7 @@ def estimate_creep(x, fs, *, bearing: Bearing, rpm=None, rpm_std=0.0, rpm_source
     z = student_quantile(level)
     raw = Spectrum(x, fs)
     # Shaft speed: tachometer as given, otherwise the record's 1x line.
-    fr, fr_std, src = None, 0.0, rpm_source
+    fr, fr_std, src, shaft_fit = None, 0.0, rpm_source, None
     if rpm is not None:
         if not (np.isfinite(rpm) and rpm > 0):
             raise InputError(f"rpm = {rpm!r} is not allowed: the shaft speed must be a finite number > 0")
@@ -246,6 +285,7 @@ def estimate_creep(x, fs, *, bearing: Bearing, rpm=None, rpm_std=0.0, rpm_source
         fit = shaft_speed(raw, fr)
         if fit is not None:
             fr, fr_std, src = fit.frequency_Hz, fit.std_Hz, f"the record's 1x line ({len(fit.orders)} harmonics)"
+            shaft_fit = fit
         elif fr is None:
             raise InputError("no shaft line found in 5-200 Hz and no speed given: pass --rpm")
     T = raw.duration_s
@@ -280,14 +320,30 @@ def estimate_creep(x, fs, *, bearing: Bearing, rpm=None, rpm_std=0.0, rpm_source
     m = mult[d_found]
     # n_o = 60 (f_i - f_def / m)
     no = 60.0 * (fr - fit.frequency_Hz / m)
-    std = 60.0 * math.hypot(fr_std, fit.std_Hz / m)
+    # A shaft speed from the record's 1x line shares the record's noise with the fault lines: the
+    # covariance of the two (raw spectrum against squared envelope) enters, or its worst case
+    # (full anti-correlation of f_i and f_def / m) when it cannot be measured.
+    c_sf, shaft_how = 0.0, CORRELATION_MEASURED
+    if shaft_fit is not None:
+        (sg, sa), (fg, fa) = mean_coefficients(shaft_fit), mean_coefficients(fit)
+        Csf = line_covariance(raw, sg, ses, fg)
+        if Csf is None:
+            c_sf, shaft_how = -fr_std * fit.std_Hz / m, CORRELATION_WORST
+        else:
+            c_sf = shaft_fit.birge_ratio * fit.birge_ratio * float(sa @ Csf @ fa) / m
+            c_sf = float(np.clip(c_sf, -fr_std * fit.std_Hz / m, fr_std * fit.std_Hz / m))
+    std = 60.0 * math.sqrt(max(fr_std**2 + (fit.std_Hz / m) ** 2 - 2 * c_sf, 0.0))
     crb = 60.0 * fit.crb_Hz / m
     # Systematic bounds, added to each side: the kinematic slip and the neighbouring lines' shift
     # of the fault line (analysis.tones.Spectrum.neighbour_bias).
+    unknown = [f.correlation for f in (fit, shaft_fit) if f is not None and f.correlation != CORRELATION_MEASURED]
+    unknown += [shaft_how] if shaft_how != CORRELATION_MEASURED else []
     ratio = _estimate("fault-line ratio", no, std, crb, z, tolerance_rpm, lines=fit.lines,
                       bound=slip * 60.0 * fit.frequency_Hz / m + 60.0 * fit.bias_Hz / m,
-                      interference=60.0 * fit.bias_Hz / m)
+                      interference=60.0 * fit.bias_Hz / m,
+                      correlation=unknown[0] if unknown else CORRELATION_MEASURED)
     # Sidebands
+    cross = None  # covariance of the two estimates' errors (rpm^2), None: unknown
     if d_found != "outer":
         side = Estimate(method="load-zone sidebands", available=False, verdict="cannot tell",
                         reason="an inner-race defect carries no outer-ring sidebands (docs/diagnosis.rst §1)")
@@ -300,39 +356,80 @@ def estimate_creep(x, fs, *, bearing: Bearing, rpm=None, rpm_std=0.0, rpm_source
                    f"abs(n_o) below {60 * s_lo:.3g} rpm or no modulation")
             side = Estimate(method="load-zone sidebands", available=False, verdict="cannot tell", reason=why)
         else:
-            sf, lines = res
+            sf, lines, members, coef = res
             if ratio.verdict == "creeping":
                 sign, ssrc = math.copysign(1.0, no), "the fault-line estimate"
             else:
                 sign, ssrc = -1.0, "assumed backward (thermal creep; the sidebands give only abs(n_o))"
             side = _estimate("load-zone sidebands", sign * 60 * sf.frequency_Hz, 60 * sf.std_Hz, 60 * sf.crb_Hz,
                              z, tolerance_rpm, sign_source=ssrc, lines=lines, bound=60 * sf.bias_Hz,
-                             interference=60 * sf.bias_Hz)
-    agree, combined = combine_estimates(ratio, side, z, tolerance_rpm)
+                             interference=60 * sf.bias_Hz, correlation=sf.correlation)
+            cross = estimate_covariance(raw, ses, fit, m, shaft_fit, members, coef, sign * 60 * sf.birge_ratio)
+    agree, combined = combine_estimates(ratio, side, z, tolerance_rpm, cross_rpm2=cross)
     return CreepResult(defect=d_found, defect_source=d_src, shaft_rpm=60 * fr, shaft_std_rpm=60 * fr_std,
                        shaft_source=src, fault_Hz=fit.frequency_Hz, fault_std_Hz=fit.std_Hz, level=level,
                        tolerance_rpm=tolerance_rpm, ratio=ratio, sidebands=side, combined=combined, agree=agree)
 
 
-def combine_estimates(ratio: Estimate, side: Estimate, z, tol):
+def estimate_covariance(raw: Spectrum, ses: Spectrum, fit: HarmonicFit, m, shaft_fit, members, coef, side_scale):
+    """Covariance (rpm^2) of the errors of the fault-line-ratio and the sideband estimates, or None
+    when a correlation it needs cannot be measured (the caller then takes the worst case).
+
+    ratio = 60 f_i - 60 f_def / m; sideband = ``side_scale`` x sum_j coef_j g_j over the pair
+    members g_j (``side_scale`` = sign x 60 x its Birge ratio). The sideband estimate uses neither
+    the shaft speed nor f_def (each pair member is refined on its own), so a tachometer's error is
+    not shared and enters only the fault-line ratio. What the two share is the record's noise: the
+    squared-envelope fault lines against the raw-spectrum pair members
+    (:func:`~thermobearing.analysis.tones.cross_correlation`) and, when the shaft speed is the
+    record's 1x line, its lines against the members (the same spectrum).
+    """
+    good, a = mean_coefficients(fit)
+    C = line_covariance(ses, good, raw, members)
+    if C is None:
+        return None
+    cov = -(60.0 / m) * fit.birge_ratio * float(a @ C @ coef)
+    if shaft_fit is not None:
+        sg, sa = mean_coefficients(shaft_fit)
+        Cs = line_covariance(raw, sg, raw, members)
+        if Cs is None:
+            return None
+        cov += 60.0 * shaft_fit.birge_ratio * float(sa @ Cs @ coef)
+    return side_scale * cov
+
+
+def combine_estimates(ratio: Estimate, side: Estimate, z, tol, cross_rpm2=None):
     """(agree, combined): inverse-variance mean when the sideband estimate exists and agrees.
 
     Conservative: the combination says ``creeping`` only when both estimates do; a sideband
     estimate alone never decides (an unexplained modulation could fake it). Each estimate's
     systematic bound (kinematic slip, neighbouring lines) enters its weight as a uniform law,
-    variance bound^2 / 3; the combination carries the weighted mean of the bounds, added to each
-    side of its interval. They agree when they differ by less than the quadrature sum of their
-    standard errors (times the quantile) plus both bounds.
+    variance bound^2 / 3 (for the weights only); the combination carries the weighted mean of the
+    bounds, added in full to each side of its interval.
+
+    Both estimates come from the same record, so their errors are not independent:
+    ``cross_rpm2`` is the covariance of their errors (:func:`estimate_covariance`, measured on the
+    record), and the standard error of the mean is sqrt(w1^2 s1^2 + w2^2 s2^2 + 2 w1 w2 c) /
+    (w1 + w2). When it is None (unknown) the worst case is taken: c = s1 s2 (full correlation)
+    for the mean, and c = -s1 s2 for their difference. They agree when they differ by less than
+    the quantile times the standard deviation of the difference, sqrt(s1^2 + s2^2 - 2 c), plus both
+    bounds.
     """
     if not side.available:
         return None, ratio
-    var_r = ratio.std_rpm**2 + ratio.bound_rpm**2 / 3
-    var_s = side.std_rpm**2 + side.bound_rpm**2 / 3
+    s1, s2 = ratio.std_rpm, side.std_rpm
+    if cross_rpm2 is None:
+        c_mean, c_diff, how = s1 * s2, -s1 * s2, CORRELATION_WORST
+    else:
+        c_mean = c_diff = float(np.clip(cross_rpm2, -s1 * s2, s1 * s2))
+        how = CORRELATION_MEASURED
+    var_r = s1**2 + ratio.bound_rpm**2 / 3
+    var_s = s2**2 + side.bound_rpm**2 / 3
     gap = abs(ratio.outer_rpm - side.outer_rpm)
-    agree = bool(gap <= z * math.sqrt(ratio.std_rpm**2 + side.std_rpm**2) + ratio.bound_rpm + side.bound_rpm)
+    agree = bool(gap <= z * math.sqrt(max(s1**2 + s2**2 - 2 * c_diff, 0.0)) + ratio.bound_rpm + side.bound_rpm)
     if not agree:
         return agree, Estimate(method="combined", available=False, verdict="cannot tell",
-                               reason=f"the two estimates disagree by {gap:.3g} rpm, more than their intervals allow")
+                               reason=f"the two estimates disagree by {gap:.3g} rpm, more than their intervals allow",
+                               correlation=how)
     if ratio.verdict != "creeping":
         return agree, dataclasses.replace(ratio, method="combined", reason=(
             ratio.reason + f"; the sidebands alone say {abs(side.outer_rpm):.3g} rpm, which the fault-line "
@@ -342,9 +439,11 @@ def combine_estimates(ratio: Estimate, side: Estimate, z, tol):
     # The bounds are biases, not noise: the mean carries their weighted mean, added to each side.
     bound = (w1 * ratio.bound_rpm + w2 * side.bound_rpm) / (w1 + w2)
     lines = (w1 * ratio.interference_rpm + w2 * side.interference_rpm) / (w1 + w2)
-    std = math.sqrt((w1**2 * ratio.std_rpm**2 + w2**2 * side.std_rpm**2)) / (w1 + w2)
+    std = math.sqrt(max(w1**2 * s1**2 + w2**2 * s2**2 + 2 * w1 * w2 * c_mean, 0.0)) / (w1 + w2)
+    worst = [e.correlation for e in (ratio, side) if e.correlation != CORRELATION_MEASURED]
     return agree, _estimate("combined", v, std, 1 / math.sqrt(1 / ratio.crb_rpm**2 + 1 / side.crb_rpm**2), z, tol,
-                            bound=bound, interference=lines)
+                            bound=bound, interference=lines,
+                            correlation=how if how != CORRELATION_MEASURED or not worst else worst[0])
 
 
 def creep_from_file(path, *, bearing=None, rpm=None, rpm_std=0.0, defect="auto", level=0.9, tolerance_rpm=1.0,

@@ -78,8 +78,9 @@ def best(r):
 
 def cal_point(T, r, e):
     """A calibration point as ``thermobearing calibrate`` makes it (calibrate.spec.record_creep): the
-    estimate's systematic bound enters as a uniform law, variance bound^2 / 3."""
-    return (f"{T:g}", T, r.shaft_rpm, e.outer_rpm, float(np.hypot(e.std_rpm, e.bound_rpm / np.sqrt(3))))
+    estimate's systematic bound kept apart from its std (fit_creep weights it as a uniform law,
+    variance bound^2 / 3, and carries it as a bound on c_s)."""
+    return (f"{T:g}", T, r.shaft_rpm, e.outer_rpm, e.std_rpm, e.bound_rpm)
 
 
 def noisy(a_full_clean, snr_dB, seed):
@@ -168,9 +169,13 @@ def main():
                             row[name + "_low"], row[name + "_high"] = e.low_rpm, e.high_rpm
                             row[name + "_crb"] = e.crb_rpm
                             row[name + "_in"] = bool(e.low_rpm <= spin <= e.high_rpm)
+                            row[name + "_correlation"] = e.correlation
                     rows.append(row)
     out["creep"] = rows
     print(f"creep estimates done ({time.perf_counter() - t0:.0f} s)")
+    corr = [r[k] for r in rows for k in ("ratio_correlation", "sidebands_correlation", "combined_correlation") if k in r]
+    print(f"line-error correlation unknown (worst case taken) in {sum(c != 'measured' for c in corr)} of {len(corr)} "
+          "estimates")
     print("\n1. creep, tables' law (c_s = %.5g), %g s records, snr %g dB, %d seeds" % (C["tables"], a.duration_s,
                                                                                    a.snr_dB, a.seeds))
     print("defect  T(K)  truth(rpm)  ratio: max|err|  90%-cover  sidebands: found  max|err|  cover  agree  CRB/std(ratio)"

@@ -57,6 +57,39 @@ def test_creep_fit_recovers_its_input_within_the_interval():
     assert fit.low <= c <= fit.high and fit.high - fit.low < 0.05
 
 
+def test_a_common_systematic_bias_of_the_records_stays_inside_the_law_interval(tmp_path):
+    """Records biased alike by their bound (a kinematic slip has one sign on one machine): the
+    fitted c_s moves by exactly the law's bound sum w abs(x) b / sum w x^2, so the interval, which
+    carries it on each side, holds the true c_s; the bound taken as independent uniform noise
+    (variance b^2 / 3 in the std, as before) excluded it. The bound goes through the law file."""
+    c, b = 6.35, 0.24  # 1e-4 of 2400 rpm
+    temps = (100, 200, 300, 400, 500, 600)
+    x = np.array([2400.0 * float(growth_m(P, T)) / D0 for T in temps])
+    pts = [(f"{T}", T, 2400.0, -c * xi - b, 0.02, b) for T, xi in zip(temps, x)]
+    fit = fit_creep(pts, P)
+    w = 1 / (0.02**2 + b**2 / 3)
+    assert fit.law.bound == pytest.approx(np.sum(w * x * b) / np.sum(w * x * x), rel=1e-12)
+    assert fit.law.coefficient - c == pytest.approx(fit.law.bound, rel=1e-9)
+    assert fit.low <= c <= fit.high
+    old = fit_creep([pt[:4] + (math.hypot(0.02, b / math.sqrt(3)),) for pt in pts], P)
+    assert old.law.bound == 0.0 and not old.low <= c <= old.high
+    out = tmp_path / "law.toml"
+    out.write_text(fit.law.to_toml())
+    assert law_constant(str(out)).bound == pytest.approx(fit.law.bound, rel=1e-12)
+
+
+def test_thermometry_adds_the_law_bound_to_each_side():
+    """A law c_s +- 0 with bound 0.3: the interval ends are those of the exact laws c_s + 0.3 (low end)
+    and c_s - 0.3 (high end)."""
+    no = float(-6.35 * 2400 * growth_m(P, 450.0) / D0)
+    th = temperature_from_creep(no, 0.0, 0.0, 2400.0, 0.0, LawConstant("t", 6.35, 0.0, "test", bound=0.3), P)
+    lo = temperature_from_creep(no, 0.0, 0.0, 2400.0, 0.0, LawConstant("t", 6.65, 0.0, "test"), P)
+    hi = temperature_from_creep(no, 0.0, 0.0, 2400.0, 0.0, LawConstant("t", 6.05, 0.0, "test"), P)
+    assert th.temperature_K == pytest.approx(450.0, abs=0.01)
+    assert th.low_K == pytest.approx(lo.temperature_K, abs=1e-9) and th.high_K == pytest.approx(hi.temperature_K, abs=1e-9)
+    assert "bound" in th.note
+
+
 def test_single_temperature_and_no_growth_are_refused():
     with pytest.raises(InputError, match="single temperature"):
         fit_creep([("a", 300, 2400, -30, 0.1), ("b", 300, 2400, -31, 0.1)], P)

@@ -191,12 +191,12 @@ def run_spin_law(spec, level=0.9) -> Any:
 
 
 def record_creep(path, T, p: dict):
-    """(label, T, shaft rpm, outer rpm, std rpm) of one recording, as ``thermobearing creep`` measures it."""
+    """(label, T, shaft rpm, outer rpm, std rpm, bound rpm) of one recording, as ``thermobearing creep``
+    measures it: the bound (kinematic slip, neighbouring lines) is kept apart from the std, so that
+    the fit weights it as a uniform law but carries it as a bound (:func:`~thermobearing.diagnosis.spinlaw.fit_creep`)."""
     from thermobearing.diagnosis.creep import creep_from_file
 
     res, *_ = creep_from_file(path, bearing=p.get("bearing"), rpm=p.get("rpm"), rpm_std=float(p.get("rpm_std", 0.0)),
                               defect=p.get("defect", "auto"), slip=p.get("slip"), channel=p.get("channel"))
     est = res.combined if res.combined.available else res.ratio
-    # The systematic bound (kinematic slip, neighbouring lines) enters as a uniform law (variance bound^2 / 3).
-    std = math.sqrt(est.std_rpm**2 + est.bound_rpm**2 / 3)
-    return (Path(path).name, T, res.shaft_rpm, est.outer_rpm, std)
+    return (Path(path).name, T, res.shaft_rpm, est.outer_rpm, est.std_rpm, est.bound_rpm)

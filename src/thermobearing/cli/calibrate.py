@@ -54,8 +54,9 @@ def run(args) -> int:
         print(json.dumps(fit.to_dict()))
         return 0
     L = fit.law
+    bound = f", +-{L.bound:.2g} systematic bound added to each side" if L.bound else ""
     print(f"spin law {L.name}: c_s = {L.coefficient:.4g} +- {L.std:.2g} [{fit.low:.4g}, {fit.high:.4g}] "
-          f"({100 * fit.level:g} %, {L.dof} degrees of freedom; {fit.n_points} points, {fit.n_parameters} unknowns)")
+          f"({100 * fit.level:g} %, {L.dof} degrees of freedom{bound}; {fit.n_points} points, {fit.n_parameters} unknowns)")
     print(f"  {L.source}")
     for s, a in fit.offsets.items():
         print(f"  zero-creep frequency, {s}: {a:.3f} Hz (fitted)")

@@ -34,13 +34,17 @@ from thermobearing.model.thermal import fit_clearance_for
 
 @dataclass(frozen=True)
 class LawConstant:
-    """c_s of n_o = -c_s n_i growth / d_0: ``coefficient`` +- ``std`` (Student t with ``dof``; None: normal)."""
+    """c_s of n_o = -c_s n_i growth / d_0: ``coefficient`` +- ``std`` (Student t with ``dof``; None: normal).
+
+    ``bound``: a systematic bound on c_s (a bias, e.g. the calibration records' kinematic slip),
+    added to each side of an interval rather than drawn."""
 
     name: str
     coefficient: float
     std: float
     source: str
     dof: int | None = None
+    bound: float = 0.0
 
     def spin_rpm(self, growth_m, shaft_rpm, outer_diameter_m, coefficient=None):
         c = self.coefficient if coefficient is None else coefficient
@@ -56,6 +60,8 @@ class LawConstant:
                  f'source = "{self.source}"']
         if self.dof:
             lines.append(f"dof = {self.dof}")
+        if self.bound:
+            lines.append(f"bound = {self.bound!r}")
         return "\n".join(lines) + "\n"
 
 
@@ -178,9 +184,14 @@ def fit_frequencies(points, p: RunParams, rpm, level=0.9, name="calibrated", sou
 def fit_creep(points, p: RunParams, level=0.9, name="calibrated", source="", loo=True) -> LawFit:
     """c_s from measured creep at known temperatures: -n_o = c_s n_i growth / d_0 (through the origin).
 
-    ``points``: (label, temperature_K, shaft_rpm, outer_rpm, std_rpm). Weighted least squares with
-    weights 1/std^2, the standard error inflated by the Birge ratio when the points scatter more
-    than their uncertainties allow; Student t with n - 1 degrees of freedom.
+    ``points``: (label, temperature_K, shaft_rpm, outer_rpm, std_rpm[, bound_rpm]); ``bound_rpm``
+    is the estimate's systematic bound (kinematic slip, neighbouring lines; 0 when left out).
+    Weighted least squares with weights 1 / (std^2 + bound^2 / 3) (the bound as a uniform law, for
+    the weights only); the standard error from the stds, inflated by the Birge ratio when the
+    points scatter more than std^2 + bound^2 / 3 allows; Student t with n - 1 degrees of freedom.
+    The bounds are biases that need not average out over the points (a kinematic slip has one
+    sign on one machine): they give a bound on c_s, sum w_i abs(x_i) bound_i / sum w_i x_i^2,
+    added to each side of its interval and carried by the law (``LawConstant.bound``).
     """
     check_growth(p)
     temps = np.array([pt[1] for pt in points], dtype=float)
@@ -188,7 +199,9 @@ def fit_creep(points, p: RunParams, level=0.9, name="calibrated", source="", loo
     d0 = p.bearing.outer_diameter_m
     xs = np.array([pt[2] for pt in points]) * run_clearance_growth_m(p, temps) / d0
     ys = -np.array([pt[3] for pt in points], dtype=float)
-    ss = np.maximum(np.array([pt[4] for pt in points], dtype=float), 1e-12)
+    sd = np.maximum(np.array([pt[4] for pt in points], dtype=float), 1e-12)
+    bd = np.array([float(pt[5]) if len(pt) > 5 else 0.0 for pt in points])
+    ss = np.sqrt(sd**2 + bd**2 / 3)
     n = len(points)
     if not np.any(np.abs(xs) > 0):
         raise InputError("calibration data only at the reference temperature, where the clearance does not grow: "
@@ -201,26 +214,29 @@ def fit_creep(points, p: RunParams, level=0.9, name="calibrated", source="", loo
         dof = int(m.sum()) - 1
         chi2 = float(np.sum(w * (ys[m] - c * xs[m]) ** 2))
         birge = max(1.0, math.sqrt(chi2 / dof)) if dof > 0 else 1.0
-        return c, birge / math.sqrt(sxx), dof
+        se = birge * math.sqrt(float(np.sum(w**2 * xs[m] ** 2 * sd[m] ** 2))) / sxx
+        return c, se, dof, float(np.sum(w * np.abs(xs[m]) * bd[m]) / sxx)
 
-    c, sc, dof = solve(np.ones(n, bool))
+    c, sc, dof, bc = solve(np.ones(n, bool))
     tq = stats.t.ppf(0.5 + level / 2, max(dof, 1))
-    law = LawConstant(name=name, coefficient=c, std=sc, dof=max(dof, 1), source=source or f"fitted on {n} creep estimates")
+    law = LawConstant(name=name, coefficient=c, std=sc, dof=max(dof, 1), bound=bc,
+                      source=source or f"fitted on {n} creep estimates")
     out = []
     if loo and n > 2:
         for i in range(n):
             m = np.ones(n, bool)
             m[i] = False
-            ci, si, di = solve(m)
+            ci, si, di, bi = solve(m)
             if not np.any(np.abs(xs[m]) > 0):
                 continue
             pred = -ci * xs[i]
-            se = math.hypot(si * xs[i], ss[i])
+            se = math.hypot(si * xs[i], sd[i])
             t_i = stats.t.ppf(0.5 + level / 2, max(di, 1))
+            half = t_i * se + bi * abs(xs[i]) + bd[i]
             out.append(LeaveOneOut(label=str(points[i][0]), temperature_K=float(temps[i]), measured=-float(ys[i]),
-                                   predicted=float(pred), low=float(pred - t_i * se), high=float(pred + t_i * se)))
-    return LawFit(law=law, level=level, low=float(c - tq * sc), high=float(c + tq * sc), n_points=n, n_parameters=1,
-                  offsets={}, residuals=[float(r) for r in (c * xs - ys)], loo=out, quantity="outer_rpm")
+                                   predicted=float(pred), low=float(pred - half), high=float(pred + half)))
+    return LawFit(law=law, level=level, low=float(c - tq * sc - bc), high=float(c + tq * sc + bc), n_points=n,
+                  n_parameters=1, offsets={}, residuals=[float(r) for r in (c * xs - ys)], loo=out, quantity="outer_rpm")
 
 
 def table5_fit(level=0.9, loo=True) -> LawFit:
@@ -253,13 +269,14 @@ def law_constant(name_or_path) -> LawConstant:
             d = tomllib.loads(path.read_text())["law"]
             law = LawConstant(name=str(d.get("name", path.stem)), coefficient=float(d["coefficient"]),
                               std=float(d["std"]), source=str(d.get("source", str(path))),
-                              dof=int(d["dof"]) if d.get("dof") else None)
+                              dof=int(d["dof"]) if d.get("dof") else None, bound=float(d.get("bound", 0.0)))
         except (OSError, KeyError, ValueError, TypeError, tomllib.TOMLDecodeError) as exc:
             raise InputError(f"law file {key!r} is not readable: {type(exc).__name__}: "
                              f"{' '.join(str(exc).split())[:120]} (a [law] table with coefficient and std)") from None
-        if not (math.isfinite(law.coefficient) and law.coefficient > 0 and math.isfinite(law.std) and law.std >= 0):
-            raise InputError(f"law file {key!r}: coefficient {law.coefficient!r} and std {law.std!r} are not allowed: "
-                             "coefficient > 0, std >= 0")
+        if not (math.isfinite(law.coefficient) and law.coefficient > 0 and math.isfinite(law.std) and law.std >= 0
+                and math.isfinite(law.bound) and law.bound >= 0):
+            raise InputError(f"law file {key!r}: coefficient {law.coefficient!r}, std {law.std!r} and bound "
+                             f"{law.bound!r} are not allowed: coefficient > 0, std >= 0, bound >= 0")
         return law
     raise InputError(f"unknown law {key!r}: one of {', '.join(LAW_NAMES)} or a law file (.toml) from "
                      "`thermobearing calibrate --law-out`")

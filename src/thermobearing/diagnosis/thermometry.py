@@ -8,8 +8,10 @@ The interval is a Monte-Carlo propagation of the creep estimate (normal), the sh
 law's constant (Student t with its degrees of freedom), so it holds the law's own uncertainty; the
 creep estimate's systematic bound (kinematic slip, neighbouring lines: a bias, not noise) is added
 to each side as in the creep interval: the low end is taken with the creep shifted by + bound, the
-high end with it shifted by - bound (the temperature grows with backward creep). A forward or zero creep gives no growth: the temperature is
-then at or below the reference T_0 at which delta_0 holds, and the estimate says so.
+high end with it shifted by - bound (the temperature grows with backward creep). The law's own
+bound (``LawConstant.bound``: a calibration's systematic part) is added the same way, the low end
+with c_s + bound, the high end with c_s - bound. A forward or zero creep gives no growth: the
+temperature is then at or below the reference T_0 at which delta_0 holds, and the estimate says so.
 """
 from __future__ import annotations
 
@@ -120,8 +122,11 @@ def temperature_from_creep(outer_rpm, std_rpm, bound_rpm, shaft_rpm, shaft_std_r
     c = law.draws(n_draws, rng)
     q = [(1 - level) / 2, (1 + level) / 2]
     ends = []
-    for shift, qi in ((bound_rpm, q[0]), (-bound_rpm, q[1])):
-        g = np.maximum(-(no + shift) * d0 / (c * ni), 0.0)
+    # The law's own bound (a calibration's systematic part) moves c_s the same way: a larger c_s
+    # reads the same creep as a smaller growth, so the low end takes c_s + bound.
+    for shift, c_shift, qi in ((bound_rpm, law.bound, q[0]), (-bound_rpm, -law.bound, q[1])):
+        cc = np.maximum(c + c_shift, 1e-6 * law.coefficient)
+        g = np.maximum(-(no + shift) * d0 / (cc * ni), 0.0)
         T = temperature_of_growth(fit, g)
         if qi == q[1] and np.mean(np.isnan(T)) > (1 - level) / 2:
             raise InputError(f"a creep of {outer_rpm:.3g} rpm needs a clearance growth beyond that of {T_MAX_K:g} K "
@@ -134,7 +139,8 @@ def temperature_from_creep(outer_rpm, std_rpm, bound_rpm, shaft_rpm, shaft_std_r
     below = outer_rpm >= 0 or g0 == 0.0
     note = (f"no backward creep: the temperature is at or below the reference {T0:g} K, where the fit clearance is "
             f"{fit.fit_clearance_m * 1e6:g} um" if below else
-            f"through law {law.name!r} (c_s = {law.coefficient:.4g} +- {law.std:.2g}: {law.source})")
+            f"through law {law.name!r} (c_s = {law.coefficient:.4g} +- {law.std:.2g}"
+            + (f", +-{law.bound:.2g} bound" if law.bound else "") + f": {law.source})")
     return Thermometry(temperature_K=t0, low_K=lo, high_K=hi, level=level, growth_um=g0 * 1e6,
                        growth_low_um=glo, growth_high_um=ghi, law=asdict(law), reference_temperature_K=T0,
                        below_reference=bool(below), outer_rpm=float(outer_rpm), materials=fit.materials, note=note)

@@ -33,3 +33,49 @@ def test_batch_kernel_cache_goes_stale_with_the_dynamics():
     st = os.stat(dynamics.__file__)
     for kernel in (batch.integrate_batch, batch.integrate_lanes):
         assert (st.st_mtime, st.st_size) in kernel._cache._cache_file._source_stamp
+
+
+_KERNEL = """
+from numba import njit
+import dep
+from thermobearing.model._numba_cache import depends_on
+
+@njit(cache=True)
+def kernel(x):
+    return dep.rhs(x)
+
+if {tie}:
+    depends_on(kernel, dep)
+print(kernel(1.0), kernel.stats.cache_hits.get(kernel.signatures[0], 0) if kernel.signatures else 0)
+"""
+
+
+def test_a_cached_kernel_returns_the_edited_dependency_and_reuses_an_unchanged_one(tmp_path):
+    """The cache's content, not only its stamp: a kernel compiled from another module (as the batch
+    kernels compile dynamics.py) and tied to it by depends_on returns the new result after that
+    module is edited, and the cached one (a cache hit, same value) when nothing changed; untied,
+    numba's own cache returns the stale result."""
+    import subprocess
+    import sys
+
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache"),
+           "PYTHONPATH": os.pathsep.join([str(tmp_path), *filter(None, [os.environ.get("PYTHONPATH")])])}
+    dep = tmp_path / "dep.py"
+
+    def run(script):
+        out = subprocess.run([sys.executable, str(tmp_path / script)], env=env, capture_output=True, text=True,
+                             timeout=300)
+        assert out.returncode == 0, out.stderr
+        value, hits = out.stdout.split()
+        return float(value), int(hits)
+
+    for name, tie in (("tied.py", True), ("untied.py", False)):
+        (tmp_path / name).write_text(_KERNEL.format(tie=tie))
+    dep.write_text("from numba import njit\n\n@njit\ndef rhs(x):\n    return x + 1.0\n")
+    assert run("tied.py") == (2.0, 0) and run("untied.py") == (2.0, 0)
+    assert run("tied.py") == (2.0, 1)  # same sources: the cached code, the same value
+    st = dep.stat()
+    dep.write_text("from numba import njit\n\n@njit\ndef rhs(x):\n    return x + 10.0\n")
+    os.utime(dep, (st.st_atime + 2, st.st_mtime + 2))
+    assert run("tied.py") == (11.0, 0)  # the edited right-hand side, recompiled
+    assert run("untied.py")[0] == 2.0  # numba alone: stale

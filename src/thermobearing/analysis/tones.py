@@ -30,7 +30,11 @@ includes (docs/howto/creep.rst, "Honest intervals"):
   and averaging them gains less than independent lines would. :meth:`Spectrum.error_correlation`
   measures the correlation of the quantity that moves each line's maximum (the imaginary part of
   the time-weighted transform in the phase of the line) off the lines, at the same offsets from
-  every harmonic, and :func:`combine` uses the full covariance.
+  every harmonic, and :func:`combine` uses the full covariance, also in the Birge ratio
+  (r' C^-1 r, :func:`gls_chi2`). When too few offsets are free of lines the correlation is
+  unknown (None): the caller takes the worst case for what it computes
+  (:func:`worst_case_covariance`) and the fit says so (``HarmonicFit.correlation``).
+  :func:`cross_correlation` measures it between the lines of two spectra of one record.
 * **Neighbouring lines.** A second line Delta bins away moves a line's maximum by at most
   (r abs(W'(Delta)) + r^2 abs(W(Delta) W'(Delta))) / abs(W''(0)) bins (r the amplitude ratio, W the window's
   transform normalised to W(0) = 1, first order in the shift): the load-zone comb of a creeping outer

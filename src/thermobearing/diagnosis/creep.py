@@ -1,6 +1,6 @@
 """Outer-ring creep speed from a vibration record (docs/howto/creep.rst).
 
-Two independent estimates of the outer ring's speed n_o:
+Two estimates of the outer ring's speed n_o, by different routes:
 
 * **fault-line ratio**: a race defect's impact rate scales with the rings' relative speed,
   f_def = m (f_i - f_o) (docs/model.rst §10, docs/diagnosis.rst §1, m the fixed-ring multiple of
@@ -16,8 +16,11 @@ Two independent estimates of the outer ring's speed n_o:
 
 Frequencies come from :mod:`thermobearing.analysis.tones` (DTFT maximum-likelihood estimate over
 several harmonics, with its Cramér-Rao bound; the standard error holds the correlation of the
-harmonics' errors, and a bound for the neighbouring lines' shift of each maximum is added to each
-side). Intervals are two-sided at ``level``; the verdict
+harmonics' errors, or its worst case when it cannot be measured, and a bound for the neighbouring
+lines' shift of each maximum is added to each side). The two estimates share no shaft-speed
+error (the sidebands use none) but share the record's noise: their combination uses the measured
+covariance of their errors (:func:`estimate_covariance`), or its worst case, and says which
+(``Estimate.correlation``). Intervals are two-sided at ``level``; the verdict
 per estimate is ``creeping`` (the interval excludes 0), ``not creeping`` (the interval lies within
 +- ``tolerance_rpm``) or ``cannot tell``.
 """

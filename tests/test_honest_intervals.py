@@ -14,6 +14,7 @@ import pytest
 from thermobearing.analysis import tones
 from thermobearing.analysis.tones import (CORRELATION_MEASURED, CORRELATION_WORST, Line, Spectrum, combine,
                                           cross_correlation, gls_chi2, harmonic_fit)
+from thermobearing.cli.creep import fmt_estimate
 from thermobearing.diagnosis.creep import Estimate, combine_estimates, estimate_creep, fault_multiples, sideband_spacing
 
 from test_creep import BEARING, impact_train
@@ -74,6 +75,10 @@ def test_unknown_correlation_of_a_sideband_pair_is_full_anticorrelation(monkeypa
     # the estimate's coefficients on the members: +w/2 on the upper, -w/2 on the lower line
     assert np.allclose(coef[0::2], w / 2) and np.allclose(coef[1::2], -w / 2)
     assert fit.frequency_Hz == pytest.approx(float(coef @ [ln.frequency_Hz for ln in members]), rel=1e-12)
+    # the estimates say it, and the combination takes the worst case of the two estimates' covariance
+    r = estimate_creep(x, fs, bearing=BEARING, rpm=60 * fr, slip=0.0)
+    assert r.sidebands.correlation == r.ratio.correlation == r.combined.correlation == CORRELATION_WORST
+    assert "worst case taken" in fmt_estimate(r.sidebands) and "worst case taken" in fmt_estimate(r.combined)
 
 
 def test_birge_ratio_of_equicorrelated_harmonics_is_the_full_chi_square():

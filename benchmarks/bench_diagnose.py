@@ -1,7 +1,7 @@
 """Confusion table and wall time of ``diagnosis.diagnose`` over every record in ../shared/data.
 
 Usage: ``python benchmarks/bench_diagnose.py [--data DIR] [--repeat N] [--campaign] [--simulated]
-[--setting KEY=VALUE ...]`` (``--setting`` as ``thermobearing diagnose --setting``: every diagnosis of
+[--resampled K [--seeds N]] [--setting KEY=VALUE ...]`` (``--setting`` as ``thermobearing diagnose --setting``: every diagnosis of
 the run uses those settings, e.g. ``--setting carriers=true``).
 Labels come from the manifests (``normal`` is counted as ``healthy``); bearings: CWRU 6205-2RS
 (drive end, DE channel, rpm from the file), CWRU fan end 6203-2RS (FE channel), MFPT, IMS ZA-2115
@@ -16,6 +16,13 @@ with the simulator's sensor noise model (white noise at ``sensor.snr_dB`` of the
 applied here to the one noise-free run at each SNR and seed), diagnosed with the temperature
 given; it prints how many faults were called ``healthy`` and the lowest SNR at which every run
 of a defect type is still found.
+
+``--resampled K`` adds a sampling-rate campaign: every record is also diagnosed resampled by the
+integer factor K (``scipy.signal.resample_poly(x, K, 1)``: the recorded band, then an empty band up
+to the new Nyquist frequency) with a sensor noise floor 40 dB under the record's RMS (white, of
+standard deviation 0.01 x the record's, over the new band; seeds 0..N-1, ``--seeds``), the model of
+tests/test_diagnosis_real.py; it prints, record by record, the verdict and level as recorded and
+resampled, and how many resampled diagnoses change verdict or level.
 
 ``--campaign`` adds a specificity campaign: every CWRU record's DE, FE and BA channels, whole and
 cut into 2 and 4 independent segments, searched for the drive-end bearing (label: the seeded
@@ -73,6 +80,9 @@ def main(argv=None):
     ap.add_argument("--repeat", type=int, default=3, help="timing repeats (best is reported)")
     ap.add_argument("--campaign", action="store_true", help="also run the channel/segment specificity campaign")
     ap.add_argument("--simulated", action="store_true", help="also run the simulated defect x temperature x SNR campaign")
+    ap.add_argument("--resampled", type=int, default=0, metavar="K",
+                    help="also diagnose every record resampled by the integer factor K (with a noise floor)")
+    ap.add_argument("--seeds", type=int, default=3, help="noise seeds per record with --resampled")
     ap.add_argument("--setting", action="append", default=[], metavar="KEY=VALUE",
                     help="diagnosis setting for every diagnosis of the run (repeatable)")
     args = ap.parse_args(argv)
@@ -109,6 +119,8 @@ def main(argv=None):
     print(f"{'':22s}" + "".join(f"{k:>17s}" for k in KINDS))
     for group, row in per_set.items():
         print(f"{group:22s}" + "".join(f"{row[k]:17d}" for k in KINDS))
+    if args.resampled:
+        resampled_campaign(args.data, args.resampled, range(args.seeds), settings)
     if args.campaign:
         campaign(args.data, settings)
     if args.simulated:
@@ -172,6 +184,47 @@ def simulated_campaign(temperatures=(100.0, 300.0, 500.0), snrs_dB=(None, 20.0, 
                                                  for T in temperatures for sd in seeds)]
         print(f"{defect}: detection stops (a run called healthy) at SNR {max(missed_at):g} dB; none called "
               f"healthy above it" if missed_at else f"{defect}: no run called healthy at any SNR tried")
+
+
+def resampled_campaign(data: Path, factor: int, seeds, settings=DEFAULTS):
+    """Each record as recorded and resampled by ``factor`` with a noise floor (see the module docstring)."""
+    import numpy as np
+    from scipy.signal import resample_poly
+
+    if factor < 2:
+        raise SystemExit(f"--resampled {factor} is not allowed: an integer factor >= 2")
+    seeds = list(seeds)
+    t0 = time.perf_counter()
+    changed_verdict = changed_level = total = 0
+    records_changed = []
+    print(f"\nsampling-rate campaign: x{factor} (resample_poly), noise floor 0.01 x RMS, seeds 0-{seeds[-1]}")
+    print(f"{'record':40s} {'label':8s} {'as recorded':28s} resampled x{factor} (verdict/level per seed)")
+    for name, path, label, _grade in records(data):
+        bearing, channel, rpm = SETUP[name]
+        sig = read_signal(path, channel=channel, rpm=rpm)
+        b = get_bearing(bearing)
+        d0 = diagnose(sig.samples, sig.fs_Hz, bearing=b, rpm=sig.rpm, settings=settings)
+        y0 = resample_poly(sig.samples, factor, 1)
+        sd = float(np.std(sig.samples))
+        cells, n_v, n_l = [], 0, 0
+        for seed in seeds:
+            y = y0 + 0.01 * sd * np.random.default_rng(seed).standard_normal(y0.size)
+            d = diagnose(y, factor * sig.fs_Hz, bearing=b, rpm=sig.rpm, settings=settings)
+            n_v += d.verdict != d0.verdict
+            n_l += (d.verdict, d.level) != (d0.verdict, d0.level)
+            cells.append(f"{d.verdict}/{d.level}" + (f"({d.suspect})" if d.suspect else ""))
+        total += len(seeds)
+        changed_verdict += n_v
+        changed_level += n_l
+        if n_l:
+            records_changed.append(f"{name}/{path.name}")
+        rec = f"{d0.verdict}/{d0.level}" + (f"({d0.suspect})" if d0.suspect else "")
+        mark = f"  <- {n_l} of {len(seeds)} changed" if n_l else ""
+        print(f"{name + '/' + path.name:40s} {label:8s} {rec:28s} {', '.join(cells)}{mark}")
+    print(f"resampled x{factor}: verdict changed in {changed_verdict} of {total} diagnoses, verdict or level in "
+          f"{changed_level} of {total}; records with a change: {len(records_changed)} of "
+          f"{total // max(1, len(seeds))} ({', '.join(records_changed) or 'none'}); "
+          f"{time.perf_counter() - t0:.0f} s")
 
 
 def campaign(data: Path, settings=DEFAULTS):

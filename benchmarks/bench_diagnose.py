@@ -22,7 +22,9 @@ integer factor K (``scipy.signal.resample_poly(x, K, 1)``: the recorded band, th
 to the new Nyquist frequency) with a sensor noise floor 40 dB under the record's RMS (white, of
 standard deviation 0.01 x the record's, over the new band; seeds 0..N-1, ``--seeds``), the model of
 tests/test_diagnosis_real.py; it prints, record by record, the verdict and level as recorded and
-resampled, and how many resampled diagnoses change verdict or level.
+resampled, and how many resampled diagnoses change verdict or level. The control, the record at its
+own rate with the same noise floor, tells a change the sampling rate makes from one the noise floor
+alone makes.
 
 ``--campaign`` adds a specificity campaign: every CWRU record's DE, FE and BA channels, whole and
 cut into 2 and 4 independent segments, searched for the drive-end bearing (label: the seeded
@@ -187,7 +189,11 @@ def simulated_campaign(temperatures=(100.0, 300.0, 500.0), snrs_dB=(None, 20.0, 
 
 
 def resampled_campaign(data: Path, factor: int, seeds, settings=DEFAULTS):
-    """Each record as recorded and resampled by ``factor`` with a noise floor (see the module docstring)."""
+    """Each record as recorded and resampled by ``factor`` with a noise floor (see the module docstring).
+
+    The control is the record at its own rate with the same noise floor (standard deviation 0.01 x
+    the record's, same seed): a verdict that the noise alone changes is not a sampling-rate effect.
+    """
     import numpy as np
     from scipy.signal import resample_poly
 
@@ -195,10 +201,17 @@ def resampled_campaign(data: Path, factor: int, seeds, settings=DEFAULTS):
         raise SystemExit(f"--resampled {factor} is not allowed: an integer factor >= 2")
     seeds = list(seeds)
     t0 = time.perf_counter()
-    changed_verdict = changed_level = total = 0
-    records_changed = []
-    print(f"\nsampling-rate campaign: x{factor} (resample_poly), noise floor 0.01 x RMS, seeds 0-{seeds[-1]}")
-    print(f"{'record':40s} {'label':8s} {'as recorded':28s} resampled x{factor} (verdict/level per seed)")
+    n_v = {"resampled": 0, "control": 0, "rate": 0}
+    n_l = dict(n_v)
+    changed: dict[str, list] = {k: [] for k in n_v}
+    total = 0
+
+    def cell(d):
+        return f"{d.verdict}/{d.level}" + (f"({d.suspect})" if d.suspect else "")
+
+    print(f"\nsampling-rate campaign: x{factor} (resample_poly), noise floor 0.01 x RMS, seeds 0-{seeds[-1]}; "
+          "control: the record at its own rate with the same noise floor")
+    print(f"{'record':40s} {'label':8s} {'as recorded':30s} resampled x{factor} / control (verdict/level per seed)")
     for name, path, label, _grade in records(data):
         bearing, channel, rpm = SETUP[name]
         sig = read_signal(path, channel=channel, rpm=rpm)
@@ -206,25 +219,31 @@ def resampled_campaign(data: Path, factor: int, seeds, settings=DEFAULTS):
         d0 = diagnose(sig.samples, sig.fs_Hz, bearing=b, rpm=sig.rpm, settings=settings)
         y0 = resample_poly(sig.samples, factor, 1)
         sd = float(np.std(sig.samples))
-        cells, n_v, n_l = [], 0, 0
+        cells, counts = [], {k: [0, 0] for k in n_v}
         for seed in seeds:
             y = y0 + 0.01 * sd * np.random.default_rng(seed).standard_normal(y0.size)
             d = diagnose(y, factor * sig.fs_Hz, bearing=b, rpm=sig.rpm, settings=settings)
-            n_v += d.verdict != d0.verdict
-            n_l += (d.verdict, d.level) != (d0.verdict, d0.level)
-            cells.append(f"{d.verdict}/{d.level}" + (f"({d.suspect})" if d.suspect else ""))
+            xc = sig.samples + 0.01 * sd * np.random.default_rng(seed).standard_normal(sig.n_samples)
+            dc = diagnose(xc, sig.fs_Hz, bearing=b, rpm=sig.rpm, settings=settings)
+            for key, (p, q) in {"resampled": (d, d0), "control": (dc, d0), "rate": (d, dc)}.items():
+                counts[key][0] += p.verdict != q.verdict
+                counts[key][1] += (p.verdict, p.level) != (q.verdict, q.level)
+            cells.append(cell(d) + ("" if cell(dc) == cell(d) else f" / {cell(dc)}"))
         total += len(seeds)
-        changed_verdict += n_v
-        changed_level += n_l
-        if n_l:
-            records_changed.append(f"{name}/{path.name}")
-        rec = f"{d0.verdict}/{d0.level}" + (f"({d0.suspect})" if d0.suspect else "")
-        mark = f"  <- {n_l} of {len(seeds)} changed" if n_l else ""
-        print(f"{name + '/' + path.name:40s} {label:8s} {rec:28s} {', '.join(cells)}{mark}")
-    print(f"resampled x{factor}: verdict changed in {changed_verdict} of {total} diagnoses, verdict or level in "
-          f"{changed_level} of {total}; records with a change: {len(records_changed)} of "
-          f"{total // max(1, len(seeds))} ({', '.join(records_changed) or 'none'}); "
-          f"{time.perf_counter() - t0:.0f} s")
+        for key, (a, c) in counts.items():
+            n_v[key] += a
+            n_l[key] += c
+            if c:
+                changed[key].append(f"{path.name}")
+        mark = (f"  <- {counts['resampled'][1]} of {len(seeds)} changed (control {counts['control'][1]})"
+                if counts["resampled"][1] or counts["control"][1] else "")
+        print(f"{name + '/' + path.name:40s} {label:8s} {cell(d0):30s} {', '.join(cells)}{mark}")
+    what = {"resampled": f"resampled x{factor} vs as recorded", "control": "control (noise only) vs as recorded",
+            "rate": f"resampled x{factor} vs control (the sampling rate alone)"}
+    for key, text in what.items():
+        print(f"{text}: verdict changed in {n_v[key]} of {total} diagnoses, verdict or level in {n_l[key]} of "
+              f"{total}; records: {', '.join(changed[key]) or 'none'}")
+    print(f"({time.perf_counter() - t0:.0f} s)")
 
 
 def campaign(data: Path, settings=DEFAULTS):

@@ -5,7 +5,8 @@ MSSP 25 (2011) 485-520:
 
 * :func:`squared_envelope_spectrum` -- SES of the band-passed analytic signal (step 4);
 * :func:`cepstral_prewhitening` -- CPW (step 2; Sawalhi & Randall, Borghesani et al. MSSP 2013);
-* :func:`discrete_random_separation` -- DRS (step 2; Antoni & Randall, MSSP 18 (2004) 89-101).
+* :func:`discrete_random_separation` -- DRS (step 2; Antoni & Randall, MSSP 18 (2004) 89-101);
+* :func:`signal_band` -- the band the record's spectrum occupies over an empty top band (§5).
 
 The amplitude spectrum is :func:`thermobearing.analysis.spectra.amplitude_spectrum`.
 All functions take ``fs_Hz`` in Hz and work along ``axis``; units are kept (no normalisation).
@@ -14,6 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.fft as _fft
+from scipy import ndimage as _ndi
 from scipy import signal as _sig
 
 from thermobearing.errors import InputError
@@ -220,3 +222,61 @@ def discrete_random_separation(x, fs_Hz=1.0, *, window=4096, delay=None, overlap
     H0i = np.interp(ff, f, H0.real) + 1j * np.interp(ff, f, H0.imag)
     discrete = _fft.irfft(_fft.rfft(xm) * H0i, n=n)
     return xm - discrete, discrete
+
+
+def signal_band(x, fs_Hz=1.0, *, depth_dB=40.0, n_bins=1024, smooth_bins=9):
+    """Upper edge, Hz, of the band the record's spectrum occupies: where its empty top band begins.
+
+    A record sampled faster than its content needs (an oversampling recorder, a sensor or a
+    resampling filter that stops short of fs/2) ends in a band that holds the noise floor only.
+    Whitening (cepstral pre-whitening) lifts that band to the level of the signal band, so a
+    whole-band squared envelope spectrum of the whitened signal is then mostly noise
+    (docs/diagnosis.rst §5, "Sampling rate"). This finds the band from the record itself: the
+    Welch power spectral density (Hann, ``n_bins`` bins over 0-fs/2, so the edge is located to
+    fs / (2 n_bins)) is smoothed by a running median over ``smooth_bins`` bins (an isolated line,
+    an interference tone in the empty band, does not count as content), and the empty top band is
+    the widest band ending at fs/2 in which every smoothed level stands more than ``depth_dB``
+    under the spectrum's highest smoothed level. The edge is the bottom of that band; fs/2 when the
+    top bin itself is within ``depth_dB`` of the peak (content up to Nyquist). The peak, unlike a
+    quantile, does not move when an empty band is added, so the same content sampled at 12 or
+    48 kHz gives the same edge (to the bin width).
+
+    Parameters
+    ----------
+    x : array_like, shape (N,)
+        Signal.
+    fs_Hz : float
+        Sampling rate, Hz.
+    depth_dB : float
+        How far under the spectral peak a band must lie, everywhere, to count as empty (a power
+        density ratio; 40 dB: 1e-4). ``0`` or less: no band is empty, fs/2 is returned.
+    n_bins : int
+        Welch bins over 0-fs/2 (segments of 2 ``n_bins`` samples, fewer for a short record).
+    smooth_bins : int
+        Width of the running median, bins.
+
+    Returns
+    -------
+    float
+        The upper edge of the occupied band, Hz (at most fs/2).
+
+    Examples
+    --------
+    >>> fs_Hz = 48000.0; t = np.arange(48000) / fs_Hz
+    >>> rng = np.random.default_rng(0)
+    >>> x = np.fft.irfft(np.fft.rfft(rng.standard_normal(t.size)) * (np.fft.rfftfreq(t.size, 1 / fs_Hz) < 6000))
+    >>> x = x + 1e-3 * x.std() * rng.standard_normal(t.size)
+    >>> 5900 < signal_band(x, fs_Hz) < 6200
+    True
+    """
+    x = _check(x, fs_Hz, -1, min_samples=16)
+    if x.ndim != 1:
+        raise InputError(f"signal shape {x.shape} is not allowed: signal_band needs one channel (1-D)")
+    if not depth_dB > 0:
+        return fs_Hz / 2
+    nper = int(min(2 * int(n_bins), 2 ** int(np.log2(max(x.size // 8, 16)))))
+    f, P = _sig.welch(x - x.mean(), fs_Hz, window="hann", nperseg=nper)
+    level = 10.0 * np.log10(np.maximum(P, np.finfo(float).tiny))
+    level = _ndi.median_filter(level, size=max(1, int(smooth_bins)), mode="nearest")
+    loud = np.flatnonzero(level > level.max() - float(depth_dB))
+    return float(min(f[loud[-1] + 1], fs_Hz / 2)) if loud[-1] + 1 < f.size else fs_Hz / 2

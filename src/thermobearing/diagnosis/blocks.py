@@ -11,7 +11,8 @@ import numpy as np
 import scipy.fft as _fft
 from scipy import signal as _sig
 
-from thermobearing.analysis.envelope import cepstral_prewhitening, discrete_random_separation, squared_envelope_spectrum
+from thermobearing.analysis.envelope import (cepstral_prewhitening, discrete_random_separation, signal_band,
+                                             squared_envelope_spectrum)
 from thermobearing.analysis.kurtogram import fast_kurtogram, select_band
 
 
@@ -25,9 +26,15 @@ from thermobearing.analysis.kurtogram import fast_kurtogram, select_band
 BLOCK_SAMPLES = 2 ** 22
 
 
-def block_spectra(x, fs, s, n_block, top, fmax):
+def block_spectra(x, fs, s, n_block, top, fmax, shaft_Hz):
     """Kurtogram and SES (method -> (band, f, S)) of ``x``, averaged over blocks of ``n_block`` samples."""
     n_blocks = math.ceil(x.size / n_block)
+    # Both follow the record, not one sampling rate (Settings.signal_band_dB, drs_revolutions): the
+    # whole-band SES stops where the record's empty top band begins (one edge for every block,
+    # from the first), and the DRS window spans a number of shaft revolutions.
+    edge = signal_band(x[:n_block], fs, depth_dB=s.signal_band_dB)
+    drs_window = 2 ** max(4, round(math.log2(s.drs_revolutions * fs / shaft_Hz)))
+    prep = (edge, drs_window)
     starts = np.linspace(0, x.size - n_block, n_blocks).round().astype(int) if n_blocks > 1 else [0]
     # One scale for every block (thresholds are ratios; unit peak keeps fourth powers finite); a
     # single block finds its own, as it always did.
@@ -35,7 +42,7 @@ def block_spectra(x, fs, s, n_block, top, fmax):
     scale = max(float(x.max()) - mean, mean - float(x.min())) if n_blocks > 1 else None  # no full-size temporaries
     kgs, sums = [], {}
     for i0 in starts:
-        kg, runs = one_block(x[i0:i0 + n_block], fs, s, top, fmax, scale)
+        kg, runs = one_block(x[i0:i0 + n_block], fs, s, top, fmax, scale, prep)
         kgs.append(kg)
         for name, (sig, band) in runs.items():
             if name == "kurtogram":
@@ -56,7 +63,7 @@ def block_spectra(x, fs, s, n_block, top, fmax):
     kg = dataclasses.replace(kgs[0], kurtosis=kmap, centre_Hz=fc, bandwidth_Hz=bw, level=lv, kurtosis_max=kbest)
     total = None
     for i0 in starts:  # the kurtogram band is now known: its SES, block by block (recomputed, not stored)
-        _, runs = one_block(x[i0:i0 + n_block], fs, s, top, fmax, scale, kurtogram=False)
+        _, runs = one_block(x[i0:i0 + n_block], fs, s, top, fmax, scale, prep, kurtogram=False)
         f, S = squared_envelope_spectrum(runs["kurtogram"][0], fs, kg.band_Hz)
         total = S if total is None else total + S
         del runs
@@ -65,7 +72,7 @@ def block_spectra(x, fs, s, n_block, top, fmax):
     return kg, {k: out[k] for k in ("raw", "cpw", "kurtogram")}
 
 
-def one_block(x, fs, s, top, fmax, scale, kurtogram=True):
+def one_block(x, fs, s, top, fmax, scale, prep, kurtogram=True):
     """Pre-processing, DRS/CPW and kurtogram of one block: (Kurtogram or None, method -> (signal, band))."""
     # Trim to the longest 5-smooth length (a few samples at most): FFTs of a length with a large
     # prime factor (CWRU: 121991 = 43 x 2837) are several times slower.
@@ -82,7 +89,8 @@ def one_block(x, fs, s, top, fmax, scale, kurtogram=True):
     # an impulse, which pre-whitening magnifies into the most impulsive band of the kurtogram.
     # A short Tukey taper brings both ends smoothly to zero.
     x = x * _sig.windows.tukey(x.size, 2 * s.edge_taper)
-    y3 = cepstral_prewhitening(discrete_random_separation(x, fs)[0] if s.drs else x)
+    edge, drs_window = prep
+    y3 = cepstral_prewhitening(discrete_random_separation(x, fs, window=drs_window)[0] if s.drs else x)
     # The demodulation band must lie above the envelope frequencies searched (fmax): a band reaching
     # down into them holds the shaft-rate harmonics and the fault lines themselves as base-band
     # content, whose squared envelope is their beat, not a modulation of a resonance.
@@ -91,6 +99,6 @@ def one_block(x, fs, s, top, fmax, scale, kurtogram=True):
     kg = fast_kurtogram(y3, fs, min_bandwidth_Hz=s.min_band_factor * top,
                         min_frequency_Hz=s.kurtogram_min_factor * fmax,
                         max_frequency_Hz=s.kurtogram_max_fraction * fs / 2)
-    runs = {"raw": (x, (0.0, fs / 2)), "cpw": (cepstral_prewhitening(x) if s.drs else y3, (0.0, fs / 2)),
+    runs = {"raw": (x, (0.0, edge)), "cpw": (cepstral_prewhitening(x) if s.drs else y3, (0.0, edge)),
             "kurtogram": (y3, None if kg is None else kg.band_Hz)}
     return kg, runs

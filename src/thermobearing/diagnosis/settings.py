@@ -74,6 +74,24 @@ class Settings:
         Kurtogram bands narrower than this times the highest fault fundamental are not chosen. A
         band of width B demodulates envelope content up to B only, so the kurtogram SES holds
         about this many harmonics of the highest family (lower families more).
+    signal_band_dB : float
+        The whole-band SES of the raw and CPW methods is taken over the band the record occupies,
+        0 to the edge of its empty top band (:func:`thermobearing.analysis.envelope.signal_band`:
+        the widest band ending at fs/2 whose smoothed Welch spectrum stays everywhere more than
+        this many dB under its peak), not 0 to fs/2. A record sampled faster than its content
+        needs ends in a band of noise floor only, which pre-whitening lifts to the level of the
+        signal: CWRU 222 (a ball fault) resampled from 12 to 48 kHz, with a sensor noise floor
+        40 dB down, had a whole-band CPW SES three quarters noise band, and its ball pattern fell
+        from 11.8 to 3.3 (docs/diagnosis.rst §5, "Sampling rate"). The peak, not a quantile, is the
+        reference, so adding an empty band does not move the edge. ``0`` takes the whole band
+        to fs/2 (Smith & Randall's methods as published).
+    drs_revolutions : float
+        Length of the DRS window (and its delay), in shaft revolutions, rounded to the nearest power
+        of two samples: 10 revolutions resolve a tenth of the shaft rate, whatever the sampling rate
+        (4096 samples for CWRU's 1720-1797 rpm at 12 kHz, 16384 at 48 kHz). A window fixed in
+        samples is four times shorter in time at 48 kHz: a four times coarser separation, and at
+        48 kHz the kurtogram of CWRU 222 chose another band (3500-4000 Hz instead of 2000-4000 Hz)
+        and lost the ball pattern there.
     drs : bool
         Method 3 starts with discrete/random separation (DRS, docs/diagnosis.rst §2 step 2) before
         the pre-whitening; ``False`` skips it (pre-whitening alone removes the discrete lines; DRS
@@ -249,6 +267,8 @@ class Settings:
     kurtogram_min_factor: float = 1.0
     min_band_factor: float = 3.0
     resolution_factor: float = 4.0
+    signal_band_dB: float = 40.0
+    drs_revolutions: float = 10.0
     drs: bool = True
     corroborate_raw: bool = True
     corroborate_verdict: bool = True
@@ -345,7 +365,8 @@ _RANGES = {
     "ball_min_cage": (0, 100, False), "ball_min_score": (0, 1e4, False),
     "p_line_floor": (0, 1, True), "false_alarm": (0, 1, True), "cage_harmonics": (1, 50, False), "impulsive_kurtosis": (0, 1e6, False),
     "cage_false_alarm": (0, 1, True), "pattern_sidebands": (0, 50, False),
-    "shaft_extra_harmonics": (0, 50, False),
+    "shaft_extra_harmonics": (0, 50, False), "signal_band_dB": (0, 1000, False),
+    "drs_revolutions": (0, 1e4, True),
 }
 
 

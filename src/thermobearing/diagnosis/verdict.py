@@ -243,7 +243,7 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
         raise InputError(f"fs = {fs:g} Hz is too low for this bearing at {rpm:g} rpm: the SES must reach "
                          f"{fmax:.4g} Hz, i.e. fs > {2 * fmax:.4g} Hz (a simulation: re-run it with a higher "
                          f"--output-rate-Hz)")
-    kg, spectra = block_spectra(x, fs, s, n_block, top, fmax)
+    kg, spectra = block_spectra(x, fs, s, n_block, top, fmax, fr)
     methods = {}
     for name, (band, f, S) in spectra.items():
         # A band of width B demodulates envelope content up to B only: above it the SES holds

@@ -227,6 +227,54 @@ def test_spectra_units_and_axis():
     assert y.shape == x.shape and np.all(np.isfinite(y))
 
 
+def test_signal_band_finds_the_empty_top_band_at_any_sampling_rate():
+    """Content up to 4 kHz with a sensor floor 60 dB down: the same edge at 12 and 48 kHz (to a few
+    bins of fs/2048); content up to Nyquist (white noise) has no empty band; depth 0 keeps fs/2."""
+    from thermobearing.analysis.envelope import signal_band
+    rng = np.random.default_rng(0)
+    for fs in (12000.0, 48000.0):
+        n = int(2 * fs)
+        f = np.fft.rfftfreq(n, 1 / fs)
+        x = np.fft.irfft(np.fft.rfft(rng.standard_normal(n)) * (f < 4000.0) * (1 + (f > 2500) * (f < 3500)), n)
+        x = x + 1e-3 * x.std() * rng.standard_normal(n)
+        assert abs(signal_band(x, fs) - 4000.0) <= 3 * fs / 2048, fs  # Hann leakage: a few bins
+        assert signal_band(x, fs, depth_dB=0.0) == fs / 2
+        assert signal_band(rng.standard_normal(n), fs) == fs / 2
+
+
+def test_verdict_and_bands_follow_the_record_not_the_sampling_rate():
+    """An outer-race impulse train ringing a 3.5 kHz resonance, sampled at 12 kHz and resampled to
+    48 kHz with a noise floor 40 dB down (an empty band over three quarters of the spectrum): the
+    whole-band SES stops at the record's edge (signal_band_dB), the DRS window spans the same
+    shaft revolutions, so the kurtogram chooses the same band and the verdicts agree. Without the
+    edge, pre-whitening lifts the empty band to the signal's level and the CPW SES loses the comb
+    (docs/diagnosis.rst §5, "Sampling rate")."""
+    import dataclasses
+
+    from scipy.signal import resample_poly
+    x = impulse_train(freqs().bpfo_Hz * 0.99, snr=0.5, seed=0)
+    y = resample_poly(x, 4, 1)
+    y = y + 0.01 * x.std() * np.random.default_rng(0).standard_normal(y.size)
+    d12 = diagnose(x, FS, bearing=B6205, rpm=RPM)
+    d48 = diagnose(y, 4 * FS, bearing=B6205, rpm=RPM)
+    assert d12.verdict == d48.verdict == "outer", d48.reason
+    edge = d48.methods["cpw"].band_Hz[1]
+    assert FS / 2 <= edge <= 1.2 * FS / 2  # the resampling filter's transition, far under 24 kHz
+    assert d12.methods["cpw"].band_Hz == (0.0, FS / 2)  # content up to Nyquist: nothing left out
+    assert d12.kurtogram.band_Hz == d48.kurtogram.band_Hz
+    assert d12.methods["cpw"].verdict == d48.methods["cpw"].verdict == "outer"
+    whole = diagnose(y, 4 * FS, bearing=B6205, rpm=RPM, settings=dataclasses.replace(DEFAULTS, signal_band_dB=0.0))
+    assert whole.methods["cpw"].band_Hz == (0.0, 2 * FS)
+    assert whole.methods["cpw"].verdict != "outer"
+    assert whole.methods["cpw"].contrast["outer"] < 0.5 * d48.methods["cpw"].contrast["outer"]
+    # a weaker train (SNR 0.3), carried by the kurtogram's band: the same band at both rates
+    x = impulse_train(freqs().bpfo_Hz * 0.99, snr=0.3, seed=0)
+    y = resample_poly(x, 4, 1) + 0.01 * x.std() * np.random.default_rng(1).standard_normal(4 * x.size)
+    d12, d48 = (diagnose(z, fs, bearing=B6205, rpm=RPM) for z, fs in ((x, FS), (y, 4 * FS)))
+    assert d12.kurtogram.band_Hz == d48.kurtogram.band_Hz
+    assert d12.verdict == d48.verdict == "outer", d48.reason
+
+
 def test_drs_separates_tones_from_noise():
     rng = np.random.default_rng(0)
     n = 120000

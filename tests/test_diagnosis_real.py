@@ -134,11 +134,8 @@ def test_every_ims_channel_of_the_new_bearings_is_healthy():
     assert set(verdicts.values()) == {"healthy"}, verdicts
 
 
-@pytest.mark.parametrize("record", ["105.mat", "130.mat", "235.mat", "fan_end/288.mat", "fan_end/290.mat",
-                                    pytest.param("222.mat", marks=pytest.mark.xfail(
-    strict=True, reason="the weak ball pattern (Y2) is carried by the whole-band CPW SES, which at 48 kHz is "
-                        "three quarters noise band: 'not diagnosable' for 5 of 6 noise seeds (ball for 6 of 6 "
-                        "at 12 kHz)"))])
+@pytest.mark.parametrize("record", ["105.mat", "130.mat", "235.mat", "222.mat", "fan_end/288.mat",
+                                    "fan_end/290.mat"])
 def test_verdict_does_not_depend_on_the_sampling_rate(record):
     """CWRU's 48 kHz sets and other rigs sample faster: the same record resampled to 48 kHz (with a
     sensor noise floor 40 dB down in the new band) gets the same verdict and level (fan-end ball

@@ -232,14 +232,14 @@ def signal_band(x, fs_Hz=1.0, *, depth_dB=40.0, n_bins=1024, smooth_bins=9):
     Whitening (cepstral pre-whitening) lifts that band to the level of the signal band, so a
     whole-band squared envelope spectrum of the whitened signal is then mostly noise
     (docs/diagnosis.rst §5, "Sampling rate"). This finds the band from the record itself: the
-    Welch power spectral density (Hann, ``n_bins`` bins over 0-fs/2, so the edge is located to
-    fs / (2 n_bins)) is smoothed by a running median over ``smooth_bins`` bins (an isolated line,
-    an interference tone in the empty band, does not count as content), and the empty top band is
-    the widest band ending at fs/2 in which every smoothed level stands more than ``depth_dB``
-    under the spectrum's highest smoothed level. The edge is the bottom of that band; fs/2 when the
-    top bin itself is within ``depth_dB`` of the peak (content up to Nyquist). The peak, unlike a
-    quantile, does not move when an empty band is added, so the same content sampled at 12 or
-    48 kHz gives the same edge (to the bin width).
+    Welch power spectral density (Hann, ``n_bins`` bins over 0-fs/2, so the edge is located to a
+    few bins of fs / (2 n_bins), the Hann window's leakage) is smoothed by a running median over
+    ``smooth_bins`` bins (an isolated line, an interference tone in the empty band, does not count
+    as content), and the empty top band is the widest band ending at fs/2 in which every smoothed
+    level stands more than ``depth_dB`` under the spectrum's highest smoothed level. The edge is
+    the bottom of that band; fs/2 when the top bin itself is within ``depth_dB`` of the peak
+    (content up to Nyquist). The peak, unlike a quantile, does not move when an empty band is
+    added, so the same content sampled at 12 or 48 kHz gives the same edge (to a few bins).
 
     Parameters
     ----------

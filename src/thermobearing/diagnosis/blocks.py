@@ -35,6 +35,8 @@ def block_spectra(x, fs, s, n_block, top, fmax, shaft_Hz):
     edge = signal_band(x[:n_block], fs, depth_dB=s.signal_band_dB)
     drs_window = 2 ** max(4, round(math.log2(s.drs_revolutions * fs / shaft_Hz)))
     prep = (edge, drs_window)
+    # The kurtogram's band, too, lies within the occupied band: a band reaching into the empty one
+    # demodulates whitened noise with the signal.
     starts = np.linspace(0, x.size - n_block, n_blocks).round().astype(int) if n_blocks > 1 else [0]
     # One scale for every block (thresholds are ratios; unit peak keeps fourth powers finite); a
     # single block finds its own, as it always did.
@@ -59,7 +61,7 @@ def block_spectra(x, fs, s, n_block, top, fmax, shaft_Hz):
     fc, bw, lv, kbest = select_band(kmap, kgs[0].n_bands, kgs[0].levels, fs,
                                     min_bandwidth_Hz=s.min_band_factor * top,
                                     min_frequency_Hz=s.kurtogram_min_factor * fmax,
-                                    max_frequency_Hz=s.kurtogram_max_fraction * fs / 2)
+                                    max_frequency_Hz=min(s.kurtogram_max_fraction * fs / 2, edge))
     kg = dataclasses.replace(kgs[0], kurtosis=kmap, centre_Hz=fc, bandwidth_Hz=bw, level=lv, kurtosis_max=kbest)
     total = None
     for i0 in starts:  # the kurtogram band is now known: its SES, block by block (recomputed, not stored)
@@ -98,7 +100,7 @@ def one_block(x, fs, s, top, fmax, scale, prep, kurtogram=True):
         return None, {"kurtogram": (y3, None)}
     kg = fast_kurtogram(y3, fs, min_bandwidth_Hz=s.min_band_factor * top,
                         min_frequency_Hz=s.kurtogram_min_factor * fmax,
-                        max_frequency_Hz=s.kurtogram_max_fraction * fs / 2)
+                        max_frequency_Hz=min(s.kurtogram_max_fraction * fs / 2, edge))
     runs = {"raw": (x, (0.0, edge)), "cpw": (cepstral_prewhitening(x) if s.drs else y3, (0.0, edge)),
             "kurtogram": (y3, None if kg is None else kg.band_Hz)}
     return kg, runs

@@ -64,7 +64,8 @@ class Settings:
         (another bearing's fault comb and its sidebands) that happen to fall in the windows.
     kurtogram_max_fraction : float
         Kurtogram bands reaching above this fraction of fs/2 are not chosen (anti-alias roll-off,
-        where pre-whitening lifts the noise).
+        where pre-whitening lifts the noise), nor bands reaching above the edge of the record's
+        occupied band (``signal_band_dB``): an empty top band, whitened, is noise as loud as the signal.
     kurtogram_min_factor : float
         Kurtogram bands reaching below this times the highest SES frequency searched (``fmax``, about
         (n_harmonics + 1.5) x the highest fault fundamental) are not chosen: below it lie the
@@ -83,8 +84,11 @@ class Settings:
         signal: CWRU 222 (a ball fault) resampled from 12 to 48 kHz, with a sensor noise floor
         40 dB down, had a whole-band CPW SES three quarters noise band, and its ball pattern fell
         from 11.8 to 3.3 (docs/diagnosis.rst §5, "Sampling rate"). The peak, not a quantile, is the
-        reference, so adding an empty band does not move the edge. ``0`` takes the whole band
-        to fs/2 (Smith & Randall's methods as published).
+        reference, so adding an empty band does not move the edge. The kurtogram's band is kept
+        under the edge too (``kurtogram_max_fraction``). ``0`` takes the whole band to fs/2
+        (Smith & Randall's methods as published). 40 dB (a power density ratio of 1e-4): at
+        12 kHz it leaves out CWRU's anti-alias roll-off (the top 3-10 % of the drive-end records'
+        band, under 2.5 % of the fan-end ones'), nothing of MFPT or IMS.
     drs_revolutions : float
         Length of the DRS window (and its delay), in shaft revolutions, rounded to the nearest power
         of two samples: 10 revolutions resolve a tenth of the shaft rate, whatever the sampling rate

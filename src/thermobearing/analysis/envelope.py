@@ -141,6 +141,9 @@ def cepstral_prewhitening(x, *, axis=-1):
 #: Welch segments transformed at once by :func:`_welch_cross` (bounds its memory to about
 #: 2 x 16 x block x nfft / 2 bytes whatever the record length).
 WELCH_BLOCK = 64
+#: ... and at most this many spectral bins at once (about 130 MB), whatever the window: a DRS
+#: window of some shaft revolutions is long for a slow shaft at a high sampling rate.
+WELCH_BINS = 2 ** 22
 
 
 def _welch_cross(xd, xn, fs_Hz, nperseg, noverlap, nfft, block=WELCH_BLOCK):
@@ -153,6 +156,7 @@ def _welch_cross(xd, xn, fs_Hz, nperseg, noverlap, nfft, block=WELCH_BLOCK):
     """
     step = nperseg - noverlap
     n_seg = (xd.size - noverlap) // step
+    block = max(1, min(block, WELCH_BINS // (nfft // 2 + 1)))
     w = _sig.get_window("hann", nperseg)
     sdx = np.zeros(nfft // 2 + 1, dtype=complex)
     sdd = np.zeros(nfft // 2 + 1)
@@ -275,7 +279,11 @@ def signal_band(x, fs_Hz=1.0, *, depth_dB=40.0, n_bins=1024, smooth_bins=9):
     if not depth_dB > 0:
         return fs_Hz / 2
     nper = int(min(2 * int(n_bins), 2 ** int(np.log2(max(x.size // 8, 16)))))
-    f, P = _sig.welch(x - x.mean(), fs_Hz, window="hann", nperseg=nper)
+    x = x - x.mean()
+    peak = float(np.max(np.abs(x)))
+    # The depth is a ratio: at unit peak, a record in 1e-160 g has the edge it has in g (its
+    # power spectral density would underflow).
+    f, P = _sig.welch(x / peak if peak > 0 else x, fs_Hz, window="hann", nperseg=nper)
     level = 10.0 * np.log10(np.maximum(P, np.finfo(float).tiny))
     level = _ndi.median_filter(level, size=max(1, int(smooth_bins)), mode="nearest")
     loud = np.flatnonzero(level > level.max() - float(depth_dB))

@@ -139,7 +139,11 @@ def test_every_ims_channel_of_the_new_bearings_is_healthy():
 def test_verdict_does_not_depend_on_the_sampling_rate(record):
     """CWRU's 48 kHz sets and other rigs sample faster: the same record resampled to 48 kHz (with a
     sensor noise floor 40 dB down in the new band) gets the same verdict and level (fan-end ball
-    records: named by the cage comb, 288, or impulsive with no pattern, 290)."""
+    records: named by the cage comb, 288, or impulsive with no pattern, 290), and the kurtogram the
+    same band. 222 (ball, Y2) was 'not diagnosable' at 48 kHz for 5 of 6 noise seeds while the
+    whole-band CPW SES took the empty band (three quarters of it) and the DRS window was 4096
+    samples at any rate (the kurtogram's band of 105 and 222 moved: 222 from 2000-4000 Hz to
+    3500-4000 Hz); docs/diagnosis.rst §5, "Sampling rate"."""
     from scipy.signal import resample_poly
     fan = record.startswith("fan_end/")
     name = record.split("/")[-1]
@@ -152,6 +156,7 @@ def test_verdict_does_not_depend_on_the_sampling_rate(record):
     y = y + 0.01 * sig.samples.std() * np.random.default_rng(0).standard_normal(y.size)
     d = diagnose(y, 4 * sig.fs_Hz, bearing=bearing, rpm=sig.rpm)
     assert (d.verdict, d.level) == (d12.verdict, d12.level), d.reason
+    assert d.kurtogram.band_Hz == d12.kurtogram.band_Hz
 
 
 def test_kurtogram_ses_is_read_only_within_its_bandwidth():

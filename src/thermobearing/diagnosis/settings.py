@@ -87,7 +87,7 @@ class Settings:
         reference, so adding an empty band does not move the edge. The kurtogram's band is kept
         under the edge too (``kurtogram_max_fraction``). ``0`` takes the whole band to fs/2
         (Smith & Randall's methods as published). 40 dB (a power density ratio of 1e-4): at
-        12 kHz it leaves out CWRU's anti-alias roll-off (the top 3-10 % of the drive-end records'
+        12 kHz it leaves out CWRU's anti-alias roll-off (the top 6-10 % of the drive-end records'
         band, under 2.5 % of the fan-end ones'), nothing of MFPT or IMS.
     drs_revolutions : float
         Length of the DRS window (and its delay), in shaft revolutions, rounded to the nearest power

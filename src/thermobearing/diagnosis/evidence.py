@@ -283,7 +283,7 @@ def family_contrast(f, S, floor, *, fundamental_Hz, decoys=DECOY_RATIOS, **kw):
 
 
 def ball_pattern_evidence(f, S, floor, *, bsf_Hz, ftf_Hz, shaft_Hz, bpfi_Hz, bpfo_Hz, tolerance,
-                          settings: Settings = DEFAULTS, method="", n_ratios=41) -> FamilyEvidence:
+                          settings: Settings = DEFAULTS, method="", n_ratios=41, explained_Hz=()) -> FamilyEvidence:
     """Slip-integrated ball-defect pattern in an SES (Randall & Antoni 2011, section 2.2).
 
     Physics. A spall on a ball strikes the inner and the outer race once each per ball revolution
@@ -302,8 +302,10 @@ def ball_pattern_evidence(f, S, floor, *, bsf_Hz, ftf_Hz, shaft_Hz, bpfi_Hz, bpf
     power of the floor in that window, 10 log10(mean S^2 / mean floor^2); every line over
     ``ball_line_dB`` adds its excess to the score. Lines explained by the shaft, BPFI (with its
     shaft sidebands) or BPFO (``ball_explain``), at their kinematic values and at the ratio their
-    comb measured in this SES (``bpfi_Hz``, ``bpfo_Hz`` may be sequences), are skipped, so that an inner- or outer-race comb
-    does not read as a ball pattern. The r with the largest score is kept.
+    comb measured in this SES (``bpfi_Hz``, ``bpfo_Hz`` may be sequences), and the lines
+    ``explained_Hz`` of another located source (the varying-compliance lattice), are skipped, so
+    that an inner- or outer-race comb does not read as a ball pattern. The r with the largest score
+    is kept.
 
     Returns
     -------
@@ -341,7 +343,7 @@ def ball_pattern_evidence(f, S, floor, *, bsf_Hz, ftf_Hz, shaft_Hz, bpfi_Hz, bpf
         expl += [j * fi + sb for j in range(1, int(fmax / fi) + 2) for sb in (-shaft_Hz, 0.0, shaft_Hz)]
     for fo in np.atleast_1d(bpfo_Hz):
         expl += [j * fo for j in range(1, int(fmax / fo) + 2)]
-    expl = np.array(expl)
+    expl = np.concatenate([np.array(expl, dtype=float), np.asarray(explained_Hz, dtype=float).ravel()])
     dist = np.min(np.abs(c[..., None] - expl[None, None, :]), axis=-1) if expl.size else np.full(c.shape, np.inf)
     lo = np.clip(np.floor((c - half) / df).astype(int), 1, n - 1)
     hi = np.clip(np.ceil((c + half) / df).astype(int), 1, n - 1)

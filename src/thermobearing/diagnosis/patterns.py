@@ -14,6 +14,14 @@ On every bearing BPFI + BPFO = Z (f_i - f_o), so the shaft's intermodulation of 
 a healthy bearing makes (varying compliance) falls on the inner family's pattern; such an inner
 comb is told from an inner-race defect by the cage speed that both would share
 (:func:`intermodulation_of`).
+
+The varying-compliance (VC) vibration is the balls passing the load zone, which is fixed to the
+ground: its comb is at Z f_c (ground-frame cage rate), BPFO = Z (f_c - f_o) only for a fixed outer
+ring. Modulated by a load turning with the shaft it makes lines b Z f_c + a f_i, and since
+BPFI = Z (f_i - f_c) every inner-race line m BPFI + j f_i is such a product (b = -m,
+a = m Z + j). An inner comb made of the products with small abs(a) and whose fundamental does not
+add up with the VC fundamental to Z f_i (which an inner defect sharing the cage speed would give
+exactly) is the VC source (:func:`vc_window`, :func:`vc_lattice`; ``varying_compliance``).
 """
 from __future__ import annotations
 
@@ -89,3 +97,63 @@ def intermodulation_of(inner, outer, shaft_Hz: float, pass_sum_Hz: float, s: Set
         return False  # one cage speed for both: an inner-race defect beside the outer comb
     lines = pattern_lines(outer, shaft_Hz, s.pattern_sidebands, max(mine) * 1.1)
     return bool(np.all(on_pattern(mine, lines, s, df)))
+
+
+def vc_window(z_fc_Hz: float, bpfo_Hz: float, s: Settings, df: float):
+    """Search window of the ground-frame varying-compliance comb: (centre Hz, relative half-width),
+    or None where the record cannot tell it from the outer family.
+
+    The cage only slips backwards, so Z f_c is searched from (1 - ``slip`` - ``speed_uncertainty``)
+    to (1 + ``speed_uncertainty``) times its kinematic value. The comb is told from BPFO only where
+    that window, widened by the narrow window (``local_tolerance``, ``min_bins`` bins), excludes the
+    kinematic BPFO: the outer ring turns by more than the window (f_o = 0 makes them one line).
+    """
+    lo, hi = z_fc_Hz * (1 - s.slip - s.speed_uncertainty), z_fc_Hz * (1 + s.speed_uncertainty)
+    pad = max(s.local_tolerance * bpfo_Hz, s.min_bins * df)
+    if not z_fc_Hz > 0 or lo - pad <= bpfo_Hz <= hi + pad:
+        return None
+    centre = (lo + hi) / 2
+    return centre, (hi - lo) / (2 * centre)
+
+
+def vc_explains(inner, vc, shaft_Hz: float, z_fi_Hz: float, s: Settings, df: float) -> bool:
+    """Is the inner-race comb ``inner`` the varying-compliance comb ``vc``'s shaft products?
+
+    An inner-race defect and the VC comb share the cage: BPFI + Z f_c = Z f_i (``z_fi_Hz``)
+    whatever the slip. The inner comb is the VC source, not a defect, when the VC comb is located
+    (:func:`vc_located`), the measured fundamentals do not add up to Z f_i (within the narrow
+    window), and the inner comb's fundamental and at least ``min_harmonics`` of its significant
+    harmonics lie on the products b x F_vc + a x f_i, abs(a) <= ``pattern_sidebands``
+    (:func:`vc_lattice`). Its other lines, if any, then have no fundamental: no comb
+    (``require_fundamental``).
+    """
+    mine = _harmonics(inner)
+    if inner.detector != "comb" or not vc_located(vc, s) or len(mine) < s.min_harmonics or not shaft_Hz > 0:
+        return False
+    fi, fv = inner.ratio * inner.fundamental_Hz, vc.ratio * vc.fundamental_Hz
+    if abs(fi + fv - z_fi_Hz) <= max(s.local_tolerance * z_fi_Hz, s.min_bins * df):
+        return False  # one cage speed for both: an inner-race defect beside the VC comb
+    lattice = vc_lattice(fv, shaft_Hz, s, max(mine) * 1.1)
+    if not on_pattern(fi, lattice, s, df)[0]:
+        return False
+    return int(np.count_nonzero(on_pattern(mine, lattice, s, df))) >= s.min_harmonics
+
+
+def vc_located(vc, s: Settings) -> bool:
+    """The varying-compliance comb is located: its fundamental and ``min_harmonics`` significant
+    harmonics (off the shaft harmonics)."""
+    return (vc is not None and vc.n_significant >= s.min_harmonics and vc.fundamental_dB >= s.threshold_dB
+            and not vc.fundamental_on_shaft)
+
+
+def vc_lattice(fundamentals_Hz, shaft_Hz: float, s: Settings, f_max: float) -> np.ndarray:
+    """Lines b x F + a x f_i of varying-compliance combs at the fundamentals F (Hz; the kinematic
+    Z f_c and the measured one), b >= 1, abs(a) <= ``pattern_sidebands``, up to ``f_max``, Hz."""
+    out = []
+    for f0 in np.atleast_1d(np.asarray(fundamentals_Hz, dtype=float)):
+        if f0 > 0:
+            hs = np.arange(1, int(f_max / f0) + 2)
+            js = np.arange(-s.pattern_sidebands, s.pattern_sidebands + 1) if shaft_Hz > 0 else np.zeros(1)
+            out.append((hs[:, None] * f0 + js[None, :] * shaft_Hz).ravel())
+    lines = np.concatenate(out) if out else np.empty(0)
+    return lines[(lines > 0) & (lines <= f_max)]

@@ -31,6 +31,10 @@ class MethodResult:
     margin: float           # best score less the next family's (>= 0)
     cage: FamilyEvidence | None = None  # the FTF comb (ball evidence through the cage modulation)
     foreign: tuple = ()     # fundamentals of combs of another source (evidence.foreign_combs), Hz
+    #: The located ground-frame varying-compliance comb at Z f_c (``varying_compliance``), or None.
+    vc: FamilyEvidence | None = None
+    #: Families whose lines this SES explains as that comb's shaft products (no score, no rival).
+    vc_explained: tuple = ()
 
 
 @dataclass(frozen=True, eq=False)

@@ -297,6 +297,7 @@ class Settings:
     shaft_extra_harmonics: int = 5
     carriers: bool = False
     intermodulation: bool = False
+    varying_compliance: bool = True
     require_impulsive: bool = False
     pattern_sidebands: int = 2
 

@@ -87,7 +87,8 @@ from thermobearing.diagnosis.evidence import (DECOY_RATIOS, FamilyEvidence, Line
 from thermobearing.model.params import Bearing
 from thermobearing.diagnosis.levels import (family_significance, has_fundamental, impulsive_band, method_verdict,
                                             periodic_source, qualifies, suspect_of)
-from thermobearing.diagnosis.patterns import explained_by, intermodulation_of
+from thermobearing.diagnosis.patterns import (explained_by, intermodulation_of, vc_explains, vc_lattice,
+                                              vc_located, vc_window)
 from thermobearing.diagnosis.significance import band_metrics, fault_bands
 from thermobearing.diagnosis.result import Diagnosis, MethodResult  # noqa: F401  (public here)
 
@@ -244,6 +245,7 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
                          f"{fmax:.4g} Hz, i.e. fs > {2 * fmax:.4g} Hz (a simulation: re-run it with a higher "
                          f"--output-rate-Hz)")
     kg, spectra = block_spectra(x, fs, s, n_block, top, fmax, fr)
+    z_fc = bearing.n_balls * abs(fq.ftf_Hz)  # the balls passing the ground-fixed load zone
     methods = {}
     for name, (band, f, S) in spectra.items():
         # A band of width B demodulates envelope content up to B only: above it the SES holds
@@ -268,6 +270,21 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
         # under a load turning with the shaft).
         intermod = s.intermodulation and intermodulation_of(ev["inner"], ev["outer"], fr,
                                                             fq.bpfi_Hz + fq.bpfo_Hz, s, df)
+        # The ground-frame varying-compliance comb at Z f_c (the balls passing the load zone) and
+        # its products with the shaft, b Z f_c + a f_i, on which every inner-race line lies: an
+        # inner comb made of them whose fundamental does not add up with the VC one to Z f_i is
+        # that healthy source, not a defect (varying_compliance; diagnosis.patterns). Only where
+        # the outer ring turns enough for Z f_c to be told from BPFO.
+        vc, vc_explained = None, []
+        window = vc_window(z_fc, fq.bpfo_Hz, s, df) if s.varying_compliance else None
+        if window is not None:
+            vc = family_evidence(f, S, floor, fault="varying compliance", fundamental_Hz=window[0],
+                                 sideband_Hz=fr, shaft_Hz=fr, tolerance=window[1], settings=s, method=name)
+            if not vc_located(vc, s):
+                vc = None
+        if vc is not None and vc_explains(ev["inner"], vc, fr, bearing.n_balls * fr, s, df):
+            con["inner"] = min(con["inner"], 0.0)
+            vc_explained.append("inner")
         if intermod:
             con["inner"] = min(con["inner"], 0.0)
         if s.carriers:
@@ -297,6 +314,19 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
                                               bpfo_Hz=(fq.bpfo_Hz, fq.bpfo_Hz * ev["outer"].ratio),
                                               tolerance=tol, settings=s, method=name)
                         for extra in ([(), tuple(others)] if others else [()])]
+            if window is not None:
+                # The VC comb and its shaft products, at the kinematic Z f_c and where the comb was
+                # measured, are a healthy bearing's lines, as BPFO's are for a fixed outer ring
+                # (one line then): the pattern is read without them too, the lower score kept.
+                lattice = vc_lattice((z_fc, *(() if vc is None else (vc.ratio * vc.fundamental_Hz,))),
+                                     fr, s, f[-1])
+                patterns.append(ball_pattern_contrast(
+                    f, S, floor, bsf_Hz=fq.bsf_Hz, ftf_Hz=abs(fq.ftf_Hz), shaft_Hz=fr,
+                    bpfi_Hz=(fq.bpfi_Hz, fq.bpfi_Hz * ev["inner"].ratio, *others),
+                    bpfo_Hz=(fq.bpfo_Hz, fq.bpfo_Hz * ev["outer"].ratio), explained_Hz=lattice,
+                    tolerance=tol, settings=s, method=name))
+                if not qualifies(*patterns[-1], s) and any(qualifies(*pt, s) for pt in patterns[:-1]):
+                    vc_explained.append("ball")
             bev, bcon = min(patterns, key=lambda pattern: pattern[1])
             # Kept only where it qualifies and beats the comb, so a sub-threshold pattern never
             # raises the ball score against another family (ambiguity_ratio).
@@ -316,7 +346,8 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
                                shaft_Hz=fr, tolerance=tol, method=name,
                                settings=dataclasses.replace(s, n_harmonics=s.cage_harmonics,
                                                             min_harmonics=min(s.min_harmonics, s.cage_harmonics)))
-        methods[name] = MethodResult(name, tuple(float(b) for b in band), f, S, floor, ev, con, v, margin, cage, foreign)
+        methods[name] = MethodResult(name, tuple(float(b) for b in band), f, S, floor, ev, con, v, margin, cage, foreign,
+                                     vc, tuple(vc_explained))
     # The raw SES still holds the discrete components (shaft-locked, electrical): a comb there that
     # neither method that removes them (CPW, DRS + CPW) shows is a beat of discrete lines, not a
     # bearing signal, which slips 1-2 % at random and so survives the removal (docs/diagnosis.rst

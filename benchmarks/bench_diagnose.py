@@ -15,7 +15,10 @@ and ball defects x temperature,
 with the simulator's sensor noise model (white noise at ``sensor.snr_dB`` of the acceleration RMS,
 applied here to the one noise-free run at each SNR and seed), diagnosed with the temperature
 given; it prints how many faults were called ``healthy`` and the lowest SNR at which every run
-of a defect type is still found.
+of a defect type is still found. It then runs the healthy campaign of docs/diagnosis.rst §5 (defect
+``none``, 100/300/500 K, noise-free and 40/30/20/10 dB, seeds 0 and 1, 50 kHz), diagnosed with the
+simulation's own spin law and with ``rolling``, and prints how many healthy records are called a
+fault.
 
 ``--resampled K`` adds a sampling-rate campaign: every record is also diagnosed resampled by the
 integer factor K (``scipy.signal.resample_poly(x, K, 1)``: the recorded band, then an empty band up
@@ -127,6 +130,7 @@ def main(argv=None):
         campaign(args.data, settings)
     if args.simulated:
         simulated_campaign(settings=settings)
+        healthy_campaign(settings=settings)
 
 
 def simulated_campaign(temperatures=(100.0, 300.0, 500.0), snrs_dB=(None, 20.0, 10.0, 0.0, -5.0, -10.0),
@@ -186,6 +190,58 @@ def simulated_campaign(temperatures=(100.0, 300.0, 500.0), snrs_dB=(None, 20.0, 
                                                  for T in temperatures for sd in seeds)]
         print(f"{defect}: detection stops (a run called healthy) at SNR {max(missed_at):g} dB; none called "
               f"healthy above it" if missed_at else f"{defect}: no run called healthy at any SNR tried")
+
+
+def healthy_campaign(temperatures=(100.0, 300.0, 500.0), snrs_dB=(None, 40.0, 30.0, 20.0, 10.0), seeds=(0, 1),
+                     laws=(None, "rolling"), settings=DEFAULTS):
+    """Healthy simulated records, diagnosed with the simulation's own spin law and with ``rolling``.
+
+    The paper's bearing, defect ``none``, prescribed spin (the ``tables`` law: the outer ring creeps
+    backwards, about -0.5 Hz at 300 K and -1.03 Hz at 500 K), 1 % cage slip, 1.2 s at 50 kHz, the
+    first 0.2 s dropped, white noise at each SNR of the RMS (docs/diagnosis.rst §5). A healthy
+    record must not be called a fault: ``healthy`` or ``not diagnosable`` are both allowed.
+    """
+    import numpy as np
+
+    from thermobearing.model.params import preset, with_overrides
+    from thermobearing.model.simulate import simulate
+
+    t0 = time.perf_counter()
+    records = {}
+    for T in temperatures:
+        p = with_overrides(preset(), defect="none", temperature_K=T, spin_mode="prescribed", cage_slip_rms=0.01,
+                           output_rate_Hz=50000.0, duration_s=1.2)
+        ds = simulate(p)
+        records[T] = (p, ds["pedestal_acceleration"].values[ds["time"].values > 0.2],
+                      1.0 / float(ds["time"].values[1] - ds["time"].values[0]))
+    short = {"healthy": "H", "not diagnosable": "N", "inner": "I", "outer": "O", "ball": "B"}
+    n_runs = 0
+    for law in laws:
+        cells, faults = {}, []
+        for T, (p, x, fs) in records.items():
+            rms = float(x.std())
+            for snr in snrs_dB:
+                for seed in seeds if snr is not None else (0,):
+                    y = x if snr is None else x + rms / 10 ** (snr / 20) * np.random.default_rng(seed).standard_normal(x.size)
+                    d = diagnose(y, fs, bearing=p.bearing, rpm=float(p.operating.speed_rpm), temperature_K=T,
+                                 spin_law=p.model.spin_law if law is None else law, settings=settings)
+                    n_runs += 1
+                    letter = "S" if d.verdict == "not diagnosable" and d.suspect else short[d.verdict]
+                    cells[(T, snr)] = cells.get((T, snr), "") + letter
+                    if d.verdict in ("inner", "outer", "ball"):
+                        faults.append((T, snr, seed, d.verdict))
+        name = f"the simulation's own ({p.model.spin_law})" if law is None else law
+        print(f"\nhealthy simulated campaign, spin law {name}: paper2021 bearing, 2400 rpm, prescribed spin, "
+              "1 % cage slip, 1 s after 0.2 s at 50 kHz")
+        print(f"{'T_K':>6s} " + "".join(f"{'clean' if s is None else f'{s:g} dB':>10s}" for s in snrs_dB))
+        for T in records:
+            print(f"{T:6.0f} " + "".join(f"{cells[(T, s)]:>10s}" for s in snrs_dB))
+        print("H healthy, N not diagnosable, S not diagnosable with a suspect family, I/O/B called inner/outer/ball")
+        n = sum(len(v) for v in cells.values())
+        print(f"healthy records called a fault: {len(faults)} of {n}"
+              + (": " + ", ".join(f"{T:g} K {'clean' if s is None else f'{s:g} dB'} seed {sd} {v}"
+                                  for T, s, sd, v in faults) if faults else ""))
+    print(f"({n_runs} diagnoses and {len(records)} simulations in {time.perf_counter() - t0:.0f} s)")
 
 
 def resampled_campaign(data: Path, factor: int, seeds, settings=DEFAULTS):

@@ -464,6 +464,17 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
                   f"{kg.kurtosis_max:.3g}, {kz:.0f} standard errors over Gaussian noise) with no fault family "
                   f"and no other periodic source in its SES: impacts at irregular intervals")
     if verdict in ("healthy", "not diagnosable"):
+        vc_said = {fam: [m.method for m in methods.values() if fam in m.vc_explained] for fam in ("inner", "ball")}
+        vc_said = {fam: ms for fam, ms in vc_said.items() if ms}
+        if vc_said:
+            located = [m.vc.ratio * m.vc.fundamental_Hz for m in methods.values() if m.vc is not None]
+            reason += ("; " + " and ".join(f"the {fam} {'comb' if fam == 'inner' else 'pattern'} of the "
+                                           f"{', '.join(ms)} SES" for fam, ms in vc_said.items())
+                       + f" lie{'s' if len(vc_said) == 1 else ''} on the varying-compliance comb "
+                       f"(the balls passing the load zone: Z f_c = {z_fc:.1f} Hz kinematic"
+                       + (f", {located[0]:.1f} Hz measured" if located else "")
+                       + ") and its shaft products b Z f_c + a f_i, a healthy bearing's lines, not a defect's "
+                       "(varying_compliance)")
         # A fundamental this record cannot tell from a shaft harmonic is worth saying: a longer
         # record would resolve it (the paper's bearing: BPFO ~ 3.05 x shaft, BPFI ~ 5.01 x shaft).
         df_rec = fs / n_block

@@ -201,8 +201,9 @@ class Settings:
         raw SES (whose shaft lines carry sidebands and beats), is searched as before.
         Off by default: on a healthy simulation of the paper's bearing (100 K, 1.2 s) whose SES
         holds a comb 1.4 % over the shaft rate, it removes the rival that keeps the record
-        ``not diagnosable`` (docs/diagnosis.rst §5). With ``carriers`` and ``shaft_resolved`` both on, 7 of 27 healthy simulations
-        (100-500 K, 10-40 dB and noise-free, settling dropped) are named a fault (2 without) and
+        ``not diagnosable`` (docs/diagnosis.rst §5). With ``carriers`` and ``shaft_resolved`` both on, 15 of 27 healthy simulations
+        (100-500 K, 10-40 dB and noise-free, settling dropped; ``rolling`` spin law) are named a
+        fault (3 without; with the simulation's own law 9 and 4), and
         the simulated inner fault at 500 K, 20 dB, seed 1 reads ``outer``.
     shaft_extra_harmonics : int
         Harmonics searched beyond ``n_harmonics`` to replace those that lie on shaft harmonics
@@ -218,8 +219,9 @@ class Settings:
         score; the explained comb is left out of the method's verdict (not of the significance).
         Off by default: on a healthy simulation of the paper's bearing (100 K, 1.2 s) whose SES
         holds a comb 1.4 % over the shaft rate, read as all three families, it names ``inner``
-        (docs/diagnosis.rst §5). With ``carriers`` and ``shaft_resolved`` both on, 7 of 27 healthy simulations
-        (100-500 K, 10-40 dB and noise-free, settling dropped) are named a fault (2 without) and
+        (docs/diagnosis.rst §5). With ``carriers`` and ``shaft_resolved`` both on, 15 of 27 healthy simulations
+        (100-500 K, 10-40 dB and noise-free, settling dropped; ``rolling`` spin law) are named a
+        fault (3 without; with the simulation's own law 9 and 4), and
         the simulated inner fault at 500 K, 20 dB, seed 1 reads ``outer``.
     intermodulation : bool
         An inner-race comb made of the outer comb's lines modulated by the shaft gives neither a
@@ -236,6 +238,24 @@ class Settings:
         multiple of the shaft rate (the paper's bearing, the 6203-2RS) the products cover the
         neighbourhood of every shaft harmonic, BPFI's harmonics included; it turns CWRU fan-end
         race records from 14/0/3 (right / wrong / not diagnosable) into 5/2/10 (docs/diagnosis.rst §5).
+    varying_compliance : bool
+        The varying-compliance (VC) comb of a healthy bearing is the balls passing the load zone,
+        which is fixed to the ground: it lies at Z f_c (ground-frame cage rate), at BPFO only for a
+        fixed outer ring. Under a load turning with the shaft it makes lines b Z f_c + a f_i, and
+        since BPFI = Z (f_i - f_c) every inner-race line m BPFI + j f_i is such a product. Where the
+        outer ring turns enough that BPFO lies outside the VC comb's search window (from
+        1 - ``slip`` - ``speed_uncertainty`` to 1 + ``speed_uncertainty`` times Z f_c, the cage
+        slipping backwards only, widened by the narrow window: :func:`thermobearing.diagnosis.patterns.vc_window`),
+        the VC comb is searched in each SES; an inner comb whose fundamental and ``min_harmonics``
+        significant harmonics lie on its products (abs(a) <= ``pattern_sidebands``) and whose
+        fundamental does not add up with the measured VC fundamental to Z f_i (an inner-race
+        defect shares the cage speed, so it would) gives neither a score nor a rival
+        (:func:`thermobearing.diagnosis.patterns.vc_explains`), and the ball-pattern detector
+        also reads its windows without the VC lines (at the kinematic Z f_c and where the comb was
+        measured), the lower score kept. On by default: with a fixed ring (every real record
+        here) it does nothing; on the 27 healthy simulations of docs/diagnosis.rst §5 diagnosed
+        with the simulation's own spin law it takes the records called a fault from 17 to 4, with
+        no simulated fault changing verdict.
     require_impulsive : bool
         A fault verdict needs an impulsive band (``levels.impulsive_band``: the kurtogram's band,
         excess kurtosis at least ``impulsive_kurtosis`` and significant over Gaussian noise). A

@@ -51,9 +51,12 @@ left unexplained; otherwise ``not diagnosable`` with its level (``suspect``, ``i
 
 A healthy bearing's deterministic lines (varying compliance at the BPFO harmonics, shaft harmonics
 and their intermodulation, which fall on the inner family since BPFI + BPFO = Z (f_i - f_o)) are
-kept from being named by two rules (docs/diagnosis.rst §5): a raw-SES verdict needs the CPW or
-DRS + kurtogram SES to give the same family as its own verdict (``corroborate_verdict``), and the
-2 x BSF comb needs cage-rate sidebands no stronger than their carriers (``ball_comb_cage``).
+kept from being named by three rules (docs/diagnosis.rst §5): a raw-SES verdict needs the CPW or
+DRS + kurtogram SES to give the same family as its own verdict (``corroborate_verdict``), the
+2 x BSF comb needs cage-rate sidebands no stronger than their carriers (``ball_comb_cage``), and,
+where the outer ring turns, the ground-frame varying-compliance comb at Z f_c and its shaft
+products explain the inner combs and ball-pattern lines made of them (``varying_compliance``,
+:func:`thermobearing.diagnosis.patterns.vc_explains`).
 
 Four rules are available but off by default (docs/diagnosis.rst §5, with the measurements that keep
 them off): ``carriers`` (a comb made of a stronger family's harmonics and sidebands is that

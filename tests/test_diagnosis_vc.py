@@ -43,6 +43,7 @@ def test_healthy_simulation_with_its_own_spin_law_is_not_called_faulty(temperatu
     assert d.verdict in ("healthy", "not diagnosable"), d.reason
     assert any(family in m.vc_explained for m in d.methods.values()), d.reason
     assert "varying-compliance" in d.reason
+    assert any(family in m["explained_by_varying_compliance"] for m in d.to_dict()["methods"].values())
 
 
 def test_simulated_inner_fault_at_500_K_keeps_its_verdict_with_its_own_spin_law():

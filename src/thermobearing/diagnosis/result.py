@@ -149,7 +149,11 @@ class Diagnosis:
                           "level": kg.level, "kurtosis_max": kg.kurtosis_max,
                           "kurtosis": "excess (Gaussian = 0)" if kg.excess else "raw (Gaussian = 2)"},
             "methods": {m: {"verdict": r.verdict, "margin": r.margin, "band_Hz": list(r.band_Hz),
-                            "scores": r.contrast} for m, r in self.methods.items()},
+                            "scores": r.contrast,
+                            # the located ground-frame VC comb's fundamental, and what it explained
+                            "varying_compliance_Hz": None if r.vc is None else float(r.vc.ratio * r.vc.fundamental_Hz),
+                            "explained_by_varying_compliance": list(r.vc_explained)}
+                        for m, r in self.methods.items()},
             "evidence": self.evidence(),
             "settings": dataclasses.asdict(self.settings),
         }

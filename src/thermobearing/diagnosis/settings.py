@@ -203,7 +203,7 @@ class Settings:
         holds a comb 1.4 % over the shaft rate, it removes the rival that keeps the record
         ``not diagnosable`` (docs/diagnosis.rst §5). With ``carriers`` and ``shaft_resolved`` both on, 15 of 27 healthy simulations
         (100-500 K, 10-40 dB and noise-free, settling dropped; ``rolling`` spin law) are named a
-        fault (3 without; with the simulation's own law 9 and 4), and
+        fault (3 without; with the simulation's own law 9 and 3), and
         the simulated inner fault at 500 K, 20 dB, seed 1 reads ``outer``.
     shaft_extra_harmonics : int
         Harmonics searched beyond ``n_harmonics`` to replace those that lie on shaft harmonics
@@ -221,7 +221,7 @@ class Settings:
         holds a comb 1.4 % over the shaft rate, read as all three families, it names ``inner``
         (docs/diagnosis.rst §5). With ``carriers`` and ``shaft_resolved`` both on, 15 of 27 healthy simulations
         (100-500 K, 10-40 dB and noise-free, settling dropped; ``rolling`` spin law) are named a
-        fault (3 without; with the simulation's own law 9 and 4), and
+        fault (3 without; with the simulation's own law 9 and 3), and
         the simulated inner fault at 500 K, 20 dB, seed 1 reads ``outer``.
     intermodulation : bool
         An inner-race comb made of the outer comb's lines modulated by the shaft gives neither a
@@ -252,10 +252,12 @@ class Settings:
         defect shares the cage speed, so it would) gives neither a score nor a rival
         (:func:`thermobearing.diagnosis.patterns.vc_explains`), and the ball-pattern detector
         also reads its windows without the VC lines (at the kinematic Z f_c and where the comb was
-        measured), the lower score kept. On by default: with a fixed ring (every real record
-        here) it does nothing; on the 27 healthy simulations of docs/diagnosis.rst §5 diagnosed
-        with the simulation's own spin law it takes the records called a fault from 17 to 4, with
-        no simulated fault changing verdict.
+        measured; each line smeared by the cage's slip over +-``ball_smear``, and explained within
+        ``ball_explain`` of that smear), the lower score kept. On by default: with a fixed ring
+        (every real record here) it does nothing; on the 27 healthy simulations of
+        docs/diagnosis.rst §5 diagnosed with the simulation's own spin law it takes the records
+        called a fault from 17 to 3 (the 100 K ones, where the ring hardly turns), and no
+        simulated fault is lost (one ball fault at 0 dB goes from ``not diagnosable`` to ``ball``).
     require_impulsive : bool
         A fault verdict needs an impulsive band (``levels.impulsive_band``: the kurtogram's band,
         excess kurtosis at least ``impulsive_kurtosis`` and significant over Gaussian noise). A

@@ -323,6 +323,9 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
                 # (one line then): the pattern is read without them too, the lower score kept.
                 lattice = vc_lattice((z_fc, *(() if vc is None else (vc.ratio * vc.fundamental_Hz,))),
                                      fr, s, f[-1])
+                # A VC line is the cage's, smeared by its random slip as a ball line is by the
+                # ball's: it explains the windows within ball_explain of any part of that smear.
+                lattice = np.concatenate([lattice * (1 - s.ball_smear), lattice, lattice * (1 + s.ball_smear)])
                 patterns.append(ball_pattern_contrast(
                     f, S, floor, bsf_Hz=fq.bsf_Hz, ftf_Hz=abs(fq.ftf_Hz), shaft_Hz=fr,
                     bpfi_Hz=(fq.bpfi_Hz, fq.bpfi_Hz * ev["inner"].ratio, *others),

@@ -27,10 +27,11 @@ RATTLE = ("500 K with a defect and the 'ei' unbalance law (0.68 W at the bore): 
           "the clearance and the ring strikes the bore (in contact 24 % of the time, docs/model.rst §10, 'The "
           "rattle'); the diagnosis finds an impulsive band with no fault family in its SES (excess kurtosis "
           "40-160, also without slip) and answers not diagnosable")
-HEALTHY_RATTLE = ("healthy rotor at 500 K with the 'ei' unbalance law: the rattling ring's impacts against the bore "
-                  "carry two slip-smeared lines near 3x and 5x BSF (237.3 Hz, 11 dB; 395.5 Hz, 5 dB) and one "
-                  "cage-rate line in the CPW SES, which the ball-pattern detector reads as a ball fault at the "
-                  "default 6.67 us step (one chaotic draw: at 5 us the same record was read healthy)")
+# The healthy rotor at 500 K with the 'ei' law was read as a ball fault before varying_compliance
+# (docs/diagnosis.rst §5): two slip-smeared windows near 3x and 5x BSF (237.3 Hz, 11 dB; 395.5 Hz,
+# 5 dB) and one cage-rate line in the CPW SES; both windows lie within the slip-smeared lines of
+# the ground-frame varying-compliance comb (Z f_c = 117.0 Hz) and its shaft products, and it is
+# now read healthy.
 #: The unbalance law that grows with the clearance (docs/model.rst §5); the default rotor is balanced.
 EI = {"unbalance_mode": "ei", "unbalance_offset_m": 0.0}
 KNOWN_MISSES = {
@@ -39,7 +40,6 @@ KNOWN_MISSES = {
     ("inner", 500.0): RATTLE,
     ("outer", 500.0): RATTLE,
     ("ball", 500.0): RATTLE,
-    ("none", 500.0): HEALTHY_RATTLE,
 }
 # The healthy 100 K record is marginal: the unbalance force turns with the shaft, so the varying
 # compliance of the passing balls modulates it at BPFI, a real line of the model; with this noise

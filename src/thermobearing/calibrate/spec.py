@@ -81,6 +81,20 @@ def _int(v, where, lo):
     return v
 
 
+_CALIBRATE_KEYS = ("kind", "name", "config")
+_FREQUENCY_KEYS = ("series", "temperature_K", "frequency_Hz", "std_Hz")
+_RECORD_KEYS = ("record", "temperature_K", "bearing", "rpm", "rpm_std", "defect", "slip", "channel")
+
+
+def _known_keys(table: dict, allowed, where: str) -> None:
+    from thermobearing.errors import did_you_mean
+
+    unknown = sorted(str(k) for k in set(table) - set(allowed))
+    if unknown:
+        raise InputError(f"{where}: unknown key {unknown[0]!r}{did_you_mean(unknown[0], allowed)}: allowed are "
+                         + ", ".join(allowed))
+
+
 def load(path_or_name) -> SpinLawSpec | ParameterSpec | str:
     """Parse a spec file; ``"table5"`` is returned as is (the built-in example)."""
     if str(path_or_name).strip().lower() == "table5":
@@ -109,6 +123,7 @@ def _spin_law(data, cal, path: Path) -> SpinLawSpec:
     unknown = set(data) - {"calibrate", "point"}
     if unknown:
         raise InputError(f"{src}: unknown table [{sorted(unknown)[0]}]: allowed are [calibrate] and [[point]]")
+    _known_keys(cal, _CALIBRATE_KEYS, f"{src}: [calibrate]")
     cfg = cal.get("config")
     params = load_toml(path.parent / cfg) if isinstance(cfg, str) else preset()
     pts = data.get("point")
@@ -117,6 +132,10 @@ def _spin_law(data, cal, path: Path) -> SpinLawSpec:
     freq, rec = [], []
     for i, p in enumerate(pts):
         where = f"{src}: point {i + 1}"
+        if not isinstance(p, dict):
+            raise InputError(f"{where} = {p!r} is not allowed: a [[point]] table")
+        # a misspelt key (std_hz, rpm_sd) would silently drop what it says
+        _known_keys(p, _RECORD_KEYS if "record" in p else _FREQUENCY_KEYS, where)
         T = _num(p.get("temperature_K"), f"{where} temperature_K", 0.0)
         if "record" in p:
             r = Path(str(p["record"]))
@@ -124,6 +143,8 @@ def _spin_law(data, cal, path: Path) -> SpinLawSpec:
         elif "frequency_Hz" in p:
             f = _num(p["frequency_Hz"], f"{where} frequency_Hz", 0.0)
             s = _num(p.get("std_Hz", 0.0), f"{where} std_Hz")
+            if s < 0:
+                raise InputError(f"{where} std_Hz = {p['std_Hz']!r} is not allowed: a standard uncertainty >= 0 Hz")
             freq.append((str(p.get("series", "series")), T, f, s))
         else:
             raise InputError(f"{where}: give frequency_Hz (a defect frequency) or record (a recording)")

@@ -30,15 +30,27 @@ def register(sub):
 def run(args) -> int:
     from thermobearing.calibrate.spec import ParameterSpec, load, run_spin_law
     from thermobearing.errors import InputError
-    from thermobearing.io.outputs import atomic_path, check_figure, check_writable
+    from thermobearing.io.outputs import atomic_path, check_distinct, check_figure, check_writable
 
     if not 0 < args.level < 1:
         raise InputError(f"--level {args.level!r} is not allowed: a confidence level between 0 and 1")
     if args.plot is not None:
         check_figure(args.plot, args.overwrite)
+    spec_file = None if str(args.spec).strip().lower() == "table5" else args.spec
+    # --law-out or --plot naming the spec itself would replace it with --overwrite
+    check_distinct({"--law-out": args.law_out, "--plot": args.plot}, {"SPEC": spec_file})
     spec = load(args.spec)
     if isinstance(spec, ParameterSpec):
+        if args.law_out is not None:
+            raise InputError(f"--law-out {args.law_out!r} is not allowed with kind = \"parameters\": it writes "
+                             "a spin law (kind = \"spin-law\"); the fitted parameters go to --out/report.json")
         return _parameters(args, spec)
+    if args.out is not None:
+        raise InputError(f"--out {args.out!r} is not allowed with kind = \"spin-law\": it is the evaluation folder "
+                         "of kind = \"parameters\"; write the law with --law-out")
+    if spec != "table5":
+        check_distinct({"--law-out": args.law_out, "--plot": args.plot},
+                       {f"record {i + 1}": r[0] for i, r in enumerate(spec.record_points)})
     if args.law_out is not None:
         check_writable(args.law_out, args.overwrite)
     fit = run_spin_law(spec, level=args.level)
@@ -83,13 +95,9 @@ def _parameters(args, spec) -> int:
         raise InputError(f"--workers {args.workers} is not allowed: must be >= 0")
     client = None
     if args.scheduler:
-        from distributed import Client
+        from thermobearing.cli.sweep import connect_scheduler
 
-        try:
-            client = Client(args.scheduler, timeout="10s")
-        except (OSError, TimeoutError, ValueError) as exc:
-            raise InputError(f"cannot connect to the Dask scheduler at {args.scheduler!r}: "
-                             f"{' '.join(str(exc).split())}") from None
+        client = connect_scheduler(args.scheduler)
     try:
         res = calibrate_parameters(spec.base, spec.parameters, spec.target, args.out, generations=spec.generations,
                                    popsize=spec.popsize, seed=spec.seed, pattern_rounds=spec.pattern_rounds,

@@ -90,12 +90,41 @@ def add_executor_arguments(ap, folder: str = "STORE") -> None:
                            f"workers must see {folder})")
 
 
+def connect_scheduler(address):
+    """A ``distributed.Client`` of the scheduler at ``address``, or a one-line :class:`InputError`.
+
+    A Client that fails to connect has already made itself dask's default scheduler (the dask
+    configuration and distributed's default client); both are undone here, or every later dask
+    computation in this process (xarray writing a NetCDF file, the next command of a notebook or
+    a test session) would try to reach the scheduler that is not there.
+    """
+    import contextlib
+    import copy
+
+    import dask
+
+    from thermobearing.errors import InputError, require
+
+    distributed = require("distributed", "dask", "--scheduler (a Dask cluster)")
+    saved = copy.deepcopy(dask.config.config)
+    registry = getattr(distributed.client, "_global_clients", {})
+    before = set(registry)
+    try:
+        return distributed.Client(address, timeout="10s")
+    except (OSError, TimeoutError, ValueError) as exc:
+        dask.config.config.clear()
+        dask.config.config.update(saved)
+        for key in set(registry) - before:
+            half = registry.pop(key, None)
+            with contextlib.suppress(Exception):  # closed now, so that its finaliser has nothing to report
+                half.close(timeout=1)
+        msg = " ".join(str(exc).split())
+        raise InputError(f"cannot connect to the Dask scheduler at {address!r}: {msg}") from None
+
+
 def run_on_executor(args, fn, *fn_args, **kw):
     """``fn(*fn_args, **kw)`` on a local process pool (``--workers``) or a Dask cluster
     (``--dask-local N`` or ``--scheduler ADDRESS``), closed afterwards: (result, where in words)."""
-
-    from thermobearing.errors import InputError
-
     if not (args.dask_local or args.scheduler):
         result = fn(*fn_args, workers=args.workers, **kw)
         n = args.workers if args.workers is not None else os.cpu_count()
@@ -111,11 +140,7 @@ def run_on_executor(args, fn, *fn_args, **kw):
                                            dashboard_address=None, silence_logs=logging.ERROR)
         client = distributed.Client(cluster)
     else:
-        try:
-            client = distributed.Client(args.scheduler, timeout="10s")
-        except (OSError, TimeoutError, ValueError) as exc:
-            msg = " ".join(str(exc).split())
-            raise InputError(f"cannot connect to the Dask scheduler at {args.scheduler!r}: {msg}") from None
+        client = connect_scheduler(args.scheduler)
     try:
         result = fn(*fn_args, client=client, **kw)
     finally:

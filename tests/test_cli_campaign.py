@@ -1,0 +1,79 @@
+"""A black-box campaign against the command line (a careless or hostile user): each test is one
+finding, the command that showed it, and what it must do now. Every refusal is one ``error:``
+line with exit code 2 (``refused`` of test_fuzz_hostile), and nothing the user had is lost.
+"""
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from test_fuzz_hostile import refused, run
+
+CALIBRATE_SPEC = """[calibrate]
+kind = "spin-law"
+name = "rig"
+[[point]]
+series = "inner"
+temperature_K = 100
+frequency_Hz = 197.80
+[[point]]
+series = "inner"
+temperature_K = 200
+frequency_Hz = 199.00
+[[point]]
+series = "inner"
+temperature_K = 300
+frequency_Hz = 200.40
+"""
+
+
+# ---------------------------------------------------------------------------------- calibrate
+def test_calibrate_never_writes_its_outputs_over_the_spec(tmp_path):
+    """`calibrate spec.toml --law-out spec.toml --overwrite` replaced the spec by the law (exit 0)."""
+    spec = tmp_path / "spec.toml"
+    spec.write_text(CALIBRATE_SPEC)
+    refused(["calibrate", spec, "--law-out", spec, "--overwrite"], "campaign.calibrate", "same file", "SPEC")
+    refused(["calibrate", spec, "--plot", tmp_path / "spec.png", "--law-out", tmp_path / "spec.png"],
+            "campaign.calibrate", "same file")
+    assert spec.read_text() == CALIBRATE_SPEC
+    rc, out, _ = run(["calibrate", spec, "--law-out", tmp_path / "law.toml"])
+    assert rc == 0 and "[law]" in (tmp_path / "law.toml").read_text()
+
+
+def test_calibrate_options_of_the_other_kind_are_refused(tmp_path):
+    """--out with a spin-law spec was silently ignored (no folder, exit 0)."""
+    spec = tmp_path / "spec.toml"
+    spec.write_text(CALIBRATE_SPEC)
+    refused(["calibrate", spec, "--out", tmp_path / "cal"], "campaign.calibrate", "--out", "--law-out")
+    assert not (tmp_path / "cal").exists()
+
+
+@pytest.mark.parametrize("edit, needle", [
+    (("frequency_Hz = 197.80", "frequency_Hz = 197.80\nstd_Hz = -1"), "std_Hz = -1"),
+    (("frequency_Hz = 197.80", "frequency_Hz = 197.80\nstd_hz = 0.1"), "did you mean 'std_Hz'"),
+    (('name = "rig"', 'name = "rig"\nconfg = "rig.toml"'), "unknown key 'confg'"),
+])
+def test_calibrate_spec_typos_and_negative_uncertainties_are_refused(tmp_path, edit, needle):
+    """A negative std_Hz and a misspelt key (std_hz: the uncertainty silently dropped) gave a fit."""
+    spec = tmp_path / "spec.toml"
+    spec.write_text(CALIBRATE_SPEC.replace(*edit, 1))
+    refused(["calibrate", spec], "campaign.calibrate", needle)
+
+
+# ------------------------------------------------------------------------------------- dask
+def test_a_scheduler_that_cannot_be_reached_leaves_no_default_client(tmp_path):
+    """`sweep --scheduler garbage` left dask's default scheduler set to the failed client: the next
+    command in the same process (a notebook, a test session) failed writing its NetCDF files."""
+    dask = pytest.importorskip("dask")
+    pytest.importorskip("distributed")
+    spec = tmp_path / "spec.toml"
+    spec.write_text("[base]\nduration_s = 0.02\nsettle_time_s = 0\nrecord_rate_Hz = 50000\noutput_rate_Hz = 2500\n"
+                    "[grid]\ntemperature_K = [300]\n")
+    before = dask.config.get("scheduler", None)
+    refused(["sweep", spec, "--out", tmp_path / "s", "--scheduler", "garbage"], "campaign.dask", "garbage")
+    assert dask.config.get("scheduler", None) == before
+    rc, _, err = run(["sweep", spec, "--out", tmp_path / "s2", "--workers", "0", "--quiet"])
+    assert rc == 0, err
+    status = [json.loads(x)["status"] for x in (tmp_path / "s2" / "index.jsonl").read_text().splitlines()]
+    assert status == ["ok"]

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
 import pytest
 
 from test_fuzz_hostile import refused, run
@@ -77,3 +78,14 @@ def test_a_scheduler_that_cannot_be_reached_leaves_no_default_client(tmp_path):
     assert rc == 0, err
     status = [json.loads(x)["status"] for x in (tmp_path / "s2" / "index.jsonl").read_text().splitlines()]
     assert status == ["ok"]
+
+
+# ------------------------------------------------------------------------------------ creep
+@pytest.mark.parametrize("command", [["creep"], ["thermometry", "--law", "tables"]])
+def test_creep_of_a_recording_that_names_no_bearing_is_refused(tmp_path, command):
+    """`creep rec.csv --fs-Hz 12000 --rpm 1797` looked for paper2021's lines (BPFO 91.38 Hz) in a record
+    of an unnamed bearing: a guessed geometry, refused by diagnose, was used silently by creep."""
+    rec = tmp_path / "rec.csv"
+    rec.write_text("\n".join(f"{v:.6f}" for v in np.random.default_rng(0).standard_normal(30000)))
+    refused([command[0], rec, "--fs-Hz", "12000", "--rpm", "1797", *command[1:]], "campaign.creep",
+            "names no bearing", "--bearing")

@@ -207,7 +207,7 @@ def test_cli_creep_refuses_a_short_record_in_one_line(tmp_path, capsys):
     x, fs = impact_train("outer", duration_s=0.3)
     f = tmp_path / "short.csv"
     np.savetxt(f, x)
-    assert main(["creep", str(f), "--fs-Hz", str(fs), "--rpm", "2400"]) == 2
+    assert main(["creep", str(f), "--fs-Hz", str(fs), "--rpm", "2400", "--bearing", "paper2021"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "too short" in err
 

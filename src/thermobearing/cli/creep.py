@@ -8,8 +8,8 @@ import math
 def add_record_options(ap):
     """Options shared by ``creep`` and ``thermometry``: the record, the bearing, the speed, the estimator."""
     ap.add_argument("file", metavar="FILE", help="recording: CWRU/MFPT .mat, WAV, CSV/TXT, NetCDF")
-    ap.add_argument("--bearing", help="catalogue name or TOML file (default: the bearing the recording names, "
-                                      "else paper2021)")
+    ap.add_argument("--bearing", help="catalogue name or TOML file (default: the bearing the recording names: "
+                                      "CWRU, MFPT, IMS, a simulation, a CSV sidecar); required when it names none")
     ap.add_argument("--rpm", type=float, help="shaft speed from a tachometer, rpm (default: measured on the "
                                               "record's 1x line, near the speed the file states)")
     ap.add_argument("--rpm-std", dest="rpm_std", type=float, default=0.0,

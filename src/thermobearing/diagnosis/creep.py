@@ -351,7 +351,7 @@ def creep_from_file(path, *, bearing=None, rpm=None, rpm_std=0.0, defect="auto",
                     slip=None, band=None, channel=None, fs_Hz=None):
     """:func:`estimate_creep` of a file, with the defaults ``thermobearing creep`` uses.
 
-    The bearing is the one given or the one the recording names (else paper2021). The shaft speed
+    The bearing is the one given or the one the recording names (else an :class:`InputError`). The shaft speed
     is ``rpm`` (a tachometer, exact unless ``rpm_std``); for a simulation of this package its
     imposed speed; otherwise the record's 1x line near the speed the file states. ``slip``
     defaults to 0 for a simulation (pure rolling, eq 14) and :data:`DEFAULT_SLIP` for a recording.
@@ -372,7 +372,11 @@ def creep_from_file(path, *, bearing=None, rpm=None, rpm_std=0.0, defect="auto",
         bsrc = "given"
     else:
         named = recording_bearing(sig.metadata, sig.channel)
-        b, bsrc = named if named else (get_bearing("paper2021"), "default; pass --bearing")
+        if not named:
+            # As diagnose: a guessed geometry puts the fault lines, hence the creep, somewhere else.
+            raise InputError(f"{path}: the recording names no bearing: pass --bearing (a catalogue name such as "
+                             "6205-2RS, or a TOML file with a [bearing] table)")
+        b, bsrc = named
     if rpm is not None:
         speed, source = rpm, "tachometer"
     else:

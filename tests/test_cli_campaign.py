@@ -89,3 +89,42 @@ def test_creep_of_a_recording_that_names_no_bearing_is_refused(tmp_path, command
     rec.write_text("\n".join(f"{v:.6f}" for v in np.random.default_rng(0).standard_normal(30000)))
     refused([command[0], rec, "--fs-Hz", "12000", "--rpm", "1797", *command[1:]], "campaign.creep",
             "names no bearing", "--bearing")
+
+
+# --------------------------------------------------------------------------------- diagnose
+def _noise_csv(tmp_path, sidecar=None, name="rec.csv", n=30000):
+    rec = tmp_path / name
+    rec.write_text("\n".join(f"{v:.6f}" for v in np.random.default_rng(1).standard_normal(n)))
+    if sidecar is not None:
+        (tmp_path / f"{name}.json").write_text(json.dumps(sidecar))
+    return rec
+
+
+@pytest.mark.parametrize("value", ["inf", "1e9", "5000"])
+def test_diagnose_temperature_beyond_the_models_range_is_refused(tmp_path, value):
+    """`diagnose ... --temperature-K inf` printed 'inf K', NaN spin and numpy warnings, exit 0."""
+    rec = _noise_csv(tmp_path)
+    refused(["diagnose", rec, "--fs-Hz", "12000", "--rpm", "1797", "--bearing", "6205-2RS", "--temperature-K", value],
+            "campaign.diagnose", "--temperature-K", "<= 3000")
+
+
+def test_a_sidecar_temperature_that_is_no_temperature_is_refused_not_skipped(tmp_path):
+    """A sidecar stating temperature_K = -5 was silently ignored (outer ring taken as fixed)."""
+    from thermobearing.diagnosis.verdict import diagnose
+    from thermobearing.errors import InputError
+    from thermobearing.io.readers import read_signal
+
+    rec = _noise_csv(tmp_path, {"fs_Hz": 12000, "rpm": 1797, "bearing": "6205-2RS", "temperature_K": -5})
+    refused(["diagnose", rec], "campaign.diagnose", "rec.csv.json", "temperature_K -5")
+    with pytest.raises(InputError, match="temperature_K -5"):
+        diagnose(read_signal(rec))
+    rc, out, _ = run(["diagnose", rec, "--temperature-K", "300"])  # an explicit value settles it
+    assert rc == 0 and "300 K (--temperature-K)" in out
+
+
+def test_an_absurd_speed_gets_a_readable_message(tmp_path):
+    """`diagnose ... --rpm 1e-300` printed a 307-digit sample count."""
+    rec = _noise_csv(tmp_path)
+    err = refused(["diagnose", rec, "--fs-Hz", "12000", "--rpm", "1e-300", "--bearing", "6205-2RS"],
+                  "campaign.diagnose", "too short for the resolution", "e+")
+    assert len(err) < 300

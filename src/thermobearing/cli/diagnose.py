@@ -47,7 +47,7 @@ def register(sub):
 
 def run(args) -> int:
     from thermobearing.model.catalogue import get_bearing, recording_bearing
-    from thermobearing.diagnosis.verdict import Settings, diagnose
+    from thermobearing.diagnosis.verdict import Settings, check_temperature, diagnose, stated_temperature
     from thermobearing.errors import InputError
     from thermobearing.io.readers import read_signal
     from thermobearing.io.outputs import check_distinct, check_figure
@@ -59,8 +59,7 @@ def run(args) -> int:
     if args.temperature_K is not None and args.outer_rpm is not None:
         raise InputError("--temperature-K and --outer-rpm are not allowed together: the outer-ring spin comes "
                          "from one of them (the spin law at that temperature, or the speed given)")
-    if args.temperature_K is not None and not args.temperature_K > 0:
-        raise InputError(f"--temperature-K {args.temperature_K!r} is not allowed: must be > 0 K")
+    check_temperature(args.temperature_K, "--temperature-K")
     settings = Settings.from_strings(args.setting)
     bearing = None if args.bearing is None else get_bearing(args.bearing)
     if args.plot is not None:
@@ -80,10 +79,9 @@ def run(args) -> int:
                              "such as 6205-2RS, or a TOML file with a [bearing] table)")
         bearing, bearing_source = named
     temperature_K, temperature_source = args.temperature_K, "--temperature-K"
-    stated = sig.metadata.get("temperature_K")
-    if (temperature_K is None and args.outer_rpm is None and isinstance(stated, (int, float)) and not isinstance(stated, bool)
-            and math.isfinite(stated) and stated > 0):
-        temperature_K, temperature_source = float(stated), "file"
+    stated = stated_temperature(sig) if temperature_K is None and args.outer_rpm is None else None
+    if stated is not None:
+        temperature_K, temperature_source = stated, "file"
     elif temperature_K is None:
         temperature_source = None
     if args.outer_rpm is not None:

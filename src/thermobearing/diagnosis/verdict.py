@@ -84,7 +84,7 @@ from thermobearing.diagnosis.settings import CLASSES, DEFAULTS, FAULTS, METHODS,
 from thermobearing.diagnosis.evidence import (DECOY_RATIOS, FamilyEvidence, Line, ball_pattern_contrast,  # noqa: F401
                        ball_pattern_evidence, family_contrast, family_evidence, foreign_combs, running_floor,
                        search_tolerance, spin_Hz)
-from thermobearing.model.params import Bearing
+from thermobearing.model.params import Bearing, Operating
 from thermobearing.diagnosis.levels import (family_significance, has_fundamental, impulsive_band, method_verdict,
                                             periodic_source, qualifies, suspect_of)
 from thermobearing.diagnosis.patterns import explained_by, intermodulation_of
@@ -98,6 +98,8 @@ MIN_DEFECT_ORDER = 0.1
 
 #: Largest sample magnitude accepted: fourth powers (kurtosis) must stay finite in double precision.
 MAX_ABS_SAMPLE = 1e60
+_OPERATING_T = next(f for f in dataclasses.fields(Operating) if f.name == "temperature_K")
+_TEMPERATURE_RANGE_K = (_OPERATING_T.metadata["lo"], _OPERATING_T.metadata["hi"])
 
 
 def _inputs(x, fs_Hz, bearing, rpm, temperature_K, outer_rpm):
@@ -114,10 +116,8 @@ def _inputs(x, fs_Hz, bearing, rpm, temperature_K, outer_rpm):
             bearing = named[0]
         if rpm is None:
             raise InputError("the recording states no shaft speed: pass rpm=")
-        stated = sig.metadata.get("temperature_K")
-        if (temperature_K is None and outer_rpm is None and isinstance(stated, (int, float))
-                and not isinstance(stated, bool) and math.isfinite(stated) and stated > 0):
-            temperature_K = float(stated)  # a simulation, a CSV sidecar: as the command line does
+        if temperature_K is None and outer_rpm is None:
+            temperature_K = stated_temperature(sig)  # a simulation, a CSV sidecar: as the command line does
         x = sig.samples
     elif fs_Hz is None:
         raise InputError("fs_Hz is required with an array: diagnose(x, fs_Hz, bearing=..., rpm=...), or pass a "
@@ -134,7 +134,31 @@ def _inputs(x, fs_Hz, bearing, rpm, temperature_K, outer_rpm):
         fs, rpm = float(fs_Hz), float(rpm)
     except (TypeError, ValueError):
         raise InputError(f"fs_Hz = {fs_Hz!r}, rpm = {rpm!r}: both must be numbers") from None
-    return np.asarray(x, dtype=float), fs, bearing, rpm, temperature_K
+    return np.asarray(x, dtype=float), fs, bearing, rpm, check_temperature(temperature_K)
+
+
+def stated_temperature(sig):
+    """The temperature a recording states (a simulation, a CSV sidecar), K, or None; one that is no
+    temperature (-5, "hot", inf) is a one-line :class:`InputError` naming the file, never skipped silently."""
+    stated = sig.metadata.get("temperature_K")
+    if stated is None:
+        return None
+    where = sig.metadata.get("sidecar") or sig.source or "the recording"
+    return check_temperature(stated, f"{where}: temperature_K")
+
+
+def check_temperature(temperature_K, name: str = "temperature_K"):
+    """``temperature_K`` as a float in the model's range (``operating.temperature_K``: > 0 and <= 3000 K),
+    None unchanged, else a one-line :class:`InputError` (inf K gave NaN spin and warnings)."""
+    if temperature_K is None:
+        return None
+    lo, hi = _TEMPERATURE_RANGE_K
+    ok = isinstance(temperature_K, (int, float, np.floating, np.integer)) and not isinstance(temperature_K, bool)
+    t = float(temperature_K) if ok else math.nan
+    if not (math.isfinite(t) and lo < t <= hi):
+        raise InputError(f"{name} {temperature_K!r} is not allowed: a temperature in K, > {lo:g} and <= {hi:g} "
+                         "(the model's operating.temperature_K range)")
+    return t
 
 
 def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = None, rpm: float | None = None,
@@ -217,9 +241,10 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
     if not (np.isfinite(need) and need > 0):
         raise InputError(f"resolution_Hz = {resolution_Hz!r} is not allowed: a number > 0 Hz")
     if fs / x.size > need:
+        n_need = math.ceil(fs / need)
         raise InputError(f"signal of {x.size} samples ({x.size / fs:.3g} s) is too short for the resolution "
-                         f"asked, {need:.3g} Hz: at least {math.ceil(fs / need)} samples "
-                         f"({1 / need:.3g} s) are needed")
+                         f"asked, {need:.3g} Hz: at least {n_need if n_need < 1e12 else format(n_need, '.3g')} "
+                         f"samples ({1 / need:.3g} s) are needed")
     # A long record is analysed in blocks of n_block samples whose spectra are averaged
     # (diagnosis.blocks): the resolution is that of one block.
     n_block = min(x.size, max(_blocks.BLOCK_SAMPLES, math.ceil(fs / need)))

@@ -128,3 +128,83 @@ def test_an_absurd_speed_gets_a_readable_message(tmp_path):
     err = refused(["diagnose", rec, "--fs-Hz", "12000", "--rpm", "1e-300", "--bearing", "6205-2RS"],
                   "campaign.diagnose", "too short for the resolution", "e+")
     assert len(err) < 300
+
+
+# ------------------------------------------------------------------------------ read it right
+def test_values_near_the_float_limit_give_the_error_alone(tmp_path, capfd):
+    """A CSV of +-1e308 printed numpy's 'overflow encountered in subtract' (2 lines) before the error."""
+    rec = tmp_path / "big.csv"
+    rec.write_text("\n".join("1e308" if i % 2 else "-1e308" for i in range(3000)))
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # a warning would be an exception here
+        refused(["diagnose", rec, "--fs-Hz", "12000", "--rpm", "1797", "--bearing", "6205-2RS"],
+                "campaign.read", "signal peak 1e+308")
+
+
+@pytest.mark.parametrize("times, needle", [
+    (lambda i: (i + 0.3 * (i % 2)) / 12000, "is not uniformly sampled"),
+    (lambda i: -i / 12000, "does not increase"),
+    (lambda i: 0.0, "does not increase"),
+])
+def test_a_time_column_that_gives_no_rate_is_named(tmp_path, times, needle):
+    """A CSV with an irregular time column was refused with 'no sampling rate in the file'."""
+    x = np.random.default_rng(2).standard_normal(3000)
+    rec = tmp_path / "t.csv"
+    rec.write_text("time,accel\n" + "\n".join(f"{times(i):.9g},{v:.6f}" for i, v in enumerate(x)))
+    refused(["diagnose", rec, "--rpm", "1797", "--bearing", "6205-2RS"], "campaign.read", "time column 'time'", needle)
+
+
+def test_a_corrupt_stored_configuration_names_the_file(tmp_path):
+    """A simulation file whose config_toml attribute is broken: 'error: <string>: not valid TOML'."""
+    import xarray as xr
+    n = 6000
+    for name, cfg, needle in (("bad.nc", "garbage [[[", "not valid TOML"),
+                              ("balls.nc", "[bearing]\nn_balls = 2\n", "n_balls = 2")):
+        ds = xr.Dataset({"pedestal_acceleration": ("time", np.random.default_rng(0).standard_normal(n))},
+                        coords={"time": ("time", np.arange(n) / 12000.0, {"units": "s"})},
+                        attrs={"operating.speed_rpm": 1797.0, "config_toml": cfg})
+        ds.to_netcdf(tmp_path / name, engine="h5netcdf")
+        refused(["diagnose", tmp_path / name], "campaign.read", f"{name}: attribute config_toml", needle)
+
+
+# ------------------------------------------------------------------------------ command line
+@pytest.mark.parametrize("argv, needle", [
+    (["frequencies", "--rpm", "-inf"], "--rpm '-inf'"),
+    (["frequencies", "--rpm", "1797", "--outer-rpm", "-nan"], "--outer-rpm '-nan'"),
+    (["simulate", "--snr-dB", "-inf", "--out", "o.nc"], "snr_dB = -inf"),
+])
+def test_negative_infinity_is_a_value_not_an_option(tmp_path, monkeypatch, argv, needle):
+    """`--rpm -inf` gave 'argument --rpm: expected one argument' (argparse took it for an option)."""
+    monkeypatch.chdir(tmp_path)
+    refused(argv, "campaign.argv", needle)
+
+
+def test_an_output_that_is_a_folder_is_not_offered_overwrite(tmp_path):
+    """`--plot DIR` said 'already exists: pass --overwrite'; with --overwrite: 'is a directory'."""
+    err = refused(["simulate", "--out", tmp_path, "--quiet"], "campaign.argv", "is a directory")
+    assert "--overwrite" not in err
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["diagnose", ""], "the name is empty"),            # was ".: is not a regular file"
+    (["calibrate", ""], "the name is empty"),           # was "'.' is a directory"
+    (["simulate", "--config", "", "--out", "o.nc", "--quiet"], "the name is empty"),  # ran the preset, exit 0
+    (["sweep", "spec.toml", "--out", "s", "--scheduler", ""], "--scheduler ''"),      # ran locally, exit 0
+])
+def test_an_empty_name_is_refused(tmp_path, monkeypatch, argv, needle):
+    """An unset shell variable (`--config "$CFG"`) is a mistake, not a request for the default."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "spec.toml").write_text("[base]\nduration_s = 0.02\nsettle_time_s = 0\n[grid]\ntemperature_K = [300]\n")
+    refused(argv, "campaign.argv", needle)
+    assert not (tmp_path / "o.nc").exists() and not (tmp_path / "s").exists()
+
+
+def test_a_demodulation_band_above_nyquist_is_refused(tmp_path):
+    """`creep --band 0 1e9` ran, though the message for a bad band says high <= fs/2."""
+    from thermobearing.analysis.envelope import analytic_band
+    from thermobearing.errors import InputError
+
+    with pytest.raises(InputError, match="fs_Hz/2 = 500 Hz"):
+        analytic_band(np.ones(64), 1000.0, (0.0, 1e9))
+    assert analytic_band(np.arange(64.0), 1000.0, (0.0, 500.0)).shape == (64,)

@@ -39,7 +39,7 @@ def analytic_band(x, fs_Hz=1.0, band_Hz=None, *, axis=-1):
     x = np.moveaxis(_check(x, fs_Hz, axis), axis, -1)
     n = x.shape[-1]
     lo, hi = (0.0, fs_Hz / 2) if band_Hz is None else (float(band_Hz[0]), float(band_Hz[1]))
-    if not (0 <= lo < hi):
+    if not (0 <= lo < hi <= fs_Hz / 2 * (1 + 1e-9)):  # the tolerance: band edges computed from fs
         raise InputError(f"band_Hz = {band_Hz!r} is not allowed: need 0 <= low < high <= fs_Hz/2 = {fs_Hz / 2:g} Hz")
     # One-sided spectrum of the real signal (half the memory of a complex FFT), its kept positive
     # bins doubled into a complex spectrum that is transformed back in place: about 40 bytes per

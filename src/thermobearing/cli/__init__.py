@@ -32,11 +32,13 @@ class HelpFormatter(argparse.HelpFormatter):
 class OneLineParser(argparse.ArgumentParser):
     """argparse, with a bad command line reported like every other input error: one line on stderr
     starting with ``error:``, exit code 2 (argparse prints its usage block). Numbers such as
-    ``-1e3`` are read as values, not as unknown options."""
+    ``-1e3``, ``-inf`` and ``-nan`` are read as values (to be refused by the option's own range
+    check, naming the value), not as unknown options."""
 
     def __init__(self, *args, **kwargs):
         super().__init__(*args, **kwargs)
-        self._negative_number_matcher = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
+        self._negative_number_matcher = re.compile(r"^-((\d+\.?\d*|\.\d+)([eE][-+]?\d+)?|inf|infinity|nan)$",
+                                                   re.IGNORECASE)
 
     def error(self, message):
         self.exit(2, f"error: {' '.join(str(message).split())} (see {self.prog} --help)\n")

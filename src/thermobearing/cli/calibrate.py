@@ -94,7 +94,7 @@ def _parameters(args, spec) -> int:
     if args.workers is not None and args.workers < 0:
         raise InputError(f"--workers {args.workers} is not allowed: must be >= 0")
     client = None
-    if args.scheduler:
+    if args.scheduler is not None:
         from thermobearing.cli.sweep import connect_scheduler
 
         client = connect_scheduler(args.scheduler)

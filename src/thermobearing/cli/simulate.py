@@ -122,7 +122,8 @@ def parse_set(items) -> dict:
 def run(args) -> int:
     from thermobearing.model.simulate import simulate
 
-    base = load_toml(args.config) if args.config else preset(args.preset)
+    # `--config "$UNSET"` is a mistake, not a request for the preset
+    base = load_toml(args.config) if args.config is not None else preset(args.preset)
     overrides = {key: getattr(args, opt) for opt, key in OPTIONS.items() if getattr(args, opt) is not None}
     overrides.update(parse_set(args.set))
     p = with_overrides(base, overrides)

@@ -105,6 +105,8 @@ def connect_scheduler(address):
 
     from thermobearing.errors import InputError, require
 
+    if not str(address).strip():
+        raise InputError(f"--scheduler {address!r} is not allowed: give the scheduler's address, e.g. tcp://HOST:8786")
     distributed = require("distributed", "dask", "--scheduler (a Dask cluster)")
     saved = copy.deepcopy(dask.config.config)
     registry = getattr(distributed.client, "_global_clients", {})
@@ -125,7 +127,7 @@ def connect_scheduler(address):
 def run_on_executor(args, fn, *fn_args, **kw):
     """``fn(*fn_args, **kw)`` on a local process pool (``--workers``) or a Dask cluster
     (``--dask-local N`` or ``--scheduler ADDRESS``), closed afterwards: (result, where in words)."""
-    if not (args.dask_local or args.scheduler):
+    if not args.dask_local and args.scheduler is None:
         result = fn(*fn_args, workers=args.workers, **kw)
         n = args.workers if args.workers is not None else os.cpu_count()
         return result, "this process" if n == 0 else f"{n} local worker process(es)"

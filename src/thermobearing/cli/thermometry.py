@@ -28,14 +28,14 @@ def thermal_fit(args, sig, bearing):
     import dataclasses
 
     from thermobearing.diagnosis.thermometry import thermal_fit_of_bearing, thermal_fit_of_run
-    from thermobearing.model.config import load_toml, loads_toml
+    from thermobearing.model.config import config_source, load_toml, loads_toml
 
     if args.config is not None:
         p = load_toml(args.config)
         return thermal_fit_of_run(dataclasses.replace(p, bearing=bearing), f"--config {args.config}")
     cfg = sig.metadata.get("attrs", {}).get("config_toml") if sig is not None else None
     if isinstance(cfg, str) and args.bearing is None:
-        return thermal_fit_of_run(loads_toml(cfg), "the simulation's configuration")
+        return thermal_fit_of_run(loads_toml(cfg, config_source(sig.metadata)), "the simulation's configuration")
     return thermal_fit_of_bearing(bearing)
 
 

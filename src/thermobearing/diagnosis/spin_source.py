@@ -45,10 +45,10 @@ def recording_spin_law(metadata: dict, bearing, rpm: float, temperature_K: float
         return law, None
     config = metadata.get("attrs", {}).get("config_toml") if metadata.get("format") == "netcdf" else None
     if isinstance(config, str):
-        from thermobearing.model.config import loads_toml
+        from thermobearing.model.config import config_source, loads_toml
         from thermobearing.model.params import with_overrides
 
-        p = dataclasses.replace(loads_toml(config), bearing=bearing)
+        p = dataclasses.replace(loads_toml(config, config_source(metadata)), bearing=bearing)
         own = p.model.spin_mode == "prescribed" and law in (None, p.model.spin_law)
         name = p.model.spin_law if own else (law or DEFAULT_LAW)
         c = p.model.spin_coefficient if own and p.model.spin_coefficient is not None else get_law(name).coefficient

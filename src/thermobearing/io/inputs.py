@@ -29,6 +29,8 @@ def path_problem(path) -> str | None:
     limit, a path over the path limit), or None. Checked before any ``os`` call, which would
     raise ``ValueError`` or ``OSError`` 36 (ENAMETOOLONG) instead of answering."""
     s = os.fspath(path)
+    if not s.strip():  # Path("") is "." (the current folder): never what was meant
+        return "is empty: give a file name"
     if "\x00" in s:
         return "contains a NUL character"
     try:

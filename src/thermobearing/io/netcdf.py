@@ -89,7 +89,8 @@ def _read(path: Path, channel, max_samples: int) -> dict:
         rpm = get("operating.speed_rpm")
         if rpm is None and isinstance(attrs.get("shaft_Hz"), (int, float)):
             rpm = 60.0 * attrs["shaft_Hz"]
-        meta = dict(format="netcdf", fs_source="time coordinate", temperature_K=get("operating.temperature_K"),
+        meta = dict(format="netcdf", file=str(path), fs_source="time coordinate",
+                    temperature_K=get("operating.temperature_K"),
                     mean_omega_o_rpm=attrs.get("mean_omega_o_rpm"), attrs=attrs)
         fs = 1.0 / float(np.median(dt))
         fs = float(round(fs)) if abs(fs - round(fs)) < 1e-9 * fs else fs

@@ -37,11 +37,11 @@ def check_writable(path, overwrite: bool = False) -> Path:
     if str(path).endswith(("/", os.sep)):
         raise InputError(f"output {str(path)!r} ends in '/', i.e. names a folder: give a file name")
     path = Path(path)
+    if path.is_dir():  # before the exists check: --overwrite would not help
+        raise InputError(f"output {str(path)!r} is a directory: give a file name")
     # lexists: a dangling symbolic link is something the user has, too.
     if os.path.lexists(path) and not overwrite:
         raise OutputExistsError(path)
-    if path.is_dir():
-        raise InputError(f"output {str(path)!r} is a directory: give a file name")
     if os.path.lexists(path) and not path.is_symlink() and not path.is_file():
         # A device, a FIFO, a socket: renaming a new file over it would destroy it.
         raise InputError(f"output {str(path)!r} is not a regular file (a device, pipe or socket): "

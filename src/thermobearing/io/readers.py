@@ -289,6 +289,9 @@ def _read_text(path: Path, channel) -> dict:
         dt = np.diff(t)
         if dt.size and np.all(np.isfinite(dt)) and np.all(dt > 0) and np.ptp(dt) <= 1e-3 * np.median(dt):
             fs, fs_source = 1.0 / float(np.median(dt)), f"column {names[time_col]!r}"
+        elif dt.size:
+            # Said when no other rate is given: "no sampling rate in the file" hid the column that is there.
+            meta["time_problem"] = _time_problem(names[time_col], dt)
     if ims_layout and _IMS_NAME.search(path.name) and df.shape[0] != IMS_ROWS:
         raise InputError(f"{path}: looks like an IMS snapshot but has {df.shape[0]} rows, expected {IMS_ROWS} "
                          "(truncated file?)")
@@ -309,6 +312,18 @@ def _read_text(path: Path, channel) -> dict:
         unit = str(side.get("unit", unit))
     meta["fs_source"] = fs_source
     return dict(samples=df.iloc[:, col].to_numpy(), fs=fs, unit=unit, channel=data_names[idx], rpm=rpm, meta=meta)
+
+
+def _time_problem(name: str, dt: np.ndarray) -> str:
+    """Why the steps ``dt`` of time column ``name`` give no sampling rate, in words."""
+    if not np.all(np.isfinite(dt)):
+        return f"time column {name!r} holds NaN/inf values"
+    if np.any(dt <= 0):
+        i = int(np.argmax(dt <= 0))
+        return (f"time column {name!r} does not increase (step {i + 1}: {dt[i]:.6g}), so it gives no sampling rate; "
+                "the times must increase by a constant step")
+    return (f"time column {name!r} is not uniformly sampled (steps from {dt.min():.6g} to {dt.max():.6g}, more "
+            "than 0.1 % apart), so it gives no sampling rate; resample the record to a constant step")
 
 
 def _same_rate(a, b, rel: float = 1e-3) -> bool:
@@ -417,6 +432,9 @@ def read_signal(path, channel=None, fs_Hz=None, sensitivity=None, *, rpm=None, u
         raise InputError(f"{p}: {conflict}: correct the file or give the rate with fs_Hz (--fs-Hz)")
     if fs_Hz is not None:
         meta["fs_source"], meta["fs_in_file_Hz"], fs = "override", fs, fs_Hz
+    problem = meta.pop("time_problem", None)
+    if fs is None and problem:
+        raise InputError(f"{p}: {problem}; or give fs_Hz (--fs-Hz) if the samples are evenly spaced")
     if fs is None:
         raise InputError(f"{p}: no sampling rate in the file: give fs_Hz (--fs-Hz) or a JSON sidecar "
                          f"{p.name}.json with fs_Hz")
@@ -431,7 +449,7 @@ def read_signal(path, channel=None, fs_Hz=None, sensitivity=None, *, rpm=None, u
         x.flags.writeable = False
         meta.update(sensitivity=s, raw_unit=r["unit"])
         out_unit = "g" if unit is None else str(unit)
-    if np.ptp(x) == 0:
+    if x.max() == x.min():  # not np.ptp: max - min of +-1e308 overflows, with a warning before the error
         raise InputError(f"{p}: channel {r['channel']} is constant (all samples = {x[0]:g}): a dead or empty channel")
     the_rpm = r["rpm"] if rpm is None else rpm
     if rpm is not None:

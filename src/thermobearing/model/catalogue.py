@@ -275,9 +275,10 @@ def recording_bearing(metadata: dict, channel: str = "") -> tuple[Bearing, str] 
     if fmt == "ims-ascii":
         return BEARINGS["ZA-2115"], "IMS snapshot"
     if fmt == "netcdf" and isinstance(metadata.get("attrs", {}).get("config_toml"), str):
-        from thermobearing.model.config import loads_toml
+        from thermobearing.model.config import config_source, loads_toml
 
-        return loads_toml(metadata["attrs"]["config_toml"]).bearing, "the simulation's configuration"
+        return (loads_toml(metadata["attrs"]["config_toml"], config_source(metadata)).bearing,
+                "the simulation's configuration")
     named = metadata.get("bearing")
     if fmt == "text" and isinstance(named, (int, float)) and not isinstance(named, bool):
         # "bearing": 6205 in a sidecar means the catalogue's 6205

@@ -73,6 +73,12 @@ def check_strings(data, source: str, where: str = "") -> None:
                              "not allowed in a string")
 
 
+def config_source(metadata: dict) -> str:
+    """How a message names the run configuration stored in a simulation file (its ``config_toml``
+    attribute), from ``Signal.metadata``: "run.nc: attribute config_toml"."""
+    return f"{metadata.get('file') or 'the simulation file'}: attribute config_toml"
+
+
 def loads_toml(text: str, source: str = "<string>") -> RunParams:
     """Parse TOML text into validated parameters (starting from its ``preset``, default paper2021)."""
     try:
@@ -83,7 +89,12 @@ def loads_toml(text: str, source: str = "<string>") -> RunParams:
     name = data.pop("preset", "paper2021")
     if not isinstance(name, str):
         raise InputError(f"{source}: preset = {name!r} is not allowed: a preset name such as \"paper2021\"")
-    return from_dict(data, base=preset(name))
+    try:
+        return from_dict(data, base=preset(name))
+    except InputError as exc:
+        if source == "<string>":
+            raise
+        raise type(exc)(f"{source}: {exc}") from None  # which file holds the bad value
 
 
 def read_text(path, what: str = "config file") -> str:

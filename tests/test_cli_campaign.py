@@ -208,3 +208,58 @@ def test_a_demodulation_band_above_nyquist_is_refused(tmp_path):
     with pytest.raises(InputError, match="fs_Hz/2 = 500 Hz"):
         analytic_band(np.ones(64), 1000.0, (0.0, 1e9))
     assert analytic_band(np.arange(64.0), 1000.0, (0.0, 500.0)).shape == (64,)
+
+
+# ---------------------------------------------------------------------- one value per setting
+TINY = ["--duration-s", "0.02", "--set", "settle_time_s=0", "--set", "record_rate_Hz=50000",
+        "--output-rate-Hz", "2500", "--quiet"]
+
+
+@pytest.mark.parametrize("extra, needles", [
+    (["--temperature-K", "300", "--set", "operating.temperature_K=400"], ("300", "400", "same parameter")),
+    (["--temperature-K", "300", "--set", "temperature_K=400"], ("--temperature-K", "same parameter")),
+    (["--defect", "outer", "--set", "defect.location=inner"], ("'outer'", "'inner'")),
+    (["--set", "defect.size_deg=1", "--set", "defect.size_deg=3"], ("given twice", "1", "3")),
+])
+def test_two_values_for_one_parameter_are_refused(tmp_path, extra, needles):
+    """`simulate --temperature-K 300 --set operating.temperature_K=400` simulated 400 K, silently."""
+    refused(["simulate", "--out", tmp_path / "o.nc", *TINY, *extra], "campaign.once", *needles)
+    assert not (tmp_path / "o.nc").exists()
+
+
+def test_two_values_for_one_parameter_in_the_api_are_refused():
+    from thermobearing.model.params import ParameterError, preset, with_overrides
+
+    with pytest.raises(ParameterError, match="same parameter operating.temperature_K"):
+        with_overrides(preset(), {"temperature_K": 300}, **{"operating.temperature_K": 400})
+    assert with_overrides(preset(), {"temperature_K": 350}, **{"operating.temperature_K": 350}).operating.temperature_K == 350
+
+
+def test_a_diagnosis_setting_given_twice_is_refused(tmp_path):
+    rec = _noise_csv(tmp_path)
+    refused(["diagnose", rec, "--fs-Hz", "12000", "--rpm", "1797", "--bearing", "6205-2RS",
+             "--setting", "threshold_dB=12", "--setting", "threshold_dB=13"], "campaign.once", "given twice")
+
+
+# ---------------------------------------------------------------------------------- bearings
+@pytest.mark.parametrize("text, needle", [
+    ('[bearing]\nname = "6205-2RS"\n', 'add base = "6205-2RS"'),
+    ('[bearing]\nbase = "6205-2RS"\nname = "6205-2RS"\nn_balls = 10\n', "another name"),
+    ('[bearing]\nname = "SKF 6205-2RS JEM"\n', "catalogue's 6205-2RS"),
+])
+def test_a_bearing_file_may_not_borrow_a_catalogue_name_for_another_geometry(tmp_path, text, needle):
+    """`[bearing] name = "6205-2RS"` alone was the paper's geometry reported as 'bearing 6205-2RS'."""
+    b = tmp_path / "b.toml"
+    b.write_text(text)
+    refused(["frequencies", "--bearing", b, "--rpm", "1797"], "campaign.bearing", "b.toml", needle)
+
+
+def test_a_bearing_file_with_a_catalogue_name_and_its_geometry_is_fine(tmp_path):
+    from thermobearing.model.catalogue import BEARINGS, get_bearing
+
+    b = tmp_path / "b.toml"
+    b.write_text('[bearing]\nbase = "6205-2RS"\nname = "6205-2RS"\n')
+    got = get_bearing(b)
+    assert got.name == "6205-2RS" and got.n_balls == BEARINGS["6205-2RS"].n_balls == 9
+    b.write_text('[bearing]\nname = "my rig"\nn_balls = 9\n')
+    assert get_bearing(b).n_balls == 9

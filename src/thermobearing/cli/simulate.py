@@ -113,20 +113,31 @@ def parse_set(items) -> dict:
         if not sep or not key.strip():
             raise InputError(f"--set {item!r} is not allowed: write KEY=VALUE")
         try:
-            out[key.strip()] = tomllib.loads(f"v = {raw.strip()}")["v"]
+            value = tomllib.loads(f"v = {raw.strip()}")["v"]
         except tomllib.TOMLDecodeError:
-            out[key.strip()] = raw.strip()
+            value = raw.strip()
+        if key.strip() in out and out[key.strip()] != value:  # the last would silently win
+            raise InputError(f"--set {key.strip()} is given twice ({out[key.strip()]!r} and {value!r}): give it once")
+        out[key.strip()] = value
     return out
 
 
 def run(args) -> int:
+    from thermobearing.errors import InputError
     from thermobearing.model.simulate import simulate
 
     # `--config "$UNSET"` is a mistake, not a request for the preset
     base = load_toml(args.config) if args.config is not None else preset(args.preset)
-    overrides = {key: getattr(args, opt) for opt, key in OPTIONS.items() if getattr(args, opt) is not None}
-    overrides.update(parse_set(args.set))
-    p = with_overrides(base, overrides)
+    options = {key: getattr(args, opt) for opt, key in OPTIONS.items() if getattr(args, opt) is not None}
+    sets = parse_set(args.set)
+    for key in set(options) & set(sets):
+        if options[key] != sets[key]:
+            flag = "--" + next(opt for opt, k in OPTIONS.items() if k == key).replace("_", "-")
+            raise InputError(f"{flag} {options[key]!r} and --set {key}={sets[key]!r} set the same parameter: "
+                             "give it once")
+    # a list of pairs, not a merged dict: with_overrides refuses two spellings of one parameter
+    # (--temperature-K 300 with --set operating.temperature_K=400), which a dict would keep both of
+    p = with_overrides(base, dict(options), **{k: v for k, v in sets.items() if k not in options})
     check_memory(p)
     check_writable(args.out, args.overwrite)
     if args.plot is not None:

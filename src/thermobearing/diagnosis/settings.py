@@ -305,7 +305,7 @@ class Settings:
         """Settings from ``KEY=VALUE`` strings (``thermobearing diagnose --setting``), over ``base``."""
         base = DEFAULTS if base is None else base
         types = {f.name: f.type for f in dataclasses.fields(cls)}
-        changes = {}
+        changes, seen = {}, {}
         for item in items:
             key, sep, text = str(item).partition("=")
             key, text = key.strip(), text.strip()
@@ -325,6 +325,10 @@ class Settings:
             except ValueError:
                 kind = {"bool": "true or false", "int": "an integer"}.get(t, "a number")
                 raise InputError(f"diagnosis setting {key} = {text!r} is not allowed: {kind}") from None
+            if key in seen and seen[key] != changes[key]:  # the last would silently win
+                raise InputError(f"diagnosis setting {key} is given twice ({seen[key]!r} and {changes[key]!r}): "
+                                 "give it once")
+            seen[key] = changes[key]
         return dataclasses.replace(base, **changes)
 
 

@@ -195,9 +195,35 @@ def load_bearing_toml(path: str | Path) -> Bearing:
     if "name" not in table:
         table["name"] = p.stem if base_name == "paper2021" else f"{base.name} ({p.stem})"
     try:
-        return dataclasses.replace(base, **table)
+        bearing = dataclasses.replace(base, **table)
     except ParameterError as exc:
         raise InputError(f"bearing file {str(p)!r}: {exc}") from None
+    _check_claimed_name(bearing, base_name, p)
+    return bearing
+
+
+def _check_claimed_name(bearing: Bearing, base_name: str, path: Path) -> None:
+    """A file's ``name`` that is a catalogue bearing's must come with that bearing's geometry.
+
+    ``[bearing] name = "6205-2RS"`` alone is the paper's bearing (the keys left out come from
+    ``base``, default paper2021) labelled 6205-2RS: every report would name the 6205-2RS while its
+    frequencies are those of another geometry.
+    """
+    if not isinstance(bearing.name, str):
+        return
+    key = _key(bearing.name)
+    claimed = _LOOKUP.get(key) or next((k for k, b in BEARINGS.items() if _key(b.name) == key), None)
+    if claimed is None:
+        return
+    ref = BEARINGS[claimed]
+    if dataclasses.replace(bearing, name=ref.name) != ref:
+        differ = [f.name for f in dataclasses.fields(Bearing)
+                  if f.name != "name" and getattr(bearing, f.name) != getattr(ref, f.name)]
+        fix = ("give the modified bearing another name" if _LOOKUP.get(_key(base_name)) == claimed else
+               f"add base = \"{claimed}\" to start from the {claimed}, or give the bearing another name")
+        raise InputError(f"bearing file {str(path)!r}: name = {bearing.name!r} is the catalogue's {claimed}, but the "
+                         f"geometry is not ({', '.join(differ[:3])}{' ...' if len(differ) > 3 else ''} differ; keys "
+                         f"left out come from base = {base_name!r}): {fix}")
 
 
 def get_bearing(name_or_path: str | Path | Bearing = "paper2021", *, allow_file: bool = True) -> Bearing:

@@ -474,11 +474,18 @@ def with_overrides(p: RunParams, overrides: dict[str, Any] | None = None, **kw) 
     'outer'
     """
     changes: dict[str, dict[str, Any]] = {}
-    for key, value in {**(overrides or {}), **kw}.items():
+    given: dict[tuple[str, str], tuple[str, Any]] = {}
+    for key, value in [*(overrides or {}).items(), *kw.items()]:
         if key not in FIELD_INDEX:
             raise ParameterError(f"unknown parameter {key!r}{did_you_mean(key, FIELD_INDEX)} "
                                  "(`thermobearing config` lists every key)")
         sec, name = FIELD_INDEX[key]
+        if (sec, name) in given and given[sec, name][1] != value:
+            # temperature_K=300 and operating.temperature_K=400: one would silently win
+            first, v0 = given[sec, name]
+            raise ParameterError(f"{first} = {v0!r} and {key} = {value!r} set the same parameter {sec}.{name}: "
+                                 "give it once")
+        given[sec, name] = (key, value)
         changes.setdefault(sec, {})[name] = value
     new = {sec: dataclasses.replace(getattr(p, sec), **vals) for sec, vals in changes.items()}
     return dataclasses.replace(p, **new)

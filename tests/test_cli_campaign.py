@@ -263,3 +263,24 @@ def test_a_bearing_file_with_a_catalogue_name_and_its_geometry_is_fine(tmp_path)
     assert got.name == "6205-2RS" and got.n_balls == BEARINGS["6205-2RS"].n_balls == 9
     b.write_text('[bearing]\nname = "my rig"\nn_balls = 9\n')
     assert get_bearing(b).n_balls == 9
+
+
+# ---------------------------------------------------------------------------------- examples
+def test_the_simulate_then_diagnose_example_of_the_help_works(tmp_path, monkeypatch):
+    """`thermobearing simulate --help` showed `simulate --defect outer --temperature-K 600 --out
+    outer600.nc` then `diagnose outer600.nc`, which was refused: 2500 Hz (the default output
+    rate) is too low for the SES the diagnosis needs."""
+    import shlex
+
+    from thermobearing.cli import simulate as sim_cli
+
+    lines = [ln.split("#")[0].split() for ln in sim_cli.EXAMPLES.splitlines()[1:]]
+    first = next(ln for ln in lines if ln[:2] == ["thermobearing", "simulate"] and "--plot" in ln)
+    argv = first[1:first.index("--plot")] + ["--duration-s", "0.5", "--set", "settle_time_s=0.05", "--quiet"]
+    then = next(ln for ln in lines if ln[:2] == ["thermobearing", "diagnose"])
+    monkeypatch.chdir(tmp_path)
+    rc, _, err = run(argv)
+    assert rc == 0, (shlex.join(argv), err)
+    rc, out, err = run(then[1:])
+    assert rc == 0, err  # a verdict (at 600 K the ring rattles: 'not diagnosable', with its reason), not a refusal
+    assert out.startswith(f"{then[2]}: ") and "bearing paper2021 (the simulation's configuration)" in out, out

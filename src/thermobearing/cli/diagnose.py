@@ -8,7 +8,7 @@ import math
 EXAMPLES = """examples:
   thermobearing data fetch cwru/130.mat && thermobearing diagnose "$(thermobearing data path cwru/130.mat)"
   thermobearing diagnose recording.csv --fs-Hz 20000 --rpm 1800 --bearing 6205-2RS --json
-  thermobearing diagnose run.nc --plot diagnosis.png     # a simulation: bearing, speed, temperature from the file
+  thermobearing diagnose run.nc --plot diagnosis.png     # a simulation (simulate --output-rate-Hz 10000): bearing, speed, temperature from the file
 """
 
 

@@ -17,7 +17,7 @@ OPTIONS = {
 
 
 EXAMPLES = """examples:
-  thermobearing simulate --defect outer --temperature-K 600 --out outer600.nc --plot outer600.png
+  thermobearing simulate --defect outer --temperature-K 600 --output-rate-Hz 10000 --out outer600.nc --plot outer600.png
   thermobearing simulate --config run.toml --set model.traction_coefficient=0.01 --out run.nc
   thermobearing diagnose outer600.nc                  # the simulated pedestal acceleration, diagnosed
 """

@@ -284,3 +284,46 @@ def test_the_simulate_then_diagnose_example_of_the_help_works(tmp_path, monkeypa
     rc, out, err = run(then[1:])
     assert rc == 0, err  # a verdict (at 600 K the ring rattles: 'not diagnosable', with its reason), not a refusal
     assert out.startswith(f"{then[2]}: ") and "bearing paper2021 (the simulation's configuration)" in out, out
+
+
+# -------------------------------------------------------------------------------- thermometry
+def test_a_law_file_that_is_a_fifo_is_refused_without_blocking(tmp_path):
+    """`thermometry rec --law law.toml` with law.toml a FIFO blocked for ever (Path.read_text)."""
+    import os
+    import time
+
+    from test_fuzz_hostile import unblocker
+
+    fifo = tmp_path / "law.toml"
+    os.mkfifo(fifo)
+    rec = _noise_csv(tmp_path)
+    t0 = time.monotonic()
+    with unblocker(fifo) as fired:
+        refused(["thermometry", rec, "--fs-Hz", "12000", "--rpm", "1797", "--law", fifo], "campaign.law",
+                "not a regular file")
+    assert not fired[0] and time.monotonic() - t0 < 5
+
+
+@pytest.mark.parametrize("text, needle", [
+    ('[bearing]\nname = "x"\n', "has no [law] table"),      # was "is not readable: KeyError: 'law'"
+    ('[law]\ncoefficient = "big"\nstd = 0.1\n', "coefficient = 'big'"),
+    ("[law\n", "not valid TOML"),
+])
+def test_law_files_that_hold_no_law_say_so(tmp_path, text, needle):
+    law = tmp_path / "law.toml"
+    law.write_text(text)
+    rec = _noise_csv(tmp_path)
+    refused(["thermometry", rec, "--fs-Hz", "12000", "--rpm", "1797", "--law", law], "campaign.law", needle)
+
+
+def test_a_bad_thermometry_config_is_refused_before_the_record_is_processed(tmp_path, monkeypatch):
+    """`thermometry rec --law tables --config missing.toml` estimated the creep (seconds) first."""
+    import thermobearing.cli.creep as creep_cli
+
+    def no_measure(*a, **k):
+        raise AssertionError("the record was processed before --config was checked")
+    monkeypatch.setattr(creep_cli, "measure", no_measure)
+    import thermobearing.cli.thermometry as th_cli
+    monkeypatch.setattr(th_cli, "measure", no_measure)
+    refused(["thermometry", tmp_path / "rec.csv", "--law", "tables", "--config", tmp_path / "missing.toml"],
+            "campaign.law", "does not exist")

@@ -46,6 +46,10 @@ def run(args) -> int:
     from thermobearing.model.catalogue import get_bearing
 
     law = law_constant(args.law)
+    if args.config is not None:
+        from thermobearing.model.config import load_toml
+
+        load_toml(args.config)  # a bad --config is refused before the record is processed, not after
     if args.bearing is not None:
         # Refuse a bearing without known materials or without clearance growth before any signal processing.
         bearing = get_bearing(args.bearing)

@@ -249,14 +249,25 @@ def law_constant(name_or_path) -> LawConstant:
         return LawConstant(law.name, float(law.coefficient), float(std), f"{law.summary}; {law.provenance}", dof)
     path = Path(key)
     if key.lower().endswith(".toml") or path.is_file():
+        from thermobearing.model.config import read_text
+
+        # read_text: a regular file of bounded size (a FIFO named law.toml blocked read_text() for ever)
+        text = read_text(path, "law file")
         try:
-            d = tomllib.loads(path.read_text())["law"]
+            data = tomllib.loads(text)
+        except tomllib.TOMLDecodeError as exc:
+            raise InputError(f"law file {key!r} is not valid TOML ({' '.join(str(exc).split())})") from None
+        d = data.get("law")
+        if not isinstance(d, dict) or "coefficient" not in d or "std" not in d:
+            raise InputError(f"law file {key!r} has no [law] table with coefficient and std: write one with "
+                             "`thermobearing calibrate SPEC --law-out FILE`")
+        try:
             law = LawConstant(name=str(d.get("name", path.stem)), coefficient=float(d["coefficient"]),
                               std=float(d["std"]), source=str(d.get("source", str(path))),
                               dof=int(d["dof"]) if d.get("dof") else None)
-        except (OSError, KeyError, ValueError, TypeError, tomllib.TOMLDecodeError) as exc:
-            raise InputError(f"law file {key!r} is not readable: {type(exc).__name__}: "
-                             f"{' '.join(str(exc).split())[:120]} (a [law] table with coefficient and std)") from None
+        except (ValueError, TypeError) as exc:
+            raise InputError(f"law file {key!r}: [law] coefficient = {d['coefficient']!r}, std = {d['std']!r}, "
+                             f"dof = {d.get('dof')!r} are not allowed: numbers ({' '.join(str(exc).split())[:80]})") from None
         if not (math.isfinite(law.coefficient) and law.coefficient > 0 and math.isfinite(law.std) and law.std >= 0):
             raise InputError(f"law file {key!r}: coefficient {law.coefficient!r} and std {law.std!r} are not allowed: "
                              "coefficient > 0, std >= 0")

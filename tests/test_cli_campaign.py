@@ -327,3 +327,9 @@ def test_a_bad_thermometry_config_is_refused_before_the_record_is_processed(tmp_
     monkeypatch.setattr(th_cli, "measure", no_measure)
     refused(["thermometry", tmp_path / "rec.csv", "--law", "tables", "--config", tmp_path / "missing.toml"],
             "campaign.law", "does not exist")
+
+
+def test_a_simulation_may_not_be_named_like_another_format(tmp_path):
+    """`simulate --out run.csv` wrote NetCDF into run.csv; `diagnose run.csv` then failed to read it as text."""
+    refused(["simulate", "--out", tmp_path / "run.csv", *TINY], "campaign.names", "run.csv", "name it .nc")
+    assert not (tmp_path / "run.csv").exists()

@@ -5,7 +5,7 @@ import os
 import time
 
 from thermobearing.model.config import load_toml
-from thermobearing.io.outputs import check_distinct, check_figure, check_writable, write_netcdf
+from thermobearing.io.outputs import check_distinct, check_figure, check_netcdf_name, check_writable, write_netcdf
 from thermobearing.model.params import PRESETS, preset, with_overrides
 
 #: command-line option -> parameter key of :func:`thermobearing.model.params.with_overrides`
@@ -140,6 +140,7 @@ def run(args) -> int:
     p = with_overrides(base, dict(options), **{k: v for k, v in sets.items() if k not in options})
     check_memory(p)
     check_writable(args.out, args.overwrite)
+    check_netcdf_name(args.out)
     if args.plot is not None:
         check_figure(args.plot, args.overwrite)
     check_distinct({"--out": args.out, "--plot": args.plot}, {"--config": args.config})

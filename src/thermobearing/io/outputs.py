@@ -130,8 +130,23 @@ def save_figure(fig, path, overwrite: bool = False, dpi: int = 110):
     return fig
 
 
+#: Suffixes that :func:`thermobearing.io.readers.read_signal` reads as another format: a NetCDF file
+#: so named could not be read back (``simulate --out run.csv``, then ``diagnose run.csv``).
+OTHER_FORMAT_SUFFIXES = (".mat", ".wav", ".csv", ".txt", ".tsv", ".dat")
+
+
+def check_netcdf_name(path) -> Path:
+    """Refuse a NetCDF output whose suffix names another format (see :data:`OTHER_FORMAT_SUFFIXES`)."""
+    suffix = Path(path).suffix.lower()
+    if suffix in OTHER_FORMAT_SUFFIXES:
+        raise InputError(f"output {str(path)!r} is not allowed: a NetCDF file named {suffix} would be read back as "
+                         f"another format; name it .nc")
+    return Path(path)
+
+
 def write_netcdf(ds, path, overwrite: bool = False) -> Path:
-    """``ds.to_netcdf`` through :func:`atomic_path` (engine h5netcdf)."""
+    """``ds.to_netcdf`` through :func:`atomic_path` (engine h5netcdf), to a name :func:`check_netcdf_name` allows."""
+    check_netcdf_name(path)
     with atomic_path(path, overwrite) as tmp:
         ds.to_netcdf(tmp, engine="h5netcdf")
     return Path(path)

@@ -333,3 +333,37 @@ def test_a_simulation_may_not_be_named_like_another_format(tmp_path):
     """`simulate --out run.csv` wrote NetCDF into run.csv; `diagnose run.csv` then failed to read it as text."""
     refused(["simulate", "--out", tmp_path / "run.csv", *TINY], "campaign.names", "run.csv", "name it .nc")
     assert not (tmp_path / "run.csv").exists()
+
+
+# ---------------------------------------------------------------------------------- reproduce
+@pytest.mark.parametrize("extra, needle", [
+    (["--spin-law", "tables", "tables"], "each at most once"),        # TypeError traceback after ~30 s
+    (["--duration-s", "1e9"], "duration_s = 1000000000.0"),           # '180 reproduction run(s) failed'
+    (["--spin-mode", "dynamic", "--spin-law", "tables"], "--spin-mode dynamic"),  # the law silently unused
+])
+def test_reproduce_refuses_before_it_runs(tmp_path, extra, needle):
+    refused(["reproduce", "--out", tmp_path / "rep", "--quiet", *extra], "campaign.reproduce", needle)
+    assert not (tmp_path / "rep").exists()
+
+
+def test_dataset_folder_is_checked_like_the_sweeps(tmp_path, monkeypatch):
+    """`dataset spec --out ""` said "'/current/folder' exists and is not a sweep store"."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "spec.toml").write_text("[base]\nduration_s = 0.02\nsettle_time_s = 0\n[grid]\ntemperature_K = [300]\n")
+    refused(["dataset", "spec.toml", "--out", ""], "campaign.dataset", "give a folder name")
+    refused(["dataset", "spec.toml", "--out", "spec.toml"], "campaign.dataset", "not a folder")
+
+
+@pytest.mark.parametrize("extra, needle", [
+    (["--temperature-K", "600", "--outer-rpm", "5"], "not allowed together"),  # 600 K printed, not used
+    (["--housing-material", "steel"], "without --temperature-K"),             # silently unused
+])
+def test_frequencies_refuses_inputs_it_would_not_use(extra, needle):
+    refused(["frequencies", "--rpm", "1797", *extra], "campaign.frequencies", needle)
+
+
+def test_a_nan_cell_in_a_csv_is_said_to_be_one(tmp_path):
+    """A CSV cell 'nan' was reported as 'row 1 has 0 of 1 values' (a missing cell)."""
+    rec = tmp_path / "n.csv"
+    rec.write_text("nan\n" + "\n".join(f"{v:.5f}" for v in np.random.default_rng(0).standard_normal(2000)))
+    refused(["diagnose", rec, "--fs-Hz", "12000", "--rpm", "1797", "--bearing", "6205"], "campaign.read", "NaN")

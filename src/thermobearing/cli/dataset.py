@@ -8,6 +8,8 @@ completes only the missing records. Exit code 0 when every record was written, 1
 """
 from __future__ import annotations
 
+import sys
+
 from thermobearing.cli.sweep import add_executor_arguments
 
 
@@ -34,8 +36,12 @@ def run(args) -> int:
     from thermobearing.sweep.dataset import build_dataset
     from thermobearing.sweep.run import load_spec
 
+    from thermobearing.io.outputs import check_distinct, check_folder
+
     _check_count("--workers", args.workers, 0)
     _check_count("--dask-local", args.dask_local, 1)
+    check_folder(args.out, "--out")  # as sweep: --out "" was the current folder
+    check_distinct({"--out": args.out}, {"SPEC.toml": args.spec})
     spec = load_spec(args.spec)
     kw = dict(progress=False if args.quiet else None, retry_failed=args.retry_failed)
     result, where = run_on_executor(args, build_dataset, spec, args.out, **kw)
@@ -45,4 +51,7 @@ def run(args) -> int:
         for pid, err in list(result.errors.items())[:5]:
             print(f"  failed {pid}: {err}")
         print(f"labels: {args.out}/labels.csv; records: {args.out}/points/<id>.nc")
+    if failed and not args.quiet and not result.errors:  # exit 1 after "0 failed": say why
+        print("some records failed in an earlier run (see labels.csv; --retry-failed runs them again)",
+              file=sys.stderr)
     return 1 if failed else 0

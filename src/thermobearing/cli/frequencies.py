@@ -52,7 +52,7 @@ def register(subparsers) -> None:
                         "cwru-de) or a TOML file with a [bearing] table (default: paper2021)")
     p.add_argument("--rpm", required=True, metavar="RPM", help="shaft (inner-ring) speed, rpm, 0.001 to 1e5")
     p.add_argument("--temperature-K", dest="temperature_K", metavar="T",
-                   help=f"operating temperature, K; without --outer-rpm it selects --spin-law {DEFAULT_LAW}")
+                   help=f"operating temperature, K: the outer-ring spin from --spin-law (default {DEFAULT_LAW}); not with --outer-rpm")
     p.add_argument("--outer-rpm", dest="outer_rpm", metavar="RPM",
                    help="outer-ring speed, rpm, signed (negative: backward, against the shaft); default: fixed, "
                         "or the spin law with --temperature-K")
@@ -107,6 +107,13 @@ def spinning_outer_rpm(rpm: float, temperature_K: float | None, outer_rpm: float
     """
     if outer_rpm is not None and spin_law is not None:
         raise InputError("--outer-rpm and --spin-law are not allowed together: give one of them")
+    if outer_rpm is not None and temperature_K is not None:
+        # as diagnose: the temperature would be printed but not used
+        raise InputError("--outer-rpm and --temperature-K are not allowed together: the outer-ring spin comes from one "
+                         "of them (the speed given, or the spin law at that temperature)")
+    if housing_material is not None and temperature_K is None:
+        raise InputError(f"--housing-material {housing_material!r} is not allowed without --temperature-K: it only "
+                         "enters the spin law at a temperature")
     if outer_rpm is not None:
         return outer_rpm, "--outer-rpm", None
     if spin_law is None and temperature_K is None:

@@ -268,8 +268,9 @@ def _read_text(path: Path, channel) -> dict:
     if counts.min() < df.shape[1]:
         row = int(np.argmax(counts < df.shape[1]))
         end = " (truncated file?)" if row == df.shape[0] - 1 else ""
-        raise InputError(f"{path}: row {row + 1 + header} has {counts[row]} of {df.shape[1]} values{end}: "
-                         "every row needs a number in every column")
+        # pandas reads a literal "nan" as a missing value: say both, as a NaN sample is said elsewhere
+        raise InputError(f"{path}: row {row + 1 + header} has {counts[row]} of {df.shape[1]} values{end} (a cell is "
+                         "empty or NaN): every row needs a finite number in every column")
     side, side_path = _sidecar(path)
     # IMS by content and layout only (tab-separated, 4 or 8 columns of 3-decimal volts, 20,480 rows),
     # and never where a sidecar describes the file: a name proves nothing.

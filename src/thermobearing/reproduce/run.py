@@ -14,7 +14,7 @@ from pathlib import Path
 from thermobearing.errors import InputError, OutputExistsError
 from thermobearing.io.outputs import atomic_path, check_folder
 from thermobearing.reproduce.paper import BIN_HZ, PAPER, TEMPERATURES_K, acceptance  # noqa: F401  (re-exported)
-from thermobearing.model.params import RunParams, preset
+from thermobearing.model.params import RunParams, preset, with_overrides
 
 SPIN_MODES = ("prescribed", "dynamic")
 #: Spin laws of the prescribed mode that the reproduction runs (model.spin, docs/model.rst §10).
@@ -254,8 +254,13 @@ def reproduce(out_dir="reproduction", spin_modes=SPIN_MODES, workers=None, progr
     for law in laws:
         if law not in LAW_NAMES:
             raise InputError(f"spin law {law!r} is not allowed: one of " + ", ".join(LAW_NAMES))
+    if not laws or len(set(laws)) != len(laws):  # a repeated law made two run sets of one label (TypeError)
+        raise InputError(f"spin laws {list(laws)} are not allowed: one or more different laws, each at most once")
     if not phases or len(set(phases)) != len(phases):
         raise InputError(f"phases {list(phases)} are not allowed: one or more different unbalance phases (deg)")
+    if duration_s is not None:
+        # every run would fail validation after the start (180 failed runs): say it once, before
+        with_overrides(base or preset(), duration_s=duration_s)
     out = check_folder(out_dir, "--out")
     _check_outputs(out, overwrite)
     try:

@@ -367,3 +367,16 @@ def test_a_nan_cell_in_a_csv_is_said_to_be_one(tmp_path):
     rec = tmp_path / "n.csv"
     rec.write_text("nan\n" + "\n".join(f"{v:.5f}" for v in np.random.default_rng(0).standard_normal(2000)))
     refused(["diagnose", rec, "--fs-Hz", "12000", "--rpm", "1797", "--bearing", "6205"], "campaign.read", "NaN")
+
+
+def test_a_demodulation_band_too_narrow_for_the_fault_lines_is_refused():
+    """`creep outer300.nc --band 0 1` reported 'creeping, +17.7 rpm' from the rounding noise of an
+    envelope that holds nothing above 1 Hz."""
+    from thermobearing.diagnosis.creep import estimate_creep
+    from thermobearing.errors import InputError
+    from thermobearing.model.catalogue import get_bearing
+
+    x = np.random.default_rng(0).standard_normal(10000)
+    with pytest.raises(InputError, match="at least .* Hz wide"):
+        estimate_creep(x, 10000.0, bearing=get_bearing("paper2021"), rpm=2400.0, rpm_source="tachometer",
+                       band=(0.0, 1.0))

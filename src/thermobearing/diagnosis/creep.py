@@ -255,6 +255,15 @@ def estimate_creep(x, fs, *, bearing: Bearing, rpm=None, rpm_std=0.0, rpm_source
     mult = fault_multiples(bearing)
     wanted = ("outer", "inner") if defect == "auto" else (defect,)
     top = max(mult[d] for d in wanted) * fr * (1 + MAX_BACKWARD) * (n_harmonics + 1)
+    if band is not None:
+        # A squared envelope holds no line above the band's width: in a narrower band the "series"
+        # found is rounding noise (--band 0 1 reported creeping at +17.7 rpm).
+        need = 2 * max(mult[d] for d in wanted) * fr * (1 + MAX_BACKWARD)
+        width = float(band[1]) - float(band[0])
+        if math.isfinite(width) and 0 < width < need:  # other bad bands: analytic_band says why
+            raise InputError(f"band_Hz = {tuple(band)!r} is not allowed: its squared envelope holds lines up to "
+                             f"{width:.4g} Hz only, and the fault series searched needs 2 harmonics, i.e. a band at "
+                             f"least {need:.4g} Hz wide")
     env, fs_env = squared_envelope(x, fs, band, max_Hz=min(top, fs / 2.5))
     ses = Spectrum(env, fs_env)
     fits = {}

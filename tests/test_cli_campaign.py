@@ -380,3 +380,19 @@ def test_a_demodulation_band_too_narrow_for_the_fault_lines_is_refused():
     with pytest.raises(InputError, match="at least .* Hz wide"):
         estimate_creep(x, 10000.0, bearing=get_bearing("paper2021"), rpm=2400.0, rpm_source="tachometer",
                        band=(0.0, 1.0))
+
+
+def test_an_mfpt_file_without_its_rate_fields_says_which(tmp_path):
+    """An MFPT struct without 'sr' was refused with 'sampling rate fs_Hz = nan', without 'rate' with
+    'rpm = nan'; a .mat without a rate was told to add a JSON sidecar, which only text files read."""
+    import scipy.io
+
+    gs = np.random.default_rng(0).standard_normal(5000)
+    scipy.io.savemat(tmp_path / "nosr.mat", {"bearing": {"gs": gs, "rate": 25.0, "load": 0.0}})
+    scipy.io.savemat(tmp_path / "norate.mat", {"bearing": {"gs": gs, "sr": 48828.0, "load": 0.0}})
+    scipy.io.savemat(tmp_path / "plain.mat", {"acc": gs})
+    refused(["diagnose", tmp_path / "nosr.mat"], "campaign.read", "no numeric field 'sr'", "--fs-Hz")
+    refused(["diagnose", tmp_path / "norate.mat"], "campaign.read", "no shaft speed: pass --rpm")
+    err = refused(["diagnose", tmp_path / "plain.mat", "--rpm", "1500", "--bearing", "MFPT"], "campaign.read",
+                  "no sampling rate")
+    assert "sidecar" not in err

@@ -29,6 +29,8 @@ _CWRU_RPM = re.compile(r"^X(\d+)RPM$", re.IGNORECASE)
 
 
 def _scalar(v) -> float | None:
+    if v is None:  # a missing field: None, not NaN (which read as "fs_Hz = nan is not allowed")
+        return None
     try:
         a = np.asarray(v, dtype=float).ravel()
     except (TypeError, ValueError):
@@ -104,8 +106,11 @@ def _read_mfpt(m: dict, path: Path, channel) -> dict:
     rate = _scalar(getattr(b, "rate", None))
     load = getattr(b, "load", None)
     load_v = _scalar(load) if not isinstance(load, str) else (float(load) if re.fullmatch(r"\s*[-+\d.eE]+\s*", load) else load)
-    return dict(samples=b.gs, fs=sr, unit="g", channel="gs", rpm=None if rate is None else rate * 60.0,
-                meta=dict(format="mfpt-mat", shaft_Hz=rate, load_lbs=load_v, fs_source="bearing.sr"))
+    meta = dict(format="mfpt-mat", shaft_Hz=rate, load_lbs=load_v, fs_source="bearing.sr")
+    if sr is None:
+        meta["fs_problem"] = ("MFPT struct 'bearing' has no numeric field 'sr' (the sampling rate): give fs_Hz "
+                              "(--fs-Hz)")
+    return dict(samples=b.gs, fs=sr, unit="g", channel="gs", rpm=None if rate is None else rate * 60.0, meta=meta)
 
 
 def _read_generic_mat(m: dict, path: Path, channel) -> dict:

@@ -292,7 +292,7 @@ def _read_text(path: Path, channel) -> dict:
             fs, fs_source = 1.0 / float(np.median(dt)), f"column {names[time_col]!r}"
         elif dt.size:
             # Said when no other rate is given: "no sampling rate in the file" hid the column that is there.
-            meta["time_problem"] = _time_problem(names[time_col], dt)
+            meta["fs_problem"] = _time_problem(names[time_col], dt) + "; or give fs_Hz (--fs-Hz) if the samples are evenly spaced"
     if ims_layout and _IMS_NAME.search(path.name) and df.shape[0] != IMS_ROWS:
         raise InputError(f"{path}: looks like an IMS snapshot but has {df.shape[0]} rows, expected {IMS_ROWS} "
                          "(truncated file?)")
@@ -433,12 +433,13 @@ def read_signal(path, channel=None, fs_Hz=None, sensitivity=None, *, rpm=None, u
         raise InputError(f"{p}: {conflict}: correct the file or give the rate with fs_Hz (--fs-Hz)")
     if fs_Hz is not None:
         meta["fs_source"], meta["fs_in_file_Hz"], fs = "override", fs, fs_Hz
-    problem = meta.pop("time_problem", None)
+    problem = meta.pop("fs_problem", None)  # a reader's own account of why the file gives no rate
     if fs is None and problem:
-        raise InputError(f"{p}: {problem}; or give fs_Hz (--fs-Hz) if the samples are evenly spaced")
+        raise InputError(f"{p}: {problem}")
     if fs is None:
-        raise InputError(f"{p}: no sampling rate in the file: give fs_Hz (--fs-Hz) or a JSON sidecar "
-                         f"{p.name}.json with fs_Hz")
+        # only text recordings read a sidecar: suggesting one for a .mat or WAV file sent users in circles
+        side = f" or a JSON sidecar {p.name}.json with fs_Hz" if meta.get("format") == "text" else ""
+        raise InputError(f"{p}: no sampling rate in the file: give fs_Hz (--fs-Hz){side}")
     fs = _check_fs(fs, where)
     out_unit = r["unit"] if unit is None else str(unit)
     if sensitivity is not None:

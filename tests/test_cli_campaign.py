@@ -396,3 +396,12 @@ def test_an_mfpt_file_without_its_rate_fields_says_which(tmp_path):
     err = refused(["diagnose", tmp_path / "plain.mat", "--rpm", "1500", "--bearing", "MFPT"], "campaign.read",
                   "no sampling rate")
     assert "sidecar" not in err
+
+
+@pytest.mark.parametrize("option", ["--from", "--cache", "--url"])
+def test_data_fetch_refuses_an_empty_folder_or_url(tmp_path, monkeypatch, option):
+    """`data fetch cwru/130.mat --from ""` copied from the current folder (Path("") is ".")."""
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setenv("THERMOBEARING_CACHE", str(tmp_path / "cache"))
+    refused(["data", "fetch", "cwru/130.mat", option, ""], "campaign.data", f"{option} ''")
+    assert not (tmp_path / "cache").exists()

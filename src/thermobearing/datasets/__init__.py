@@ -191,6 +191,11 @@ def fetch(names=None, *, source=None, url: str | None = None, cache=None, progre
     import pooch
 
     wanted = _names(names)
+    # "" is Path(".") for --from and --cache (the current folder), no mirror for --url: a mistake
+    # (an unset shell variable), never what was meant
+    for option, value in (("--from", source), ("--cache", cache), ("--url", url)):
+        if value is not None and not str(value).strip():
+            raise InputError(f"{option} {str(value)!r} is not allowed: give a {'URL' if option == '--url' else 'folder'}")
     root = Path(cache).expanduser() if cache is not None else cache_dir()
     try:
         root.mkdir(parents=True, exist_ok=True)

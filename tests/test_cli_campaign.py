@@ -405,3 +405,14 @@ def test_data_fetch_refuses_an_empty_folder_or_url(tmp_path, monkeypatch, option
     monkeypatch.setenv("THERMOBEARING_CACHE", str(tmp_path / "cache"))
     refused(["data", "fetch", "cwru/130.mat", option, ""], "campaign.data", f"{option} ''")
     assert not (tmp_path / "cache").exists()
+
+
+def test_calibrate_writes_no_law_file_that_thermometry_refuses(tmp_path):
+    """Frequencies falling with temperature fit c_s = -6.0; --law-out wrote it (exit 0) and
+    `thermometry --law` then refused the file (coefficient > 0)."""
+    spec = tmp_path / "spec.toml"
+    spec.write_text(CALIBRATE_SPEC.replace("197.80", "200.60").replace("200.40", "197.80"))
+    refused(["calibrate", spec, "--law-out", tmp_path / "law.toml"], "campaign.calibrate", "c_s = -", "c_s > 0")
+    assert not (tmp_path / "law.toml").exists()
+    rc, out, _ = run(["calibrate", spec])  # the fit itself is still reported
+    assert rc == 0 and "c_s = -" in out

@@ -54,6 +54,12 @@ def run(args) -> int:
     if args.law_out is not None:
         check_writable(args.law_out, args.overwrite)
     fit = run_spin_law(spec, level=args.level)
+    if args.law_out is not None and not (math.isfinite(fit.law.coefficient) and fit.law.coefficient > 0):
+        # thermometry --law refuses such a file (coefficient > 0): do not write one it cannot use
+        raise InputError(f"fitted c_s = {fit.law.coefficient:.4g} is not allowed in a law file (--law-out "
+                         f"{args.law_out!r}): a spin law needs c_s > 0, frequencies that rise with temperature as the "
+                         "outer ring creeps backward; check the points' temperatures and series (the fit is printed "
+                         "without --law-out)")
     if args.law_out is not None:
         with atomic_path(args.law_out, args.overwrite) as tmp:
             tmp.write_text(fit.law.to_toml())

@@ -416,3 +416,37 @@ def test_calibrate_writes_no_law_file_that_thermometry_refuses(tmp_path):
     assert not (tmp_path / "law.toml").exists()
     rc, out, _ = run(["calibrate", spec])  # the fit itself is still reported
     assert rc == 0 and "c_s = -" in out
+
+
+# ------------------------------------------------------------------------- diagnosis itself
+def test_one_ses_line_is_never_two_harmonics_of_a_comb():
+    """White noise, 20000 samples at 48 kHz (2.4 Hz bins), 6205-2RS at 1797 rpm: the cage comb
+    (FTF 11.9 Hz, windows min_bins wide) found the same 4.8 Hz bin as 1x, 2x and 3x and the
+    record was diagnosed 'ball' (fault) with a slip of 87 %."""
+    from thermobearing.diagnosis.verdict import diagnose
+
+    x = np.random.default_rng(0).standard_normal(20000)
+    d = diagnose(x, 48000.0, bearing="6205-2RS", rpm=1797)
+    assert d.verdict == "healthy", d.reason
+    for m in d.methods.values():
+        for ev in (*m.evidence.values(), m.cage):
+            found = [ln.found_Hz for ln in ev.lines if ln.kind == "harmonic" and ln.significant]
+            assert len(found) == len(set(found)), (ev.fault, found)
+
+
+def test_the_text_report_of_a_ratio_without_an_outer_ring_spin(tmp_path, monkeypatch):
+    """A ball named on its cage comb has a ratio (the cage's slip) but no outer-ring spin (None):
+    the text report raised TypeError (a traceback) formatting None."""
+    import dataclasses
+
+    import thermobearing.diagnosis.verdict as verdict
+
+    real = verdict.diagnose
+
+    def cage_named(*a, **k):
+        return dataclasses.replace(real(*a, **k), ratio=0.99, slip=0.01, apparent_outer_rpm=None)
+    monkeypatch.setattr(verdict, "diagnose", cage_named)
+    rec = _noise_csv(tmp_path)
+    rc, out, err = run(["diagnose", rec, "--fs-Hz", "12000", "--rpm", "1797", "--bearing", "6205-2RS"])
+    assert rc == 0, err
+    assert "apparent slip 1.00 %" in out and "outer-ring spin" not in out

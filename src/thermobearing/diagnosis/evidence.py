@@ -201,6 +201,7 @@ def family_evidence(f, S, floor, *, fault, fundamental_Hz, sideband_Hz, shaft_Hz
     ratio, located = 1.0, False
     lines, n_sig, n_sb, score = [], 0, 0, 0.0
     n_searched, h = 0, 0
+    counted = set()  # SES bins already counted as a harmonic of this comb
     while n_searched < s.n_harmonics and h < s.n_harmonics + s.shaft_extra_harmonics:
         h += 1
         centre = h * fundamental_Hz * ratio
@@ -222,12 +223,16 @@ def family_evidence(f, S, floor, *, fault, fundamental_Hz, sideband_Hz, shaft_Hz
         # is a line of the family.
         coincident = on_shaft(fk) or (resolve and (S_search[i] <= 0 or S[i] < S[i - 1]
                                                    or (i + 1 < S.size and S[i] < S[i + 1])))
-        sig = prom >= thr and not coincident
+        # One line is one harmonic: where the windows overlap (a fundamental of a few bins, min_bins
+        # wide windows) the same bin was found again as 2x and 3x ("1x, 2x, 3x at 4.8 Hz": a cage
+        # comb, hence a ball fault, in white noise).
+        repeat = i in counted
+        sig = prom >= thr and not coincident and not repeat
         w_bins = int(np.ceil((centre + half) / df)) - max(int(np.floor((centre - half) / df)), 1) + 1
         if resolve:
             w_bins = max(int(np.count_nonzero(S_search[max(int(np.floor((centre - half) / df)), 1):
                                                        int(np.ceil((centre + half) / df)) + 1])), 1)
-        p_line = 1.0 if coincident else line_p_value(prom, w_bins)
+        p_line = 1.0 if coincident or repeat else line_p_value(prom, w_bins)
         lines.append(Line("harmonic", h, float(centre), float(fk), float(prom), bool(sig), bool(coincident),
                           w_bins, p_line))
         if sig:
@@ -235,6 +240,7 @@ def family_evidence(f, S, floor, *, fault, fundamental_Hz, sideband_Hz, shaft_Hz
             score += prom - thr
             ratio = fk / (h * fundamental_Hz)
             located = True
+            counted.add(i)
         if sideband_Hz > 0:
             for sign, name in ((-1, "lower sideband"), (1, "upper sideband")):
                 c = fk + sign * sideband_Hz if sig else centre + sign * sideband_Hz

@@ -450,3 +450,26 @@ def test_the_text_report_of_a_ratio_without_an_outer_ring_spin(tmp_path, monkeyp
     rc, out, err = run(["diagnose", rec, "--fs-Hz", "12000", "--rpm", "1797", "--bearing", "6205-2RS"])
     assert rc == 0, err
     assert "apparent slip 1.00 %" in out and "outer-ring spin" not in out
+
+
+@pytest.mark.parametrize("fs, n, bearing, rpm, seed", [
+    (48000.0, 28599, "6204", 1334.1, 50755713),        # was ball: '1x at 3.4 Hz, 3x at 8.5 Hz' (FTF 8.9 Hz)
+    (25600.0, 9092, "6203-2RS", 2335.3, 421348436),    # was ball: '1x at 11.4 Hz, 3x at 31.3 Hz'
+    (20000.0, 14942, "MFPT", 1087.7, 1014712489),      # was ball: '1x at 5.5 Hz, 2x at 9.6 Hz'
+    (25600.0, 14004, "MFPT", 1501.0, 883107850),       # was ball: '1x at 9.3 Hz, 2x at 14.8 Hz'
+])
+def test_white_noise_is_no_comb_whose_lines_drift_from_their_harmonics(fs, n, bearing, rpm, seed):
+    """Harmonics found up to 60 % from k x FTF (windows min_bins wide around a fundamental of a
+    few bins, the located ratio drifting with them) made cage combs, hence ball faults, of white
+    noise: each harmonic must lie within the tolerance of k x f, give or take its bin."""
+    from thermobearing.diagnosis.verdict import diagnose
+
+    d = diagnose(np.random.default_rng(seed).standard_normal(n), fs, bearing=bearing, rpm=rpm)
+    assert d.verdict not in ("inner", "outer", "ball"), d.reason
+    df = d.methods["raw"].f_Hz[1] - d.methods["raw"].f_Hz[0]
+    for m in d.methods.values():
+        for ev in (*m.evidence.values(), m.cage):
+            for ln in ev.lines:
+                if ln.kind == "harmonic" and ln.significant:
+                    f_k = ln.order * ev.fundamental_Hz
+                    assert abs(ln.found_Hz - f_k) <= (ev.tolerance + 0.005) * f_k + df, (ev.fault, ln)

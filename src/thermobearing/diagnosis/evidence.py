@@ -226,7 +226,12 @@ def family_evidence(f, S, floor, *, fault, fundamental_Hz, sideband_Hz, shaft_Hz
         # One line is one harmonic: where the windows overlap (a fundamental of a few bins, min_bins
         # wide windows) the same bin was found again as 2x and 3x ("1x, 2x, 3x at 4.8 Hz": a cage
         # comb, hence a ball fault, in white noise).
-        repeat = i in counted
+        # A harmonic lies within the tolerance of its kinematic frequency, give or take the bin it
+        # falls in. The windows are at least min_bins wide: for a fundamental of a few bins they
+        # reach tens of per cent from it, and the located ratio drifted with them (in white noise
+        # at 1.2 Hz bins, '1x at 3.8 Hz, 3x at 8.8 Hz' was a cage comb of FTF 5 Hz: a ball fault).
+        far = abs(fk - h * fundamental_Hz) > (tolerance + s.local_tolerance) * h * fundamental_Hz + df
+        repeat = i in counted or far
         sig = prom >= thr and not coincident and not repeat
         w_bins = int(np.ceil((centre + half) / df)) - max(int(np.floor((centre - half) / df)), 1) + 1
         if resolve:

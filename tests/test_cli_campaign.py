@@ -473,3 +473,22 @@ def test_white_noise_is_no_comb_whose_lines_drift_from_their_harmonics(fs, n, be
                 if ln.kind == "harmonic" and ln.significant:
                     f_k = ln.order * ev.fundamental_Hz
                     assert abs(ln.found_Hz - f_k) <= (ev.tolerance + 0.005) * f_k + df, (ev.fault, ln)
+
+
+@pytest.mark.parametrize("sidecar, needle", [
+    ({"fs_hz": 12000, "rpm": 1797, "bearing": "6205"}, "did you mean 'fs_Hz'"),     # 'no sampling rate'
+    ({"fs_Hz": 12000, "rpm": 1797, "bearng": "6205"}, "did you mean 'bearing'"),    # 'names no bearing'
+    ({"fs_Hz": 12000, "rpm": 1797, "bearing": ["6205"]}, "bearing = ['6205']"),     # 'names no bearing'
+    ({"fs_Hz": 12000, "rpm": 1797, "bearing": "6205", "unit": {"a": 1}}, "unit = {'a': 1}"),
+])
+def test_sidecar_typos_and_wrong_types_are_refused(tmp_path, sidecar, needle):
+    rec = _noise_csv(tmp_path, sidecar)
+    refused(["diagnose", rec], "campaign.sidecar", "rec.csv.json", needle)
+
+
+def test_sidecar_metadata_keys_are_kept(tmp_path):
+    from thermobearing.io.readers import read_signal
+
+    rec = _noise_csv(tmp_path, {"fs_Hz": 12000, "rpm": 1797, "bearing": "6205", "load_N": 5, "fault": "inner"})
+    s = read_signal(rec)
+    assert s.metadata["load_N"] == 5 and s.metadata["fault"] == "inner"

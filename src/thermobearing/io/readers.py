@@ -207,10 +207,36 @@ def _sidecar(path: Path) -> tuple[dict, Path | None]:
                 raise InputError(f"{cand}: sidecar is not valid JSON: {_line(exc)}") from None
             if not isinstance(d, dict):
                 raise InputError(f"{cand}: sidecar must hold one JSON object with fs_Hz, unit, rpm, channel")
+            _check_sidecar_keys(d, cand)
             if isinstance(d.get("bearing"), str):
                 d["bearing"] = _sidecar_bearing(d["bearing"], cand)
             return d, cand
     return {}, None
+
+
+SIDECAR_KEYS = ("fs_Hz", "unit", "rpm", "channel", "bearing", "temperature_K")
+
+
+def _check_sidecar_keys(d: dict, side: Path) -> None:
+    """Other keys are the user's metadata and are kept; one that is nearly a key read here (fs_hz,
+    bearng, units) is a typo that would be ignored silently, and a key read here must have a
+    usable type (a bearing given as a list named no bearing)."""
+    import difflib
+
+    for k in d:
+        if k in SIDECAR_KEYS or not isinstance(k, str):
+            continue
+        close = [c for c in SIDECAR_KEYS if c.lower() == k.lower()] or difflib.get_close_matches(
+            k, SIDECAR_KEYS, n=1, cutoff=0.8)
+        if close:
+            raise InputError(f"{side}: sidecar key {k!r} is not allowed; did you mean {close[0]!r}? (keys read: "
+                             + ", ".join(SIDECAR_KEYS) + "; others are kept as metadata)")
+    kinds = {"unit": (str,), "channel": (str, int), "bearing": (str, int, float)}
+    for k, types in kinds.items():
+        if k in d and (not isinstance(d[k], types) or isinstance(d[k], bool)):
+            raise InputError(f"{side}: {k} = {d[k]!r} is not allowed: "
+                             + {"unit": "a text such as \"g\"", "channel": "a column name or number",
+                                "bearing": "a catalogue name or a TOML file beside the sidecar"}[k])
 
 
 def _sidecar_bearing(name: str, side: Path) -> str:

@@ -492,3 +492,15 @@ def test_sidecar_metadata_keys_are_kept(tmp_path):
     rec = _noise_csv(tmp_path, {"fs_Hz": 12000, "rpm": 1797, "bearing": "6205", "load_N": 5, "fault": "inner"})
     s = read_signal(rec)
     assert s.metadata["load_N"] == 5 and s.metadata["fault"] == "inner"
+
+
+def test_a_parameters_spec_with_a_misspelt_key_is_refused(tmp_path):
+    """`generation = 10` (for generations) was ignored: the calibration ran the default 2."""
+    from pathlib import Path as _P
+    text = (_P(__file__).resolve().parents[1] / "examples" / "calibrate_tables34.toml").read_text()
+    spec = tmp_path / "cal.toml"
+    spec.write_text(text.replace("generations = 2", "generation = 10", 1))
+    refused(["calibrate", spec, "--out", tmp_path / "cal"], "campaign.calibrate", "did you mean 'generations'")
+    spec.write_text(text.replace('scale = "log"}', 'scale = "log", step = 2}', 1))
+    refused(["calibrate", spec, "--out", tmp_path / "cal"], "campaign.calibrate", "unknown key 'step'")
+    assert not (tmp_path / "cal").exists()

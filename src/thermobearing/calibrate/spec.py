@@ -82,6 +82,7 @@ def _int(v, where, lo):
 
 
 _CALIBRATE_KEYS = ("kind", "name", "config")
+_PARAMETERS_KEYS = ("kind", "target", "generations", "popsize", "pattern_rounds", "seed", "temperatures_K", "defects")
 _FREQUENCY_KEYS = ("series", "temperature_K", "frequency_Hz", "std_Hz")
 _RECORD_KEYS = ("record", "temperature_K", "bearing", "rpm", "rpm_std", "defect", "slip", "channel")
 
@@ -160,6 +161,8 @@ def _parameters(data, cal, src) -> ParameterSpec:
     unknown = set(data) - {"calibrate", "base", "parameters"}
     if unknown:
         raise InputError(f"{src}: unknown table [{sorted(unknown)[0]}]: allowed are [calibrate], [base], [parameters]")
+    # generation = 10 (for generations) ran the default 2 generations
+    _known_keys(cal, _PARAMETERS_KEYS, f"{src}: [calibrate]")
     base_tbl = dict(data.get("base", {}))
     name = base_tbl.pop("preset", "paper2021")
     if name not in PRESETS:
@@ -175,6 +178,7 @@ def _parameters(data, cal, src) -> ParameterSpec:
     for k, v in _flatten(ptbl):
         if not (isinstance(v, dict) and isinstance(v.get("range"), list) and len(v["range"]) == 2):
             raise InputError(f"{src}: [parameters] {k} = {v!r} is not allowed: {{range = [low, high], scale = ...}}")
+        _known_keys(v, ("range", "scale"), f"{src}: [parameters] {k}")
         lo, hi = (_num(x, f"{src}: [parameters] {k} range") for x in v["range"])
         params.append(Parameter(k, lo, hi, str(v.get("scale", "log"))))
     params = check_parameters(params)

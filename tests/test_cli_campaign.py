@@ -504,3 +504,18 @@ def test_a_parameters_spec_with_a_misspelt_key_is_refused(tmp_path):
     spec.write_text(text.replace('scale = "log"}', 'scale = "log", step = 2}', 1))
     refused(["calibrate", spec, "--out", tmp_path / "cal"], "campaign.calibrate", "unknown key 'step'")
     assert not (tmp_path / "cal").exists()
+
+
+def test_a_european_csv_is_read_with_its_decimal_commas(tmp_path):
+    """'0,12573;0,25146' rows were refused with "column '12573;0' is not numeric"."""
+    from thermobearing.io.readers import read_signal
+
+    x = np.random.default_rng(0).standard_normal(3000)
+    rec = tmp_path / "eu.csv"
+    rec.write_text("time;accel\n" + "\n".join(f"{i / 8000:.9f};{v:.5f}".replace(".", ",") for i, v in enumerate(x)))
+    s = read_signal(rec)
+    assert s.fs_Hz == pytest.approx(8000, rel=1e-6) and s.channel == "accel"
+    np.testing.assert_allclose(s.samples, np.round(x, 5))
+    plain = tmp_path / "plain.csv"  # a comma-separated file is still one
+    plain.write_text("\n".join(f"{v:.5f},{2 * v:.5f}" for v in x))
+    assert read_signal(plain, fs_Hz=1000, channel="ch2").samples[1] == float(f"{2 * x[1]:.5f}")

@@ -275,10 +275,15 @@ def _read_text(path: Path, channel) -> dict:
     if not lines:
         raise InputError(f"{path}: no data rows (empty or only comments)")
     first = lines[0]  # a trailing comment ("1.0,2.0  # start") is not part of the row
-    sep = "\t" if "\t" in first else "," if "," in first else ";" if ";" in first else r"\s+"
-    tokens = [t.strip() for t in re.split(sep, first.strip())]
+    # A semicolon beside commas is the European layout (1,5;2,5): ";" separates, "," is the decimal
+    # mark; read as comma-separated it gave "column '12573;0' is not numeric".
+    european = "\t" not in first and ";" in first and any(";" in ln and "," in ln for ln in lines[:5])
+    sep = "\t" if "\t" in first else ";" if european else "," if "," in first else ";" if ";" in first else r"\s+"
+    decimal = "," if european else "."
+    tokens = [t.strip().replace(",", ".") if european else t.strip() for t in re.split(sep, first.strip())]
     header = not all(_NUMBER.fullmatch(t) for t in tokens)
-    df = pd.read_csv(path, sep=sep, header=0 if header else None, comment="#", engine="c" if sep != r"\s+" else "python",
+    df = pd.read_csv(path, sep=sep, decimal=decimal, header=0 if header else None, comment="#",
+                     engine="c" if sep != r"\s+" else "python",
                      skipinitialspace=True)
     df = df.dropna(axis=1, how="all")  # trailing separators
     if df.shape[0] == 0 or df.shape[1] == 0:

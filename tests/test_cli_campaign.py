@@ -519,3 +519,11 @@ def test_a_european_csv_is_read_with_its_decimal_commas(tmp_path):
     plain = tmp_path / "plain.csv"  # a comma-separated file is still one
     plain.write_text("\n".join(f"{v:.5f},{2 * v:.5f}" for v in x))
     assert read_signal(plain, fs_Hz=1000, channel="ch2").samples[1] == float(f"{2 * x[1]:.5f}")
+
+
+def test_rows_of_different_lengths_are_said_to_be(tmp_path):
+    """A one-value first row then 'a,b' rows: "column 'ch1' is not numeric (row 2: 'a,b')"."""
+    rec = tmp_path / "r.csv"
+    rec.write_text("0.5\n" + "\n".join(f"{v:.4f},{v:.4f}" for v in np.random.default_rng(0).standard_normal(500)))
+    refused(["diagnose", rec, "--fs-Hz", "12000", "--rpm", "1797", "--bearing", "6205"], "campaign.read",
+            "Expected 1 fields in line 2, saw 2")

@@ -277,8 +277,11 @@ def _read_text(path: Path, channel) -> dict:
     first = lines[0]  # a trailing comment ("1.0,2.0  # start") is not part of the row
     # A semicolon beside commas is the European layout (1,5;2,5): ";" separates, "," is the decimal
     # mark; read as comma-separated it gave "column '12573;0' is not numeric".
-    european = "\t" not in first and ";" in first and any(";" in ln and "," in ln for ln in lines[:5])
-    sep = "\t" if "\t" in first else ";" if european else "," if "," in first else ";" if ";" in first else r"\s+"
+    # the separator from the first rows, not the first alone: a one-value first row made a file of
+    # "a,b" rows whitespace-separated, refused as "column 'ch1' is not numeric (row 2: 'a,b')"
+    probe = "".join(lines[:5])
+    european = "\t" not in probe and ";" in probe and any(";" in ln and "," in ln for ln in lines[:5])
+    sep = "\t" if "\t" in probe else ";" if european else "," if "," in probe else ";" if ";" in probe else r"\s+"
     decimal = "," if european else "."
     tokens = [t.strip().replace(",", ".") if european else t.strip() for t in re.split(sep, first.strip())]
     header = not all(_NUMBER.fullmatch(t) for t in tokens)

@@ -8,7 +8,7 @@ import math
 EXAMPLES = """examples:
   thermobearing data fetch cwru/130.mat && thermobearing diagnose "$(thermobearing data path cwru/130.mat)"
   thermobearing diagnose recording.csv --fs-Hz 20000 --rpm 1800 --bearing 6205-2RS --json
-  thermobearing diagnose run.nc --plot diagnosis.png     # a simulation: bearing, speed, temperature from the file
+  thermobearing diagnose run.nc --plot diagnosis.png     # a simulation (simulate --output-rate-Hz 10000): bearing, speed, temperature from the file
 """
 
 
@@ -47,7 +47,7 @@ def register(sub):
 
 def run(args) -> int:
     from thermobearing.model.catalogue import get_bearing, recording_bearing
-    from thermobearing.diagnosis.verdict import Settings, diagnose
+    from thermobearing.diagnosis.verdict import Settings, check_temperature, diagnose, stated_temperature
     from thermobearing.errors import InputError
     from thermobearing.io.readers import read_signal
     from thermobearing.io.outputs import check_distinct, check_figure
@@ -59,8 +59,7 @@ def run(args) -> int:
     if args.temperature_K is not None and args.outer_rpm is not None:
         raise InputError("--temperature-K and --outer-rpm are not allowed together: the outer-ring spin comes "
                          "from one of them (the spin law at that temperature, or the speed given)")
-    if args.temperature_K is not None and not args.temperature_K > 0:
-        raise InputError(f"--temperature-K {args.temperature_K!r} is not allowed: must be > 0 K")
+    check_temperature(args.temperature_K, "--temperature-K")
     settings = Settings.from_strings(args.setting)
     bearing = None if args.bearing is None else get_bearing(args.bearing)
     if args.plot is not None:
@@ -80,10 +79,9 @@ def run(args) -> int:
                              "such as 6205-2RS, or a TOML file with a [bearing] table)")
         bearing, bearing_source = named
     temperature_K, temperature_source = args.temperature_K, "--temperature-K"
-    stated = sig.metadata.get("temperature_K")
-    if (temperature_K is None and args.outer_rpm is None and isinstance(stated, (int, float)) and not isinstance(stated, bool)
-            and math.isfinite(stated) and stated > 0):
-        temperature_K, temperature_source = float(stated), "file"
+    stated = stated_temperature(sig) if temperature_K is None and args.outer_rpm is None else None
+    if stated is not None:
+        temperature_K, temperature_source = stated, "file"
     elif temperature_K is None:
         temperature_source = None
     if args.outer_rpm is not None:
@@ -118,8 +116,9 @@ def run(args) -> int:
         print(f"kurtogram band {kg.band_Hz[0]:.0f}-{kg.band_Hz[1]:.0f} Hz (level {kg.level:.1f}, "
               f"excess kurtosis {kg.kurtosis_max:.2f}); search tolerance +-{100 * d.tolerance:.1f} %")
         if d.slip is not None:
-            print(f"measured/kinematic ratio {d.ratio:.4f}: apparent slip {100 * d.slip:.2f} %, "
-                  f"or an outer-ring spin of {d.apparent_outer_rpm:.1f} rpm")
+            # a ball named on its cage comb: the ratio is the cage's slip, no outer-ring spin (None)
+            spin = "" if d.apparent_outer_rpm is None else f", or an outer-ring spin of {d.apparent_outer_rpm:.1f} rpm"
+            print(f"measured/kinematic ratio {d.ratio:.4f}: apparent slip {100 * d.slip:.2f} %{spin}")
         if args.plot is not None:
             print(f"plot: {args.plot}")
     return 0

@@ -298,6 +298,15 @@ def estimate_creep(x, fs, *, bearing: Bearing, rpm=None, rpm_std=0.0, rpm_source
     mult = fault_multiples(bearing)
     wanted = ("outer", "inner") if defect == "auto" else (defect,)
     top = max(mult[d] for d in wanted) * fr * (1 + MAX_BACKWARD) * (n_harmonics + 1)
+    if band is not None:
+        # A squared envelope holds no line above the band's width: in a narrower band the "series"
+        # found is rounding noise (--band 0 1 reported creeping at +17.7 rpm).
+        need = 2 * max(mult[d] for d in wanted) * fr * (1 + MAX_BACKWARD)
+        width = float(band[1]) - float(band[0])
+        if math.isfinite(width) and 0 < width < need:  # other bad bands: analytic_band says why
+            raise InputError(f"band_Hz = {tuple(band)!r} is not allowed: its squared envelope holds lines up to "
+                             f"{width:.4g} Hz only, and the fault series searched needs 2 harmonics, i.e. a band at "
+                             f"least {need:.4g} Hz wide")
     env, fs_env = squared_envelope(x, fs, band, max_Hz=min(top, fs / 2.5))
     ses = Spectrum(env, fs_env)
     fits = {}
@@ -453,7 +462,7 @@ def creep_from_file(path, *, bearing=None, rpm=None, rpm_std=0.0, defect="auto",
                     slip=None, band=None, channel=None, fs_Hz=None):
     """:func:`estimate_creep` of a file, with the defaults ``thermobearing creep`` uses.
 
-    The bearing is the one given or the one the recording names (else paper2021). The shaft speed
+    The bearing is the one given or the one the recording names (else an :class:`InputError`). The shaft speed
     is ``rpm`` (a tachometer, exact unless ``rpm_std``); for a simulation of this package its
     imposed speed; otherwise the record's 1x line near the speed the file states. ``slip``
     defaults to 0 for a simulation (pure rolling, eq 14) and :data:`DEFAULT_SLIP` for a recording.
@@ -474,7 +483,11 @@ def creep_from_file(path, *, bearing=None, rpm=None, rpm_std=0.0, defect="auto",
         bsrc = "given"
     else:
         named = recording_bearing(sig.metadata, sig.channel)
-        b, bsrc = named if named else (get_bearing("paper2021"), "default; pass --bearing")
+        if not named:
+            # As diagnose: a guessed geometry puts the fault lines, hence the creep, somewhere else.
+            raise InputError(f"{path}: the recording names no bearing: pass --bearing (a catalogue name such as "
+                             "6205-2RS, or a TOML file with a [bearing] table)")
+        b, bsrc = named
     if rpm is not None:
         speed, source = rpm, "tachometer"
     else:

@@ -207,10 +207,36 @@ def _sidecar(path: Path) -> tuple[dict, Path | None]:
                 raise InputError(f"{cand}: sidecar is not valid JSON: {_line(exc)}") from None
             if not isinstance(d, dict):
                 raise InputError(f"{cand}: sidecar must hold one JSON object with fs_Hz, unit, rpm, channel")
+            _check_sidecar_keys(d, cand)
             if isinstance(d.get("bearing"), str):
                 d["bearing"] = _sidecar_bearing(d["bearing"], cand)
             return d, cand
     return {}, None
+
+
+SIDECAR_KEYS = ("fs_Hz", "unit", "rpm", "channel", "bearing", "temperature_K")
+
+
+def _check_sidecar_keys(d: dict, side: Path) -> None:
+    """Other keys are the user's metadata and are kept; one that is nearly a key read here (fs_hz,
+    bearng, units) is a typo that would be ignored silently, and a key read here must have a
+    usable type (a bearing given as a list named no bearing)."""
+    import difflib
+
+    for k in d:
+        if k in SIDECAR_KEYS or not isinstance(k, str):
+            continue
+        close = [c for c in SIDECAR_KEYS if c.lower() == k.lower()] or difflib.get_close_matches(
+            k, SIDECAR_KEYS, n=1, cutoff=0.8)
+        if close:
+            raise InputError(f"{side}: sidecar key {k!r} is not allowed; did you mean {close[0]!r}? (keys read: "
+                             + ", ".join(SIDECAR_KEYS) + "; others are kept as metadata)")
+    kinds = {"unit": (str,), "channel": (str, int), "bearing": (str, int, float)}
+    for k, types in kinds.items():
+        if k in d and (not isinstance(d[k], types) or isinstance(d[k], bool)):
+            raise InputError(f"{side}: {k} = {d[k]!r} is not allowed: "
+                             + {"unit": "a text such as \"g\"", "channel": "a column name or number",
+                                "bearing": "a catalogue name or a TOML file beside the sidecar"}[k])
 
 
 def _sidecar_bearing(name: str, side: Path) -> str:
@@ -249,10 +275,18 @@ def _read_text(path: Path, channel) -> dict:
     if not lines:
         raise InputError(f"{path}: no data rows (empty or only comments)")
     first = lines[0]  # a trailing comment ("1.0,2.0  # start") is not part of the row
-    sep = "\t" if "\t" in first else "," if "," in first else ";" if ";" in first else r"\s+"
-    tokens = [t.strip() for t in re.split(sep, first.strip())]
+    # A semicolon beside commas is the European layout (1,5;2,5): ";" separates, "," is the decimal
+    # mark; read as comma-separated it gave "column '12573;0' is not numeric".
+    # the separator from the first rows, not the first alone: a one-value first row made a file of
+    # "a,b" rows whitespace-separated, refused as "column 'ch1' is not numeric (row 2: 'a,b')"
+    probe = "".join(lines[:5])
+    european = "\t" not in probe and ";" in probe and any(";" in ln and "," in ln for ln in lines[:5])
+    sep = "\t" if "\t" in probe else ";" if european else "," if "," in probe else ";" if ";" in probe else r"\s+"
+    decimal = "," if european else "."
+    tokens = [t.strip().replace(",", ".") if european else t.strip() for t in re.split(sep, first.strip())]
     header = not all(_NUMBER.fullmatch(t) for t in tokens)
-    df = pd.read_csv(path, sep=sep, header=0 if header else None, comment="#", engine="c" if sep != r"\s+" else "python",
+    df = pd.read_csv(path, sep=sep, decimal=decimal, header=0 if header else None, comment="#",
+                     engine="c" if sep != r"\s+" else "python",
                      skipinitialspace=True)
     df = df.dropna(axis=1, how="all")  # trailing separators
     if df.shape[0] == 0 or df.shape[1] == 0:
@@ -268,8 +302,9 @@ def _read_text(path: Path, channel) -> dict:
     if counts.min() < df.shape[1]:
         row = int(np.argmax(counts < df.shape[1]))
         end = " (truncated file?)" if row == df.shape[0] - 1 else ""
-        raise InputError(f"{path}: row {row + 1 + header} has {counts[row]} of {df.shape[1]} values{end}: "
-                         "every row needs a number in every column")
+        # pandas reads a literal "nan" as a missing value: say both, as a NaN sample is said elsewhere
+        raise InputError(f"{path}: row {row + 1 + header} has {counts[row]} of {df.shape[1]} values{end} (a cell is "
+                         "empty or NaN): every row needs a finite number in every column")
     side, side_path = _sidecar(path)
     # IMS by content and layout only (tab-separated, 4 or 8 columns of 3-decimal volts, 20,480 rows),
     # and never where a sidecar describes the file: a name proves nothing.
@@ -289,6 +324,9 @@ def _read_text(path: Path, channel) -> dict:
         dt = np.diff(t)
         if dt.size and np.all(np.isfinite(dt)) and np.all(dt > 0) and np.ptp(dt) <= 1e-3 * np.median(dt):
             fs, fs_source = 1.0 / float(np.median(dt)), f"column {names[time_col]!r}"
+        elif dt.size:
+            # Said when no other rate is given: "no sampling rate in the file" hid the column that is there.
+            meta["fs_problem"] = _time_problem(names[time_col], dt) + "; or give fs_Hz (--fs-Hz) if the samples are evenly spaced"
     if ims_layout and _IMS_NAME.search(path.name) and df.shape[0] != IMS_ROWS:
         raise InputError(f"{path}: looks like an IMS snapshot but has {df.shape[0]} rows, expected {IMS_ROWS} "
                          "(truncated file?)")
@@ -309,6 +347,18 @@ def _read_text(path: Path, channel) -> dict:
         unit = str(side.get("unit", unit))
     meta["fs_source"] = fs_source
     return dict(samples=df.iloc[:, col].to_numpy(), fs=fs, unit=unit, channel=data_names[idx], rpm=rpm, meta=meta)
+
+
+def _time_problem(name: str, dt: np.ndarray) -> str:
+    """Why the steps ``dt`` of time column ``name`` give no sampling rate, in words."""
+    if not np.all(np.isfinite(dt)):
+        return f"time column {name!r} holds NaN/inf values"
+    if np.any(dt <= 0):
+        i = int(np.argmax(dt <= 0))
+        return (f"time column {name!r} does not increase (step {i + 1}: {dt[i]:.6g}), so it gives no sampling rate; "
+                "the times must increase by a constant step")
+    return (f"time column {name!r} is not uniformly sampled (steps from {dt.min():.6g} to {dt.max():.6g}, more "
+            "than 0.1 % apart), so it gives no sampling rate; resample the record to a constant step")
 
 
 def _same_rate(a, b, rel: float = 1e-3) -> bool:
@@ -417,9 +467,13 @@ def read_signal(path, channel=None, fs_Hz=None, sensitivity=None, *, rpm=None, u
         raise InputError(f"{p}: {conflict}: correct the file or give the rate with fs_Hz (--fs-Hz)")
     if fs_Hz is not None:
         meta["fs_source"], meta["fs_in_file_Hz"], fs = "override", fs, fs_Hz
+    problem = meta.pop("fs_problem", None)  # a reader's own account of why the file gives no rate
+    if fs is None and problem:
+        raise InputError(f"{p}: {problem}")
     if fs is None:
-        raise InputError(f"{p}: no sampling rate in the file: give fs_Hz (--fs-Hz) or a JSON sidecar "
-                         f"{p.name}.json with fs_Hz")
+        # only text recordings read a sidecar: suggesting one for a .mat or WAV file sent users in circles
+        side = f" or a JSON sidecar {p.name}.json with fs_Hz" if meta.get("format") == "text" else ""
+        raise InputError(f"{p}: no sampling rate in the file: give fs_Hz (--fs-Hz){side}")
     fs = _check_fs(fs, where)
     out_unit = r["unit"] if unit is None else str(unit)
     if sensitivity is not None:
@@ -431,7 +485,7 @@ def read_signal(path, channel=None, fs_Hz=None, sensitivity=None, *, rpm=None, u
         x.flags.writeable = False
         meta.update(sensitivity=s, raw_unit=r["unit"])
         out_unit = "g" if unit is None else str(unit)
-    if np.ptp(x) == 0:
+    if x.max() == x.min():  # not np.ptp: max - min of +-1e308 overflows, with a warning before the error
         raise InputError(f"{p}: channel {r['channel']} is constant (all samples = {x[0]:g}): a dead or empty channel")
     the_rpm = r["rpm"] if rpm is None else rpm
     if rpm is not None:

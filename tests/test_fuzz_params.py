@@ -414,3 +414,16 @@ def test_fuzz_diagnosis_settings(items):
             c.reject()
         else:
             assert all(math.isfinite(getattr(s, k)) for k in SETTING_KEYS if not isinstance(getattr(s, k), bool))
+
+
+def test_an_edited_paper_bearing_is_not_called_paper2021():
+    """A run configuration (e.g. from `thermobearing config`) keeps name = "paper2021" when its geometry
+    is edited: every report would then name the paper's bearing for another geometry's frequencies.
+    The name says what was changed; the unedited bearing keeps its name."""
+    from thermobearing.model.params import from_dict, preset, with_overrides
+
+    assert with_overrides(preset(), temperature_K=400.0).bearing.name == "paper2021"
+    edited = from_dict({"bearing": {"name": "paper2021", "n_balls": 9, "ball_diameter_m": 0.008}})
+    assert edited.bearing.name == "paper2021 (modified: n_balls, ball_diameter_m)"
+    # and it stays so through further overrides and a configuration round trip
+    assert with_overrides(edited, temperature_K=500.0).bearing == edited.bearing

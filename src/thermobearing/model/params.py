@@ -492,7 +492,21 @@ def with_overrides(p: RunParams, overrides: dict[str, Any] | None = None, **kw) 
         given[sec, name] = (key, value)
         changes.setdefault(sec, {})[name] = value
     new = {sec: dataclasses.replace(getattr(p, sec), **vals) for sec, vals in changes.items()}
+    if "bearing" in new:
+        new["bearing"] = _label_modified(new["bearing"])
     return dataclasses.replace(p, **new)
+
+
+def _label_modified(b: "Bearing") -> "Bearing":
+    """The paper's bearing with an edited geometry is labelled so: every report names the bearing, and
+    "paper2021" on another geometry would name frequencies that are not the paper bearing's."""
+    ref = Bearing()
+    if b.name != ref.name:
+        return b
+    differ = [f.name for f in dataclasses.fields(Bearing) if f.name != "name" and getattr(b, f.name) != getattr(ref, f.name)]
+    if not differ:
+        return b
+    return dataclasses.replace(b, name=f"{ref.name} (modified: {', '.join(differ)})")
 
 
 def from_dict(d: dict[str, Any], base: RunParams | None = None) -> RunParams:

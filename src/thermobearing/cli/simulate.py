@@ -5,7 +5,7 @@ import os
 import time
 
 from thermobearing.model.config import load_toml
-from thermobearing.io.outputs import check_distinct, check_figure, check_writable, write_netcdf
+from thermobearing.io.outputs import check_distinct, check_figure, check_netcdf_name, check_writable, write_netcdf
 from thermobearing.model.params import PRESETS, preset, with_overrides
 
 #: command-line option -> parameter key of :func:`thermobearing.model.params.with_overrides`
@@ -17,7 +17,7 @@ OPTIONS = {
 
 
 EXAMPLES = """examples:
-  thermobearing simulate --defect outer --temperature-K 600 --out outer600.nc --plot outer600.png
+  thermobearing simulate --defect outer --temperature-K 600 --output-rate-Hz 10000 --out outer600.nc --plot outer600.png
   thermobearing simulate --config run.toml --set model.traction_coefficient=0.01 --out run.nc
   thermobearing diagnose outer600.nc                  # the simulated pedestal acceleration, diagnosed
 """
@@ -113,21 +113,34 @@ def parse_set(items) -> dict:
         if not sep or not key.strip():
             raise InputError(f"--set {item!r} is not allowed: write KEY=VALUE")
         try:
-            out[key.strip()] = tomllib.loads(f"v = {raw.strip()}")["v"]
+            value = tomllib.loads(f"v = {raw.strip()}")["v"]
         except tomllib.TOMLDecodeError:
-            out[key.strip()] = raw.strip()
+            value = raw.strip()
+        if key.strip() in out and out[key.strip()] != value:  # the last would silently win
+            raise InputError(f"--set {key.strip()} is given twice ({out[key.strip()]!r} and {value!r}): give it once")
+        out[key.strip()] = value
     return out
 
 
 def run(args) -> int:
+    from thermobearing.errors import InputError
     from thermobearing.model.simulate import simulate
 
-    base = load_toml(args.config) if args.config else preset(args.preset)
-    overrides = {key: getattr(args, opt) for opt, key in OPTIONS.items() if getattr(args, opt) is not None}
-    overrides.update(parse_set(args.set))
-    p = with_overrides(base, overrides)
+    # `--config "$UNSET"` is a mistake, not a request for the preset
+    base = load_toml(args.config) if args.config is not None else preset(args.preset)
+    options = {key: getattr(args, opt) for opt, key in OPTIONS.items() if getattr(args, opt) is not None}
+    sets = parse_set(args.set)
+    for key in set(options) & set(sets):
+        if options[key] != sets[key]:
+            flag = "--" + next(opt for opt, k in OPTIONS.items() if k == key).replace("_", "-")
+            raise InputError(f"{flag} {options[key]!r} and --set {key}={sets[key]!r} set the same parameter: "
+                             "give it once")
+    # a list of pairs, not a merged dict: with_overrides refuses two spellings of one parameter
+    # (--temperature-K 300 with --set operating.temperature_K=400), which a dict would keep both of
+    p = with_overrides(base, dict(options), **{k: v for k, v in sets.items() if k not in options})
     check_memory(p)
     check_writable(args.out, args.overwrite)
+    check_netcdf_name(args.out)
     if args.plot is not None:
         check_figure(args.plot, args.overwrite)
     check_distinct({"--out": args.out, "--plot": args.plot}, {"--config": args.config})

@@ -478,14 +478,35 @@ def with_overrides(p: RunParams, overrides: dict[str, Any] | None = None, **kw) 
     'outer'
     """
     changes: dict[str, dict[str, Any]] = {}
-    for key, value in {**(overrides or {}), **kw}.items():
+    given: dict[tuple[str, str], tuple[str, Any]] = {}
+    for key, value in [*(overrides or {}).items(), *kw.items()]:
         if key not in FIELD_INDEX:
             raise ParameterError(f"unknown parameter {key!r}{did_you_mean(key, FIELD_INDEX)} "
                                  "(`thermobearing config` lists every key)")
         sec, name = FIELD_INDEX[key]
+        if (sec, name) in given and given[sec, name][1] != value:
+            # temperature_K=300 and operating.temperature_K=400: one would silently win
+            first, v0 = given[sec, name]
+            raise ParameterError(f"{first} = {v0!r} and {key} = {value!r} set the same parameter {sec}.{name}: "
+                                 "give it once")
+        given[sec, name] = (key, value)
         changes.setdefault(sec, {})[name] = value
     new = {sec: dataclasses.replace(getattr(p, sec), **vals) for sec, vals in changes.items()}
+    if "bearing" in new:
+        new["bearing"] = _label_modified(new["bearing"])
     return dataclasses.replace(p, **new)
+
+
+def _label_modified(b: "Bearing") -> "Bearing":
+    """The paper's bearing with an edited geometry is labelled so: every report names the bearing, and
+    "paper2021" on another geometry would name frequencies that are not the paper bearing's."""
+    ref = Bearing()
+    if b.name != ref.name:
+        return b
+    differ = [f.name for f in dataclasses.fields(Bearing) if f.name != "name" and getattr(b, f.name) != getattr(ref, f.name)]
+    if not differ:
+        return b
+    return dataclasses.replace(b, name=f"{ref.name} (modified: {', '.join(differ)})")
 
 
 def from_dict(d: dict[str, Any], base: RunParams | None = None) -> RunParams:

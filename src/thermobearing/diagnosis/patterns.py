@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from thermobearing.diagnosis.evidence import family_evidence
 from thermobearing.diagnosis.levels import has_fundamental
 from thermobearing.diagnosis.settings import Settings
 
@@ -157,3 +158,42 @@ def vc_lattice(fundamentals_Hz, shaft_Hz: float, s: Settings, f_max: float) -> n
             out.append((hs[:, None] * f0 + js[None, :] * shaft_Hz).ravel())
     lines = np.concatenate(out) if out else np.empty(0)
     return lines[(lines > 0) & (lines <= f_max)]
+
+
+def vc_comb(f, S, floor, z_fc_Hz: float, bpfo_Hz: float, shaft_Hz: float, s: Settings, method: str = ""):
+    """(window, comb) of the varying-compliance comb in one SES: the :func:`vc_window` (None where
+    the record cannot tell Z f_c from BPFO) and the comb searched there with shaft sidebands
+    (:func:`thermobearing.diagnosis.evidence.family_evidence`), None unless :func:`vc_located`."""
+    window = vc_window(z_fc_Hz, bpfo_Hz, s, f[1] - f[0])
+    if window is None:
+        return None, None
+    vc = family_evidence(f, S, floor, fault="varying compliance", fundamental_Hz=window[0], sideband_Hz=shaft_Hz,
+                         shaft_Hz=shaft_Hz, tolerance=window[1], settings=s, method=method)
+    return window, (vc if vc_located(vc, s) else None)
+
+
+def vc_ball_lines(z_fc_Hz: float, vc, shaft_Hz: float, s: Settings, f_max: float) -> np.ndarray:
+    """Lines the ball-pattern detector leaves out as the VC comb's (its ``explained_Hz``).
+
+    The lattice at the kinematic Z f_c and, where located, at the measured one (as BPFO's lines
+    are, which for a fixed outer ring are the same). A VC line is the cage's, smeared by its random
+    slip as a ball line is by the ball's (``ball_smear``): its smear's edges are explained too, so
+    a window within ``ball_explain`` of any part of it is.
+    """
+    lattice = vc_lattice((z_fc_Hz, *(() if vc is None else (vc.ratio * vc.fundamental_Hz,))), shaft_Hz, s, f_max)
+    return np.concatenate([lattice * (1 - s.ball_smear), lattice, lattice * (1 + s.ball_smear)])
+
+
+def vc_note(methods: dict, z_fc_Hz: float) -> str:
+    """The clause of a reason that says which combs the VC comb explained, in which SES ("" if none)."""
+    said = {fam: [m.method for m in methods.values() if fam in m.vc_explained] for fam in ("inner", "ball")}
+    said = {fam: ms for fam, ms in said.items() if ms}
+    if not said:
+        return ""
+    located = [m.vc.ratio * m.vc.fundamental_Hz for m in methods.values() if m.vc is not None]
+    return ("; " + " and ".join(f"the {fam} {'comb' if fam == 'inner' else 'pattern'} of the {', '.join(ms)} SES"
+                                for fam, ms in said.items())
+            + f" lie{'s' if len(said) == 1 else ''} on the varying-compliance comb (the balls passing the load "
+            f"zone: Z f_c = {z_fc_Hz:.1f} Hz kinematic" + (f", {located[0]:.1f} Hz measured" if located else "")
+            + ") and its shaft products b Z f_c + a f_i, a healthy bearing's lines, not a defect's "
+            "(varying_compliance)")

@@ -90,8 +90,8 @@ from thermobearing.diagnosis.evidence import (DECOY_RATIOS, FamilyEvidence, Line
 from thermobearing.model.params import Bearing, Operating
 from thermobearing.diagnosis.levels import (family_significance, has_fundamental, impulsive_band, method_verdict,
                                             periodic_source, qualifies, suspect_of)
-from thermobearing.diagnosis.patterns import (explained_by, intermodulation_of, vc_explains, vc_lattice,
-                                              vc_located, vc_window)
+from thermobearing.diagnosis.patterns import (explained_by, intermodulation_of, vc_ball_lines, vc_comb,
+                                              vc_explains, vc_note)
 from thermobearing.diagnosis.significance import band_metrics, fault_bands
 from thermobearing.diagnosis.result import Diagnosis, MethodResult  # noqa: F401  (public here)
 
@@ -298,18 +298,10 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
         # under a load turning with the shaft).
         intermod = s.intermodulation and intermodulation_of(ev["inner"], ev["outer"], fr,
                                                             fq.bpfi_Hz + fq.bpfo_Hz, s, df)
-        # The ground-frame varying-compliance comb at Z f_c (the balls passing the load zone) and
-        # its products with the shaft, b Z f_c + a f_i, on which every inner-race line lies: an
-        # inner comb made of them whose fundamental does not add up with the VC one to Z f_i is
-        # that healthy source, not a defect (varying_compliance; diagnosis.patterns). Only where
-        # the outer ring turns enough for Z f_c to be told from BPFO.
-        vc, vc_explained = None, []
-        window = vc_window(z_fc, fq.bpfo_Hz, s, df) if s.varying_compliance else None
-        if window is not None:
-            vc = family_evidence(f, S, floor, fault="varying compliance", fundamental_Hz=window[0],
-                                 sideband_Hz=fr, shaft_Hz=fr, tolerance=window[1], settings=s, method=name)
-            if not vc_located(vc, s):
-                vc = None
+        # The ground-frame VC comb at Z f_c and its shaft products explain an inner comb that does
+        # not share its cage speed (varying_compliance; diagnosis.patterns), where the ring turns.
+        window, vc = vc_comb(f, S, floor, z_fc, fq.bpfo_Hz, fr, s, name) if s.varying_compliance else (None, None)
+        vc_explained = []
         if vc is not None and vc_explains(ev["inner"], vc, fr, bearing.n_balls * fr, s, df):
             con["inner"] = min(con["inner"], 0.0)
             vc_explained.append("inner")
@@ -343,14 +335,8 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
                                               tolerance=tol, settings=s, method=name)
                         for extra in ([(), tuple(others)] if others else [()])]
             if window is not None:
-                # The VC comb and its shaft products, at the kinematic Z f_c and where the comb was
-                # measured, are a healthy bearing's lines, as BPFO's are for a fixed outer ring
-                # (one line then): the pattern is read without them too, the lower score kept.
-                lattice = vc_lattice((z_fc, *(() if vc is None else (vc.ratio * vc.fundamental_Hz,))),
-                                     fr, s, f[-1])
-                # A VC line is the cage's, smeared by its random slip as a ball line is by the
-                # ball's: it explains the windows within ball_explain of any part of that smear.
-                lattice = np.concatenate([lattice * (1 - s.ball_smear), lattice, lattice * (1 + s.ball_smear)])
+                # Read without the VC comb's lines too (a healthy bearing's), the lower score kept.
+                lattice = vc_ball_lines(z_fc, vc, fr, s, f[-1])
                 patterns.append(ball_pattern_contrast(
                     f, S, floor, bsf_Hz=fq.bsf_Hz, ftf_Hz=abs(fq.ftf_Hz), shaft_Hz=fr,
                     bpfi_Hz=(fq.bpfi_Hz, fq.bpfi_Hz * ev["inner"].ratio, *others),
@@ -495,17 +481,7 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
                   f"{kg.kurtosis_max:.3g}, {kz:.0f} standard errors over Gaussian noise) with no fault family "
                   f"and no other periodic source in its SES: impacts at irregular intervals")
     if verdict in ("healthy", "not diagnosable"):
-        vc_said = {fam: [m.method for m in methods.values() if fam in m.vc_explained] for fam in ("inner", "ball")}
-        vc_said = {fam: ms for fam, ms in vc_said.items() if ms}
-        if vc_said:
-            located = [m.vc.ratio * m.vc.fundamental_Hz for m in methods.values() if m.vc is not None]
-            reason += ("; " + " and ".join(f"the {fam} {'comb' if fam == 'inner' else 'pattern'} of the "
-                                           f"{', '.join(ms)} SES" for fam, ms in vc_said.items())
-                       + f" lie{'s' if len(vc_said) == 1 else ''} on the varying-compliance comb "
-                       f"(the balls passing the load zone: Z f_c = {z_fc:.1f} Hz kinematic"
-                       + (f", {located[0]:.1f} Hz measured" if located else "")
-                       + ") and its shaft products b Z f_c + a f_i, a healthy bearing's lines, not a defect's "
-                       "(varying_compliance)")
+        reason += vc_note(methods, z_fc)
         # A fundamental this record cannot tell from a shaft harmonic is worth saying: a longer
         # record would resolve it (the paper's bearing: BPFO ~ 3.05 x shaft, BPFI ~ 5.01 x shaft).
         df_rec = fs / n_block

@@ -219,3 +219,17 @@ def test_fan_end_inner_faults_are_inner_with_carriers(path):
         y = y + 0.01 * sig.samples.std() * np.random.default_rng(0).standard_normal(y.size)
         d48 = diagnose(y, 4 * sig.fs_Hz, bearing=get_bearing("6203-2RS"), rpm=sig.rpm, settings=on)
         assert (d48.verdict, d48.level) == (d.verdict, d.level), d48.reason
+
+
+def test_an_inner_fault_whose_sidebands_form_a_ball_comb_is_never_called_ball():
+    """Fan-end 272 (inner race, 0.021 in, 2 hp): BPFI - f_i is 2 x BSF within 1 % on the 6203, so its
+    lower shaft sidebands form a 2 x BSF comb. With a noise floor 40 dB down it was called ``ball``
+    in 5 of 6 noise seeds (one cage sideband 10.6 dB against 10); every line of that comb lies on
+    the inner comb's pattern, a verdict-grade comb in the CPW SES, so the verdict is withdrawn
+    (explained_verdict, docs/diagnosis.rst §5): never ``ball``, never ``healthy``."""
+    sig = read_signal(DATA / "cwru_fan_end" / "272.mat", channel="FE")
+    b = get_bearing("6203-2RS")
+    for seed in (0, 1):
+        y = sig.samples + 0.01 * sig.samples.std() * np.random.default_rng(seed).standard_normal(sig.samples.size)
+        d = diagnose(y, sig.fs_Hz, bearing=b, rpm=sig.rpm)
+        assert d.verdict == "not diagnosable" and d.suspect in ("inner", "ball"), d.reason

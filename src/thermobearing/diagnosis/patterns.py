@@ -28,7 +28,7 @@ from __future__ import annotations
 import numpy as np
 
 from thermobearing.diagnosis.evidence import family_evidence
-from thermobearing.diagnosis.levels import has_fundamental
+from thermobearing.diagnosis.levels import has_fundamental, qualifies
 from thermobearing.diagnosis.settings import Settings
 
 
@@ -197,3 +197,22 @@ def vc_note(methods: dict, z_fc_Hz: float) -> str:
             f"zone: Z f_c = {z_fc_Hz:.1f} Hz kinematic" + (f", {located[0]:.1f} Hz measured" if located else "")
             + ") and its shaft products b Z f_c + a f_i, a healthy bearing's lines, not a defect's "
             "(varying_compliance)")
+
+
+def explaining_family(ev, fault: str, methods, families: dict, s: Settings):
+    """(family, method) whose measured pattern, in some SES, holds every significant harmonic of the
+    comb ``ev`` of ``fault`` (:func:`explained_by`), that family being a verdict-grade comb there
+    (``levels.qualifies``: harmonics and decoy-corrected score) and the stronger one in it (a
+    comb of the verdict's own products is weaker than the verdict's comb), or None. Only the SES that remove
+    the discrete components (CPW, kurtogram) explain: the raw SES's combs may be beats. ``families`` maps each family to its
+    (fundamental, sideband spacing) in Hz."""
+    for name, m in methods.items():
+        if name == "raw":
+            continue  # its combs may be beats of discrete lines (corroborate_raw): no explanation
+        df = float(m.f_Hz[1] - m.f_Hz[0])
+        for other, (_, sideband) in families.items():
+            if (other != fault and qualifies(m.evidence[other], m.contrast[other], s)
+                    and m.contrast[other] > m.contrast[fault]
+                    and explained_by(ev, m.evidence[other], families[fault][1], sideband, s, df)):
+                return other, name
+    return None

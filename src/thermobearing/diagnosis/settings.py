@@ -223,6 +223,15 @@ class Settings:
         (100-500 K, 10-40 dB and noise-free, settling dropped; ``rolling`` spin law) are named a
         fault (3 without; with the simulation's own law 9 and 3), and
         the simulated inner fault at 500 K, 20 dB, seed 1 reads ``outer``.
+    explained_verdict : bool
+        A verdict carried by a peak comb every significant harmonic of which lies on another
+        family's measured pattern in the CPW or kurtogram SES (that family a verdict-grade comb
+        there and the stronger of the two, with
+        harmonics off the verdict's pattern: :func:`thermobearing.diagnosis.patterns.explained_by`)
+        is not evidence of its family apart from the other: the record is ``not diagnosable``
+        with the family as suspect. It only withdraws a verdict, never names one (``carriers``
+        names the explaining family and stays off). On the 6203 BPFI - f_i lies within 1 % of
+        2 x BSF: an inner-race fault's lower shaft sidebands form a 2 x BSF comb (docs/diagnosis.rst §5).
     intermodulation : bool
         An inner-race comb made of the outer comb's lines modulated by the shaft gives neither a
         score nor a rival (:func:`thermobearing.diagnosis.patterns.intermodulation_of`): both combs
@@ -318,6 +327,7 @@ class Settings:
     shaft_resolved: bool = False
     shaft_extra_harmonics: int = 5
     carriers: bool = False
+    explained_verdict: bool = True
     intermodulation: bool = False
     varying_compliance: bool = True
     require_impulsive: bool = False

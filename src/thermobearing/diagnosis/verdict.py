@@ -90,7 +90,7 @@ from thermobearing.diagnosis.evidence import (DECOY_RATIOS, FamilyEvidence, Line
 from thermobearing.model.params import Bearing, Operating
 from thermobearing.diagnosis.levels import (family_significance, has_fundamental, impulsive_band, method_verdict,
                                             periodic_source, qualifies, suspect_of)
-from thermobearing.diagnosis.patterns import (explained_by, intermodulation_of, vc_ball_lines, vc_comb,
+from thermobearing.diagnosis.patterns import (explained_by, explaining_family, intermodulation_of, vc_ball_lines, vc_comb,
                                               vc_explains, vc_note)
 from thermobearing.diagnosis.significance import band_metrics, fault_bands
 from thermobearing.diagnosis.result import Diagnosis, MethodResult  # noqa: F401  (public here)
@@ -406,6 +406,12 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
             else:
                 reason = (f"{verdict}: {e.n_significant} harmonics ({found}) and {e.n_sidebands} sidebands "
                           f"in the {win.method} SES")
+            why = explaining_family(e, verdict, methods, fams, s) if s.explained_verdict else None
+            if why is not None:
+                # Withdrawn, not renamed: the comb's lines are another family's (explained_verdict).
+                reason = (f"{reason}, but every one of them lies on the {why[0]} comb's pattern in the {why[1]} "
+                          f"SES: not told apart from it")
+                verdict, method, ratio, slip, spin = "not diagnosable", None, None, None, None
     elif uncorroborated is not None:
         verdict, method = "not diagnosable", None
         e = raw.evidence[uncorroborated]
@@ -497,7 +503,7 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
         # A creeping outer ring carries an outer-race defect through the load zone once per turn: a
         # record shorter than one turn can hold none of its impacts (docs/diagnosis.rst §5).
         duration = x.size / fs
-        if fo != 0.0 and duration < 1.0 / abs(fo):
+        if abs(fo) > 1e-6 * fr and duration < 1.0 / abs(fo):  # not the rounding of a fixed ring's law
             reason += (f"; the outer ring turns at {60.0 * fo:.3g} rpm, once every {1.0 / abs(fo):.3g} s: an "
                        f"outer-race defect passes the load zone once per turn, so this {duration:.3g} s record "
                        "can miss it; record at least one turn")

@@ -166,3 +166,30 @@ def periodic_source(methods: dict, s: Settings) -> bool:
         if m.cage is not None and m.cage.n_significant >= s.min_harmonics and m.cage.fundamental_dB >= s.threshold_dB:
             return True
     return False
+
+
+def record_length_notes(fams: dict, fr: float, fo: float, fs: float, n_block: int, duration_s: float,
+                        s: Settings) -> str:
+    """What a longer record would show, for a verdict with no fault: a family fundamental within
+    ``min_bins + 1`` SES bins of a shaft harmonic, and a record shorter than one turn of a creeping
+    outer ring. ``fams`` maps each family to (fundamental, sideband spacing) in Hz."""
+    reason = ""
+    # A fundamental this record cannot tell from a shaft harmonic is worth saying: a longer
+    # record would resolve it (the paper's bearing: BPFO ~ 3.05 x shaft, BPFI ~ 5.01 x shaft).
+    df_rec = fs / n_block
+    close = [(fault, f0, round(f0 / fr)) for fault, (f0, _) in fams.items()
+             if round(f0 / fr) >= 1 and abs(f0 - round(f0 / fr) * fr) <= (s.min_bins + 1) * df_rec]
+    if close:
+        fault, f0, k = close[0]
+        gap = abs(f0 - k * fr)
+        reason += (f"; the {fault} fundamental, {f0:.1f} Hz, lies within {s.min_bins + 1} bins of the "
+                   f"{k}x shaft line at this resolution ({df_rec:.2g} Hz): "
+                   + (f"a record longer than {(s.min_bins + 1) / gap:.2g} s would resolve it"
+                      if gap > 1e-6 * fr else "it is a multiple of the shaft rate, no record separates them"))
+    # A creeping outer ring carries an outer-race defect through the load zone once per turn: a
+    # record shorter than one turn can hold none of its impacts (docs/diagnosis.rst §5).
+    if abs(fo) > 1e-6 * fr and duration_s < 1.0 / abs(fo):  # not the rounding of a fixed ring's law
+        reason += (f"; the outer ring turns at {60.0 * fo:.3g} rpm, once every {1.0 / abs(fo):.3g} s: an "
+                   f"outer-race defect passes the load zone once per turn, so this {duration_s:.3g} s record "
+                   "can miss it; record at least one turn")
+    return reason

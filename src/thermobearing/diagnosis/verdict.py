@@ -89,7 +89,7 @@ from thermobearing.diagnosis.evidence import (DECOY_RATIOS, FamilyEvidence, Line
                        search_tolerance, spin_Hz)
 from thermobearing.model.params import Bearing, Operating
 from thermobearing.diagnosis.levels import (family_significance, has_fundamental, impulsive_band, method_verdict,
-                                            periodic_source, qualifies, suspect_of)
+                                            periodic_source, qualifies, record_length_notes, suspect_of)
 from thermobearing.diagnosis.patterns import (explained_by, explaining_family, intermodulation_of, vc_ball_lines, vc_comb,
                                               vc_explains, vc_note)
 from thermobearing.diagnosis.significance import band_metrics, fault_bands
@@ -488,25 +488,7 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
                   f"and no other periodic source in its SES: impacts at irregular intervals")
     if verdict in ("healthy", "not diagnosable"):
         reason += vc_note(methods, z_fc)
-        # A fundamental this record cannot tell from a shaft harmonic is worth saying: a longer
-        # record would resolve it (the paper's bearing: BPFO ~ 3.05 x shaft, BPFI ~ 5.01 x shaft).
-        df_rec = fs / n_block
-        close = [(fault, f0, round(f0 / fr)) for fault, (f0, _) in fams.items()
-                 if round(f0 / fr) >= 1 and abs(f0 - round(f0 / fr) * fr) <= (s.min_bins + 1) * df_rec]
-        if close:
-            fault, f0, k = close[0]
-            gap = abs(f0 - k * fr)
-            reason += (f"; the {fault} fundamental, {f0:.1f} Hz, lies within {s.min_bins + 1} bins of the "
-                       f"{k}x shaft line at this resolution ({df_rec:.2g} Hz): "
-                       + (f"a record longer than {(s.min_bins + 1) / gap:.2g} s would resolve it"
-                          if gap > 1e-6 * fr else "it is a multiple of the shaft rate, no record separates them"))
-        # A creeping outer ring carries an outer-race defect through the load zone once per turn: a
-        # record shorter than one turn can hold none of its impacts (docs/diagnosis.rst §5).
-        duration = x.size / fs
-        if abs(fo) > 1e-6 * fr and duration < 1.0 / abs(fo):  # not the rounding of a fixed ring's law
-            reason += (f"; the outer ring turns at {60.0 * fo:.3g} rpm, once every {1.0 / abs(fo):.3g} s: an "
-                       f"outer-race defect passes the load zone once per turn, so this {duration:.3g} s record "
-                       "can miss it; record at least one turn")
+        reason += record_length_notes(fams, fr, fo, fs, n_block, x.size / fs, s)
     band = methods[method].band_Hz if method else kg.band_Hz
     freqs = fq.as_dict()
     # Fault bands and their metrics (as MATLAB bearingFaultBands / faultBandMetrics), in the SES

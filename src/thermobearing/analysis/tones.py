@@ -439,8 +439,9 @@ def combine(good, lines, spec: Spectrum, covariance=None, correlation=CORRELATIO
     if covariance is None:
         rho = spec.error_correlation(good)
         if rho is None:
-            rho, correlation = np.ones((len(good), len(good))), CORRELATION_WORST
-        C = rho * np.outer(sd, sd)
+            C, correlation = worst_case_covariance(sd), CORRELATION_WORST
+        else:
+            C = rho * np.outer(sd, sd)
     else:
         C = np.asarray(covariance, float)
     se = float(math.sqrt(max(w @ C @ w, se_ind**2)))

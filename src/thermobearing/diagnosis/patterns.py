@@ -32,14 +32,18 @@ from thermobearing.diagnosis.levels import has_fundamental, qualifies
 from thermobearing.diagnosis.settings import Settings
 
 
-def pattern_lines(ev, sideband_Hz: float, orders: int, f_max: float) -> np.ndarray:
-    """Lines of a family's pattern as measured: h x f0 x ratio + j x sideband, abs(j) <= orders, Hz."""
-    f0 = ev.fundamental_Hz * ev.ratio
+def _lattice(f0: float, sideband_Hz: float, orders: int, f_max: float) -> np.ndarray:
+    """h x f0 + j x sideband, h = 1 .. past f_max, abs(j) <= orders (j = 0 without a sideband), Hz."""
     if not f0 > 0:
         return np.empty(0)
     hs = np.arange(1, int(f_max / f0) + 2)
     js = np.arange(-orders, orders + 1) if sideband_Hz > 0 else np.zeros(1)
     return (hs[:, None] * f0 + js[None, :] * sideband_Hz).ravel()
+
+
+def pattern_lines(ev, sideband_Hz: float, orders: int, f_max: float) -> np.ndarray:
+    """Lines of a family's pattern as measured: h x f0 x ratio + j x sideband, abs(j) <= orders, Hz."""
+    return _lattice(ev.fundamental_Hz * ev.ratio, sideband_Hz, orders, f_max)
 
 
 def on_pattern(freqs, lines: np.ndarray, s: Settings, df: float) -> np.ndarray:
@@ -150,13 +154,8 @@ def vc_located(vc, s: Settings) -> bool:
 def vc_lattice(fundamentals_Hz, shaft_Hz: float, s: Settings, f_max: float) -> np.ndarray:
     """Lines b x F + a x f_i of varying-compliance combs at the fundamentals F (Hz; the kinematic
     Z f_c and the measured one), b >= 1, abs(a) <= ``pattern_sidebands``, up to ``f_max``, Hz."""
-    out = []
-    for f0 in np.atleast_1d(np.asarray(fundamentals_Hz, dtype=float)):
-        if f0 > 0:
-            hs = np.arange(1, int(f_max / f0) + 2)
-            js = np.arange(-s.pattern_sidebands, s.pattern_sidebands + 1) if shaft_Hz > 0 else np.zeros(1)
-            out.append((hs[:, None] * f0 + js[None, :] * shaft_Hz).ravel())
-    lines = np.concatenate(out) if out else np.empty(0)
+    lines = np.concatenate([np.empty(0)] + [_lattice(f0, shaft_Hz, s.pattern_sidebands, f_max)
+                                            for f0 in np.atleast_1d(np.asarray(fundamentals_Hz, dtype=float))])
     return lines[(lines > 0) & (lines <= f_max)]
 
 
@@ -199,20 +198,25 @@ def vc_note(methods: dict, z_fc_Hz: float) -> str:
             "(varying_compliance)")
 
 
+def stronger_explains(ev, other, contrast: float, other_contrast: float, sideband_Hz: float,
+                      other_sideband_Hz: float, s: Settings, df: float) -> bool:
+    """The comb ``other``, a verdict-grade comb (``levels.qualifies``) stronger than ``ev`` (its
+    decoy-corrected score), explains ``ev`` (:func:`explained_by`): the test of ``carriers`` and of
+    ``explained_verdict`` (a comb of a verdict's own products is weaker than the verdict's comb)."""
+    return (qualifies(other, other_contrast, s) and other_contrast > contrast
+            and explained_by(ev, other, sideband_Hz, other_sideband_Hz, s, df))
+
+
 def explaining_family(ev, fault: str, methods, families: dict, s: Settings):
-    """(family, method) whose measured pattern, in some SES, holds every significant harmonic of the
-    comb ``ev`` of ``fault`` (:func:`explained_by`), that family being a verdict-grade comb there
-    (``levels.qualifies``: harmonics and decoy-corrected score) and the stronger one in it (a
-    comb of the verdict's own products is weaker than the verdict's comb), or None. Only the SES that remove
-    the discrete components (CPW, kurtogram) explain: the raw SES's combs may be beats. ``families`` maps each family to its
-    (fundamental, sideband spacing) in Hz."""
+    """(family, method) whose comb, in the CPW or kurtogram SES, :func:`stronger_explains` the comb
+    ``ev`` of ``fault``, or None; ``families`` maps each family to its (fundamental, sideband
+    spacing) in Hz. The raw SES explains nothing: its combs may be beats of discrete lines."""
     for name, m in methods.items():
         if name == "raw":
             continue  # its combs may be beats of discrete lines (corroborate_raw): no explanation
         df = float(m.f_Hz[1] - m.f_Hz[0])
         for other, (_, sideband) in families.items():
-            if (other != fault and qualifies(m.evidence[other], m.contrast[other], s)
-                    and m.contrast[other] > m.contrast[fault]
-                    and explained_by(ev, m.evidence[other], families[fault][1], sideband, s, df)):
+            if other != fault and stronger_explains(ev, m.evidence[other], m.contrast[fault], m.contrast[other],
+                                                    families[fault][1], sideband, s, df):
                 return other, name
     return None

@@ -16,6 +16,14 @@ from pathlib import Path
 from urllib.parse import quote
 
 DATASETS = ("cwru", "cwru_fan_end", "mfpt", "ims")
+#: The manifests' per-file keys under the package's one spelling of the shaft speed (speed_rpm).
+RENAMED_FILE_KEYS = {"rpm": "speed_rpm", "rpm_source": "speed_rpm_source",
+                     "rpm_nominal_for_load": "speed_rpm_nominal_for_load"}
+
+
+def renamed(record: dict) -> dict:
+    """``record`` with its keys in :data:`RENAMED_FILE_KEYS` renamed, in the same order."""
+    return {RENAMED_FILE_KEYS.get(k, k): v for k, v in record.items()}
 OUT = Path(__file__).resolve().parents[1] / "src" / "thermobearing" / "datasets" / "registry.json"
 
 
@@ -41,6 +49,7 @@ def main(root: str) -> int:
                 raise SystemExit(f"{name}/{f['file']}: size differs from the manifest's")
             f["url"] = (f"https://raw.githubusercontent.com/{f['source_repo']}/{f['source_commit']}/"
                         f"{quote(f['source_path'])}")
+        manifest["files"] = [renamed(f) for f in manifest["files"]]
         out["datasets"][name] = manifest
     OUT.write_text(json.dumps(out, indent=1, ensure_ascii=False) + "\n")
     n = sum(len(d["files"]) for d in out["datasets"].values())

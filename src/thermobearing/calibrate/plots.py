@@ -36,7 +36,7 @@ def plot_law_fit(fit, p, path, overwrite=False):
         ax.set_ylabel("outer-ring speed (rpm)")
     ax.set_xlabel("temperature (K)")
     ax.set_title(f"spin law {fit.law.name}: c_s = {fit.law.coefficient:.3g} [{fit.low:.3g}, {fit.high:.3g}] "
-                 f"({100 * fit.level:g} %)", fontsize=9)
+                 f"({100 * fit.confidence_level:g} %)", fontsize=9)
     ax.legend(fontsize=7)
     with atomic_path(path, overwrite) as tmp:
         fig.savefig(tmp, format=figure_format(path), dpi=120)

@@ -43,6 +43,7 @@ from typing import Any
 from thermobearing.calibrate.parameters import (PAPER_TEMPERATURES_K, Parameter, Target, check_parameters,
                                                 paper_tables_target)
 from thermobearing.errors import InputError
+from thermobearing.renames import SPEED_KEYS, pick, rename_keys
 from thermobearing.model.config import read_text
 from thermobearing.model.params import PRESETS, RunParams, preset, with_overrides
 
@@ -84,7 +85,7 @@ def _int(v, where, lo):
 _CALIBRATE_KEYS = ("kind", "name", "config")
 _PARAMETERS_KEYS = ("kind", "target", "generations", "popsize", "pattern_rounds", "seed", "temperatures_K", "defects")
 _FREQUENCY_KEYS = ("series", "temperature_K", "frequency_Hz", "std_Hz")
-_RECORD_KEYS = ("record", "temperature_K", "bearing", "rpm", "rpm_std", "defect", "slip", "channel")
+_RECORD_KEYS = ("record", "temperature_K", "bearing", "speed_rpm", "speed_rpm_std", "defect", "slip", "channel")
 
 
 def _known_keys(table: dict, allowed, where: str) -> None:
@@ -135,6 +136,8 @@ def _spin_law(data, cal, path: Path) -> SpinLawSpec:
         where = f"{src}: point {i + 1}"
         if not isinstance(p, dict):
             raise InputError(f"{where} = {p!r} is not allowed: a [[point]] table")
+        if "record" in p:  # rpm, rpm_std: the deprecated spellings, read with a notice
+            p = rename_keys(p, SPEED_KEYS, where)
         # a misspelt key (std_hz, rpm_sd) would silently drop what it says
         _known_keys(p, _RECORD_KEYS if "record" in p else _FREQUENCY_KEYS, where)
         T = _num(p.get("temperature_K"), f"{where} temperature_K", 0.0)
@@ -199,29 +202,32 @@ def _parameters(data, cal, src) -> ParameterSpec:
                          seed=_int(cal.get("seed", 1), f"{src}: seed", 0))
 
 
-def run_spin_law(spec, level=0.9) -> Any:
-    """Fit a spin-law spec (or the built-in ``table5``): a :class:`~thermobearing.diagnosis.spinlaw.LawFit`."""
+def run_spin_law(spec, confidence_level=None, level=None) -> Any:
+    """Fit a spin-law spec (or the built-in ``table5``): a :class:`~thermobearing.diagnosis.spinlaw.LawFit`
+    with a ``confidence_level`` interval (default 0.9; ``level``: its deprecated spelling)."""
     from thermobearing.diagnosis.spinlaw import fit_creep, fit_frequencies, table5_fit
 
+    level = pick(confidence_level, level, "confidence_level", "level", default=0.9)
     if spec == "table5":
-        return table5_fit(level=level)
+        return table5_fit(confidence_level=level)
     if spec.frequency_points:
-        return fit_frequencies(spec.frequency_points, spec.params, None, level=level, name=spec.name,
+        return fit_frequencies(spec.frequency_points, spec.params, None, confidence_level=level, name=spec.name,
                                source=f"fitted on {len(spec.frequency_points)} defect frequencies of {spec.source}")
     pts = []
     for path, T, p in spec.record_points:
         pts.append(record_creep(path, T, p))
-    return fit_creep(pts, spec.params, level=level, name=spec.name,
+    return fit_creep(pts, spec.params, confidence_level=level, name=spec.name,
                      source=f"fitted on {len(pts)} recordings of {spec.source}")
 
 
 def record_creep(path, T, p: dict):
-    """(label, T, shaft rpm, outer rpm, std rpm, bound rpm) of one recording, as ``thermobearing creep``
+    """(label, T, shaft speed_rpm, outer rpm, std rpm, bound rpm) of one recording, as ``thermobearing creep``
     measures it: the bound (kinematic slip, neighbouring lines) is kept apart from the std, so that
     the fit weights it as a uniform law but carries it as a bound (:func:`~thermobearing.diagnosis.spinlaw.fit_creep`)."""
     from thermobearing.diagnosis.creep import creep_from_file
 
-    res, *_ = creep_from_file(path, bearing=p.get("bearing"), rpm=p.get("rpm"), rpm_std=float(p.get("rpm_std", 0.0)),
-                              defect=p.get("defect", "auto"), slip=p.get("slip"), channel=p.get("channel"))
+    res, *_ = creep_from_file(path, bearing=p.get("bearing"), speed_rpm=p.get("speed_rpm"),
+                              speed_rpm_std=float(p.get("speed_rpm_std", 0.0)), defect=p.get("defect", "auto"),
+                              slip=p.get("slip"), channel=p.get("channel"))
     est = res.combined if res.combined.available else res.ratio
-    return (Path(path).name, T, res.shaft_rpm, est.outer_rpm, est.std_rpm, est.bound_rpm)
+    return (Path(path).name, T, res.speed_rpm, est.outer_rpm, est.std_rpm, est.bound_rpm)

@@ -12,9 +12,11 @@ import importlib
 import os
 import re
 import sys
+import warnings
 
 from thermobearing._version import __version__
 from thermobearing.errors import OutputExistsError, ThermobearingError
+from thermobearing.renames import RenamedWarning, resolve_aliases
 
 COMMANDS = ("config", "simulate", "reproduce", "sweep", "dataset", "frequencies", "diagnose", "creep", "thermometry", "calibrate", "data")
 
@@ -67,10 +69,17 @@ def build_parser() -> argparse.ArgumentParser:
         sub.choices[name].epilog = getattr(module, "EXAMPLES", None)
     parser.formatter_class = HelpFormatter
     parser.epilog = "examples:\n" + "".join(
-        f"  {line}\n" for line in ("thermobearing reproduce", "thermobearing frequencies --bearing 6205-2RS --rpm 1797",
+        f"  {line}\n" for line in ("thermobearing reproduce", "thermobearing frequencies --bearing 6205-2RS --speed-rpm 1797",
                                     "thermobearing data fetch cwru/130.mat",
                                     "thermobearing <command> --help"))
     return parser
+
+
+def _one_line_notice(message, category, filename, lineno, file=None, line=None):
+    if issubclass(category, RenamedWarning):
+        print(f"warning: {message}", file=sys.stderr)
+    else:
+        sys.stderr.write(warnings.formatwarning(message, category, filename, lineno, line))
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -98,7 +107,12 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: a command is required: one of {', '.join(COMMANDS)}", file=sys.stderr)
         return 2
     try:
-        code = int(args.func(args) or 0)
+        with warnings.catch_warnings():
+            # An old spelling (--rpm, key 'rpm' in a file): one line on stderr naming the new one.
+            warnings.simplefilter("always", RenamedWarning)
+            warnings.showwarning = _one_line_notice
+            resolve_aliases(args)
+            code = int(args.func(args) or 0)
         sys.stdout.flush()  # here, not at exit: a reader that closed the pipe is handled below
         return code
     except BrokenPipeError:

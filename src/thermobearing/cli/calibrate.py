@@ -4,6 +4,8 @@ from __future__ import annotations
 import json
 import math
 
+from thermobearing.renames import add_alias
+
 
 def register(sub):
     ap = sub.add_parser("calibrate", help="fit a spin law or open model parameters to measurements",
@@ -17,7 +19,9 @@ def register(sub):
                                                      "(created; reused to resume)")
     ap.add_argument("--law-out", dest="law_out", metavar="TOML", help="kind spin-law: write the law for "
                                                                        "`thermometry --law`")
-    ap.add_argument("--level", type=float, default=0.9, help="two-sided confidence level (default 0.9)")
+    ap.add_argument("--confidence-level", dest="confidence_level", type=float,
+                    help="two-sided confidence level of the fit's interval (default 0.9)")
+    add_alias(ap, "--level", "--confidence-level", type=float)
     ap.add_argument("--workers", type=int, metavar="N", help="local worker processes (default: the CPUs)")
     ap.add_argument("--scheduler", metavar="ADDRESS", help="run the simulations on this Dask scheduler")
     ap.add_argument("--plot", metavar="PNG", help="write the fit (and convergence) figure")
@@ -32,8 +36,11 @@ def run(args) -> int:
     from thermobearing.errors import InputError
     from thermobearing.io.outputs import atomic_path, check_distinct, check_figure, check_writable
 
-    if not 0 < args.level < 1:
-        raise InputError(f"--level {args.level!r} is not allowed: a confidence level between 0 and 1")
+    if args.confidence_level is None:
+        args.confidence_level = 0.9
+    if not 0 < args.confidence_level < 1:
+        raise InputError(f"--confidence-level {args.confidence_level!r} is not allowed: a confidence level between 0 "
+                         "and 1")
     if args.plot is not None:
         check_figure(args.plot, args.overwrite)
     spec_file = None if str(args.spec).strip().lower() == "table5" else args.spec
@@ -53,7 +60,7 @@ def run(args) -> int:
                        {f"record {i + 1}": r[0] for i, r in enumerate(spec.record_points)})
     if args.law_out is not None:
         check_writable(args.law_out, args.overwrite)
-    fit = run_spin_law(spec, level=args.level)
+    fit = run_spin_law(spec, confidence_level=args.confidence_level)
     if args.law_out is not None and not (math.isfinite(fit.law.coefficient) and fit.law.coefficient > 0):
         # thermometry --law refuses such a file (coefficient > 0): do not write one it cannot use
         raise InputError(f"fitted c_s = {fit.law.coefficient:.4g} is not allowed in a law file (--law-out "
@@ -74,7 +81,7 @@ def run(args) -> int:
     L = fit.law
     bound = f", +-{L.bound:.2g} systematic bound added to each side" if L.bound else ""
     print(f"spin law {L.name}: c_s = {L.coefficient:.4g} +- {L.std:.2g} [{fit.low:.4g}, {fit.high:.4g}] "
-          f"({100 * fit.level:g} %, {L.dof} degrees of freedom{bound}; {fit.n_points} points, {fit.n_parameters} unknowns)")
+          f"({100 * fit.confidence_level:g} %, {L.dof} degrees of freedom{bound}; {fit.n_points} points, {fit.n_parameters} unknowns)")
     print(f"  {L.source}")
     for s, a in fit.offsets.items():
         print(f"  zero-creep frequency, {s}: {a:.3f} Hz (fitted)")

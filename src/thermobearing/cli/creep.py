@@ -4,19 +4,26 @@ from __future__ import annotations
 import json
 import math
 
+from thermobearing.renames import add_alias
+
 
 def add_record_options(ap):
     """Options shared by ``creep`` and ``thermometry``: the record, the bearing, the speed, the estimator."""
     ap.add_argument("file", metavar="FILE", help="recording: CWRU/MFPT .mat, WAV, CSV/TXT, NetCDF")
     ap.add_argument("--bearing", help="catalogue name or TOML file (default: the bearing the recording names: "
                                       "CWRU, MFPT, IMS, a simulation, a CSV sidecar); required when it names none")
-    ap.add_argument("--rpm", type=float, help="shaft speed from a tachometer, rpm (default: measured on the "
-                                              "record's 1x line, near the speed the file states)")
-    ap.add_argument("--rpm-std", dest="rpm_std", type=float, default=0.0,
-                    help="standard uncertainty of --rpm, rpm (default 0: exact)")
+    ap.add_argument("--speed-rpm", dest="speed_rpm", type=float,
+                    help="shaft speed from a tachometer, rpm (default: measured on the record's 1x line, near the "
+                         "speed the file states)")
+    add_alias(ap, "--rpm", "--speed-rpm", type=float)
+    ap.add_argument("--speed-rpm-std", dest="speed_rpm_std", type=float,
+                    help="standard uncertainty of --speed-rpm, rpm (default 0: exact)")
+    add_alias(ap, "--rpm-std", "--speed-rpm-std", type=float)
     ap.add_argument("--defect", choices=("auto", "outer", "inner"), default="auto",
                     help="fault series to use (default: the stronger of BPFO and BPFI)")
-    ap.add_argument("--level", type=float, default=0.9, help="two-sided confidence level (default 0.9)")
+    ap.add_argument("--confidence-level", dest="confidence_level", type=float,
+                    help="two-sided confidence level of the intervals (default 0.9)")
+    add_alias(ap, "--level", "--confidence-level", type=float)
     ap.add_argument("--slip", type=float,
                     help="kinematic uncertainty of the fault multiple, a fraction (default: 0 for a simulation of "
                          "this package, 0.01 for a recording)")
@@ -46,12 +53,16 @@ def measure(args, tolerance_rpm=1.0):
 
     if args.fs_Hz is not None and not args.fs_Hz > 0:
         raise InputError(f"--fs-Hz {args.fs_Hz!r} is not allowed: the sampling rate must be > 0 Hz")
-    if args.rpm is not None and not (math.isfinite(args.rpm) and args.rpm > 0):
-        raise InputError(f"--rpm {args.rpm!r} is not allowed: the shaft speed must be > 0")
-    if not (math.isfinite(args.rpm_std) and args.rpm_std >= 0):
-        raise InputError(f"--rpm-std {args.rpm_std!r} is not allowed: a standard uncertainty >= 0 rpm")
-    return creep_from_file(args.file, bearing=args.bearing, rpm=args.rpm, rpm_std=args.rpm_std, defect=args.defect,
-                           level=args.level, tolerance_rpm=tolerance_rpm, slip=args.slip,
+    if args.speed_rpm is not None and not (math.isfinite(args.speed_rpm) and args.speed_rpm > 0):
+        raise InputError(f"--speed-rpm {args.speed_rpm!r} is not allowed: the shaft speed must be > 0")
+    if args.speed_rpm_std is None:
+        args.speed_rpm_std = 0.0
+    if not (math.isfinite(args.speed_rpm_std) and args.speed_rpm_std >= 0):
+        raise InputError(f"--speed-rpm-std {args.speed_rpm_std!r} is not allowed: a standard uncertainty >= 0 rpm")
+    if args.confidence_level is None:
+        args.confidence_level = 0.9
+    return creep_from_file(args.file, bearing=args.bearing, speed_rpm=args.speed_rpm, speed_rpm_std=args.speed_rpm_std,
+                           defect=args.defect, confidence_level=args.confidence_level, tolerance_rpm=tolerance_rpm, slip=args.slip,
                            band=None if args.band is None else tuple(args.band), channel=args.channel,
                            fs_Hz=args.fs_Hz)
 
@@ -76,9 +87,9 @@ def run(args) -> int:
         out.update(file=str(args.file), channel=sig.channel, **notes)
         print(json.dumps(out))
         return 0
-    print(f"{args.file}: {res.verdict}  (outer-ring creep, {100 * res.level:g} % intervals)")
+    print(f"{args.file}: {res.verdict}  (outer-ring creep, {100 * res.confidence_level:g} % intervals)")
     print(f"bearing {bearing.name} ({notes['bearing_source']}); {res.defect}-race series ({res.defect_source}) at "
-          f"{res.fault_Hz:.4f} +- {res.fault_std_Hz:.2g} Hz; shaft {res.shaft_rpm:.3f} +- {res.shaft_std_rpm:.2g} rpm "
+          f"{res.fault_Hz:.4f} +- {res.fault_std_Hz:.2g} Hz; shaft {res.speed_rpm:.3f} +- {res.speed_rpm_std:.2g} rpm "
           f"({notes['shaft_source']}); slip bound {notes['slip']:g} ({notes['slip_source']})")
     for e in (res.ratio, res.sidebands, res.combined):
         print("  " + fmt_estimate(e))

@@ -4,10 +4,12 @@ from __future__ import annotations
 import json
 import math
 
+from thermobearing.renames import add_alias
+
 
 EXAMPLES = """examples:
   thermobearing data fetch cwru/130.mat && thermobearing diagnose "$(thermobearing data path cwru/130.mat)"
-  thermobearing diagnose recording.csv --fs-Hz 20000 --rpm 1800 --bearing 6205-2RS --json
+  thermobearing diagnose recording.csv --fs-Hz 20000 --speed-rpm 1800 --bearing 6205-2RS --json
   thermobearing diagnose run.nc --plot diagnosis.png     # a simulation (simulate --output-rate-Hz 10000): bearing, speed, temperature from the file
 """
 
@@ -21,7 +23,8 @@ def register(sub):
     ap.add_argument("--bearing", help="catalogue name or TOML file (default: the bearing the recording names: "
                                       "CWRU drive-end/fan-end channel, MFPT, IMS, a simulation, a CSV sidecar); "
                                       "required when the recording names none")
-    ap.add_argument("--rpm", type=float, help="shaft speed, rpm (default: from the file)")
+    ap.add_argument("--speed-rpm", dest="speed_rpm", type=float, help="shaft speed, rpm (default: from the file)")
+    add_alias(ap, "--rpm", "--speed-rpm", type=float)
     ap.add_argument("--temperature-K", dest="temperature_K", type=float,
                     help="operating temperature, K: outer-ring spin from the spin law (default: the "
                          "temperature a simulation file or a CSV sidecar states, else none: outer ring fixed)")
@@ -36,9 +39,10 @@ def register(sub):
     ap.add_argument("--sensitivity", type=float, help="physical units per count / full scale (WAV; default: 1)")
     ap.add_argument("--resolution-Hz", dest="resolution_Hz", type=float,
                     help="SES resolution asked, Hz (default: smallest sideband spacing / 4)")
-    ap.add_argument("--setting", action="append", default=[], metavar="KEY=VALUE",
+    ap.add_argument("--set", dest="set", action="append", default=[], metavar="KEY=VALUE",
                     help="change one diagnosis threshold of diagnosis.Settings (repeatable), e.g. "
                          "threshold_dB=12 or drs=false; the defaults are the ones documented")
+    add_alias(ap, "--setting", "--set", action="append", default=[], metavar="KEY=VALUE")
     ap.add_argument("--json", action="store_true", help="print one JSON object instead of text")
     ap.add_argument("--plot", metavar="PNG", help="also write the SES and kurtogram figure (PNG, PDF, SVG by suffix)")
     ap.add_argument("--overwrite", action="store_true", help="replace an existing --plot file")
@@ -54,21 +58,21 @@ def run(args) -> int:
 
     if args.fs_Hz is not None and not args.fs_Hz > 0:
         raise InputError(f"--fs-Hz {args.fs_Hz!r} is not allowed: the sampling rate must be > 0 Hz")
-    if args.rpm is not None and not args.rpm > 0:
-        raise InputError(f"--rpm {args.rpm!r} is not allowed: the shaft speed must be > 0")
+    if args.speed_rpm is not None and not args.speed_rpm > 0:
+        raise InputError(f"--speed-rpm {args.speed_rpm!r} is not allowed: the shaft speed must be > 0")
     if args.temperature_K is not None and args.outer_rpm is not None:
         raise InputError("--temperature-K and --outer-rpm are not allowed together: the outer-ring spin comes "
                          "from one of them (the spin law at that temperature, or the speed given)")
     check_temperature(args.temperature_K, "--temperature-K")
-    settings = Settings.from_strings(args.setting)
+    settings = Settings.from_strings(args.set)
     bearing = None if args.bearing is None else get_bearing(args.bearing)
     if args.plot is not None:
         check_figure(args.plot, args.overwrite)
         check_distinct({"--plot": args.plot}, {"FILE": args.file})
     sig = read_signal(args.file, channel=args.channel, fs_Hz=args.fs_Hz, sensitivity=args.sensitivity,
-                      rpm=args.rpm)
-    if sig.rpm is None:
-        raise InputError(f"{args.file}: the file gives no shaft speed: pass --rpm")
+                      speed_rpm=args.speed_rpm)
+    if sig.speed_rpm is None:
+        raise InputError(f"{args.file}: the file gives no shaft speed: pass --speed-rpm")
     if bearing is not None:
         bearing_source = "--bearing"
     else:
@@ -90,7 +94,7 @@ def run(args) -> int:
             raise InputError(f"--outer-rpm {args.outer_rpm!r} is not allowed: a finite speed below 1e5 rpm in "
                              "magnitude")
     spin_law, spin = _spin_law(args, sig, bearing, temperature_K)
-    d = diagnose(sig.samples, sig.fs_Hz, bearing=bearing, rpm=sig.rpm, temperature_K=temperature_K,
+    d = diagnose(sig.samples, sig.fs_Hz, bearing=bearing, speed_rpm=sig.speed_rpm, temperature_K=temperature_K,
                  outer_rpm=args.outer_rpm, resolution_Hz=args.resolution_Hz, settings=settings,
                  spin_law=spin_law)
     if args.plot is not None:
@@ -108,7 +112,7 @@ def run(args) -> int:
     else:
         print(f"{args.file}: {d.verdict}  ({d.reason})")
         temp = "" if temperature_K is None else f", {temperature_K:g} K ({temperature_source})"
-        print(f"bearing {bearing.name} ({bearing_source}), channel {sig.channel}, {sig.rpm:g} rpm{temp}")
+        print(f"bearing {bearing.name} ({bearing_source}), channel {sig.channel}, {sig.speed_rpm:g} rpm{temp}")
         if spin is not None:
             print(f"spin law {spin['law']}: {spin['outer_rpm']:+.2f} rpm at {temperature_K:g} K; {spin['reason']}")
         print("scores: " + ", ".join(f"{k} {v:.1f}" for k, v in d.scores.items()))
@@ -136,6 +140,6 @@ def _spin_law(args, sig, bearing, temperature_K):
     if args.outer_rpm is not None:
         return None, None
     try:
-        return recording_spin_law(sig.metadata, bearing, sig.rpm, temperature_K, args.spin_law)
+        return recording_spin_law(sig.metadata, bearing, sig.speed_rpm, temperature_K, args.spin_law)
     except InputError as exc:
         raise InputError(str(exc).replace("spin law ", "--spin-law ", 1)) from None

@@ -17,6 +17,7 @@ import math
 
 from thermobearing.model.catalogue import get_bearing
 from thermobearing.errors import InputError
+from thermobearing.renames import add_alias
 from thermobearing.model.kinematics import DefectFrequencies, bearing_frequencies
 from thermobearing.model.spin import DEFAULT_LAW, LAW_NAMES, MATERIALS, spin_for_bearing
 
@@ -36,9 +37,9 @@ QUANTITIES = (("FTF", "ftf_Hz"), ("BPFO", "bpfo_Hz"), ("BPFI", "bpfi_Hz"), ("BSF
 
 
 EXAMPLES = """examples:
-  thermobearing frequencies --bearing 6205-2RS --rpm 1797
-  thermobearing frequencies --rpm 2400 --temperature-K 600 --json      # the paper's bearing, spin law at 600 K
-  thermobearing frequencies --bearing MFPT --rpm 1500 --outer-rpm -30 --harmonics 5
+  thermobearing frequencies --bearing 6205-2RS --speed-rpm 1797
+  thermobearing frequencies --speed-rpm 2400 --temperature-K 600 --json      # the paper's bearing, spin law at 600 K
+  thermobearing frequencies --bearing MFPT --speed-rpm 1500 --outer-rpm -30 --harmonics 5
 """
 
 
@@ -50,7 +51,8 @@ def register(subparsers) -> None:
     p.add_argument("--bearing", default="paper2021",
                    help="catalogue name (paper2021, 6204, 6205-2RS, 6203-2RS, MFPT, ZA-2115, aliases such as "
                         "cwru-de) or a TOML file with a [bearing] table (default: paper2021)")
-    p.add_argument("--rpm", required=True, metavar="RPM", help="shaft (inner-ring) speed, rpm, 0.001 to 1e5")
+    p.add_argument("--speed-rpm", dest="speed_rpm", metavar="RPM", help="shaft (inner-ring) speed, rpm, 0.001 to 1e5 (required)")
+    add_alias(p, "--rpm", "--speed-rpm", metavar="RPM")
     p.add_argument("--temperature-K", dest="temperature_K", metavar="T",
                    help=f"operating temperature, K: the outer-ring spin from --spin-law (default {DEFAULT_LAW}); not with --outer-rpm")
     p.add_argument("--outer-rpm", dest="outer_rpm", metavar="RPM",
@@ -160,13 +162,14 @@ def _case(bearing, rpm: float, outer_rpm: float, harmonics: int, sidebands: int,
     return d
 
 
-def compute(bearing_name: str, rpm: float, temperature_K=None, outer_rpm=None, spin_law=None,
+def compute(bearing_name: str, speed_rpm: float, temperature_K=None, outer_rpm=None, spin_law=None,
             harmonics: int = 3, sidebands: int = 1, housing_material: str | None = None) -> dict:
     """The whole report as a plain dict (what ``--json`` prints).
 
     Frequencies in Hz, speeds in rpm, ``orders`` as multiples of the shaft rate; ``spin_law``
     is the law's account (name, c_s, materials, reason) or None when no law was used.
     """
+    rpm = speed_rpm
     bearing = get_bearing(bearing_name)
     outer, source, law = spinning_outer_rpm(rpm, temperature_K, outer_rpm, spin_law, bearing, housing_material)
     if outer is not None and abs(rpm - outer) < 1e-9 * rpm:
@@ -178,7 +181,7 @@ def compute(bearing_name: str, rpm: float, temperature_K=None, outer_rpm=None, s
     return {
         "bearing": {"name": bearing.name, "n_balls": bearing.n_balls, "ball_diameter_m": bearing.ball_diameter_m,
                     "pitch_diameter_m": bearing.pitch_diameter_m, "contact_angle_deg": bearing.contact_angle_deg},
-        "rpm": rpm, "shaft_Hz": shaft_Hz, "temperature_K": temperature_K,
+        "speed_rpm": rpm, "shaft_Hz": shaft_Hz, "temperature_K": temperature_K,
         "harmonics": harmonics, "sidebands": sidebands,
         "fixed": fixed, "spinning": spinning, "spin_law": law,
         "spin_factor": None if outer is None else abs(1.0 - outer / rpm),
@@ -190,7 +193,7 @@ def format_table(r: dict) -> str:
     b = r["bearing"]
     lines = [f"bearing   {b['name']}: {b['n_balls']} balls, d = {b['ball_diameter_m'] * 1e3:.3f} mm, "
              f"D = {b['pitch_diameter_m'] * 1e3:.3f} mm, alpha = {b['contact_angle_deg']:g} deg",
-             f"shaft     {r['rpm']:g} rpm = {r['shaft_Hz']:.4f} Hz"
+             f"shaft     {r['speed_rpm']:g} rpm = {r['shaft_Hz']:.4f} Hz"
              + ("" if r["temperature_K"] is None else f"; temperature {r['temperature_K']:g} K")]
     s = r["spinning"]
     if s is None:
@@ -226,7 +229,9 @@ def format_table(r: dict) -> str:
 
 
 def run(args) -> int:
-    rpm = _number(args.rpm, "--rpm", "a shaft speed in rpm, from 0.001 to 1e5", lambda v: 1e-3 <= v <= 1e5)
+    if args.speed_rpm is None:
+        raise InputError("--speed-rpm is required: the shaft (inner-ring) speed, rpm, 0.001 to 1e5")
+    rpm = _number(args.speed_rpm, "--speed-rpm", "a shaft speed in rpm, from 0.001 to 1e5", lambda v: 1e-3 <= v <= 1e5)
     temperature = None if args.temperature_K is None else _number(
         args.temperature_K, "--temperature-K", "a temperature in K, > 0 and <= 3000", lambda v: 0 < v <= 3000)
     spin = None if args.outer_rpm is None else _number(

@@ -60,14 +60,14 @@ def run(args) -> int:
     est = res.combined if res.combined.available else res.ratio
     if not est.available:
         raise InputError("no creep estimate: " + est.reason)
-    th = temperature_from_creep(est.outer_rpm, est.std_rpm, est.bound_rpm, res.shaft_rpm, res.shaft_std_rpm, law, fit,
-                                level=args.level)
+    th = temperature_from_creep(est.outer_rpm, est.std_rpm, est.bound_rpm, res.speed_rpm, res.speed_rpm_std, law, fit,
+                                confidence_level=args.confidence_level)
     if args.json:
         out = {"thermometry": th.to_dict(), "creep": res.to_dict(), "materials_source": fit.source,
                "file": str(args.file), "stated_temperature_K": sig.metadata.get("temperature_K"), **notes}
         print(json.dumps(out))
         return 0
-    print(f"{args.file}: T = {th.temperature_K:.1f} K [{th.low_K:.1f}, {th.high_K:.1f}] ({100 * th.level:g} %)"
+    print(f"{args.file}: T = {th.temperature_K:.1f} K [{th.low_K:.1f}, {th.high_K:.1f}] ({100 * th.confidence_level:g} %)"
           + (" -- at or below the reference temperature" if th.below_reference else ""))
     print(f"  creep {fmt_estimate(est)}")
     print(f"  clearance growth {th.growth_um:.2f} um [{th.growth_low_um:.2f}, {th.growth_high_um:.2f}]; {th.note}")

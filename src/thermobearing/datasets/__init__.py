@@ -43,7 +43,7 @@ class DataMissingError(ThermobearingError, FileNotFoundError):
 @functools.cache
 def registry() -> dict:
     """dataset name -> its manifest: metadata (source, licence, bearing) and ``files`` (one dict per
-    record: ``file``, ``sha256``, ``size_bytes``, ``url``, ``fault_location``, ``rpm`` ...)."""
+    record: ``file``, ``sha256``, ``size_bytes``, ``url``, ``fault_location``, ``speed_rpm`` ...)."""
     with open(Path(__file__).with_name("registry.json"), encoding="utf-8") as f:
         return json.load(f)["datasets"]
 

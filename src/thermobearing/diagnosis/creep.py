@@ -20,7 +20,7 @@ harmonics' errors, or its worst case when it cannot be measured, and a bound for
 lines' shift of each maximum is added to each side). The two estimates share no shaft-speed
 error (the sidebands use none) but share the record's noise: their combination uses the measured
 covariance of their errors (:func:`estimate_covariance`), or its worst case, and says which
-(``Estimate.correlation``). Intervals are two-sided at ``level``; the verdict
+(``Estimate.correlation``). Intervals are two-sided at ``confidence_level``; the verdict
 per estimate is ``creeping`` (the interval excludes 0), ``not creeping`` (the interval lies within
 +- ``tolerance_rpm``) or ``cannot tell``.
 """
@@ -38,6 +38,7 @@ from thermobearing.analysis.tones import (CORRELATION_MEASURED, CORRELATION_WORS
                                           combine, cross_correlation, harmonic_fit, peak_threshold, student_quantile,
                                           worst_case_covariance)
 from thermobearing.errors import InputError
+from thermobearing.renames import pick, renamed_attr
 from thermobearing.model.kinematics import bearing_frequencies
 from thermobearing.model.params import Bearing
 
@@ -84,12 +85,12 @@ class CreepResult:
 
     defect: str
     defect_source: str
-    shaft_rpm: float
-    shaft_std_rpm: float
+    speed_rpm: float
+    speed_rpm_std: float
     shaft_source: str
     fault_Hz: float
     fault_std_Hz: float
-    level: float
+    confidence_level: float
     tolerance_rpm: float
     ratio: Estimate
     sidebands: Estimate
@@ -99,6 +100,11 @@ class CreepResult:
     @property
     def verdict(self) -> str:
         return self.combined.verdict
+
+    # Deprecated spellings (thermobearing.renames): shaft_rpm, shaft_std_rpm, level.
+    shaft_rpm = property(lambda self: renamed_attr(self, "shaft_rpm", "speed_rpm"))
+    shaft_std_rpm = property(lambda self: renamed_attr(self, "shaft_std_rpm", "speed_rpm_std"))
+    level = property(lambda self: renamed_attr(self, "level", "confidence_level"))
 
     def to_dict(self) -> dict:
         d = asdict(self)
@@ -227,9 +233,9 @@ def line_covariance(spec_a: Spectrum, lines_a, spec_b: Spectrum, lines_b):
     return R * np.outer([ln.std_Hz for ln in lines_a], [ln.std_Hz for ln in lines_b])
 
 
-def estimate_creep(x, fs, *, bearing: Bearing, rpm=None, rpm_std=0.0, rpm_source="tachometer",
-                   defect="auto", level=0.9, tolerance_rpm=1.0, slip=DEFAULT_SLIP, band=None, n_harmonics=5,
-                   false_alarm=1e-3) -> CreepResult:
+def estimate_creep(x, fs, *, bearing: Bearing, speed_rpm=None, speed_rpm_std=None, speed_source="tachometer",
+                   defect="auto", confidence_level=None, tolerance_rpm=1.0, slip=DEFAULT_SLIP, band=None, n_harmonics=5,
+                   false_alarm=1e-3, rpm=None, rpm_std=None, level=None) -> CreepResult:
     """Outer-ring creep from one record: fault-line ratio and load-zone sideband estimates.
 
     Parameters
@@ -238,16 +244,16 @@ def estimate_creep(x, fs, *, bearing: Bearing, rpm=None, rpm_std=0.0, rpm_source
         Acceleration (any unit) and sampling rate, Hz.
     bearing : Bearing
         Geometry: the fault multiples of :func:`fault_multiples`.
-    rpm : float, optional
-        Shaft speed. Without it the 1x line of the record gives it (search 5-200 Hz).
-    rpm_std : float
-        Standard uncertainty of ``rpm`` (0: exact, e.g. a simulation); with ``rpm_source`` other
-        than ``tachometer`` the record's 1x line is measured within +-3 % of ``rpm`` and replaces it
-        when found.
+    speed_rpm : float, optional
+        Shaft speed, rpm. Without it the 1x line of the record gives it (search 5-200 Hz).
+    speed_rpm_std : float
+        Standard uncertainty of ``speed_rpm``, rpm (default 0: exact, e.g. a simulation); with
+        ``speed_source`` other than ``tachometer`` the record's 1x line is measured within +-3 % of
+        ``speed_rpm`` and replaces it when found.
     defect : "auto", "outer" or "inner"
         Which fault series; ``auto`` takes the more significant.
-    level : float
-        Two-sided confidence level of the intervals.
+    confidence_level : float
+        Two-sided confidence level of the intervals (default 0.9).
     tolerance_rpm : float
         Half-width inside which an interval means ``not creeping``.
     slip : float
@@ -257,12 +263,17 @@ def estimate_creep(x, fs, *, bearing: Bearing, rpm=None, rpm_std=0.0, rpm_source
         real bearing unless the multiple was measured at zero creep.
     band : (float, float), optional
         Demodulation band of the squared envelope, Hz; default the whole band.
+    rpm, rpm_std, level
+        Deprecated spellings of ``speed_rpm``, ``speed_rpm_std``, ``confidence_level``.
 
     Raises
     ------
     InputError
         A record shorter than 20 shaft turns, no fault series found, bad arguments.
     """
+    rpm = pick(speed_rpm, rpm, "speed_rpm", "rpm")
+    rpm_std = pick(speed_rpm_std, rpm_std, "speed_rpm_std", "rpm_std", default=0.0)
+    level = pick(confidence_level, level, "confidence_level", "level", default=0.9)
     x = np.asarray(x, dtype=float)
     if x.ndim != 1:
         raise InputError(f"signal shape {x.shape} is not allowed: one channel (1-D) is needed")
@@ -271,7 +282,7 @@ def estimate_creep(x, fs, *, bearing: Bearing, rpm=None, rpm_std=0.0, rpm_source
     if defect not in ("auto", "outer", "inner"):
         raise InputError(f"defect = {defect!r} is not allowed: auto, outer or inner")
     if not 0 < level < 1:
-        raise InputError(f"level = {level!r} is not allowed: a confidence level between 0 and 1")
+        raise InputError(f"confidence_level = {level!r} is not allowed: a confidence level between 0 and 1")
     if not (tolerance_rpm > 0 and math.isfinite(tolerance_rpm)):
         raise InputError(f"tolerance_rpm = {tolerance_rpm!r} is not allowed: a number > 0")
     if not (0 <= slip < 0.2):
@@ -279,18 +290,18 @@ def estimate_creep(x, fs, *, bearing: Bearing, rpm=None, rpm_std=0.0, rpm_source
     z = student_quantile(level)
     raw = Spectrum(x, fs)
     # Shaft speed: tachometer as given, otherwise the record's 1x line.
-    fr, fr_std, src, shaft_fit = None, 0.0, rpm_source, None
+    fr, fr_std, src, shaft_fit = None, 0.0, speed_source, None
     if rpm is not None:
         if not (np.isfinite(rpm) and rpm > 0):
-            raise InputError(f"rpm = {rpm!r} is not allowed: the shaft speed must be a finite number > 0")
+            raise InputError(f"speed_rpm = {rpm!r} is not allowed: the shaft speed must be a finite number > 0")
         fr, fr_std = rpm / 60.0, rpm_std / 60.0
-    if rpm is None or rpm_source != "tachometer":
+    if rpm is None or speed_source != "tachometer":
         fit = shaft_speed(raw, fr)
         if fit is not None:
             fr, fr_std, src = fit.frequency_Hz, fit.std_Hz, f"the record's 1x line ({len(fit.orders)} harmonics)"
             shaft_fit = fit
         elif fr is None:
-            raise InputError("no shaft line found in 5-200 Hz and no speed given: pass --rpm")
+            raise InputError("no shaft line found in 5-200 Hz and no speed given: pass --speed-rpm")
     T = raw.duration_s
     if T * fr < MIN_TURNS:
         raise InputError(f"record of {T:.3g} s is too short: the creep estimate needs at least {MIN_TURNS} shaft "
@@ -378,8 +389,8 @@ def estimate_creep(x, fs, *, bearing: Bearing, rpm=None, rpm_std=0.0, rpm_source
                              interference=60 * sf.bias_Hz, correlation=sf.correlation)
             cross = estimate_covariance(raw, ses, fit, m, shaft_fit, members, coef, sign * 60 * sf.birge_ratio)
     agree, combined = combine_estimates(ratio, side, z, tolerance_rpm, cross_rpm2=cross)
-    return CreepResult(defect=d_found, defect_source=d_src, shaft_rpm=60 * fr, shaft_std_rpm=60 * fr_std,
-                       shaft_source=src, fault_Hz=fit.frequency_Hz, fault_std_Hz=fit.std_Hz, level=level,
+    return CreepResult(defect=d_found, defect_source=d_src, speed_rpm=60 * fr, speed_rpm_std=60 * fr_std,
+                       shaft_source=src, fault_Hz=fit.frequency_Hz, fault_std_Hz=fit.std_Hz, confidence_level=level,
                        tolerance_rpm=tolerance_rpm, ratio=ratio, sidebands=side, combined=combined, agree=agree)
 
 
@@ -458,14 +469,15 @@ def combine_estimates(ratio: Estimate, side: Estimate, z, tol, cross_rpm2=None):
                             correlation=how if how != CORRELATION_MEASURED or not worst else worst[0])
 
 
-def creep_from_file(path, *, bearing=None, rpm=None, rpm_std=0.0, defect="auto", level=0.9, tolerance_rpm=1.0,
-                    slip=None, band=None, channel=None, fs_Hz=None):
+def creep_from_file(path, *, bearing=None, speed_rpm=None, speed_rpm_std=None, defect="auto", confidence_level=None,
+                    tolerance_rpm=1.0, slip=None, band=None, channel=None, fs_Hz=None, rpm=None, rpm_std=None, level=None):
     """:func:`estimate_creep` of a file, with the defaults ``thermobearing creep`` uses.
 
     The bearing is the one given or the one the recording names (else an :class:`InputError`). The shaft speed
-    is ``rpm`` (a tachometer, exact unless ``rpm_std``); for a simulation of this package its
+    is ``speed_rpm`` (a tachometer, exact unless ``speed_rpm_std``); for a simulation of this package its
     imposed speed; otherwise the record's 1x line near the speed the file states. ``slip``
     defaults to 0 for a simulation (pure rolling, eq 14) and :data:`DEFAULT_SLIP` for a recording.
+    ``rpm``, ``rpm_std``, ``level``: deprecated spellings of ``speed_rpm``, ``speed_rpm_std``, ``confidence_level``.
 
     Returns
     -------
@@ -476,6 +488,9 @@ def creep_from_file(path, *, bearing=None, rpm=None, rpm_std=0.0, defect="auto",
     from thermobearing.io.readers import read_signal
     from thermobearing.model.catalogue import get_bearing, recording_bearing
 
+    rpm = pick(speed_rpm, rpm, "speed_rpm", "rpm")
+    rpm_std = pick(speed_rpm_std, rpm_std, "speed_rpm_std", "rpm_std", default=0.0)
+    level = pick(confidence_level, level, "confidence_level", "level", default=0.9)
     b = None if bearing is None else get_bearing(bearing)
     sig = read_signal(path, channel=channel, fs_Hz=fs_Hz)
     simulated = sig.metadata.get("attrs", {}).get("title") == "thermobearing simulation"
@@ -492,11 +507,11 @@ def creep_from_file(path, *, bearing=None, rpm=None, rpm_std=0.0, defect="auto",
         speed, source = rpm, "tachometer"
     else:
         # A simulation's speed is imposed exactly; its pedestal signal may carry no 1x line.
-        speed, source = sig.rpm, ("tachometer" if simulated else "file")
+        speed, source = sig.speed_rpm, ("tachometer" if simulated else "file")
     s = slip if slip is not None else (0.0 if simulated else DEFAULT_SLIP)
-    res = estimate_creep(sig.samples, sig.fs_Hz, bearing=b, rpm=speed, rpm_std=rpm_std, rpm_source=source,
-                         defect=defect, level=level, tolerance_rpm=tolerance_rpm, slip=s, band=band)
-    shaft = ("--rpm" if rpm is not None else "the simulation (imposed)" if simulated
+    res = estimate_creep(sig.samples, sig.fs_Hz, bearing=b, speed_rpm=speed, speed_rpm_std=rpm_std,
+                         speed_source=source, defect=defect, confidence_level=level, tolerance_rpm=tolerance_rpm, slip=s, band=band)
+    shaft = ("--speed-rpm" if rpm is not None else "the simulation (imposed)" if simulated
              else res.shaft_source if res.shaft_source != "file" else "the file's stated speed (no 1x line found)")
     notes = dict(bearing=b.name, bearing_source=bsrc, shaft_source=shaft, slip=s,
                  slip_source="given" if slip is not None else

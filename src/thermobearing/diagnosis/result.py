@@ -14,6 +14,7 @@ import numpy as np
 from thermobearing.analysis.kurtogram import Kurtogram
 from thermobearing.diagnosis.evidence import FamilyEvidence
 from thermobearing.diagnosis.settings import FAULTS, Settings
+from thermobearing.renames import renamed_attr
 
 
 @dataclass(frozen=True)
@@ -91,7 +92,7 @@ class Diagnosis:
     kurtogram: Kurtogram
     reason: str
     fs_Hz: float
-    rpm: float
+    speed_rpm: float
     temperature_K: float | None
     settings: Settings
     suspect: str | None = None
@@ -114,6 +115,8 @@ class Diagnosis:
         if self.suspect:
             return "suspect"
         return "impulsive" if self.impulsive else "ambiguous"
+
+    rpm = property(lambda self: renamed_attr(self, "rpm", "speed_rpm"))  # deprecated spelling of speed_rpm
 
     def evidence(self) -> dict:
         """fault -> evidence dict of the method that carried that fault's best score."""
@@ -141,7 +144,7 @@ class Diagnosis:
             "method": self.method,
             "band_Hz": [float(self.band_Hz[0]), float(self.band_Hz[1])],
             "reason": self.reason,
-            "rpm": self.rpm, "fs_Hz": self.fs_Hz, "temperature_K": self.temperature_K,
+            "speed_rpm": self.speed_rpm, "fs_Hz": self.fs_Hz, "temperature_K": self.temperature_K,
             "frequencies": self.frequencies,
             "tolerance": self.tolerance,
             "ratio": self.ratio, "slip": self.slip, "apparent_outer_rpm": self.apparent_outer_rpm,

@@ -12,7 +12,7 @@ import dataclasses
 from thermobearing.errors import InputError
 
 
-def recording_spin_law(metadata: dict, bearing, rpm: float, temperature_K: float | None, law: str | None = None):
+def recording_spin_law(metadata: dict, bearing, speed_rpm: float, temperature_K: float | None, law: str | None = None):
     """The spin law for :func:`~thermobearing.diagnosis.verdict.diagnose` and its account.
 
     Parameters
@@ -21,7 +21,7 @@ def recording_spin_law(metadata: dict, bearing, rpm: float, temperature_K: float
         ``Signal.metadata`` of the recording.
     bearing : Bearing
         The bearing diagnosed.
-    rpm : float
+    speed_rpm : float
         Shaft speed, rpm.
     temperature_K : float or None
         Operating temperature; None: no law (returns ``(law, None)``).
@@ -53,14 +53,14 @@ def recording_spin_law(metadata: dict, bearing, rpm: float, temperature_K: float
         name = p.model.spin_law if own else (law or DEFAULT_LAW)
         c = p.model.spin_coefficient if own and p.model.spin_coefficient is not None else get_law(name).coefficient
 
-        def from_run(shaft_rpm, T):
-            return float(spin_rpm_for(with_overrides(p, speed_rpm=shaft_rpm), T, name, c))
+        def from_run(speed_rpm, T):
+            return float(spin_rpm_for(with_overrides(p, speed_rpm=speed_rpm), T, name, c))
 
         why = ("the simulation's own prescribed law" if own else
                ("the law asked for" if law else "default law")) + \
             f", with its materials ({p.bearing_material.name} in {p.pedestal_material.name}): {get_law(name).describe()}"
-        return from_run, {"outer_rpm": from_run(rpm, temperature_K), "law": name, "coefficient": c,
+        return from_run, {"outer_rpm": from_run(speed_rpm, temperature_K), "law": name, "coefficient": c,
                           "ring_material": p.bearing_material.name, "housing_material": p.pedestal_material.name,
                           "reason": why}
-    est = spin_for_bearing(bearing, rpm, temperature_K, law)
+    est = spin_for_bearing(bearing, speed_rpm, temperature_K, law)
     return est.law, est.as_dict()

@@ -28,6 +28,7 @@ import numpy as np
 from scipy import optimize, stats
 
 from thermobearing.errors import InputError
+from thermobearing.renames import pick, renamed_attr
 from thermobearing.model.params import RunParams
 from thermobearing.model.thermal import fit_clearance_for
 
@@ -103,7 +104,7 @@ class LawFit:
     """Result of a spin-law calibration."""
 
     law: LawConstant
-    level: float
+    confidence_level: float
     low: float
     high: float
     n_points: int
@@ -112,6 +113,8 @@ class LawFit:
     residuals: list
     loo: list = field(default_factory=list)
     quantity: str = "frequency_Hz"
+
+    level = property(lambda self: renamed_attr(self, "level", "confidence_level"))  # deprecated spelling
 
     def to_dict(self) -> dict:
         d = asdict(self)
@@ -125,13 +128,16 @@ def _series_check(temps):
                          "needs points at two or more temperatures")
 
 
-def fit_frequencies(points, p: RunParams, rpm, level=0.9, name="calibrated", source="", loo=True) -> LawFit:
+def fit_frequencies(points, p: RunParams, speed_rpm, confidence_level=None, name="calibrated", source="", loo=True,
+                    level=None) -> LawFit:
     """c_s from defect frequencies at known temperatures: f = a_s (1 + c_s x), x = growth / d_0.
 
     ``points``: (series, temperature_K, frequency_Hz[, std_Hz]) with one zero-creep frequency
     a_s fitted per series (the 100 K offset of docs/model.rst §10, removed by the fit) and one
     shared c_s. The relation holds because every defect frequency scales with n_i - n_o.
+    ``confidence_level``: of the interval, default 0.9 (``level``: its deprecated spelling).
     """
+    level = pick(confidence_level, level, "confidence_level", "level", default=0.9)
     check_growth(p)
     pts = [tuple(pt) + ((0.0,) if len(pt) == 3 else ()) for pt in points]
     series = sorted({s for s, *_ in pts})
@@ -177,14 +183,15 @@ def fit_frequencies(points, p: RunParams, rpm, level=0.9, name="calibrated", sou
             t_i = stats.t.ppf(0.5 + level / 2, di)
             out.append(LeaveOneOut(label=pts[i][0], temperature_K=float(temps[i]), measured=float(y[i]),
                                    predicted=pred, low=float(pred - t_i * se), high=float(pred + t_i * se)))
-    return LawFit(law=law, level=level, low=float(c - tq * sc), high=float(c + tq * sc), n_points=n, n_parameters=k,
+    return LawFit(law=law, confidence_level=level, low=float(c - tq * sc), high=float(c + tq * sc), n_points=n, n_parameters=k,
                   offsets={s: float(q[j]) for j, s in enumerate(series)}, residuals=resid, loo=out)
 
 
-def fit_creep(points, p: RunParams, level=0.9, name="calibrated", source="", loo=True) -> LawFit:
+def fit_creep(points, p: RunParams, confidence_level=None, name="calibrated", source="", loo=True,
+              level=None) -> LawFit:
     """c_s from measured creep at known temperatures: -n_o = c_s n_i growth / d_0 (through the origin).
 
-    ``points``: (label, temperature_K, shaft_rpm, outer_rpm, std_rpm[, bound_rpm]); ``bound_rpm``
+    ``points``: (label, temperature_K, speed_rpm, outer_rpm, std_rpm[, bound_rpm]); ``bound_rpm``
     is the estimate's systematic bound (kinematic slip, neighbouring lines; 0 when left out).
     Weighted least squares with weights 1 / (std^2 + bound^2 / 3) (the bound as a uniform law, for
     the weights only); the standard error from the stds, inflated by the Birge ratio when the
@@ -192,7 +199,9 @@ def fit_creep(points, p: RunParams, level=0.9, name="calibrated", source="", loo
     The bounds are biases that need not average out over the points (a kinematic slip has one
     sign on one machine): they give a bound on c_s, sum w_i abs(x_i) bound_i / sum w_i x_i^2,
     added to each side of its interval and carried by the law (``LawConstant.bound``).
+    ``confidence_level``: of the interval, default 0.9 (``level``: its deprecated spelling).
     """
+    level = pick(confidence_level, level, "confidence_level", "level", default=0.9)
     check_growth(p)
     temps = np.array([pt[1] for pt in points], dtype=float)
     _series_check(temps)
@@ -235,16 +244,16 @@ def fit_creep(points, p: RunParams, level=0.9, name="calibrated", source="", loo
             half = t_i * se + bi * abs(xs[i]) + bd[i]
             out.append(LeaveOneOut(label=str(points[i][0]), temperature_K=float(temps[i]), measured=-float(ys[i]),
                                    predicted=float(pred), low=float(pred - half), high=float(pred + half)))
-    return LawFit(law=law, level=level, low=float(c - tq * sc - bc), high=float(c + tq * sc + bc), n_points=n,
+    return LawFit(law=law, confidence_level=level, low=float(c - tq * sc - bc), high=float(c + tq * sc + bc), n_points=n,
                   n_parameters=1, offsets={}, residuals=[float(r) for r in (c * xs - ys)], loo=out, quantity="outer_rpm")
 
 
-def table5_fit(level=0.9, loo=True) -> LawFit:
+def table5_fit(confidence_level=None, loo=True, level=None) -> LawFit:
     """The built-in example: Table 5's experiment, both series, one shared c_s (docs/model.rst §10, §12)."""
     from thermobearing.model.params import preset
 
     pts = [("inner", t, fi) for t, fi, _ in TABLE5] + [("outer", t, fo) for t, _, fo in TABLE5]
-    return fit_frequencies(pts, preset("paper2021"), TABLE5_RPM, level=level, name="table5", loo=loo,
+    return fit_frequencies(pts, preset("paper2021"), TABLE5_RPM, confidence_level=pick(confidence_level, level, "confidence_level", "level"), name="table5", loo=loo,
                            source="fitted on the paper's Table 5 experiment (inner and outer, 100-300 K)")
 
 

@@ -22,6 +22,7 @@ import numpy as np
 
 from thermobearing.diagnosis.spinlaw import LawConstant, run_clearance_growth_m
 from thermobearing.errors import InputError
+from thermobearing.renames import pick, renamed_attr
 from thermobearing.model.params import Bearing, RunParams
 
 #: Temperature range searched (K), relative to T_0 at the top end.
@@ -82,7 +83,7 @@ class Thermometry:
     temperature_K: float
     low_K: float
     high_K: float
-    level: float
+    confidence_level: float
     growth_um: float
     growth_low_um: float
     growth_high_um: float
@@ -92,6 +93,8 @@ class Thermometry:
     outer_rpm: float
     materials: str
     note: str
+
+    level = property(lambda self: renamed_attr(self, "level", "confidence_level"))  # deprecated spelling
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -107,9 +110,13 @@ def temperature_of_growth(fit: ThermalFit, g_m):
     return np.interp(g_m, gs, Ts, left=T0, right=np.nan)
 
 
-def temperature_from_creep(outer_rpm, std_rpm, bound_rpm, shaft_rpm, shaft_std_rpm, law: LawConstant,
-                           fit: ThermalFit | RunParams, level=0.9, n_draws=20000, seed=0) -> Thermometry:
-    """Temperature and its ``level`` interval from one creep estimate through ``law`` (see the module)."""
+def temperature_from_creep(outer_rpm, std_rpm, bound_rpm, speed_rpm, speed_rpm_std, law: LawConstant,
+                           fit: ThermalFit | RunParams, confidence_level=None, n_draws=20000, seed=0,
+                           level=None) -> Thermometry:
+    """Temperature and its ``confidence_level`` interval (default 0.9) from one creep estimate through
+    ``law`` (see the module); ``level`` is the deprecated spelling of ``confidence_level``."""
+    level = pick(confidence_level, level, "confidence_level", "level", default=0.9)
+    shaft_rpm, shaft_std_rpm = speed_rpm, speed_rpm_std
     if isinstance(fit, RunParams):
         fit = thermal_fit_of_run(fit, "run parameters")
     check_fit(fit, "this bearing")
@@ -141,6 +148,6 @@ def temperature_from_creep(outer_rpm, std_rpm, bound_rpm, shaft_rpm, shaft_std_r
             f"{fit.fit_clearance_m * 1e6:g} um" if below else
             f"through law {law.name!r} (c_s = {law.coefficient:.4g} +- {law.std:.2g}"
             + (f", +-{law.bound:.2g} bound" if law.bound else "") + f": {law.source})")
-    return Thermometry(temperature_K=t0, low_K=lo, high_K=hi, level=level, growth_um=g0 * 1e6,
+    return Thermometry(temperature_K=t0, low_K=lo, high_K=hi, confidence_level=level, growth_um=g0 * 1e6,
                        growth_low_um=glo, growth_high_um=ghi, law=asdict(law), reference_temperature_K=T0,
                        below_reference=bool(below), outer_rpm=float(outer_rpm), materials=fit.materials, note=note)

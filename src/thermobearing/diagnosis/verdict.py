@@ -77,6 +77,7 @@ import numpy as np
 from thermobearing.analysis.envelope import (analytic_band, cepstral_prewhitening,  # noqa: F401
                        discrete_random_separation, squared_envelope_spectrum)
 from thermobearing.errors import InputError
+from thermobearing.renames import pick
 from thermobearing.model.catalogue import get_bearing, recording_bearing
 from thermobearing.model.kinematics import bearing_frequencies
 from thermobearing.analysis.kurtogram import Kurtogram, fast_kurtogram  # noqa: F401
@@ -111,7 +112,7 @@ def _inputs(x, fs_Hz, bearing, rpm, temperature_K, outer_rpm):
     if hasattr(x, "samples") and hasattr(x, "fs_Hz"):  # a Signal (io.readers); duck-typed: io stays a leaf
         sig = x
         fs_Hz = sig.fs_Hz if fs_Hz is None else fs_Hz
-        rpm = sig.rpm if rpm is None else rpm
+        rpm = sig.speed_rpm if rpm is None else rpm
         if bearing is None:
             named = recording_bearing(sig.metadata, sig.channel)
             if named is None:
@@ -119,12 +120,12 @@ def _inputs(x, fs_Hz, bearing, rpm, temperature_K, outer_rpm):
                                  "name such as '6205-2RS' or a Bearing")
             bearing = named[0]
         if rpm is None:
-            raise InputError("the recording states no shaft speed: pass rpm=")
+            raise InputError("the recording states no shaft speed: pass speed_rpm=")
         if temperature_K is None and outer_rpm is None:
             temperature_K = stated_temperature(sig)  # a simulation, a CSV sidecar: as the command line does
         x = sig.samples
     elif fs_Hz is None:
-        raise InputError("fs_Hz is required with an array: diagnose(x, fs_Hz, bearing=..., rpm=...), or pass a "
+        raise InputError("fs_Hz is required with an array: diagnose(x, fs_Hz, bearing=..., speed_rpm=...), or pass a "
                          "Signal from read_signal()")
     if bearing is None:
         raise InputError("bearing is required: a catalogue name such as '6205-2RS', a TOML file or a Bearing")
@@ -133,11 +134,11 @@ def _inputs(x, fs_Hz, bearing, rpm, temperature_K, outer_rpm):
     elif not isinstance(bearing, Bearing):
         raise InputError(f"bearing = {bearing!r} is not allowed: a catalogue name, a TOML file or a Bearing")
     if rpm is None:
-        raise InputError("rpm is required: the shaft speed, rpm")
+        raise InputError("speed_rpm is required: the shaft speed, rpm")
     try:
         fs, rpm = float(fs_Hz), float(rpm)
     except (TypeError, ValueError):
-        raise InputError(f"fs_Hz = {fs_Hz!r}, rpm = {rpm!r}: both must be numbers") from None
+        raise InputError(f"fs_Hz = {fs_Hz!r}, speed_rpm = {rpm!r}: both must be numbers") from None
     return np.asarray(x, dtype=float), fs, bearing, rpm, check_temperature(temperature_K)
 
 
@@ -165,15 +166,15 @@ def check_temperature(temperature_K, name: str = "temperature_K"):
     return t
 
 
-def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = None, rpm: float | None = None,
+def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = None, speed_rpm: float | None = None,
              temperature_K: float | None = None, outer_rpm: float | None = None, settings: Settings = DEFAULTS,
-             resolution_Hz: float | None = None, spin_law=None) -> Diagnosis:
+             resolution_Hz: float | None = None, spin_law=None, rpm: float | None = None) -> Diagnosis:
     """Diagnose one vibration record (docs/diagnosis.rst §2-3; Smith & Randall 2015).
 
     >>> from thermobearing import read_signal, diagnose            # doctest: +SKIP
     >>> diagnose(read_signal("130.mat")).verdict                   # doctest: +SKIP
     'outer'
-    >>> diagnose(samples, 12000.0, bearing="6205-2RS", rpm=1797)   # doctest: +SKIP
+    >>> diagnose(samples, 12000.0, bearing="6205-2RS", speed_rpm=1797)   # doctest: +SKIP
 
     Parameters
     ----------
@@ -187,8 +188,9 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
         Geometry, or a catalogue name or TOML file for
         :func:`~thermobearing.model.catalogue.get_bearing` (e.g. ``"6205-2RS"``). Default with a
         Signal: the bearing its file names (CWRU, MFPT, IMS, a simulation).
-    rpm : float
-        Shaft (inner-ring) speed, rpm; default with a Signal: the speed its file states.
+    speed_rpm : float
+        Shaft (inner-ring) speed, rpm; default with a Signal: the speed its file states (``rpm``: the
+        deprecated spelling, accepted with a DeprecationWarning).
     temperature_K : float, optional
         Operating temperature: the outer-ring spin then follows ``spin_law`` and its spread over
         +- ``settings.temperature_uncertainty_K`` widens the search window. Default
@@ -210,8 +212,9 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
     Raises
     ------
     InputError
-        fs <= 0, rpm <= 0, NaN/inf samples, a signal too short for the resolution asked.
+        fs <= 0, speed_rpm <= 0, NaN/inf samples, a signal too short for the resolution asked.
     """
+    rpm = pick(speed_rpm, rpm, "speed_rpm", "rpm")
     s = settings
     if hasattr(x, "samples") and spin_law is None and outer_rpm is None:
         # A Signal: its own spin law where it is a simulation, as the command line does.
@@ -225,7 +228,7 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
     if not (np.isfinite(fs) and fs > 0):
         raise InputError(f"fs_Hz = {fs!r} is not allowed: the sampling rate must be a finite number > 0 Hz")
     if not (np.isfinite(rpm) and rpm > 0):
-        raise InputError(f"rpm = {rpm!r} is not allowed: the shaft speed must be a finite number > 0")
+        raise InputError(f"speed_rpm = {rpm!r} is not allowed: the shaft speed must be a finite number > 0")
     if not np.all(np.isfinite(x)):
         raise InputError(f"signal contains {int(np.sum(~np.isfinite(x)))} NaN or inf samples: only finite "
                          f"values are allowed")
@@ -501,7 +504,7 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
     metrics = band_metrics(carrier.f_Hz, carrier.ses, carrier.floor, bands)
     return Diagnosis(verdict=verdict, scores=scores, method=method, band_Hz=band, frequencies=freqs,
                      tolerance=tol, ratio=ratio, slip=slip, apparent_outer_rpm=spin, methods=methods,
-                     kurtogram=kg, reason=reason, fs_Hz=float(fs), rpm=float(rpm),
+                     kurtogram=kg, reason=reason, fs_Hz=float(fs), speed_rpm=float(rpm),
                      temperature_K=None if temperature_K is None else float(temperature_K), settings=s,
                      suspect=suspect, significance=significance, fault_bands=bands, band_metrics=metrics,
                      band_metrics_method=carrier.method, impulsive=unexplained)

@@ -15,7 +15,7 @@ unknown, by the file's first bytes:
   in ``FS`` (full scale); ``sensitivity`` (units per count or per full scale) turns them into
   physical units. Never normalised silently; malformed headers and short data chunks are refused.
 * CSV/TXT: numeric columns, optional header, optional JSON sidecar ``<file>.json`` (or
-  ``<stem>.json``) with ``fs_Hz``, ``unit``, ``rpm``, ``channel``, ``bearing`` (a catalogue name or
+  ``<stem>.json``) with ``fs_Hz``, ``unit``, ``speed_rpm`` (``rpm``: its deprecated spelling), ``channel``, ``bearing`` (a catalogue name or
   a TOML file in the sidecar's folder). A time column and a sidecar rate that disagree are an
   error. IMS ASCII snapshots are recognised by content and layout only (tab separated, 4 or 8
   columns of three-decimal values, 20,480 rows, no sidecar): 20 kHz, 2000 rpm, channels ch1..ch8.
@@ -42,6 +42,7 @@ from typing import Any
 import numpy as np
 
 from thermobearing.errors import InputError
+from thermobearing.renames import notice, pick, rename_keys
 from thermobearing.io.mat import CWRU_48K_RECORDS, MAX_ELEMENTS, _read_mat  # noqa: F401  (CWRU_48K_RECORDS: public here)
 
 __all__ = ["Signal", "read_signal", "CWRU_48K_RECORDS", "MIN_SAMPLES", "FS_MAX_HZ", "MAX_SAMPLES"]
@@ -80,8 +81,8 @@ class Signal:
         Unit of the samples (``g``, ``m/s^2``, ``counts``, ``FS`` ...).
     channel : str
         Channel or variable name.
-    rpm : float or None
-        Shaft (inner-ring) speed in rpm when the file states it.
+    speed_rpm : float or None
+        Shaft (inner-ring) speed in rpm when the file states it (``rpm``: its deprecated spelling).
     metadata : dict
         Format-specific information (``format``, record number, load, where fs came from ...).
     source : str
@@ -92,7 +93,7 @@ class Signal:
     fs_Hz: float
     unit: str = "unknown"
     channel: str = "0"
-    rpm: float | None = None
+    speed_rpm: float | None = None
     metadata: dict = field(default_factory=dict)
     source: str = ""
 
@@ -101,8 +102,8 @@ class Signal:
         x = _check_samples(self.samples, where, self.channel)
         object.__setattr__(self, "samples", x)
         object.__setattr__(self, "fs_Hz", _check_fs(self.fs_Hz, where))
-        if self.rpm is not None:
-            object.__setattr__(self, "rpm", _check_rpm(self.rpm, where))
+        if self.speed_rpm is not None:
+            object.__setattr__(self, "speed_rpm", _check_rpm(self.speed_rpm, where))
         object.__setattr__(self, "channel", str(self.channel))
         object.__setattr__(self, "unit", str(self.unit))
         object.__setattr__(self, "source", str(self.source))
@@ -120,8 +121,14 @@ class Signal:
 
     @property
     def shaft_Hz(self) -> float | None:
-        """Shaft rate rpm / 60, Hz, or None."""
-        return None if self.rpm is None else self.rpm / 60.0
+        """Shaft rate speed_rpm / 60, Hz, or None."""
+        return None if self.speed_rpm is None else self.speed_rpm / 60.0
+
+    @property
+    def rpm(self) -> float | None:
+        """Deprecated spelling of :attr:`speed_rpm`."""
+        notice("Signal.rpm", "Signal.speed_rpm")
+        return self.speed_rpm
 
     @property
     def time_s(self) -> np.ndarray:
@@ -130,7 +137,7 @@ class Signal:
 
     def __repr__(self) -> str:
         return (f"Signal(n_samples={self.n_samples}, fs_Hz={self.fs_Hz:g}, unit={self.unit!r}, "
-                f"channel={self.channel!r}, rpm={self.rpm!r}, source={self.source!r})")
+                f"channel={self.channel!r}, speed_rpm={self.speed_rpm!r}, source={self.source!r})")
 
 
 def _check_samples(x, where: str, channel, min_samples: int = 1) -> np.ndarray:
@@ -206,7 +213,8 @@ def _sidecar(path: Path) -> tuple[dict, Path | None]:
             except json.JSONDecodeError as exc:
                 raise InputError(f"{cand}: sidecar is not valid JSON: {_line(exc)}") from None
             if not isinstance(d, dict):
-                raise InputError(f"{cand}: sidecar must hold one JSON object with fs_Hz, unit, rpm, channel")
+                raise InputError(f"{cand}: sidecar must hold one JSON object with fs_Hz, unit, speed_rpm, channel")
+            d = rename_keys(d, {"rpm": "speed_rpm"}, f"sidecar {cand}")
             _check_sidecar_keys(d, cand)
             if isinstance(d.get("bearing"), str):
                 d["bearing"] = _sidecar_bearing(d["bearing"], cand)
@@ -214,7 +222,7 @@ def _sidecar(path: Path) -> tuple[dict, Path | None]:
     return {}, None
 
 
-SIDECAR_KEYS = ("fs_Hz", "unit", "rpm", "channel", "bearing", "temperature_K")
+SIDECAR_KEYS = ("fs_Hz", "unit", "speed_rpm", "channel", "bearing", "temperature_K")
 
 
 def _check_sidecar_keys(d: dict, side: Path) -> None:
@@ -337,13 +345,13 @@ def _read_text(path: Path, channel) -> dict:
         meta["sidecar"] = str(side_path)
         # The reader's own keys (format, columns, fs_source, sidecar) are not the sidecar's to replace.
         meta.update({k: v for k, v in side.items()
-                     if k not in ("fs_Hz", "unit", "rpm", "channel") and k not in meta and k != "fs_source"})
+                     if k not in ("fs_Hz", "unit", "speed_rpm", "channel") and k not in meta and k != "fs_source"})
         if "fs_Hz" in side:
             if fs is not None and not _same_rate(fs, side["fs_Hz"]):
                 meta["fs_conflict"] = (f"sampling rates disagree: {fs:.6g} Hz from {fs_source}, "
                                        f"{side['fs_Hz']!r} Hz in sidecar {side_path.name}")
             fs, fs_source = side["fs_Hz"], "sidecar"
-        rpm = side.get("rpm", rpm)
+        rpm = side.get("speed_rpm", rpm)
         unit = str(side.get("unit", unit))
     meta["fs_source"] = fs_source
     return dict(samples=df.iloc[:, col].to_numpy(), fs=fs, unit=unit, channel=data_names[idx], rpm=rpm, meta=meta)
@@ -396,8 +404,8 @@ def _sniff(path: Path):
     raise InputError(f"{path}: unknown file format: allowed are .mat (CWRU, MFPT, generic), .wav, .csv/.txt, .nc")
 
 
-def read_signal(path, channel=None, fs_Hz=None, sensitivity=None, *, rpm=None, unit=None,
-                min_samples: int = MIN_SAMPLES) -> Signal:
+def read_signal(path, channel=None, fs_Hz=None, sensitivity=None, *, speed_rpm=None, unit=None,
+                min_samples: int = MIN_SAMPLES, rpm=None) -> Signal:
     """Read one channel of a vibration file (see the module docstring for the formats).
 
     Parameters
@@ -413,8 +421,8 @@ def read_signal(path, channel=None, fs_Hz=None, sensitivity=None, *, rpm=None, u
     sensitivity : float, optional
         Scale factor, physical units per count (integer WAV) or per full scale (float WAV), or per
         raw unit for other formats; the samples are multiplied by it.
-    rpm : float, optional
-        Shaft speed, rpm; overrides the file's.
+    speed_rpm : float, optional
+        Shaft speed, rpm; overrides the file's (``rpm``: its deprecated spelling).
     unit : str, optional
         Unit of the result; with ``sensitivity`` it defaults to ``g``.
     min_samples : int
@@ -431,6 +439,7 @@ def read_signal(path, channel=None, fs_Hz=None, sensitivity=None, *, rpm=None, u
         dtype; NaN/inf; no or an absurd sampling rate; too few samples. One-line message.
     """
     from thermobearing.io.inputs import path_problem
+    speed_rpm = pick(speed_rpm, rpm, "speed_rpm", "rpm")
     why = path_problem(path)
     if why:
         raise InputError(f"{str(path)[:120]!r}: is not allowed as a file name: the name {why}")
@@ -487,8 +496,8 @@ def read_signal(path, channel=None, fs_Hz=None, sensitivity=None, *, rpm=None, u
         out_unit = "g" if unit is None else str(unit)
     if x.max() == x.min():  # not np.ptp: max - min of +-1e308 overflows, with a warning before the error
         raise InputError(f"{p}: channel {r['channel']} is constant (all samples = {x[0]:g}): a dead or empty channel")
-    the_rpm = r["rpm"] if rpm is None else rpm
-    if rpm is not None:
-        meta["rpm_source"] = "override"
+    the_rpm = r["rpm"] if speed_rpm is None else speed_rpm
+    if speed_rpm is not None:
+        meta["speed_rpm_source"] = "override"
     return Signal(samples=x, fs_Hz=fs, unit=out_unit, channel=r["channel"],
-                  rpm=None if the_rpm is None else _check_rpm(the_rpm, where), metadata=meta, source=str(p))
+                  speed_rpm=None if the_rpm is None else _check_rpm(the_rpm, where), metadata=meta, source=str(p))

@@ -13,6 +13,7 @@ import math
 from dataclasses import asdict, dataclass
 
 from thermobearing.model.catalogue import get_bearing
+from thermobearing.renames import renamed_kwargs
 from thermobearing.model.params import Bearing, RunParams
 
 RPM = 2 * math.pi / 60  # rad/s per rpm
@@ -43,13 +44,14 @@ class DefectFrequencies:
         return d
 
 
-def defect_frequencies(rpm, outer_rpm=0.0, *, n_balls, ball_diameter_m, pitch_diameter_m,
+@renamed_kwargs(rpm="speed_rpm")
+def defect_frequencies(speed_rpm, outer_rpm=0.0, *, n_balls, ball_diameter_m, pitch_diameter_m,
                        contact_angle_deg=0.0) -> DefectFrequencies:
     """FTF, BPFO, BPFI, BSF and BDF with signed shaft and outer-ring speeds (docs/diagnosis.rst §1).
 
-    ``rpm`` is the shaft (inner-ring) speed and ``outer_rpm`` the outer ring's, both in rpm and
+    ``speed_rpm`` is the shaft (inner-ring) speed (``rpm``: its deprecated spelling) and ``outer_rpm`` the outer ring's, both in rpm and
     signed (negative: turning against the shaft), as in :func:`~thermobearing.diagnosis.verdict.diagnose`.
-    With f_i = rpm / 60, f_o = outer_rpm / 60 and gamma = (d / D) cos(alpha):
+    With f_i = speed_rpm / 60, f_o = outer_rpm / 60 and gamma = (d / D) cos(alpha):
     FTF = [f_i (1 - gamma) + f_o (1 + gamma)] / 2 in the ground frame;
     BPFO = Z abs(f_i - f_o) (1 - gamma) / 2; BPFI = Z abs(f_i - f_o) (1 + gamma) / 2;
     BSF = abs(f_i - f_o) (D / 2d) (1 - gamma^2); BDF = 2 BSF. With f_o = 0 these are Harris &
@@ -63,7 +65,7 @@ def defect_frequencies(rpm, outer_rpm=0.0, *, n_balls, ball_diameter_m, pitch_di
         raise ValueError(f"ball_diameter_m = {ball_diameter_m!r} is not allowed: must be > 0 and < "
                          f"pitch_diameter_m = {pitch_diameter_m!r}")
     gamma = ball_diameter_m / pitch_diameter_m * math.cos(math.radians(contact_angle_deg))
-    inner_Hz, outer_Hz = rpm / 60.0, outer_rpm / 60.0
+    inner_Hz, outer_Hz = speed_rpm / 60.0, outer_rpm / 60.0
     rel = abs(inner_Hz - outer_Hz)
     return DefectFrequencies(
         shaft_Hz=float(inner_Hz), outer_Hz=float(outer_Hz),
@@ -74,16 +76,18 @@ def defect_frequencies(rpm, outer_rpm=0.0, *, n_balls, ball_diameter_m, pitch_di
     )
 
 
-def bearing_frequencies(bearing, rpm, outer_rpm=0.0) -> DefectFrequencies:
+@renamed_kwargs(rpm="speed_rpm")
+def bearing_frequencies(bearing, speed_rpm, outer_rpm=0.0) -> DefectFrequencies:
     """:func:`defect_frequencies` of a bearing: a :class:`~thermobearing.model.params.Bearing` or a
-    catalogue name (:func:`~thermobearing.model.catalogue.get_bearing`), speeds in rpm.
+    catalogue name (:func:`~thermobearing.model.catalogue.get_bearing`), speeds in rpm (``rpm``: the
+    deprecated spelling of ``speed_rpm``).
 
     >>> round(bearing_frequencies("6205-2RS", 1797).bpfi_Hz, 2)
     162.19
     """
     if isinstance(bearing, str):
         bearing = get_bearing(bearing)
-    return defect_frequencies(rpm, outer_rpm, n_balls=bearing.n_balls,
+    return defect_frequencies(speed_rpm, outer_rpm, n_balls=bearing.n_balls,
                               ball_diameter_m=bearing.ball_diameter_m,
                               pitch_diameter_m=bearing.pitch_diameter_m,
                               contact_angle_deg=bearing.contact_angle_deg)

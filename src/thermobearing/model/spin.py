@@ -47,6 +47,7 @@ from functools import cache
 import numpy as np
 
 from thermobearing.errors import InputError
+from thermobearing.renames import renamed_kwargs
 from thermobearing.model.params import Bearing, Material, Pedestal, RunParams, preset, with_overrides
 from thermobearing.model.thermal import fit_clearance_m
 
@@ -279,7 +280,7 @@ def _material(m) -> Material:
 
 
 def _params_for(bearing: Bearing, ring: Material, housing: Material, pedestal: Pedestal | None,
-                formula: str, shaft_rpm: float) -> RunParams:
+                formula: str, speed_rpm: float) -> RunParams:
     """A RunParams carrying the bearing, its materials and a housing for eqs 1-3."""
     base = _paper()
     if pedestal is None:
@@ -296,7 +297,7 @@ def _params_for(bearing: Bearing, ring: Material, housing: Material, pedestal: P
                                    record_rate_Hz=1e6, output_rate_Hz=1e6, duration_s=1e-5, settle_time_s=0.0)
     p = dataclasses.replace(base, bearing=bearing, pedestal=pedestal, numerics=numerics,
                             bearing_material=BearingMaterial(**as_b), pedestal_material=PedestalMaterial(**as_h))
-    return with_overrides(p, clearance_formula=formula, speed_rpm=float(shaft_rpm))
+    return with_overrides(p, clearance_formula=formula, speed_rpm=float(speed_rpm))
 
 
 def clearance_growth_m(temperature_K, *, bearing: Bearing | str = "paper2021", ring_material=None,
@@ -333,7 +334,8 @@ def _resolve(bearing, ring_material, housing_material):
     return b, _material(ring), _material(housing), known
 
 
-def outer_spin_rpm(law: str, shaft_rpm: float, temperature_K, *, bearing: Bearing | str = "paper2021",
+@renamed_kwargs(shaft_rpm="speed_rpm")
+def outer_spin_rpm(law: str, speed_rpm: float, temperature_K, *, bearing: Bearing | str = "paper2021",
                    ring_material=None, housing_material=None, pedestal: Pedestal | None = None,
                    formula: str | None = None, orbit_ratio: float = 1.0):
     """Outer-ring spin (rpm, negative = backward) of a named law for a bearing at temperature T.
@@ -342,8 +344,8 @@ def outer_spin_rpm(law: str, shaft_rpm: float, temperature_K, *, bearing: Bearin
     ----------
     law : str
         One of :data:`LAW_NAMES`.
-    shaft_rpm : float
-        Inner-ring speed, rpm.
+    speed_rpm : float
+        Inner-ring (shaft) speed, rpm (``shaft_rpm``: its deprecated spelling).
     temperature_K : float or array
         Operating temperature(s); the fit is delta_0 at the reference temperature T_0 = 100 K.
     bearing : Bearing or str
@@ -360,9 +362,9 @@ def outer_spin_rpm(law: str, shaft_rpm: float, temperature_K, *, bearing: Bearin
     """
     lw = get_law(law)
     b, ring, housing, known = _resolve(bearing, ring_material, housing_material)
-    p = _params_for(b, ring, housing, pedestal, _formula(formula, known), shaft_rpm)
+    p = _params_for(b, ring, housing, pedestal, _formula(formula, known), speed_rpm)
     c = orbit_ratio if lw.name == "rolling" else lw.coefficient
-    out = -c * float(shaft_rpm) * _creep_ratio(p, temperature_K) + 0.0  # no -0.0 rpm below T_0
+    out = -c * float(speed_rpm) * _creep_ratio(p, temperature_K) + 0.0  # no -0.0 rpm below T_0
     if ring.expansion_per_K == housing.expansion_per_K and p.model.clearance_formula == "linear":
         # Only the fit delta_0 itself scales (delta_0 lambda dT: 2e-8 m for 3 um at 500 K, 1e-3 rpm);
         # no clearance opens between materials that expand alike.
@@ -370,7 +372,8 @@ def outer_spin_rpm(law: str, shaft_rpm: float, temperature_K, *, bearing: Bearin
     return float(out) if np.ndim(out) == 0 else out
 
 
-def temperature_for_spin_K(law: str, shaft_rpm: float, outer_rpm: float, *, bearing: Bearing | str = "paper2021",
+@renamed_kwargs(shaft_rpm="speed_rpm")
+def temperature_for_spin_K(law: str, speed_rpm: float, outer_rpm: float, *, bearing: Bearing | str = "paper2021",
                            ring_material=None, housing_material=None, pedestal: Pedestal | None = None,
                            formula: str | None = None, orbit_ratio: float = 1.0, t_max_K: float = 3000.0) -> float:
     """Inverse of :func:`outer_spin_rpm`: the temperature at which the law gives ``outer_rpm``.
@@ -382,13 +385,13 @@ def temperature_for_spin_K(law: str, shaft_rpm: float, outer_rpm: float, *, bear
     from scipy.optimize import brentq
 
     b, ring, housing, known = _resolve(bearing, ring_material, housing_material)
-    p = _params_for(b, ring, housing, pedestal, _formula(formula, known), shaft_rpm)
+    p = _params_for(b, ring, housing, pedestal, _formula(formula, known), speed_rpm)
     t0 = p.pedestal.reference_temperature_K
     lw = get_law(law)
     c = orbit_ratio if lw.name == "rolling" else lw.coefficient
 
     def f(t):
-        return -c * float(shaft_rpm) * float(_creep_ratio(p, t)) - outer_rpm
+        return -c * float(speed_rpm) * float(_creep_ratio(p, t)) - outer_rpm
 
     lo, hi = f(t0), f(t_max_K)
     if c == 0 or ring.expansion_per_K == housing.expansion_per_K or lo * hi > 0:
@@ -413,12 +416,13 @@ class SpinEstimate:
         return dataclasses.asdict(self)
 
 
-def spin_for_bearing(bearing: Bearing | str, shaft_rpm: float, temperature_K: float, law: str | None = None,
+@renamed_kwargs(shaft_rpm="speed_rpm")
+def spin_for_bearing(bearing: Bearing | str, speed_rpm: float, temperature_K: float, law: str | None = None,
                      *, ring_material=None, housing_material=None) -> SpinEstimate:
     """:func:`outer_spin_rpm` with the reason it is what it is, in words; default law :data:`DEFAULT_LAW`."""
     b, ring, housing, known = _resolve(bearing, ring_material, housing_material)
     lw = get_law(law or DEFAULT_LAW)
-    rpm = outer_spin_rpm(lw.name, shaft_rpm, temperature_K, bearing=b, ring_material=ring, housing_material=housing)
+    rpm = outer_spin_rpm(lw.name, speed_rpm, temperature_K, bearing=b, ring_material=ring, housing_material=housing)
     why = "default law, the rigid-ring prediction" if law is None else "law asked for"
     src = "" if known is None or (ring_material is not None and housing_material is not None) else \
         f" ({known.source})"

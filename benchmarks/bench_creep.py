@@ -80,7 +80,7 @@ def cal_point(T, r, e):
     """A calibration point as ``thermobearing calibrate`` makes it (calibrate.spec.record_creep): the
     estimate's systematic bound kept apart from its std (fit_creep weights it as a uniform law,
     variance bound^2 / 3, and carries it as a bound on c_s)."""
-    return (f"{T:g}", T, r.shaft_rpm, e.outer_rpm, e.std_rpm, e.bound_rpm)
+    return (f"{T:g}", T, r.speed_rpm, e.outer_rpm, e.std_rpm, e.bound_rpm)
 
 
 def noisy(a_full_clean, snr_dB, seed):
@@ -139,7 +139,7 @@ def main():
         clean, keep, fs, spin = recs[(c_s, d, T)]
         x = noisy(clean, a.snr_dB, seed)[keep]
         try:
-            return estimate_creep(x, fs, bearing=b, rpm=2400.0, defect=d, slip=0.0), spin
+            return estimate_creep(x, fs, bearing=b, speed_rpm=2400.0, defect=d, slip=0.0), spin
         except InputError as exc:  # no fault line: the record is refused (exit 2 on the command line)
             return str(exc), spin
 
@@ -210,15 +210,15 @@ def main():
                 pts = cal_points(c_s, d, CAL_T, s)
                 if len({pt[1] for pt in pts if pt[1] != 100.0}) < 1 or len(pts) < 2:
                     continue
-                fit = fit_creep(pts, p0, level=0.9, name=f"cal-seed{s}", loo=False)
+                fit = fit_creep(pts, p0, confidence_level=0.9, name=f"cal-seed{s}", loo=False)
                 for T in TEST_T:
                     r, spin = est(c_s, d, T, s)
                     if isinstance(r, str):
                         therm.append(dict(c_s=c_s, defect=d, seed=s, T=T, refused=True))
                         continue
                     e = best(r)
-                    th = temperature_from_creep(e.outer_rpm, e.std_rpm, e.bound_rpm, r.shaft_rpm, r.shaft_std_rpm,
-                                                fit.law, p0, level=0.9, seed=s)
+                    th = temperature_from_creep(e.outer_rpm, e.std_rpm, e.bound_rpm, r.speed_rpm, r.speed_rpm_std,
+                                                fit.law, p0, confidence_level=0.9, seed=s)
                     therm.append(dict(c_s=c_s, defect=d, seed=s, T=T, est=th.temperature_K, low=th.low_K,
                                       high=th.high_K, c_fit=fit.law.coefficient, c_std=fit.law.std,
                                       inside=bool(th.low_K <= T <= th.high_K)))
@@ -242,7 +242,7 @@ def main():
                 pts = cal_points(c_s, d, TEMPS, s)
                 if len(pts) < 2:
                     continue
-                fit = fit_creep(pts, p0, level=0.9, loo=False)
+                fit = fit_creep(pts, p0, confidence_level=0.9, loo=False)
                 rec.append(dict(c_s=c_s, defect=d, seed=s, c=fit.law.coefficient, low=fit.low, high=fit.high,
                                 inside=bool(fit.low <= C[c_s] <= fit.high)))
     out["recovery"] = rec
@@ -265,8 +265,8 @@ def main():
         files += [(DATA / "ims" / f["file"], 2000.0) for f in json.loads((DATA / "ims" / "manifest.json").read_text())["files"]]
         for f, rpm in files:
             try:
-                res, *_ = creep_from_file(f, channel="ch1" if rpm else None, rpm=rpm,
-                                          rpm_std=20.0 if rpm else 0.0)
+                res, *_ = creep_from_file(f, channel="ch1" if rpm else None, speed_rpm=rpm,
+                                          speed_rpm_std=20.0 if rpm else 0.0)
                 e = res.combined
                 real.append(dict(file=f.name, verdict=res.verdict, outer_rpm=e.outer_rpm, low=e.low_rpm, high=e.high_rpm))
                 print(f"  {f.parent.name}/{f.name}: {res.verdict}  {e.outer_rpm:+.2f} rpm [{e.low_rpm:+.2f}, "

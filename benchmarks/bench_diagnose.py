@@ -1,8 +1,8 @@
 """Confusion table and wall time of ``diagnosis.diagnose`` over every record in ../shared/data.
 
 Usage: ``python benchmarks/bench_diagnose.py [--data DIR] [--repeat N] [--campaign] [--simulated]
-[--resampled K [--seeds N]] [--setting KEY=VALUE ...]`` (``--setting`` as ``thermobearing diagnose --setting``: every diagnosis of
-the run uses those settings, e.g. ``--setting carriers=true``).
+[--resampled K [--seeds N]] [--set KEY=VALUE ...]`` (``--set`` as ``thermobearing diagnose --set``: every diagnosis of
+the run uses those settings, e.g. ``--set carriers=true``).
 Labels come from the manifests (``normal`` is counted as ``healthy``); bearings: CWRU 6205-2RS
 (drive end, DE channel, rpm from the file), CWRU fan end 6203-2RS (FE channel), MFPT, IMS ZA-2115
 (2000 rpm, channel 1 = ch1). Per data set the records are counted as right / wrong fault /
@@ -88,24 +88,24 @@ def main(argv=None):
     ap.add_argument("--resampled", type=int, default=0, metavar="K",
                     help="also diagnose every record resampled by the integer factor K (with a noise floor)")
     ap.add_argument("--seeds", type=int, default=3, help="noise seeds per record with --resampled")
-    ap.add_argument("--setting", action="append", default=[], metavar="KEY=VALUE",
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                     help="diagnosis setting for every diagnosis of the run (repeatable)")
     args = ap.parse_args(argv)
-    settings = Settings.from_strings(args.setting)
-    if args.setting:
-        print("settings: " + ", ".join(args.setting))
+    settings = Settings.from_strings(args.set)
+    if args.set:
+        print("settings: " + ", ".join(args.set))
     table = {lab: {v: 0 for v in VERDICTS} for lab in LABELS}
     per_set: dict[str, dict[str, int]] = {}
     print(f"{'record':40s} {'label':8s} {'grade':5s} {'verdict':16s} {'suspect':8s} {'method':9s} {'N':>7s} "
           f"{'fs':>6s} {'time_s':>7s}")
     for name, path, label, grade in records(args.data):
         bearing, channel, rpm = SETUP[name]
-        sig = read_signal(path, channel=channel, rpm=rpm)
+        sig = read_signal(path, channel=channel, speed_rpm=rpm)
         b = get_bearing(bearing)
         best = float("inf")
         for _ in range(max(1, args.repeat)):
             t0 = time.perf_counter()
-            d = diagnose(sig.samples, sig.fs_Hz, bearing=b, rpm=sig.rpm, settings=settings)
+            d = diagnose(sig.samples, sig.fs_Hz, bearing=b, speed_rpm=sig.speed_rpm, settings=settings)
             best = min(best, time.perf_counter() - t0)
         table[label][d.verdict] += 1
         group = per_set.setdefault(name if label != "ball" else f"{name} (ball)", {k: 0 for k in KINDS})
@@ -160,7 +160,7 @@ def simulated_campaign(temperatures=(100.0, 300.0, 500.0), snrs_dB=(None, 20.0, 
             for snr in snrs_dB:
                 for seed in seeds if snr is not None else (0,):
                     y = x if snr is None else x + rms / 10 ** (snr / 20) * np.random.default_rng(seed).standard_normal(x.size)
-                    d = diagnose(y, fs, bearing=p.bearing, rpm=float(p.operating.speed_rpm), temperature_K=T,
+                    d = diagnose(y, fs, bearing=p.bearing, speed_rpm=float(p.operating.speed_rpm), temperature_K=T,
                                  spin_law=p.model.spin_law, settings=settings)
                     counts[(defect, T, snr, seed)] = kind_of(d.verdict, d.suspect, defect)
     print(f"\nsimulated campaign: {len(counts)} diagnoses in {time.perf_counter() - t0:.0f} s "
@@ -223,7 +223,7 @@ def healthy_campaign(temperatures=(100.0, 300.0, 500.0), snrs_dB=(None, 40.0, 30
             for snr in snrs_dB:
                 for seed in seeds if snr is not None else (0,):
                     y = x if snr is None else x + rms / 10 ** (snr / 20) * np.random.default_rng(seed).standard_normal(x.size)
-                    d = diagnose(y, fs, bearing=p.bearing, rpm=float(p.operating.speed_rpm), temperature_K=T,
+                    d = diagnose(y, fs, bearing=p.bearing, speed_rpm=float(p.operating.speed_rpm), temperature_K=T,
                                  spin_law=p.model.spin_law if law is None else law, settings=settings)
                     n_runs += 1
                     letter = "S" if d.verdict == "not diagnosable" and d.suspect else short[d.verdict]
@@ -270,17 +270,17 @@ def resampled_campaign(data: Path, factor: int, seeds, settings=DEFAULTS):
     print(f"{'record':40s} {'label':8s} {'as recorded':30s} resampled x{factor} / control (verdict/level per seed)")
     for name, path, label, _grade in records(data):
         bearing, channel, rpm = SETUP[name]
-        sig = read_signal(path, channel=channel, rpm=rpm)
+        sig = read_signal(path, channel=channel, speed_rpm=rpm)
         b = get_bearing(bearing)
-        d0 = diagnose(sig.samples, sig.fs_Hz, bearing=b, rpm=sig.rpm, settings=settings)
+        d0 = diagnose(sig.samples, sig.fs_Hz, bearing=b, speed_rpm=sig.speed_rpm, settings=settings)
         y0 = resample_poly(sig.samples, factor, 1)
         sd = float(np.std(sig.samples))
         cells, counts = [], {k: [0, 0] for k in n_v}
         for seed in seeds:
             y = y0 + 0.01 * sd * np.random.default_rng(seed).standard_normal(y0.size)
-            d = diagnose(y, factor * sig.fs_Hz, bearing=b, rpm=sig.rpm, settings=settings)
+            d = diagnose(y, factor * sig.fs_Hz, bearing=b, speed_rpm=sig.speed_rpm, settings=settings)
             xc = sig.samples + 0.01 * sd * np.random.default_rng(seed).standard_normal(sig.n_samples)
-            dc = diagnose(xc, sig.fs_Hz, bearing=b, rpm=sig.rpm, settings=settings)
+            dc = diagnose(xc, sig.fs_Hz, bearing=b, speed_rpm=sig.speed_rpm, settings=settings)
             for key, (p, q) in {"resampled": (d, d0), "control": (dc, d0), "rate": (d, dc)}.items():
                 counts[key][0] += p.verdict != q.verdict
                 counts[key][1] += (p.verdict, p.level) != (q.verdict, q.level)
@@ -311,13 +311,13 @@ def campaign(data: Path, settings=DEFAULTS):
         channels = ["DE", "FE", "BA"] if name == "cwru" else [channel]
         searches = [(bearing, label, "")] + ([("6203-2RS", "healthy", " 6203")] if name == "cwru" else [])
         for ch in channels:
-            sig = read_signal(path, channel=ch, rpm=rpm)
+            sig = read_signal(path, channel=ch, speed_rpm=rpm)
             for bname, truth, tag in searches:
                 b = get_bearing(bname)
                 for n_seg in (1, 2, 4) if name == "cwru" else (1, 2):
                     size = sig.n_samples // n_seg
                     for k in range(n_seg):
-                        d = diagnose(sig.samples[k * size:(k + 1) * size], sig.fs_Hz, bearing=b, rpm=sig.rpm,
+                        d = diagnose(sig.samples[k * size:(k + 1) * size], sig.fs_Hz, bearing=b, speed_rpm=sig.speed_rpm,
                                      settings=settings)
                         n += 1
                         kind = ("right" if d.verdict == truth else

@@ -46,7 +46,7 @@ def main() -> int:
         path = Path(tmp) / "long.wav"
         n = write_wav(path, args.minutes, args.fs)
         t0 = time.perf_counter()
-        proc = subprocess.run([sys.executable, "-m", "thermobearing", "diagnose", str(path), "--rpm", "1797",
+        proc = subprocess.run([sys.executable, "-m", "thermobearing", "diagnose", str(path), "--speed-rpm", "1797",
                                "--bearing", "6205-2RS"], capture_output=True, text=True)
         wall = time.perf_counter() - t0
     peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss * 1024

@@ -35,7 +35,7 @@ def main(argv=None):
     labels = pd.read_csv(f"{out}/labels.csv")
     print(labels[["fault_type", "fault_size_mm", "temperature_K", "snr_dB", "n_samples", "status"]].to_string())
     sig = read_signal(f"{out}/{labels.loc[6, 'file']}")  # the package's own reader
-    print(f"record 6: {sig.n_samples} samples at {sig.fs_Hz:g} Hz, {sig.unit}, {sig.rpm:g} rpm, "
+    print(f"record 6: {sig.n_samples} samples at {sig.fs_Hz:g} Hz, {sig.unit}, {sig.speed_rpm:g} rpm, "
           f"label {sig.metadata['attrs']['label.fault_type']}")
     return labels
 

@@ -2,9 +2,9 @@
 
 Usage::
 
-    python examples/frequencies_cwru.py [--rpm 1797] [--outer-rpm -20]
+    python examples/frequencies_cwru.py [--speed-rpm 1797] [--outer-rpm -20]
 
-The same numbers as ``thermobearing frequencies --bearing 6205-2RS --rpm 1797``. CWRU publishes
+The same numbers as ``thermobearing frequencies --bearing 6205-2RS --speed-rpm 1797``. CWRU publishes
 the fixed-ring multiples of the shaft speed: BPFI 5.4152, BPFO 3.5848, FTF 0.39828, BSF 2.3355
 (their BSF uses a slightly different convention; the others agree to 4 digits).
 """
@@ -18,14 +18,14 @@ from thermobearing.model.kinematics import bearing_frequencies
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--rpm", type=float, default=1797.0, help="shaft speed, rpm")
+    ap.add_argument("--speed-rpm", type=float, default=1797.0, help="shaft speed, rpm")
     ap.add_argument("--outer-rpm", type=float, default=-20.0, help="outer-ring speed, rpm (negative: backward)")
     args = ap.parse_args(argv)
 
     bearing = get_bearing("cwru-de")                 # alias of "6205-2RS"
-    shaft_Hz = args.rpm / 60
-    fixed = bearing_frequencies(bearing, args.rpm)
-    spinning = bearing_frequencies(bearing, args.rpm, args.outer_rpm)
+    shaft_Hz = args.speed_rpm / 60
+    fixed = bearing_frequencies(bearing, args.speed_rpm)
+    spinning = bearing_frequencies(bearing, args.speed_rpm, args.outer_rpm)
     print(f"{bearing.name}: {bearing.n_balls} balls, shaft {shaft_Hz:.4f} Hz")
     print(f"{'':8s}{'fixed Hz':>10s}{'x shaft':>10s}{'spin Hz':>10s}")
     for label, key in (("FTF", "ftf_Hz"), ("BPFO", "bpfo_Hz"), ("BPFI", "bpfi_Hz"), ("BSF", "bsf_Hz")):

@@ -41,11 +41,11 @@ def _outer_train():
 
 def test_diagnose_takes_a_name_and_an_array_or_a_signal():
     x = _outer_train()
-    by_name = diagnose(x, 12000.0, bearing="6205-2RS", rpm=1797)
-    by_object = diagnose(x, fs_Hz=12000.0, bearing=get_bearing("6205-2RS"), rpm=1797.0)
+    by_name = diagnose(x, 12000.0, bearing="6205-2RS", speed_rpm=1797)
+    by_object = diagnose(x, fs_Hz=12000.0, bearing=get_bearing("6205-2RS"), speed_rpm=1797.0)
     assert by_name.verdict == by_object.verdict == "outer"
     assert by_name.scores == by_object.scores
-    sig = Signal(samples=x, fs_Hz=12000.0, unit="g", channel="X130_DE_time", rpm=1797.0,
+    sig = Signal(samples=x, fs_Hz=12000.0, unit="g", channel="X130_DE_time", speed_rpm=1797.0,
                  metadata={"format": "cwru-mat"})
     assert diagnose(sig).scores == by_name.scores  # the CWRU drive-end channel names its bearing
     assert diagnose(sig, bearing="6205-2RS").verdict == "outer"
@@ -55,8 +55,8 @@ def test_diagnose_takes_a_name_and_an_array_or_a_signal():
     (dict(), "fs_Hz is required"),
     (dict(fs_Hz=12000.0), "bearing is required"),
     (dict(fs_Hz=12000.0, bearing="6205-2RS"), "rpm is required"),
-    (dict(fs_Hz=12000.0, bearing=42, rpm=1797), "bearing = 42 is not allowed"),
-    (dict(fs_Hz=12000.0, bearing="nosuch", rpm=1797), "unknown bearing"),
+    (dict(fs_Hz=12000.0, bearing=42, speed_rpm=1797), "bearing = 42 is not allowed"),
+    (dict(fs_Hz=12000.0, bearing="nosuch", speed_rpm=1797), "unknown bearing"),
 ])
 def test_diagnose_says_what_is_missing(kw, match):
     with pytest.raises(InputError, match=match):
@@ -66,7 +66,7 @@ def test_diagnose_says_what_is_missing(kw, match):
 def test_bearing_frequencies_take_rpm_like_diagnose():
     b = get_bearing("6205-2RS")
     assert isinstance(b, Bearing)
-    f = bearing_frequencies(b, rpm=1797, outer_rpm=-20)
+    f = bearing_frequencies(b, speed_rpm=1797, outer_rpm=-20)
     assert f.shaft_Hz == pytest.approx(1797 / 60) and f.outer_Hz == pytest.approx(-20 / 60)
     # a backward outer ring raises every defect frequency by 1 - f_o / f_i
     fixed = bearing_frequencies("6205-2RS", 1797)

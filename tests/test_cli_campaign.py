@@ -83,11 +83,11 @@ def test_a_scheduler_that_cannot_be_reached_leaves_no_default_client(tmp_path):
 # ------------------------------------------------------------------------------------ creep
 @pytest.mark.parametrize("command", [["creep"], ["thermometry", "--law", "tables"]])
 def test_creep_of_a_recording_that_names_no_bearing_is_refused(tmp_path, command):
-    """`creep rec.csv --fs-Hz 12000 --rpm 1797` looked for paper2021's lines (BPFO 91.38 Hz) in a record
+    """`creep rec.csv --fs-Hz 12000 --speed-rpm 1797` looked for paper2021's lines (BPFO 91.38 Hz) in a record
     of an unnamed bearing: a guessed geometry, refused by diagnose, was used silently by creep."""
     rec = tmp_path / "rec.csv"
     rec.write_text("\n".join(f"{v:.6f}" for v in np.random.default_rng(0).standard_normal(30000)))
-    refused([command[0], rec, "--fs-Hz", "12000", "--rpm", "1797", *command[1:]], "campaign.creep",
+    refused([command[0], rec, "--fs-Hz", "12000", "--speed-rpm", "1797", *command[1:]], "campaign.creep",
             "names no bearing", "--bearing")
 
 
@@ -104,7 +104,7 @@ def _noise_csv(tmp_path, sidecar=None, name="rec.csv", n=30000):
 def test_diagnose_temperature_beyond_the_models_range_is_refused(tmp_path, value):
     """`diagnose ... --temperature-K inf` printed 'inf K', NaN spin and numpy warnings, exit 0."""
     rec = _noise_csv(tmp_path)
-    refused(["diagnose", rec, "--fs-Hz", "12000", "--rpm", "1797", "--bearing", "6205-2RS", "--temperature-K", value],
+    refused(["diagnose", rec, "--fs-Hz", "12000", "--speed-rpm", "1797", "--bearing", "6205-2RS", "--temperature-K", value],
             "campaign.diagnose", "--temperature-K", "<= 3000")
 
 
@@ -114,7 +114,7 @@ def test_a_sidecar_temperature_that_is_no_temperature_is_refused_not_skipped(tmp
     from thermobearing.errors import InputError
     from thermobearing.io.readers import read_signal
 
-    rec = _noise_csv(tmp_path, {"fs_Hz": 12000, "rpm": 1797, "bearing": "6205-2RS", "temperature_K": -5})
+    rec = _noise_csv(tmp_path, {"fs_Hz": 12000, "speed_rpm": 1797, "bearing": "6205-2RS", "temperature_K": -5})
     refused(["diagnose", rec], "campaign.diagnose", "rec.csv.json", "temperature_K -5")
     with pytest.raises(InputError, match="temperature_K -5"):
         diagnose(read_signal(rec))
@@ -123,9 +123,9 @@ def test_a_sidecar_temperature_that_is_no_temperature_is_refused_not_skipped(tmp
 
 
 def test_an_absurd_speed_gets_a_readable_message(tmp_path):
-    """`diagnose ... --rpm 1e-300` printed a 307-digit sample count."""
+    """`diagnose ... --speed-rpm 1e-300` printed a 307-digit sample count."""
     rec = _noise_csv(tmp_path)
-    err = refused(["diagnose", rec, "--fs-Hz", "12000", "--rpm", "1e-300", "--bearing", "6205-2RS"],
+    err = refused(["diagnose", rec, "--fs-Hz", "12000", "--speed-rpm", "1e-300", "--bearing", "6205-2RS"],
                   "campaign.diagnose", "too short for the resolution", "e+")
     assert len(err) < 300
 
@@ -138,7 +138,7 @@ def test_values_near_the_float_limit_give_the_error_alone(tmp_path, capfd):
     import warnings
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # a warning would be an exception here
-        refused(["diagnose", rec, "--fs-Hz", "12000", "--rpm", "1797", "--bearing", "6205-2RS"],
+        refused(["diagnose", rec, "--fs-Hz", "12000", "--speed-rpm", "1797", "--bearing", "6205-2RS"],
                 "campaign.read", "signal peak 1e+308")
 
 
@@ -152,7 +152,7 @@ def test_a_time_column_that_gives_no_rate_is_named(tmp_path, times, needle):
     x = np.random.default_rng(2).standard_normal(3000)
     rec = tmp_path / "t.csv"
     rec.write_text("time,accel\n" + "\n".join(f"{times(i):.9g},{v:.6f}" for i, v in enumerate(x)))
-    refused(["diagnose", rec, "--rpm", "1797", "--bearing", "6205-2RS"], "campaign.read", "time column 'time'", needle)
+    refused(["diagnose", rec, "--speed-rpm", "1797", "--bearing", "6205-2RS"], "campaign.read", "time column 'time'", needle)
 
 
 def test_a_corrupt_stored_configuration_names_the_file(tmp_path):
@@ -170,12 +170,12 @@ def test_a_corrupt_stored_configuration_names_the_file(tmp_path):
 
 # ------------------------------------------------------------------------------ command line
 @pytest.mark.parametrize("argv, needle", [
-    (["frequencies", "--rpm", "-inf"], "--rpm '-inf'"),
-    (["frequencies", "--rpm", "1797", "--outer-rpm", "-nan"], "--outer-rpm '-nan'"),
+    (["frequencies", "--speed-rpm", "-inf"], "--speed-rpm '-inf'"),
+    (["frequencies", "--speed-rpm", "1797", "--outer-rpm", "-nan"], "--outer-rpm '-nan'"),
     (["simulate", "--snr-dB", "-inf", "--out", "o.nc"], "snr_dB = -inf"),
 ])
 def test_negative_infinity_is_a_value_not_an_option(tmp_path, monkeypatch, argv, needle):
-    """`--rpm -inf` gave 'argument --rpm: expected one argument' (argparse took it for an option)."""
+    """`--speed-rpm -inf` gave 'argument --speed-rpm: expected one argument' (argparse took it for an option)."""
     monkeypatch.chdir(tmp_path)
     refused(argv, "campaign.argv", needle)
 
@@ -237,8 +237,8 @@ def test_two_values_for_one_parameter_in_the_api_are_refused():
 
 def test_a_diagnosis_setting_given_twice_is_refused(tmp_path):
     rec = _noise_csv(tmp_path)
-    refused(["diagnose", rec, "--fs-Hz", "12000", "--rpm", "1797", "--bearing", "6205-2RS",
-             "--setting", "threshold_dB=12", "--setting", "threshold_dB=13"], "campaign.once", "given twice")
+    refused(["diagnose", rec, "--fs-Hz", "12000", "--speed-rpm", "1797", "--bearing", "6205-2RS",
+             "--set", "threshold_dB=12", "--set", "threshold_dB=13"], "campaign.once", "given twice")
 
 
 # ---------------------------------------------------------------------------------- bearings
@@ -251,7 +251,7 @@ def test_a_bearing_file_may_not_borrow_a_catalogue_name_for_another_geometry(tmp
     """`[bearing] name = "6205-2RS"` alone was the paper's geometry reported as 'bearing 6205-2RS'."""
     b = tmp_path / "b.toml"
     b.write_text(text)
-    refused(["frequencies", "--bearing", b, "--rpm", "1797"], "campaign.bearing", "b.toml", needle)
+    refused(["frequencies", "--bearing", b, "--speed-rpm", "1797"], "campaign.bearing", "b.toml", needle)
 
 
 def test_a_bearing_file_with_a_catalogue_name_and_its_geometry_is_fine(tmp_path):
@@ -299,7 +299,7 @@ def test_a_law_file_that_is_a_fifo_is_refused_without_blocking(tmp_path):
     rec = _noise_csv(tmp_path)
     t0 = time.monotonic()
     with unblocker(fifo) as fired:
-        refused(["thermometry", rec, "--fs-Hz", "12000", "--rpm", "1797", "--law", fifo], "campaign.law",
+        refused(["thermometry", rec, "--fs-Hz", "12000", "--speed-rpm", "1797", "--law", fifo], "campaign.law",
                 "not a regular file")
     assert not fired[0] and time.monotonic() - t0 < 5
 
@@ -313,7 +313,7 @@ def test_law_files_that_hold_no_law_say_so(tmp_path, text, needle):
     law = tmp_path / "law.toml"
     law.write_text(text)
     rec = _noise_csv(tmp_path)
-    refused(["thermometry", rec, "--fs-Hz", "12000", "--rpm", "1797", "--law", law], "campaign.law", needle)
+    refused(["thermometry", rec, "--fs-Hz", "12000", "--speed-rpm", "1797", "--law", law], "campaign.law", needle)
 
 
 def test_a_bad_thermometry_config_is_refused_before_the_record_is_processed(tmp_path, monkeypatch):
@@ -359,14 +359,14 @@ def test_dataset_folder_is_checked_like_the_sweeps(tmp_path, monkeypatch):
     (["--housing-material", "steel"], "without --temperature-K"),             # silently unused
 ])
 def test_frequencies_refuses_inputs_it_would_not_use(extra, needle):
-    refused(["frequencies", "--rpm", "1797", *extra], "campaign.frequencies", needle)
+    refused(["frequencies", "--speed-rpm", "1797", *extra], "campaign.frequencies", needle)
 
 
 def test_a_nan_cell_in_a_csv_is_said_to_be_one(tmp_path):
     """A CSV cell 'nan' was reported as 'row 1 has 0 of 1 values' (a missing cell)."""
     rec = tmp_path / "n.csv"
     rec.write_text("nan\n" + "\n".join(f"{v:.5f}" for v in np.random.default_rng(0).standard_normal(2000)))
-    refused(["diagnose", rec, "--fs-Hz", "12000", "--rpm", "1797", "--bearing", "6205"], "campaign.read", "NaN")
+    refused(["diagnose", rec, "--fs-Hz", "12000", "--speed-rpm", "1797", "--bearing", "6205"], "campaign.read", "NaN")
 
 
 def test_a_demodulation_band_too_narrow_for_the_fault_lines_is_refused():
@@ -378,7 +378,7 @@ def test_a_demodulation_band_too_narrow_for_the_fault_lines_is_refused():
 
     x = np.random.default_rng(0).standard_normal(10000)
     with pytest.raises(InputError, match="at least .* Hz wide"):
-        estimate_creep(x, 10000.0, bearing=get_bearing("paper2021"), rpm=2400.0, rpm_source="tachometer",
+        estimate_creep(x, 10000.0, bearing=get_bearing("paper2021"), speed_rpm=2400.0, speed_source="tachometer",
                        band=(0.0, 1.0))
 
 
@@ -392,8 +392,8 @@ def test_an_mfpt_file_without_its_rate_fields_says_which(tmp_path):
     scipy.io.savemat(tmp_path / "norate.mat", {"bearing": {"gs": gs, "sr": 48828.0, "load": 0.0}})
     scipy.io.savemat(tmp_path / "plain.mat", {"acc": gs})
     refused(["diagnose", tmp_path / "nosr.mat"], "campaign.read", "no numeric field 'sr'", "--fs-Hz")
-    refused(["diagnose", tmp_path / "norate.mat"], "campaign.read", "no shaft speed: pass --rpm")
-    err = refused(["diagnose", tmp_path / "plain.mat", "--rpm", "1500", "--bearing", "MFPT"], "campaign.read",
+    refused(["diagnose", tmp_path / "norate.mat"], "campaign.read", "no shaft speed: pass --speed-rpm")
+    err = refused(["diagnose", tmp_path / "plain.mat", "--speed-rpm", "1500", "--bearing", "MFPT"], "campaign.read",
                   "no sampling rate")
     assert "sidecar" not in err
 
@@ -426,7 +426,7 @@ def test_one_ses_line_is_never_two_harmonics_of_a_comb():
     from thermobearing.diagnosis.verdict import diagnose
 
     x = np.random.default_rng(0).standard_normal(20000)
-    d = diagnose(x, 48000.0, bearing="6205-2RS", rpm=1797)
+    d = diagnose(x, 48000.0, bearing="6205-2RS", speed_rpm=1797)
     assert d.verdict == "healthy", d.reason
     for m in d.methods.values():
         for ev in (*m.evidence.values(), m.cage):
@@ -447,7 +447,7 @@ def test_the_text_report_of_a_ratio_without_an_outer_ring_spin(tmp_path, monkeyp
         return dataclasses.replace(real(*a, **k), ratio=0.99, slip=0.01, apparent_outer_rpm=None)
     monkeypatch.setattr(verdict, "diagnose", cage_named)
     rec = _noise_csv(tmp_path)
-    rc, out, err = run(["diagnose", rec, "--fs-Hz", "12000", "--rpm", "1797", "--bearing", "6205-2RS"])
+    rc, out, err = run(["diagnose", rec, "--fs-Hz", "12000", "--speed-rpm", "1797", "--bearing", "6205-2RS"])
     assert rc == 0, err
     assert "apparent slip 1.00 %" in out and "outer-ring spin" not in out
 
@@ -464,7 +464,7 @@ def test_white_noise_is_no_comb_whose_lines_drift_from_their_harmonics(fs, n, be
     noise: each harmonic must lie within the tolerance of k x f, give or take its bin."""
     from thermobearing.diagnosis.verdict import diagnose
 
-    d = diagnose(np.random.default_rng(seed).standard_normal(n), fs, bearing=bearing, rpm=rpm)
+    d = diagnose(np.random.default_rng(seed).standard_normal(n), fs, bearing=bearing, speed_rpm=rpm)
     assert d.verdict not in ("inner", "outer", "ball"), d.reason
     df = d.methods["raw"].f_Hz[1] - d.methods["raw"].f_Hz[0]
     for m in d.methods.values():
@@ -476,10 +476,10 @@ def test_white_noise_is_no_comb_whose_lines_drift_from_their_harmonics(fs, n, be
 
 
 @pytest.mark.parametrize("sidecar, needle", [
-    ({"fs_hz": 12000, "rpm": 1797, "bearing": "6205"}, "did you mean 'fs_Hz'"),     # 'no sampling rate'
-    ({"fs_Hz": 12000, "rpm": 1797, "bearng": "6205"}, "did you mean 'bearing'"),    # 'names no bearing'
-    ({"fs_Hz": 12000, "rpm": 1797, "bearing": ["6205"]}, "bearing = ['6205']"),     # 'names no bearing'
-    ({"fs_Hz": 12000, "rpm": 1797, "bearing": "6205", "unit": {"a": 1}}, "unit = {'a': 1}"),
+    ({"fs_hz": 12000, "speed_rpm": 1797, "bearing": "6205"}, "did you mean 'fs_Hz'"),     # 'no sampling rate'
+    ({"fs_Hz": 12000, "speed_rpm": 1797, "bearng": "6205"}, "did you mean 'bearing'"),    # 'names no bearing'
+    ({"fs_Hz": 12000, "speed_rpm": 1797, "bearing": ["6205"]}, "bearing = ['6205']"),     # 'names no bearing'
+    ({"fs_Hz": 12000, "speed_rpm": 1797, "bearing": "6205", "unit": {"a": 1}}, "unit = {'a': 1}"),
 ])
 def test_sidecar_typos_and_wrong_types_are_refused(tmp_path, sidecar, needle):
     rec = _noise_csv(tmp_path, sidecar)
@@ -489,7 +489,7 @@ def test_sidecar_typos_and_wrong_types_are_refused(tmp_path, sidecar, needle):
 def test_sidecar_metadata_keys_are_kept(tmp_path):
     from thermobearing.io.readers import read_signal
 
-    rec = _noise_csv(tmp_path, {"fs_Hz": 12000, "rpm": 1797, "bearing": "6205", "load_N": 5, "fault": "inner"})
+    rec = _noise_csv(tmp_path, {"fs_Hz": 12000, "speed_rpm": 1797, "bearing": "6205", "load_N": 5, "fault": "inner"})
     s = read_signal(rec)
     assert s.metadata["load_N"] == 5 and s.metadata["fault"] == "inner"
 
@@ -525,5 +525,5 @@ def test_rows_of_different_lengths_are_said_to_be(tmp_path):
     """A one-value first row then 'a,b' rows: "column 'ch1' is not numeric (row 2: 'a,b')"."""
     rec = tmp_path / "r.csv"
     rec.write_text("0.5\n" + "\n".join(f"{v:.4f},{v:.4f}" for v in np.random.default_rng(0).standard_normal(500)))
-    refused(["diagnose", rec, "--fs-Hz", "12000", "--rpm", "1797", "--bearing", "6205"], "campaign.read",
+    refused(["diagnose", rec, "--fs-Hz", "12000", "--speed-rpm", "1797", "--bearing", "6205"], "campaign.read",
             "Expected 1 fields in line 2, saw 2")

@@ -20,7 +20,7 @@ def run_json(capsys, *args) -> dict:
 
 
 def test_cwru_de_fixed_matches_published_multiples(capsys):
-    r = run_json(capsys, "--bearing", "6205-2RS", "--rpm", "1797")
+    r = run_json(capsys, "--bearing", "6205-2RS", "--speed-rpm", "1797")
     shaft = 1797 / 60
     assert r["shaft_Hz"] == pytest.approx(shaft)
     f = r["fixed"]
@@ -32,7 +32,7 @@ def test_cwru_de_fixed_matches_published_multiples(capsys):
 
 
 def test_outer_rpm_scales_defect_frequencies(capsys):
-    r = run_json(capsys, "--bearing", "cwru-de", "--rpm", "1797", "--outer-rpm", "-40")
+    r = run_json(capsys, "--bearing", "cwru-de", "--speed-rpm", "1797", "--outer-rpm", "-40")
     s, f = r["spinning"], r["fixed"]
     factor = 1 + 40 / 1797
     assert r["spin_factor"] == pytest.approx(factor)
@@ -46,26 +46,26 @@ def test_outer_rpm_scales_defect_frequencies(capsys):
 def test_steel_bearing_in_steel_housing_does_not_spin(capsys):
     # docs/model.rst §10: the laws act on the clearance growth of the actual materials.
     for law in ([], ["--spin-law", "tables"], ["--spin-law", "paper2021"]):
-        r = run_json(capsys, "--bearing", "6205-2RS", "--rpm", "1797", "--temperature-K", "600", *law)
+        r = run_json(capsys, "--bearing", "6205-2RS", "--speed-rpm", "1797", "--temperature-K", "600", *law)
         assert r["spinning"]["outer_rpm"] == 0.0 and r["spin_factor"] == 1.0
         assert r["spin_law"]["ring_material"] == r["spin_law"]["housing_material"] == "steel"
         assert "no spin" in r["spin_law"]["reason"]
     # An aluminium housing expands faster than the steel rings: the clearance opens, backward spin.
-    r = run_json(capsys, "--bearing", "6205-2RS", "--rpm", "1797", "--temperature-K", "400",
+    r = run_json(capsys, "--bearing", "6205-2RS", "--speed-rpm", "1797", "--temperature-K", "400",
                  "--housing-material", "aluminium")
     assert r["spinning"]["outer_rpm"] < 0
 
 
 def test_paper_bearing_spin_laws(capsys):
-    r = run_json(capsys, "--bearing", "paper2021", "--rpm", "2400", "--temperature-K", "600", "--spin-law", "rolling")
+    r = run_json(capsys, "--bearing", "paper2021", "--speed-rpm", "2400", "--temperature-K", "600", "--spin-law", "rolling")
     # rigid rolling with a shaft-synchronous load: -n_i g(T) / d_0 = -2400 x 243.0 um / 47 mm
     assert r["spinning"]["outer_rpm"] == pytest.approx(-2400 * 243.01e-6 / 47e-3, rel=1e-3)
     assert r["spin_law"]["law"] == "rolling" and r["spin_law"]["coefficient"] == 1.0
     # --temperature-K alone: the default law is rolling, and the output says so
-    r2 = run_json(capsys, "--bearing", "paper2021", "--rpm", "2400", "--temperature-K", "600")
+    r2 = run_json(capsys, "--bearing", "paper2021", "--speed-rpm", "2400", "--temperature-K", "600")
     assert r2["spinning"]["outer_rpm"] == r["spinning"]["outer_rpm"] and "default law" in r2["spin_law"]["reason"]
     # the tables' law (c_s fitted to Tables 3-4), under its earlier name too
-    t = run_json(capsys, "--bearing", "paper2021", "--rpm", "2400", "--temperature-K", "600", "--spin-law", "paper2021")
+    t = run_json(capsys, "--bearing", "paper2021", "--speed-rpm", "2400", "--temperature-K", "600", "--spin-law", "paper2021")
     law = float(spin_law_rpm(with_overrides(preset("paper2021"), temperature_K=600), 600))
     assert t["spin_law"]["law"] == "tables" and t["spinning"]["outer_rpm"] == pytest.approx(law)
     assert t["spinning"]["outer_rpm"] / r["spinning"]["outer_rpm"] == pytest.approx(t["spin_law"]["coefficient"])
@@ -74,15 +74,15 @@ def test_paper_bearing_spin_laws(capsys):
 def test_bearing_without_known_materials_is_refused_with_a_temperature(capsys, tmp_path):
     p = tmp_path / "mine.toml"
     p.write_text('[bearing]\nname = "mine"\nn_balls = 9\n')
-    assert main(["frequencies", "--bearing", str(p), "--rpm", "1797", "--temperature-K", "400"]) == 2
+    assert main(["frequencies", "--bearing", str(p), "--speed-rpm", "1797", "--temperature-K", "400"]) == 2
     err = capsys.readouterr().err.strip()
     assert err.startswith("error: ") and "\n" not in err and "material is not known" in err
     # a given spin needs no materials
-    assert run_json(capsys, "--bearing", str(p), "--rpm", "1797", "--outer-rpm", "-5")["spinning"]["outer_rpm"] == -5
+    assert run_json(capsys, "--bearing", str(p), "--speed-rpm", "1797", "--outer-rpm", "-5")["spinning"]["outer_rpm"] == -5
 
 
 def test_harmonics_and_sidebands(capsys):
-    r = run_json(capsys, "--bearing", "MFPT", "--rpm", "1500", "--outer-rpm", "-30", "--harmonics", "4")
+    r = run_json(capsys, "--bearing", "MFPT", "--speed-rpm", "1500", "--outer-rpm", "-30", "--harmonics", "4")
     for case in ("fixed", "spinning"):
         c = r[case]
         fam = c["families"]
@@ -99,7 +99,7 @@ def test_harmonics_and_sidebands(capsys):
 
 
 def test_table_output(capsys):
-    assert main(["frequencies", "--bearing", "6205", "--rpm", "1797", "--outer-rpm", "-40"]) == 0
+    assert main(["frequencies", "--bearing", "6205", "--speed-rpm", "1797", "--outer-rpm", "-40"]) == 0
     out = capsys.readouterr().out
     for word in ("FTF", "BPFO", "BPFI", "BSF", "BDF", "SKF 6205-2RS", "spinning", "+- f_shaft", "+- FTF"):
         assert word in out
@@ -109,25 +109,25 @@ def test_table_output(capsys):
 def test_custom_toml_bearing(tmp_path, capsys):
     p = tmp_path / "my.toml"
     p.write_text('[bearing]\nbase = "6205-2RS"\nname = "my 6205"\n')
-    r = run_json(capsys, "--bearing", str(p), "--rpm", "1797")
+    r = run_json(capsys, "--bearing", str(p), "--speed-rpm", "1797")
     assert r["bearing"]["name"] == "my 6205" and r["bearing"]["n_balls"] == 9
 
 
 @pytest.mark.parametrize("args,needle", [
-    (["--bearing", "nope", "--rpm", "1797"], "unknown bearing 'nope'"),
-    (["--rpm", "0"], "--rpm"),
-    (["--rpm", "-5"], "--rpm"),
-    (["--rpm", "abc"], "--rpm"),
-    (["--rpm", "nan"], "--rpm"),
-    (["--rpm", "1797", "--spin-law", "paper2021"], "needs --temperature-K"),
-    (["--rpm", "1797", "--spin-law", "other", "--temperature-K", "300"], "--spin-law 'other'"),
-    (["--rpm", "1797", "--temperature-K", "300", "--housing-material", "wood"], "--housing-material 'wood'"),
-    (["--rpm", "1797", "--outer-rpm", "-40", "--spin-law", "paper2021", "--temperature-K", "300"], "not allowed together"),
-    (["--rpm", "1797", "--temperature-K", "-1"], "--temperature-K"),
-    (["--rpm", "1797", "--harmonics", "0"], "--harmonics"),
-    (["--rpm", "1797", "--harmonics", "2.5"], "--harmonics"),
-    (["--rpm", "1797", "--outer-rpm", "1797"], "equal to the shaft speed"),
-    (["--rpm", "1797", "--bearing", "/no/such.toml"], "does not exist"),
+    (["--bearing", "nope", "--speed-rpm", "1797"], "unknown bearing 'nope'"),
+    (["--speed-rpm", "0"], "--speed-rpm"),
+    (["--speed-rpm", "-5"], "--speed-rpm"),
+    (["--speed-rpm", "abc"], "--speed-rpm"),
+    (["--speed-rpm", "nan"], "--speed-rpm"),
+    (["--speed-rpm", "1797", "--spin-law", "paper2021"], "needs --temperature-K"),
+    (["--speed-rpm", "1797", "--spin-law", "other", "--temperature-K", "300"], "--spin-law 'other'"),
+    (["--speed-rpm", "1797", "--temperature-K", "300", "--housing-material", "wood"], "--housing-material 'wood'"),
+    (["--speed-rpm", "1797", "--outer-rpm", "-40", "--spin-law", "paper2021", "--temperature-K", "300"], "not allowed together"),
+    (["--speed-rpm", "1797", "--temperature-K", "-1"], "--temperature-K"),
+    (["--speed-rpm", "1797", "--harmonics", "0"], "--harmonics"),
+    (["--speed-rpm", "1797", "--harmonics", "2.5"], "--harmonics"),
+    (["--speed-rpm", "1797", "--outer-rpm", "1797"], "equal to the shaft speed"),
+    (["--speed-rpm", "1797", "--bearing", "/no/such.toml"], "does not exist"),
 ])
 def test_bad_input_exit_2_one_line(capsys, args, needle):
     assert main(["frequencies", *args]) == 2
@@ -159,7 +159,7 @@ def test_closed_pipe_is_a_quiet_exit():
 
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
     p = subprocess.Popen([sys.executable, "-m", "thermobearing", "frequencies", "--bearing", "6205-2RS",
-                          "--rpm", "1797"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env)
+                          "--speed-rpm", "1797"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env)
     p.stdout.close()  # closed before the program starts writing: its first write meets a closed pipe
     err = p.stderr.read().decode()
     assert p.wait(timeout=60) == 141 and err == "", err

@@ -114,7 +114,7 @@ def test_neighbour_bound_holds_the_shift_of_the_maximum():
 def test_outer_race_creep_two_estimates_agree_with_the_truth():
     fo = -1.0  # Hz = -60 rpm
     x, fs = impact_train("outer", fo=fo)
-    r = estimate_creep(x, fs, bearing=BEARING, rpm=2400.0, slip=0.0)
+    r = estimate_creep(x, fs, bearing=BEARING, speed_rpm=2400.0, slip=0.0)
     assert r.defect == "outer" and r.verdict == "creeping" and r.agree
     for e in (r.ratio, r.sidebands, r.combined):
         assert abs(e.outer_rpm - 60 * fo) < 1.0, e
@@ -125,35 +125,35 @@ def test_outer_race_creep_two_estimates_agree_with_the_truth():
 
 def test_a_fixed_ring_is_not_creeping_and_shows_no_sidebands():
     x, fs = impact_train("outer", fo=0.0)
-    r = estimate_creep(x, fs, bearing=BEARING, rpm=2400.0, slip=0.0)
+    r = estimate_creep(x, fs, bearing=BEARING, speed_rpm=2400.0, slip=0.0)
     assert r.ratio.verdict == "not creeping"
     assert not r.sidebands.available and r.verdict == "not creeping"
 
 
 def test_the_kinematic_bound_turns_a_small_creep_into_cannot_tell():
     x, fs = impact_train("outer", fo=-0.05)  # -3 rpm, inside 1 % of 2400 rpm
-    r = estimate_creep(x, fs, bearing=BEARING, rpm=2400.0, slip=0.01)
+    r = estimate_creep(x, fs, bearing=BEARING, speed_rpm=2400.0, slip=0.01)
     assert r.ratio.bound_rpm - r.ratio.interference_rpm == pytest.approx(0.01 * 2403, rel=1e-3)
     assert r.ratio.verdict == "cannot tell"
 
 
 def test_inner_race_has_only_the_ratio_estimate_and_shaft_from_the_record():
     x, fs = impact_train("inner", fo=-0.5, shaft=0.3)
-    r = estimate_creep(x, fs, bearing=BEARING, rpm=None, slip=0.0)
+    r = estimate_creep(x, fs, bearing=BEARING, speed_rpm=None, slip=0.0)
     assert r.defect == "inner" and not r.sidebands.available
-    assert "1x line" in r.shaft_source and abs(r.shaft_rpm - 2400.0) < 0.05
+    assert "1x line" in r.shaft_source and abs(r.speed_rpm - 2400.0) < 0.05
     assert abs(r.ratio.outer_rpm + 30.0) < 1.0
 
 
 def test_bad_input_is_one_line():
     x, fs = impact_train("outer", duration_s=0.4)
     with pytest.raises(InputError, match="too short"):
-        estimate_creep(x, fs, bearing=BEARING, rpm=2400.0)
+        estimate_creep(x, fs, bearing=BEARING, speed_rpm=2400.0)
     noise = np.random.default_rng(0).standard_normal(50000)
     with pytest.raises(InputError, match="no fault line found"):
-        estimate_creep(noise, 5000.0, bearing=BEARING, rpm=2400.0)
+        estimate_creep(noise, 5000.0, bearing=BEARING, speed_rpm=2400.0)
     with pytest.raises(InputError, match="slip"):
-        estimate_creep(noise, 5000.0, bearing=BEARING, rpm=2400.0, slip=0.5)
+        estimate_creep(noise, 5000.0, bearing=BEARING, speed_rpm=2400.0, slip=0.5)
 
 
 @pytest.fixture(scope="module")
@@ -207,7 +207,7 @@ def test_cli_creep_refuses_a_short_record_in_one_line(tmp_path, capsys):
     x, fs = impact_train("outer", duration_s=0.3)
     f = tmp_path / "short.csv"
     np.savetxt(f, x)
-    assert main(["creep", str(f), "--fs-Hz", str(fs), "--rpm", "2400", "--bearing", "paper2021"]) == 2
+    assert main(["creep", str(f), "--fs-Hz", str(fs), "--speed-rpm", "2400", "--bearing", "paper2021"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "too short" in err
 

@@ -58,7 +58,7 @@ def test_dataset_layout_labels_and_read_back(tmp_path):
     assert rec.sizes["time"] == df.loc[4, "n_samples"] == 1250
     assert rec.attrs["label.fault_type"] == "outer" and rec.attrs["label.temperature_K"] == df.loc[4, "temperature_K"] == 100.0
     sig = read_signal(out / df.loc[4, "file"])
-    assert sig.fs_Hz == 12500.0 and sig.rpm == 2400.0
+    assert sig.fs_Hz == 12500.0 and sig.speed_rpm == 2400.0
     np.testing.assert_array_equal(sig.samples, rec["pedestal_acceleration"].values)
     # the same command again writes nothing new
     again = build_dataset(_write(tmp_path), out, workers=0, progress=False)

@@ -125,7 +125,7 @@ def test_cli_fetches_a_real_record_from_a_loopback_mirror(server, cache, capsys)
     assert main(["data", "path", "ims/1st_test_2003.10.22.12.06.24.txt"]) == 0
     here = capsys.readouterr().out.strip()
     assert here == str(cache / "ims" / src.name)
-    assert main(["diagnose", here, "--channel", "ch1", "--rpm", "2000", "--bearing", "ZA-2115", "--json"]) == 0
+    assert main(["diagnose", here, "--channel", "ch1", "--speed-rpm", "2000", "--bearing", "ZA-2115", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["verdict"] == "healthy"
     assert main(["data", "list", "--json"]) == 0
     rows = {r["name"]: r["path"] for r in json.loads(capsys.readouterr().out)["records"]}

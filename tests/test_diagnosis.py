@@ -76,7 +76,7 @@ def ball_train(*, snr=0.3, slip_sd=0.03, ratio=0.99, depth=0.9, duration_s=2.0, 
 
 
 def test_outer_impulse_train_is_outer():
-    d = diagnose(impulse_train(freqs().bpfo_Hz * 0.99), FS, bearing=B6205, rpm=RPM)
+    d = diagnose(impulse_train(freqs().bpfo_Hz * 0.99), FS, bearing=B6205, speed_rpm=RPM)
     assert d.verdict == "outer", d.reason
     assert d.scores["outer"] > 3 * max(d.scores["inner"], d.scores["ball"])
     assert abs(d.slip - 0.01) < 0.003  # the 1 % slip put in is measured back
@@ -90,10 +90,10 @@ def test_a_comb_without_its_fundamental_is_not_that_fault():
     rule the even harmonics alone would read as an outer-race fault."""
     import dataclasses
     x = impulse_train(2 * freqs().bpfo_Hz * 0.99, seed=3)
-    assert diagnose(x, FS, bearing=B6205, rpm=RPM).verdict == "healthy"
+    assert diagnose(x, FS, bearing=B6205, speed_rpm=RPM).verdict == "healthy"
     loose = dataclasses.replace(DEFAULTS, require_fundamental=False)
-    assert diagnose(x, FS, bearing=B6205, rpm=RPM, settings=loose).verdict == "outer"
-    d = diagnose(impulse_train(freqs().bpfo_Hz * 0.99, seed=3), FS, bearing=B6205, rpm=RPM)
+    assert diagnose(x, FS, bearing=B6205, speed_rpm=RPM, settings=loose).verdict == "outer"
+    d = diagnose(impulse_train(freqs().bpfo_Hz * 0.99, seed=3), FS, bearing=B6205, speed_rpm=RPM)
     assert d.verdict == "outer" and d.methods[d.method].evidence["outer"].fundamental_dB > DEFAULTS.threshold_dB
 
 
@@ -102,7 +102,7 @@ def test_a_comb_without_its_fundamental_is_no_rival():
     BPFO comb lacks its fundamental, so it neither scores nor makes the inner verdict ambiguous."""
     x = impulse_train(freqs().bpfi_Hz, am_Hz=RPM / 60, am_depth=0.9, seed=4, snr=0.7)
     y = x + impulse_train(2 * freqs().bpfo_Hz * 0.99, seed=5, tones=False)
-    d = diagnose(y, FS, bearing=B6205, rpm=RPM)
+    d = diagnose(y, FS, bearing=B6205, speed_rpm=RPM)
     assert d.verdict == "inner", d.reason
     assert d.scores["outer"] == 0.0
     # the JSON is strict RFC 8259: no NaN or Infinity anywhere
@@ -111,7 +111,7 @@ def test_a_comb_without_its_fundamental_is_no_rival():
 
 def test_inner_with_shaft_modulation_is_inner():
     x = impulse_train(freqs().bpfi_Hz, am_Hz=RPM / 60, am_depth=0.9, seed=1)
-    d = diagnose(x, FS, bearing=B6205, rpm=RPM)
+    d = diagnose(x, FS, bearing=B6205, speed_rpm=RPM)
     assert d.verdict == "inner", d.reason
     assert d.evidence()["inner"]["n_sidebands"] >= 2
 
@@ -123,14 +123,14 @@ def test_slipping_cage_modulated_ball_train_is_ball():
     comb_only = dataclasses.replace(DEFAULTS, ball_pattern=False)
     for seed in (0, 1):
         x = ball_train(seed=seed)
-        d = diagnose(x, FS, bearing=B6205, rpm=RPM)
+        d = diagnose(x, FS, bearing=B6205, speed_rpm=RPM)
         assert d.verdict == "ball", d.reason
         ev = d.evidence()["ball"]
         assert ev["detector"] == "ball pattern" and ev["n_significant"] >= 2 and ev["n_sidebands"] >= 1
         assert abs(d.slip - 0.01) < 0.01  # the 1 % slip put in is measured back
-        assert diagnose(x, FS, bearing=B6205, rpm=RPM, settings=comb_only).verdict != "ball"
+        assert diagnose(x, FS, bearing=B6205, speed_rpm=RPM, settings=comb_only).verdict != "ball"
     # a mildly slipping one at higher SNR is ball with or without the pattern detector
-    assert diagnose(ball_train(snr=0.5, slip_sd=0.01), FS, bearing=B6205, rpm=RPM).verdict == "ball"
+    assert diagnose(ball_train(snr=0.5, slip_sd=0.01), FS, bearing=B6205, speed_rpm=RPM).verdict == "ball"
 
 
 def test_ball_pattern_stays_below_threshold_on_noise_and_race_faults():
@@ -147,7 +147,7 @@ def test_ball_pattern_stays_below_threshold_on_noise_and_race_faults():
              impulse_train(fq.bpfo_Hz * 0.99, seed=3), impulse_train(fq.bpfo_Hz, seed=2),
              impulse_train(fq.bpfi_Hz, am_Hz=RPM / 60, am_depth=0.9, seed=1), impulse_train(fq.bpfi_Hz, seed=5)]
     for x in cases:
-        d = diagnose(x, FS, bearing=B6205, rpm=RPM)
+        d = diagnose(x, FS, bearing=B6205, speed_rpm=RPM)
         assert d.verdict != "ball", d.reason
         for m in ("cpw", "kurtogram"):
             r = d.methods[m]
@@ -161,7 +161,7 @@ def test_ball_pattern_stays_below_threshold_on_noise_and_race_faults():
 def test_white_noise_is_healthy():
     for seed in range(3):
         x = np.random.default_rng(seed).standard_normal(int(2 * FS))
-        d = diagnose(x, FS, bearing=B6205, rpm=RPM)
+        d = diagnose(x, FS, bearing=B6205, speed_rpm=RPM)
         assert d.verdict == "healthy", d.reason
 
 
@@ -174,11 +174,11 @@ def test_discrete_comb_in_the_raw_ses_alone_is_not_a_fault():
     fi = freqs().bpfi_Hz
     am = 1 + sum(0.5 / k * np.cos(2 * np.pi * k * fi * t) for k in range(1, 6))
     x = 3.0 * am * np.sin(2 * np.pi * 3000.0 * t) + rng.standard_normal(n)
-    d = diagnose(x, FS, bearing=B6205, rpm=RPM)
+    d = diagnose(x, FS, bearing=B6205, speed_rpm=RPM)
     assert d.methods["raw"].evidence["inner"].n_significant >= 3  # the raw SES does show it
     assert d.verdict == "not diagnosable", d.reason
     # the same comb as a slipping impulse train (a bearing signal) survives CPW and is "inner"
-    assert diagnose(impulse_train(fi), FS, bearing=B6205, rpm=RPM).verdict == "inner"
+    assert diagnose(impulse_train(fi), FS, bearing=B6205, speed_rpm=RPM).verdict == "inner"
 
 
 def test_kurtogram_band_lies_above_the_ses_range_and_ignores_the_wrap_around():
@@ -186,7 +186,7 @@ def test_kurtogram_band_lies_above_the_ses_range_and_ignores_the_wrap_around():
     between the last and the first sample (circular FFT) does not become the most impulsive band."""
     x = impulse_train(freqs().bpfo_Hz, resonance_Hz=4000.0)
     x[-200:] += 30.0  # a step at the end: an impulse at the wrap-around without the taper
-    d = diagnose(x, FS, bearing=B6205, rpm=RPM)
+    d = diagnose(x, FS, bearing=B6205, speed_rpm=RPM)
     lo, hi = d.kurtogram.band_Hz
     assert lo >= 6.5 * freqs().bpfi_Hz and lo <= 4000.0 <= hi, (lo, hi)
     assert d.methods["kurtogram"].verdict == "outer"
@@ -255,22 +255,22 @@ def test_verdict_and_bands_follow_the_record_not_the_sampling_rate():
     x = impulse_train(freqs().bpfo_Hz * 0.99, snr=0.5, seed=0)
     y = resample_poly(x, 4, 1)
     y = y + 0.01 * x.std() * np.random.default_rng(0).standard_normal(y.size)
-    d12 = diagnose(x, FS, bearing=B6205, rpm=RPM)
-    d48 = diagnose(y, 4 * FS, bearing=B6205, rpm=RPM)
+    d12 = diagnose(x, FS, bearing=B6205, speed_rpm=RPM)
+    d48 = diagnose(y, 4 * FS, bearing=B6205, speed_rpm=RPM)
     assert d12.verdict == d48.verdict == "outer", d48.reason
     edge = d48.methods["cpw"].band_Hz[1]
     assert FS / 2 <= edge <= 1.2 * FS / 2  # the resampling filter's transition, far under 24 kHz
     assert d12.methods["cpw"].band_Hz == (0.0, FS / 2)  # content up to Nyquist: nothing left out
     assert d12.kurtogram.band_Hz == d48.kurtogram.band_Hz
     assert d12.methods["cpw"].verdict == d48.methods["cpw"].verdict == "outer"
-    whole = diagnose(y, 4 * FS, bearing=B6205, rpm=RPM, settings=dataclasses.replace(DEFAULTS, signal_band_dB=0.0))
+    whole = diagnose(y, 4 * FS, bearing=B6205, speed_rpm=RPM, settings=dataclasses.replace(DEFAULTS, signal_band_dB=0.0))
     assert whole.methods["cpw"].band_Hz == (0.0, 2 * FS)
     assert whole.methods["cpw"].verdict != "outer"
     assert whole.methods["cpw"].contrast["outer"] < 0.5 * d48.methods["cpw"].contrast["outer"]
     # a weaker train (SNR 0.3), carried by the kurtogram's band: the same band at both rates
     x = impulse_train(freqs().bpfo_Hz * 0.99, snr=0.3, seed=0)
     y = resample_poly(x, 4, 1) + 0.01 * x.std() * np.random.default_rng(1).standard_normal(4 * x.size)
-    d12, d48 = (diagnose(z, fs, bearing=B6205, rpm=RPM) for z, fs in ((x, FS), (y, 4 * FS)))
+    d12, d48 = (diagnose(z, fs, bearing=B6205, speed_rpm=RPM) for z, fs in ((x, FS), (y, 4 * FS)))
     assert d12.kurtogram.band_Hz == d48.kurtogram.band_Hz
     assert d12.verdict == d48.verdict == "outer", d48.reason
 
@@ -295,7 +295,7 @@ def test_tolerance_follows_the_uncertainties():
 
 
 @pytest.mark.parametrize("bad, match", [
-    (dict(fs=0.0), "fs_Hz"), (dict(fs=-5.0), "fs_Hz"), (dict(rpm=0.0), "rpm"), (dict(nan=True), "NaN"),
+    (dict(fs=0.0), "fs_Hz"), (dict(fs=-5.0), "fs_Hz"), (dict(speed_rpm=0.0), "speed_rpm"), (dict(nan=True), "NaN"),
     (dict(short=True), "too short"),
 ])
 def test_bad_input_is_one_line_error(bad, match):
@@ -305,12 +305,12 @@ def test_bad_input_is_one_line_error(bad, match):
     if bad.get("short"):
         x = x[:1000]
     with pytest.raises(InputError, match=match) as e:
-        diagnose(x, bad.get("fs", FS), bearing=B6205, rpm=bad.get("rpm", RPM))
+        diagnose(x, bad.get("fs", FS), bearing=B6205, speed_rpm=bad.get("speed_rpm", RPM))
     assert "\n" not in str(e.value)
 
 
 def test_result_dict_and_plot(tmp_path):
-    d = diagnose(impulse_train(freqs().bpfo_Hz), FS, bearing=B6205, rpm=RPM)
+    d = diagnose(impulse_train(freqs().bpfo_Hz), FS, bearing=B6205, speed_rpm=RPM)
     out = d.to_dict()
     json.dumps(out)
     assert {"verdict", "scores", "band_Hz", "evidence"} <= set(out)
@@ -330,7 +330,7 @@ def test_cli_json_and_errors(tmp_path, capsys):
     x = impulse_train(freqs().bpfi_Hz, am_Hz=RPM / 60, am_depth=0.9, seed=2)
     csv = tmp_path / "sig.csv"
     np.savetxt(csv, x)
-    args = ["diagnose", str(csv), "--fs-Hz", str(FS), "--rpm", str(RPM), "--bearing", "6205-2RS"]
+    args = ["diagnose", str(csv), "--fs-Hz", str(FS), "--speed-rpm", str(RPM), "--bearing", "6205-2RS"]
     assert main(args + ["--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["verdict"] == "inner" and len(out["band_Hz"]) == 2
@@ -340,10 +340,10 @@ def test_cli_json_and_errors(tmp_path, capsys):
     assert png.read_bytes() == b"keep me"
     capsys.readouterr()
     for bad in (["diagnose", str(tmp_path / "missing.mat")], args[:-1] + ["nosuchbearing"],
-                ["diagnose", str(csv), "--fs-Hz", "0", "--rpm", "1797"],
-                ["diagnose", str(csv), "--fs-Hz", str(FS), "--rpm", "1797", "--resolution-Hz", "0.01"],
-                args + ["--setting", "threshold_dB=loud"], args + ["--setting", "nosuchkey=1"],
-                args + ["--setting", "slip=0.9"], args + ["--setting", "drs"]):
+                ["diagnose", str(csv), "--fs-Hz", "0", "--speed-rpm", "1797"],
+                ["diagnose", str(csv), "--fs-Hz", str(FS), "--speed-rpm", "1797", "--resolution-Hz", "0.01"],
+                args + ["--set", "threshold_dB=loud"], args + ["--set", "nosuchkey=1"],
+                args + ["--set", "slip=0.9"], args + ["--set", "drs"]):
         assert main(bad) == 2
         err = capsys.readouterr().err
         assert err.startswith("error:") and err.count("\n") == 1
@@ -351,7 +351,7 @@ def test_cli_json_and_errors(tmp_path, capsys):
     y = x.copy()
     y[5] = np.nan
     np.savetxt(nan, y)
-    assert main(["diagnose", str(nan), "--fs-Hz", str(FS), "--rpm", "1797"]) == 2
+    assert main(["diagnose", str(nan), "--fs-Hz", str(FS), "--speed-rpm", "1797"]) == 2
 
 
 def test_settings_are_validated_and_reach_the_diagnosis(tmp_path, capsys):
@@ -370,10 +370,10 @@ def test_settings_are_validated_and_reach_the_diagnosis(tmp_path, capsys):
     # The even-BPFO-harmonic comb of test_a_comb_without_its_fundamental_is_not_that_fault, by the CLI.
     csv = tmp_path / "even.csv"
     np.savetxt(csv, impulse_train(2 * freqs().bpfo_Hz * 0.99, seed=3))
-    args = ["diagnose", str(csv), "--fs-Hz", str(FS), "--rpm", str(RPM), "--bearing", "6205-2RS", "--json"]
+    args = ["diagnose", str(csv), "--fs-Hz", str(FS), "--speed-rpm", str(RPM), "--bearing", "6205-2RS", "--json"]
     verdicts = []
-    for extra in ([], ["--setting", "require_fundamental=false"], ["--setting", "require_fundamental=false",
-                                                                   "--setting", "drs=false"]):
+    for extra in ([], ["--set", "require_fundamental=false"], ["--set", "require_fundamental=false",
+                                                                   "--set", "drs=false"]):
         assert main(args + extra) == 0
         out = json.loads(capsys.readouterr().out)
         verdicts.append(out["verdict"])
@@ -389,7 +389,7 @@ def test_temperature_spin_law_is_used_and_measured_back():
     assert fo < 0  # backward spin above the reference temperature (docs/model.rst §10)
     bpfo = bearing_frequencies(paper, rpm, 60 * fo).bpfo_Hz
     x = impulse_train(bpfo, jitter=0.005, seed=4, tones=False)
-    d = diagnose(x, FS, bearing=paper, rpm=rpm, temperature_K=T)
+    d = diagnose(x, FS, bearing=paper, speed_rpm=rpm, temperature_K=T)
     assert d.verdict == "outer", d.reason
     assert d.frequencies["outer_Hz"] == pytest.approx(fo)
     assert abs(d.apparent_outer_rpm - 60 * fo) < 0.3 * abs(60 * fo) + 2.0
@@ -420,9 +420,9 @@ def test_a_record_shorter_than_one_outer_ring_turn_says_so():
     fs = 12000.0
     x = np.random.default_rng(3).standard_normal(int(1.0 * fs))
     b = get_bearing("6205-2RS")
-    d = diagnose(x, fs, bearing=b, rpm=1797.0, outer_rpm=-30.0)
+    d = diagnose(x, fs, bearing=b, speed_rpm=1797.0, outer_rpm=-30.0)
     assert d.verdict == "healthy"
     assert "once every 2 s" in d.reason and "record at least one turn" in d.reason
-    assert "turn" not in diagnose(x, fs, bearing=b, rpm=1797.0).reason
+    assert "turn" not in diagnose(x, fs, bearing=b, speed_rpm=1797.0).reason
     x3 = np.random.default_rng(3).standard_normal(int(3.0 * fs))
-    assert "record at least one turn" not in diagnose(x3, fs, bearing=b, rpm=1797.0, outer_rpm=-30.0).reason
+    assert "record at least one turn" not in diagnose(x3, fs, bearing=b, speed_rpm=1797.0, outer_rpm=-30.0).reason

@@ -35,14 +35,14 @@ def test_healthy_simulation_at_30_dB_is_not_called_faulty(temperature_K, seed):
     """Before corroborate_verdict and ball_comb_cage: 100 K seed 0 ``inner`` (the raw SES's comb,
     which the CPW and kurtogram SES hold only beside rivals as strong), 500 K ``ball`` (a comb of
     157 Hz lines without cage modulation)."""
-    d = diagnose(_record("none", temperature_K, 30.0, seed), FS, bearing=get_bearing("paper2021"), rpm=RPM,
+    d = diagnose(_record("none", temperature_K, 30.0, seed), FS, bearing=get_bearing("paper2021"), speed_rpm=RPM,
                  temperature_K=temperature_K)
     assert d.verdict in ("healthy", "not diagnosable"), d.reason
 
 
 @pytest.mark.parametrize("defect, temperature_K", [("outer", 100.0), ("ball", 500.0)])
 def test_simulated_faults_at_20_dB_keep_their_verdicts(defect, temperature_K):
-    d = diagnose(_record(defect, temperature_K, 20.0, 0), FS, bearing=get_bearing("paper2021"), rpm=RPM,
+    d = diagnose(_record(defect, temperature_K, 20.0, 0), FS, bearing=get_bearing("paper2021"), speed_rpm=RPM,
                  temperature_K=temperature_K)
     assert d.verdict == defect, d.reason
 

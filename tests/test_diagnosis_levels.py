@@ -38,7 +38,7 @@ def test_noise_is_healthy_with_no_significant_family():
     """False alarms on noise: no family significant in 12 independent records (per-record rate 1e-3)."""
     for seed in range(12):
         x = np.random.default_rng(100 + seed).standard_normal(24000)
-        d = diagnose(x, FS, bearing=B6205, rpm=RPM)
+        d = diagnose(x, FS, bearing=B6205, speed_rpm=RPM)
         assert d.verdict == "healthy" and d.level == "healthy", (seed, d.reason)
         assert not any(v["significant"] for v in d.significance.values())
 
@@ -49,12 +49,12 @@ def test_weak_but_significant_outer_comb_is_not_healthy():
     significant family with no other source's comb beside it; with name_significant=False the
     suspect of a `not diagnosable`."""
     x = impulse_train(freqs().bpfo_Hz * 0.99, snr=0.17, seed=1, jitter=0.01, duration_s=4.0)
-    d = diagnose(x, FS, bearing=B6205, rpm=RPM)
+    d = diagnose(x, FS, bearing=B6205, speed_rpm=RPM)
     assert d.scores["outer"] < DEFAULTS.min_score
     assert (d.verdict, d.level) == ("outer", "fault"), d.reason
     assert d.ratio == pytest.approx(0.99, abs=0.005)
     assert d.significance["outer"]["significant"] and d.significance["outer"]["strength"] > 5
-    held = diagnose(x, FS, bearing=B6205, rpm=RPM, settings=dataclasses.replace(DEFAULTS, name_significant=False))
+    held = diagnose(x, FS, bearing=B6205, speed_rpm=RPM, settings=dataclasses.replace(DEFAULTS, name_significant=False))
     assert (held.verdict, held.level, held.suspect) == ("not diagnosable", "suspect", "outer"), held.reason
     out = held.to_dict()
     assert out["suspect"] == "outer" and out["level"] == "suspect"
@@ -64,7 +64,7 @@ def test_cage_modulated_ball_with_smeared_lines_is_ball():
     """A ball fault whose 2 x BSF lines are smeared away by slip still leaves the cage modulation:
     the FTF comb names it (and it is not healthy)."""
     x = ball_train(snr=0.5, slip_sd=0.08, depth=1.0, duration_s=6.0, seed=4)
-    d = diagnose(x, FS, bearing=B6205, rpm=RPM)
+    d = diagnose(x, FS, bearing=B6205, speed_rpm=RPM)
     assert d.verdict != "healthy", d.reason
     assert d.verdict in ("ball", "not diagnosable")
     if d.verdict == "not diagnosable":
@@ -72,7 +72,7 @@ def test_cage_modulated_ball_with_smeared_lines_is_ball():
 
 
 def test_fault_bands_and_metrics_in_result_and_json():
-    d = diagnose(impulse_train(freqs().bpfo_Hz * 0.99), FS, bearing=B6205, rpm=RPM)
+    d = diagnose(impulse_train(freqs().bpfo_Hz * 0.99), FS, bearing=B6205, speed_rpm=RPM)
     assert d.verdict == "outer"
     out = json.loads(json.dumps(d.to_dict(), allow_nan=False))
     bands = out["fault_bands_Hz"]
@@ -91,7 +91,7 @@ def test_fault_bands_and_metrics_in_result_and_json():
 def test_cli_refuses_a_recording_that_names_no_bearing(tmp_path, capsys):
     csv = tmp_path / "rig.csv"
     np.savetxt(csv, impulse_train(freqs().bpfi_Hz, am_Hz=RPM / 60, am_depth=0.9, seed=2))
-    assert main(["diagnose", str(csv), "--fs", str(FS), "--rpm", str(RPM)]) == 2
+    assert main(["diagnose", str(csv), "--fs", str(FS), "--speed-rpm", str(RPM)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "--bearing" in err
 
@@ -186,14 +186,14 @@ def test_a_fundamental_on_a_shaft_harmonic_is_judged_on_the_resolved_harmonics()
     assert bearing_frequencies(b, 2400.0, outer_rpm).bpfi_Hz == pytest.approx(199.2, abs=1e-6)
     x = _paper_inner(0)
     on = dataclasses.replace(DEFAULTS, shaft_resolved=True)
-    d = diagnose(x, 12500.0, bearing=b, rpm=2400.0, outer_rpm=outer_rpm, settings=on)
+    d = diagnose(x, 12500.0, bearing=b, speed_rpm=2400.0, outer_rpm=outer_rpm, settings=on)
     assert d.verdict == "inner", d.reason
     ev = d.methods[d.method].evidence["inner"]
     assert ev.fundamental_on_shaft
     assert all(ln.order >= 2 for ln in ev.lines if ln.kind == "harmonic" and ln.significant)
     off = dataclasses.replace(DEFAULTS, shaft_resolved=False)
-    assert diagnose(x, 12500.0, bearing=b, rpm=2400.0, outer_rpm=outer_rpm, settings=off).verdict != "inner"
+    assert diagnose(x, 12500.0, bearing=b, speed_rpm=2400.0, outer_rpm=outer_rpm, settings=off).verdict != "inner"
     for seed in (1, 2):
-        h = diagnose(_paper_inner(seed, fault=False), 12500.0, bearing=b, rpm=2400.0, outer_rpm=outer_rpm,
+        h = diagnose(_paper_inner(seed, fault=False), 12500.0, bearing=b, speed_rpm=2400.0, outer_rpm=outer_rpm,
                      settings=on)
         assert h.verdict == "healthy", h.reason

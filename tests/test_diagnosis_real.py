@@ -53,8 +53,8 @@ def _cases():
 @pytest.mark.parametrize("path, bearing, channel, rpm, label", _cases())
 def test_real_record_verdict(path, bearing, channel, rpm, label):
     assert path.is_file(), f"real data missing: {path}"
-    sig = read_signal(path, channel=channel, rpm=rpm)
-    d = diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing(bearing), rpm=sig.rpm)
+    sig = read_signal(path, channel=channel, speed_rpm=rpm)
+    d = diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing(bearing), speed_rpm=sig.speed_rpm)
     assert d.verdict == label, f"{path.name}: {d.verdict} ({d.reason}); scores {d.scores}"
 
 
@@ -72,7 +72,7 @@ def test_other_channels_never_name_the_wrong_fault(channel):
     wrong, right = [], 0
     for path, label in records:
         sig = read_signal(path, channel=channel)
-        d = diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing("6205-2RS"), rpm=sig.rpm)
+        d = diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing("6205-2RS"), speed_rpm=sig.speed_rpm)
         if d.verdict in ("inner", "outer", "ball") and d.verdict != label:
             wrong.append(f"{path.name}: {d.verdict} ({d.reason})")
         right += d.verdict == label
@@ -89,7 +89,7 @@ def test_halves_of_a_record_agree_or_abstain():
         half = sig.n_samples // 2
         for k in range(2):
             d = diagnose(sig.samples[k * half:(k + 1) * half], sig.fs_Hz, bearing=get_bearing("6205-2RS"),
-                         rpm=sig.rpm)
+                         speed_rpm=sig.speed_rpm)
             if d.verdict in ("inner", "outer", "ball") and d.verdict != label:
                 wrong.append(f"{path.name} half {k}: {d.verdict}")
     assert not wrong, wrong
@@ -106,7 +106,7 @@ def test_the_healthy_fan_end_bearing_is_healthy():
     verdicts = {}
     for path, _label in records:
         sig = read_signal(path, channel="FE")
-        d = diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing("6203-2RS"), rpm=sig.rpm)
+        d = diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing("6203-2RS"), speed_rpm=sig.speed_rpm)
         verdicts[path.name] = d.level
     assert set(verdicts.values()) <= {"healthy", "impulsive"}, verdicts
     assert list(verdicts.values()).count("healthy") >= len(records) - 1, verdicts
@@ -118,7 +118,7 @@ def test_the_drive_end_fault_is_not_a_fan_end_fault():
     verdicts = {}
     for path, _label in _cwru_fault_records():
         sig = read_signal(path, channel="DE")
-        verdicts[path.name] = diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing("6203-2RS"), rpm=sig.rpm).verdict
+        verdicts[path.name] = diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing("6203-2RS"), speed_rpm=sig.speed_rpm).verdict
     assert set(verdicts.values()) <= {"healthy", "not diagnosable"}, verdicts
 
 
@@ -129,8 +129,8 @@ def test_every_ims_channel_of_the_new_bearings_is_healthy():
     path = DATA / "ims" / files[0]["file"]
     verdicts = {}
     for ch in range(1, 9):
-        sig = read_signal(path, channel=f"ch{ch}", rpm=2000.0)
-        verdicts[ch] = diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing("ZA-2115"), rpm=sig.rpm).verdict
+        sig = read_signal(path, channel=f"ch{ch}", speed_rpm=2000.0)
+        verdicts[ch] = diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing("ZA-2115"), speed_rpm=sig.speed_rpm).verdict
     assert set(verdicts.values()) == {"healthy"}, verdicts
 
 
@@ -149,12 +149,12 @@ def test_verdict_does_not_depend_on_the_sampling_rate(record):
     name = record.split("/")[-1]
     sig = read_signal(DATA / ("cwru_fan_end" if fan else "cwru") / name, channel="FE" if fan else None)
     bearing = get_bearing("6203-2RS" if fan else "6205-2RS")
-    d12 = diagnose(sig.samples, sig.fs_Hz, bearing=bearing, rpm=sig.rpm)
+    d12 = diagnose(sig.samples, sig.fs_Hz, bearing=bearing, speed_rpm=sig.speed_rpm)
     if not fan:
         assert d12.verdict == {f["file"]: f["fault_location"] for f in _manifest("cwru")["files"]}[name]
     y = resample_poly(sig.samples, 4, 1)
     y = y + 0.01 * sig.samples.std() * np.random.default_rng(0).standard_normal(y.size)
-    d = diagnose(y, 4 * sig.fs_Hz, bearing=bearing, rpm=sig.rpm)
+    d = diagnose(y, 4 * sig.fs_Hz, bearing=bearing, speed_rpm=sig.speed_rpm)
     assert (d.verdict, d.level) == (d12.verdict, d12.level), d.reason
     assert d.kurtogram.band_Hz == d12.kurtogram.band_Hz
 
@@ -165,7 +165,7 @@ def test_kurtogram_ses_is_read_only_within_its_bandwidth():
     Now an exact rescaling (a power of two) changes nothing, and the kurtogram SES ends at B."""
     sig = read_signal(DATA / "cwru" / "235.mat", channel="BA")
     b = get_bearing("6205-2RS")
-    d1, d2 = (diagnose(sig.samples * a, sig.fs_Hz, bearing=b, rpm=sig.rpm) for a in (1.0, 2.0))
+    d1, d2 = (diagnose(sig.samples * a, sig.fs_Hz, bearing=b, speed_rpm=sig.speed_rpm) for a in (1.0, 2.0))
     assert d1.verdict == d2.verdict
     for m in ("raw", "cpw", "kurtogram"):
         assert d1.methods[m].contrast == d2.methods[m].contrast, m
@@ -184,7 +184,7 @@ def test_fan_end_ball_faults_are_never_a_race_fault(path):
     the cage modulation is significant (0.014 in: 286, 288) named ``ball``, elsewhere ``not
     diagnosable`` (impulsive, no periodic pattern) (docs/diagnosis.rst §5)."""
     sig = read_signal(path, channel="FE")
-    d = diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing("6203-2RS"), rpm=sig.rpm)
+    d = diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing("6203-2RS"), speed_rpm=sig.speed_rpm)
     assert d.verdict not in ("inner", "outer"), d.reason
     # Impacts are there in every record (kurtogram bands with excess kurtosis 12-175): never healthy.
     assert d.verdict != "healthy", d.reason
@@ -205,19 +205,19 @@ def test_fan_end_inner_faults_are_inner_with_carriers(path):
 
     sig = read_signal(path, channel="FE")
     on = dataclasses.replace(DEFAULTS, carriers=True)
-    d = diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing("6203-2RS"), rpm=sig.rpm, settings=on)
+    d = diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing("6203-2RS"), speed_rpm=sig.speed_rpm, settings=on)
     assert d.verdict == "inner", d.reason
     if path.name == "272.mat":
         # with the default (carriers off: it names healthy simulations' stray combs, see the
         # docs) the record is not called 'ball' any more (its 2 x BSF comb in the kurtogram's band
         # has no cage sideband: ball_comb_cage), but not 'inner' either: the confusion the rule removes
-        d0 = diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing("6203-2RS"), rpm=sig.rpm)
+        d0 = diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing("6203-2RS"), speed_rpm=sig.speed_rpm)
         assert (d0.verdict, d0.suspect) == ("not diagnosable", "ball"), d0.reason
         # and the same at 48 kHz (resampled, a sensor floor 40 dB down in the new band)
         from scipy.signal import resample_poly
         y = resample_poly(sig.samples, 4, 1)
         y = y + 0.01 * sig.samples.std() * np.random.default_rng(0).standard_normal(y.size)
-        d48 = diagnose(y, 4 * sig.fs_Hz, bearing=get_bearing("6203-2RS"), rpm=sig.rpm, settings=on)
+        d48 = diagnose(y, 4 * sig.fs_Hz, bearing=get_bearing("6203-2RS"), speed_rpm=sig.speed_rpm, settings=on)
         assert (d48.verdict, d48.level) == (d.verdict, d.level), d48.reason
 
 
@@ -231,5 +231,5 @@ def test_an_inner_fault_whose_sidebands_form_a_ball_comb_is_never_called_ball():
     b = get_bearing("6203-2RS")
     for seed in (0, 1):
         y = sig.samples + 0.01 * sig.samples.std() * np.random.default_rng(seed).standard_normal(sig.samples.size)
-        d = diagnose(y, sig.fs_Hz, bearing=b, rpm=sig.rpm)
+        d = diagnose(y, sig.fs_Hz, bearing=b, speed_rpm=sig.speed_rpm)
         assert d.verdict == "not diagnosable" and d.suspect in ("inner", "ball"), d.reason

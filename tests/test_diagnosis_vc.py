@@ -31,7 +31,7 @@ def _record(defect, temperature_K, snr_dB, seed):
 
 
 def _diagnose(x, temperature_K):
-    return diagnose(x, FS, bearing=get_bearing("paper2021"), rpm=RPM, temperature_K=temperature_K,
+    return diagnose(x, FS, bearing=get_bearing("paper2021"), speed_rpm=RPM, temperature_K=temperature_K,
                     spin_law="tables")
 
 

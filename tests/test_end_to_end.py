@@ -45,7 +45,7 @@ def test_simulated_defect_is_diagnosed_with_its_spin(defect, temperature_K):
     ds = _run(defect, temperature_K)
     x = ds["pedestal_acceleration"].values
     fs = 1.0 / float(ds["time"].values[1] - ds["time"].values[0])
-    d = diagnose(x, fs, bearing=get_bearing("paper2021"), rpm=2400.0, temperature_K=temperature_K,
+    d = diagnose(x, fs, bearing=get_bearing("paper2021"), speed_rpm=2400.0, temperature_K=temperature_K,
                  spin_law="tables")
     assert d.verdict == defect
     # At 600 K the prescribed (tables') law turns the ring at -78 rpm; the re-centred harmonics find it.
@@ -64,7 +64,7 @@ def test_healthy_simulation_is_not_called_faulty():
     p = with_overrides(preset(), defect="none", temperature_K=100.0, spin_mode="prescribed",
                        output_rate_Hz=50000.0, duration_s=1.2)
     ds = simulate(p)
-    d = diagnose(ds["pedestal_acceleration"].values, 50000.0, bearing=get_bearing("paper2021"), rpm=2400.0,
+    d = diagnose(ds["pedestal_acceleration"].values, 50000.0, bearing=get_bearing("paper2021"), speed_rpm=2400.0,
                  temperature_K=100.0)
     assert d.verdict in ("healthy", "not diagnosable")
 

@@ -38,7 +38,7 @@ def test_own_bearing(capsys):
 
 
 def test_frequencies_cwru(capsys):
-    fixed, spinning = _main("frequencies_cwru.py")(["--rpm", "1797", "--outer-rpm", "-20"])
+    fixed, spinning = _main("frequencies_cwru.py")(["--speed-rpm", "1797", "--outer-rpm", "-20"])
     out = capsys.readouterr().out
     shaft = 1797 / 60
     # CWRU's published multiples of the shaft speed

@@ -107,7 +107,7 @@ def test_netcdf_whose_attributes_loop_the_hdf5_library_is_refused_in_bounded_tim
     t0 = time.monotonic()
     read_refused(path, "did not finish")
     assert time.monotonic() - t0 < 30
-    refused(["diagnose", path, "--rpm", "1800"], "hostile.cli", "corrupt NetCDF")
+    refused(["diagnose", path, "--speed-rpm", "1800"], "hostile.cli", "corrupt NetCDF")
 
 
 def test_a_valid_netcdf_still_reads_through_the_bounded_reader(tmp_path):
@@ -118,7 +118,7 @@ def test_a_valid_netcdf_still_reads_through_the_bounded_reader(tmp_path):
                     attrs={"operating.speed_rpm": 1200.0})
     ds.to_netcdf(tmp_path / "ok.nc", engine="h5netcdf")
     s = read_signal(tmp_path / "ok.nc")
-    assert s.fs_Hz == 2000 and s.rpm == 1200
+    assert s.fs_Hz == 2000 and s.speed_rpm == 1200
 
 
 @pytest.mark.parametrize("where", ["config", "bearing", "spec", "sidecar_bearing", "sidecar"])
@@ -128,12 +128,12 @@ def test_fifos_are_refused_without_blocking(tmp_path, where):
     rec = tmp_path / "rec.csv"
     np.savetxt(rec, np.random.default_rng(0).standard_normal(5000))
     if where == "sidecar_bearing":
-        (tmp_path / "rec.csv.json").write_text(json.dumps({"fs_Hz": 12000, "rpm": 1800, "bearing": "x.toml"}))
+        (tmp_path / "rec.csv.json").write_text(json.dumps({"fs_Hz": 12000, "speed_rpm": 1800, "bearing": "x.toml"}))
     argv = {"config": ["simulate", "--config", fifo, "--out", tmp_path / "o.nc", *TINY],
-            "bearing": ["frequencies", "--bearing", fifo, "--rpm", "1800"],
+            "bearing": ["frequencies", "--bearing", fifo, "--speed-rpm", "1800"],
             "spec": ["sweep", fifo, "--out", tmp_path / "store"],
             "sidecar_bearing": ["diagnose", rec],
-            "sidecar": ["diagnose", rec, "--fs-Hz", "12000", "--rpm", "1800"]}[where]
+            "sidecar": ["diagnose", rec, "--fs-Hz", "12000", "--speed-rpm", "1800"]}[where]
     t0 = time.monotonic()
     with unblocker(fifo) as fired:
         refused(argv, "hostile.fifo", "not a regular file")
@@ -147,7 +147,7 @@ def test_devices_and_oversized_text_inputs_are_refused_before_reading(tmp_path, 
     zero = tmp_path / "zero.toml"
     zero.symlink_to("/dev/null")  # a device: /dev/zero would grow to the memory limit
     refused(["simulate", "--config", zero, "--out", tmp_path / "o.nc", *TINY], "hostile.toml", "not a regular file")
-    refused(["frequencies", "--bearing", zero, "--rpm", "1800"], "hostile.toml", "not a regular file")
+    refused(["frequencies", "--bearing", zero, "--speed-rpm", "1800"], "hostile.toml", "not a regular file")
     refused(["sweep", zero, "--out", tmp_path / "s"], "hostile.toml", "not a regular file")
     big = tmp_path / "big.toml"
     big.write_text("# padding\n" * 2000)
@@ -233,9 +233,9 @@ def test_long_records_are_diagnosed_block_by_block_with_the_same_verdict(monkeyp
 
     s = read_signal(datafiles.need("cwru/105.mat"))  # skips with the fetch instruction, or fails in CI
     b = get_bearing("6205-2RS")
-    whole = verdict.diagnose(s.samples, s.fs_Hz, bearing=b, rpm=s.rpm)
+    whole = verdict.diagnose(s.samples, s.fs_Hz, bearing=b, speed_rpm=s.speed_rpm)
     monkeypatch.setattr(blocks, "BLOCK_SAMPLES", 2 ** 15)
-    cut = verdict.diagnose(s.samples, s.fs_Hz, bearing=b, rpm=s.rpm)
+    cut = verdict.diagnose(s.samples, s.fs_Hz, bearing=b, speed_rpm=s.speed_rpm)
     assert whole.verdict == cut.verdict == "inner"
     assert cut.ratio == pytest.approx(whole.ratio, abs=5e-3)
     f = cut.methods["raw"].f_Hz
@@ -268,7 +268,7 @@ def test_outputs_may_not_collide_or_name_a_folder(tmp_path):
     rec = tmp_path / "rec.png"  # a text recording with a figure's name: read by its contents
     np.savetxt(rec, np.random.default_rng(0).standard_normal(5000))
     before = rec.read_bytes()
-    refused(["diagnose", rec, "--fs-Hz", "12000", "--rpm", "1800", "--plot", rec, "--overwrite"],
+    refused(["diagnose", rec, "--fs-Hz", "12000", "--speed-rpm", "1800", "--plot", rec, "--overwrite"],
             "hostile.overwrite", "same file")
     assert rec.read_bytes() == before
 
@@ -306,7 +306,7 @@ def test_malformed_wav_headers_are_refused(tmp_path, kw, needle):
     path = tmp_path / "odd.wav"
     path.write_bytes(_wav(**kw))
     read_refused(path, needle)
-    refused(["diagnose", path, "--rpm", "1800"], "hostile.cli", needle)
+    refused(["diagnose", path, "--speed-rpm", "1800"], "hostile.cli", needle)
 
 
 def test_wav_24_bit_stereo_and_8_bit_values(tmp_path):
@@ -333,9 +333,9 @@ def test_ims_detection_by_content_and_layout_never_by_name_or_over_a_sidecar(tmp
     np.savetxt(ims_like, np.round(x * 0.1, 3), delimiter="\t", fmt="%.3f")
     s = read_signal(ims_like)
     assert s.metadata["format"] == "ims-ascii" and s.fs_Hz == 20000
-    (tmp_path / "snap.txt.json").write_text(json.dumps({"fs_Hz": 25600, "rpm": 1500, "bearing": "6205-2RS"}))
+    (tmp_path / "snap.txt.json").write_text(json.dumps({"fs_Hz": 25600, "speed_rpm": 1500, "bearing": "6205-2RS"}))
     s = read_signal(ims_like)
-    assert s.metadata["format"] == "text" and (s.fs_Hz, s.rpm) == (25600, 1500)
+    assert s.metadata["format"] == "text" and (s.fs_Hz, s.speed_rpm) == (25600, 1500)
 
 
 @pytest.mark.parametrize("units, fs", [("min", 1 / 60.0), ("ms", 1000.0), ("seconds since 2000-01-01", 1.0),
@@ -403,11 +403,11 @@ def test_sidecar_bearing_paths_are_confined_to_the_sidecar_folder(tmp_path):
     (tmp_path / "secret.toml").write_text("[bearing]\nn_balls = 7\n")
     messages = []
     for name in ("/etc/passwd", "/no/such/file.toml", "../secret.toml", "../nosuch.toml"):
-        (sub / "rec.csv.json").write_text(json.dumps({"fs_Hz": 12000, "rpm": 1797, "bearing": name}))
+        (sub / "rec.csv.json").write_text(json.dumps({"fs_Hz": 12000, "speed_rpm": 1797, "bearing": name}))
         messages.append(read_refused(sub / "rec.csv", "not allowed").replace(name, "NAME"))
     # the same answer whether the file exists or not: nothing is revealed
     assert messages[0] == messages[1] and messages[2] == messages[3]
-    (sub / "rec.csv.json").write_text(json.dumps({"fs_Hz": 12000, "rpm": 1797, "bearing": "../secret.toml"}))
+    (sub / "rec.csv.json").write_text(json.dumps({"fs_Hz": 12000, "speed_rpm": 1797, "bearing": "../secret.toml"}))
     rc, _, _ = run(["diagnose", sub / "rec.csv", "--bearing", tmp_path / "secret.toml"])
     assert rc in (0, 2)  # the command line may name any file (the sidecar is not used for the bearing)
 
@@ -415,11 +415,11 @@ def test_sidecar_bearing_paths_are_confined_to_the_sidecar_folder(tmp_path):
 # -------------------------------------------------------------------------------- 6. one line
 @pytest.mark.parametrize("argv", [
     ["simulate", "--out", f"/tmp/{LONG}.nc", *TINY],
-    ["diagnose", f"/tmp/{LONG}.mat", "--rpm", "1800"],
+    ["diagnose", f"/tmp/{LONG}.mat", "--speed-rpm", "1800"],
     ["reproduce", "--out", f"/tmp/{LONG}", "--quiet"],
     ["sweep", "spec.toml", "--out", f"/tmp/{LONG}"],
     ["simulate", "--config", f"/tmp/{LONG}.toml", *TINY],
-    ["frequencies", "--bearing", f"/tmp/{LONG}.toml", "--rpm", "1800"],
+    ["frequencies", "--bearing", f"/tmp/{LONG}.toml", "--speed-rpm", "1800"],
 ])
 def test_names_over_the_length_limit_are_one_line_errors(argv):
     refused(argv, "hostile.long_name", "not allowed")

@@ -405,7 +405,7 @@ SETTING_KEYS = [f.name for f in dataclasses.fields(DiagnosisSettings)]
     .map(lambda kv: f"{kv[0]}={kv[1]}"),
     st.text(max_size=12)), max_size=4))
 def test_fuzz_diagnosis_settings(items):
-    """``diagnose --setting`` strings: a valid Settings (every numeric field finite) or one-line InputError."""
+    """``diagnose --set`` strings: a valid Settings (every numeric field finite) or one-line InputError."""
     with fuzzstats.case("diagnosis.settings") as c:
         try:
             s = DiagnosisSettings.from_strings(items)

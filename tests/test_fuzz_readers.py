@@ -76,7 +76,7 @@ def check_read(path, target, **kw):
         assert sig.samples.ndim == 1 and sig.samples.dtype == np.float64 and sig.samples.size >= 1
         assert np.all(np.isfinite(sig.samples))
         assert FS_MIN_HZ <= sig.fs_Hz <= FS_MAX_HZ
-        assert sig.rpm is None or (math.isfinite(sig.rpm) and sig.rpm > 0)
+        assert sig.speed_rpm is None or (math.isfinite(sig.speed_rpm) and sig.speed_rpm > 0)
         return sig
 
 
@@ -169,7 +169,7 @@ def test_empty_files(work, ext):
     path = fresh(work, "empty" + ext)
     path.write_bytes(b"")
     assert check_read(path, "read_signal empty") is None
-    assert check_cli(["diagnose", str(path), "--rpm", "1800", "--fs-Hz", "12000"], "cli.diagnose") == 2
+    assert check_cli(["diagnose", str(path), "--speed-rpm", "1800", "--fs-Hz", "12000"], "cli.diagnose") == 2
 
 
 def test_missing_file_and_folder(work):
@@ -260,7 +260,7 @@ SIDECAR = st.one_of(
     st.fixed_dictionaries({}, optional={
         "fs_Hz": st.one_of(st.sampled_from([0, -1, 1e300, 1e-300, "abc", None, [1], True, 12000, 0.5, 1e8, 1e8 + 1]),
                            st.floats(allow_nan=True, allow_infinity=True)),
-        "rpm": st.sampled_from([0, -5, 1800, "x", None, 1e7, float("nan")]),
+        "speed_rpm": st.sampled_from([0, -5, 1800, "x", None, 1e7, float("nan")]),
         "unit": st.sampled_from(["g", 3, None]),
         "channel": st.sampled_from([0, "ch2", "zz", None, 99, -1])}).map(json.dumps),
     st.sampled_from(["[1, 2]", "not json", "", "{", "NaN", "\x00"]))
@@ -366,7 +366,7 @@ def test_fuzz_cli_diagnose_corrupted_mat(work, data):
     path = fresh(work, "105.mat")
     path.write_bytes(blob)
     extra = data.draw(st.sampled_from([[], ["--json"], ["--channel", "FE"], ["--channel", "BA"], ["--fs-Hz", "0"],
-                                       ["--rpm", "-1"], ["--fs-Hz", "nan"], ["--bearing", "nosuch"],
+                                       ["--speed-rpm", "-1"], ["--fs-Hz", "nan"], ["--bearing", "nosuch"],
                                        ["--resolution-Hz", "0"], ["--resolution-Hz", "nan"], ["--outer-rpm", "inf"],
                                        ["--temperature-K", "nan"], ["--sensitivity", "0"]]))
     check_cli(["diagnose", str(path), "--bearing", "6205-2RS", *extra], "cli.diagnose")
@@ -394,7 +394,7 @@ BEARING_TOML = st.one_of(
 
 
 @settings(FUZZ, max_examples=fuzzstats.examples(60))
-@given(rpm=st.one_of(st.floats(1, 1e5).map(repr), NUM_TEXT), opts=st.lists(st.tuples(st.sampled_from(["--temperature-K", "--outer-rpm", "--harmonics",
+@given(speed_rpm=st.one_of(st.floats(1, 1e5).map(repr), NUM_TEXT), opts=st.lists(st.tuples(st.sampled_from(["--temperature-K", "--outer-rpm", "--harmonics",
                                                               "--sidebands", "--spin-law"]), NUM_TEXT),
                                    max_size=2, unique_by=lambda t: t[0]),
        bearing=st.one_of(st.sampled_from(["paper2021", "6205-2RS", "6205", "MFPT", "ims", "nosuch", "", " "]),
@@ -405,7 +405,7 @@ def test_fuzz_cli_frequencies(work, rpm, opts, bearing, as_json):
         path = fresh(work, "b.toml")
         path.write_text(bearing[1], encoding="utf-8")
         bearing = str(path)
-    argv = ["frequencies", "--bearing", bearing, f"--rpm={rpm}"]
+    argv = ["frequencies", "--bearing", bearing, f"--speed-speed_rpm={rpm}"]
     for k, v in opts:
         argv.append(f"{k}={v}")
     if as_json:

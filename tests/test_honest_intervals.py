@@ -76,7 +76,7 @@ def test_unknown_correlation_of_a_sideband_pair_is_full_anticorrelation(monkeypa
     assert np.allclose(coef[0::2], w / 2) and np.allclose(coef[1::2], -w / 2)
     assert fit.frequency_Hz == pytest.approx(float(coef @ [ln.frequency_Hz for ln in members]), rel=1e-12)
     # the estimates say it, and the combination takes the worst case of the two estimates' covariance
-    r = estimate_creep(x, fs, bearing=BEARING, rpm=60 * fr, slip=0.0)
+    r = estimate_creep(x, fs, bearing=BEARING, speed_rpm=60 * fr, slip=0.0)
     assert r.sidebands.correlation == r.ratio.correlation == r.combined.correlation == CORRELATION_WORST
     assert "worst case taken" in fmt_estimate(r.sidebands) and "worst case taken" in fmt_estimate(r.combined)
 
@@ -174,8 +174,8 @@ def test_the_sideband_estimate_shares_no_shaft_speed_error():
     ratio by exactly 1.2 rpm and leaves the sideband estimate unchanged, so no shaft term is
     shared; the covariance of the two estimates is measured on the record."""
     x, fs = impact_train("outer", fo=-1.0)
-    a = estimate_creep(x, fs, bearing=BEARING, rpm=2400.0, slip=0.0)
-    b = estimate_creep(x, fs, bearing=BEARING, rpm=2401.2, slip=0.0)
+    a = estimate_creep(x, fs, bearing=BEARING, speed_rpm=2400.0, slip=0.0)
+    b = estimate_creep(x, fs, bearing=BEARING, speed_rpm=2401.2, slip=0.0)
     assert b.ratio.outer_rpm - a.ratio.outer_rpm == pytest.approx(1.2, abs=1e-4)  # f_def refined to 1e-4 bin
     # (the pair members are refined from the carrier, which moves within the refinement tolerance)
     assert b.sidebands.outer_rpm == pytest.approx(a.sidebands.outer_rpm, abs=1e-5)

@@ -36,7 +36,7 @@ def test_cwru_real(entry):
     assert isinstance(s, Signal)
     assert s.n_samples == entry["n_samples"]
     assert s.fs_Hz == entry["sampling_rate_hz"] == 12000
-    assert s.rpm == entry["rpm"]
+    assert s.speed_rpm == entry["speed_rpm"]
     assert s.unit == "g" and s.channel.endswith("_DE_time")
     assert s.samples.dtype == np.float64 and s.samples.ndim == 1 and not s.samples.flags.writeable
     assert s.metadata["record"] == entry["cwru_record_number"]
@@ -59,7 +59,7 @@ def test_cwru_variables_found_by_pattern_not_name(tmp_path):
     x = raw["X105_DE_time"][:5000]
     scipy.io.savemat(tmp_path / "174.mat", {"X173_DE_time": x, "X173_FE_time": x, "X173RPM": np.array([[1796]])})
     s = read_signal(tmp_path / "174.mat")
-    assert s.channel == "X173_DE_time" and s.rpm == 1796 and s.fs_Hz == 48000
+    assert s.channel == "X173_DE_time" and s.speed_rpm == 1796 and s.fs_Hz == 48000
     scipy.io.savemat(tmp_path / "97.mat", {"X097_DE_time": x, "X097RPM": np.array([[1796]])})
     assert read_signal(tmp_path / "97.mat").fs_Hz == 48000
     scipy.io.savemat(tmp_path / "48k_Drive_End_IR007_0_109.mat", {"X109_DE_time": x})
@@ -68,7 +68,7 @@ def test_cwru_variables_found_by_pattern_not_name(tmp_path):
     assert read_signal(tmp_path / "12k_Drive_End_IR007_0_105.mat").fs_Hz == 12000
     scipy.io.savemat(tmp_path / "renamed.mat", {"X105_DE_time": x})
     s = read_signal(tmp_path / "renamed.mat")
-    assert s.fs_Hz == 12000 and s.rpm is None
+    assert s.fs_Hz == 12000 and s.speed_rpm is None
     msg = _one_line_error(path=tmp_path / "renamed.mat", channel="BA")
     assert "BA" in msg and "X105_DE_time" in msg
 
@@ -88,7 +88,7 @@ def test_sidecar_names_a_bearing_file_beside_it_and_cannot_fake_the_format(tmp_p
     sub = tmp_path / "sub"
     sub.mkdir()
     np.savetxt(sub / "rec.csv", np.sin(np.arange(4000) / 3.0))
-    (sub / "rec.csv.json").write_text(json.dumps({"fs_Hz": 12000, "rpm": 1797, "bearing": "mine.toml",
+    (sub / "rec.csv.json").write_text(json.dumps({"fs_Hz": 12000, "speed_rpm": 1797, "bearing": "mine.toml",
                                                    "format": "mfpt-mat"}))
     (sub / "mine.toml").write_text('[bearing]\nbase = "6204"\nn_balls = 7\n')
     monkeypatch.chdir(tmp_path)  # not the sidecar's folder
@@ -129,7 +129,7 @@ def test_mfpt_real(entry):
     s = read_signal(DATA / "mfpt" / entry["file"])
     assert s.n_samples == entry["n_samples"] == 146484
     assert s.fs_Hz == entry["sampling_rate_hz"]
-    assert s.rpm == entry["rpm"] == 1500
+    assert s.speed_rpm == entry["speed_rpm"] == 1500
     assert s.unit == "g" and s.metadata["format"] == "mfpt-mat"
     assert s.metadata["load_lbs"] == entry["load_lbs"]
 
@@ -140,7 +140,7 @@ def test_ims_real():
     path = DATA / "ims" / entry["file"]
     s = read_signal(path)
     assert s.n_samples == entry["n_samples"] and s.fs_Hz == entry["sampling_rate_hz"]
-    assert s.rpm == entry["rpm"] and s.channel == "ch1"
+    assert s.speed_rpm == entry["speed_rpm"] and s.channel == "ch1"
     table = np.loadtxt(path)
     for ch, col in (("ch5", 4), (4, 4), ("7", 7), ("CH8", 7)):
         np.testing.assert_array_equal(read_signal(path, channel=ch).samples, table[:, col])
@@ -176,14 +176,14 @@ def test_csv_with_sidecar(tmp_path):
     p = tmp_path / "rec.csv"
     np.savetxt(p, x, delimiter=",", header="acc_x,acc_y", comments="")
     assert "sampling rate" in _one_line_error(path=p)
-    (tmp_path / "rec.csv.json").write_text(json.dumps({"fs_Hz": 10000, "unit": "m/s^2", "rpm": 1200, "channel": "acc_y",
+    (tmp_path / "rec.csv.json").write_text(json.dumps({"fs_Hz": 10000, "unit": "m/s^2", "speed_rpm": 1200, "channel": "acc_y",
                                                       "site": "pump 3"}))
     s = read_signal(p)
-    assert (s.fs_Hz, s.unit, s.rpm, s.channel) == (10000, "m/s^2", 1200, "acc_y")
+    assert (s.fs_Hz, s.unit, s.speed_rpm, s.channel) == (10000, "m/s^2", 1200, "acc_y")
     assert s.metadata["site"] == "pump 3"
     np.testing.assert_allclose(s.samples, x[:, 1])
-    o = read_signal(p, channel="acc_x", fs_Hz=5000, rpm=900)
-    assert (o.fs_Hz, o.rpm, o.channel) == (5000, 900, "acc_x")
+    o = read_signal(p, channel="acc_x", fs_Hz=5000, speed_rpm=900)
+    assert (o.fs_Hz, o.speed_rpm, o.channel) == (5000, 900, "acc_x")
 
 
 def test_csv_time_column_and_plain_txt(tmp_path):
@@ -207,7 +207,7 @@ def test_netcdf_simulation(tmp_path):
     p = tmp_path / "run.nc"
     ds.to_netcdf(p, engine="h5netcdf")
     s = read_signal(p)
-    assert s.fs_Hz == pytest.approx(2500) and s.rpm == 2400 and s.unit == "m/s^2"
+    assert s.fs_Hz == pytest.approx(2500) and s.speed_rpm == 2400 and s.unit == "m/s^2"
     assert s.channel == "pedestal_acceleration" and s.metadata["attrs"]["operating.temperature_K"] == 600
     assert read_signal(p, channel="omega_o").unit == "rad/s"
     assert "nope" in _one_line_error(path=p, channel="nope")
@@ -216,7 +216,7 @@ def test_netcdf_simulation(tmp_path):
     q = tmp_path / "sim.nc"
     ds.to_netcdf(q, engine="h5netcdf")
     s = read_signal(q)
-    assert s.rpm == 1800 and s.fs_Hz == 2500 and s.metadata["temperature_K"] == 100
+    assert s.speed_rpm == 1800 and s.fs_Hz == 2500 and s.metadata["temperature_K"] == 100
     assert s.metadata["mean_omega_o_rpm"] == -2.0
     ds["time"] = ("time", np.r_[0.0, np.cumsum(np.full(n - 1, 4e-4)) ** 1.01], {"units": "s"})
     ds.to_netcdf(tmp_path / "nonuniform.nc", engine="h5netcdf")
@@ -308,15 +308,15 @@ def test_bad_fs(fs):
 
 @pytest.mark.data
 def test_overrides_and_missing_variable(tmp_path):
-    s = read_signal(DATA / "cwru" / "105.mat", fs_Hz=48000, rpm=1800)
-    assert (s.fs_Hz, s.rpm, s.metadata["fs_source"]) == (48000, 1800, "override")
-    assert "rpm" in _one_line_error(path=DATA / "cwru" / "105.mat", rpm=-5)
+    s = read_signal(DATA / "cwru" / "105.mat", fs_Hz=48000, speed_rpm=1800)
+    assert (s.fs_Hz, s.speed_rpm, s.metadata["fs_source"]) == (48000, 1800, "override")
+    assert "rpm" in _one_line_error(path=DATA / "cwru" / "105.mat", speed_rpm=-5)
     shutil.copy(DATA / "mfpt" / "OuterRaceFault_vload_1.mat", tmp_path / "o.mat")
     assert "gs" in _one_line_error(path=tmp_path / "o.mat", channel="DE")
 
 
 def test_signal_in_memory():
-    s = Signal(np.arange(100.0) % 7, fs_Hz=1000.0, unit="g", channel="x", rpm=600)
+    s = Signal(np.arange(100.0) % 7, fs_Hz=1000.0, unit="g", channel="x", speed_rpm=600)
     assert s.duration_s == pytest.approx(0.1) and s.shaft_Hz == 10 and s.time_s[-1] == pytest.approx(0.099)
     with pytest.raises(InputError):
         Signal(np.array([1.0, np.nan]), fs_Hz=10.0)
@@ -360,12 +360,12 @@ def test_mat73_files_read_like_v5(tmp_path):
     _mat73(v73, {"X105_DE_time": x, "X105_FE_time": 2 * x, "X105RPM": 1797.0})
     for channel in (None, "FE"):
         a, b = read_signal(v5, channel=channel), read_signal(v73, channel=channel)
-        assert (a.channel, a.fs_Hz, a.rpm, a.unit) == (b.channel, b.fs_Hz, b.rpm, b.unit)
+        assert (a.channel, a.fs_Hz, a.speed_rpm, a.unit) == (b.channel, b.fs_Hz, b.speed_rpm, b.unit)
         np.testing.assert_array_equal(a.samples, b.samples)
     mfpt = tmp_path / "outer.mat"
     _mat73(mfpt, {}, {"bearing": {"gs": x, "sr": 48828.0, "rate": 25.0, "load": "150"}})
     s = read_signal(mfpt)
-    assert (s.fs_Hz, s.rpm, s.metadata["load_lbs"], s.n_samples) == (48828.0, 1500.0, 150.0, 5000)
+    assert (s.fs_Hz, s.speed_rpm, s.metadata["load_lbs"], s.n_samples) == (48828.0, 1500.0, 150.0, 5000)
     np.testing.assert_array_equal(s.samples, x)
     broken = tmp_path / "broken.mat"
     broken.write_bytes(v73.read_bytes()[:3000])

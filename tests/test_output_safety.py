@@ -189,7 +189,7 @@ def test_diagnose_plot_never_replaces_a_pipe_a_dangling_link_or_a_bad_format(rec
 
 def test_command_line_mistakes_are_one_line_errors(recording):
     for argv in (["diagnose", str(recording), "--fs-Hz", "abc"], ["diagnose"], ["diagnose", str(recording), "--nope"],
-                 ["frequencies"], ["frequencies", "--rpm", "5e-324"], [],
+                 ["frequencies"], ["frequencies", "--speed-rpm", "5e-324"], [],
                  ["diagnose", str(recording), "--outer-rpm", "1796.9999"],
                  ["diagnose", str(recording), "--outer-rpm", "5", "--temperature-K", "300"]):
         rc, err = run(argv)
@@ -207,9 +207,9 @@ def test_diagnosis_does_not_depend_on_the_unit_scale():
     from thermobearing.io.readers import read_signal
     sig = read_signal(DATA / "cwru" / "105.mat")
     b = get_bearing("6205-2RS")
-    ref = diagnose(sig.samples, sig.fs_Hz, bearing=b, rpm=sig.rpm)
+    ref = diagnose(sig.samples, sig.fs_Hz, bearing=b, speed_rpm=sig.speed_rpm)
     for scale in (1e-160, 1e-300, 1e50):
-        d = diagnose(sig.samples * scale, sig.fs_Hz, bearing=b, rpm=sig.rpm)
+        d = diagnose(sig.samples * scale, sig.fs_Hz, bearing=b, speed_rpm=sig.speed_rpm)
         assert (d.verdict, round(d.scores["inner"], 6)) == (ref.verdict, round(ref.scores["inner"], 6)), scale
 
 
@@ -225,12 +225,12 @@ def test_review_edge_cases_are_answers_or_one_line_errors(recording, tmp_path):
     np.savetxt(short, np.random.default_rng(0).standard_normal(2048))
     big = tmp_path / "big.csv"
     np.savetxt(big, np.random.default_rng(2).standard_normal(30000))
-    (tmp_path / "big.csv.json").write_text('{"fs_Hz": 12000, "rpm": 1797, "bearing": 1' + "0" * 400 + "}")
+    (tmp_path / "big.csv.json").write_text('{"fs_Hz": 12000, "speed_rpm": 1797, "bearing": 1' + "0" * 400 + "}")
     mfpt = DATA / "mfpt" / "OuterRaceFault_vload_1.mat"
-    cases = [(["diagnose", str(noise), "--fs-Hz", "20000", "--rpm", "1800", "--bearing", str(exact)], 0),
-             (["diagnose", str(short), "--fs-Hz", "20000", "--rpm", "10", "--resolution-Hz", "50"], 2),
+    cases = [(["diagnose", str(noise), "--fs-Hz", "20000", "--speed-rpm", "1800", "--bearing", str(exact)], 0),
+             (["diagnose", str(short), "--fs-Hz", "20000", "--speed-rpm", "10", "--resolution-Hz", "50"], 2),
              (["diagnose", str(recording), "--bearing", "6205-2RS", "--plot", str(tmp_path / "x.pgf")], 2),
-             (["diagnose", str(recording), "--bearing", "6205-2RS", "--setting", "floor_width_Hz_per_shaft=3.6"], 0),
+             (["diagnose", str(recording), "--bearing", "6205-2RS", "--set", "floor_width_Hz_per_shaft=3.6"], 0),
              (["diagnose", str(mfpt), "--temperature-K", "300"], 0),
              (["diagnose", str(big)], 2),
              (["simulate", "--out", str(tmp_path / "s.nc"), "--plot", ""] + TINY, 2)]

@@ -62,7 +62,7 @@ def test_simulated_fault_is_diagnosed(defect, temperature_K, rotor):
     ds = simulate(p)
     x = ds["pedestal_acceleration"].values[ds["time"].values > 0.2]
     # The simulation imposes its spin law (model.spin_law); the diagnosis is told which one.
-    r = diagnose(x, 12500.0, bearing=p.bearing, rpm=p.operating.speed_rpm, temperature_K=temperature_K,
+    r = diagnose(x, 12500.0, bearing=p.bearing, speed_rpm=p.operating.speed_rpm, temperature_K=temperature_K,
                  spin_law=p.model.spin_law)
     expected = "healthy" if defect == "none" else defect
     assert r.verdict == expected, r.to_dict()["reason"]

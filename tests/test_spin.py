@@ -168,7 +168,7 @@ def test_diagnose_says_which_law_it_used(tmp_path, capsys):
     from thermobearing.cli import main
     x = tmp_path / "noise.csv"
     np.savetxt(x, np.random.default_rng(0).standard_normal(40000))
-    base = ["diagnose", str(x), "--fs", "20000", "--rpm", "2400", "--json"]
+    base = ["diagnose", str(x), "--fs", "20000", "--speed-rpm", "2400", "--json"]
     assert main(base + ["--bearing", "paper2021", "--temperature-K", "600", "--spin-law", "tables"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["spin_law"]["law"] == "tables"

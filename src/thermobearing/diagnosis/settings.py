@@ -359,7 +359,7 @@ class Settings:
 
     @classmethod
     def from_strings(cls, items, base: "Settings | None" = None) -> "Settings":
-        """Settings from ``KEY=VALUE`` strings (``thermobearing diagnose --setting``), over ``base``."""
+        """Settings from ``KEY=VALUE`` strings (``thermobearing diagnose --set``), over ``base``."""
         base = DEFAULTS if base is None else base
         types = {f.name: f.type for f in dataclasses.fields(cls)}
         changes, seen = {}, {}

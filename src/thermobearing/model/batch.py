@@ -24,6 +24,7 @@ from numba import njit, prange
 
 from thermobearing.errors import DivergenceError
 from thermobearing.model import dynamics as dyn
+from thermobearing.model import impacts, slots
 from thermobearing.model._numba_cache import depends_on
 from thermobearing.model.params import RunParams
 
@@ -85,9 +86,10 @@ def integrate_lanes(x, n_rows, rows_per_chunk, dt, steps_per_record, c, cos_j, s
                         ball_record, limit_m, status, fail_step)
 
 
-# The kernels compile the dynamics into themselves: their cache must go stale with dynamics.py.
+# The kernels compile the dynamics into themselves: their cache must go stale with dynamics.py
+# and the modules it compiles in (the defect kernels, the slot layout).
 for _kernel in (_integrate_lane, integrate_batch, integrate_lanes):
-    depends_on(_kernel, dyn)
+    depends_on(_kernel, dyn, impacts, slots)
 
 
 def shape_key(p: RunParams) -> tuple:

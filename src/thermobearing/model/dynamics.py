@@ -1,17 +1,16 @@
-"""Compiled right-hand side and fixed-step RK4 integrator (docs/model.rst §3-6 and 8).
+"""Compiled right-hand side and fixed-step RK4 integrator (docs/model.rst §3-5 and 8).
 
 Plain functions over arrays, compiled with numba (``cache=True``). The physical constants of one
-run travel in a float64 vector ``c`` whose slots are the module constants ``C_*``; the driver
-:mod:`thermobearing.model.simulate` fills it. The state vector is docs/model.rst §3's
+run travel in a float64 vector ``c`` whose slots, like those of the state vector and of the record
+columns, are the constants of :mod:`thermobearing.model.slots` (re-exported here: ``dynamics.C_WI``,
+``dynamics.N_STATE`` ...); the driver :mod:`thermobearing.model.simulate` fills it. The state
+vector is docs/model.rst §3's
 
     x = (y_i, z_i, vy_i, vz_i, y_o, z_o, vy_o, vz_o, theta_o, omega_o, theta_c)
 
-Defect crossings, impact pulses and contact states are handled once per step, so results do not
+Defect windows, crossings and impact pulses are the kernels of :mod:`thermobearing.model.impacts`
+(:func:`new_events` is re-exported here); crossings are handled once per step, so results do not
 depend on where the output samples fall (docs/model.rst §8, "Integrator and events").
-
-After the ``N_CONST`` scalar slots ``c`` carries tables: one row of ``D_STRIDE`` entries per
-localized defect (race defects and ball spots, docs/model.rst §6), then the speed profile, the
-distributed race profile and the cage slip, each located by its ``C_*_N`` / ``C_*_OFF`` slots.
 The shaft angle is the exact integral of the speed profile (:func:`shaft_motion`), and a ball
 spot's angle follows from the shaft and cage angles, so none of them adds a state entry.
 """
@@ -22,84 +21,25 @@ import math
 import numpy as np
 from numba import njit
 
-# --- state slots (docs/model.rst §3) ---
-YI, ZI, VYI, VZI, YO, ZO, VYO, VZO, THO, WO, THC = range(11)
-N_STATE = 11
-
-# --- constant slots ---
-(C_MI, C_MO, C_JO, C_K, C_BETA, C_PD2, C_RHO_I, C_WI, C_DI, C_DO, C_DM, C_RACE_O, C_D0, C_CR,
- C_KP, C_CP, C_FP, C_VEP, C_MUT, C_VEB, C_G, C_FE_MODE, C_EU0, C_PHE0, C_FE_CLEAR,
- C_SPIN_MODE, C_WO_PRESC, C_TAU, C_SHAPE, C_CONTACT, C_MOMENT, C_FCENT,
- C_PSI_DIR, C_SPIN_SLIP, C_VEP_PER_N, C_N_DEF, C_PROF_N, C_PROF_OFF, C_DIST, C_DIST_N,
- C_DIST_OFF, C_SLIP_N, C_SLIP_OFF, C_SLIP_DT) = range(44)
-N_CONST = 44
-# Cage slip (model.cage_slip_rms): C_SLIP_N values of the relative slip s(t) on a uniform grid of
-# C_SLIP_DT from t = 0, at C_SLIP_OFF; the ball set turns at omega_m (1 - s(t)).
-# C_WI is the shaft speed at constant speed; under a speed profile (C_PROF_N > 0 points, table at
-# C_PROF_OFF: times, speeds, angles) it is the reference speed at which the impact forces, the
-# centrifugal force and the prescribed spin are given; they scale with the speed (squared).
-
-# --- the defect table: C_N_DEF rows of D_STRIDE entries from N_CONST (docs/model.rst §6) ---
-(D_KIND, D_POS, D_HALFW, D_INC, D_F_A, D_F_B, D_H_A, D_H_B, D_RHO, D_CHI0, D_RATIO) = range(11)
-D_STRIDE = 11
-# D_KIND: 1 inner race, 2 outer race, 3 ball. D_POS: azimuth at t = 0 (race) or the ball's index
-# j - 1 (ball). D_INC: inclination of the impact force (theta_i, theta_o, or half the spot angle).
-# Pulse A: the race defect's impact, or a ball spot striking the inner race; B: the spot striking
-# the outer race. D_CHI0, D_RATIO: spot angle at t = 0 and d_i / d_b (ball spin per relative turn).
-KIND_INNER, KIND_OUTER, KIND_BALL = 1.0, 2.0, 3.0
-
-# --- events: E_STRIDE entries per defect, carried between integrate calls ---
-(E_T_A, E_T_B, E_N_A, E_N_B, E_FIRST_A, E_FIRST_B) = range(6)
-E_STRIDE = 6
-
-DEFECT_CODES = {"inner": 1, "outer": 2, "ball": 3}
-DIST_CODES = {"none": 0, "inner": 1, "outer": 2}
-SPIN_CODES = {"dynamic": 0, "prescribed": 1, "fixed": 2}
-FE_CODES = {"ei": 0, "clearance": 1, "constant": 2}
-SHAPE_CODES = {"rect": 0, "halfsine": 1}
-CONTACT_CODES = {"lose": 0, "geometric": 1}
-
-# --- record columns at the internal record rate ---
-(R_YI, R_ZI, R_VYI, R_VZI, R_YO, R_ZO, R_VYO, R_VZO, R_THO, R_WO, R_QP, R_FPZ, R_FPY,
- R_CONTACT) = range(14)
-N_RECORD = 14
-
-# --- status codes returned by integrate ---
-OK, DIVERGED_NAN, DIVERGED_RANGE = 0, 1, 2
-
-TWO_PI = 2.0 * math.pi
-
-
-@njit(cache=True, inline="always")
-def _wrap(a):
-    """Angle wrapped to [-pi, pi)."""
-    return (a + math.pi) % TWO_PI - math.pi
+from thermobearing.model import impacts, slots
+from thermobearing.model._numba_cache import depends_on
+from thermobearing.model.impacts import (_impacts, _mark_windows, _phi_direction, detect_impacts,  # noqa: F401
+                                        new_events)
+from thermobearing.model.slots import (CONTACT_CODES, C_BETA, C_CONTACT, C_CP, C_CR, C_D0, C_DI, C_DIST, C_DIST_N,
+    C_DIST_OFF, C_DM, C_DO, C_EU0, C_FCENT, C_FE_CLEAR, C_FE_MODE, C_FP, C_G, C_JO, C_K, C_KP, C_MI, C_MO,
+    C_MOMENT, C_MUT, C_N_DEF, C_PD2, C_PHE0, C_PROF_N, C_PROF_OFF, C_PSI_DIR, C_RACE_O, C_RHO_I, C_SHAPE,
+    C_SLIP_DT, C_SLIP_N, C_SLIP_OFF, C_SPIN_MODE, C_SPIN_SLIP, C_TAU, C_VEB, C_VEP, C_VEP_PER_N, C_WI, C_WO_PRESC,
+    DEFECT_CODES, DIST_CODES, DIVERGED_NAN, DIVERGED_RANGE, D_CHI0, D_F_A, D_F_B, D_HALFW, D_H_A, D_H_B, D_INC,
+    D_KIND, D_POS, D_RATIO, D_RHO, D_STRIDE, E_FIRST_A, E_FIRST_B, E_N_A, E_N_B, E_STRIDE, E_T_A, E_T_B, FE_CODES,
+    KIND_BALL, KIND_INNER, KIND_OUTER, N_CONST, N_RECORD, N_STATE, OK, R_CONTACT, R_FPY, R_FPZ, R_QP, R_THO,
+    R_VYI, R_VYO, R_VZI, R_VZO, R_WO, R_YI, R_YO, R_ZI, R_ZO, SHAPE_CODES, SPIN_CODES, THC, THO, TWO_PI, VYI, VYO,
+    VZI, VZO, WO, YI, YO, ZI, ZO)  # noqa: F401  (the layout, re-exported)
 
 
 @njit(cache=True, inline="always")
 def _sigma(v):
     """Regularised sign v / sqrt(1 + v^2) of docs/model.rst §4."""
     return v / math.sqrt(1.0 + v * v)
-
-
-@njit(cache=True, inline="always")
-def _pulse(t, t0, tau, shape):
-    """Unit-impulse-area-preserving pulse factor: 1 (rect) or (pi/2) sin (halfsine) inside [t0, t0 + tau)."""
-    s = t - t0
-    if s < 0.0 or s >= tau:
-        return 0.0
-    if shape == 0:
-        return 1.0
-    return 0.5 * math.pi * math.sin(math.pi * s / tau)
-
-
-@njit(cache=True, inline="always")
-def _phi_direction(ry, rz, rho_i, cp, sp):
-    """(cos phi_j, sin phi_j): direction O_o -> B_j (eqs 11-12, sign-safe form), without trigonometry."""
-    by = ry + rho_i * cp
-    bz = rz + rho_i * sp
-    inv = 1.0 / math.sqrt(by * by + bz * bz)
-    return by * inv, bz * inv
 
 
 @njit(cache=True, inline="always")
@@ -188,105 +128,6 @@ def _rotate(c0, s0, d):
 def _wrap_pos(a):
     """Angle wrapped to [0, 2 pi)."""
     return a % TWO_PI
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _mark_windows(c, ct, st, cos_j, sin_j, ry, rz, th_s, tho, thc, flags):
-    """flags[j]: 0 in contact, -1 contact lost inside a defect window, > 0 the geometric drop (m).
-
-    One pass per defect over the balls (docs/model.rst §6): race windows on wrap(psi_j - psi_si)
-    (inner) or wrap(phi_j - phi_so) (outer, exact phi_j only near the window), a ball spot's
-    windows on its angle chi from the inner-race contact (inner race at chi = 0, outer at pi).
-    """
-    nb = cos_j.shape[0]
-    for j in range(nb):
-        flags[j] = 0.0
-    ndef = int(c[C_N_DEF])
-    if ndef == 0:
-        return
-    geometric = c[C_CONTACT] == 1.0
-    psi_dir = c[C_PSI_DIR] == 1.0
-    rho_i = c[C_RHO_I]
-    step = TWO_PI / nb
-    for k in range(ndef):
-        b = N_CONST + k * D_STRIDE
-        kind = c[b + D_KIND]
-        halfw = c[b + D_HALFW]
-        if kind == KIND_BALL:
-            j = int(c[b + D_POS])
-            chi = c[b + D_CHI0] + (th_s - thc) * c[b + D_RATIO]
-            # The nearest contact: chi = 2 m pi (inner race) or (2 m + 1) pi (outer race).
-            k = math.floor(chi / math.pi + 0.5)
-            if abs(chi - k * math.pi) >= halfw:
-                continue
-            h = c[b + D_H_A] if k % 2.0 == 0.0 else c[b + D_H_B]
-            if not geometric:
-                flags[j] = -1.0
-            elif flags[j] >= 0.0:
-                flags[j] += h
-            continue
-        # Window widths are below the ball spacing, so only the ball nearest the defect can be in it.
-        # Unwrapped: the nearest ball's index and offset follow from one floor, without fmod.
-        a = thc - c[b + D_POS] - (th_s if kind == KIND_INNER else tho)
-        j0 = int(math.floor(0.5 - a / step))
-        w = a + step * j0  # in [-step/2, step/2]
-        j = j0 % nb
-        if kind == KIND_OUTER:
-            if abs(w) >= halfw + 0.05:
-                continue
-            if not psi_dir:  # the window is on phi_j of eqs 11-12, not psi_j
-                cp = ct * cos_j[j] - st * sin_j[j]
-                sp = st * cos_j[j] + ct * sin_j[j]
-                cphi, sphi = _phi_direction(ry, rz, rho_i, cp, sp)
-                w = _wrap(w - math.atan2(cphi * sp - sphi * cp, cphi * cp + sphi * sp))
-        if abs(w) < halfw:
-            if not geometric:
-                flags[j] = -1.0
-            elif flags[j] >= 0.0:
-                flags[j] += c[b + D_H_A]
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _impacts(t, c, events, nb, th_s, tho, thc, s2):
-    """Forces (inner y, z; outer y, z) and moment of the impact pulses active at t."""
-    # Impact pulses (eqs 15, 19 and their ball-spot analogue): inward on the inner ring, outward on
-    # the outer ring, along the inclined line from the ball centre to the exit edge.
-    tau, shape = c[C_TAU], c[C_SHAPE]
-    fyi = 0.0
-    fzi = 0.0
-    fyo = 0.0
-    fzo = 0.0
-    torque = 0.0
-    for k in range(int(c[C_N_DEF])):
-        b = N_CONST + k * D_STRIDE
-        e = k * E_STRIDE
-        kind = c[b + D_KIND]
-        amp_a = c[b + D_F_A] * s2 * _pulse(t, events[e + E_T_A], tau, shape)
-        amp_b = 0.0
-        psi_b = 0.0
-        if kind == KIND_BALL:
-            amp_b = c[b + D_F_B] * s2 * _pulse(t, events[e + E_T_B], tau, shape)
-            psi_b = thc + TWO_PI * c[b + D_POS] / nb
-        if amp_a != 0.0:
-            if kind == KIND_INNER:
-                ang = c[b + D_POS] + th_s - c[b + D_INC]
-            elif kind == KIND_BALL:
-                ang = psi_b - c[b + D_INC]
-            else:
-                ang = c[b + D_POS] + tho + c[b + D_INC]
-            if kind == KIND_OUTER:
-                fyo += amp_a * math.cos(ang)
-                fzo += amp_a * math.sin(ang)
-                torque += c[C_MOMENT] * amp_a * c[b + D_RHO] * math.sin(c[b + D_INC])
-            else:
-                fyi -= amp_a * math.cos(ang)
-                fzi -= amp_a * math.sin(ang)
-        if amp_b != 0.0:
-            ang = psi_b + c[b + D_INC]
-            fyo += amp_b * math.cos(ang)
-            fzo += amp_b * math.sin(ang)
-            torque += c[C_MOMENT] * amp_b * c[b + D_RHO] * math.sin(c[b + D_INC])
-    return fyi, fzi, fyo, fzo, torque
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -449,68 +290,6 @@ def _rhs(t, x, c, cos_j, sin_j, events, dx, ball_q, ct, st, cphe, sphe):
 
 
 @njit(cache=True, error_model="numpy")
-def _crossing(thc0, thc1, ref0, ref1, nb, direction):
-    """Index of the ball whose angle relative to a moving reference crosses 0 in this step, or -1.
-
-    ``direction`` +1: from - to + (outer defect); -1: from + to - (inner defect, docs/model.rst §6).
-    Returns (ball, fraction of the step at the crossing). The outer crossing is taken on the ball
-    azimuth psi_j rather than phi_j of eqs 11-12: they differ by at most e_io / rho_i ~ 2e-3 rad, a
-    start-time offset under 20 us against tau_imp = 400 us, and the rate is unaffected; the
-    contact-loss window itself uses the exact phi_j.
-    """
-    # Only the ball nearest the reference at the end of the step can have crossed it: the step
-    # moves the balls by far less than half their spacing (the step limit of docs/model.rst §8).
-    base1 = thc1 - ref1
-    step = TWO_PI / nb
-    j0 = int(math.floor(0.5 - base1 / step))
-    w1 = base1 + step * j0
-    w0 = w1 - (base1 - (thc0 - ref0))
-    if (direction < 0 and w0 > 0.0 and w1 <= 0.0) or (direction > 0 and w0 < 0.0 and w1 >= 0.0):
-        return j0 % nb, w0 / (w0 - w1)
-    return -1, 0.0
-
-
-@njit(cache=True, inline="always")
-def _start_pulse(events, e, which, t_hit):
-    """Record an impact of pulse A (which = 0) or B (1) of the defect whose events start at e."""
-    events[e + E_T_A + which] = t_hit
-    events[e + E_N_A + which] += 1.0
-    if events[e + E_FIRST_A + which] < 0.0:
-        events[e + E_FIRST_A + which] = t_hit
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def detect_impacts(c, events, nb, t, dt, thc0, thc1, tho0, tho1, ths0, ths1):
-    """Start the impact pulses of the defect crossings in the step [t, t + dt] (docs/model.rst §6).
-
-    Race defects: a ball passing the defect (inner: wrap(psi_j - psi_si) from + to -, outer:
-    wrap(phi_j - phi_so) from - to +). Ball spots: the spot angle chi passing the inner-race
-    contact (chi = 0, pulse A) or the outer-race contact (chi = pi, pulse B).
-    """
-    for k in range(int(c[C_N_DEF])):
-        b = N_CONST + k * D_STRIDE
-        e = k * E_STRIDE
-        kind = c[b + D_KIND]
-        pos = c[b + D_POS]
-        if kind == KIND_BALL:
-            chi0 = c[b + D_CHI0] + (ths0 - thc0) * c[b + D_RATIO]
-            chi1 = c[b + D_CHI0] + (ths1 - thc1) * c[b + D_RATIO]
-            # A multiple of pi passed upwards: even, the inner-race contact (A); odd, the outer (B).
-            k = math.floor(chi1 / math.pi)
-            if chi0 < k * math.pi <= chi1:
-                _start_pulse(events, e, 0 if k % 2.0 == 0.0 else 1,
-                             t + (k * math.pi - chi0) / (chi1 - chi0) * dt)
-        elif kind == KIND_INNER:
-            j, frac = _crossing(thc0, thc1, pos + ths0, pos + ths1, nb, -1)
-            if j >= 0:
-                _start_pulse(events, e, 0, t + frac * dt)
-        else:
-            j, frac = _crossing(thc0, thc1, pos + tho0, pos + tho1, nb, 1)
-            if j >= 0:
-                _start_pulse(events, e, 0, t + frac * dt)
-
-
-@njit(cache=True, error_model="numpy")
 def integrate(x, t0, n_steps, dt, steps_per_record, c, cos_j, sin_j, events, record, ball_record,
               limit_m):
     """Advance ``x`` in place by ``n_steps`` RK4 steps of ``dt`` from ``t0``.
@@ -622,12 +401,7 @@ def integrate(x, t0, n_steps, dt, steps_per_record, c, cos_j, sin_j, events, rec
     return OK, n_steps
 
 
-def new_events(c) -> np.ndarray:
-    """The ``events`` array of :func:`integrate` for the constants ``c``: no pulse yet, no impacts."""
-    n = max(1, int(c[C_N_DEF]))
-    ev = np.zeros(n * E_STRIDE)
-    for k in range(n):
-        e = k * E_STRIDE
-        ev[e + E_T_A] = ev[e + E_T_B] = -1e9
-        ev[e + E_FIRST_A] = ev[e + E_FIRST_B] = -1.0
-    return ev
+# numba stamps a cached function with its own file only; these compile in the kernels of
+# impacts.py and the constants of slots.py, and must go stale with them too.
+for _kernel in (_sigma, omega_outer, shaft_motion, _slip, _spin_at, rhs, _rotate, _wrap_pos, _rhs, integrate):
+    depends_on(_kernel, impacts, slots)

@@ -7,8 +7,8 @@ written for an older spelling keep working: each use of an old spelling warns wi
 stderr), and giving both spellings at once is an :class:`~thermobearing.errors.InputError` naming
 both values.
 
->>> pick(1800.0, None, "speed_rpm", "rpm")
-1800.0
+>>> rename_keys({"speed_rpm": 1800.0}, SPEED_KEYS)
+{'speed_rpm': 1800.0}
 """
 from __future__ import annotations
 
@@ -29,21 +29,6 @@ def notice(old: str, new: str, where: str = "", stacklevel: int = 3) -> None:
     """Warn that ``old`` is deprecated in favour of ``new`` (``where``: e.g. the file it was read from)."""
     at = f" ({where})" if where else ""
     warnings.warn(f"{old} is deprecated{at}: use {new}", RenamedWarning, stacklevel=stacklevel)
-
-
-def pick(new_value, old_value, new: str, old: str, where: str = "", default=None):
-    """The value of a renamed argument: ``new_value``, else ``old_value`` (with a notice), else ``default``.
-
-    Both given (neither None) is an :class:`InputError` naming both values.
-    """
-    if old_value is None:
-        return default if new_value is None else new_value
-    if new_value is not None:
-        at = f" in {where}" if where else ""
-        raise InputError(f"{new} = {new_value!r} and {old} = {old_value!r} are both given{at}: they are the same "
-                         f"quantity; give only {new} ({old} is its deprecated spelling)")
-    notice(old, new, where, stacklevel=4)
-    return old_value
 
 
 def rename_keys(mapping: dict, renames: dict, where: str = "") -> dict:
@@ -113,25 +98,34 @@ def renamed_attr(obj, old: str, new: str):
 
 
 def renamed_kwargs(**renames):
-    """Decorator: accept each old keyword of ``renames`` (old="new") for the parameter ``new``, with a
-    notice; both at once is an :class:`InputError` naming both values. The signature shown is the
-    new one."""
+    """Decorator: accept each old keyword of ``renames`` (``old="new"``) for the parameter ``new``,
+    with a notice; the old and the new one both given (by keyword or position) is an
+    :class:`InputError` naming both values. The signature shown (``inspect``, the docs) is the new one.
+
+    >>> @renamed_kwargs(rpm="speed_rpm")
+    ... def shaft_Hz(speed_rpm):
+    ...     return speed_rpm / 60
+    >>> shaft_Hz(speed_rpm=1800.0)
+    30.0
+    """
     import functools
     import inspect
 
     def wrap(f):
         params = list(inspect.signature(f).parameters)
+        position = {new: params.index(new) for new in renames.values()}
+        shown = f.__qualname__.removesuffix(".__init__")  # Signal(rpm=), not Signal.__init__(rpm=)
 
         @functools.wraps(f)
         def inner(*args, **kwargs):
             for old, new in renames.items():
                 if old in kwargs:
                     value = kwargs.pop(old)
-                    given = kwargs.get(new, args[params.index(new)] if params.index(new) < len(args) else None)
-                    if given is not None:
+                    if new in kwargs or position[new] < len(args):
+                        given = kwargs[new] if new in kwargs else args[position[new]]
                         raise InputError(f"{new} = {given!r} and {old} = {value!r} are both given: they are the same "
                                          f"quantity; give only {new} ({old} is its deprecated spelling)")
-                    notice(f"{f.__name__}({old}=)", f"{new}=", stacklevel=3)
+                    notice(f"{shown}({old}=)", f"{new}=", stacklevel=3)
                     kwargs[new] = value
             return f(*args, **kwargs)
 

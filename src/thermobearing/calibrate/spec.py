@@ -43,7 +43,7 @@ from typing import Any
 from thermobearing.calibrate.parameters import (PAPER_TEMPERATURES_K, Parameter, Target, check_parameters,
                                                 paper_tables_target)
 from thermobearing.errors import InputError
-from thermobearing.renames import SPEED_KEYS, pick, rename_keys
+from thermobearing.renames import SPEED_KEYS, rename_keys, renamed_kwargs
 from thermobearing.model.config import read_text
 from thermobearing.model.params import PRESETS, RunParams, preset, with_overrides
 
@@ -202,12 +202,13 @@ def _parameters(data, cal, src) -> ParameterSpec:
                          seed=_int(cal.get("seed", 1), f"{src}: seed", 0))
 
 
-def run_spin_law(spec, confidence_level=None, level=None) -> Any:
+@renamed_kwargs(level="confidence_level")
+def run_spin_law(spec, confidence_level=0.9) -> Any:
     """Fit a spin-law spec (or the built-in ``table5``): a :class:`~thermobearing.diagnosis.spinlaw.LawFit`
-    with a ``confidence_level`` interval (default 0.9; ``level``: its deprecated spelling)."""
+    with a ``confidence_level`` interval (``level``: its deprecated spelling)."""
     from thermobearing.diagnosis.spinlaw import fit_creep, fit_frequencies, table5_fit
 
-    level = pick(confidence_level, level, "confidence_level", "level", default=0.9)
+    level = confidence_level
     if spec == "table5":
         return table5_fit(confidence_level=level)
     if spec.frequency_points:

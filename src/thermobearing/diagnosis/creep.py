@@ -38,7 +38,7 @@ from thermobearing.analysis.tones import (CORRELATION_MEASURED, CORRELATION_WORS
                                           combine, cross_correlation, harmonic_fit, peak_threshold, student_quantile,
                                           worst_case_covariance)
 from thermobearing.errors import InputError
-from thermobearing.renames import pick, renamed_attr
+from thermobearing.renames import renamed_attr, renamed_kwargs
 from thermobearing.model.kinematics import bearing_frequencies
 from thermobearing.model.params import Bearing
 
@@ -101,8 +101,7 @@ class CreepResult:
     def verdict(self) -> str:
         return self.combined.verdict
 
-    # Deprecated spellings (thermobearing.renames): shaft_rpm, shaft_std_rpm, level.
-    shaft_rpm = property(lambda self: renamed_attr(self, "shaft_rpm", "speed_rpm"))
+    shaft_rpm = property(lambda self: renamed_attr(self, "shaft_rpm", "speed_rpm"))  # deprecated spellings
     shaft_std_rpm = property(lambda self: renamed_attr(self, "shaft_std_rpm", "speed_rpm_std"))
     level = property(lambda self: renamed_attr(self, "level", "confidence_level"))
 
@@ -233,27 +232,29 @@ def line_covariance(spec_a: Spectrum, lines_a, spec_b: Spectrum, lines_b):
     return R * np.outer([ln.std_Hz for ln in lines_a], [ln.std_Hz for ln in lines_b])
 
 
-def estimate_creep(x, fs, *, bearing: Bearing, speed_rpm=None, speed_rpm_std=None, speed_source="tachometer",
-                   defect="auto", confidence_level=None, tolerance_rpm=1.0, slip=DEFAULT_SLIP, band=None, n_harmonics=5,
-                   false_alarm=1e-3, rpm=None, rpm_std=None, level=None) -> CreepResult:
+@renamed_kwargs(fs="fs_Hz", rpm="speed_rpm", rpm_std="speed_rpm_std", rpm_source="speed_source",
+                level="confidence_level")
+def estimate_creep(x, fs_Hz, *, bearing: Bearing, speed_rpm=None, speed_rpm_std=0.0, speed_source="tachometer",
+                   defect="auto", confidence_level=0.9, tolerance_rpm=1.0, slip=DEFAULT_SLIP, band=None, n_harmonics=5,
+                   false_alarm=1e-3) -> CreepResult:
     """Outer-ring creep from one record: fault-line ratio and load-zone sideband estimates.
 
     Parameters
     ----------
-    x, fs : array_like, float
+    x, fs_Hz : array_like, float
         Acceleration (any unit) and sampling rate, Hz.
     bearing : Bearing
         Geometry: the fault multiples of :func:`fault_multiples`.
     speed_rpm : float, optional
         Shaft speed, rpm. Without it the 1x line of the record gives it (search 5-200 Hz).
     speed_rpm_std : float
-        Standard uncertainty of ``speed_rpm``, rpm (default 0: exact, e.g. a simulation); with
+        Standard uncertainty of ``speed_rpm``, rpm (0: exact, e.g. a simulation); with
         ``speed_source`` other than ``tachometer`` the record's 1x line is measured within +-3 % of
         ``speed_rpm`` and replaces it when found.
     defect : "auto", "outer" or "inner"
         Which fault series; ``auto`` takes the more significant.
     confidence_level : float
-        Two-sided confidence level of the intervals (default 0.9).
+        Two-sided confidence level of the intervals.
     tolerance_rpm : float
         Half-width inside which an interval means ``not creeping``.
     slip : float
@@ -263,22 +264,21 @@ def estimate_creep(x, fs, *, bearing: Bearing, speed_rpm=None, speed_rpm_std=Non
         real bearing unless the multiple was measured at zero creep.
     band : (float, float), optional
         Demodulation band of the squared envelope, Hz; default the whole band.
-    rpm, rpm_std, level
-        Deprecated spellings of ``speed_rpm``, ``speed_rpm_std``, ``confidence_level``.
+    fs, rpm, rpm_std, rpm_source, level
+        Deprecated spellings of ``fs_Hz``, ``speed_rpm``, ``speed_rpm_std``, ``speed_source``,
+        ``confidence_level`` (a DeprecationWarning).
 
     Raises
     ------
     InputError
         A record shorter than 20 shaft turns, no fault series found, bad arguments.
     """
-    rpm = pick(speed_rpm, rpm, "speed_rpm", "rpm")
-    rpm_std = pick(speed_rpm_std, rpm_std, "speed_rpm_std", "rpm_std", default=0.0)
-    level = pick(confidence_level, level, "confidence_level", "level", default=0.9)
+    fs, rpm, rpm_std, level = fs_Hz, speed_rpm, speed_rpm_std, confidence_level
     x = np.asarray(x, dtype=float)
     if x.ndim != 1:
         raise InputError(f"signal shape {x.shape} is not allowed: one channel (1-D) is needed")
     if not (np.isfinite(fs) and fs > 0):
-        raise InputError(f"fs = {fs!r} is not allowed: the sampling rate must be a finite number > 0 Hz")
+        raise InputError(f"fs_Hz = {fs!r} is not allowed: the sampling rate must be a finite number > 0 Hz")
     if defect not in ("auto", "outer", "inner"):
         raise InputError(f"defect = {defect!r} is not allowed: auto, outer or inner")
     if not 0 < level < 1:
@@ -469,8 +469,9 @@ def combine_estimates(ratio: Estimate, side: Estimate, z, tol, cross_rpm2=None):
                             correlation=how if how != CORRELATION_MEASURED or not worst else worst[0])
 
 
-def creep_from_file(path, *, bearing=None, speed_rpm=None, speed_rpm_std=None, defect="auto", confidence_level=None,
-                    tolerance_rpm=1.0, slip=None, band=None, channel=None, fs_Hz=None, rpm=None, rpm_std=None, level=None):
+@renamed_kwargs(rpm="speed_rpm", rpm_std="speed_rpm_std", level="confidence_level")
+def creep_from_file(path, *, bearing=None, speed_rpm=None, speed_rpm_std=0.0, defect="auto", confidence_level=0.9,
+                    tolerance_rpm=1.0, slip=None, band=None, channel=None, fs_Hz=None):
     """:func:`estimate_creep` of a file, with the defaults ``thermobearing creep`` uses.
 
     The bearing is the one given or the one the recording names (else an :class:`InputError`). The shaft speed
@@ -488,9 +489,6 @@ def creep_from_file(path, *, bearing=None, speed_rpm=None, speed_rpm_std=None, d
     from thermobearing.io.readers import read_signal
     from thermobearing.model.catalogue import get_bearing, recording_bearing
 
-    rpm = pick(speed_rpm, rpm, "speed_rpm", "rpm")
-    rpm_std = pick(speed_rpm_std, rpm_std, "speed_rpm_std", "rpm_std", default=0.0)
-    level = pick(confidence_level, level, "confidence_level", "level", default=0.9)
     b = None if bearing is None else get_bearing(bearing)
     sig = read_signal(path, channel=channel, fs_Hz=fs_Hz)
     simulated = sig.metadata.get("attrs", {}).get("title") == "thermobearing simulation"
@@ -503,15 +501,16 @@ def creep_from_file(path, *, bearing=None, speed_rpm=None, speed_rpm_std=None, d
             raise InputError(f"{path}: the recording names no bearing: pass --bearing (a catalogue name such as "
                              "6205-2RS, or a TOML file with a [bearing] table)")
         b, bsrc = named
-    if rpm is not None:
-        speed, source = rpm, "tachometer"
+    if speed_rpm is not None:
+        speed, source = speed_rpm, "tachometer"
     else:
         # A simulation's speed is imposed exactly; its pedestal signal may carry no 1x line.
         speed, source = sig.speed_rpm, ("tachometer" if simulated else "file")
     s = slip if slip is not None else (0.0 if simulated else DEFAULT_SLIP)
-    res = estimate_creep(sig.samples, sig.fs_Hz, bearing=b, speed_rpm=speed, speed_rpm_std=rpm_std,
-                         speed_source=source, defect=defect, confidence_level=level, tolerance_rpm=tolerance_rpm, slip=s, band=band)
-    shaft = ("--speed-rpm" if rpm is not None else "the simulation (imposed)" if simulated
+    res = estimate_creep(sig.samples, sig.fs_Hz, bearing=b, speed_rpm=speed, speed_rpm_std=speed_rpm_std,
+                         speed_source=source, defect=defect, confidence_level=confidence_level,
+                         tolerance_rpm=tolerance_rpm, slip=s, band=band)
+    shaft = ("--speed-rpm" if speed_rpm is not None else "the simulation (imposed)" if simulated
              else res.shaft_source if res.shaft_source != "file" else "the file's stated speed (no 1x line found)")
     notes = dict(bearing=b.name, bearing_source=bsrc, shaft_source=shaft, slip=s,
                  slip_source="given" if slip is not None else

@@ -28,7 +28,7 @@ import numpy as np
 from scipy import optimize, stats
 
 from thermobearing.errors import InputError
-from thermobearing.renames import pick, renamed_attr
+from thermobearing.renames import renamed_attr, renamed_kwargs
 from thermobearing.model.params import RunParams
 from thermobearing.model.thermal import fit_clearance_for
 
@@ -128,16 +128,17 @@ def _series_check(temps):
                          "needs points at two or more temperatures")
 
 
-def fit_frequencies(points, p: RunParams, speed_rpm, confidence_level=None, name="calibrated", source="", loo=True,
-                    level=None) -> LawFit:
+@renamed_kwargs(rpm="speed_rpm", level="confidence_level")
+def fit_frequencies(points, p: RunParams, speed_rpm, confidence_level=0.9, name="calibrated", source="",
+                    loo=True) -> LawFit:
     """c_s from defect frequencies at known temperatures: f = a_s (1 + c_s x), x = growth / d_0.
 
     ``points``: (series, temperature_K, frequency_Hz[, std_Hz]) with one zero-creep frequency
     a_s fitted per series (the 100 K offset of docs/model.rst §10, removed by the fit) and one
     shared c_s. The relation holds because every defect frequency scales with n_i - n_o.
-    ``confidence_level``: of the interval, default 0.9 (``level``: its deprecated spelling).
+    ``confidence_level``: of the interval (``level``: its deprecated spelling).
     """
-    level = pick(confidence_level, level, "confidence_level", "level", default=0.9)
+    level = confidence_level
     check_growth(p)
     pts = [tuple(pt) + ((0.0,) if len(pt) == 3 else ()) for pt in points]
     series = sorted({s for s, *_ in pts})
@@ -187,8 +188,8 @@ def fit_frequencies(points, p: RunParams, speed_rpm, confidence_level=None, name
                   offsets={s: float(q[j]) for j, s in enumerate(series)}, residuals=resid, loo=out)
 
 
-def fit_creep(points, p: RunParams, confidence_level=None, name="calibrated", source="", loo=True,
-              level=None) -> LawFit:
+@renamed_kwargs(level="confidence_level")
+def fit_creep(points, p: RunParams, confidence_level=0.9, name="calibrated", source="", loo=True) -> LawFit:
     """c_s from measured creep at known temperatures: -n_o = c_s n_i growth / d_0 (through the origin).
 
     ``points``: (label, temperature_K, speed_rpm, outer_rpm, std_rpm[, bound_rpm]); ``bound_rpm``
@@ -199,9 +200,9 @@ def fit_creep(points, p: RunParams, confidence_level=None, name="calibrated", so
     The bounds are biases that need not average out over the points (a kinematic slip has one
     sign on one machine): they give a bound on c_s, sum w_i abs(x_i) bound_i / sum w_i x_i^2,
     added to each side of its interval and carried by the law (``LawConstant.bound``).
-    ``confidence_level``: of the interval, default 0.9 (``level``: its deprecated spelling).
+    ``confidence_level``: of the interval (``level``: its deprecated spelling).
     """
-    level = pick(confidence_level, level, "confidence_level", "level", default=0.9)
+    level = confidence_level
     check_growth(p)
     temps = np.array([pt[1] for pt in points], dtype=float)
     _series_check(temps)
@@ -248,12 +249,13 @@ def fit_creep(points, p: RunParams, confidence_level=None, name="calibrated", so
                   n_parameters=1, offsets={}, residuals=[float(r) for r in (c * xs - ys)], loo=out, quantity="outer_rpm")
 
 
-def table5_fit(confidence_level=None, loo=True, level=None) -> LawFit:
+@renamed_kwargs(level="confidence_level")
+def table5_fit(confidence_level=0.9, loo=True) -> LawFit:
     """The built-in example: Table 5's experiment, both series, one shared c_s (docs/model.rst §10, §12)."""
     from thermobearing.model.params import preset
 
     pts = [("inner", t, fi) for t, fi, _ in TABLE5] + [("outer", t, fo) for t, _, fo in TABLE5]
-    return fit_frequencies(pts, preset("paper2021"), TABLE5_RPM, confidence_level=pick(confidence_level, level, "confidence_level", "level"), name="table5", loo=loo,
+    return fit_frequencies(pts, preset("paper2021"), TABLE5_RPM, confidence_level=confidence_level, name="table5", loo=loo,
                            source="fitted on the paper's Table 5 experiment (inner and outer, 100-300 K)")
 
 

@@ -22,7 +22,7 @@ import numpy as np
 
 from thermobearing.diagnosis.spinlaw import LawConstant, run_clearance_growth_m
 from thermobearing.errors import InputError
-from thermobearing.renames import pick, renamed_attr
+from thermobearing.renames import renamed_attr, renamed_kwargs
 from thermobearing.model.params import Bearing, RunParams
 
 #: Temperature range searched (K), relative to T_0 at the top end.
@@ -110,13 +110,13 @@ def temperature_of_growth(fit: ThermalFit, g_m):
     return np.interp(g_m, gs, Ts, left=T0, right=np.nan)
 
 
+@renamed_kwargs(shaft_rpm="speed_rpm", shaft_std_rpm="speed_rpm_std", level="confidence_level")
 def temperature_from_creep(outer_rpm, std_rpm, bound_rpm, speed_rpm, speed_rpm_std, law: LawConstant,
-                           fit: ThermalFit | RunParams, confidence_level=None, n_draws=20000, seed=0,
-                           level=None) -> Thermometry:
-    """Temperature and its ``confidence_level`` interval (default 0.9) from one creep estimate through
-    ``law`` (see the module); ``level`` is the deprecated spelling of ``confidence_level``."""
-    level = pick(confidence_level, level, "confidence_level", "level", default=0.9)
-    shaft_rpm, shaft_std_rpm = speed_rpm, speed_rpm_std
+                           fit: ThermalFit | RunParams, confidence_level=0.9, n_draws=20000, seed=0) -> Thermometry:
+    """Temperature and its ``confidence_level`` interval from one creep estimate through ``law`` (see
+    the module); ``shaft_rpm``, ``shaft_std_rpm``, ``level``: the deprecated spellings of
+    ``speed_rpm``, ``speed_rpm_std``, ``confidence_level``."""
+    shaft_rpm, shaft_std_rpm, level = speed_rpm, speed_rpm_std, confidence_level
     if isinstance(fit, RunParams):
         fit = thermal_fit_of_run(fit, "run parameters")
     check_fit(fit, "this bearing")

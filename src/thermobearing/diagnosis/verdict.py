@@ -77,7 +77,7 @@ import numpy as np
 from thermobearing.analysis.envelope import (analytic_band, cepstral_prewhitening,  # noqa: F401
                        discrete_random_separation, squared_envelope_spectrum)
 from thermobearing.errors import InputError
-from thermobearing.renames import pick
+from thermobearing.renames import renamed_kwargs
 from thermobearing.model.catalogue import get_bearing, recording_bearing
 from thermobearing.model.kinematics import bearing_frequencies
 from thermobearing.analysis.kurtogram import Kurtogram, fast_kurtogram  # noqa: F401
@@ -166,9 +166,10 @@ def check_temperature(temperature_K, name: str = "temperature_K"):
     return t
 
 
+@renamed_kwargs(rpm="speed_rpm")
 def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = None, speed_rpm: float | None = None,
              temperature_K: float | None = None, outer_rpm: float | None = None, settings: Settings = DEFAULTS,
-             resolution_Hz: float | None = None, spin_law=None, rpm: float | None = None) -> Diagnosis:
+             resolution_Hz: float | None = None, spin_law=None) -> Diagnosis:
     """Diagnose one vibration record (docs/diagnosis.rst §2-3; Smith & Randall 2015).
 
     >>> from thermobearing import read_signal, diagnose            # doctest: +SKIP
@@ -214,7 +215,7 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
     InputError
         fs <= 0, speed_rpm <= 0, NaN/inf samples, a signal too short for the resolution asked.
     """
-    rpm = pick(speed_rpm, rpm, "speed_rpm", "rpm")
+    rpm = speed_rpm
     s = settings
     if hasattr(x, "samples") and spin_law is None and outer_rpm is None:
         # A Signal: its own spin law where it is a simulation, as the command line does.

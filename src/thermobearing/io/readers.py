@@ -42,7 +42,7 @@ from typing import Any
 import numpy as np
 
 from thermobearing.errors import InputError
-from thermobearing.renames import notice, pick, rename_keys
+from thermobearing.renames import notice, rename_keys, renamed_kwargs
 from thermobearing.io.mat import CWRU_48K_RECORDS, MAX_ELEMENTS, _read_mat  # noqa: F401  (CWRU_48K_RECORDS: public here)
 
 __all__ = ["Signal", "read_signal", "CWRU_48K_RECORDS", "MIN_SAMPLES", "FS_MAX_HZ", "MAX_SAMPLES"]
@@ -138,6 +138,10 @@ class Signal:
     def __repr__(self) -> str:
         return (f"Signal(n_samples={self.n_samples}, fs_Hz={self.fs_Hz:g}, unit={self.unit!r}, "
                 f"channel={self.channel!r}, speed_rpm={self.speed_rpm!r}, source={self.source!r})")
+
+
+# Signal(..., rpm=...): the deprecated spelling of speed_rpm, still accepted (thermobearing.renames).
+Signal.__init__ = renamed_kwargs(rpm="speed_rpm")(Signal.__init__)
 
 
 def _check_samples(x, where: str, channel, min_samples: int = 1) -> np.ndarray:
@@ -404,8 +408,9 @@ def _sniff(path: Path):
     raise InputError(f"{path}: unknown file format: allowed are .mat (CWRU, MFPT, generic), .wav, .csv/.txt, .nc")
 
 
+@renamed_kwargs(rpm="speed_rpm")
 def read_signal(path, channel=None, fs_Hz=None, sensitivity=None, *, speed_rpm=None, unit=None,
-                min_samples: int = MIN_SAMPLES, rpm=None) -> Signal:
+                min_samples: int = MIN_SAMPLES) -> Signal:
     """Read one channel of a vibration file (see the module docstring for the formats).
 
     Parameters
@@ -439,7 +444,6 @@ def read_signal(path, channel=None, fs_Hz=None, sensitivity=None, *, speed_rpm=N
         dtype; NaN/inf; no or an absurd sampling rate; too few samples. One-line message.
     """
     from thermobearing.io.inputs import path_problem
-    speed_rpm = pick(speed_rpm, rpm, "speed_rpm", "rpm")
     why = path_problem(path)
     if why:
         raise InputError(f"{str(path)[:120]!r}: is not allowed as a file name: the name {why}")

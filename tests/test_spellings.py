@@ -1,0 +1,249 @@
+"""One spelling per concept (thermobearing.renames): the new spellings work end to end, the old ones
+still work with a one-line notice naming the new one, and both at once are a one-line error."""
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from thermobearing import datasets
+from thermobearing.cli import build_parser, main
+from thermobearing.diagnosis.creep import estimate_creep, fault_multiples
+from thermobearing.errors import InputError
+from thermobearing.model.catalogue import get_bearing
+from thermobearing.renames import RenamedWarning
+
+PAPER = get_bearing("paper2021")
+FR, FO, FS = 40.0, -1.0, 5000.0  # shaft 2400 rpm, outer ring creeping backward at 60 rpm
+
+
+def _creep_record(duration_s=6.0, seed=0):
+    """Outer-race resonance bursts at m_O (f_r - f_o), projected by the turning ring (as in test_creep)."""
+    rng = np.random.default_rng(seed)
+    fd = fault_multiples(PAPER)["outer"] * (FR - FO)
+    n = int(FS * duration_s)
+    x = np.zeros(n)
+    tk = np.arange(0.01, duration_s - 0.01, 1.0 / fd)
+    np.add.at(x, np.round(tk * FS).astype(int), np.cos(2 * np.pi * FO * tk + 0.3))
+    th = np.arange(int(0.01 * FS)) / FS
+    x = np.convolve(x, np.exp(-th / 2e-3) * np.sin(2 * np.pi * 1600 * th))[:n]
+    return x + 0.5 * x.std() * rng.standard_normal(n)
+
+
+@pytest.fixture(scope="module")
+def creep_csv(tmp_path_factory):
+    f = tmp_path_factory.mktemp("creep") / "rec.csv"
+    np.savetxt(f, _creep_record(), fmt="%.6g")
+    return str(f)
+
+
+@pytest.fixture(scope="module")
+def noise_csv(tmp_path_factory):
+    f = tmp_path_factory.mktemp("noise") / "rec.csv"
+    f.write_text("\n".join(f"{v:.6f}" for v in np.random.default_rng(1).standard_normal(30000)))
+    return str(f)
+
+
+def run(capsys, argv):
+    code = main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def new_and_old(capsys, new_argv, old_argv, notices):
+    """Both command lines succeed with the same JSON; the old one prints exactly the notices."""
+    code, out_new, err_new = run(capsys, new_argv)
+    assert code == 0 and err_new == "", err_new
+    code, out_old, err_old = run(capsys, old_argv)
+    assert code == 0, err_old
+    lines = err_old.splitlines()
+    assert len(lines) == len(notices), err_old
+    for line, (old, new) in zip(lines, notices):
+        assert line == f"warning: {old} is deprecated: use {new}"
+    return json.loads(out_new), json.loads(out_old)
+
+
+def refused_both(capsys, argv, *values):
+    """Exit 2, one line on stderr naming both spellings and both values, no traceback."""
+    code, out, err = run(capsys, argv)
+    assert code == 2 and out == ""
+    assert err.count("\n") == 1 and err.startswith("error: ") and "Traceback" not in err, err
+    for v in values:
+        assert v in err, err
+    return err
+
+
+# --- the shaft speed: speed_rpm / --speed-rpm --------------------------------------------------
+
+def test_frequencies_speed_rpm(capsys):
+    new, old = new_and_old(capsys, ["frequencies", "--bearing", "6205-2RS", "--speed-rpm", "1797", "--json"],
+                           ["frequencies", "--bearing", "6205-2RS", "--rpm", "1797", "--json"],
+                           [("--rpm", "--speed-rpm")])
+    assert new == old and new["speed_rpm"] == 1797.0 and "rpm" not in new
+    # CWRU's published BPFI multiple for the 6205 drive-end bearing: 5.4152 x the shaft rate
+    assert new["fixed"]["bpfi_Hz"] == pytest.approx(5.4152 * 1797 / 60, rel=1e-4)
+    err = refused_both(capsys, ["frequencies", "--speed-rpm", "1797", "--rpm", "1800"],
+                       "--speed-rpm", "--rpm", "1797", "1800")
+    assert "give only --speed-rpm" in err
+
+
+def test_frequencies_needs_a_speed(capsys):
+    code, _, err = run(capsys, ["frequencies", "--bearing", "6205-2RS"])
+    assert code == 2 and err.count("\n") == 1 and "--speed-rpm is required" in err
+
+
+def test_diagnose_speed_rpm_and_set(capsys, noise_csv):
+    base = ["diagnose", noise_csv, "--fs-Hz", "12000", "--bearing", "6205-2RS", "--json"]
+    new, old = new_and_old(capsys, base + ["--speed-rpm", "1797", "--set", "threshold_dB=12"],
+                           base + ["--rpm", "1797", "--setting", "threshold_dB=12"],
+                           [("--rpm", "--speed-rpm"), ("--setting", "--set")])
+    assert new["speed_rpm"] == old["speed_rpm"] == 1797.0 and "rpm" not in new
+    assert new["settings"]["threshold_dB"] == old["settings"]["threshold_dB"] == 12.0
+    assert (new["verdict"], new["level"], new["scores"]) == (old["verdict"], old["level"], old["scores"])
+    # the shaft line sets the search: the fault frequencies follow the speed given
+    assert new["frequencies"]["shaft_Hz"] == pytest.approx(1797 / 60)
+    refused_both(capsys, base + ["--speed-rpm", "1797", "--rpm", "1750"], "--speed-rpm", "--rpm", "1797", "1750")
+    refused_both(capsys, base + ["--speed-rpm", "1797", "--set", "threshold_dB=12", "--setting", "threshold_dB=13"],
+                 "--set", "--setting", "threshold_dB=12", "threshold_dB=13")
+
+
+def test_sidecar_key_rpm_is_read_with_a_notice(capsys, tmp_path, noise_csv):
+    rec = tmp_path / "rec.csv"
+    rec.write_text(open(noise_csv).read())
+    side = tmp_path / "rec.csv.json"
+    side.write_text(json.dumps({"fs_Hz": 12000, "speed_rpm": 1797, "bearing": "6205-2RS"}))
+    code, out, err = run(capsys, ["diagnose", rec, "--json"])
+    assert code == 0 and err == "" and json.loads(out)["speed_rpm"] == 1797.0
+    side.write_text(json.dumps({"fs_Hz": 12000, "rpm": 1797, "bearing": "6205-2RS"}))
+    code, out, err = run(capsys, ["diagnose", rec, "--json"])
+    assert code == 0 and json.loads(out)["speed_rpm"] == 1797.0
+    assert err.count("\n") == 1 and "key 'rpm' is deprecated" in err and "use 'speed_rpm'" in err
+    side.write_text(json.dumps({"fs_Hz": 12000, "rpm": 1797, "speed_rpm": 1750, "bearing": "6205-2RS"}))
+    refused_both(capsys, ["diagnose", rec], "speed_rpm = 1750", "rpm = 1797")
+
+
+def test_creep_speed_rpm_and_confidence_level(capsys, creep_csv):
+    base = ["creep", creep_csv, "--fs-Hz", FS, "--bearing", "paper2021", "--slip", "0", "--json"]
+    new, old = new_and_old(capsys, base + ["--speed-rpm", "2400", "--speed-rpm-std", "0.5", "--confidence-level", "0.95"],
+                           base + ["--rpm", "2400", "--rpm-std", "0.5", "--level", "0.95"],
+                           [("--rpm", "--speed-rpm"), ("--rpm-std", "--speed-rpm-std"),
+                            ("--level", "--confidence-level")])
+    assert new == old
+    assert (new["speed_rpm"], new["speed_rpm_std"], new["confidence_level"]) == (2400.0, 0.5, 0.95)
+    for gone in ("level", "shaft_rpm", "shaft_std_rpm", "rpm"):
+        assert gone not in new
+    # the record was made creeping at 60 f_o = -60 rpm: the estimate finds it
+    assert new["combined"]["outer_rpm"] == pytest.approx(60 * FO, abs=1.0) and new["verdict"] == "creeping"
+    refused_both(capsys, base + ["--speed-rpm", "2400", "--rpm", "2400"], "--speed-rpm", "--rpm")
+    refused_both(capsys, base + ["--confidence-level", "0.9", "--level", "0.95"],
+                 "--confidence-level", "--level", "0.9", "0.95")
+
+
+def test_calibrate_confidence_level(capsys):
+    new, old = new_and_old(capsys, ["calibrate", "table5", "--confidence-level", "0.95", "--json"],
+                           ["calibrate", "table5", "--level", "0.95", "--json"], [("--level", "--confidence-level")])
+    assert new == old and new["confidence_level"] == 0.95 and "level" not in new
+    narrow = json.loads(run(capsys, ["calibrate", "table5", "--confidence-level", "0.5", "--json"])[1])
+    # a lower confidence level gives a narrower interval around the same c_s
+    assert narrow["law"]["coefficient"] == new["law"]["coefficient"]
+    assert narrow["high"] - narrow["low"] < new["high"] - new["low"]
+    refused_both(capsys, ["calibrate", "table5", "--confidence-level", "0.9", "--level", "0.95"], "0.9", "0.95")
+
+
+def test_calibration_spec_record_keys(tmp_path):
+    from thermobearing.calibrate.spec import load
+
+    def spec(point):
+        f = tmp_path / "cal.toml"
+        f.write_text('[calibrate]\nkind = "spin-law"\n\n'
+                     + "".join(f'[[point]]\nrecord = "r{i}.csv"\ntemperature_K = {t}\n{point}\n'
+                               for i, t in enumerate((300, 400))))
+        return load(f)
+
+    s = spec("speed_rpm = 2400\nspeed_rpm_std = 1.0")
+    assert [(p["speed_rpm"], p["speed_rpm_std"]) for *_, p in s.record_points] == [(2400, 1.0)] * 2
+    with pytest.warns(RenamedWarning) as rec:
+        old = spec("rpm = 2400\nrpm_std = 1.0")
+    messages = {str(w.message).replace(str(tmp_path / "cal.toml"), "cal.toml") for w in rec}
+    assert messages == {f"key {o!r} is deprecated (cal.toml: point {i}): use {n!r}"
+                        for i in (1, 2) for o, n in (("rpm", "speed_rpm"), ("rpm_std", "speed_rpm_std"))}
+    assert [(p["speed_rpm"], p["speed_rpm_std"]) for *_, p in old.record_points] == [(2400, 1.0)] * 2
+    with pytest.raises(InputError, match="speed_rpm = 2400 and rpm = 2401 are both given") as e:
+        spec("speed_rpm = 2400\nrpm = 2401")
+    assert "\n" not in str(e.value)
+
+
+def test_old_flags_are_hidden_from_help():
+    sub = build_parser()._subparsers._group_actions[0].choices
+    hidden = {"diagnose": ("--rpm", "--setting"), "creep": ("--rpm", "--rpm-std", "--level"),
+              "thermometry": ("--rpm", "--level"), "frequencies": ("--rpm",), "calibrate": ("--level",)}
+    shown = {"diagnose": ("--speed-rpm", "--set"), "creep": ("--speed-rpm", "--speed-rpm-std", "--confidence-level"),
+             "thermometry": ("--speed-rpm", "--confidence-level"), "frequencies": ("--speed-rpm",),
+             "calibrate": ("--confidence-level",)}
+    for cmd, flags in hidden.items():
+        text = sub[cmd].format_help()
+        for flag in flags:
+            assert f"{flag} " not in text and f"{flag}\n" not in text, (cmd, flag)
+        for flag in shown[cmd]:
+            assert flag in text, (cmd, flag)
+
+
+def test_registry_spells_the_speed_speed_rpm():
+    files = [f for d in datasets.registry().values() for f in d["files"]]
+    with_speed = [f for f in files if "speed_rpm" in f]
+    assert len(with_speed) >= 30 and all(math.isfinite(f["speed_rpm"]) and f["speed_rpm"] > 0 for f in with_speed)
+    assert not [f["file"] for f in files if {"rpm", "rpm_source", "rpm_nominal_for_load"} & set(f)]
+
+
+# --- the Python API --------------------------------------------------------------------------
+
+def test_api_keywords_and_attributes():
+    from thermobearing import bearing_frequencies, diagnose, outer_spin_rpm
+    from thermobearing.io.readers import Signal
+
+    x = np.random.default_rng(2).standard_normal(24000)
+    d = diagnose(x, 12000.0, bearing="6205-2RS", speed_rpm=1797)
+    with pytest.warns(RenamedWarning, match=r"diagnose\(rpm=\) is deprecated: use speed_rpm="):
+        d_old = diagnose(x, 12000.0, bearing="6205-2RS", rpm=1797)
+    assert (d_old.verdict, d_old.scores, d_old.speed_rpm) == (d.verdict, d.scores, 1797.0)
+    assert d.to_dict()["speed_rpm"] == 1797.0
+    with pytest.warns(DeprecationWarning, match=r"Diagnosis\.rpm is deprecated"):
+        assert d.rpm == 1797.0
+    with pytest.raises(InputError, match="speed_rpm = 1797 and rpm = 1800 are both given") as e:
+        diagnose(x, 12000.0, bearing="6205-2RS", speed_rpm=1797, rpm=1800)
+    assert "\n" not in str(e.value)
+
+    ref = bearing_frequencies("6205-2RS", 1797, -20)
+    with pytest.warns(RenamedWarning):
+        assert bearing_frequencies("6205-2RS", rpm=1797, outer_rpm=-20) == ref
+    with pytest.raises(InputError, match="both given"):
+        bearing_frequencies("6205-2RS", 1797, rpm=1797)
+    with pytest.warns(RenamedWarning, match=r"outer_spin_rpm\(shaft_rpm=\)"):
+        assert outer_spin_rpm("rolling", shaft_rpm=2400.0, temperature_K=600.0) == \
+            outer_spin_rpm("rolling", 2400.0, 600.0)
+
+    with pytest.warns(RenamedWarning, match=r"Signal\(rpm=\) is deprecated"):
+        s = Signal(np.arange(100.0) % 7, fs_Hz=1000.0, rpm=600)
+    assert s.speed_rpm == 600.0 and s.shaft_Hz == 10.0
+    with pytest.warns(RenamedWarning, match=r"Signal\.rpm is deprecated: use Signal\.speed_rpm"):
+        assert s.rpm == 600.0
+
+
+def test_api_creep_keywords_and_attributes():
+    x = _creep_record(duration_s=3.0, seed=4)
+    r = estimate_creep(x, FS, bearing=PAPER, speed_rpm=2400.0, speed_rpm_std=0.2, confidence_level=0.8, slip=0.0)
+    with pytest.warns(RenamedWarning) as rec:
+        old = estimate_creep(x, fs=FS, bearing=PAPER, rpm=2400.0, rpm_std=0.2, level=0.8, slip=0.0)
+    assert sorted(str(w.message).split(" is")[0] for w in rec) == [
+        "estimate_creep(fs=)", "estimate_creep(level=)", "estimate_creep(rpm=)", "estimate_creep(rpm_std=)"]
+    assert old.to_dict() == r.to_dict()
+    assert (r.speed_rpm, r.speed_rpm_std, r.confidence_level) == (2400.0, 0.2, 0.8)
+    for name, new in (("shaft_rpm", "speed_rpm"), ("shaft_std_rpm", "speed_rpm_std"), ("level", "confidence_level")):
+        with pytest.warns(RenamedWarning, match=rf"CreepResult\.{name} is deprecated: use CreepResult\.{new}"):
+            assert getattr(r, name) == getattr(r, new)
+    with pytest.raises(InputError, match="fs_Hz = 5000.0 and fs = 5000.0 are both given"):
+        estimate_creep(x, FS, fs=FS, bearing=PAPER, speed_rpm=2400.0)
+    with pytest.raises(InputError, match="confidence_level = 0.9 and level = 0.8 are both given"):
+        estimate_creep(x, FS, bearing=PAPER, speed_rpm=2400.0, confidence_level=0.9, level=0.8)

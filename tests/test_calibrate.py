@@ -116,11 +116,11 @@ def test_law_file_round_trip_through_the_cli(tmp_path, capsys):
     from thermobearing.cli import main
 
     out = tmp_path / "law.toml"
-    assert main(["calibrate", "table5", "--law-out", str(out), "--json"]) == 0
+    assert main(["calibrate", "table5", "--spin-law-out", str(out), "--json"]) == 0
     d = json.loads(capsys.readouterr().out)
     law = law_constant(str(out))
     assert law.coefficient == pytest.approx(d["law"]["coefficient"]) and law.dof == 3
-    assert main(["calibrate", "table5", "--law-out", str(out)]) == 2  # no overwrite without consent
+    assert main(["calibrate", "table5", "--spin-law-out", str(out)]) == 2  # no overwrite without consent
     assert "already exists" in capsys.readouterr().err
 
 

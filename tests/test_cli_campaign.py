@@ -31,14 +31,14 @@ frequency_Hz = 200.40
 
 # ---------------------------------------------------------------------------------- calibrate
 def test_calibrate_never_writes_its_outputs_over_the_spec(tmp_path):
-    """`calibrate spec.toml --law-out spec.toml --overwrite` replaced the spec by the law (exit 0)."""
+    """`calibrate spec.toml --spin-law-out spec.toml --overwrite` replaced the spec by the law (exit 0)."""
     spec = tmp_path / "spec.toml"
     spec.write_text(CALIBRATE_SPEC)
-    refused(["calibrate", spec, "--law-out", spec, "--overwrite"], "campaign.calibrate", "same file", "SPEC")
-    refused(["calibrate", spec, "--plot", tmp_path / "spec.png", "--law-out", tmp_path / "spec.png"],
+    refused(["calibrate", spec, "--spin-law-out", spec, "--overwrite"], "campaign.calibrate", "same file", "SPEC")
+    refused(["calibrate", spec, "--plot", tmp_path / "spec.png", "--spin-law-out", tmp_path / "spec.png"],
             "campaign.calibrate", "same file")
     assert spec.read_text() == CALIBRATE_SPEC
-    rc, out, _ = run(["calibrate", spec, "--law-out", tmp_path / "law.toml"])
+    rc, out, _ = run(["calibrate", spec, "--spin-law-out", tmp_path / "law.toml"])
     assert rc == 0 and "[law]" in (tmp_path / "law.toml").read_text()
 
 
@@ -46,7 +46,7 @@ def test_calibrate_options_of_the_other_kind_are_refused(tmp_path):
     """--out with a spin-law spec was silently ignored (no folder, exit 0)."""
     spec = tmp_path / "spec.toml"
     spec.write_text(CALIBRATE_SPEC)
-    refused(["calibrate", spec, "--out", tmp_path / "cal"], "campaign.calibrate", "--out", "--law-out")
+    refused(["calibrate", spec, "--out", tmp_path / "cal"], "campaign.calibrate", "--out", "--spin-law-out")
     assert not (tmp_path / "cal").exists()
 
 
@@ -81,7 +81,7 @@ def test_a_scheduler_that_cannot_be_reached_leaves_no_default_client(tmp_path):
 
 
 # ------------------------------------------------------------------------------------ creep
-@pytest.mark.parametrize("command", [["creep"], ["thermometry", "--law", "tables"]])
+@pytest.mark.parametrize("command", [["creep"], ["thermometry", "--spin-law", "tables"]])
 def test_creep_of_a_recording_that_names_no_bearing_is_refused(tmp_path, command):
     """`creep rec.csv --fs-Hz 12000 --speed-rpm 1797` looked for paper2021's lines (BPFO 91.38 Hz) in a record
     of an unnamed bearing: a guessed geometry, refused by diagnose, was used silently by creep."""
@@ -288,7 +288,7 @@ def test_the_simulate_then_diagnose_example_of_the_help_works(tmp_path, monkeypa
 
 # -------------------------------------------------------------------------------- thermometry
 def test_a_law_file_that_is_a_fifo_is_refused_without_blocking(tmp_path):
-    """`thermometry rec --law law.toml` with law.toml a FIFO blocked for ever (Path.read_text)."""
+    """`thermometry rec --spin-law law.toml` with law.toml a FIFO blocked for ever (Path.read_text)."""
     import os
     import time
 
@@ -299,7 +299,7 @@ def test_a_law_file_that_is_a_fifo_is_refused_without_blocking(tmp_path):
     rec = _noise_csv(tmp_path)
     t0 = time.monotonic()
     with unblocker(fifo) as fired:
-        refused(["thermometry", rec, "--fs-Hz", "12000", "--speed-rpm", "1797", "--law", fifo], "campaign.law",
+        refused(["thermometry", rec, "--fs-Hz", "12000", "--speed-rpm", "1797", "--spin-law", fifo], "campaign.law",
                 "not a regular file")
     assert not fired[0] and time.monotonic() - t0 < 5
 
@@ -313,11 +313,11 @@ def test_law_files_that_hold_no_law_say_so(tmp_path, text, needle):
     law = tmp_path / "law.toml"
     law.write_text(text)
     rec = _noise_csv(tmp_path)
-    refused(["thermometry", rec, "--fs-Hz", "12000", "--speed-rpm", "1797", "--law", law], "campaign.law", needle)
+    refused(["thermometry", rec, "--fs-Hz", "12000", "--speed-rpm", "1797", "--spin-law", law], "campaign.law", needle)
 
 
 def test_a_bad_thermometry_config_is_refused_before_the_record_is_processed(tmp_path, monkeypatch):
-    """`thermometry rec --law tables --config missing.toml` estimated the creep (seconds) first."""
+    """`thermometry rec --spin-law tables --config missing.toml` estimated the creep (seconds) first."""
     import thermobearing.cli.creep as creep_cli
 
     def no_measure(*a, **k):
@@ -325,7 +325,7 @@ def test_a_bad_thermometry_config_is_refused_before_the_record_is_processed(tmp_
     monkeypatch.setattr(creep_cli, "measure", no_measure)
     import thermobearing.cli.thermometry as th_cli
     monkeypatch.setattr(th_cli, "measure", no_measure)
-    refused(["thermometry", tmp_path / "rec.csv", "--law", "tables", "--config", tmp_path / "missing.toml"],
+    refused(["thermometry", tmp_path / "rec.csv", "--spin-law", "tables", "--config", tmp_path / "missing.toml"],
             "campaign.law", "does not exist")
 
 
@@ -408,11 +408,11 @@ def test_data_fetch_refuses_an_empty_folder_or_url(tmp_path, monkeypatch, option
 
 
 def test_calibrate_writes_no_law_file_that_thermometry_refuses(tmp_path):
-    """Frequencies falling with temperature fit c_s = -6.0; --law-out wrote it (exit 0) and
-    `thermometry --law` then refused the file (coefficient > 0)."""
+    """Frequencies falling with temperature fit c_s = -6.0; --spin-law-out wrote it (exit 0) and
+    `thermometry --spin-law` then refused the file (coefficient > 0)."""
     spec = tmp_path / "spec.toml"
     spec.write_text(CALIBRATE_SPEC.replace("197.80", "200.60").replace("200.40", "197.80"))
-    refused(["calibrate", spec, "--law-out", tmp_path / "law.toml"], "campaign.calibrate", "c_s = -", "c_s > 0")
+    refused(["calibrate", spec, "--spin-law-out", tmp_path / "law.toml"], "campaign.calibrate", "c_s = -", "c_s > 0")
     assert not (tmp_path / "law.toml").exists()
     rc, out, _ = run(["calibrate", spec])  # the fit itself is still reported
     assert rc == 0 and "c_s = -" in out

@@ -184,7 +184,7 @@ def test_creep_of_a_simulated_record_within_one_rpm(simulated, capsys):
 def test_thermometry_of_a_simulated_record(simulated, capsys):
     from thermobearing.cli import main
 
-    assert main(["thermometry", str(simulated), "--law", "tables", "--json"]) == 0
+    assert main(["thermometry", str(simulated), "--spin-law", "tables", "--json"]) == 0
     d = json.loads(capsys.readouterr().out)
     th = d["thermometry"]
     assert abs(th["temperature_K"] - 300.0) < 20.0 and th["low_K"] < th["temperature_K"] < th["high_K"]
@@ -194,10 +194,10 @@ def test_thermometry_of_a_simulated_record(simulated, capsys):
 def test_thermometry_refuses_a_bearing_without_clearance_growth(simulated, capsys):
     from thermobearing.cli import main
 
-    assert main(["thermometry", str(simulated), "--law", "tables", "--bearing", "6205-2RS"]) == 2
+    assert main(["thermometry", str(simulated), "--spin-law", "tables", "--bearing", "6205-2RS"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "grows no fit clearance" in err
-    assert main(["thermometry", str(simulated), "--law", "nonsense"]) == 2
+    assert main(["thermometry", str(simulated), "--spin-law", "nonsense"]) == 2
     assert "unknown law" in capsys.readouterr().err
 
 

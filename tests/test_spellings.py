@@ -141,6 +141,32 @@ def test_creep_speed_rpm_and_confidence_level(capsys, creep_csv):
                  "--confidence-level", "--level", "0.9", "0.95")
 
 
+def test_thermometry_spin_law_and_confidence_level(capsys, creep_csv):
+    base = ["thermometry", creep_csv, "--fs-Hz", FS, "--bearing", "paper2021", "--slip", "0", "--json"]
+    new, old = new_and_old(capsys, base + ["--spin-law", "tables", "--speed-rpm", "2400", "--confidence-level", "0.8"],
+                           base + ["--law", "tables", "--rpm", "2400", "--level", "0.8"],
+                           [("--rpm", "--speed-rpm"), ("--level", "--confidence-level"), ("--law", "--spin-law")])
+    assert new == old
+    th = new["thermometry"]
+    assert th["confidence_level"] == 0.8 and "level" not in th and th["low_K"] < th["temperature_K"] < th["high_K"]
+    # backward creep reads as a temperature above the 100 K reference of the fit
+    assert th["temperature_K"] > 100.0 and not th["below_reference"]
+    refused_both(capsys, base + ["--spin-law", "tables", "--law", "rolling"], "--spin-law", "--law", "tables", "rolling")
+    code, _, err = run(capsys, base)
+    assert code == 2 and err.count("\n") == 1 and "--spin-law is required" in err
+
+
+def test_calibrate_spin_law_out(capsys, tmp_path):
+    code, _, err = run(capsys, ["calibrate", "table5", "--spin-law-out", tmp_path / "new.toml"])
+    assert code == 0 and err == ""
+    code, _, err = run(capsys, ["calibrate", "table5", "--law-out", tmp_path / "old.toml"])
+    assert code == 0 and err == "warning: --law-out is deprecated: use --spin-law-out\n"
+    assert (tmp_path / "new.toml").read_text() == (tmp_path / "old.toml").read_text()
+    refused_both(capsys, ["calibrate", "table5", "--spin-law-out", tmp_path / "a.toml", "--law-out", tmp_path / "b.toml"],
+                 "a.toml", "b.toml")
+    assert not (tmp_path / "a.toml").exists() and not (tmp_path / "b.toml").exists()
+
+
 def test_calibrate_confidence_level(capsys):
     new, old = new_and_old(capsys, ["calibrate", "table5", "--confidence-level", "0.95", "--json"],
                            ["calibrate", "table5", "--level", "0.95", "--json"], [("--level", "--confidence-level")])
@@ -178,10 +204,11 @@ def test_calibration_spec_record_keys(tmp_path):
 def test_old_flags_are_hidden_from_help():
     sub = build_parser()._subparsers._group_actions[0].choices
     hidden = {"diagnose": ("--rpm", "--setting"), "creep": ("--rpm", "--rpm-std", "--level"),
-              "thermometry": ("--rpm", "--level"), "frequencies": ("--rpm",), "calibrate": ("--level",)}
+              "thermometry": ("--rpm", "--level", "--law"), "frequencies": ("--rpm",),
+              "calibrate": ("--level", "--law-out")}
     shown = {"diagnose": ("--speed-rpm", "--set"), "creep": ("--speed-rpm", "--speed-rpm-std", "--confidence-level"),
-             "thermometry": ("--speed-rpm", "--confidence-level"), "frequencies": ("--speed-rpm",),
-             "calibrate": ("--confidence-level",)}
+             "thermometry": ("--speed-rpm", "--confidence-level", "--spin-law"), "frequencies": ("--speed-rpm",),
+             "calibrate": ("--confidence-level", "--spin-law-out")}
     for cmd, flags in hidden.items():
         text = sub[cmd].format_help()
         for flag in flags:

@@ -17,15 +17,16 @@ def register(sub):
     ap.add_argument("spec", metavar="SPEC", help="calibration spec (TOML; see examples/calibrate_*.toml) or table5")
     ap.add_argument("--out", metavar="FOLDER", help="kind parameters: folder of the evaluations and report.json "
                                                      "(created; reused to resume)")
-    ap.add_argument("--law-out", dest="law_out", metavar="TOML", help="kind spin-law: write the law for "
-                                                                       "`thermometry --law`")
+    ap.add_argument("--spin-law-out", dest="spin_law_out", metavar="TOML",
+                    help="kind spin-law: write the law for `thermometry --spin-law`")
+    add_alias(ap, "--law-out", "--spin-law-out", metavar="TOML")
     ap.add_argument("--confidence-level", dest="confidence_level", type=float,
                     help="two-sided confidence level of the fit's interval (default 0.9)")
     add_alias(ap, "--level", "--confidence-level", type=float)
     ap.add_argument("--workers", type=int, metavar="N", help="local worker processes (default: the CPUs)")
     ap.add_argument("--scheduler", metavar="ADDRESS", help="run the simulations on this Dask scheduler")
     ap.add_argument("--plot", metavar="PNG", help="write the fit (and convergence) figure")
-    ap.add_argument("--overwrite", action="store_true", help="replace existing --law-out / --plot files")
+    ap.add_argument("--overwrite", action="store_true", help="replace existing --spin-law-out / --plot files")
     ap.add_argument("--json", action="store_true", help="print one JSON object")
     ap.add_argument("--quiet", action="store_true", help="no progress bar")
     ap.set_defaults(func=run)
@@ -44,31 +45,31 @@ def run(args) -> int:
     if args.plot is not None:
         check_figure(args.plot, args.overwrite)
     spec_file = None if str(args.spec).strip().lower() == "table5" else args.spec
-    # --law-out or --plot naming the spec itself would replace it with --overwrite
-    check_distinct({"--law-out": args.law_out, "--plot": args.plot}, {"SPEC": spec_file})
+    # --spin-law-out or --plot naming the spec itself would replace it with --overwrite
+    check_distinct({"--spin-law-out": args.spin_law_out, "--plot": args.plot}, {"SPEC": spec_file})
     spec = load(args.spec)
     if isinstance(spec, ParameterSpec):
-        if args.law_out is not None:
-            raise InputError(f"--law-out {args.law_out!r} is not allowed with kind = \"parameters\": it writes "
+        if args.spin_law_out is not None:
+            raise InputError(f"--spin-law-out {args.spin_law_out!r} is not allowed with kind = \"parameters\": it writes "
                              "a spin law (kind = \"spin-law\"); the fitted parameters go to --out/report.json")
         return _parameters(args, spec)
     if args.out is not None:
         raise InputError(f"--out {args.out!r} is not allowed with kind = \"spin-law\": it is the evaluation folder "
-                         "of kind = \"parameters\"; write the law with --law-out")
+                         "of kind = \"parameters\"; write the law with --spin-law-out")
     if spec != "table5":
-        check_distinct({"--law-out": args.law_out, "--plot": args.plot},
+        check_distinct({"--spin-law-out": args.spin_law_out, "--plot": args.plot},
                        {f"record {i + 1}": r[0] for i, r in enumerate(spec.record_points)})
-    if args.law_out is not None:
-        check_writable(args.law_out, args.overwrite)
+    if args.spin_law_out is not None:
+        check_writable(args.spin_law_out, args.overwrite)
     fit = run_spin_law(spec, confidence_level=args.confidence_level)
-    if args.law_out is not None and not (math.isfinite(fit.law.coefficient) and fit.law.coefficient > 0):
-        # thermometry --law refuses such a file (coefficient > 0): do not write one it cannot use
-        raise InputError(f"fitted c_s = {fit.law.coefficient:.4g} is not allowed in a law file (--law-out "
-                         f"{args.law_out!r}): a spin law needs c_s > 0, frequencies that rise with temperature as the "
+    if args.spin_law_out is not None and not (math.isfinite(fit.law.coefficient) and fit.law.coefficient > 0):
+        # thermometry --spin-law refuses such a file (coefficient > 0): do not write one it cannot use
+        raise InputError(f"fitted c_s = {fit.law.coefficient:.4g} is not allowed in a law file (--spin-law-out "
+                         f"{args.spin_law_out!r}): a spin law needs c_s > 0, frequencies that rise with temperature as the "
                          "outer ring creeps backward; check the points' temperatures and series (the fit is printed "
-                         "without --law-out)")
-    if args.law_out is not None:
-        with atomic_path(args.law_out, args.overwrite) as tmp:
+                         "without --spin-law-out)")
+    if args.spin_law_out is not None:
+        with atomic_path(args.spin_law_out, args.overwrite) as tmp:
             tmp.write_text(fit.law.to_toml())
     if args.plot is not None:
         from thermobearing.calibrate.plots import plot_law_fit
@@ -91,8 +92,8 @@ def run(args) -> int:
               f"[{x.low:.3f}, {x.high:.3f}] {unit}" + ("" if x.inside else "  <- outside"))
     if fit.loo:
         print(f"  {sum(x.inside for x in fit.loo)} of {len(fit.loo)} held-out points inside their prediction interval")
-    if args.law_out:
-        print(f"law: {args.law_out}")
+    if args.spin_law_out:
+        print(f"law: {args.spin_law_out}")
     return 0
 
 

@@ -1,9 +1,10 @@
-"""``thermobearing thermometry FILE --law LAW``: temperature from the outer ring's creep (docs/howto/thermometry.rst)."""
+"""``thermobearing thermometry FILE --spin-law LAW``: temperature from the outer ring's creep (docs/howto/thermometry.rst)."""
 from __future__ import annotations
 
 import json
 
 from thermobearing.cli.creep import add_record_options, fmt_estimate, measure
+from thermobearing.renames import add_alias
 
 
 def register(sub):
@@ -13,9 +14,10 @@ def register(sub):
                                     "materials (docs/model.rst §2), with an interval that holds the law's own "
                                     "uncertainty (docs/howto/thermometry.rst).")
     add_record_options(ap)
-    ap.add_argument("--law", required=True,
-                    help="spin law: rolling, tables, tables-2pi, experiment (docs/model.rst §10), or a law file "
-                         "from `thermobearing calibrate --law-out`")
+    ap.add_argument("--spin-law", dest="spin_law", metavar="LAW",
+                    help="spin law (required): rolling, tables, tables-2pi, experiment (docs/model.rst §10), or a law "
+                         "file from `thermobearing calibrate --spin-law-out`")
+    add_alias(ap, "--law", "--spin-law", metavar="LAW")
     ap.add_argument("--config", metavar="TOML",
                     help="run configuration giving the materials, pedestal and fit clearance (default: a "
                          "simulation's own, or the catalogue bearing's materials with the paper's housing)")
@@ -45,7 +47,10 @@ def run(args) -> int:
     from thermobearing.errors import InputError
     from thermobearing.model.catalogue import get_bearing
 
-    law = law_constant(args.law)
+    if args.spin_law is None:
+        raise InputError("--spin-law is required: a named spin law (rolling, tables, tables-2pi, experiment) or a "
+                         "law file from `thermobearing calibrate --spin-law-out`")
+    law = law_constant(args.spin_law)
     if args.config is not None:
         from thermobearing.model.config import load_toml
 

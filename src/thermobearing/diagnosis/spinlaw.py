@@ -9,7 +9,7 @@ need the constant as a random quantity: :class:`LawConstant` holds c_s, its stan
 and its degrees of freedom. :func:`law_constant` gives it for a named law (``rolling`` and
 ``tables-2pi``: exact; ``tables``: uniform over its fitted interval; ``experiment``: Student t from
 its 95 % interval, 3 degrees of freedom) or reads a law file (TOML ``[law]``, written by
-``thermobearing calibrate --law-out``).
+``thermobearing calibrate --spin-law-out``).
 
 Calibration (:func:`fit_frequencies`, :func:`fit_creep`): least squares with the residual
 variance (or the measurement uncertainties, whichever is larger), a Student-t interval with n - p
@@ -287,7 +287,7 @@ def law_constant(name_or_path) -> LawConstant:
         d = data.get("law")
         if not isinstance(d, dict) or "coefficient" not in d or "std" not in d:
             raise InputError(f"law file {key!r} has no [law] table with coefficient and std: write one with "
-                             "`thermobearing calibrate SPEC --law-out FILE`")
+                             "`thermobearing calibrate SPEC --spin-law-out FILE`")
         try:
             law = LawConstant(name=str(d.get("name", path.stem)), coefficient=float(d["coefficient"]),
                               std=float(d["std"]), source=str(d.get("source", str(path))),
@@ -302,4 +302,4 @@ def law_constant(name_or_path) -> LawConstant:
                              f"{law.bound!r} are not allowed: coefficient > 0, std >= 0, bound >= 0")
         return law
     raise InputError(f"unknown law {key!r}: one of {', '.join(LAW_NAMES)} or a law file (.toml) from "
-                     "`thermobearing calibrate --law-out`")
+                     "`thermobearing calibrate --spin-law-out`")

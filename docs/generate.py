@@ -181,7 +181,8 @@ def generate_cli() -> Path:
             for a in group._group_actions:
                 exclusive[id(a)] = [o.option_strings[0] for o in group._group_actions if o is not a]
         positionals = [a for a in sub._actions if not a.option_strings]
-        optionals = [a for a in sub._actions if a.option_strings and a.dest != "help"]
+        # Deprecated spellings (thermobearing.renames.add_alias) are hidden from --help: listed once below.
+        optionals = [a for a in sub._actions if a.option_strings and a.dest != "help" and a.help is not argparse.SUPPRESS]
         if positionals:
             lines += ["Arguments:", ""]
             for a in positionals:
@@ -192,6 +193,10 @@ def generate_cli() -> Path:
             for a in optionals:
                 lines += [f".. option:: {_option_signature(a)}", ""]
                 lines += ["   " + d for d in _action_details(a, exclusive)] + [""]
+        renamed = sub.get_default("_renamed_flags")
+        if renamed:
+            lines += ["Deprecated spellings, still accepted with a one-line notice (both spellings at once: exit 2): "
+                      + "; ".join(f"``{old}`` for :option:`{new}`" for old, new in renamed) + ".", ""]
         for action_name, nested, nested_help in _subparsers(sub):  # e.g. thermobearing data fetch
             nested.prog = f"thermobearing {name} {action_name}"
             head = f"thermobearing {name} {action_name}"

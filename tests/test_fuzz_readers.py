@@ -394,7 +394,7 @@ BEARING_TOML = st.one_of(
 
 
 @settings(FUZZ, max_examples=fuzzstats.examples(60))
-@given(speed_rpm=st.one_of(st.floats(1, 1e5).map(repr), NUM_TEXT), opts=st.lists(st.tuples(st.sampled_from(["--temperature-K", "--outer-rpm", "--harmonics",
+@given(rpm=st.one_of(st.floats(1, 1e5).map(repr), NUM_TEXT), opts=st.lists(st.tuples(st.sampled_from(["--temperature-K", "--outer-rpm", "--harmonics",
                                                               "--sidebands", "--spin-law"]), NUM_TEXT),
                                    max_size=2, unique_by=lambda t: t[0]),
        bearing=st.one_of(st.sampled_from(["paper2021", "6205-2RS", "6205", "MFPT", "ims", "nosuch", "", " "]),
@@ -405,7 +405,7 @@ def test_fuzz_cli_frequencies(work, rpm, opts, bearing, as_json):
         path = fresh(work, "b.toml")
         path.write_text(bearing[1], encoding="utf-8")
         bearing = str(path)
-    argv = ["frequencies", "--bearing", bearing, f"--speed-speed_rpm={rpm}"]
+    argv = ["frequencies", "--bearing", bearing, f"--speed-rpm={rpm}"]
     for k, v in opts:
         argv.append(f"{k}={v}")
     if as_json:

@@ -217,7 +217,7 @@ def test_old_flags_are_hidden_from_help():
             assert flag in text, (cmd, flag)
 
 
-def test_registry_spells_the_speed_speed_rpm():
+def test_registry_spells_the_shaft_speed_speed_rpm():
     files = [f for d in datasets.registry().values() for f in d["files"]]
     with_speed = [f for f in files if "speed_rpm" in f]
     assert len(with_speed) >= 30 and all(math.isfinite(f["speed_rpm"]) and f["speed_rpm"] > 0 for f in with_speed)

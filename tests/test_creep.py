@@ -141,7 +141,7 @@ def test_inner_race_has_only_the_ratio_estimate_and_shaft_from_the_record():
     x, fs = impact_train("inner", fo=-0.5, shaft=0.3)
     r = estimate_creep(x, fs, bearing=BEARING, speed_rpm=None, slip=0.0)
     assert r.defect == "inner" and not r.sidebands.available
-    assert "1x line" in r.shaft_source and abs(r.speed_rpm - 2400.0) < 0.05
+    assert "1x line" in r.speed_rpm_source and abs(r.speed_rpm - 2400.0) < 0.05
     assert abs(r.ratio.outer_rpm + 30.0) < 1.0
 
 

@@ -132,7 +132,8 @@ def test_creep_speed_rpm_and_confidence_level(capsys, creep_csv):
                             ("--level", "--confidence-level")])
     assert new == old
     assert (new["speed_rpm"], new["speed_rpm_std"], new["confidence_level"]) == (2400.0, 0.5, 0.95)
-    for gone in ("level", "shaft_rpm", "shaft_std_rpm", "rpm"):
+    assert new["speed_rpm_source"] == "--speed-rpm"
+    for gone in ("level", "shaft_rpm", "shaft_std_rpm", "shaft_source", "rpm"):
         assert gone not in new
     # the record was made creeping at 60 f_o = -60 rpm: the estimate finds it
     assert new["combined"]["outer_rpm"] == pytest.approx(60 * FO, abs=1.0) and new["verdict"] == "creeping"
@@ -267,7 +268,8 @@ def test_api_creep_keywords_and_attributes():
         "estimate_creep(fs=)", "estimate_creep(level=)", "estimate_creep(rpm=)", "estimate_creep(rpm_std=)"]
     assert old.to_dict() == r.to_dict()
     assert (r.speed_rpm, r.speed_rpm_std, r.confidence_level) == (2400.0, 0.2, 0.8)
-    for name, new in (("shaft_rpm", "speed_rpm"), ("shaft_std_rpm", "speed_rpm_std"), ("level", "confidence_level")):
+    for name, new in (("shaft_rpm", "speed_rpm"), ("shaft_std_rpm", "speed_rpm_std"), ("shaft_source", "speed_rpm_source"),
+                      ("level", "confidence_level")):
         with pytest.warns(RenamedWarning, match=rf"CreepResult\.{name} is deprecated: use CreepResult\.{new}"):
             assert getattr(r, name) == getattr(r, new)
     with pytest.raises(InputError, match="fs_Hz = 5000.0 and fs = 5000.0 are both given"):

@@ -91,7 +91,7 @@ def run(args) -> int:
     print(f"{args.file}: {res.verdict}  (outer-ring creep, {100 * res.confidence_level:g} % intervals)")
     print(f"bearing {bearing.name} ({notes['bearing_source']}); {res.defect}-race series ({res.defect_source}) at "
           f"{res.fault_Hz:.4f} +- {res.fault_std_Hz:.2g} Hz; shaft {res.speed_rpm:.3f} +- {res.speed_rpm_std:.2g} rpm "
-          f"({notes['shaft_source']}); slip bound {notes['slip']:g} ({notes['slip_source']})")
+          f"({notes['speed_rpm_source']}); slip bound {notes['slip']:g} ({notes['slip_source']})")
     for e in (res.ratio, res.sidebands, res.combined):
         print("  " + fmt_estimate(e))
     if notes["simulated_mean_omega_o_rpm"] is not None:

@@ -87,7 +87,7 @@ class CreepResult:
     defect_source: str
     speed_rpm: float
     speed_rpm_std: float
-    shaft_source: str
+    speed_rpm_source: str
     fault_Hz: float
     fault_std_Hz: float
     confidence_level: float
@@ -103,6 +103,7 @@ class CreepResult:
 
     shaft_rpm = property(lambda self: renamed_attr(self, "shaft_rpm", "speed_rpm"))  # deprecated spellings
     shaft_std_rpm = property(lambda self: renamed_attr(self, "shaft_std_rpm", "speed_rpm_std"))
+    shaft_source = property(lambda self: renamed_attr(self, "shaft_source", "speed_rpm_source"))
     level = property(lambda self: renamed_attr(self, "level", "confidence_level"))
 
     def to_dict(self) -> dict:
@@ -232,9 +233,9 @@ def line_covariance(spec_a: Spectrum, lines_a, spec_b: Spectrum, lines_b):
     return R * np.outer([ln.std_Hz for ln in lines_a], [ln.std_Hz for ln in lines_b])
 
 
-@renamed_kwargs(fs="fs_Hz", rpm="speed_rpm", rpm_std="speed_rpm_std", rpm_source="speed_source",
+@renamed_kwargs(fs="fs_Hz", rpm="speed_rpm", rpm_std="speed_rpm_std", rpm_source="speed_rpm_source",
                 level="confidence_level")
-def estimate_creep(x, fs_Hz, *, bearing: Bearing, speed_rpm=None, speed_rpm_std=0.0, speed_source="tachometer",
+def estimate_creep(x, fs_Hz, *, bearing: Bearing, speed_rpm=None, speed_rpm_std=0.0, speed_rpm_source="tachometer",
                    defect="auto", confidence_level=0.9, tolerance_rpm=1.0, slip=DEFAULT_SLIP, band=None, n_harmonics=5,
                    false_alarm=1e-3) -> CreepResult:
     """Outer-ring creep from one record: fault-line ratio and load-zone sideband estimates.
@@ -249,7 +250,7 @@ def estimate_creep(x, fs_Hz, *, bearing: Bearing, speed_rpm=None, speed_rpm_std=
         Shaft speed, rpm. Without it the 1x line of the record gives it (search 5-200 Hz).
     speed_rpm_std : float
         Standard uncertainty of ``speed_rpm``, rpm (0: exact, e.g. a simulation); with
-        ``speed_source`` other than ``tachometer`` the record's 1x line is measured within +-3 % of
+        ``speed_rpm_source`` other than ``tachometer`` the record's 1x line is measured within +-3 % of
         ``speed_rpm`` and replaces it when found.
     defect : "auto", "outer" or "inner"
         Which fault series; ``auto`` takes the more significant.
@@ -265,7 +266,7 @@ def estimate_creep(x, fs_Hz, *, bearing: Bearing, speed_rpm=None, speed_rpm_std=
     band : (float, float), optional
         Demodulation band of the squared envelope, Hz; default the whole band.
     fs, rpm, rpm_std, rpm_source, level
-        Deprecated spellings of ``fs_Hz``, ``speed_rpm``, ``speed_rpm_std``, ``speed_source``,
+        Deprecated spellings of ``fs_Hz``, ``speed_rpm``, ``speed_rpm_std``, ``speed_rpm_source``,
         ``confidence_level`` (a DeprecationWarning).
 
     Raises
@@ -290,12 +291,12 @@ def estimate_creep(x, fs_Hz, *, bearing: Bearing, speed_rpm=None, speed_rpm_std=
     z = student_quantile(level)
     raw = Spectrum(x, fs)
     # Shaft speed: tachometer as given, otherwise the record's 1x line.
-    fr, fr_std, src, shaft_fit = None, 0.0, speed_source, None
+    fr, fr_std, src, shaft_fit = None, 0.0, speed_rpm_source, None
     if rpm is not None:
         if not (np.isfinite(rpm) and rpm > 0):
             raise InputError(f"speed_rpm = {rpm!r} is not allowed: the shaft speed must be a finite number > 0")
         fr, fr_std = rpm / 60.0, rpm_std / 60.0
-    if rpm is None or speed_source != "tachometer":
+    if rpm is None or speed_rpm_source != "tachometer":
         fit = shaft_speed(raw, fr)
         if fit is not None:
             fr, fr_std, src = fit.frequency_Hz, fit.std_Hz, f"the record's 1x line ({len(fit.orders)} harmonics)"
@@ -390,7 +391,7 @@ def estimate_creep(x, fs_Hz, *, bearing: Bearing, speed_rpm=None, speed_rpm_std=
             cross = estimate_covariance(raw, ses, fit, m, shaft_fit, members, coef, sign * 60 * sf.birge_ratio)
     agree, combined = combine_estimates(ratio, side, z, tolerance_rpm, cross_rpm2=cross)
     return CreepResult(defect=d_found, defect_source=d_src, speed_rpm=60 * fr, speed_rpm_std=60 * fr_std,
-                       shaft_source=src, fault_Hz=fit.frequency_Hz, fault_std_Hz=fit.std_Hz, confidence_level=level,
+                       speed_rpm_source=src, fault_Hz=fit.frequency_Hz, fault_std_Hz=fit.std_Hz, confidence_level=level,
                        tolerance_rpm=tolerance_rpm, ratio=ratio, sidebands=side, combined=combined, agree=agree)
 
 
@@ -483,7 +484,7 @@ def creep_from_file(path, *, bearing=None, speed_rpm=None, speed_rpm_std=0.0, de
     Returns
     -------
     (CreepResult, Signal, Bearing, dict)
-        The dict says where the bearing, shaft speed and slip came from, and a simulation's own
+        The dict says where the bearing, shaft speed (``speed_rpm_source``) and slip came from, and a simulation's own
         mean spin (``simulated_mean_omega_o_rpm``, None for a recording).
     """
     from thermobearing.io.readers import read_signal
@@ -508,11 +509,11 @@ def creep_from_file(path, *, bearing=None, speed_rpm=None, speed_rpm_std=0.0, de
         speed, source = sig.speed_rpm, ("tachometer" if simulated else "file")
     s = slip if slip is not None else (0.0 if simulated else DEFAULT_SLIP)
     res = estimate_creep(sig.samples, sig.fs_Hz, bearing=b, speed_rpm=speed, speed_rpm_std=speed_rpm_std,
-                         speed_source=source, defect=defect, confidence_level=confidence_level,
+                         speed_rpm_source=source, defect=defect, confidence_level=confidence_level,
                          tolerance_rpm=tolerance_rpm, slip=s, band=band)
     shaft = ("--speed-rpm" if speed_rpm is not None else "the simulation (imposed)" if simulated
-             else res.shaft_source if res.shaft_source != "file" else "the file's stated speed (no 1x line found)")
-    notes = dict(bearing=b.name, bearing_source=bsrc, shaft_source=shaft, slip=s,
+             else res.speed_rpm_source if res.speed_rpm_source != "file" else "the file's stated speed (no 1x line found)")
+    notes = dict(bearing=b.name, bearing_source=bsrc, speed_rpm_source=shaft, slip=s,
                  slip_source="given" if slip is not None else
                  ("simulation: pure rolling" if simulated else "default for a recording"),
                  simulated_mean_omega_o_rpm=sig.metadata.get("mean_omega_o_rpm") if simulated else None)

@@ -469,7 +469,7 @@ SUBPACKAGES = (
     ("datasets: the public recordings", ("thermobearing.datasets",)),
     ("sweep", ("thermobearing.sweep",)),
     ("reproduce: the paper's results", ("thermobearing.reproduce",)),
-    ("Infrastructure", ("thermobearing.errors", "thermobearing.cli")),
+    ("Infrastructure", ("thermobearing.errors", "thermobearing.renames", "thermobearing.cli")),
 )
 
 

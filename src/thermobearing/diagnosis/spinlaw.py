@@ -47,9 +47,10 @@ class LawConstant:
     dof: int | None = None
     bound: float = 0.0
 
-    def spin_rpm(self, growth_m, shaft_rpm, outer_diameter_m, coefficient=None):
+    @renamed_kwargs(shaft_rpm="speed_rpm")
+    def spin_rpm(self, growth_m, speed_rpm, outer_diameter_m, coefficient=None):
         c = self.coefficient if coefficient is None else coefficient
-        return -c * shaft_rpm * np.asarray(growth_m) / outer_diameter_m
+        return -c * speed_rpm * np.asarray(growth_m) / outer_diameter_m
 
     def draws(self, n, rng) -> np.ndarray:
         """Random constants for uncertainty propagation (kept > 0)."""

@@ -116,7 +116,7 @@ def temperature_from_creep(outer_rpm, std_rpm, bound_rpm, speed_rpm, speed_rpm_s
     """Temperature and its ``confidence_level`` interval from one creep estimate through ``law`` (see
     the module); ``shaft_rpm``, ``shaft_std_rpm``, ``level``: the deprecated spellings of
     ``speed_rpm``, ``speed_rpm_std``, ``confidence_level``."""
-    shaft_rpm, shaft_std_rpm, level = speed_rpm, speed_rpm_std, confidence_level
+    level = confidence_level
     if isinstance(fit, RunParams):
         fit = thermal_fit_of_run(fit, "run parameters")
     check_fit(fit, "this bearing")
@@ -125,7 +125,7 @@ def temperature_from_creep(outer_rpm, std_rpm, bound_rpm, speed_rpm, speed_rpm_s
     rng = np.random.default_rng(seed)
     d0 = fit.outer_diameter_m
     no = outer_rpm + std_rpm * rng.standard_normal(n_draws)
-    ni = shaft_rpm + shaft_std_rpm * rng.standard_normal(n_draws)
+    ni = speed_rpm + speed_rpm_std * rng.standard_normal(n_draws)
     c = law.draws(n_draws, rng)
     q = [(1 - level) / 2, (1 + level) / 2]
     ends = []
@@ -139,7 +139,7 @@ def temperature_from_creep(outer_rpm, std_rpm, bound_rpm, speed_rpm, speed_rpm_s
             raise InputError(f"a creep of {outer_rpm:.3g} rpm needs a clearance growth beyond that of {T_MAX_K:g} K "
                              f"with law {law.name!r}: outside the thermal model")
         ends.append((float(np.quantile(np.where(np.isnan(T), T_MAX_K, T), qi)), float(np.quantile(g, qi)) * 1e6))
-    g0 = max(-outer_rpm * d0 / (law.coefficient * shaft_rpm), 0.0)
+    g0 = max(-outer_rpm * d0 / (law.coefficient * speed_rpm), 0.0)
     t0 = float(temperature_of_growth(fit, g0))
     (lo, glo), (hi, ghi) = ends
     T0 = fit.reference_temperature_K

@@ -1,6 +1,6 @@
 """A small catalogue of bearing geometries, and custom geometry from TOML.
 
-Every entry is a validated :class:`~thermobearing.model.params.Bearing`. Only the kinematic geometry
+Every entry is a validated :class:`~thermobearing.model.sections.Bearing`. Only the kinematic geometry
 (number of rolling elements Z, ball diameter d, pitch diameter D, contact angle alpha) enters the
 defect frequencies of docs/diagnosis.rst §1; those values are the published ones and are what the
 tests check. The other fields (outside diameter, width, shoulder bore D_2, groove conformities,
@@ -150,7 +150,7 @@ def _known_text() -> str:
 def load_bearing_toml(path: str | Path) -> Bearing:
     """Read a custom geometry from a TOML file.
 
-    The file holds a ``[bearing]`` table whose keys are :class:`~thermobearing.model.params.Bearing`
+    The file holds a ``[bearing]`` table whose keys are :class:`~thermobearing.model.sections.Bearing`
     field names (SI units, as the suffixes say: ``ball_diameter_m``, ``contact_angle_deg`` ...).
     An optional key ``base`` names a catalogue entry whose values fill the keys left out (default
     ``paper2021``). Other tables (a full run configuration) are ignored.

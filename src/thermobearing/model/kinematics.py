@@ -78,7 +78,7 @@ def defect_frequencies(speed_rpm, outer_rpm=0.0, *, n_balls, ball_diameter_m, pi
 
 @renamed_kwargs(rpm="speed_rpm")
 def bearing_frequencies(bearing, speed_rpm, outer_rpm=0.0) -> DefectFrequencies:
-    """:func:`defect_frequencies` of a bearing: a :class:`~thermobearing.model.params.Bearing` or a
+    """:func:`defect_frequencies` of a bearing: a :class:`~thermobearing.model.sections.Bearing` or a
     catalogue name (:func:`~thermobearing.model.catalogue.get_bearing`), speeds in rpm (``rpm``: the
     deprecated spelling of ``speed_rpm``).
 

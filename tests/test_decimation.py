@@ -79,3 +79,18 @@ def test_a_cached_kernel_returns_the_edited_dependency_and_reuses_an_unchanged_o
     os.utime(dep, (st.st_atime + 2, st.st_mtime + 2))
     assert run("tied.py") == (11.0, 0)  # the edited right-hand side, recompiled
     assert run("untied.py")[0] == 2.0  # numba alone: stale
+
+
+def test_the_dynamics_kernels_are_stamped_with_the_modules_they_compile_in():
+    """dynamics.py compiles the defect kernels of impacts.py and the constants of slots.py into its
+    integrator, and batch.py all three: each cached kernel's stamp carries those files' stamps, so an
+    edit of any of them recompiles it instead of running the old code."""
+    from thermobearing.model import batch, dynamics, impacts, slots
+
+    def stamps(*mods):
+        return [(os.stat(m.__file__).st_mtime, os.stat(m.__file__).st_size) for m in mods]
+
+    for kernel, mods in ((dynamics.integrate, (impacts, slots)), (dynamics.rhs, (impacts, slots)),
+                         (impacts.detect_impacts, (slots,)), (batch.integrate_batch, (dynamics, impacts, slots))):
+        stamp = kernel._cache._cache_file._source_stamp
+        assert list(stamp[1:]) == stamps(*mods), kernel

@@ -123,6 +123,26 @@ def test_fan_end_file_and_the_bearing_it_names(tmp_path):
     assert recording_bearing({"format": "wav"}) is None
 
 
+def test_a_renamed_fan_end_record_opens_on_the_faulted_bearing(tmp_path, capsys):
+    """The contents, not the name, say which bearing a CWRU record's fault is on: a fan-end fault
+    record (270-318) saved as ``rec.mat`` opens on its FE channel and the 6203-2RS, a drive-end
+    record on DE and the 6205-2RS; the CLI says why and which other channels the file holds."""
+    from thermobearing.cli import main
+    from thermobearing.model.catalogue import BEARINGS, recording_bearing
+    x = np.random.default_rng(0).standard_normal((12000, 1))
+    for rec, want, bearing in ((302, "X302_FE_time", "6203-2RS"), (105, "X105_DE_time", "6205-2RS")):
+        p = tmp_path / f"rec{rec}" / "rec.mat"
+        p.parent.mkdir()
+        scipy.io.savemat(p, {f"X{rec}_DE_time": x, f"X{rec}_FE_time": x, f"X{rec}_BA_time": x, f"X{rec}RPM": 1797})
+        s = read_signal(p)
+        assert s.channel == want and recording_bearing(s.metadata, s.channel)[0] == BEARINGS[bearing]
+        assert read_signal(p, channel="DE").channel == f"X{rec}_DE_time"
+        assert main(["diagnose", str(p)]) == 0
+        out = capsys.readouterr().out
+        assert f"channel {want} (" in out and "also in the file" in out
+    assert "fan-end fault record 302" in read_signal(tmp_path / "rec302" / "rec.mat").metadata["channel_source"]
+
+
 @pytest.mark.data
 @pytest.mark.parametrize("entry", _files("mfpt"), ids=lambda e: e["file"])
 def test_mfpt_real(entry):

@@ -99,6 +99,7 @@ def run(args) -> int:
         out = d.to_dict()
         out["file"] = str(args.file)
         out["channel"] = sig.channel
+        out["channel_source"] = sig.metadata.get("channel_source")
         out["unit"] = sig.unit
         out["bearing"] = bearing.name
         out["bearing_source"] = bearing_source
@@ -108,7 +109,11 @@ def run(args) -> int:
     else:
         print(f"{args.file}: {d.verdict}  ({d.reason})")
         temp = "" if temperature_K is None else f", {temperature_K:g} K ({temperature_source})"
-        print(f"bearing {bearing.name} ({bearing_source}), channel {sig.channel}, {sig.rpm:g} rpm{temp}")
+        chan = sig.channel
+        if sig.metadata.get("channel_source") and args.channel is None:
+            also = sig.metadata.get("other_channels") or ()
+            chan += f" ({sig.metadata['channel_source']}" + (f"; also in the file: {', '.join(also)}" if also else "") + ")"
+        print(f"bearing {bearing.name} ({bearing_source}), channel {chan}, {sig.rpm:g} rpm{temp}")
         if spin is not None:
             print(f"spin law {spin['law']}: {spin['outer_rpm']:+.2f} rpm at {temperature_K:g} K; {spin['reason']}")
         print("scores: " + ", ".join(f"{k} {v:.1f}" for k, v in d.scores.items()))

@@ -18,6 +18,10 @@ CWRU_48K_RECORDS = frozenset([*range(97, 101), *range(109, 113), *range(122, 126
                               *range(148, 152), *range(161, 165), 173, *range(174, 178), *range(189, 193),
                               *range(201, 205), *range(213, 218), *range(226, 230), *range(238, 242),
                               *range(250, 254), *range(262, 266)])
+#: CWRU's 12 kHz fan-end fault records (IR 270-281, ball 282-293, outer 294-318): the faulted bearing
+#: is the fan-end one, whose own accelerometer is the FE channel. CWRU numbers every record once, so
+#: the record number in the variable names says which bearing is faulted, whatever the file is called.
+CWRU_FAN_END_RECORDS = frozenset(range(270, 319))
 
 #: Most elements one array in a .mat file may declare (the readers' limit on samples per channel).
 MAX_ELEMENTS = 100_000_000
@@ -51,8 +55,13 @@ def _read_cwru(m: dict, path: Path, channel) -> dict:
             found[(int(g.group(1)), g.group(2).upper())] = k
     records = sorted({r for r, _ in found})
     stem_rec = _record_number(path.stem)
-    # CWRU download names say which bearing is faulted ("12k_Fan_End_IR007_0_278"): its channel first.
-    fan_end_file = bool(re.search(r"fan[_\s-]?end", path.stem, re.IGNORECASE))
+    # The faulted bearing's own channel first. The contents say which bearing that is (a record of
+    # the fan-end fault set); a renamed file ("302.mat") must not open on the other bearing's channel.
+    # CWRU download names say it too ("12k_Fan_End_IR007_0_278"), for a file with no known record.
+    named_fan_end = bool(re.search(r"fan[_\s-]?end", path.stem, re.IGNORECASE))
+    default_rec = records[0] if len(records) == 1 else stem_rec if stem_rec in records else None
+    content_fan_end = default_rec in CWRU_FAN_END_RECORDS
+    fan_end_file = content_fan_end or named_fan_end
     ch = ("FE" if fan_end_file else "DE") if channel is None else str(channel)
     if ch in m and _CWRU_VAR.match(ch):
         var = ch
@@ -90,8 +99,18 @@ def _read_cwru(m: dict, path: Path, channel) -> dict:
     if said is not None and said != fs:
         conflict = (f"file name and contents disagree on the sampling rate: {why} means {said / 1000:g} kHz, "
                     f"its variable {var} (record {rec}) {fs / 1000:g} kHz")
+    if channel is not None:
+        channel_source = "chosen (channel)"
+    elif content_fan_end:
+        channel_source = f"the faulted bearing's: CWRU fan-end fault record {rec}"
+    elif named_fan_end:
+        channel_source = "the faulted bearing's: 'fan end' in the file name"
+    else:
+        channel_source = "the drive-end bearing's, the default outside CWRU's fan-end fault records"
+    others = sorted(v for (r, _), v in found.items() if r == rec and v != var)
     return dict(samples=m[var], fs=fs, unit="g", channel=var, rpm=rpm,
                 meta=dict(format="cwru-mat", record=rec, variable=var, rpm_variable=rpm_var, fan_end_file=fan_end_file,
+                          channel_source=channel_source, other_channels=others,
                           fs_conflict=conflict, fs_source=f"CWRU record {rec} in the variable names (48 kHz set or 12 kHz)"))
 
 

@@ -126,6 +126,9 @@ class HarmonicFit:
     std_independent_Hz: float = 0.0  # what the standard error would be with independent harmonics
     mean_correlation: float = 0.0  # mean correlation of the harmonics' errors (off-diagonal)
     correlation: str = "measured"  # how the standard error holds that correlation (CORRELATION_*)
+    # a_k of the value on the used (significant) lines' frequencies, f = sum a_k f_k: what an
+    # estimate built on this one needs to carry its covariance through
+    coefficients: tuple[float, ...] = ()
 
     @property
     def orders(self) -> tuple[int, ...]:
@@ -456,7 +459,8 @@ def combine(good, lines, spec: Spectrum, covariance=None, correlation=CORRELATIO
     crb = float(1.0 / math.sqrt(np.sum((1.0 / (sd / math.sqrt(spec.c_w))) ** 2)))
     return HarmonicFit(frequency_Hz=f, std_Hz=se * birge, crb_Hz=crb, birge_ratio=birge, lines=tuple(lines),
                        bias_Hz=float(np.sum(w * b)), std_independent_Hz=se_ind * birge, mean_correlation=mean_rho,
-                       correlation=correlation)
+                       correlation=correlation,
+                       coefficients=tuple(float(c) for c in w / np.array([ln.order for ln in good], float)))
 
 
 def student_quantile(level: float, dof: int | None = None) -> float:

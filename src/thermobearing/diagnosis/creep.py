@@ -155,12 +155,9 @@ def shaft_speed(spec: Spectrum, hint_Hz=None, search_Hz=(5.0, 200.0), false_alar
 
 def mean_coefficients(fit: HarmonicFit):
     """(lines, a): the significant lines of a :func:`~thermobearing.analysis.tones.harmonic_fit` and
-    the coefficients a_k of the fundamental on their frequencies, f = sum a_k f_k (a_k = w_k / k,
-    w_k proportional to k^2 / std_k^2, as :func:`~thermobearing.analysis.tones.combine` weights)."""
-    good = [ln for ln in fit.lines if ln.significant]
-    k = np.array([ln.order for ln in good], float)
-    w = (k / np.array([ln.std_Hz for ln in good])) ** 2
-    return good, w / w.sum() / k
+    the coefficients a_k of the fundamental on their frequencies, f = sum a_k f_k (the weights of
+    :func:`~thermobearing.analysis.tones.combine`, carried by the fit)."""
+    return [ln for ln in fit.lines if ln.significant], np.array(fit.coefficients)
 
 
 def sideband_spacing(spec: Spectrum, carrier_Hz, s_lo, s_hi, n_harmonics=10, false_alarm=1e-3):
@@ -209,8 +206,7 @@ def sideband_spacing(spec: Spectrum, carrier_Hz, s_lo, s_hi, n_harmonics=10, fal
     else:
         cov, how = rho * np.outer(sd, sd), CORRELATION_MEASURED
     fit = combine(pairs, pairs, spec, covariance=A @ cov @ A.T, correlation=how)
-    w = 1.0 / np.array([p.std_Hz for p in pairs]) ** 2
-    return fit, lines, members, A.T @ (w / w.sum())
+    return fit, lines, members, A.T @ np.array(fit.coefficients)
 
 
 def line_covariance(spec_a: Spectrum, lines_a, spec_b: Spectrum, lines_b):

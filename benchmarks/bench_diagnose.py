@@ -10,7 +10,7 @@ not diagnosable (with a suspect family or without) / healthy. Times exclude read
 target is < 1 s for a 10 s, 12 kHz record, kurtogram included.
 
 ``--simulated`` adds a simulated campaign: ``thermobearing.simulate`` pedestal acceleration
-(prescribed spin, 1 % cage slip, 12.5 kHz output, 1 s after 0.2 s settling) for the inner, outer
+(prescribed spin, 1 % cage slip, 12.5 kHz output, 1 s and 8 s after 0.2 s settling (``--duration-s``)) for the inner, outer
 and ball defects x temperature,
 with the simulator's sensor noise model (white noise at ``sensor.snr_dB`` of the acceleration RMS,
 applied here to the one noise-free run at each SNR and seed), diagnosed with the temperature
@@ -87,6 +87,8 @@ def main(argv=None):
     ap.add_argument("--simulated", action="store_true", help="also run the simulated defect x temperature x SNR campaign")
     ap.add_argument("--resampled", type=int, default=0, metavar="K",
                     help="also diagnose every record resampled by the integer factor K (with a noise floor)")
+    ap.add_argument("--duration-s", dest="duration_s", type=float, nargs="+", default=[1.0, 8.0], metavar="S",
+                    help="record lengths of the simulated campaign, s (default 1 and 8)")
     ap.add_argument("--seeds", type=int, default=3, help="noise seeds per record with --resampled")
     ap.add_argument("--setting", action="append", default=[], metavar="KEY=VALUE",
                     help="diagnosis setting for every diagnosis of the run (repeatable)")
@@ -129,18 +131,22 @@ def main(argv=None):
     if args.campaign:
         campaign(args.data, settings)
     if args.simulated:
-        simulated_campaign(settings=settings)
+        for duration_s in args.duration_s:
+            simulated_campaign(settings=settings, duration_s=duration_s)
         healthy_campaign(settings=settings)
 
 
 def simulated_campaign(temperatures=(100.0, 300.0, 500.0), snrs_dB=(None, 20.0, 10.0, 0.0, -5.0, -10.0),
-                       seeds=(0, 1), defects=("inner", "outer", "ball"), settings=DEFAULTS):
+                       seeds=(0, 1), defects=("inner", "outer", "ball"), settings=DEFAULTS, duration_s=1.0):
     """Defect type x temperature x SNR with the simulator (see the module docstring).
 
     Conditions of tests/test_roundtrip.py: prescribed spin, 1 % random cage slip (without it a
     simulated fault is strictly periodic and pre-whitening removes it as a discrete component),
-    1 s analysed after 0.2 s settling at 12.5 kHz; diagnosed with the temperature and the
-    simulation's spin law given (as `thermobearing diagnose` does for a simulation file).
+    ``duration_s`` analysed after 0.2 s settling at 12.5 kHz; diagnosed with the temperature and the
+    simulation's spin law given (as `thermobearing diagnose` does for a simulation file). At 300 K
+    on this bearing BPFI lies 0.4 Hz from 5 x f_r and BSF 0.6 Hz from 2 x f_r, and the outer ring
+    turns once in 2 s: a 1 s record cannot resolve them from the shaft lines (nor carry an
+    outer-race defect through the load zone), an 8 s one can.
     """
     import numpy as np
 
@@ -152,7 +158,8 @@ def simulated_campaign(temperatures=(100.0, 300.0, 500.0), snrs_dB=(None, 20.0, 
     for defect in defects:
         for T in temperatures:
             p = with_overrides(preset(), defect=defect, temperature_K=T, spin_mode="prescribed",
-                               cage_slip_rms=0.01, duration_s=1.2, settle_time_s=0.2, output_rate_Hz=12500.0)
+                               cage_slip_rms=0.01, duration_s=duration_s + 0.2, settle_time_s=0.2,
+                               output_rate_Hz=12500.0)
             ds = simulate(p)
             x = ds["pedestal_acceleration"].values[ds["time"].values > 0.2]
             fs = 1.0 / float(ds["time"].values[1] - ds["time"].values[0])
@@ -163,7 +170,7 @@ def simulated_campaign(temperatures=(100.0, 300.0, 500.0), snrs_dB=(None, 20.0, 
                     d = diagnose(y, fs, bearing=p.bearing, rpm=float(p.operating.speed_rpm), temperature_K=T,
                                  spin_law=p.model.spin_law, settings=settings)
                     counts[(defect, T, snr, seed)] = kind_of(d.verdict, d.suspect, defect)
-    print(f"\nsimulated campaign: {len(counts)} diagnoses in {time.perf_counter() - t0:.0f} s "
+    print(f"\nsimulated campaign, {duration_s:g} s records: {len(counts)} diagnoses in {time.perf_counter() - t0:.0f} s "
           f"(paper2021 bearing, 2400 rpm, prescribed spin, 1 % cage slip; SNR of the acceleration RMS, "
           "'clean' = no noise)")
     print(f"{'defect':8s} {'T_K':>6s} " + "".join(f"{'clean' if s is None else f'{s:g} dB':>10s}" for s in snrs_dB))

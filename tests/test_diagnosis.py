@@ -158,6 +158,29 @@ def test_ball_pattern_stays_below_threshold_on_noise_and_race_faults():
             assert c < 0.5 * DEFAULTS.ball_min_score, (m, c)
 
 
+def test_a_ball_window_beside_a_shaft_line_does_not_integrate_its_main_lobe():
+    """A ball window must not reach an explaining line's main lobe (Hann: +-min_bins bins): in an
+    SES holding only shaft harmonics, BSF placed 2.75 bins from 2 x f_r (the paper's bearing at
+    300 K, 2400 rpm, in a 2.5 s record: BSF 80.6 Hz, 2 f_r 80 Hz) gives no significant ball line.
+    The window used to be valid once its centre cleared its own half-width, and its outward-rounded
+    edge then took in the shaft line's peak bin."""
+    from thermobearing.diagnosis.evidence import ball_pattern_evidence
+    df, fr = 0.4, 40.0
+    f = np.arange(0, 2000, df)
+    S, floor = np.ones_like(f), np.ones_like(f)
+    for k in range(1, 40):
+        i = int(round(k * fr / df))
+        S[i - 1:i + 2] += [500.0, 1000.0, 500.0]
+    ev = ball_pattern_evidence(f, S, floor, bsf_Hz=81.1, ftf_Hz=14.95, shaft_Hz=fr, bpfi_Hz=(), bpfo_Hz=(),
+                               tolerance=1e-4, settings=DEFAULTS, n_ratios=1)
+    assert not [ln for ln in ev.lines if ln.significant], ev.lines
+    # a ball line clear of the main lobe is still read
+    S[int(round(2 * 81.6 / df))] += 1000.0
+    ev = ball_pattern_evidence(f, S, floor, bsf_Hz=81.6, ftf_Hz=14.95, shaft_Hz=fr, bpfi_Hz=(), bpfo_Hz=(),
+                               tolerance=1e-4, settings=DEFAULTS, n_ratios=1)
+    assert [ln.order for ln in ev.lines if ln.significant and ln.kind == "harmonic"] == [2], ev.lines
+
+
 def test_white_noise_is_healthy():
     for seed in range(3):
         x = np.random.default_rng(seed).standard_normal(int(2 * FS))

@@ -38,9 +38,14 @@ def _diagnose(x, temperature_K):
 @pytest.mark.parametrize("temperature_K, snr_dB, seed, family", [(500.0, 40.0, 0, "inner"), (300.0, 20.0, 1, "ball")])
 def test_healthy_simulation_with_its_own_spin_law_is_not_called_faulty(temperature_K, snr_dB, seed, family):
     """Before the rule: 500 K ``inner`` (a comb at 0.966 x BPFI, lines 157, 197, 391, 588 Hz:
-    VC products), 300 K ``ball`` (slip-smeared windows on the VC lattice near 239, 319, 398 Hz)."""
+    VC products), 300 K ``ball`` (slip-smeared windows on the VC lattice near 239, 319, 398 Hz).
+    The 300 K windows lie beside shaft harmonics (2 Z f_c = 239.2 Hz, 6 f_r = 240 Hz), whose main
+    lobes the ball windows now keep clear of (``min_bins``), so there the rule is no longer what
+    keeps the record from ``ball``: it need not fire, but the verdict must hold."""
     d = _diagnose(_record("none", temperature_K, snr_dB, seed), temperature_K)
     assert d.verdict in ("healthy", "not diagnosable"), d.reason
+    if family == "ball":
+        return
     assert any(family in m.vc_explained for m in d.methods.values()), d.reason
     assert "varying-compliance" in d.reason
     assert any(family in m["explained_by_varying_compliance"] for m in d.to_dict()["methods"].values())

@@ -72,3 +72,21 @@ def test_simulated_fault_is_diagnosed(defect, temperature_K, rotor):
     elif defect != "none":
         spin = r.to_dict()["apparent_outer_rpm"]
         assert spin == pytest.approx(ds.attrs["mean_omega_o_rpm"], abs=6.0)
+
+
+def test_an_inner_fault_at_300_K_in_a_short_record_is_not_called_ball():
+    """At 300 K on the paper's bearing at 2400 rpm, BPFI (200.4 Hz) lies 0.4 Hz from 5 f_r and BSF
+    (80.6 Hz) 0.6 Hz from 2 f_r. In a 2.5 s record the inner comb cannot be told from the shaft
+    harmonics, and its product BPFI - Z f_c (81.1 Hz) beside the 2 f_r line was read as 1 x BSF:
+    the inner fault was called ``ball``. The ball windows now keep clear of the shaft lines' main
+    lobes: never a wrong family; at 8 s the inner comb is resolved and stays the suspect."""
+    for duration_s, allowed in ((2.5, ("inner", "not diagnosable")), (8.0, ("inner", "not diagnosable"))):
+        p = with_overrides(preset(), defect="inner", temperature_K=300.0, spin_mode="prescribed",
+                           output_rate_Hz=12500.0, duration_s=duration_s + 0.2,
+                           **{"model.cage_slip_rms": 0.01, "sensor.snr_dB": 10.0})
+        ds = simulate(p)
+        x = ds["pedestal_acceleration"].values[ds["time"].values > 0.2]
+        d = diagnose(x, 12500.0, bearing=p.bearing, rpm=2400.0, temperature_K=300.0, spin_law=p.model.spin_law)
+        assert d.verdict in allowed, (duration_s, d.reason)
+        if duration_s == 8.0:
+            assert d.verdict == "inner" or d.suspect == "inner", d.reason

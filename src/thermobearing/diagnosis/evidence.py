@@ -358,7 +358,7 @@ def ball_pattern_evidence(f, S, floor, *, bsf_Hz, ftf_Hz, shaft_Hz, bpfi_Hz, bpf
     dist = np.min(np.abs(c[..., None] - expl[None, None, :]), axis=-1) if expl.size else np.full(c.shape, np.inf)
     lo = np.clip(np.floor((c - half) / df).astype(int), 1, n - 1)
     hi = np.clip(np.ceil((c + half) / df).astype(int), 1, n - 1)
-    valid = ((c + half) / df < n - 1) & (dist > np.maximum(s.ball_explain * c, half))
+    valid = ((c + half) / df < n - 1) & (dist > np.maximum(s.ball_explain * c, half + s.min_bins * df))
     with np.errstate(divide="ignore", invalid="ignore"):
         e = 10 * np.log10((P[hi + 1] - P[lo]) / np.maximum(Q[hi + 1] - Q[lo], np.finfo(float).tiny))
     e = np.where(valid & np.isfinite(e), e, -np.inf)

@@ -89,3 +89,25 @@ def test_diagnose_reads_a_simulated_netcdf_file(tmp_path, capsys):
     assert (bare["bearing_source"], bare["temperature_source"]) == ("the simulation's configuration", "file")
     assert bare["verdict"] == "inner" and bare["temperature_K"] == 600
     assert bare["frequencies"] == out["frequencies"]
+
+
+def test_a_dynamic_mode_simulation_is_diagnosed_with_its_own_spin(tmp_path, capsys):
+    """A dynamic-mode run turns its ring by the model's own equations (eq 22); its diagnosis uses
+    that spin, the run's mean (the file's ``mean_omega_o_rpm``), not a law that contradicts it
+    (the ``rolling`` law gives -12.4 rpm at 600 K where the run turned at about -0.2 rpm)."""
+    import xarray as xr
+    nc = tmp_path / "outer600.nc"
+    assert main(["simulate", "--defect", "outer", "--temperature-K", "600", "--output-rate-Hz", "10000",
+                 "--duration-s", "0.5", "--out", str(nc), "--quiet"]) == 0
+    capsys.readouterr()
+    with xr.open_dataset(nc) as ds:
+        simulated = float(ds.attrs["mean_omega_o_rpm"])
+    assert abs(simulated) < 2.0
+    assert main(["diagnose", str(nc), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["spin_law"]["law"] == "as simulated" and "dynamic mode" in out["spin_law"]["reason"]
+    assert out["spin_law"]["outer_rpm"] == pytest.approx(simulated)
+    assert out["frequencies"]["outer_Hz"] * 60 == pytest.approx(simulated)
+    # a law asked for is still the law
+    assert main(["diagnose", str(nc), "--spin-law", "rolling", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["spin_law"]["law"] == "rolling"

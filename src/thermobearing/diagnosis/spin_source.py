@@ -49,6 +49,20 @@ def recording_spin_law(metadata: dict, bearing, speed_rpm: float, temperature_K:
         from thermobearing.model.params import with_overrides
 
         p = dataclasses.replace(loads_toml(config, config_source(metadata)), bearing=bearing)
+        simulated = metadata.get("attrs", {}).get("mean_omega_o_rpm")
+        if p.model.spin_mode != "prescribed" and law is None and _finite(simulated):
+            # The model's own spin (eq 22) is what the run did: no law describes it better than the
+            # run's own mean (a law here would invent a spin the file contradicts).
+            file_rpm, mean_rpm = float(p.operating.speed_rpm), float(simulated)
+
+            def as_simulated(speed_rpm, T):
+                return mean_rpm * float(speed_rpm) / file_rpm
+
+            why = (f"the simulation's own spin: {p.model.spin_mode} mode, its mean over the run "
+                   f"(mean_omega_o_rpm = {mean_rpm:+.3g} rpm, docs/model.rst §10), not a law")
+            return as_simulated, {"outer_rpm": as_simulated(speed_rpm, temperature_K), "law": "as simulated",
+                                  "coefficient": None, "ring_material": p.bearing_material.name,
+                                  "housing_material": p.pedestal_material.name, "reason": why}
         own = p.model.spin_mode == "prescribed" and law in (None, p.model.spin_law)
         name = p.model.spin_law if own else (law or DEFAULT_LAW)
         c = p.model.spin_coefficient if own and p.model.spin_coefficient is not None else get_law(name).coefficient
@@ -64,3 +78,10 @@ def recording_spin_law(metadata: dict, bearing, speed_rpm: float, temperature_K:
                           "reason": why}
     est = spin_for_bearing(bearing, speed_rpm, temperature_K, law)
     return est.law, est.as_dict()
+
+
+def _finite(v) -> bool:
+    try:
+        return v is not None and float(v) == float(v) and abs(float(v)) != float("inf")
+    except (TypeError, ValueError):
+        return False

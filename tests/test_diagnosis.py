@@ -449,3 +449,29 @@ def test_a_record_shorter_than_one_outer_ring_turn_says_so():
     assert "turn" not in diagnose(x, fs, bearing=b, speed_rpm=1797.0).reason
     x3 = np.random.default_rng(3).standard_normal(int(3.0 * fs))
     assert "record at least one turn" not in diagnose(x3, fs, bearing=b, speed_rpm=1797.0, outer_rpm=-30.0).reason
+
+
+def test_a_creeping_rings_sideband_larger_than_its_carrier_is_not_taken_for_the_comb():
+    """With the outer ring turning at f_o the outer comb carries sidebands at +-abs(f_o) (the
+    defect passes the load zone once per turn), too close to count as sidebands at this
+    resolution but inside the first harmonic's window. Where the upper sideband of the first
+    harmonic is the window's largest peak, the comb seeded there drifts off the higher harmonics
+    (k (F + f_o) is k f_o from k F + f_o); the comb seeded on its neighbour at -abs(f_o), the
+    carrier, holds every harmonic and is kept, with its p paid for the seeds tried."""
+    from thermobearing.diagnosis.evidence import family_evidence
+    df, F, fo = 0.5, 126.0, 1.5
+    f = np.arange(0, 1000, df)
+    S, floor = np.ones_like(f), np.ones_like(f)
+    for k in range(1, 6):
+        S[int(round(k * F / df))] = 10 ** (12 / 20)
+        for sign in (-1, 1):
+            S[int(round((k * F + sign * fo) / df))] = 10 ** ((16 if (k == 1 and sign > 0) else 8) / 20)
+    kw = dict(fault="outer", fundamental_Hz=F, sideband_Hz=0.0, shaft_Hz=40.0, tolerance=0.03, settings=DEFAULTS)
+    greedy = family_evidence(f, S, floor, **kw)
+    assert greedy.lines[0].found_Hz == F + fo and greedy.n_significant == 1  # the sideband, followed
+    ev = family_evidence(f, S, floor, modulation_Hz=fo, **kw)
+    assert [ln.found_Hz for ln in ev.lines if ln.kind == "harmonic" and ln.significant] == [k * F for k in range(1, 6)]
+    assert ev.ratio == pytest.approx(1.0)
+    from thermobearing.diagnosis.significance import combined_p_value
+    p_lines = combined_p_value([ln.p_value for ln in ev.lines if ln.kind == "harmonic"], DEFAULTS.p_line_floor)
+    assert ev.p_value == pytest.approx(min(1.0, 3 * p_lines))  # both neighbours tried

@@ -90,3 +90,20 @@ def test_an_inner_fault_at_300_K_in_a_short_record_is_not_called_ball():
         assert d.verdict in allowed, (duration_s, d.reason)
         if duration_s == 8.0:
             assert d.verdict == "inner" or d.suspect == "inner", d.reason
+
+
+def test_the_true_spin_does_not_lose_an_outer_fault_at_600_K():
+    """A user's record (2 s at 25 kHz, settling kept) of a simulated outer defect at 600 K with the
+    ring turning at -78 rpm (``tables`` law): read ``outer`` with no spin given (the symmetric 3 %
+    window reaches the shifted BPFO), it read ``healthy`` given the true spin, because the first
+    harmonic's window then held the load-zone sideband BPFO + abs(f_o), larger than the carrier,
+    and the comb followed it off the higher harmonics (docs/diagnosis.rst §2)."""
+    p = with_overrides(preset("paper2021"), defect="outer", temperature_K=600.0, spin_mode="prescribed",
+                       cage_slip_rms=0.01, output_rate_Hz=25000.0, duration_s=2.0)
+    ds = simulate(p)
+    x = ds["pedestal_acceleration"].values
+    spin = float(ds.attrs["mean_omega_o_rpm"])
+    assert spin < -70.0
+    for kw in ({}, {"outer_rpm": spin}, {"temperature_K": 600.0, "spin_law": "tables"}):
+        d = diagnose(x, 25000.0, bearing="paper2021", speed_rpm=2400.0, **kw)
+        assert d.verdict == "outer", (kw, d.reason)

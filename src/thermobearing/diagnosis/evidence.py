@@ -156,7 +156,8 @@ def shaft_line_bins(f, S, shaft_Hz, settings: Settings = DEFAULTS):
 
 
 def family_evidence(f, S, floor, *, fault, fundamental_Hz, sideband_Hz, shaft_Hz, tolerance,
-                    settings: Settings = DEFAULTS, method="", resolve_shaft=False) -> FamilyEvidence:
+                    settings: Settings = DEFAULTS, method="", resolve_shaft=False,
+                    modulation_Hz: float | None = None) -> FamilyEvidence:
     """Search harmonics (and sidebands) of one fault frequency in an SES (docs/diagnosis.rst §2 step 5).
 
     Parameters
@@ -176,6 +177,10 @@ def family_evidence(f, S, floor, *, fault, fundamental_Hz, sideband_Hz, shaft_Hz
     resolve_shaft : bool
         Apply ``settings.shaft_resolved`` (a fundamental on a shaft harmonic is judged on the
         harmonics resolved from the shaft lines); the kinematic search only, not the decoys.
+    modulation_Hz : float, optional
+        A modulation whose sidebands of the first harmonic may be taken for it (abs(f_o) for the
+        outer family of a creeping ring, searched for even where too close to count as sidebands);
+        default ``sideband_Hz``. The comb seeded on those neighbours is followed too.
 
     Returns
     -------
@@ -198,68 +203,103 @@ def family_evidence(f, S, floor, *, fault, fundamental_Hz, sideband_Hz, shaft_Hz
     S_search = S
     if resolve:
         S_search = np.where(shaft_line_bins(f, S, shaft_Hz, s), 0.0, S)
-    ratio, located = 1.0, False
-    lines, n_sig, n_sb, score = [], 0, 0, 0.0
-    n_searched, h = 0, 0
-    counted = set()  # SES bins already counted as a harmonic of this comb
-    while n_searched < s.n_harmonics and h < s.n_harmonics + s.shaft_extra_harmonics:
-        h += 1
-        centre = h * fundamental_Hz * ratio
-        tol = s.local_tolerance if located else tolerance
-        half = max(tol * h * fundamental_Hz, s.min_bins * df)
-        if (centre + half) / df >= S.size - 1:
-            break
-        if resolve and (h == 1 or on_shaft(centre)):
-            continue  # on a shaft harmonic at this resolution: no evidence either way
-        n_searched += 1
-        i = _window_max(S_search, np.floor((centre - half) / df), np.ceil((centre + half) / df))
-        if i is None:
-            break
-        if resolve and S_search[i] <= 0:
-            i = _window_max(S, np.floor((centre - half) / df), np.ceil((centre + half) / df))
-        prom = 20 * math.log10(S[i] / floor[i]) if S[i] > 0 else -np.inf
-        fk = f[i]
-        # Beside a shaft line, only a peak of its own (a local maximum outside the line's skirt)
-        # is a line of the family.
-        coincident = on_shaft(fk) or (resolve and (S_search[i] <= 0 or S[i] < S[i - 1]
-                                                   or (i + 1 < S.size and S[i] < S[i + 1])))
-        # One line is one harmonic: where the windows overlap (a fundamental of a few bins, min_bins
-        # wide windows) the same bin was found again as 2x and 3x ("1x, 2x, 3x at 4.8 Hz": a cage
-        # comb, hence a ball fault, in white noise).
-        # A harmonic lies within the tolerance of its kinematic frequency, give or take the bin it
-        # falls in. The windows are at least min_bins wide: for a fundamental of a few bins they
-        # reach tens of per cent from it, and the located ratio drifted with them (in white noise
-        # at 1.2 Hz bins, '1x at 3.8 Hz, 3x at 8.8 Hz' was a cage comb of FTF 5 Hz: a ball fault).
-        far = abs(fk - h * fundamental_Hz) > (tolerance + s.local_tolerance) * h * fundamental_Hz + df
-        repeat = i in counted or far
-        sig = prom >= thr and not coincident and not repeat
-        w_bins = int(np.ceil((centre + half) / df)) - max(int(np.floor((centre - half) / df)), 1) + 1
-        if resolve:
-            w_bins = max(int(np.count_nonzero(S_search[max(int(np.floor((centre - half) / df)), 1):
-                                                       int(np.ceil((centre + half) / df)) + 1])), 1)
-        p_line = 1.0 if coincident or repeat else line_p_value(prom, w_bins)
-        lines.append(Line("harmonic", h, float(centre), float(fk), float(prom), bool(sig), bool(coincident),
-                          w_bins, p_line))
-        if sig:
-            n_sig += 1
-            score += prom - thr
-            ratio = fk / (h * fundamental_Hz)
-            located = True
-            counted.add(i)
-        if sideband_Hz > 0:
-            for sign, name in ((-1, "lower sideband"), (1, "upper sideband")):
-                c = fk + sign * sideband_Hz if sig else centre + sign * sideband_Hz
-                hw = max(s.local_tolerance * h * fundamental_Hz + s.speed_uncertainty * sideband_Hz,
-                         s.min_bins * df)
-                j = _window_max(S, np.floor((c - hw) / df), np.ceil((c + hw) / df))
-                if j is None:
-                    continue
-                p = 20 * math.log10(S[j] / floor[j]) if S[j] > 0 else -np.inf
-                ok = p >= thr and sig
-                lines.append(Line(name, h, float(c), float(f[j]), float(p), bool(ok)))
-                if ok:
-                    n_sb += 1
-                    score += s.sideband_weight * (p - thr)
+    def follow(seed):
+        # One comb, followed from its first harmonic (the window's largest peak, or ``seed``).
+        ratio, located, first = 1.0, False, None
+        lines, n_sig, n_sb, score = [], 0, 0, 0.0
+        n_searched, h = 0, 0
+        counted = set()  # SES bins already counted as a harmonic of this comb
+        while n_searched < s.n_harmonics and h < s.n_harmonics + s.shaft_extra_harmonics:
+            h += 1
+            centre = h * fundamental_Hz * ratio
+            tol = s.local_tolerance if located else tolerance
+            half = max(tol * h * fundamental_Hz, s.min_bins * df)
+            if (centre + half) / df >= S.size - 1:
+                break
+            if resolve and (h == 1 or on_shaft(centre)):
+                continue  # on a shaft harmonic at this resolution: no evidence either way
+            n_searched += 1
+            i = _window_max(S_search, np.floor((centre - half) / df), np.ceil((centre + half) / df))
+            if i is None:
+                break
+            if h == 1:
+                i = i if seed is None else seed
+                first = (i, centre, half)
+            if resolve and S_search[i] <= 0:
+                i = _window_max(S, np.floor((centre - half) / df), np.ceil((centre + half) / df))
+            prom = 20 * math.log10(S[i] / floor[i]) if S[i] > 0 else -np.inf
+            fk = f[i]
+            # Beside a shaft line, only a peak of its own (a local maximum outside the line's skirt)
+            # is a line of the family.
+            coincident = on_shaft(fk) or (resolve and (S_search[i] <= 0 or S[i] < S[i - 1]
+                                                       or (i + 1 < S.size and S[i] < S[i + 1])))
+            # One line is one harmonic: where the windows overlap (a fundamental of a few bins, min_bins
+            # wide windows) the same bin was found again as 2x and 3x ("1x, 2x, 3x at 4.8 Hz": a cage
+            # comb, hence a ball fault, in white noise).
+            # A harmonic lies within the tolerance of its kinematic frequency, give or take the bin it
+            # falls in. The windows are at least min_bins wide: for a fundamental of a few bins they
+            # reach tens of per cent from it, and the located ratio drifted with them (in white noise
+            # at 1.2 Hz bins, '1x at 3.8 Hz, 3x at 8.8 Hz' was a cage comb of FTF 5 Hz: a ball fault).
+            far = abs(fk - h * fundamental_Hz) > (tolerance + s.local_tolerance) * h * fundamental_Hz + df
+            repeat = i in counted or far
+            sig = prom >= thr and not coincident and not repeat
+            w_bins = int(np.ceil((centre + half) / df)) - max(int(np.floor((centre - half) / df)), 1) + 1
+            if resolve:
+                w_bins = max(int(np.count_nonzero(S_search[max(int(np.floor((centre - half) / df)), 1):
+                                                           int(np.ceil((centre + half) / df)) + 1])), 1)
+            p_line = 1.0 if coincident or repeat else line_p_value(prom, w_bins)
+            lines.append(Line("harmonic", h, float(centre), float(fk), float(prom), bool(sig), bool(coincident),
+                              w_bins, p_line))
+            if sig:
+                n_sig += 1
+                score += prom - thr
+                ratio = fk / (h * fundamental_Hz)
+                located = True
+                counted.add(i)
+            if sideband_Hz > 0:
+                for sign, name in ((-1, "lower sideband"), (1, "upper sideband")):
+                    c = fk + sign * sideband_Hz if sig else centre + sign * sideband_Hz
+                    hw = max(s.local_tolerance * h * fundamental_Hz + s.speed_uncertainty * sideband_Hz,
+                             s.min_bins * df)
+                    j = _window_max(S, np.floor((c - hw) / df), np.ceil((c + hw) / df))
+                    if j is None:
+                        continue
+                    p = 20 * math.log10(S[j] / floor[j]) if S[j] > 0 else -np.inf
+                    ok = p >= thr and sig
+                    lines.append(Line(name, h, float(c), float(f[j]), float(p), bool(ok)))
+                    if ok:
+                        n_sb += 1
+                        score += s.sideband_weight * (p - thr)
+        return lines, n_sig, n_sb, score, ratio, located, first
+
+    lines, n_sig, n_sb, score, ratio, located, first = follow(None)
+    n_seeds = 1
+    modulation = sideband_Hz if modulation_Hz is None else modulation_Hz
+    if modulation > 0 and located and first is not None and lines and lines[0].significant:
+        # Carrier or sideband? Where the modulation is slow (abs(f_o) of a creeping ring: the defect
+        # passes the load zone once per turn) a sideband of the first harmonic lies in its window
+        # and can be the larger peak; followed as the fundamental it drifts off the higher
+        # harmonics. The comb seeded on the first harmonic's +-sideband neighbours is followed too;
+        # the family p is paid for the seeds tried (Bonferroni).
+        i1, c1, h1 = first
+        for sign in (-1, 1):
+            c = f[i1] + sign * modulation
+            if abs(c - f[i1]) < s.min_bins * df or abs(c - c1) > h1:
+                continue
+            # The neighbour's peak, within min_bins bins of where it should be and clear of i1 itself.
+            ks = np.arange(max(int(np.floor((c - s.min_bins * df) / df)), 1),
+                           min(int(np.ceil((c + s.min_bins * df) / df)), S.size - 1) + 1)
+            ks = ks[np.abs(ks - i1) >= s.min_bins]
+            if ks.size == 0:
+                continue
+            j = int(ks[np.argmax(S_search[ks])])
+            n_seeds += 1
+            alt = follow(j)
+            # Kept where it holds more harmonics and lies nearer the kinematic value than the first
+            # comb (with the spin known, a sideband stands abs(f_o) off it; a comb strung across
+            # another source's lines by a weaker seed lies further off).
+            if alt[1] > n_sig and abs(alt[4] - 1.0) < abs(ratio - 1.0):
+                lines, n_sig, n_sb, score, ratio, located, first = alt
     # The fundamental where the comb's measured ratio puts it (require_fundamental); on a shaft
     # harmonic it cannot be told from the shaft line, which the verdict then has to allow for.
     fund_dB, fund_on_shaft = -math.inf, False
@@ -272,7 +312,8 @@ def family_evidence(f, S, floor, *, fault, fundamental_Hz, sideband_Hz, shaft_Hz
             # With shaft_resolved the fundamental is on a shaft harmonic by construction, whatever
             # bin beside it the carried ratio points to.
             fund_on_shaft = resolve or on_shaft(f[i])
-    p_fam = combined_p_value([ln.p_value for ln in lines if ln.kind == "harmonic"], s.p_line_floor)
+    p_fam = min(1.0, n_seeds * combined_p_value([ln.p_value for ln in lines if ln.kind == "harmonic"],
+                                                s.p_line_floor))
     return FamilyEvidence(fault=fault, method=method, fundamental_Hz=float(fundamental_Hz),
                           tolerance=float(tolerance), lines=tuple(lines), n_significant=n_sig,
                           n_sidebands=n_sb, score=float(score), ratio=float(ratio), fundamental_dB=float(fund_dB),

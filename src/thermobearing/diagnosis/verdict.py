@@ -291,6 +291,7 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
             ev[fault], con[fault] = family_contrast(f, S, floor, fault=fault, fundamental_Hz=f0,
                                                     sideband_Hz=sb, shaft_Hz=fr, tolerance=tol,
                                                     settings=s, method=name,
+                                                    modulation_Hz=abs(fo) if fault == "outer" else None,
                                                     # not in the raw SES: beside its shaft lines
                                                     # stand their sidebands and beats
                                                     resolve_shaft=name != "raw")

@@ -527,3 +527,115 @@ def test_rows_of_different_lengths_are_said_to_be(tmp_path):
     rec.write_text("0.5\n" + "\n".join(f"{v:.4f},{v:.4f}" for v in np.random.default_rng(0).standard_normal(500)))
     refused(["diagnose", rec, "--fs-Hz", "12000", "--speed-rpm", "1797", "--bearing", "6205"], "campaign.read",
             "Expected 1 fields in line 2, saw 2")
+
+
+# ------------------------------------------------------------------------- release campaign
+def test_a_shaft_speed_no_recording_could_carry_is_refused_naming_the_option(tmp_path):
+    """`diagnose rec.csv --speed-rpm 1e7` (or inf) said 'rec.csv: rpm = 10000000.0 is not allowed':
+    the old spelling, and the file blamed for a value typed on the command line."""
+    rec = _noise_csv(tmp_path)
+    base = [rec, "--fs-Hz", "12000", "--bearing", "6205-2RS"]
+    for value in ("1e7", "inf"):
+        err = refused(["diagnose", *base, "--speed-rpm", value], "campaign.speed", "--speed-rpm", "<= 1e+06 rpm")
+        assert "rpm =" not in err and "rec.csv" not in err
+        refused(["creep", *base, "--speed-rpm", value], "campaign.speed", "--speed-rpm", "finite")
+    # the old spelling: its notice, then the same refusal
+    rc, _, err = run(["diagnose", *base, "--rpm", "1e7"])
+    assert rc == 2 and err.splitlines() == ["warning: --rpm is deprecated: use --speed-rpm",
+                                            "error: --speed-rpm 10000000.0 is not allowed: a finite shaft speed > 0 "
+                                            "and <= 1e+06 rpm"]
+
+
+def test_a_speed_uncertainty_without_a_speed_is_refused(tmp_path):
+    """`creep 130.mat --speed-rpm-std 1`: the speed came from the record's 1x line, with its own
+    uncertainty, and the 1 rpm given was dropped silently (same output as without it)."""
+    rec = _noise_csv(tmp_path)
+    for command in (["creep"], ["thermometry", "--spin-law", "tables"]):
+        refused([command[0], rec, "--fs-Hz", "12000", "--bearing", "paper2021", "--speed-rpm-std", "1", *command[1:]],
+                "campaign.creep", "--speed-rpm-std 1.0", "without --speed-rpm")
+
+
+def _creep_mat(path, fs=12000.0, fr=40.0, fo=-1.0, duration_s=3.0):
+    """A CWRU-layout .mat of fan-end record 302 holding outer-race bursts of the paper's bearing at
+    m_O (f_r - f_o), the ring creeping at 60 rpm (as tests/test_spellings._creep_record)."""
+    import scipy.io
+
+    from thermobearing.diagnosis.creep import fault_multiples
+    from thermobearing.model.catalogue import get_bearing
+
+    rng = np.random.default_rng(0)
+    fd = fault_multiples(get_bearing("paper2021"))["outer"] * (fr - fo)
+    n = int(fs * duration_s)
+    x = np.zeros(n)
+    tk = np.arange(0.01, duration_s - 0.01, 1.0 / fd)
+    np.add.at(x, np.round(tk * fs).astype(int), np.cos(2 * np.pi * fo * tk + 0.3))
+    th = np.arange(int(0.01 * fs)) / fs
+    x = np.convolve(x, np.exp(-th / 2e-3) * np.sin(2 * np.pi * 1600 * th))[:n]
+    x = (x + 0.5 * x.std() * rng.standard_normal(n))[:, None]
+    scipy.io.savemat(path, {"X302_DE_time": rng.standard_normal((n, 1)), "X302_FE_time": x,
+                            "X302_BA_time": rng.standard_normal((n, 1)), "X302RPM": 60 * fr})
+
+
+def test_creep_and_thermometry_name_the_channel_they_read(tmp_path):
+    """`creep 294.mat` chose the FE channel of a fan-end record without saying so (diagnose says which
+    channel and why), its JSON had no channel_source, thermometry's JSON no channel at all; and a
+    record without sideband estimate printed its fault-line estimate twice, the second time as if
+    it were the combination."""
+    rec = tmp_path / "rec.mat"
+    _creep_mat(rec)
+    argv = [rec, "--bearing", "paper2021", "--speed-rpm", "2400", "--slip", "0", "--band", "0", "6000"]
+    rc, out, err = run(["creep", *argv])
+    assert rc == 0, err
+    assert ("channel X302_FE_time (the faulted bearing's: CWRU fan-end fault record 302; also in the file: "
+            "X302_BA_time, X302_DE_time)") in out
+    lines = [ln.strip() for ln in out.splitlines()]
+    ratio = next(ln for ln in lines if ln.startswith("fault-line ratio:"))
+    assert float(ratio.split()[2]) == pytest.approx(-60.0, abs=1.0)  # the creep put into the record
+    assert sum(ln.startswith("fault-line ratio:") for ln in lines) == 1
+    assert any(ln.startswith("combined: ") for ln in lines)
+    rc, out, err = run(["creep", *argv, "--json"])
+    d = json.loads(out)
+    assert (d["channel"], d["channel_source"]) == ("X302_FE_time", "the faulted bearing's: CWRU fan-end fault record 302")
+    rc, out, err = run(["thermometry", *argv, "--spin-law", "tables", "--json"])
+    assert rc == 0, err
+    d = json.loads(out)
+    assert (d["channel"], d["channel_source"]) == ("X302_FE_time", "the faulted bearing's: CWRU fan-end fault record 302")
+    rc, out, err = run(["creep", *argv, "--channel", "FE"])
+    assert "channel X302_FE_time;" in out  # chosen by the user: no reason to give
+
+
+@pytest.mark.parametrize("mode", ["fixed", "dynamic"])
+def test_a_simulation_that_followed_no_spin_law_is_diagnosed_with_its_own_spin(tmp_path, monkeypatch, mode):
+    """`simulate --spin-mode fixed --temperature-K 600` then `diagnose`: the search used the rolling law's
+    -12.4 rpm ('the outer ring turns at -12.4 rpm, once every 4.84 s') for a ring the run held fixed
+    (mean omega_o = 0.00 rpm), and put the outer comb at 0.994 x its kinematic value."""
+    import xarray as xr
+
+    from thermobearing import diagnose, read_signal
+
+    monkeypatch.chdir(tmp_path)
+    rc, _, err = run(["simulate", "--defect", "outer", "--temperature-K", "600", "--spin-mode", mode,
+                      "--output-rate-Hz", "10000", "--duration-s", "0.5", "--set", "settle_time_s=0.05",
+                      "--out", "run.nc", "--quiet"])
+    assert rc == 0, err
+    with xr.open_dataset("run.nc") as ds:
+        own = float(ds.attrs["mean_omega_o_rpm"])
+    assert own == 0.0 if mode == "fixed" else abs(own) < 5.0  # the rolling law: -12.41 rpm at 600 K
+    rc, out, err = run(["diagnose", "run.nc", "--json"])
+    assert rc == 0, err
+    d = json.loads(out)
+    assert d["spin_law"]["outer_rpm"] == pytest.approx(own)
+    assert d["spin_law"]["law"] == f"none (spin_mode {mode})"
+    assert d["frequencies"]["outer_Hz"] == pytest.approx(own / 60)
+    assert "-12.4 rpm" not in d["reason"]
+    assert diagnose(read_signal("run.nc")).frequencies["outer_Hz"] == pytest.approx(own / 60)  # the API agrees
+    # another temperature than the run's: the named (default) law, as for any recording
+    rc, out, err = run(["diagnose", "run.nc", "--temperature-K", "500", "--json"])
+    assert json.loads(out)["spin_law"]["law"] == "rolling"
+
+
+def test_reproduce_names_its_option_in_a_bad_spin_law():
+    """`reproduce --spin-law bogus` said "spin law 'bogus' is not allowed" (every other command: --spin-law)."""
+    refused(["reproduce", "--spin-law", "bogus", "--out", "never"], "campaign.reproduce", "--spin-law 'bogus'")
+    err = refused(["reproduce", "--duration-s", "0.4", "--out", "never"], "campaign.reproduce", "longer than 0.4 s")
+    assert "at least" not in err  # 0.4 s does exceed 0.2 s by 0.2 s: the old message contradicted the refusal

@@ -15,7 +15,7 @@ import sys
 import warnings
 
 from thermobearing._version import __version__
-from thermobearing.errors import OutputExistsError, ThermobearingError
+from thermobearing.errors import InputError, OutputExistsError, ThermobearingError
 from thermobearing.renames import RenamedWarning, resolve_aliases
 
 COMMANDS = ("config", "simulate", "reproduce", "sweep", "dataset", "frequencies", "diagnose", "creep", "thermometry", "calibrate", "data")
@@ -73,6 +73,29 @@ def build_parser() -> argparse.ArgumentParser:
                                     "thermobearing data fetch cwru/130.mat",
                                     "thermobearing <command> --help"))
     return parser
+
+
+def check_speed_option(speed_rpm: float | None, flag: str = "--speed-rpm") -> None:
+    """Refuse a shaft speed given on the command line that no recording could carry, naming the
+    option (read_signal would name the file and the key instead: 'rec.csv: speed_rpm = inf')."""
+    import math
+
+    from thermobearing.io.readers import SPEED_MAX_RPM
+
+    if speed_rpm is not None and not (math.isfinite(speed_rpm) and 0 < speed_rpm <= SPEED_MAX_RPM):
+        raise InputError(f"{flag} {speed_rpm!r} is not allowed: a finite shaft speed > 0 and <= "
+                         f"{SPEED_MAX_RPM:g} rpm")
+
+
+def channel_text(sig, chosen: bool) -> str:
+    """The channel read, and why when the reader chose it (a CWRU record: the faulted bearing's
+    channel, with the others in the file), as ``diagnose``, ``creep`` and ``thermometry`` print it."""
+    chan = sig.channel
+    source = sig.metadata.get("channel_source")
+    if source and not chosen:
+        also = sig.metadata.get("other_channels") or ()
+        chan += f" ({source}" + (f"; also in the file: {', '.join(also)}" if also else "") + ")"
+    return chan
 
 
 def _one_line_notice(message, category, filename, lineno, file=None, line=None):

@@ -48,13 +48,18 @@ def register(sub):
 
 def measure(args, tolerance_rpm=1.0):
     """Read the record named by ``args`` and estimate the creep: (CreepResult, signal, bearing, notes)."""
+    from thermobearing.cli import check_speed_option
     from thermobearing.diagnosis.creep import creep_from_file
     from thermobearing.errors import InputError
 
     if args.fs_Hz is not None and not args.fs_Hz > 0:
         raise InputError(f"--fs-Hz {args.fs_Hz!r} is not allowed: the sampling rate must be > 0 Hz")
-    if args.speed_rpm is not None and not (math.isfinite(args.speed_rpm) and args.speed_rpm > 0):
-        raise InputError(f"--speed-rpm {args.speed_rpm!r} is not allowed: the shaft speed must be > 0")
+    check_speed_option(args.speed_rpm)
+    if args.speed_rpm_std is not None and args.speed_rpm is None:
+        # Without a tachometer speed the record's 1x line gives the speed and its own uncertainty:
+        # an uncertainty given for no speed would be dropped silently.
+        raise InputError(f"--speed-rpm-std {args.speed_rpm_std!r} is not allowed without --speed-rpm: it is the "
+                         "uncertainty of the tachometer speed given with --speed-rpm")
     if args.speed_rpm_std is None:
         args.speed_rpm_std = 0.0
     if not (math.isfinite(args.speed_rpm_std) and args.speed_rpm_std >= 0):
@@ -81,19 +86,31 @@ def fmt_estimate(e, unit="rpm") -> str:
             f"(std {e.std_rpm:.3g}{extra}; Cramer-Rao bound {e.crb_rpm:.3g}{corr}) -> {e.verdict}{sign}")
 
 
+def fmt_combined(res) -> str:
+    """The combined estimate's line; without a sideband estimate it is the fault-line estimate itself,
+    said so rather than printed a second time under that estimate's own name."""
+    if res.combined.method != "combined":
+        return f"combined: the {res.combined.method} estimate alone (no sideband estimate to combine) -> {res.combined.verdict}"
+    return fmt_estimate(res.combined)
+
+
 def run(args) -> int:
+    from thermobearing.cli import channel_text
+
     res, sig, bearing, notes = measure(args, args.tolerance_rpm)
     if args.json:
         out = res.to_dict()
-        out.update(file=str(args.file), channel=sig.channel, **notes)
+        out.update(file=str(args.file), channel=sig.channel, channel_source=sig.metadata.get("channel_source"), **notes)
         print(json.dumps(out))
         return 0
     print(f"{args.file}: {res.verdict}  (outer-ring creep, {100 * res.confidence_level:g} % intervals)")
-    print(f"bearing {bearing.name} ({notes['bearing_source']}); {res.defect}-race series ({res.defect_source}) at "
+    print(f"bearing {bearing.name} ({notes['bearing_source']}), channel {channel_text(sig, args.channel is not None)}; "
+          f"{res.defect}-race series ({res.defect_source}) at "
           f"{res.fault_Hz:.4f} +- {res.fault_std_Hz:.2g} Hz; shaft {res.speed_rpm:.3f} +- {res.speed_rpm_std:.2g} rpm "
           f"({notes['speed_rpm_source']}); slip bound {notes['slip']:g} ({notes['slip_source']})")
-    for e in (res.ratio, res.sidebands, res.combined):
-        print("  " + fmt_estimate(e))
+    print("  " + fmt_estimate(res.ratio))
+    print("  " + fmt_estimate(res.sidebands))
+    print("  " + fmt_combined(res))
     if notes["simulated_mean_omega_o_rpm"] is not None:
         print(f"  (the simulation's own mean spin: {notes['simulated_mean_omega_o_rpm']:+.3f} rpm)")
     return 0

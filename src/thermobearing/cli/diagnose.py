@@ -30,7 +30,8 @@ def register(sub):
                          "temperature a simulation file or a CSV sidecar states, else none: outer ring fixed)")
     ap.add_argument("--spin-law", dest="spin_law", metavar="LAW",
                     help="named outer-ring spin law used with the temperature (docs/model.rst §10): rolling, "
-                         "tables, tables-2pi or experiment (default: a simulation file's own law, else rolling)")
+                         "tables, tables-2pi or experiment (default: a simulation file's own spin at its own temperature: its "
+                         "prescribed law, its fixed ring or its dynamic mean spin; else rolling)")
     ap.add_argument("--outer-rpm", dest="outer_rpm", type=float, help="known outer-ring speed, rpm, signed (negative: backward); default: from --temperature-K, "
                          "else 0 (fixed)")
     ap.add_argument("--channel", help="channel or variable: DE, FE, BA (CWRU), a column name or number, a NetCDF variable "
@@ -50,6 +51,7 @@ def register(sub):
 
 
 def run(args) -> int:
+    from thermobearing.cli import channel_text, check_speed_option
     from thermobearing.model.catalogue import get_bearing, recording_bearing
     from thermobearing.diagnosis.verdict import Settings, check_temperature, diagnose, stated_temperature
     from thermobearing.errors import InputError
@@ -58,8 +60,7 @@ def run(args) -> int:
 
     if args.fs_Hz is not None and not args.fs_Hz > 0:
         raise InputError(f"--fs-Hz {args.fs_Hz!r} is not allowed: the sampling rate must be > 0 Hz")
-    if args.speed_rpm is not None and not args.speed_rpm > 0:
-        raise InputError(f"--speed-rpm {args.speed_rpm!r} is not allowed: the shaft speed must be > 0")
+    check_speed_option(args.speed_rpm)
     if args.temperature_K is not None and args.outer_rpm is not None:
         raise InputError("--temperature-K and --outer-rpm are not allowed together: the outer-ring spin comes "
                          "from one of them (the spin law at that temperature, or the speed given)")
@@ -113,10 +114,7 @@ def run(args) -> int:
     else:
         print(f"{args.file}: {d.verdict}  ({d.reason})")
         temp = "" if temperature_K is None else f", {temperature_K:g} K ({temperature_source})"
-        chan = sig.channel
-        if sig.metadata.get("channel_source") and args.channel is None:
-            also = sig.metadata.get("other_channels") or ()
-            chan += f" ({sig.metadata['channel_source']}" + (f"; also in the file: {', '.join(also)}" if also else "") + ")"
+        chan = channel_text(sig, args.channel is not None)
         print(f"bearing {bearing.name} ({bearing_source}), channel {chan}, {sig.speed_rpm:g} rpm{temp}")
         if spin is not None:
             print(f"spin law {spin['law']}: {spin['outer_rpm']:+.2f} rpm at {temperature_K:g} K; {spin['reason']}")

@@ -52,12 +52,18 @@ def run(args) -> int:
 
         settle = preset().numerics.settle_time_s
         if not math.isfinite(args.duration_s) or args.duration_s <= settle + 0.2:
-            raise InputError(f"--duration-s {args.duration_s:g} is not allowed: must exceed the {settle:g} s settling "
-                             f"time by at least 0.2 s (the paper's analysis uses 1.0)")
+            raise InputError(f"--duration-s {args.duration_s:g} is not allowed: must be longer than {settle + 0.2:g} s "
+                             f"(the {settle:g} s settling time plus more than 0.2 s analysed; the paper's analysis "
+                             "uses 1.0)")
     if args.spin_laws and args.spin_mode == "dynamic":
         raise InputError(f"--spin-law {' '.join(args.spin_laws)} is not allowed with --spin-mode dynamic: the laws are "
                          "those of the prescribed mode (--spin-mode prescribed or both)")
     laws = tuple(law.strip().lower() for law in args.spin_laws) if args.spin_laws else PRESCRIBED_LAWS
+    from thermobearing.model.spin import LAW_NAMES
+
+    for law in laws:
+        if law not in LAW_NAMES:  # here, naming the option, rather than in reproduce() naming its keyword
+            raise InputError(f"--spin-law {law!r} is not allowed: one of " + ", ".join(LAW_NAMES))
     phases = tuple(args.phases_deg) if args.phases_deg else PHASES_DEG
     for ph in phases:
         if not -360.0 <= ph <= 360.0:

@@ -42,6 +42,7 @@ def thermal_fit(args, sig, bearing):
 
 
 def run(args) -> int:
+    from thermobearing.cli import channel_text
     from thermobearing.diagnosis.spinlaw import law_constant
     from thermobearing.diagnosis.thermometry import check_fit, temperature_from_creep
     from thermobearing.errors import InputError
@@ -69,12 +70,14 @@ def run(args) -> int:
                                 confidence_level=args.confidence_level)
     if args.json:
         out = {"thermometry": th.to_dict(), "creep": res.to_dict(), "materials_source": fit.source,
-               "file": str(args.file), "stated_temperature_K": sig.metadata.get("temperature_K"), **notes}
+               "file": str(args.file), "channel": sig.channel, "channel_source": sig.metadata.get("channel_source"),
+               "stated_temperature_K": sig.metadata.get("temperature_K"), **notes}
         print(json.dumps(out))
         return 0
     print(f"{args.file}: T = {th.temperature_K:.1f} K [{th.low_K:.1f}, {th.high_K:.1f}] ({100 * th.confidence_level:g} %)"
           + (" -- at or below the reference temperature" if th.below_reference else ""))
     print(f"  creep {fmt_estimate(est)}")
+    print(f"  bearing {bearing.name} ({notes['bearing_source']}), channel {channel_text(sig, args.channel is not None)}")
     print(f"  clearance growth {th.growth_um:.2f} um [{th.growth_low_um:.2f}, {th.growth_high_um:.2f}]; {th.note}")
     print(f"  materials: {fit.materials} ({fit.source})")
     stated = sig.metadata.get("temperature_K")

@@ -179,8 +179,12 @@ def _check_fs(fs, where: str = "") -> float:
     return _check_number(fs, "sampling rate fs_Hz", FS_MIN_HZ, FS_MAX_HZ, where)
 
 
+#: Largest shaft speed a recording may state or be given, rpm.
+SPEED_MAX_RPM = 1e6
+
+
 def _check_rpm(rpm, where: str = "") -> float:
-    return _check_number(rpm, "rpm", 0.0, 1e6, where, lo_open=True)
+    return _check_number(rpm, "speed_rpm", 0.0, SPEED_MAX_RPM, where, lo_open=True)
 
 
 # ---------------------------------------------------------------------------------------------- WAV

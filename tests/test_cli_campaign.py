@@ -639,3 +639,30 @@ def test_reproduce_names_its_option_in_a_bad_spin_law():
     refused(["reproduce", "--spin-law", "bogus", "--out", "never"], "campaign.reproduce", "--spin-law 'bogus'")
     err = refused(["reproduce", "--duration-s", "0.4", "--out", "never"], "campaign.reproduce", "longer than 0.4 s")
     assert "at least" not in err  # 0.4 s does exceed 0.2 s by 0.2 s: the old message contradicted the refusal
+
+
+def test_the_base_plate_channel_is_not_called_the_fan_end_channel(tmp_path):
+    """`diagnose 317.mat --channel BA` said 'bearing SKF 6203-2RS JEM (CWRU fan-end channel)' for the
+    base-plate accelerometer."""
+    import scipy.io
+
+    from thermobearing import read_signal
+    from thermobearing.model.catalogue import BEARINGS, recording_bearing
+
+    x = np.random.default_rng(0).standard_normal((4000, 1))
+    for rec, bearing in ((302, "6203-2RS"), (105, "6205-2RS")):
+        p = tmp_path / f"{rec}.mat"
+        scipy.io.savemat(p, {f"X{rec}_DE_time": x, f"X{rec}_FE_time": x, f"X{rec}_BA_time": x, f"X{rec}RPM": 1797})
+        b, why = recording_bearing(read_signal(p, channel="BA").metadata, f"X{rec}_BA_time")
+        assert b == BEARINGS[bearing] and why.startswith("CWRU base-plate channel, ")
+        assert recording_bearing(read_signal(p).metadata, "")[1] == ("CWRU fan-end channel" if rec == 302
+                                                                     else "CWRU drive-end channel")
+
+
+@pytest.mark.parametrize("flag", ["--confidence-level", "--level"])
+def test_a_bad_creep_confidence_level_is_named_by_its_option(tmp_path, flag):
+    """`creep rec --level 1.5` said 'confidence_level = 1.5 is not allowed' (calibrate: '--confidence-level 1.5')."""
+    rec = _noise_csv(tmp_path)
+    rc, _, err = run(["creep", rec, "--fs-Hz", "12000", "--bearing", "paper2021", flag, "1.5"])
+    assert rc == 2 and err.splitlines()[-1] == ("error: --confidence-level 1.5 is not allowed: a confidence level "
+                                                "between 0 and 1")

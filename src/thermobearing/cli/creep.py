@@ -66,6 +66,9 @@ def measure(args, tolerance_rpm=1.0):
         raise InputError(f"--speed-rpm-std {args.speed_rpm_std!r} is not allowed: a standard uncertainty >= 0 rpm")
     if args.confidence_level is None:
         args.confidence_level = 0.9
+    if not 0 < args.confidence_level < 1:  # named by its option, as calibrate does
+        raise InputError(f"--confidence-level {args.confidence_level!r} is not allowed: a confidence level between 0 "
+                         "and 1")
     return creep_from_file(args.file, bearing=args.bearing, speed_rpm=args.speed_rpm, speed_rpm_std=args.speed_rpm_std,
                            defect=args.defect, confidence_level=args.confidence_level, tolerance_rpm=tolerance_rpm,
                            slip=args.slip,

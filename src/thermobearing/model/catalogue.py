@@ -293,9 +293,11 @@ def recording_bearing(metadata: dict, channel: str = "") -> tuple[Bearing, str] 
     if fmt == "cwru-mat":
         pos = str(metadata.get("variable", channel)).upper()
         fan = "_FE_" in pos or ("_BA_" in pos and bool(metadata.get("fan_end_file")))
+        if "_BA_" in pos:  # the base plate carries no bearing of its own: say which one is meant
+            return ((BEARINGS["6203-2RS"], "CWRU base-plate channel, fan-end bearing (a fan-end fault record)") if fan
+                    else (BEARINGS["6205-2RS"], "CWRU base-plate channel, drive-end bearing"))
         return ((BEARINGS["6203-2RS"], "CWRU fan-end channel") if fan
-                else (BEARINGS["6205-2RS"], "CWRU drive-end channel" if "_DE_" in pos
-                      else "CWRU base-plate channel, drive-end bearing"))
+                else (BEARINGS["6205-2RS"], "CWRU drive-end channel"))
     if fmt == "mfpt-mat":
         return BEARINGS["MFPT"], "MFPT file"
     if fmt == "ims-ascii":

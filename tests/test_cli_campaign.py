@@ -666,3 +666,15 @@ def test_a_bad_creep_confidence_level_is_named_by_its_option(tmp_path, flag):
     rc, _, err = run(["creep", rec, "--fs-Hz", "12000", "--bearing", "paper2021", flag, "1.5"])
     assert rc == 2 and err.splitlines()[-1] == ("error: --confidence-level 1.5 is not allowed: a confidence level "
                                                 "between 0 and 1")
+
+
+def test_a_sidecar_key_built_on_a_read_key_is_no_typo_of_it(tmp_path):
+    """A sidecar with "speed_rpm_std": 2 was refused with "did you mean 'speed_rpm'?" (the key it
+    holds beside speed_rpm); a key of one's own is metadata, a near-miss is still a typo."""
+    from thermobearing import read_signal
+
+    rec = _noise_csv(tmp_path, {"fs_Hz": 12000, "speed_rpm": 1797, "speed_rpm_std": 2, "bearing": "6205-2RS"})
+    s = read_signal(rec)
+    assert s.speed_rpm == 1797.0 and s.metadata["speed_rpm_std"] == 2
+    rec = _noise_csv(tmp_path, {"fs_Hz": 12000, "speed_rmp": 1797, "bearing": "6205-2RS"})
+    refused(["diagnose", rec], "campaign.sidecar", "'speed_rmp'", "did you mean 'speed_rpm'")

@@ -242,6 +242,8 @@ def _check_sidecar_keys(d: dict, side: Path) -> None:
     for k in d:
         if k in SIDECAR_KEYS or not isinstance(k, str):
             continue
+        if any(k.startswith(c + "_") for c in SIDECAR_KEYS):
+            continue  # a key of its own built on one read here (speed_rpm_std), not a typo of it
         close = [c for c in SIDECAR_KEYS if c.lower() == k.lower()] or difflib.get_close_matches(
             k, SIDECAR_KEYS, n=1, cutoff=0.8)
         if close:

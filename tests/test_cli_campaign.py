@@ -678,3 +678,23 @@ def test_a_sidecar_key_built_on_a_read_key_is_no_typo_of_it(tmp_path):
     assert s.speed_rpm == 1797.0 and s.metadata["speed_rpm_std"] == 2
     rec = _noise_csv(tmp_path, {"fs_Hz": 12000, "speed_rmp": 1797, "bearing": "6205-2RS"})
     refused(["diagnose", rec], "campaign.sidecar", "'speed_rmp'", "did you mean 'speed_rpm'")
+
+
+def test_a_fan_end_file_name_does_not_overrule_the_record_it_holds(tmp_path, capsys):
+    """`diagnose 12k_Fan_End_OR007_130.mat` (drive-end fault record 130 under a fan-end name) opened on
+    FE, the undamaged 6203-2RS: the contents, which name the record, must decide."""
+    import scipy.io
+
+    from thermobearing import read_signal
+    from thermobearing.model.catalogue import BEARINGS, recording_bearing
+
+    x = np.random.default_rng(0).standard_normal((4000, 1))
+    p = tmp_path / "12k_Fan_End_OR007_130.mat"
+    scipy.io.savemat(p, {"X130_DE_time": x, "X130_FE_time": 2 * x, "X130_BA_time": 3 * x, "X130RPM": 1797})
+    s = read_signal(p)
+    assert s.channel == "X130_DE_time" and recording_bearing(s.metadata, s.channel)[0] == BEARINGS["6205-2RS"]
+    assert "record 130 is none, whatever 'fan end' in the file name says" in s.metadata["channel_source"]
+    # a fan-end fault record under that name: FE, as its contents say
+    q = tmp_path / "12k_Fan_End_IR007_0_278.mat"
+    scipy.io.savemat(q, {"X278_DE_time": x, "X278_FE_time": 2 * x, "X278_BA_time": 3 * x, "X278RPM": 1797})
+    assert read_signal(q).channel == "X278_FE_time"

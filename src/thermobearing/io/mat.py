@@ -61,7 +61,10 @@ def _read_cwru(m: dict, path: Path, channel) -> dict:
     named_fan_end = bool(re.search(r"fan[_\s-]?end", path.stem, re.IGNORECASE))
     default_rec = records[0] if len(records) == 1 else stem_rec if stem_rec in records else None
     content_fan_end = default_rec in CWRU_FAN_END_RECORDS
-    fan_end_file = content_fan_end or named_fan_end
+    # The name speaks only where the contents name no single record: "12k_Fan_End_130.mat" holding
+    # drive-end fault record 130 opened on FE and called the drive-end fault healthy.
+    named_only = named_fan_end and default_rec is None
+    fan_end_file = content_fan_end or named_only
     ch = ("FE" if fan_end_file else "DE") if channel is None else str(channel)
     if ch in m and _CWRU_VAR.match(ch):
         var = ch
@@ -103,10 +106,11 @@ def _read_cwru(m: dict, path: Path, channel) -> dict:
         channel_source = "chosen (channel)"
     elif content_fan_end:
         channel_source = f"the faulted bearing's: CWRU fan-end fault record {rec}"
-    elif named_fan_end:
+    elif named_only:
         channel_source = "the faulted bearing's: 'fan end' in the file name"
     else:
-        channel_source = "the drive-end bearing's, the default outside CWRU's fan-end fault records"
+        channel_source = "the drive-end bearing's, the default outside CWRU's fan-end fault records" + (
+            f" (record {default_rec} is none, whatever 'fan end' in the file name says)" if named_fan_end else "")
     others = sorted(v for (r, _), v in found.items() if r == rec and v != var)
     return dict(samples=m[var], fs=fs, unit="g", channel=var, rpm=rpm,
                 meta=dict(format="cwru-mat", record=rec, variable=var, rpm_variable=rpm_var, fan_end_file=fan_end_file,

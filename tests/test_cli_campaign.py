@@ -698,3 +698,17 @@ def test_a_fan_end_file_name_does_not_overrule_the_record_it_holds(tmp_path, cap
     q = tmp_path / "12k_Fan_End_IR007_0_278.mat"
     scipy.io.savemat(q, {"X278_DE_time": x, "X278_FE_time": 2 * x, "X278_BA_time": 3 * x, "X278RPM": 1797})
     assert read_signal(q).channel == "X278_FE_time"
+
+
+def test_a_calibration_record_that_cannot_be_read_names_its_point_and_key(tmp_path):
+    """A spin-law spec of recordings said 'pass --bearing' and 'pass --speed-rpm', options calibrate
+    does not have (a [[point]] gives bearing / speed_rpm keys), without saying which point."""
+    rec = _noise_csv(tmp_path, {"fs_Hz": 12000})
+    spec = tmp_path / "cal.toml"
+    points = "".join(f'[[point]]\nrecord = "{rec.name}"\ntemperature_K = {t}\n{{extra}}\n' for t in (300, 400))
+    spec.write_text('[calibrate]\nkind = "spin-law"\n' + points.format(extra=""))
+    err = refused(["calibrate", spec], "campaign.calibrate", "point 1", "give the point a bearing key")
+    assert "--bearing" not in err
+    spec.write_text('[calibrate]\nkind = "spin-law"\n' + points.format(extra='bearing = "paper2021"'))
+    err = refused(["calibrate", spec], "campaign.calibrate", "point 1", "give the point a speed_rpm key")
+    assert "--speed-rpm" not in err

@@ -215,10 +215,27 @@ def run_spin_law(spec, confidence_level=0.9) -> Any:
         return fit_frequencies(spec.frequency_points, spec.params, None, confidence_level=level, name=spec.name,
                                source=f"fitted on {len(spec.frequency_points)} defect frequencies of {spec.source}")
     pts = []
-    for path, T, p in spec.record_points:
-        pts.append(record_creep(path, T, p))
+    for i, (path, T, p) in enumerate(spec.record_points):
+        try:
+            pts.append(record_creep(path, T, p))
+        except InputError as exc:
+            # creep_from_file speaks to the command line (pass --bearing); a spec's point has keys instead
+            raise InputError(f"{spec.source}: point {i + 1} (record {path}): " + _point_message(str(exc))) from None
     return fit_creep(pts, spec.params, confidence_level=level, name=spec.name,
                      source=f"fitted on {len(pts)} recordings of {spec.source}")
+
+
+#: What a recording's refusal asks of the command line, and what a [[point]] gives instead.
+_POINT_WORDS = (("pass --bearing", "give the point a bearing key"),
+                ("pass --speed-rpm", "give the point a speed_rpm key"),
+                ("give fs_Hz (--fs-Hz) or a JSON sidecar", "give the recording a JSON sidecar"),
+                ("pass --channel", "give the point a channel key"))
+
+
+def _point_message(message: str) -> str:
+    for cli, key in _POINT_WORDS:
+        message = message.replace(cli, key)
+    return message
 
 
 def record_creep(path, T, p: dict):

@@ -712,3 +712,18 @@ def test_a_calibration_record_that_cannot_be_read_names_its_point_and_key(tmp_pa
     spec.write_text('[calibrate]\nkind = "spin-law"\n' + points.format(extra='bearing = "paper2021"'))
     err = refused(["calibrate", spec], "campaign.calibrate", "point 1", "give the point a speed_rpm key")
     assert "--speed-rpm" not in err
+
+
+def test_calibrate_options_the_fit_would_ignore_are_refused(tmp_path):
+    """`calibrate table5 --workers 2` and `calibrate params.toml --out d --confidence-level 0.95` ran,
+    the option silently unused (a spin-law fit runs no simulations; a parameter fit states no interval)."""
+    spec = tmp_path / "spec.toml"
+    spec.write_text(CALIBRATE_SPEC)
+    refused(["calibrate", spec, "--workers", "2"], "campaign.calibrate", "--workers 2", 'kind = "spin-law"')
+    refused(["calibrate", "table5", "--scheduler", "tcp://127.0.0.1:1"], "campaign.calibrate", "--scheduler")
+    params = tmp_path / "params.toml"
+    params.write_text('[calibrate]\nkind = "parameters"\ngenerations = 1\npopsize = 2\n[base]\nduration_s = 0.5\n'
+                      '[parameters]\n"model.traction_coefficient" = {range = [1e-4, 0.05], scale = "log"}\n')
+    refused(["calibrate", params, "--out", tmp_path / "cal", "--confidence-level", "0.95"], "campaign.calibrate",
+            "--confidence-level 0.95", 'kind = "parameters"')
+    assert not (tmp_path / "cal").exists()

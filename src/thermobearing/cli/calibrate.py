@@ -37,6 +37,7 @@ def run(args) -> int:
     from thermobearing.errors import InputError
     from thermobearing.io.outputs import atomic_path, check_distinct, check_figure, check_writable
 
+    level_given = args.confidence_level is not None
     if args.confidence_level is None:
         args.confidence_level = 0.9
     if not 0 < args.confidence_level < 1:
@@ -52,10 +53,17 @@ def run(args) -> int:
         if args.spin_law_out is not None:
             raise InputError(f"--spin-law-out {args.spin_law_out!r} is not allowed with kind = \"parameters\": it writes "
                              "a spin law (kind = \"spin-law\"); the fitted parameters go to --out/report.json")
+        if level_given:  # it was ignored: a parameter fit states no interval
+            raise InputError(f"--confidence-level {args.confidence_level!r} is not allowed with kind = \"parameters\": "
+                             "the parameter fit gives no interval (a spin-law fit does)")
         return _parameters(args, spec)
     if args.out is not None:
         raise InputError(f"--out {args.out!r} is not allowed with kind = \"spin-law\": it is the evaluation folder "
                          "of kind = \"parameters\"; write the law with --spin-law-out")
+    for flag, value in (("--workers", args.workers), ("--scheduler", args.scheduler)):
+        if value is not None:  # they were ignored: a spin-law fit runs no simulations
+            raise InputError(f"{flag} {value!r} is not allowed with kind = \"spin-law\": it runs the simulations of "
+                             "kind = \"parameters\"; a spin-law fit runs none")
     if spec != "table5":
         check_distinct({"--spin-law-out": args.spin_law_out, "--plot": args.plot},
                        {f"record {i + 1}": r[0] for i, r in enumerate(spec.record_points)})

@@ -17,7 +17,7 @@ def add_record_options(ap):
                          "speed the file states)")
     add_alias(ap, "--rpm", "--speed-rpm", type=float)
     ap.add_argument("--speed-rpm-std", dest="speed_rpm_std", type=float,
-                    help="standard uncertainty of --speed-rpm, rpm (default 0: exact)")
+                    help="standard uncertainty of --speed-rpm, rpm (default 0: exact; only with --speed-rpm)")
     add_alias(ap, "--rpm-std", "--speed-rpm-std", type=float)
     ap.add_argument("--defect", choices=("auto", "outer", "inner"), default="auto",
                     help="fault series to use (default: the stronger of BPFO and BPFI)")

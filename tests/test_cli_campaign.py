@@ -608,7 +608,8 @@ def test_creep_and_thermometry_name_the_channel_they_read(tmp_path):
 def test_a_simulation_that_followed_no_spin_law_is_diagnosed_with_its_own_spin(tmp_path, monkeypatch, mode):
     """`simulate --spin-mode fixed --temperature-K 600` then `diagnose`: the search used the rolling law's
     -12.4 rpm ('the outer ring turns at -12.4 rpm, once every 4.84 s') for a ring the run held fixed
-    (mean omega_o = 0.00 rpm), and put the outer comb at 0.994 x its kinematic value."""
+    (mean omega_o = 0.00 rpm), and put the outer comb at 0.994 x its kinematic value (main's 7ee967d
+    fixed it for both modes, 'as simulated'; this is the command-line check of it)."""
     import xarray as xr
 
     from thermobearing import diagnose, read_signal
@@ -625,13 +626,13 @@ def test_a_simulation_that_followed_no_spin_law_is_diagnosed_with_its_own_spin(t
     assert rc == 0, err
     d = json.loads(out)
     assert d["spin_law"]["outer_rpm"] == pytest.approx(own)
-    assert d["spin_law"]["law"] == f"none (spin_mode {mode})"
+    assert d["spin_law"]["law"] == "as simulated"
     assert d["frequencies"]["outer_Hz"] == pytest.approx(own / 60)
     assert "-12.4 rpm" not in d["reason"]
     assert diagnose(read_signal("run.nc")).frequencies["outer_Hz"] == pytest.approx(own / 60)  # the API agrees
-    # another temperature than the run's: the named (default) law, as for any recording
-    rc, out, err = run(["diagnose", "run.nc", "--temperature-K", "500", "--json"])
-    assert json.loads(out)["spin_law"]["law"] == "rolling"
+    # a law asked for by name is that law
+    rc, out, err = run(["diagnose", "run.nc", "--spin-law", "rolling", "--json"])
+    assert json.loads(out)["spin_law"]["outer_rpm"] == pytest.approx(-12.41, abs=0.01)
 
 
 def test_reproduce_names_its_option_in_a_bad_spin_law():

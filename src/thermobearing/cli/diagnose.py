@@ -30,8 +30,8 @@ def register(sub):
                          "temperature a simulation file or a CSV sidecar states, else none: outer ring fixed)")
     ap.add_argument("--spin-law", dest="spin_law", metavar="LAW",
                     help="named outer-ring spin law used with the temperature (docs/model.rst §10): rolling, "
-                         "tables, tables-2pi or experiment (default: a simulation file's own spin at its own temperature: its "
-                         "prescribed law, its fixed ring or its dynamic mean spin; else rolling)")
+                         "tables, tables-2pi or experiment (default: a simulation file's own spin: its prescribed law, "
+                         "or the mean spin of a dynamic or fixed-ring run; else rolling)")
     ap.add_argument("--outer-rpm", dest="outer_rpm", type=float, help="known outer-ring speed, rpm, signed (negative: backward); default: from --temperature-K, "
                          "else 0 (fixed)")
     ap.add_argument("--channel", help="channel or variable: DE, FE, BA (CWRU), a column name or number, a NetCDF variable "

@@ -527,3 +527,204 @@ def test_rows_of_different_lengths_are_said_to_be(tmp_path):
     rec.write_text("0.5\n" + "\n".join(f"{v:.4f},{v:.4f}" for v in np.random.default_rng(0).standard_normal(500)))
     refused(["diagnose", rec, "--fs-Hz", "12000", "--speed-rpm", "1797", "--bearing", "6205"], "campaign.read",
             "Expected 1 fields in line 2, saw 2")
+
+
+# ------------------------------------------------------------------------- release campaign
+def test_a_shaft_speed_no_recording_could_carry_is_refused_naming_the_option(tmp_path):
+    """`diagnose rec.csv --speed-rpm 1e7` (or inf) said 'rec.csv: rpm = 10000000.0 is not allowed':
+    the old spelling, and the file blamed for a value typed on the command line."""
+    rec = _noise_csv(tmp_path)
+    base = [rec, "--fs-Hz", "12000", "--bearing", "6205-2RS"]
+    for value in ("1e7", "inf"):
+        err = refused(["diagnose", *base, "--speed-rpm", value], "campaign.speed", "--speed-rpm", "<= 1e+06 rpm")
+        assert "rpm =" not in err and "rec.csv" not in err
+        refused(["creep", *base, "--speed-rpm", value], "campaign.speed", "--speed-rpm", "finite")
+    # the old spelling: its notice, then the same refusal
+    rc, _, err = run(["diagnose", *base, "--rpm", "1e7"])
+    assert rc == 2 and err.splitlines() == ["warning: --rpm is deprecated: use --speed-rpm",
+                                            "error: --speed-rpm 10000000.0 is not allowed: a finite shaft speed > 0 "
+                                            "and <= 1e+06 rpm"]
+
+
+def test_a_speed_uncertainty_without_a_speed_is_refused(tmp_path):
+    """`creep 130.mat --speed-rpm-std 1`: the speed came from the record's 1x line, with its own
+    uncertainty, and the 1 rpm given was dropped silently (same output as without it)."""
+    rec = _noise_csv(tmp_path)
+    for command in (["creep"], ["thermometry", "--spin-law", "tables"]):
+        refused([command[0], rec, "--fs-Hz", "12000", "--bearing", "paper2021", "--speed-rpm-std", "1", *command[1:]],
+                "campaign.creep", "--speed-rpm-std 1.0", "without --speed-rpm")
+
+
+def _creep_mat(path, fs=12000.0, fr=40.0, fo=-1.0, duration_s=3.0):
+    """A CWRU-layout .mat of fan-end record 302 holding outer-race bursts of the paper's bearing at
+    m_O (f_r - f_o), the ring creeping at 60 rpm (as tests/test_spellings._creep_record)."""
+    import scipy.io
+
+    from thermobearing.diagnosis.creep import fault_multiples
+    from thermobearing.model.catalogue import get_bearing
+
+    rng = np.random.default_rng(0)
+    fd = fault_multiples(get_bearing("paper2021"))["outer"] * (fr - fo)
+    n = int(fs * duration_s)
+    x = np.zeros(n)
+    tk = np.arange(0.01, duration_s - 0.01, 1.0 / fd)
+    np.add.at(x, np.round(tk * fs).astype(int), np.cos(2 * np.pi * fo * tk + 0.3))
+    th = np.arange(int(0.01 * fs)) / fs
+    x = np.convolve(x, np.exp(-th / 2e-3) * np.sin(2 * np.pi * 1600 * th))[:n]
+    x = (x + 0.5 * x.std() * rng.standard_normal(n))[:, None]
+    scipy.io.savemat(path, {"X302_DE_time": rng.standard_normal((n, 1)), "X302_FE_time": x,
+                            "X302_BA_time": rng.standard_normal((n, 1)), "X302RPM": 60 * fr})
+
+
+def test_creep_and_thermometry_name_the_channel_they_read(tmp_path):
+    """`creep 294.mat` chose the FE channel of a fan-end record without saying so (diagnose says which
+    channel and why), its JSON had no channel_source, thermometry's JSON no channel at all; and a
+    record without sideband estimate printed its fault-line estimate twice, the second time as if
+    it were the combination."""
+    rec = tmp_path / "rec.mat"
+    _creep_mat(rec)
+    argv = [rec, "--bearing", "paper2021", "--speed-rpm", "2400", "--slip", "0", "--band", "0", "6000"]
+    rc, out, err = run(["creep", *argv])
+    assert rc == 0, err
+    assert ("channel X302_FE_time (the faulted bearing's: CWRU fan-end fault record 302; also in the file: "
+            "X302_BA_time, X302_DE_time)") in out
+    lines = [ln.strip() for ln in out.splitlines()]
+    ratio = next(ln for ln in lines if ln.startswith("fault-line ratio:"))
+    assert float(ratio.split()[2]) == pytest.approx(-60.0, abs=1.0)  # the creep put into the record
+    assert sum(ln.startswith("fault-line ratio:") for ln in lines) == 1
+    assert any(ln.startswith("combined: ") for ln in lines)
+    rc, out, err = run(["creep", *argv, "--json"])
+    d = json.loads(out)
+    assert (d["channel"], d["channel_source"]) == ("X302_FE_time", "the faulted bearing's: CWRU fan-end fault record 302")
+    rc, out, err = run(["thermometry", *argv, "--spin-law", "tables", "--json"])
+    assert rc == 0, err
+    d = json.loads(out)
+    assert (d["channel"], d["channel_source"]) == ("X302_FE_time", "the faulted bearing's: CWRU fan-end fault record 302")
+    rc, out, err = run(["creep", *argv, "--channel", "FE"])
+    assert "channel X302_FE_time;" in out  # chosen by the user: no reason to give
+
+
+@pytest.mark.parametrize("mode", ["fixed", "dynamic"])
+def test_a_simulation_that_followed_no_spin_law_is_diagnosed_with_its_own_spin(tmp_path, monkeypatch, mode):
+    """`simulate --spin-mode fixed --temperature-K 600` then `diagnose`: the search used the rolling law's
+    -12.4 rpm ('the outer ring turns at -12.4 rpm, once every 4.84 s') for a ring the run held fixed
+    (mean omega_o = 0.00 rpm), and put the outer comb at 0.994 x its kinematic value (main's 7ee967d
+    fixed it for both modes, 'as simulated'; this is the command-line check of it)."""
+    import xarray as xr
+
+    from thermobearing import diagnose, read_signal
+
+    monkeypatch.chdir(tmp_path)
+    rc, _, err = run(["simulate", "--defect", "outer", "--temperature-K", "600", "--spin-mode", mode,
+                      "--output-rate-Hz", "10000", "--duration-s", "0.5", "--set", "settle_time_s=0.05",
+                      "--out", "run.nc", "--quiet"])
+    assert rc == 0, err
+    with xr.open_dataset("run.nc") as ds:
+        own = float(ds.attrs["mean_omega_o_rpm"])
+    assert own == 0.0 if mode == "fixed" else abs(own) < 5.0  # the rolling law: -12.41 rpm at 600 K
+    rc, out, err = run(["diagnose", "run.nc", "--json"])
+    assert rc == 0, err
+    d = json.loads(out)
+    assert d["spin_law"]["outer_rpm"] == pytest.approx(own)
+    assert d["spin_law"]["law"] == "as simulated"
+    assert d["frequencies"]["outer_Hz"] == pytest.approx(own / 60)
+    assert "-12.4 rpm" not in d["reason"]
+    assert diagnose(read_signal("run.nc")).frequencies["outer_Hz"] == pytest.approx(own / 60)  # the API agrees
+    # a law asked for by name is that law
+    rc, out, err = run(["diagnose", "run.nc", "--spin-law", "rolling", "--json"])
+    assert json.loads(out)["spin_law"]["outer_rpm"] == pytest.approx(-12.41, abs=0.01)
+
+
+def test_reproduce_names_its_option_in_a_bad_spin_law():
+    """`reproduce --spin-law bogus` said "spin law 'bogus' is not allowed" (every other command: --spin-law)."""
+    refused(["reproduce", "--spin-law", "bogus", "--out", "never"], "campaign.reproduce", "--spin-law 'bogus'")
+    err = refused(["reproduce", "--duration-s", "0.4", "--out", "never"], "campaign.reproduce", "longer than 0.4 s")
+    assert "at least" not in err  # 0.4 s does exceed 0.2 s by 0.2 s: the old message contradicted the refusal
+
+
+def test_the_base_plate_channel_is_not_called_the_fan_end_channel(tmp_path):
+    """`diagnose 317.mat --channel BA` said 'bearing SKF 6203-2RS JEM (CWRU fan-end channel)' for the
+    base-plate accelerometer."""
+    import scipy.io
+
+    from thermobearing import read_signal
+    from thermobearing.model.catalogue import BEARINGS, recording_bearing
+
+    x = np.random.default_rng(0).standard_normal((4000, 1))
+    for rec, bearing in ((302, "6203-2RS"), (105, "6205-2RS")):
+        p = tmp_path / f"{rec}.mat"
+        scipy.io.savemat(p, {f"X{rec}_DE_time": x, f"X{rec}_FE_time": x, f"X{rec}_BA_time": x, f"X{rec}RPM": 1797})
+        b, why = recording_bearing(read_signal(p, channel="BA").metadata, f"X{rec}_BA_time")
+        assert b == BEARINGS[bearing] and why.startswith("CWRU base-plate channel, ")
+        assert recording_bearing(read_signal(p).metadata, "")[1] == ("CWRU fan-end channel" if rec == 302
+                                                                     else "CWRU drive-end channel")
+
+
+@pytest.mark.parametrize("flag", ["--confidence-level", "--level"])
+def test_a_bad_creep_confidence_level_is_named_by_its_option(tmp_path, flag):
+    """`creep rec --level 1.5` said 'confidence_level = 1.5 is not allowed' (calibrate: '--confidence-level 1.5')."""
+    rec = _noise_csv(tmp_path)
+    rc, _, err = run(["creep", rec, "--fs-Hz", "12000", "--bearing", "paper2021", flag, "1.5"])
+    assert rc == 2 and err.splitlines()[-1] == ("error: --confidence-level 1.5 is not allowed: a confidence level "
+                                                "between 0 and 1")
+
+
+def test_a_sidecar_key_built_on_a_read_key_is_no_typo_of_it(tmp_path):
+    """A sidecar with "speed_rpm_std": 2 was refused with "did you mean 'speed_rpm'?" (the key it
+    holds beside speed_rpm); a key of one's own is metadata, a near-miss is still a typo."""
+    from thermobearing import read_signal
+
+    rec = _noise_csv(tmp_path, {"fs_Hz": 12000, "speed_rpm": 1797, "speed_rpm_std": 2, "bearing": "6205-2RS"})
+    s = read_signal(rec)
+    assert s.speed_rpm == 1797.0 and s.metadata["speed_rpm_std"] == 2
+    rec = _noise_csv(tmp_path, {"fs_Hz": 12000, "speed_rmp": 1797, "bearing": "6205-2RS"})
+    refused(["diagnose", rec], "campaign.sidecar", "'speed_rmp'", "did you mean 'speed_rpm'")
+
+
+def test_a_fan_end_file_name_does_not_overrule_the_record_it_holds(tmp_path, capsys):
+    """`diagnose 12k_Fan_End_OR007_130.mat` (drive-end fault record 130 under a fan-end name) opened on
+    FE, the undamaged 6203-2RS: the contents, which name the record, must decide."""
+    import scipy.io
+
+    from thermobearing import read_signal
+    from thermobearing.model.catalogue import BEARINGS, recording_bearing
+
+    x = np.random.default_rng(0).standard_normal((4000, 1))
+    p = tmp_path / "12k_Fan_End_OR007_130.mat"
+    scipy.io.savemat(p, {"X130_DE_time": x, "X130_FE_time": 2 * x, "X130_BA_time": 3 * x, "X130RPM": 1797})
+    s = read_signal(p)
+    assert s.channel == "X130_DE_time" and recording_bearing(s.metadata, s.channel)[0] == BEARINGS["6205-2RS"]
+    assert "record 130 is none, whatever 'fan end' in the file name says" in s.metadata["channel_source"]
+    # a fan-end fault record under that name: FE, as its contents say
+    q = tmp_path / "12k_Fan_End_IR007_0_278.mat"
+    scipy.io.savemat(q, {"X278_DE_time": x, "X278_FE_time": 2 * x, "X278_BA_time": 3 * x, "X278RPM": 1797})
+    assert read_signal(q).channel == "X278_FE_time"
+
+
+def test_a_calibration_record_that_cannot_be_read_names_its_point_and_key(tmp_path):
+    """A spin-law spec of recordings said 'pass --bearing' and 'pass --speed-rpm', options calibrate
+    does not have (a [[point]] gives bearing / speed_rpm keys), without saying which point."""
+    rec = _noise_csv(tmp_path, {"fs_Hz": 12000})
+    spec = tmp_path / "cal.toml"
+    points = "".join(f'[[point]]\nrecord = "{rec.name}"\ntemperature_K = {t}\n{{extra}}\n' for t in (300, 400))
+    spec.write_text('[calibrate]\nkind = "spin-law"\n' + points.format(extra=""))
+    err = refused(["calibrate", spec], "campaign.calibrate", "point 1", "give the point a bearing key")
+    assert "--bearing" not in err
+    spec.write_text('[calibrate]\nkind = "spin-law"\n' + points.format(extra='bearing = "paper2021"'))
+    err = refused(["calibrate", spec], "campaign.calibrate", "point 1", "give the point a speed_rpm key")
+    assert "--speed-rpm" not in err
+
+
+def test_calibrate_options_the_fit_would_ignore_are_refused(tmp_path):
+    """`calibrate table5 --workers 2` and `calibrate params.toml --out d --confidence-level 0.95` ran,
+    the option silently unused (a spin-law fit runs no simulations; a parameter fit states no interval)."""
+    spec = tmp_path / "spec.toml"
+    spec.write_text(CALIBRATE_SPEC)
+    refused(["calibrate", spec, "--workers", "2"], "campaign.calibrate", "--workers 2", 'kind = "spin-law"')
+    refused(["calibrate", "table5", "--scheduler", "tcp://127.0.0.1:1"], "campaign.calibrate", "--scheduler")
+    params = tmp_path / "params.toml"
+    params.write_text('[calibrate]\nkind = "parameters"\ngenerations = 1\npopsize = 2\n[base]\nduration_s = 0.5\n'
+                      '[parameters]\n"model.traction_coefficient" = {range = [1e-4, 0.05], scale = "log"}\n')
+    refused(["calibrate", params, "--out", tmp_path / "cal", "--confidence-level", "0.95"], "campaign.calibrate",
+            "--confidence-level 0.95", 'kind = "parameters"')
+    assert not (tmp_path / "cal").exists()

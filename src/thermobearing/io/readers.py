@@ -179,8 +179,12 @@ def _check_fs(fs, where: str = "") -> float:
     return _check_number(fs, "sampling rate fs_Hz", FS_MIN_HZ, FS_MAX_HZ, where)
 
 
+#: Largest shaft speed a recording may state or be given, rpm.
+SPEED_MAX_RPM = 1e6
+
+
 def _check_rpm(rpm, where: str = "") -> float:
-    return _check_number(rpm, "rpm", 0.0, 1e6, where, lo_open=True)
+    return _check_number(rpm, "speed_rpm", 0.0, SPEED_MAX_RPM, where, lo_open=True)
 
 
 # ---------------------------------------------------------------------------------------------- WAV
@@ -238,6 +242,8 @@ def _check_sidecar_keys(d: dict, side: Path) -> None:
     for k in d:
         if k in SIDECAR_KEYS or not isinstance(k, str):
             continue
+        if any(k.startswith(c + "_") for c in SIDECAR_KEYS):
+            continue  # a key of its own built on one read here (speed_rpm_std), not a typo of it
         close = [c for c in SIDECAR_KEYS if c.lower() == k.lower()] or difflib.get_close_matches(
             k, SIDECAR_KEYS, n=1, cutoff=0.8)
         if close:

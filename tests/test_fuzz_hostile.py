@@ -1,8 +1,12 @@
-"""Hostile and large inputs (issue 17): nothing hangs, memory is bounded before anything is loaded,
+"""Hostile and large inputs: nothing hangs, memory is bounded before anything is loaded,
 nothing is overwritten, files are read right or refused, and every refusal is one line, exit 2.
 
-The adversarial files of ../shared/reliability are read from there (never copied into the
-repository); those tests skip when the folder is missing, and fail when THERMOBEARING_REQUIRE_DATA=1.
+Three tests read the project's adversarial regression inputs (a corrupted HDF5/NetCDF file that
+once hung the reader, and 16- and 24-bit PCM WAVs of the same counts), which are kept outside the
+repository and which ``thermobearing data fetch`` does not provide: from ``THERMOBEARING_RELIABILITY``
+or ``shared/reliability`` beside the checkout. Without them those tests skip, saying so; with
+THERMOBEARING_REQUIRE_DATA=1 (the CI, which has them) they fail. The WAV pair is also generated
+here, byte for byte in the same format, so that case is tested everywhere.
 """
 from __future__ import annotations
 
@@ -35,11 +39,22 @@ TINY = ["--duration-s", "0.02", "--set", "settle_time_s=0", "--set", "record_rat
 LONG = "a" * 300  # a path component over the 255-byte name limit
 
 
+#: What the regression inputs are, for the skip (or, in the CI, failure) message.
+RELIABILITY_FILES = ("the project's adversarial regression inputs (netcdf_attrs_hang.nc, a corrupted HDF5 file; "
+                     "pcm16.wav and pcm24_same_counts.wav, 16- and 24-bit PCM WAVs of the same counts), kept "
+                     "outside the repository and not provided by `thermobearing data fetch`")
+
+
+def reliability_message(path: Path) -> str:
+    return (f"regression input {path.name} missing (looked in {path.parent}): one of {RELIABILITY_FILES}; "
+            "set THERMOBEARING_RELIABILITY=DIR to a folder holding them to run this test "
+            "(THERMOBEARING_REQUIRE_DATA=1 requires them)")
+
+
 def reliability_file(name: str) -> Path:
     path = RELIABILITY / name
     if not path.is_file():
-        msg = (f"adversarial file {path} missing: fetch ../shared/reliability beside the checkout or set "
-               "THERMOBEARING_RELIABILITY=DIR (issue 17's regression files)")
+        msg = reliability_message(path)
         if os.environ.get("THERMOBEARING_REQUIRE_DATA") == "1":
             pytest.fail(msg)
         pytest.skip(msg)
@@ -274,11 +289,43 @@ def test_outputs_may_not_collide_or_name_a_folder(tmp_path):
 
 
 # ------------------------------------------------------------------------- 5. read it right
+def _pcm_wav(counts: np.ndarray, rate: int, bits: int) -> bytes:
+    """A mono PCM WAV of integer ``counts`` with ``bits`` = 16 or 24 bits per sample (44-byte header)."""
+    c = np.asarray(counts, dtype="<i4")
+    data = c.astype("<i2").tobytes() if bits == 16 else c.view(np.uint8).reshape(-1, 4)[:, :3].tobytes()
+    return _wav(rate=rate, bits=bits, data=data)
+
+
 def test_24_bit_pcm_reads_in_counts_like_16_bit():
     a = read_signal(reliability_file("pcm16.wav"), sensitivity=1.0)
     b = read_signal(reliability_file("pcm24_same_counts.wav"), sensitivity=1.0)
     np.testing.assert_array_equal(a.samples, b.samples)
     assert b.metadata["wav_dtype"] == "int24" and np.abs(b.samples).max() < 2 ** 15
+    # the generated twin below is these very files: same counts, same bytes
+    rate, counts = scipy.io.wavfile.read(reliability_file("pcm16.wav"))
+    for bits, name in ((16, "pcm16.wav"), (24, "pcm24_same_counts.wav")):
+        assert _pcm_wav(counts, rate, bits) == reliability_file(name).read_bytes(), name
+
+
+def test_24_bit_pcm_reads_in_counts_like_16_bit_generated(tmp_path):
+    """The regression pair regenerated (runs without the regression inputs): scipy returns 24-bit
+    samples left-justified in int32, 256 times the counts; the reader must give the counts."""
+    counts = np.random.default_rng(7).integers(-1200, 1200, 24000, endpoint=True)
+    counts[:3] = [-(2 ** 15), 2 ** 15 - 1, 0]  # the 16-bit extremes and a zero survive the 24-bit path
+    (tmp_path / "a.wav").write_bytes(_pcm_wav(counts, 12000, 16))
+    (tmp_path / "b.wav").write_bytes(_pcm_wav(counts, 12000, 24))
+    assert scipy.io.wavfile.read(tmp_path / "b.wav")[1][1] == (2 ** 15 - 1) * 256  # the trap is there
+    a = read_signal(tmp_path / "a.wav", sensitivity=1.0)
+    b = read_signal(tmp_path / "b.wav", sensitivity=1.0)
+    np.testing.assert_array_equal(a.samples, counts)
+    np.testing.assert_array_equal(b.samples, counts)
+    assert b.metadata["wav_dtype"] == "int24" and a.fs_Hz == b.fs_Hz == 12000.0
+
+
+def test_missing_regression_input_says_what_it_is_and_what_to_do(tmp_path):
+    msg = reliability_message(tmp_path / "pcm16.wav")
+    assert "THERMOBEARING_RELIABILITY=DIR" in msg and "corrupted HDF5" in msg and "24-bit PCM" in msg
+    assert "issue" not in msg and "\n" not in msg and str(tmp_path) in msg
 
 
 def _wav(fmt_tag=1, channels=1, rate=8000, bits=16, align=None, byte_rate=None, data=b"\x01\x00" * 600,

@@ -9,11 +9,12 @@ from pathlib import Path
 import matplotlib.figure
 import pytest
 
-from thermobearing.cli import main
+from thermobearing.cli import COMMANDS, main
 
 from datafiles import need
 
-README = (Path(__file__).resolve().parents[1] / "README.md").read_text(encoding="utf-8")
+ROOT = Path(__file__).resolve().parents[1]
+README = (ROOT / "README.md").read_text(encoding="utf-8")
 
 
 def _blocks(lang: str) -> list[str]:
@@ -55,6 +56,13 @@ def test_readme_command_line_example(capsys):
     assert out[1].startswith(shown.group(2)) and out[2] == shown.group(3)
 
 
-@pytest.mark.parametrize("command", ["reproduce", "frequencies", "diagnose", "sweep", "simulate", "data"])
+@pytest.mark.parametrize("command", COMMANDS)
 def test_readme_names_every_command(command):
     assert f"`thermobearing {command}" in README
+
+
+def test_readme_links_every_howto():
+    howtos = sorted(p.name for p in (ROOT / "docs" / "howto").glob("*.rst") if p.name != "index.rst")
+    assert len(howtos) >= 10
+    for name in howtos:
+        assert f"(docs/howto/{name})" in README, name

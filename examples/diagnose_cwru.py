@@ -12,9 +12,11 @@ verdict is ``inner``. The command-line equivalent is
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 from thermobearing import datasets, diagnose, read_signal
+from thermobearing.errors import ThermobearingError
 
 DEFAULT = "cwru/105.mat"  # a record of thermobearing.datasets
 
@@ -38,4 +40,8 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    main()
+    try:
+        main()
+    except ThermobearingError as exc:  # a download that fails, a file it cannot read: one line, as the CLI
+        print(f"error: {exc}", file=sys.stderr)
+        sys.exit(2)

@@ -6,7 +6,11 @@ import functools
 import hashlib
 import http.server
 import json
+import os
+import subprocess
+import sys
 import threading
+from pathlib import Path
 
 import pytest
 
@@ -87,7 +91,7 @@ def test_download_verifies_and_refuses_a_wrong_hash(server, cache, fake_registry
     (root / "toy" / "a.bin").write_bytes(fake_registry[::-1])
     with pytest.raises(InputError, match="SHA256|hash"):
         datasets.fetch("toy/a.bin", url=url)
-    with pytest.raises(ThermobearingError, match="download from http://127.0.0.1:9/toy/a.bin failed"):
+    with pytest.raises(ThermobearingError, match=r"toy/a.bin: download from 127.0.0.1:9 failed \(connection refused\)"):
         datasets.fetch("toy/a.bin", url="http://127.0.0.1:9")
 
 
@@ -135,3 +139,41 @@ def test_cli_fetches_a_real_record_from_a_loopback_mirror(server, cache, capsys)
     assert main(["data", "verify", "ims"]) == 0 and "1 of 1 records verified" in capsys.readouterr().out
     (cache / "ims" / src.name).write_bytes(b"damaged")
     assert main(["data", "verify", "ims"]) == 1 and "bad hash" in capsys.readouterr().out
+
+
+NEXT_STEPS = ("thermobearing data fetch --from DIR", "--url URL", "THERMOBEARING_DATA_URL=URL", "THERMOBEARING_DATA=DIR")
+
+
+def test_offline_fetch_is_one_line_with_the_record_the_host_and_what_to_do(cache, monkeypatch, capsys):
+    """No network: a name that does not resolve (as requests reports it, a page long) gives one
+    line naming the record and the host, and the ways to get the record without downloading it."""
+    import pooch
+    import requests
+
+    def offline(self, fname, **kw):
+        raise requests.exceptions.ConnectionError(
+            "HTTPSConnectionPool(host='raw.githubusercontent.com', port=443): Max retries exceeded with url: "
+            "/x/130.mat (Caused by NameResolutionError(\"HTTPSConnection(host='raw.githubusercontent.com', "
+            "port=443): Failed to resolve 'raw.githubusercontent.com' ([Errno -3] Temporary failure in name "
+            "resolution)\"))")
+
+    monkeypatch.setattr(pooch.Pooch, "fetch", offline)
+    assert main(["data", "fetch", "cwru/130.mat"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith("error: cwru/130.mat: download from raw.githubusercontent.com "
+                                                  "failed (the host name does not resolve: no network or no DNS)")
+    assert "HTTPSConnectionPool" not in err and all(step in err for step in NEXT_STEPS), err
+    assert not (cache / "cwru" / "130.mat").exists()
+
+
+def test_example_offline_prints_the_one_line_and_exits_2(tmp_path):
+    """examples/diagnose_cwru.py with its default record not here and the download refused
+    (a mirror on a closed loopback port): the one line, exit code 2, no traceback."""
+    env = {k: v for k, v in os.environ.items() if k != datasets.ENV_DATA}
+    env.update({datasets.ENV_CACHE: str(tmp_path / "cache"), datasets.ENV_URL: "http://127.0.0.1:9"})
+    example = Path(__file__).resolve().parents[1] / "examples" / "diagnose_cwru.py"
+    r = subprocess.run([sys.executable, str(example)], env=env, capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2 and r.stdout == "", (r.returncode, r.stdout, r.stderr)
+    assert r.stderr.startswith("error: cwru/105.mat: download from 127.0.0.1:9 failed (connection refused)")
+    assert r.stderr.count("\n") == 1 and "Traceback" not in r.stderr
+    assert all(step in r.stderr for step in NEXT_STEPS), r.stderr

@@ -230,11 +230,42 @@ def fetch(names=None, *, source=None, url: str | None = None, cache=None, progre
             except ValueError as exc:  # pooch: hash mismatch
                 raise InputError(f"{name} from {urls[name]}: {' '.join(str(exc).split())}") from None
             except Exception as exc:  # requests' connection and HTTP errors, OS errors
-                raise ThermobearingError(f"{name}: download from {urls[name]} failed: "
-                                         f"{' '.join(str(exc).split())[:300]}") from None
+                raise ThermobearingError(download_failure(name, urls[name], exc)) from None
             say(f"{name}: {'already in' if had else 'downloaded to'} {root}, SHA-256 verified")
     _write_manifests(root, wanted)
     return out
+
+
+def _failure_reason(exc: BaseException) -> str:
+    """Why a download failed, in a few words (requests' and urllib3's messages are a page long)."""
+    response = getattr(exc, "response", None)
+    if getattr(response, "status_code", None) is not None:
+        return f"HTTP {response.status_code} {getattr(response, 'reason', '') or ''}".strip()
+    text = " ".join(str(exc).split())
+    for needles, words in ((("NameResolution", "Name or service not known", "Temporary failure in name resolution",
+                             "nodename nor servname", "getaddrinfo failed"),
+                            "the host name does not resolve: no network or no DNS"),
+                           (("Connection refused",), "connection refused"),
+                           (("Network is unreachable", "No route to host"), "network unreachable"),
+                           (("timed out", "Timeout"), "timed out")):
+        if any(n in text for n in needles):
+            return words
+    if type(exc).__name__ == "ConnectionError":
+        return "network unreachable or connection failed"
+    if isinstance(exc, OSError) and exc.strerror:
+        return exc.strerror
+    return f"{type(exc).__name__}: {text[:120]}"
+
+
+def download_failure(name: str, url: str, exc: BaseException) -> str:
+    """One line for a failed download: the record, the host, why, and how to get the record otherwise."""
+    from urllib.parse import urlsplit
+
+    host = urlsplit(url).netloc or url
+    return (f"{name}: download from {host} failed ({_failure_reason(exc)}); to get it otherwise: "
+            f"`thermobearing data fetch --from DIR` copies it from a folder that holds <dataset>/<file>, "
+            f"`--url URL` (or {ENV_URL}=URL) downloads from a mirror with that layout, "
+            f"{ENV_DATA}=DIR reads such a folder in place")
 
 
 def status(names=None) -> list[dict]:

@@ -1,5 +1,6 @@
 """Smoke test of the reproduction: schema of tables.json, report, and the frequency rise with T."""
 import json
+import re
 
 import pytest
 
@@ -50,6 +51,10 @@ def test_reproduce_smoke_schema_summary_and_rise(tmp_path, monkeypatch):
     assert "Summary" in first and "Imposed" in first and "by construction" in first and "fitted" in first
     assert "bound" not in report.lower() and "geometric" not in report.lower()
     assert "Table 3" in report and "Table 4" in report and "Leave-out" in report
+    # prose says yes / no and counts in words, never a Python boolean or a count that reads as a fraction
+    assert not re.search(r"\b(True|False|None)\b", report), re.search(r".{60}\b(True|False|None)\b.{20}", report)
+    assert re.search(r"Envelope estimate: \d exact, \d within 1 bin, of 2 bins", report)
+    assert "Non-decreasing in T: yes" in report or "Non-decreasing in T: no" in report
     acc = acceptance(t)
     # docs/model.rst §12: 100 -> 600 K inner rise 3.8 +- 0.7 %; the inner bins are exact
     assert acc["prescribed/tables.inner.rise_percent"][0] is True, acc["prescribed/tables.inner.rise_percent"]
@@ -93,3 +98,12 @@ def test_raw_peak_on_a_shaft_harmonic_is_marked():
     rows = _table({"outer": e}, "outer", bin_hz, 40.0).splitlines()[2:]
     assert "119.94 (3×f_r)" in rows[0]
     assert "×f_r" not in rows[1]
+
+
+def test_counts_and_outcomes_in_words():
+    """The console summary and the report write counts as counts, not fractions, and outcomes as words."""
+    from thermobearing.reproduce.summary import _trend_sentence, count_words, yes_no
+
+    assert count_words([0, 1, 6]) == "0 exact, 1 within 1 bin, of 6"
+    assert [yes_no(True), yes_no(False), yes_no(None)] == ["yes", "no", "not assessed"]
+    assert _trend_sentence(False) == "The rising steps differ from the paper's in at least one of the two series."

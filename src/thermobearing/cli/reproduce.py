@@ -35,6 +35,7 @@ def run(args) -> int:
     from thermobearing.errors import InputError
     from thermobearing.reproduce.run import (PHASES_DEG, PRESCRIBED_LAWS, SPIN_MODES, TEMPERATURES_K, acceptance,
                                              reproduce)
+    from thermobearing.reproduce.summary import count_words
 
     if args.workers is not None and args.workers < 1:
         raise InputError(f"--workers {args.workers} is not allowed: at least 1")
@@ -73,8 +74,7 @@ def run(args) -> int:
                 f = ", ".join("–" if x is None else f"{x:.2f}" for x in e["defect_frequency_Hz"])
                 c = acc[f"{lab}.{d}.counts"][1]
                 print(f"{lab:>22} {d}: defect frequency {f} Hz; rise {acc[f'{lab}.{d}.rise_percent'][1]:.2f} %; "
-                      f"exact / within 1 bin: envelope {c['envelope'][0]}/{c['envelope'][1]}, raw FFT "
-                      f"{c['raw'][0]}/{c['raw'][1]} of {c['raw'][2]}")
+                      f"paper's bins: envelope {count_words(c['envelope'])}; raw FFT {count_words(c['raw'])}")
         print(f"wrote {r.out_dir}/report.md, tables.json and {sum(1 for f in r.files if f.suffix == '.png')} "
               f"figures in {r.wall_s:.1f} s")
     return 0

@@ -6,7 +6,7 @@ import math
 from thermobearing.io.outputs import atomic_path
 from thermobearing.reproduce.paper import PAPER, TEMPERATURES_K, acceptance
 from thermobearing.reproduce.summary import fmt as _fmt
-from thermobearing.reproduce.summary import spin_law_section, summary
+from thermobearing.reproduce.summary import count_words, spin_law_section, summary, yes_no
 
 
 def _pm(v, sd, nd=3):
@@ -83,16 +83,17 @@ def _run_section(run, acc, bin_hz, shaft_hz):
         counts = acc[f"{label}.{defect}.counts"][1]
         pf = PAPER[defect]["defect_frequency_Hz"]
         paper_rise = 100 * (pf[TEMPERATURES_K.index(t1)] / pf[TEMPERATURES_K.index(t0)] - 1)
-        band = "" if rise_ok is None else f"; within docs/model.rst §12's band: {rise_ok}"
+        band = "" if rise_ok is None else f"; within docs/model.rst §12's band: {yes_no(rise_ok)}"
         md += [f"### Table {tab}: {defect}-race defect ({'ż_i' if defect == 'inner' else 'ż_o'})", "",
                _table(run, defect, bin_hz, shaft_hz), "",
                f"{t0:g} → {t1:g} K rise of the envelope estimate: **{rise:.2f} %** (paper: {paper_rise:.2f} %{band}). "
-               f"Envelope estimate: {counts['envelope'][0]}/{counts['envelope'][2]} bins exact, "
-               f"{counts['envelope'][1]} within 1; raw-FFT peak (the paper's method): {counts['raw'][0]} exact, "
-               f"{counts['raw'][1]} within 1. Non-decreasing in T: {acc[f'{label}.{defect}.non_decreasing'][0]}. "
-               f"1×–4× peaks at bins 32/64/96/128 at every T: {acc[f'{label}.{defect}.lines_at_32k'][0]}. "
+               f"Envelope estimate: {count_words(counts['envelope'])} bins; raw-FFT peak (the paper's method): "
+               f"{count_words(counts['raw'])}. Non-decreasing in T: "
+               f"{yes_no(acc[f'{label}.{defect}.non_decreasing'][0])}. "
+               f"1×–4× peaks at bins 32/64/96/128 at every T: {yes_no(acc[f'{label}.{defect}.lines_at_32k'][0])}. "
                f"Amplitude trend as the paper's (steps up of 1× and of the defect line): "
-               f"{acc[f'{label}.{defect}.amplitude_trend'][0]}.", ""]
+               f"{yes_no(acc[f'{label}.{defect}.amplitude_trend'][0], 'not assessed (under three temperatures)')}.",
+               ""]
     ex = PAPER["experiment"]
     md += ["### Table 5: simulation vs experiment (Hz)", "",
            "| T (K) | inner paper sim | inner exp | inner ours | outer paper sim | outer exp | outer ours |",

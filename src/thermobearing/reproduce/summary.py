@@ -18,8 +18,14 @@ def _run(tables, label):
     return next((r for r in tables["runs"] if r.get("label", r["spin_mode"]) == label), None)
 
 
-def _count_text(c):
-    return f"{c[0]}/{c[2]} exact, {c[1]}/{c[2]} within 1 bin"
+def count_words(c) -> str:
+    """Counts [exact, within 1 bin, n] in words: ``"0 exact, 1 within 1 bin, of 6"`` (not a fraction)."""
+    return f"{c[0]} exact, {c[1]} within 1 bin, of {c[2]}"
+
+
+def yes_no(ok, none: str = "not assessed") -> str:
+    """A check's outcome in the report's prose: ``yes``, ``no`` or ``none`` (not assessed)."""
+    return none if ok is None else ("yes" if ok else "no")
 
 
 def _both(acc, label, key):
@@ -77,8 +83,8 @@ def summary(tables, acc) -> list[str]:
                f"{t_hi:g} K (the `rolling` law); the paper's tables imply about "
                f"{outer_spin_rpm('tables', rpm, t_hi):.0f} rpm. {_unbalance_text(tables)} the mean spin at "
                f"{t_hi:g} K is {share:+.1f} % of the rolling value (mean of both defects), and the defect "
-               f"frequencies stay near the fixed-ring values: envelope estimate {_count_text(c_env)}, the paper's "
-               f"raw-FFT peak {_count_text(c_raw)} of the paper's bins.", ""]
+               f"frequencies stay near the fixed-ring values; of the paper's bins, the envelope estimate gives "
+               f"{count_words(c_env)}, the paper's raw-FFT peak {count_words(c_raw)}.", ""]
     tab = laws.get("tables")
     if tab is not None:
         ex, w1 = count_bins(tab["coefficient"])
@@ -112,6 +118,13 @@ def summary(tables, acc) -> list[str]:
     return md
 
 
+def _trend_sentence(same) -> str:
+    if same is None:
+        return "Too few temperatures to compare the rising steps with the paper's."
+    return ("The rising steps equal the paper's for both series." if same else
+            "The rising steps differ from the paper's in at least one of the two series.")
+
+
 def _what_does_not_match(tables, acc) -> list[str]:
     md = []
     pres = _run(tables, "prescribed/tables") or next((r for r in tables["runs"] if r["spin_mode"] == "prescribed"),
@@ -135,8 +148,7 @@ def _what_does_not_match(tables, acc) -> list[str]:
                 f"Spearman ρ = {fmt(ours['amp_defect_mm_s']['spearman'])}; paper "
                 f"{paper['amp_defect_mm_s']['increasing_steps']}, ρ = {fmt(paper['amp_defect_mm_s']['spearman'])}). "
                 "The paper's FFT scaling, damping and impact mass are not given, so the scale is not a target; "
-                "the trend is. Rising steps equal to the paper's for both series: "
-                f"{acc[f'{label}.{defect}.amplitude_trend'][0]}.")
+                "the trend is. " + _trend_sentence(acc[f"{label}.{defect}.amplitude_trend"][0]))
         n1 = [acc[f"{label}.{d}.largest_is_1x"][1] for d in ("inner", "outer")]
         md.append(f"* **Largest line.** In the paper's spectra the 1× line is the largest; in ours (`{label}`) it is "
                   f"the largest at {n1[0][0]} of {n1[0][1]} temperatures (inner defect) and {n1[1][0]} of {n1[1][1]} "
@@ -175,8 +187,9 @@ def spin_law_section(tables) -> list[str]:
     tab = sl["laws"]["tables"]
     md += ["", f"On {wins} of {len(sl['leave_out'])} splits the parameter-free 2π predicts the left-out bins at least "
            f"as well as the value fitted on the other part; the fitted interval of all twelve bins "
-           f"({tab['interval'][0]:.3f}–{tab['interval'][1]:.3f}) contains 2π = {2 * _m.pi:.4f}: "
-           f"{tab['interval'][0] <= 2 * _m.pi <= tab['interval'][1]}. That is what a rad/s–Hz slip in the paper's "
+           f"({tab['interval'][0]:.3f}–{tab['interval'][1]:.3f}) "
+           + ("contains" if tab['interval'][0] <= 2 * _m.pi <= tab['interval'][1] else "does not contain")
+           + f" 2π = {2 * _m.pi:.4f}. That is what a rad/s–Hz slip in the paper's "
            "closure (an orbit at 'ω_i in Hz' instead of f_r, so 2π × the rolling value) would give; it remains a "
            "hypothesis, since the paper publishes no closure.", "",
            f"**Experiment (Table 5).** Least squares through the measured 200 and 300 K shifts from 100 K: c_s = "

@@ -1,7 +1,8 @@
 """Build a small labelled dataset and read it back (docs/howto/dataset.rst).
 
-``python examples/dataset_small.py DIR`` simulates 4 classes x 2 temperatures, 0.15 s records, in
-this process, then prints the label table and one record's first samples.
+``python examples/dataset_small.py DIR`` simulates 4 classes x 2 temperatures in this process
+(``duration_s = 0.2`` s simulated each, settling included, so 0.15 s records after the 0.05 s
+``settle_time_s``: 1875 samples at 12.5 kHz), then prints the label table and one record read back.
 """
 from __future__ import annotations
 

@@ -26,11 +26,13 @@ def main(argv=None):
     shaft_Hz = args.speed_rpm / 60
     fixed = bearing_frequencies(bearing, args.speed_rpm)
     spinning = bearing_frequencies(bearing, args.speed_rpm, args.outer_rpm)
-    print(f"{bearing.name}: {bearing.n_balls} balls, shaft {shaft_Hz:.4f} Hz")
-    print(f"{'':8s}{'fixed Hz':>10s}{'x shaft':>10s}{'spin Hz':>10s}")
-    for label, key in (("FTF", "ftf_Hz"), ("BPFO", "bpfo_Hz"), ("BPFI", "bpfi_Hz"), ("BSF", "bsf_Hz")):
+    print(f"{bearing.name}: {bearing.n_balls} balls, shaft {shaft_Hz:.4f} Hz; outer ring fixed, and at "
+          f"{args.outer_rpm:g} rpm")
+    print(f"{'line':8s}{'fixed [Hz]':>12s}{'x shaft':>10s}{'spinning [Hz]':>15s}{'x shaft':>10s}")
+    for label, key in (("FTF", "ftf_Hz"), ("BPFO", "bpfo_Hz"), ("BPFI", "bpfi_Hz"), ("BSF", "bsf_Hz"),
+                       ("BDF", "bdf_Hz")):
         a, b = getattr(fixed, key), getattr(spinning, key)
-        print(f"{label:8s}{a:10.4f}{a / shaft_Hz:10.5f}{b:10.4f}")
+        print(f"{label:8s}{a:12.4f}{a / shaft_Hz:10.5f}{b:15.4f}{b / shaft_Hz:10.5f}")
     return fixed, spinning
 
 

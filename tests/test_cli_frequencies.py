@@ -163,3 +163,33 @@ def test_closed_pipe_is_a_quiet_exit():
     p.stdout.close()  # closed before the program starts writing: its first write meets a closed pipe
     err = p.stderr.read().decode()
     assert p.wait(timeout=60) == 141 and err == "", err
+
+
+@pytest.mark.parametrize("args", [["--temperature-K", "100"],  # the reference temperature: no clearance growth
+                                  ["--bearing", "6205-2RS", "--temperature-K", "400", "--spin-law", "tables"],
+                                  ["--outer-rpm", "-0"]])
+def test_no_spin_is_zero_not_a_signed_zero_and_has_no_sidebands(capsys, args):
+    """Where the ring does not turn (at T_0, or steel in steel) the spin is exactly 0: printed as
+    0, never -0.000 or +0.000, and no BPFO sideband pair (|f_o| = 0) is listed."""
+    r = run_json(capsys, "--speed-rpm", "2400", *args)
+    assert r["spinning"]["outer_rpm"] == 0.0 and str(r["spinning"]["outer_rpm"]) == "0.0"
+    assert all(h["lower_Hz"] == [] for h in r["spinning"]["families"]["bpfo"])
+    assert main(["frequencies", "--speed-rpm", "2400", *args]) == 0
+    out = capsys.readouterr().out
+    assert "-0.000" not in out and "+0.000" not in out and "|f_o| = 0.000" not in out, out
+    assert "outer     not spinning: 0 rpm" in out and out.count("(no sidebands: |f_o| = 0)") == 6
+
+
+def test_spin_law_is_exactly_zero_at_the_reference_temperature():
+    from thermobearing.model.spin import LAW_NAMES, outer_spin_rpm
+
+    for law in LAW_NAMES:
+        assert outer_spin_rpm(law, 2400.0, 100.0) == 0.0, law
+        assert outer_spin_rpm(law, 2400.0, 100.5) < 0.0, law  # and a backward spin just above it
+
+
+def test_defect_frequencies_repr_includes_bdf():
+    f = bearing_frequencies(get_bearing("6205-2RS"), speed_rpm=1797, outer_rpm=-20)
+    text = repr(f)
+    assert text.startswith("DefectFrequencies(shaft_Hz=29.95, ") and f"bdf_Hz={f.bdf_Hz!r}" in text
+    assert f.bdf_Hz == 2 * f.bsf_Hz

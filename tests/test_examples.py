@@ -47,6 +47,9 @@ def test_frequencies_cwru(capsys):
     assert fixed.ftf_Hz / shaft == pytest.approx(0.39828, abs=2e-4)
     assert spinning.bpfi_Hz > fixed.bpfi_Hz  # a backward spin raises the defect frequencies
     assert re.search(r"BPFI\s+162\.18", out)
+    head, first = out.splitlines()[1:3]  # every column named, with its unit
+    assert head.split() == ["line", "fixed", "[Hz]", "x", "shaft", "spinning", "[Hz]", "x", "shaft"]
+    assert first.split()[0] == "FTF" and len(first.split()) == 5
 
 
 @pytest.mark.data

@@ -117,7 +117,7 @@ def spinning_outer_rpm(rpm: float, temperature_K: float | None, outer_rpm: float
         raise InputError(f"--housing-material {housing_material!r} is not allowed without --temperature-K: it only "
                          "enters the spin law at a temperature")
     if outer_rpm is not None:
-        return outer_rpm, "--outer-rpm", None
+        return outer_rpm + 0.0, "--outer-rpm", None  # + 0.0: --outer-rpm -0 is no spin, not a signed zero
     if spin_law is None and temperature_K is None:
         return None, None, None
     law = None
@@ -188,6 +188,12 @@ def compute(bearing_name: str, speed_rpm: float, temperature_K=None, outer_rpm=N
     }
 
 
+def _signed(v: float, nd: int) -> str:
+    """``v`` with its sign, except where it rounds to zero: ``0.000``, never ``-0.000`` or ``+0.000``."""
+    text = f"{v:+.{nd}f}"
+    return text[1:] if float(text) == 0 else text
+
+
 def format_table(r: dict) -> str:
     """The readable report."""
     b = r["bearing"]
@@ -198,9 +204,11 @@ def format_table(r: dict) -> str:
     s = r["spinning"]
     if s is None:
         lines.append("outer     fixed (no spin given: --outer-rpm, or --temperature-K with a --spin-law)")
+    elif s["outer_rpm"] == 0:
+        lines.append(f"outer     not spinning: 0 rpm ({s['source']}); defect frequencies as for a fixed ring")
     else:
-        lines.append(f"outer     spinning at {s['outer_rpm']:+.3f} rpm = {s['outer_Hz']:+.4f} Hz ({s['source']}); "
-                     f"defect frequencies x {r['spin_factor']:.5f}")
+        lines.append(f"outer     spinning at {_signed(s['outer_rpm'], 3)} rpm = {_signed(s['outer_Hz'], 4)} Hz "
+                     f"({s['source']}); defect frequencies x {r['spin_factor']:.5f}")
         if r.get("spin_law"):
             lines.append(f"spin law  {r['spin_law']['reason']}")
     lines.append("")
@@ -213,7 +221,7 @@ def format_table(r: dict) -> str:
         row = f"{label:8}{fv:14.4f}{fv / r['shaft_Hz']:10.5f}"
         if s is not None:
             sv = s[attr]
-            row += f"{sv:16.4f}{sv / r['shaft_Hz']:10.5f}{sv - fv:+12.4f}"
+            row += f"{sv:16.4f}{sv / r['shaft_Hz']:10.5f}{_signed(sv - fv, 4):>12}"
         lines.append(row)
     for case in ("fixed", "spinning"):
         c = r[case]

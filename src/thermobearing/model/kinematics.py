@@ -43,6 +43,9 @@ class DefectFrequencies:
         d["bdf_Hz"] = self.bdf_Hz
         return d
 
+    def __repr__(self) -> str:  # the dataclass repr would leave out bdf_Hz, a property
+        return "DefectFrequencies(" + ", ".join(f"{k}={v!r}" for k, v in self.as_dict().items()) + ")"
+
 
 @renamed_kwargs(rpm="speed_rpm")
 def defect_frequencies(speed_rpm, outer_rpm=0.0, *, n_balls, ball_diameter_m, pitch_diameter_m,

@@ -1,7 +1,7 @@
 """Hostile and large inputs: nothing hangs, memory is bounded before anything is loaded,
 nothing is overwritten, files are read right or refused, and every refusal is one line, exit 2.
 
-Three tests read the project's adversarial regression inputs (a corrupted HDF5/NetCDF file that
+Two tests read the project's three adversarial regression inputs (a corrupted HDF5/NetCDF file that
 once hung the reader, and 16- and 24-bit PCM WAVs of the same counts), which are kept outside the
 repository and which ``thermobearing data fetch`` does not provide: from ``THERMOBEARING_RELIABILITY``
 or ``shared/reliability`` beside the checkout. Without them those tests skip, saying so; with

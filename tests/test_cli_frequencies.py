@@ -193,3 +193,20 @@ def test_defect_frequencies_repr_includes_bdf():
     text = repr(f)
     assert text.startswith("DefectFrequencies(shaft_Hz=29.95, ") and f"bdf_Hz={f.bdf_Hz!r}" in text
     assert f.bdf_Hz == 2 * f.bsf_Hz
+
+
+def test_the_laws_not_used_are_shown_beside_the_one_used(capsys):
+    """The spin laws differ by up to 6x at one temperature (rolling -12.4 rpm, tables -78.3 rpm at
+    600 K), and a prescribed-mode simulation uses its own model.spin_law (default tables): the
+    output gives every other law's spin, as the simulation with that law would turn."""
+    from thermobearing.model.spin import LAW_NAMES, spin_for_bearing
+    assert main(["frequencies", "--speed-rpm", "2400", "--temperature-K", "600", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    others = d["other_spin_laws_rpm"]
+    assert set(others) == set(LAW_NAMES) - {d["spin_law"]["law"]}
+    for name, rpm in others.items():
+        assert rpm == pytest.approx(spin_for_bearing("paper2021", 2400.0, 600.0, name).outer_rpm)
+    sim = with_overrides(preset(), temperature_K=600.0, spin_mode="prescribed")
+    assert others[sim.model.spin_law] == pytest.approx(spin_law_rpm(sim), rel=1e-9)
+    assert main(["frequencies", "--speed-rpm", "2400", "--temperature-K", "600"]) == 0
+    assert "model.spin_law" in capsys.readouterr().out

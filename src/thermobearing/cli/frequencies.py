@@ -185,7 +185,18 @@ def compute(bearing_name: str, speed_rpm: float, temperature_K=None, outer_rpm=N
         "harmonics": harmonics, "sidebands": sidebands,
         "fixed": fixed, "spinning": spinning, "spin_law": law,
         "spin_factor": None if outer is None else abs(1.0 - outer / rpm),
+        "other_spin_laws_rpm": _other_laws(bearing, rpm, temperature_K, law, housing_material),
     }
+
+
+def _other_laws(bearing, rpm, temperature_K, law, housing_material):
+    """law -> outer-ring spin, rpm, of the laws not used, at the same temperature (None without a law):
+    the laws differ by up to 6x (docs/model.rst §10), and a prescribed-mode simulation uses its own
+    ``model.spin_law`` (default ``tables``), not this command's default."""
+    if law is None or temperature_K is None:
+        return None
+    return {name: spin_for_bearing(bearing, rpm, temperature_K, name, housing_material=housing_material).outer_rpm
+            for name in SPIN_LAWS if name != law.get("law")}
 
 
 def _signed(v: float, nd: int) -> str:
@@ -211,6 +222,9 @@ def format_table(r: dict) -> str:
                      f"({s['source']}); defect frequencies x {r['spin_factor']:.5f}")
         if r.get("spin_law"):
             lines.append(f"spin law  {r['spin_law']['reason']}")
+        if r.get("other_spin_laws_rpm"):
+            lines.append("other laws " + ", ".join(f"{k} {_signed(v, 2)} rpm" for k, v in r["other_spin_laws_rpm"].items())
+                         + " (a prescribed-mode simulation uses its model.spin_law, default tables)")
     lines.append("")
     head = f"{'':8}{'fixed [Hz]':>14}{'x shaft':>10}"
     if s is not None:

@@ -117,6 +117,23 @@ def test_environment_folder_is_used_in_place(tmp_path, cache, fake_registry, mon
         datasets.data_dir()
 
 
+def test_fetch_does_not_download_what_the_environment_folder_holds(tmp_path, cache, fake_registry, monkeypatch):
+    """With THERMOBEARING_DATA set, a record verified there is used in place: fetch downloads
+    nothing (offline it used to fail) and writes nothing into the cache."""
+    import pooch
+
+    def offline(self, fname, **kw):
+        raise AssertionError("fetch downloaded a record THERMOBEARING_DATA holds")
+
+    monkeypatch.setattr(pooch.Pooch, "fetch", offline)
+    (tmp_path / "mine" / "toy").mkdir(parents=True)
+    (tmp_path / "mine" / "toy" / "a.bin").write_bytes(fake_registry)
+    monkeypatch.setenv(datasets.ENV_DATA, str(tmp_path / "mine"))
+    lines = []
+    assert datasets.fetch("toy/a.bin", log=lines.append) == [tmp_path / "mine" / "toy" / "a.bin"]
+    assert "nothing downloaded" in lines[0] and not (cache / "toy" / "a.bin").exists()
+
+
 def test_cli_fetches_a_real_record_from_a_loopback_mirror(server, cache, capsys):
     """The real registry and a real record: served over HTTP, fetched, verified, then diagnosed."""
     root, url = server

@@ -223,7 +223,16 @@ def fetch(names=None, *, source=None, url: str | None = None, cache=None, progre
         urls = {n: (url.rstrip("/") + "/" + n) if url else entry(n)["url"] for n in wanted}
         pooch.get_logger().setLevel("WARNING")  # this function reports each record itself
         store = pooch.create(path=root, base_url=(url or "").rstrip("/") + "/", registry=reg, urls=urls)
+        # THERMOBEARING_DATA is read in place (docs/howto/data.rst): a record verified there is not
+        # downloaded again (offline, with the folder set, fetch would otherwise fail).
+        here = local_dir() if cache is None else None
+        in_place = set()
         for name in wanted:
+            if here is not None and (here / name).is_file() and sha256(here / name) == entry(name)["sha256"]:
+                say(f"{name}: in {ENV_DATA} ({here}), SHA-256 verified; nothing downloaded")
+                out.append(here / name)
+                in_place.add(name)
+                continue
             had = (root / name).is_file() and sha256(root / name) == entry(name)["sha256"]
             try:
                 out.append(Path(store.fetch(name, progressbar=progress)))
@@ -232,6 +241,7 @@ def fetch(names=None, *, source=None, url: str | None = None, cache=None, progre
             except Exception as exc:  # requests' connection and HTTP errors, OS errors
                 raise ThermobearingError(download_failure(name, urls[name], exc)) from None
             say(f"{name}: {'already in' if had else 'downloaded to'} {root}, SHA-256 verified")
+        wanted = [n for n in wanted if n not in in_place]
     _write_manifests(root, wanted)
     return out
 

@@ -76,3 +76,16 @@ def test_the_balanced_rotor_pumps_the_swing_at_600K_only_with_the_spin_free():
                      spin_mode="prescribed")
     assert dynamic["amp"] > np.radians(60)
     assert imposed["amp"] < np.radians(10)
+
+
+@pytest.mark.parametrize("T", [400.0, 500.0])
+def test_from_rest_the_unbalance_drives_it_as_an_undamped_forced_pendulum(T):
+    # Below 600 K the swing stays small and linear: started at rest it is the forced response at f_r
+    # plus an equal free one at f_p that the tiny damping does not remove, so its peak is twice
+    # (F_u/W) / (1 - (f_r/f_p)^2): 15.4 and 23.1 deg predicted, 16.0 and 23.7 deg measured.
+    s = _swing(0.0, 0.6, temperature_K=T, defect="none", initial_condition="static")
+    p, dv = s["p"], s["dv"]
+    w_i = p.operating.speed_rpm * np.pi / 30
+    w_p2 = p.model.gravity_m_s2 / (dv.radial_room_m + dv.sag_m)
+    f_u_over_w = dv.m_i * p.model.unbalance_offset_m * w_i ** 2 / ((dv.m_i + dv.m_o) * p.model.gravity_m_s2)
+    assert s["amp"] == pytest.approx(2 * f_u_over_w / (1 - w_i ** 2 / w_p2), rel=0.10)

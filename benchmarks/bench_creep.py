@@ -218,9 +218,9 @@ def main():
                         continue
                     e = best(r)
                     th = temperature_from_creep(e.outer_rpm, e.std_rpm, e.bound_rpm, r.speed_rpm, r.speed_rpm_std,
-                                                fit.law, p0, confidence_level=0.9, seed=s)
+                                                fit.spin_law, p0, confidence_level=0.9, seed=s)
                     therm.append(dict(c_s=c_s, defect=d, seed=s, T=T, est=th.temperature_K, low=th.low_K,
-                                      high=th.high_K, c_fit=fit.law.coefficient, c_std=fit.law.std,
+                                      high=th.high_K, c_fit=fit.spin_law.coefficient, c_std=fit.spin_law.std,
                                       inside=bool(th.low_K <= T <= th.high_K)))
     out["thermometry"] = therm
     print("law    defect  T(K)  max|T_est - T|  mean 90%-width  covered  c_s fitted (mean +- sd over seeds)")
@@ -243,7 +243,7 @@ def main():
                 if len(pts) < 2:
                     continue
                 fit = fit_creep(pts, p0, confidence_level=0.9, loo=False)
-                rec.append(dict(c_s=c_s, defect=d, seed=s, c=fit.law.coefficient, low=fit.low, high=fit.high,
+                rec.append(dict(c_s=c_s, defect=d, seed=s, c=fit.spin_law.coefficient, low=fit.low, high=fit.high,
                                 inside=bool(fit.low <= C[c_s] <= fit.high)))
     out["recovery"] = rec
     print("\n3a. law recovery from all six temperatures (90 % interval holds the simulated c_s):")

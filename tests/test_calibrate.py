@@ -33,16 +33,16 @@ def test_frequency_fit_recovers_a_known_constant_exactly():
     pts = [(s, T, a * (1 + c * float(growth_m(P, T)) / D0)) for s, a in (("inner", 197.9), ("outer", 122.4))
            for T in (100, 250, 400, 550)]
     fit = fit_frequencies(pts, P, 2400.0)
-    assert fit.law.coefficient == pytest.approx(c, rel=1e-6)
+    assert fit.spin_law.coefficient == pytest.approx(c, rel=1e-6)
     assert fit.offsets["inner"] == pytest.approx(197.9, rel=1e-9)
 
 
 def test_table5_fit_lies_between_its_two_series():
     fit = table5_fit()
-    inner = fit_frequencies([("i", t, f) for t, f, _ in TABLE5], P, 2400.0).law.coefficient
-    outer = fit_frequencies([("o", t, f) for t, _, f in TABLE5], P, 2400.0).law.coefficient
-    assert min(inner, outer) < fit.law.coefficient < max(inner, outer)
-    assert fit.law.dof == 3 and fit.low < fit.law.coefficient < fit.high
+    inner = fit_frequencies([("i", t, f) for t, f, _ in TABLE5], P, 2400.0).spin_law.coefficient
+    outer = fit_frequencies([("o", t, f) for t, _, f in TABLE5], P, 2400.0).spin_law.coefficient
+    assert min(inner, outer) < fit.spin_law.coefficient < max(inner, outer)
+    assert fit.spin_law.dof == 3 and fit.low < fit.spin_law.coefficient < fit.high
     assert len(fit.loo) == 6 and sum(x.inside for x in fit.loo) >= 4
 
 
@@ -68,14 +68,14 @@ def test_a_common_systematic_bias_of_the_records_stays_inside_the_law_interval(t
     pts = [(f"{T}", T, 2400.0, -c * xi - b, 0.02, b) for T, xi in zip(temps, x)]
     fit = fit_creep(pts, P)
     w = 1 / (0.02**2 + b**2 / 3)
-    assert fit.law.bound == pytest.approx(np.sum(w * x * b) / np.sum(w * x * x), rel=1e-12)
-    assert fit.law.coefficient - c == pytest.approx(fit.law.bound, rel=1e-9)
+    assert fit.spin_law.bound == pytest.approx(np.sum(w * x * b) / np.sum(w * x * x), rel=1e-12)
+    assert fit.spin_law.coefficient - c == pytest.approx(fit.spin_law.bound, rel=1e-9)
     assert fit.low <= c <= fit.high
     old = fit_creep([pt[:4] + (math.hypot(0.02, b / math.sqrt(3)),) for pt in pts], P)
-    assert old.law.bound == 0.0 and not old.low <= c <= old.high
+    assert old.spin_law.bound == 0.0 and not old.low <= c <= old.high
     out = tmp_path / "law.toml"
-    out.write_text(fit.law.to_toml())
-    assert law_constant(str(out)).bound == pytest.approx(fit.law.bound, rel=1e-12)
+    out.write_text(fit.spin_law.to_toml())
+    assert law_constant(str(out)).bound == pytest.approx(fit.spin_law.bound, rel=1e-12)
 
 
 def test_thermometry_adds_the_law_bound_to_each_side():
@@ -119,7 +119,7 @@ def test_law_file_round_trip_through_the_cli(tmp_path, capsys):
     assert main(["calibrate", "table5", "--spin-law-out", str(out), "--json"]) == 0
     d = json.loads(capsys.readouterr().out)
     law = law_constant(str(out))
-    assert law.coefficient == pytest.approx(d["law"]["coefficient"]) and law.dof == 3
+    assert law.coefficient == pytest.approx(d["spin_law"]["coefficient"]) and law.dof == 3
     assert main(["calibrate", "table5", "--spin-law-out", str(out)]) == 2  # no overwrite without consent
     assert "already exists" in capsys.readouterr().err
 
@@ -206,4 +206,4 @@ def test_the_examples_parse_and_the_frequency_example_is_table5():
     spec = load(root / "calibrate_tables34.toml")
     assert isinstance(spec, ParameterSpec) and len(spec.parameters) >= 3 and spec.target.n_values == 48
     fit = run_spin_law(load(root / "calibrate_frequencies.toml"))
-    assert fit.law.coefficient == pytest.approx(table5_fit().law.coefficient, rel=1e-9)
+    assert fit.spin_law.coefficient == pytest.approx(table5_fit().spin_law.coefficient, rel=1e-9)

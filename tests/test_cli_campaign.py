@@ -39,7 +39,7 @@ def test_calibrate_never_writes_its_outputs_over_the_spec(tmp_path):
             "campaign.calibrate", "same file")
     assert spec.read_text() == CALIBRATE_SPEC
     rc, out, _ = run(["calibrate", spec, "--spin-law-out", tmp_path / "law.toml"])
-    assert rc == 0 and "[law]" in (tmp_path / "law.toml").read_text()
+    assert rc == 0 and "[spin_law]" in (tmp_path / "law.toml").read_text()
 
 
 def test_calibrate_options_of_the_other_kind_are_refused(tmp_path):
@@ -305,8 +305,8 @@ def test_a_law_file_that_is_a_fifo_is_refused_without_blocking(tmp_path):
 
 
 @pytest.mark.parametrize("text, needle", [
-    ('[bearing]\nname = "x"\n', "has no [law] table"),      # was "is not readable: KeyError: 'law'"
-    ('[law]\ncoefficient = "big"\nstd = 0.1\n', "coefficient = 'big'"),
+    ('[bearing]\nname = "x"\n', "has no [spin_law] table"),      # was "is not readable: KeyError: 'law'"
+    ('[spin_law]\ncoefficient = "big"\nstd = 0.1\n', "coefficient = 'big'"),
     ("[law\n", "not valid TOML"),
 ])
 def test_law_files_that_hold_no_law_say_so(tmp_path, text, needle):
@@ -626,7 +626,7 @@ def test_a_simulation_that_followed_no_spin_law_is_diagnosed_with_its_own_spin(t
     assert rc == 0, err
     d = json.loads(out)
     assert d["spin_law"]["outer_rpm"] == pytest.approx(own)
-    assert d["spin_law"]["law"] == "as simulated"
+    assert d["spin_law"]["name"] == "as simulated"
     assert d["frequencies"]["outer_Hz"] == pytest.approx(own / 60)
     assert "-12.4 rpm" not in d["reason"]
     assert diagnose(read_signal("run.nc")).frequencies["outer_Hz"] == pytest.approx(own / 60)  # the API agrees

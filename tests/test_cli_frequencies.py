@@ -60,14 +60,14 @@ def test_paper_bearing_spin_laws(capsys):
     r = run_json(capsys, "--bearing", "paper2021", "--speed-rpm", "2400", "--temperature-K", "600", "--spin-law", "rolling")
     # rigid rolling with a shaft-synchronous load: -n_i g(T) / d_0 = -2400 x 243.0 um / 47 mm
     assert r["spinning"]["outer_rpm"] == pytest.approx(-2400 * 243.01e-6 / 47e-3, rel=1e-3)
-    assert r["spin_law"]["law"] == "rolling" and r["spin_law"]["coefficient"] == 1.0
+    assert r["spin_law"]["name"] == "rolling" and r["spin_law"]["coefficient"] == 1.0
     # --temperature-K alone: the default law is rolling, and the output says so
     r2 = run_json(capsys, "--bearing", "paper2021", "--speed-rpm", "2400", "--temperature-K", "600")
     assert r2["spinning"]["outer_rpm"] == r["spinning"]["outer_rpm"] and "default law" in r2["spin_law"]["reason"]
     # the tables' law (c_s fitted to Tables 3-4), under its earlier name too
     t = run_json(capsys, "--bearing", "paper2021", "--speed-rpm", "2400", "--temperature-K", "600", "--spin-law", "paper2021")
     law = float(spin_law_rpm(with_overrides(preset("paper2021"), temperature_K=600), 600))
-    assert t["spin_law"]["law"] == "tables" and t["spinning"]["outer_rpm"] == pytest.approx(law)
+    assert t["spin_law"]["name"] == "tables" and t["spinning"]["outer_rpm"] == pytest.approx(law)
     assert t["spinning"]["outer_rpm"] / r["spinning"]["outer_rpm"] == pytest.approx(t["spin_law"]["coefficient"])
 
 
@@ -203,7 +203,7 @@ def test_the_laws_not_used_are_shown_beside_the_one_used(capsys):
     assert main(["frequencies", "--speed-rpm", "2400", "--temperature-K", "600", "--json"]) == 0
     d = json.loads(capsys.readouterr().out)
     others = d["other_spin_laws_rpm"]
-    assert set(others) == set(LAW_NAMES) - {d["spin_law"]["law"]}
+    assert set(others) == set(LAW_NAMES) - {d["spin_law"]["name"]}
     for name, rpm in others.items():
         assert rpm == pytest.approx(spin_for_bearing("paper2021", 2400.0, 600.0, name).outer_rpm)
     sim = with_overrides(preset(), temperature_K=600.0, spin_mode="prescribed")

@@ -81,7 +81,7 @@ def test_diagnose_reads_a_simulated_netcdf_file(tmp_path, capsys):
     out = json.loads(capsys.readouterr().out)
     assert out["verdict"] == "inner"
     # the simulation's own prescribed law is the one used, and the output says so
-    assert out["spin_law"]["law"] == "tables" and "simulation's own" in out["spin_law"]["reason"]
+    assert out["spin_law"]["name"] == "tables" and "simulation's own" in out["spin_law"]["reason"]
     assert out["spin_law"]["outer_rpm"] == pytest.approx(out["frequencies"]["outer_Hz"] * 60)
     # Without flags the file's own bearing and temperature are used, and give the same diagnosis.
     assert main(["diagnose", str(nc), "--json"]) == 0
@@ -105,9 +105,9 @@ def test_a_dynamic_mode_simulation_is_diagnosed_with_its_own_spin(tmp_path, caps
     assert abs(simulated) < 2.0
     assert main(["diagnose", str(nc), "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert out["spin_law"]["law"] == "as simulated" and "dynamic mode" in out["spin_law"]["reason"]
+    assert out["spin_law"]["name"] == "as simulated" and "dynamic mode" in out["spin_law"]["reason"]
     assert out["spin_law"]["outer_rpm"] == pytest.approx(simulated)
     assert out["frequencies"]["outer_Hz"] * 60 == pytest.approx(simulated)
     # a law asked for is still the law
     assert main(["diagnose", str(nc), "--spin-law", "rolling", "--json"]) == 0
-    assert json.loads(capsys.readouterr().out)["spin_law"]["law"] == "rolling"
+    assert json.loads(capsys.readouterr().out)["spin_law"]["name"] == "rolling"

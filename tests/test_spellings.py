@@ -150,6 +150,8 @@ def test_thermometry_spin_law_and_confidence_level(capsys, creep_csv):
     assert new == old
     th = new["thermometry"]
     assert th["confidence_level"] == 0.8 and "level" not in th and th["low_K"] < th["temperature_K"] < th["high_K"]
+    # the law used is spin_law, as in diagnose and frequencies, with tables' fitted c_s (docs/model.rst §10)
+    assert th["spin_law"]["name"] == "tables" and th["spin_law"]["coefficient"] == pytest.approx(6.3138) and "law" not in th
     # backward creep reads as a temperature above the 100 K reference of the fit
     assert th["temperature_K"] > 100.0 and not th["below_reference"]
     refused_both(capsys, base + ["--spin-law", "tables", "--law", "rolling"], "--spin-law", "--law", "tables", "rolling")
@@ -174,7 +176,7 @@ def test_calibrate_confidence_level(capsys):
     assert new == old and new["confidence_level"] == 0.95 and "level" not in new
     narrow = json.loads(run(capsys, ["calibrate", "table5", "--confidence-level", "0.5", "--json"])[1])
     # a lower confidence level gives a narrower interval around the same c_s
-    assert narrow["law"]["coefficient"] == new["law"]["coefficient"]
+    assert narrow["spin_law"]["coefficient"] == new["spin_law"]["coefficient"]
     assert narrow["high"] - narrow["low"] < new["high"] - new["low"]
     refused_both(capsys, ["calibrate", "table5", "--confidence-level", "0.9", "--level", "0.95"], "0.9", "0.95")
 
@@ -276,3 +278,78 @@ def test_api_creep_keywords_and_attributes():
         estimate_creep(x, FS, fs=FS, bearing=PAPER, speed_rpm=2400.0)
     with pytest.raises(InputError, match="confidence_level = 0.9 and level = 0.8 are both given"):
         estimate_creep(x, FS, bearing=PAPER, speed_rpm=2400.0, confidence_level=0.9, level=0.8)
+
+
+# --- the outer-ring spin law: spin_law in every JSON, result and law file -----------------------
+
+def test_spin_law_is_one_key_in_every_json(capsys):
+    """calibrate and thermometry wrote ``law``, diagnose and frequencies ``spin_law`` (with the law's
+    name under ``law``, where calibrate and thermometry say ``name``)."""
+    code, out, _ = run(capsys, ["calibrate", "table5", "--json"])
+    cal = json.loads(out)
+    assert code == 0 and "law" not in cal and cal["spin_law"]["name"] == "table5"
+    assert cal["spin_law"]["coefficient"] > 0 and cal["low"] < cal["spin_law"]["coefficient"] < cal["high"]
+    code, out, _ = run(capsys, ["frequencies", "--bearing", "paper2021", "--speed-rpm", "2400", "--temperature-K",
+                                "600", "--spin-law", "tables", "--json"])
+    f = json.loads(out)["spin_law"]
+    assert code == 0 and f["name"] == "tables" and "law" not in f
+    # n_o = -c_s n_i g / d_0 with the fitted c_s: 78.3 rpm backward at 600 K (docs/model.rst §10)
+    assert f["outer_rpm"] == pytest.approx(-78.35, abs=0.01)
+
+
+def test_law_file_table_spin_law_and_old_law(tmp_path):
+    from thermobearing.diagnosis.spinlaw import law_constant, table5_fit
+
+    fit = table5_fit()
+    new = tmp_path / "new.toml"
+    new.write_text(fit.spin_law.to_toml())
+    assert new.read_text().startswith("[spin_law]\n")
+    old = tmp_path / "old.toml"
+    old.write_text(new.read_text().replace("[spin_law]", "[law]"))
+    with pytest.warns(RenamedWarning, match=r"key 'law' is deprecated \(.*old.toml\): use 'spin_law'"):
+        assert law_constant(str(old)) == law_constant(str(new)) == fit.spin_law
+    both = tmp_path / "both.toml"
+    both.write_text(new.read_text() + old.read_text())
+    with pytest.raises(InputError, match="spin_law = .* and law = .* are both given") as e:
+        law_constant(str(both))
+    assert "\n" not in str(e.value)
+
+
+def test_thermometry_reads_an_old_law_file_with_one_notice(capsys, tmp_path, creep_csv):
+    from thermobearing.diagnosis.spinlaw import table5_fit
+
+    law = tmp_path / "old.toml"
+    law.write_text(table5_fit().spin_law.to_toml().replace("[spin_law]", "[law]"))
+    code, out, err = run(capsys, ["thermometry", creep_csv, "--fs-Hz", FS, "--bearing", "paper2021", "--slip", "0",
+                                  "--speed-rpm", "2400", "--spin-law", law, "--json"])
+    assert code == 0 and err == f"warning: key 'law' is deprecated ({law}): use 'spin_law'\n"
+    th = json.loads(out)["thermometry"]
+    assert th["spin_law"]["name"] == "table5" and th["temperature_K"] > 100.0
+
+
+def test_spin_law_attributes_and_keywords():
+    from thermobearing.diagnosis.spin_source import recording_spin_law
+    from thermobearing.diagnosis.spinlaw import LawConstant, table5_fit
+    from thermobearing.diagnosis.thermometry import temperature_from_creep
+    from thermobearing.model.params import preset
+    from thermobearing.model.spin import spin_for_bearing
+
+    fit = table5_fit()
+    with pytest.warns(RenamedWarning, match=r"LawFit\.law is deprecated: use LawFit\.spin_law"):
+        assert fit.law == fit.spin_law
+    assert "law" not in fit.to_dict() and fit.to_dict()["spin_law"]["coefficient"] == fit.spin_law.coefficient
+    est = spin_for_bearing("paper2021", 2400.0, 600.0, "tables")
+    with pytest.warns(RenamedWarning, match=r"SpinEstimate\.law is deprecated: use SpinEstimate\.name"):
+        assert est.law == est.name == "tables"
+    law = LawConstant("t", 6.35, 0.0, "test")
+    th = temperature_from_creep(-40.0, 0.0, 0.0, 2400.0, 0.0, spin_law=law, fit=preset())
+    with pytest.warns(RenamedWarning, match=r"temperature_from_creep\(law=\) is deprecated: use spin_law="):
+        old = temperature_from_creep(-40.0, 0.0, 0.0, 2400.0, 0.0, law=law, fit=preset())
+    assert old == th and th.spin_law["coefficient"] == 6.35 and th.temperature_K > 300.0
+    with pytest.warns(RenamedWarning, match=r"Thermometry\.law is deprecated: use Thermometry\.spin_law"):
+        assert th.law == th.spin_law
+    with pytest.raises(InputError, match="spin_law = .* and law = .* are both given"):
+        temperature_from_creep(-40.0, 0.0, 0.0, 2400.0, 0.0, law, fit=preset(), law=law)
+    with pytest.warns(RenamedWarning, match=r"recording_spin_law\(law=\) is deprecated: use spin_law="):
+        assert recording_spin_law({}, PAPER, 2400.0, 600.0, law="tables") == \
+            recording_spin_law({}, PAPER, 2400.0, 600.0, spin_law="tables")

@@ -102,7 +102,7 @@ def test_inverse_gives_back_the_temperature(law):
 
 def test_spin_estimate_says_why():
     est = spin.spin_for_bearing("paper2021", 2400.0, 600.0)
-    assert est.law == "rolling" and "default law" in est.reason and "Si3N4" in est.reason
+    assert est.name == "rolling" and "default law" in est.reason and "Si3N4" in est.reason
     est = spin.spin_for_bearing("cwru-de", 1797.0, 600.0, "tables")
     assert est.outer_rpm == 0.0 and "no spin" in est.reason and "assumed" in est.reason
     assert np.isfinite(spin.spin_for_bearing("paper2021", 2400.0, 300.0, "experiment").outer_rpm)
@@ -171,12 +171,12 @@ def test_diagnose_says_which_law_it_used(tmp_path, capsys):
     base = ["diagnose", str(x), "--fs", "20000", "--speed-rpm", "2400", "--json"]
     assert main(base + ["--bearing", "paper2021", "--temperature-K", "600", "--spin-law", "tables"]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert out["spin_law"]["law"] == "tables"
+    assert out["spin_law"]["name"] == "tables"
     assert out["spin_law"]["outer_rpm"] == pytest.approx(spin.outer_spin_rpm("tables", 2400.0, 600.0))
     assert out["frequencies"]["outer_Hz"] * 60 == pytest.approx(out["spin_law"]["outer_rpm"])
     # default law: rolling; a steel bearing in a steel housing: no spin, and the output says why
     assert main(base + ["--bearing", "paper2021", "--temperature-K", "600"]) == 0
-    assert json.loads(capsys.readouterr().out)["spin_law"]["law"] == "rolling"
+    assert json.loads(capsys.readouterr().out)["spin_law"]["name"] == "rolling"
     assert main(base + ["--bearing", "6205-2RS", "--temperature-K", "600"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["spin_law"]["outer_rpm"] == 0.0 and "no spin" in out["spin_law"]["reason"]

@@ -1,7 +1,8 @@
 """Old spellings of renamed arguments, options and keys: still accepted, with a notice naming the new one.
 
 The package keeps one spelling per concept (``speed_rpm`` for the shaft speed, ``confidence_level``
-for an interval's confidence, ``--set`` for a parameter or setting override). Scripts and files
+for an interval's confidence, ``spin_law`` for an outer-ring spin law, ``--set`` for a parameter or
+setting override). Scripts and files
 written for an older spelling keep working: each use of an old spelling warns with
 :class:`RenamedWarning` (a :class:`DeprecationWarning`; the command line prints it as one line on
 stderr), and giving both spellings at once is an :class:`~thermobearing.errors.InputError` naming
@@ -19,6 +20,8 @@ from thermobearing.errors import InputError
 
 #: Old keyword / JSON key -> new, for the shaft speed and its uncertainty (docs/getting_started.rst).
 SPEED_KEYS = {"rpm": "speed_rpm", "rpm_std": "speed_rpm_std"}
+#: Old table name -> new in a law file (``calibrate --spin-law-out``; docs/howto/thermometry.rst).
+LAW_FILE_KEYS = {"law": "spin_law"}
 
 
 class RenamedWarning(DeprecationWarning):

@@ -18,8 +18,8 @@ def plot_law_fit(fit, p, path, overwrite=False):
     Ts = np.linspace(min(x.temperature_K for x in fit.loo) if fit.loo else 100, 600, 200)
     if fit.quantity == "frequency_Hz":
         for s, a in fit.offsets.items():
-            rel = lambda T: 100 * (a * (1 + fit.law.coefficient * growth_m(p, T) / d0) / a - 1)  # noqa: E731
-            ax.plot(Ts, rel(Ts), label=f"{s}: fit c_s = {fit.law.coefficient:.3g}")
+            rel = lambda T: 100 * (a * (1 + fit.spin_law.coefficient * growth_m(p, T) / d0) / a - 1)  # noqa: E731
+            ax.plot(Ts, rel(Ts), label=f"{s}: fit c_s = {fit.spin_law.coefficient:.3g}")
             pts = [x for x in fit.loo if x.label == s]
             ax.errorbar([x.temperature_K for x in pts], [100 * (x.measured / a - 1) for x in pts], fmt="o",
                         label=f"{s}: measured")
@@ -28,14 +28,14 @@ def plot_law_fit(fit, p, path, overwrite=False):
                         fmt="s", mfc="none", label=f"{s}: leave-one-out prediction")
         ax.set_ylabel("defect frequency shift from zero creep (%)")
     else:
-        ax.plot(Ts, [-fit.law.coefficient * 0 for _ in Ts], lw=0)
+        ax.plot(Ts, [-fit.spin_law.coefficient * 0 for _ in Ts], lw=0)
         ax.errorbar([x.temperature_K for x in fit.loo], [x.measured for x in fit.loo], fmt="o", label="measured creep")
         ax.errorbar([x.temperature_K + 5 for x in fit.loo], [x.predicted for x in fit.loo],
                     yerr=[[x.predicted - x.low for x in fit.loo], [x.high - x.predicted for x in fit.loo]], fmt="s",
                     mfc="none", label="leave-one-out prediction")
         ax.set_ylabel("outer-ring speed (rpm)")
     ax.set_xlabel("temperature (K)")
-    ax.set_title(f"spin law {fit.law.name}: c_s = {fit.law.coefficient:.3g} [{fit.low:.3g}, {fit.high:.3g}] "
+    ax.set_title(f"spin law {fit.spin_law.name}: c_s = {fit.spin_law.coefficient:.3g} [{fit.low:.3g}, {fit.high:.3g}] "
                  f"({100 * fit.confidence_level:g} %)", fontsize=9)
     ax.legend(fontsize=7)
     with atomic_path(path, overwrite) as tmp:

@@ -70,15 +70,15 @@ def run(args) -> int:
     if args.spin_law_out is not None:
         check_writable(args.spin_law_out, args.overwrite)
     fit = run_spin_law(spec, confidence_level=args.confidence_level)
-    if args.spin_law_out is not None and not (math.isfinite(fit.law.coefficient) and fit.law.coefficient > 0):
+    if args.spin_law_out is not None and not (math.isfinite(fit.spin_law.coefficient) and fit.spin_law.coefficient > 0):
         # thermometry --spin-law refuses such a file (coefficient > 0): do not write one it cannot use
-        raise InputError(f"fitted c_s = {fit.law.coefficient:.4g} is not allowed in a law file (--spin-law-out "
+        raise InputError(f"fitted c_s = {fit.spin_law.coefficient:.4g} is not allowed in a law file (--spin-law-out "
                          f"{args.spin_law_out!r}): a spin law needs c_s > 0, frequencies that rise with temperature as the "
                          "outer ring creeps backward; check the points' temperatures and series (the fit is printed "
                          "without --spin-law-out)")
     if args.spin_law_out is not None:
         with atomic_path(args.spin_law_out, args.overwrite) as tmp:
-            tmp.write_text(fit.law.to_toml())
+            tmp.write_text(fit.spin_law.to_toml())
     if args.plot is not None:
         from thermobearing.calibrate.plots import plot_law_fit
         from thermobearing.model.params import preset
@@ -87,7 +87,7 @@ def run(args) -> int:
     if args.json:
         print(json.dumps(fit.to_dict()))
         return 0
-    L = fit.law
+    L = fit.spin_law
     bound = f", +-{L.bound:.2g} systematic bound added to each side" if L.bound else ""
     print(f"spin law {L.name}: c_s = {L.coefficient:.4g} +- {L.std:.2g} [{fit.low:.4g}, {fit.high:.4g}] "
           f"({100 * fit.confidence_level:g} %, {L.dof} degrees of freedom{bound}; {fit.n_points} points, {fit.n_parameters} unknowns)")
@@ -102,6 +102,8 @@ def run(args) -> int:
         print(f"  {sum(x.inside for x in fit.loo)} of {len(fit.loo)} held-out points inside their prediction interval")
     if args.spin_law_out:
         print(f"law: {args.spin_law_out}")
+    if args.plot is not None:
+        print(f"plot: {args.plot}")
     return 0
 
 
@@ -150,4 +152,6 @@ def _parameters(args, spec) -> int:
     worst = sorted(((abs(math.log(r)), k, r) for k, r in res.best_ratios.items() if r), reverse=True)[:5]
     print("  largest mismatches: " + "; ".join(f"{k} x{r:.3g}" for _, k, r in worst))
     print(f"report: {report}")
+    if args.plot is not None:
+        print(f"plot: {args.plot}")
     return 0

@@ -117,7 +117,7 @@ def run(args) -> int:
         chan = channel_text(sig, args.channel is not None)
         print(f"bearing {bearing.name} ({bearing_source}), channel {chan}, {sig.speed_rpm:g} rpm{temp}")
         if spin is not None:
-            print(f"spin law {spin['law']}: {spin['outer_rpm']:+.2f} rpm at {temperature_K:g} K; {spin['reason']}")
+            print(f"spin law {spin['name']}: {spin['outer_rpm']:+.2f} rpm at {temperature_K:g} K; {spin['reason']}")
         print("scores: " + ", ".join(f"{k} {v:.1f}" for k, v in d.scores.items()))
         kg = d.kurtogram
         print(f"kurtogram band {kg.band_Hz[0]:.0f}-{kg.band_Hz[1]:.0f} Hz (level {kg.level:.1f}, "

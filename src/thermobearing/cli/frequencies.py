@@ -131,7 +131,7 @@ def spinning_outer_rpm(rpm: float, temperature_K: float | None, outer_rpm: float
         raise InputError(f"--housing-material {housing_material!r} is not allowed: one of " + ", ".join(MATERIALS))
     est = spin_for_bearing(get_bearing("paper2021") if bearing is None else bearing, rpm, temperature_K, law,
                            housing_material=housing_material)
-    return est.outer_rpm, f"spin law {est.law} at {temperature_K:g} K", est.as_dict()
+    return est.outer_rpm, f"spin law {est.name} at {temperature_K:g} K", est.as_dict()
 
 
 def families(f: DefectFrequencies, harmonics: int, sidebands: int) -> dict[str, list[dict]]:
@@ -196,7 +196,7 @@ def _other_laws(bearing, rpm, temperature_K, law, housing_material):
     if law is None or temperature_K is None:
         return None
     return {name: spin_for_bearing(bearing, rpm, temperature_K, name, housing_material=housing_material).outer_rpm
-            for name in SPIN_LAWS if name != law.get("law")}
+            for name in SPIN_LAWS if name != law.get("name")}
 
 
 def _signed(v: float, nd: int) -> str:

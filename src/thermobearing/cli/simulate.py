@@ -159,4 +159,6 @@ def run(args) -> int:
               f"f_I = {a['f_inner_defect_Hz']:.2f} Hz, f_O = {a['f_outer_defect_Hz']:.2f} Hz, "
               f"2 x BSF = {a['f_ball_defect_Hz']:.2f} Hz, "
               f"impacts {a['n_impacts_inner'] + a['n_impacts_outer'] + a['n_impacts_ball']}")
+        if args.plot is not None:
+            print(f"plot: {args.plot}")
     return 0

@@ -10,9 +10,12 @@ from __future__ import annotations
 import dataclasses
 
 from thermobearing.errors import InputError
+from thermobearing.renames import renamed_kwargs
 
 
-def recording_spin_law(metadata: dict, bearing, speed_rpm: float, temperature_K: float | None, law: str | None = None):
+@renamed_kwargs(law="spin_law")
+def recording_spin_law(metadata: dict, bearing, speed_rpm: float, temperature_K: float | None,
+                       spin_law: str | None = None):
     """The spin law for :func:`~thermobearing.diagnosis.verdict.diagnose` and its account.
 
     Parameters
@@ -24,10 +27,11 @@ def recording_spin_law(metadata: dict, bearing, speed_rpm: float, temperature_K:
     speed_rpm : float
         Shaft speed, rpm.
     temperature_K : float or None
-        Operating temperature; None: no law (returns ``(law, None)``).
-    law : str, optional
+        Operating temperature; None: no law (returns ``(spin_law, None)``).
+    spin_law : str, optional
         A name of :data:`thermobearing.model.spin.LAW_NAMES`; default the simulation's own
-        prescribed law, else :data:`~thermobearing.model.spin.DEFAULT_LAW`.
+        prescribed law, else :data:`~thermobearing.model.spin.DEFAULT_LAW` (``law``: its
+        deprecated spelling).
 
     Returns
     -------
@@ -37,6 +41,7 @@ def recording_spin_law(metadata: dict, bearing, speed_rpm: float, temperature_K:
     """
     from thermobearing.model.spin import DEFAULT_LAW, LAW_NAMES, get_law, spin_for_bearing, spin_rpm_for
 
+    law = spin_law
     if law is not None:
         law = law.strip().lower()
         if law not in LAW_NAMES:
@@ -60,7 +65,7 @@ def recording_spin_law(metadata: dict, bearing, speed_rpm: float, temperature_K:
 
             why = (f"the simulation's own spin: {p.model.spin_mode} mode, its mean over the run "
                    f"(mean_omega_o_rpm = {mean_rpm:+.3g} rpm, docs/model.rst §10), not a law")
-            return as_simulated, {"outer_rpm": as_simulated(speed_rpm, temperature_K), "law": "as simulated",
+            return as_simulated, {"outer_rpm": as_simulated(speed_rpm, temperature_K), "name": "as simulated",
                                   "coefficient": None, "ring_material": p.bearing_material.name,
                                   "housing_material": p.pedestal_material.name, "reason": why}
         own = p.model.spin_mode == "prescribed" and law in (None, p.model.spin_law)
@@ -73,11 +78,11 @@ def recording_spin_law(metadata: dict, bearing, speed_rpm: float, temperature_K:
         why = ("the simulation's own prescribed law" if own else
                ("the law asked for" if law else "default law")) + \
             f", with its materials ({p.bearing_material.name} in {p.pedestal_material.name}): {get_law(name).describe()}"
-        return from_run, {"outer_rpm": from_run(speed_rpm, temperature_K), "law": name, "coefficient": c,
+        return from_run, {"outer_rpm": from_run(speed_rpm, temperature_K), "name": name, "coefficient": c,
                           "ring_material": p.bearing_material.name, "housing_material": p.pedestal_material.name,
                           "reason": why}
     est = spin_for_bearing(bearing, speed_rpm, temperature_K, law)
-    return est.law, est.as_dict()
+    return est.name, est.as_dict()
 
 
 def _finite(v) -> bool:

@@ -8,7 +8,7 @@ with the clearance growth of the actual ring and housing materials. Thermometry 
 need the constant as a random quantity: :class:`LawConstant` holds c_s, its standard uncertainty
 and its degrees of freedom. :func:`law_constant` gives it for a named law (``rolling`` and
 ``tables-2pi``: exact; ``tables``: uniform over its fitted interval; ``experiment``: Student t from
-its 95 % interval, 3 degrees of freedom) or reads a law file (TOML ``[law]``, written by
+its 95 % interval, 3 degrees of freedom) or reads a law file (TOML ``[spin_law]``, written by
 ``thermobearing calibrate --spin-law-out``).
 
 Calibration (:func:`fit_frequencies`, :func:`fit_creep`): least squares with the residual
@@ -28,7 +28,7 @@ import numpy as np
 from scipy import optimize, stats
 
 from thermobearing.errors import InputError
-from thermobearing.renames import renamed_attr, renamed_kwargs
+from thermobearing.renames import LAW_FILE_KEYS, rename_keys, renamed_attr, renamed_kwargs
 from thermobearing.model.params import RunParams
 from thermobearing.model.thermal import fit_clearance_for
 
@@ -58,7 +58,7 @@ class LawConstant:
         return np.maximum(self.coefficient + self.std * t, 1e-6 * self.coefficient)
 
     def to_toml(self) -> str:
-        lines = ["[law]", f'name = "{self.name}"', f"coefficient = {self.coefficient!r}", f"std = {self.std!r}",
+        lines = ["[spin_law]", f'name = "{self.name}"', f"coefficient = {self.coefficient!r}", f"std = {self.std!r}",
                  f'source = "{self.source}"']
         if self.dof:
             lines.append(f"dof = {self.dof}")
@@ -104,7 +104,7 @@ class LeaveOneOut:
 class LawFit:
     """Result of a spin-law calibration."""
 
-    law: LawConstant
+    spin_law: LawConstant
     confidence_level: float
     low: float
     high: float
@@ -116,6 +116,7 @@ class LawFit:
     quantity: str = "frequency_Hz"
 
     level = property(lambda self: renamed_attr(self, "level", "confidence_level"))  # deprecated spelling
+    law = property(lambda self: renamed_attr(self, "law", "spin_law"))  # deprecated spelling
 
     def to_dict(self) -> dict:
         d = asdict(self)
@@ -185,7 +186,7 @@ def fit_frequencies(points, p: RunParams, speed_rpm, confidence_level=0.9, name=
             t_i = stats.t.ppf(0.5 + level / 2, di)
             out.append(LeaveOneOut(label=pts[i][0], temperature_K=float(temps[i]), measured=float(y[i]),
                                    predicted=pred, low=float(pred - t_i * se), high=float(pred + t_i * se)))
-    return LawFit(law=law, confidence_level=level, low=float(c - tq * sc), high=float(c + tq * sc), n_points=n, n_parameters=k,
+    return LawFit(spin_law=law, confidence_level=level, low=float(c - tq * sc), high=float(c + tq * sc), n_points=n, n_parameters=k,
                   offsets={s: float(q[j]) for j, s in enumerate(series)}, residuals=resid, loo=out)
 
 
@@ -246,7 +247,7 @@ def fit_creep(points, p: RunParams, confidence_level=0.9, name="calibrated", sou
             half = t_i * se + bi * abs(xs[i]) + bd[i]
             out.append(LeaveOneOut(label=str(points[i][0]), temperature_K=float(temps[i]), measured=-float(ys[i]),
                                    predicted=float(pred), low=float(pred - half), high=float(pred + half)))
-    return LawFit(law=law, confidence_level=level, low=float(c - tq * sc - bc), high=float(c + tq * sc + bc), n_points=n,
+    return LawFit(spin_law=law, confidence_level=level, low=float(c - tq * sc - bc), high=float(c + tq * sc + bc), n_points=n,
                   n_parameters=1, offsets={}, residuals=[float(r) for r in (c * xs - ys)], loo=out, quantity="outer_rpm")
 
 
@@ -261,7 +262,8 @@ def table5_fit(confidence_level=0.9, loo=True) -> LawFit:
 
 
 def law_constant(name_or_path) -> LawConstant:
-    """A named law of :mod:`thermobearing.model.spin` as a :class:`LawConstant`, or a law file (TOML ``[law]``)."""
+    """A named law of :mod:`thermobearing.model.spin` as a :class:`LawConstant`, or a law file (TOML ``[spin_law]``;
+    the old table name ``[law]`` is read with a notice)."""
     from thermobearing.model.spin import LAW_NAMES, get_law
 
     key = str(name_or_path).strip()
@@ -285,16 +287,17 @@ def law_constant(name_or_path) -> LawConstant:
             data = tomllib.loads(text)
         except tomllib.TOMLDecodeError as exc:
             raise InputError(f"law file {key!r} is not valid TOML ({' '.join(str(exc).split())})") from None
-        d = data.get("law")
+        data = rename_keys(data, LAW_FILE_KEYS, str(key))
+        d = data.get("spin_law")
         if not isinstance(d, dict) or "coefficient" not in d or "std" not in d:
-            raise InputError(f"law file {key!r} has no [law] table with coefficient and std: write one with "
+            raise InputError(f"law file {key!r} has no [spin_law] table with coefficient and std: write one with "
                              "`thermobearing calibrate SPEC --spin-law-out FILE`")
         try:
             law = LawConstant(name=str(d.get("name", path.stem)), coefficient=float(d["coefficient"]),
                               std=float(d["std"]), source=str(d.get("source", str(path))),
                               dof=int(d["dof"]) if d.get("dof") else None, bound=float(d.get("bound", 0.0)))
         except (ValueError, TypeError) as exc:
-            raise InputError(f"law file {key!r}: [law] coefficient = {d['coefficient']!r}, std = {d['std']!r}, "
+            raise InputError(f"law file {key!r}: [spin_law] coefficient = {d['coefficient']!r}, std = {d['std']!r}, "
                              f"dof = {d.get('dof')!r}, bound = {d.get('bound')!r} are not allowed: numbers "
                              f"({' '.join(str(exc).split())[:80]})") from None
         if not (math.isfinite(law.coefficient) and law.coefficient > 0 and math.isfinite(law.std) and law.std >= 0

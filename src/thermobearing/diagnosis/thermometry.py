@@ -87,7 +87,7 @@ class Thermometry:
     growth_um: float
     growth_low_um: float
     growth_high_um: float
-    law: dict
+    spin_law: dict
     reference_temperature_K: float
     below_reference: bool
     outer_rpm: float
@@ -95,6 +95,7 @@ class Thermometry:
     note: str
 
     level = property(lambda self: renamed_attr(self, "level", "confidence_level"))  # deprecated spelling
+    law = property(lambda self: renamed_attr(self, "law", "spin_law"))  # deprecated spelling
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -110,13 +111,13 @@ def temperature_of_growth(fit: ThermalFit, g_m):
     return np.interp(g_m, gs, Ts, left=T0, right=np.nan)
 
 
-@renamed_kwargs(shaft_rpm="speed_rpm", shaft_std_rpm="speed_rpm_std", level="confidence_level")
-def temperature_from_creep(outer_rpm, std_rpm, bound_rpm, speed_rpm, speed_rpm_std, law: LawConstant,
+@renamed_kwargs(shaft_rpm="speed_rpm", shaft_std_rpm="speed_rpm_std", level="confidence_level", law="spin_law")
+def temperature_from_creep(outer_rpm, std_rpm, bound_rpm, speed_rpm, speed_rpm_std, spin_law: LawConstant,
                            fit: ThermalFit | RunParams, confidence_level=0.9, n_draws=20000, seed=0) -> Thermometry:
     """Temperature and its ``confidence_level`` interval from one creep estimate through ``law`` (see
-    the module); ``shaft_rpm``, ``shaft_std_rpm``, ``level``: the deprecated spellings of
-    ``speed_rpm``, ``speed_rpm_std``, ``confidence_level``."""
-    level = confidence_level
+    the module); ``shaft_rpm``, ``shaft_std_rpm``, ``level``, ``law``: the deprecated spellings of
+    ``speed_rpm``, ``speed_rpm_std``, ``confidence_level``, ``spin_law``."""
+    level, law = confidence_level, spin_law
     if isinstance(fit, RunParams):
         fit = thermal_fit_of_run(fit, "run parameters")
     check_fit(fit, "this bearing")
@@ -149,5 +150,5 @@ def temperature_from_creep(outer_rpm, std_rpm, bound_rpm, speed_rpm, speed_rpm_s
             f"through law {law.name!r} (c_s = {law.coefficient:.4g} +- {law.std:.2g}"
             + (f", +-{law.bound:.2g} bound" if law.bound else "") + f": {law.source})")
     return Thermometry(temperature_K=t0, low_K=lo, high_K=hi, confidence_level=level, growth_um=g0 * 1e6,
-                       growth_low_um=glo, growth_high_um=ghi, law=asdict(law), reference_temperature_K=T0,
+                       growth_low_um=glo, growth_high_um=ghi, spin_law=asdict(law), reference_temperature_K=T0,
                        below_reference=bool(below), outer_rpm=float(outer_rpm), materials=fit.materials, note=note)

@@ -47,7 +47,7 @@ from functools import cache
 import numpy as np
 
 from thermobearing.errors import InputError
-from thermobearing.renames import renamed_kwargs
+from thermobearing.renames import renamed_attr, renamed_kwargs
 from thermobearing.model.params import Bearing, Material, Pedestal, RunParams, preset, with_overrides
 from thermobearing.model.thermal import fit_clearance_m
 
@@ -410,11 +410,13 @@ class SpinEstimate:
     """An outer-ring spin and the account of where it came from (for CLI and JSON output)."""
 
     outer_rpm: float
-    law: str
+    name: str  # the spin law's name (``spin_law.name`` in the JSON, as calibrate and thermometry write it)
     coefficient: float
     ring_material: str
     housing_material: str
     reason: str
+
+    law = property(lambda self: renamed_attr(self, "law", "name"))  # deprecated spelling
 
     def as_dict(self) -> dict:
         return dataclasses.asdict(self)
@@ -435,7 +437,7 @@ def spin_for_bearing(bearing: Bearing | str, speed_rpm: float, temperature_K: fl
                   f"no spin under any law ({lw.name}, {why})")
     else:
         reason = f"{ring.name} rings in a {housing.name} housing{src}; {why} {lw.describe()}"
-    return SpinEstimate(outer_rpm=float(rpm), law=lw.name, coefficient=float(lw.coefficient), ring_material=ring.name,
+    return SpinEstimate(outer_rpm=float(rpm), name=lw.name, coefficient=float(lw.coefficient), ring_material=ring.name,
                         housing_material=housing.name, reason=reason)
 
 

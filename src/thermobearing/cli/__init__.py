@@ -87,6 +87,16 @@ def check_speed_option(speed_rpm: float | None, flag: str = "--speed-rpm") -> No
                          f"{SPEED_MAX_RPM:g} rpm")
 
 
+def check_fs_option(fs_Hz: float | None) -> None:
+    """Refuse a ``--fs-Hz`` no reader accepts, naming the option (the reader would name the file and
+    the key: 'rec.csv: sampling rate fs_Hz = 0.5')."""
+    from thermobearing.io.readers import FS_MAX_HZ, FS_MIN_HZ
+
+    if fs_Hz is not None and not FS_MIN_HZ <= fs_Hz <= FS_MAX_HZ:
+        raise InputError(f"--fs-Hz {fs_Hz!r} is not allowed: the sampling rate must be >= {FS_MIN_HZ:g} and "
+                         f"<= {FS_MAX_HZ:g} Hz")
+
+
 def channel_text(sig, chosen: bool) -> str:
     """The channel read, and why when the reader chose it (a CWRU record: the faulted bearing's
     channel, with the others in the file), as ``diagnose``, ``creep`` and ``thermometry`` print it."""
@@ -96,6 +106,43 @@ def channel_text(sig, chosen: bool) -> str:
         also = sig.metadata.get("other_channels") or ()
         chan += f" ({source}" + (f"; also in the file: {', '.join(also)}" if also else "") + ")"
     return chan
+
+
+#: Python keyword -> option ``dest`` where the API names a value differently from the command line;
+#: a command adds its own with ``set_defaults(_keyword_dests=...)`` (simulate: ``operating.load_N``).
+KEYWORD_DESTS = {"band_Hz": "band"}
+_KEYWORD_ERROR = re.compile(r"(?P<kw>[A-Za-z_][\w.]*) = (?P<value>.+?) (?P<tail>is not allowed.*)", re.DOTALL)
+
+
+def name_the_option(message: str, args, parser: argparse.ArgumentParser) -> str:
+    """``message`` with a leading ``keyword = value is not allowed`` (the Python API's wording) said
+    as the option the user typed: ``--slip 2.0 is not allowed``. Only where the keyword is one of
+    the command's options and the value is the one given to it, so a file's key (``rec.csv:
+    speed_rpm = ...``) or another quantity of the same name is left as it is."""
+    m = _KEYWORD_ERROR.fullmatch(message)
+    if m is None:
+        return message
+    kw = m["kw"]
+    dest = {**KEYWORD_DESTS, **(getattr(args, "_keyword_dests", None) or {})}.get(kw, kw)
+    flags = {a.dest: a.option_strings[0] for a in parser._actions
+             if a.option_strings and a.help != argparse.SUPPRESS and a.dest != "help"}
+    if dest not in flags or getattr(args, dest, None) is None:
+        return message
+    value = getattr(args, dest)
+    if isinstance(value, (list, tuple)):
+        said, shown = (repr(tuple(value)), repr(list(value))), " ".join(repr(v) for v in value)
+    else:
+        said, shown = (repr(value),), repr(value)
+    if m["value"] not in said:
+        return message
+    return f"{flags[dest]} {shown} {m['tail']}"
+
+
+def _command_parser(parser: argparse.ArgumentParser, command: str) -> argparse.ArgumentParser | None:
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            return action.choices.get(command)
+    return None
 
 
 def _one_line_notice(message, category, filename, lineno, file=None, line=None):
@@ -147,6 +194,9 @@ def main(argv: list[str] | None = None) -> int:
         return 141
     except ThermobearingError as exc:
         message = exc.cli_message() if isinstance(exc, OutputExistsError) else str(exc)
+        command = _command_parser(parser, args.command)
+        if command is not None:  # the API names its keywords; the user typed options
+            message = name_the_option(message, args, command)
         print(f"error: {message}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:

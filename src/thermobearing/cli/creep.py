@@ -48,12 +48,11 @@ def register(sub):
 
 def measure(args, tolerance_rpm=1.0):
     """Read the record named by ``args`` and estimate the creep: (CreepResult, signal, bearing, notes)."""
-    from thermobearing.cli import check_speed_option
+    from thermobearing.cli import check_fs_option, check_speed_option
     from thermobearing.diagnosis.creep import creep_from_file
     from thermobearing.errors import InputError
 
-    if args.fs_Hz is not None and not args.fs_Hz > 0:
-        raise InputError(f"--fs-Hz {args.fs_Hz!r} is not allowed: the sampling rate must be > 0 Hz")
+    check_fs_option(args.fs_Hz)
     check_speed_option(args.speed_rpm)
     if args.speed_rpm_std is not None and args.speed_rpm is None:
         # Without a tachometer speed the record's 1x line gives the speed and its own uncertainty:

@@ -51,15 +51,14 @@ def register(sub):
 
 
 def run(args) -> int:
-    from thermobearing.cli import channel_text, check_speed_option
+    from thermobearing.cli import channel_text, check_fs_option, check_speed_option
     from thermobearing.model.catalogue import get_bearing, recording_bearing
     from thermobearing.diagnosis.verdict import Settings, check_temperature, diagnose, stated_temperature
     from thermobearing.errors import InputError
     from thermobearing.io.readers import read_signal
     from thermobearing.io.outputs import check_distinct, check_figure
 
-    if args.fs_Hz is not None and not args.fs_Hz > 0:
-        raise InputError(f"--fs-Hz {args.fs_Hz!r} is not allowed: the sampling rate must be > 0 Hz")
+    check_fs_option(args.fs_Hz)
     check_speed_option(args.speed_rpm)
     if args.temperature_K is not None and args.outer_rpm is not None:
         raise InputError("--temperature-K and --outer-rpm are not allowed together: the outer-ring spin comes "

@@ -28,7 +28,7 @@ def register(sub):
     ap.add_argument("--overwrite", action="store_true",
                     help="replace the tables, report and figures of an earlier reproduction in --out")
     ap.add_argument("--quiet", action="store_true", help="no progress bars, no summary")
-    ap.set_defaults(func=run)
+    ap.set_defaults(_keyword_dests={"numerics.duration_s": "duration_s"}, func=run)
 
 
 def run(args) -> int:

@@ -64,7 +64,9 @@ def register(sub):
     ap.add_argument("--plot", metavar="PNG", help="also write a time-series figure (PNG, PDF, SVG by suffix)")
     ap.add_argument("--overwrite", action="store_true", help="replace existing output files")
     ap.add_argument("--quiet", action="store_true", help="no progress bar, no summary")
-    ap.set_defaults(func=run)
+    # a refused value is named as the option typed (--load-N), not as the parameter it sets
+    ap.set_defaults(func=run, _keyword_dests={f"{section}.{key}": opt for opt, key in OPTIONS.items()
+                                              for section in ("defect", "operating", "numerics", "sensor", "model")})
 
 
 #: Memory a run needs per row of its internal record (``duration_s * record_rate_Hz`` rows),
@@ -122,6 +124,31 @@ def parse_set(items) -> dict:
     return out
 
 
+def _settle_message(args, base, options, sets) -> str:
+    """The run no longer than its settling time, said with the options that set each (the model's
+    own message names only numerics.settle_time_s, though --duration-s is what was typed)."""
+    source = f"--config {args.config}" if args.config is not None else f"preset {args.preset}"
+
+    def said(short, flag=None):
+        if flag is not None and short in options:
+            return f"{flag} {options[short]:g}", float(options[short])
+        for k in (f"numerics.{short}", short):
+            if k in sets:
+                return f"--set {k}={sets[k]}", float(sets[k])
+        value = getattr(base.numerics, short)
+        return f"numerics.{short} = {value:g} ({source})", float(value)
+
+    duration, _ = said("duration_s", "--duration-s")
+    settle, settle_s = said("settle_time_s")
+    how = (f"give --duration-s more than {settle_s:g}, or a shorter settling time with "
+           "--set numerics.settle_time_s=...")
+    if settle.startswith("--") and not duration.startswith("--"):
+        return (f"{settle} is not allowed with {duration}: the settling time (the initial transient, excluded from "
+                f"the spectra) must be shorter than the run; {how}")
+    return (f"{duration} is not allowed with {settle}: the run must be longer than its settling time (the initial "
+            f"transient, excluded from the spectra); {how}")
+
+
 def run(args) -> int:
     from thermobearing.errors import InputError
     from thermobearing.model.simulate import simulate
@@ -137,7 +164,12 @@ def run(args) -> int:
                              "give it once")
     # a list of pairs, not a merged dict: with_overrides refuses two spellings of one parameter
     # (--temperature-K 300 with --set operating.temperature_K=400), which a dict would keep both of
-    p = with_overrides(base, dict(options), **{k: v for k, v in sets.items() if k not in options})
+    try:
+        p = with_overrides(base, dict(options), **{k: v for k, v in sets.items() if k not in options})
+    except InputError as exc:
+        if not str(exc).startswith("numerics.settle_time_s = "):
+            raise
+        raise InputError(_settle_message(args, base, options, sets)) from None
     check_memory(p)
     check_writable(args.out, args.overwrite)
     check_netcdf_name(args.out)

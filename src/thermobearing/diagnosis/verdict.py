@@ -213,7 +213,8 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
     Raises
     ------
     InputError
-        fs <= 0, speed_rpm <= 0, NaN/inf samples, a signal too short for the resolution asked.
+        fs <= 0, speed_rpm <= 0, NaN/inf samples, a signal too short for the resolution asked (or, with
+        none asked, the one the sidebands at this speed need).
     """
     rpm = speed_rpm
     s = settings
@@ -250,8 +251,11 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
         raise InputError(f"resolution_Hz = {resolution_Hz!r} is not allowed: a number > 0 Hz")
     if fs / x.size > need:
         n_need = math.ceil(fs / need)
+        which = (f"asked, {need:.3g} Hz" if resolution_Hz is not None else
+                 f"the sidebands at {rpm:g} rpm need, {need:.3g} Hz (their smallest spacing, {spacing:.3g} Hz, / "
+                 f"resolution_factor {s.resolution_factor:g})")
         raise InputError(f"signal of {x.size} samples ({x.size / fs:.3g} s) is too short for the resolution "
-                         f"asked, {need:.3g} Hz: at least {n_need if n_need < 1e12 else format(n_need, '.3g')} "
+                         f"{which}: at least {n_need if n_need < 1e12 else format(n_need, '.3g')} "
                          f"samples ({1 / need:.3g} s) are needed")
     # A long record is analysed in blocks of n_block samples whose spectra are averaged
     # (diagnosis.blocks): the resolution is that of one block.

@@ -728,3 +728,87 @@ def test_calibrate_options_the_fit_would_ignore_are_refused(tmp_path):
     refused(["calibrate", params, "--out", tmp_path / "cal", "--confidence-level", "0.95"], "campaign.calibrate",
             "--confidence-level 0.95", 'kind = "parameters"')
     assert not (tmp_path / "cal").exists()
+
+
+# ------------------------------------------------------------------ the option, not the keyword
+@pytest.mark.parametrize("cmd, option, said, allowed", [
+    ("creep", ["--slip", "2"], "--slip 2.0 is not allowed", "0 <= slip < 0.2"),          # was "slip = 2.0"
+    ("creep", ["--slip", "nan"], "--slip nan is not allowed", "a fraction"),
+    ("creep", ["--tolerance-rpm", "-1"], "--tolerance-rpm -1.0 is not allowed", "> 0"),  # was "tolerance_rpm ="
+    ("creep", ["--band", "5", "1"], "--band 5.0 1.0 is not allowed", "low < high"),      # was "band_Hz = (5.0, 1.0)"
+    ("thermometry", ["--slip", "0.5"], "--slip 0.5 is not allowed", "0 <= slip < 0.2"),
+    ("thermometry", ["--band", "0", "1e9"], "--band 0.0 1000000000.0 is not allowed", "fs_Hz/2 = 6000 Hz"),
+    ("creep", ["--fs-Hz", "0.5"], "--fs-Hz 0.5 is not allowed", ">= 1 and <= 1e+08 Hz"),  # was "rec.csv: ... fs_Hz ="
+    ("diagnose", ["--fs-Hz", "1e12"], "--fs-Hz 1000000000000.0 is not allowed", ">= 1 and <= 1e+08 Hz"),
+    ("diagnose", ["--sensitivity", "0"], "--sensitivity 0.0 is not allowed", "non-zero"),  # was "sensitivity ="
+    ("diagnose", ["--resolution-Hz", "-1"], "--resolution-Hz -1.0 is not allowed", "> 0 Hz"),
+])
+def test_cli_errors_name_the_option_typed(tmp_path, cmd, option, said, allowed):
+    rec = _noise_csv(tmp_path)
+    base = {"creep": ["creep", rec, "--fs-Hz", "12000", "--bearing", "6205-2RS", "--speed-rpm", "1797"],
+            "thermometry": ["thermometry", rec, "--fs-Hz", "12000", "--bearing", "paper2021", "--speed-rpm", "2400",
+                            "--spin-law", "tables"],
+            "diagnose": ["diagnose", rec, "--fs-Hz", "12000", "--bearing", "6205-2RS", "--speed-rpm", "1797"]}[cmd]
+    flag = option[0]
+    if flag in base:
+        i = base.index(flag)
+        del base[i:i + 2]
+    err = refused(base + option, f"campaign.{cmd}", said, allowed)
+    assert err.startswith(f"error: {flag} "), err
+
+
+@pytest.mark.parametrize("option, said", [
+    (["--load-N", "0"], "--load-N 0.0 is not allowed: >= 0.001"),           # was "operating.load_N = 0.0"
+    (["--seed", "-1"], "--seed -1 is not allowed: >= 0"),                   # was "sensor.noise_seed = -1"
+    (["--temperature-K", "nan"], "--temperature-K nan is not allowed: > 0 and <= 3000"),
+    (["--set", "operating.load_N=0"], "operating.load_N = 0 is not allowed"),  # --set names the key: left so
+])
+def test_simulate_errors_name_the_option_typed(tmp_path, option, said):
+    refused(["simulate", "--out", tmp_path / "x.nc", *option], "campaign.simulate", said)
+    assert not (tmp_path / "x.nc").exists()
+
+
+def test_the_python_api_still_names_its_keywords():
+    from thermobearing.diagnosis.creep import estimate_creep
+    from thermobearing.errors import InputError
+    from thermobearing.model.catalogue import get_bearing
+
+    with pytest.raises(InputError, match=r"^slip = 2 is not allowed: a fraction, 0 <= slip < 0.2$"):
+        estimate_creep(np.zeros(60000), 12000.0, bearing=get_bearing("6205-2RS"), speed_rpm=1797.0, slip=2)
+
+
+def test_simulate_too_short_for_its_settling_time_names_both(tmp_path):
+    """`simulate --duration-s 0.02` said only 'numerics.settle_time_s = 0.2 is not allowed'."""
+    err = refused(["simulate", "--out", tmp_path / "x.nc", "--duration-s", "0.02"], "campaign.simulate",
+                  "--duration-s 0.02 is not allowed with numerics.settle_time_s = 0.2 (preset paper2021)",
+                  "give --duration-s more than 0.2", "--set numerics.settle_time_s=")
+    err = refused(["simulate", "--out", tmp_path / "x.nc", "--set", "numerics.settle_time_s=2"], "campaign.simulate",
+                  "--set numerics.settle_time_s=2 is not allowed with numerics.duration_s = 1 (preset paper2021)",
+                  "give --duration-s more than 2")
+    cfg = tmp_path / "run.toml"
+    cfg.write_text("[numerics]\nduration_s = 0.5\n")
+    refused(["simulate", "--out", tmp_path / "x.nc", "--config", cfg, "--set", "numerics.settle_time_s=0.6"],
+            "campaign.simulate", f"--set numerics.settle_time_s=0.6 is not allowed with numerics.duration_s = 0.5 "
+            f"(--config {cfg})")
+    assert not (tmp_path / "x.nc").exists()
+
+
+def test_diagnose_too_short_says_which_resolution(tmp_path):
+    """`diagnose ... --speed-rpm 0.5` said 'too short for the resolution asked' with none asked."""
+    rec = _noise_csv(tmp_path)
+    base = ["diagnose", rec, "--fs-Hz", "12000", "--bearing", "6205-2RS"]
+    err = refused(base + ["--speed-rpm", "0.5"], "campaign.diagnose",
+                  "too short for the resolution the sidebands at 0.5 rpm need", "resolution_factor 4")
+    assert "asked" not in err
+    # the FTF of the 6205 at 0.5 rpm: 0.3983 x 0.5/60 Hz; a quarter of it is the resolution needed
+    assert "0.00083 Hz" in err and "0.00332 Hz" in err
+    refused(base + ["--speed-rpm", "1797", "--resolution-Hz", "0.01"], "campaign.diagnose",
+            "too short for the resolution asked, 0.01 Hz", "1200000 samples (100 s)")
+
+
+def test_calibrate_prints_the_plot_it_writes(tmp_path):
+    """`calibrate table5 --plot F` wrote F without a `plot:` line (diagnose prints one)."""
+    fig = tmp_path / "t5.png"
+    rc, out, err = run(["calibrate", "table5", "--plot", fig, "--spin-law-out", tmp_path / "t5.toml"])
+    assert rc == 0 and err == "" and fig.stat().st_size > 0
+    assert out.splitlines()[-2:] == [f"law: {tmp_path / 't5.toml'}", f"plot: {fig}"]

@@ -133,6 +133,8 @@ def test_creep_speed_rpm_and_confidence_level(capsys, creep_csv):
     assert new == old
     assert (new["speed_rpm"], new["speed_rpm_std"], new["confidence_level"]) == (2400.0, 0.5, 0.95)
     assert new["speed_rpm_source"] == "--speed-rpm"
+    # where a value came from is the option that gave it, as diagnose says (was "given")
+    assert (new["bearing_source"], new["slip_source"]) == ("--bearing", "--slip")
     for gone in ("level", "shaft_rpm", "shaft_std_rpm", "shaft_source", "rpm"):
         assert gone not in new
     # the record was made creeping at 60 f_o = -60 rpm: the estimate finds it

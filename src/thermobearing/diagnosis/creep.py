@@ -490,7 +490,7 @@ def creep_from_file(path, *, bearing=None, speed_rpm=None, speed_rpm_std=0.0, de
     sig = read_signal(path, channel=channel, fs_Hz=fs_Hz)
     simulated = sig.metadata.get("attrs", {}).get("title") == "thermobearing simulation"
     if b is not None:
-        bsrc = "given"
+        bsrc = "--bearing"  # as diagnose says it, and speed_rpm_source "--speed-rpm" below
     else:
         named = recording_bearing(sig.metadata, sig.channel)
         if not named:
@@ -510,7 +510,7 @@ def creep_from_file(path, *, bearing=None, speed_rpm=None, speed_rpm_std=0.0, de
     shaft = ("--speed-rpm" if speed_rpm is not None else "the simulation (imposed)" if simulated
              else res.speed_rpm_source if res.speed_rpm_source != "file" else "the file's stated speed (no 1x line found)")
     notes = dict(bearing=b.name, bearing_source=bsrc, speed_rpm_source=shaft, slip=s,
-                 slip_source="given" if slip is not None else
+                 slip_source="--slip" if slip is not None else
                  ("simulation: pure rolling" if simulated else "default for a recording"),
                  simulated_mean_omega_o_rpm=sig.metadata.get("mean_omega_o_rpm") if simulated else None)
     return res, sig, b, notes

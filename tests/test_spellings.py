@@ -352,6 +352,20 @@ def test_spin_law_attributes_and_keywords():
         assert th.law == th.spin_law
     with pytest.raises(InputError, match="spin_law = .* and law = .* are both given"):
         temperature_from_creep(-40.0, 0.0, 0.0, 2400.0, 0.0, law, fit=preset(), law=law)
+    from thermobearing.model.spin import outer_spin_rpm, spin_rpm_for, temperature_for_spin_K
+
+    n_o = outer_spin_rpm(spin_law="tables", speed_rpm=2400.0, temperature_K=600.0)
+    assert n_o == pytest.approx(-78.35, abs=0.01)  # the tables' law at 600 K (docs/model.rst §10)
+    with pytest.warns(RenamedWarning, match=r"outer_spin_rpm\(law=\) is deprecated: use spin_law="):
+        assert outer_spin_rpm(law="tables", speed_rpm=2400.0, temperature_K=600.0) == n_o
+    with pytest.warns(RenamedWarning, match=r"temperature_for_spin_K\(law=\)"):
+        assert temperature_for_spin_K(law="tables", speed_rpm=2400.0, outer_rpm=n_o) == pytest.approx(600.0, abs=1e-6)
+    with pytest.warns(RenamedWarning, match=r"spin_for_bearing\(law=\)"):
+        assert spin_for_bearing("paper2021", 2400.0, 600.0, law="tables") == est
+    with pytest.warns(RenamedWarning, match=r"spin_rpm_for\(law=\)"):
+        assert spin_rpm_for(preset(), 600.0, law="tables") == spin_rpm_for(preset(), 600.0, spin_law="tables")
+    with pytest.raises(InputError, match="spin_law = 'tables' and law = 'rolling' are both given"):
+        outer_spin_rpm("tables", 2400.0, 600.0, law="rolling")
     with pytest.warns(RenamedWarning, match=r"recording_spin_law\(law=\) is deprecated: use spin_law="):
         assert recording_spin_law({}, PAPER, 2400.0, 600.0, law="tables") == \
             recording_spin_law({}, PAPER, 2400.0, 600.0, spin_law="tables")

@@ -338,16 +338,16 @@ def _resolve(bearing, ring_material, housing_material):
     return b, _material(ring), _material(housing), known
 
 
-@renamed_kwargs(shaft_rpm="speed_rpm")
-def outer_spin_rpm(law: str, speed_rpm: float, temperature_K, *, bearing: Bearing | str = "paper2021",
+@renamed_kwargs(shaft_rpm="speed_rpm", law="spin_law")
+def outer_spin_rpm(spin_law: str, speed_rpm: float, temperature_K, *, bearing: Bearing | str = "paper2021",
                    ring_material=None, housing_material=None, pedestal: Pedestal | None = None,
                    formula: str | None = None, orbit_ratio: float = 1.0):
     """Outer-ring spin (rpm, negative = backward) of a named law for a bearing at temperature T.
 
     Parameters
     ----------
-    law : str
-        One of :data:`LAW_NAMES`.
+    spin_law : str
+        One of :data:`LAW_NAMES` (``law``: its deprecated spelling).
     speed_rpm : float
         Inner-ring (shaft) speed, rpm (``shaft_rpm``: its deprecated spelling).
     temperature_K : float or array
@@ -364,7 +364,7 @@ def outer_spin_rpm(law: str, speed_rpm: float, temperature_K, *, bearing: Bearin
     orbit_ratio : float
         ``rolling`` only: orbit speed of the load over the shaft speed (1 turning, 0 standing).
     """
-    lw = get_law(law)
+    lw = get_law(spin_law)
     b, ring, housing, known = _resolve(bearing, ring_material, housing_material)
     p = _params_for(b, ring, housing, pedestal, _formula(formula, known), speed_rpm)
     c = orbit_ratio if lw.name == "rolling" else lw.coefficient
@@ -376,18 +376,19 @@ def outer_spin_rpm(law: str, speed_rpm: float, temperature_K, *, bearing: Bearin
     return float(out) if np.ndim(out) == 0 else out
 
 
-@renamed_kwargs(shaft_rpm="speed_rpm")
-def temperature_for_spin_K(law: str, speed_rpm: float, outer_rpm: float, *, bearing: Bearing | str = "paper2021",
+@renamed_kwargs(shaft_rpm="speed_rpm", law="spin_law")
+def temperature_for_spin_K(spin_law: str, speed_rpm: float, outer_rpm: float, *, bearing: Bearing | str = "paper2021",
                            ring_material=None, housing_material=None, pedestal: Pedestal | None = None,
                            formula: str | None = None, orbit_ratio: float = 1.0, t_max_K: float = 3000.0) -> float:
     """Inverse of :func:`outer_spin_rpm`: the temperature at which the law gives ``outer_rpm``.
 
     Defined only where the law's spin changes with temperature (c_s > 0 and ring and housing
     expanding differently) and ``outer_rpm`` lies between the spins at T_0 and ``t_max_K``;
-    otherwise a one-line :class:`InputError`.
+    otherwise a one-line :class:`InputError`. ``law``: the deprecated spelling of ``spin_law``.
     """
     from scipy.optimize import brentq
 
+    law = spin_law
     b, ring, housing, known = _resolve(bearing, ring_material, housing_material)
     p = _params_for(b, ring, housing, pedestal, _formula(formula, known), speed_rpm)
     t0 = p.pedestal.reference_temperature_K
@@ -422,10 +423,12 @@ class SpinEstimate:
         return dataclasses.asdict(self)
 
 
-@renamed_kwargs(shaft_rpm="speed_rpm")
-def spin_for_bearing(bearing: Bearing | str, speed_rpm: float, temperature_K: float, law: str | None = None,
+@renamed_kwargs(shaft_rpm="speed_rpm", law="spin_law")
+def spin_for_bearing(bearing: Bearing | str, speed_rpm: float, temperature_K: float, spin_law: str | None = None,
                      *, ring_material=None, housing_material=None) -> SpinEstimate:
-    """:func:`outer_spin_rpm` with the reason it is what it is, in words; default law :data:`DEFAULT_LAW`."""
+    """:func:`outer_spin_rpm` with the reason it is what it is, in words; default law :data:`DEFAULT_LAW`
+    (``law``: the deprecated spelling of ``spin_law``)."""
+    law = spin_law
     b, ring, housing, known = _resolve(bearing, ring_material, housing_material)
     lw = get_law(law or DEFAULT_LAW)
     rpm = outer_spin_rpm(lw.name, speed_rpm, temperature_K, bearing=b, ring_material=ring, housing_material=housing)
@@ -441,12 +444,13 @@ def spin_for_bearing(bearing: Bearing | str, speed_rpm: float, temperature_K: fl
                         housing_material=housing.name, reason=reason)
 
 
-def spin_rpm_for(p: RunParams, temperature_K=None, law: str | None = None, coefficient: float | None = None):
-    """Spin (rpm) of a run's prescribed closure: ``model.spin_law`` (or ``law``) with the run's own
-    bearing, materials, housing and eq 2 form; ``model.spin_coefficient`` (or ``coefficient``),
-    when set, replaces the law's c_s."""
+@renamed_kwargs(law="spin_law")
+def spin_rpm_for(p: RunParams, temperature_K=None, spin_law: str | None = None, coefficient: float | None = None):
+    """Spin (rpm) of a run's prescribed closure: ``model.spin_law`` (or ``spin_law``; ``law``: its
+    deprecated spelling) with the run's own bearing, materials, housing and eq 2 form;
+    ``model.spin_coefficient`` (or ``coefficient``), when set, replaces the law's c_s."""
     T = p.operating.temperature_K if temperature_K is None else temperature_K
-    name = law or p.model.spin_law
+    name = spin_law or p.model.spin_law
     c = coefficient if coefficient is not None else p.model.spin_coefficient
     if c is None:
         c = get_law(name).coefficient

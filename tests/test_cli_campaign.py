@@ -172,7 +172,7 @@ def test_a_corrupt_stored_configuration_names_the_file(tmp_path):
 @pytest.mark.parametrize("argv, needle", [
     (["frequencies", "--speed-rpm", "-inf"], "--speed-rpm '-inf'"),
     (["frequencies", "--speed-rpm", "1797", "--outer-rpm", "-nan"], "--outer-rpm '-nan'"),
-    (["simulate", "--snr-dB", "-inf", "--out", "o.nc"], "snr_dB = -inf"),
+    (["simulate", "--snr-dB", "-inf", "--out", "o.nc"], "--snr-dB -inf is not allowed"),
 ])
 def test_negative_infinity_is_a_value_not_an_option(tmp_path, monkeypatch, argv, needle):
     """`--speed-rpm -inf` gave 'argument --speed-rpm: expected one argument' (argparse took it for an option)."""
@@ -338,7 +338,7 @@ def test_a_simulation_may_not_be_named_like_another_format(tmp_path):
 # ---------------------------------------------------------------------------------- reproduce
 @pytest.mark.parametrize("extra, needle", [
     (["--spin-law", "tables", "tables"], "each at most once"),        # TypeError traceback after ~30 s
-    (["--duration-s", "1e9"], "duration_s = 1000000000.0"),           # '180 reproduction run(s) failed'
+    (["--duration-s", "1e9"], "--duration-s 1000000000.0 is not allowed"),         # '180 reproduction run(s) failed'
     (["--spin-mode", "dynamic", "--spin-law", "tables"], "--spin-mode dynamic"),  # the law silently unused
 ])
 def test_reproduce_refuses_before_it_runs(tmp_path, extra, needle):

@@ -47,9 +47,10 @@ def test_netcdf_attributes_reproduce_the_run(tmp_path):
 
 
 @pytest.mark.parametrize("argv,needle", [
-    (["--temperature-K", "0"], "operating.temperature_K"),
-    (["--temperature-K", "-20"], "operating.temperature_K"),
-    (["--time-step-s", "2e-5"], "numerics.time_step_s"),
+    # named by the option typed (the parameter it sets is operating.temperature_K, ...)
+    (["--temperature-K", "0"], "--temperature-K 0.0 is not allowed: > 0"),
+    (["--temperature-K", "-20"], "--temperature-K -20.0 is not allowed"),
+    (["--time-step-s", "2e-5"], "--time-step-s 2e-05 is not allowed: must be <= 1.8e-05 s"),
     (["--time-step-s", "6.67e-6"], "time_step_s = 6.666666666666667e-06, i.e. 1/150000 s"),  # the nearest valid step
     (["--set", "bearing.ball_diameter_m=0.04"], "bearing.ball_diameter_m"),
     (["--set", "bearing.ball_diameter_m=-1"], "bearing.ball_diameter_m"),
@@ -58,8 +59,9 @@ def test_netcdf_attributes_reproduce_the_run(tmp_path):
     (["--set", "model.spin_mode=\"sideways\""], "model.spin_mode"),
     (["--set", "no_such_key=1"], "no_such_key"),
     (["--config", "/nonexistent/run.toml"], "does not exist"),
-    (["--defect", "wood"], "defect.location"),
-    (["--defect", "ball+ball"], "defect.location"),
+    (["--defect", "wood"], "--defect 'wood' is not allowed: none, inner"),
+    (["--defect", "ball+ball"], "--defect 'ball+ball' is not allowed"),
+    (["--set", "defect.location=\"wood\""], "defect.location = 'wood' is not allowed"),
 ])
 def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys, argv, needle):
     rc = main(["simulate", "--out", str(tmp_path / "x.nc")] + argv + SHORT)

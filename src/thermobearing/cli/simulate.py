@@ -65,8 +65,8 @@ def register(sub):
     ap.add_argument("--overwrite", action="store_true", help="replace existing output files")
     ap.add_argument("--quiet", action="store_true", help="no progress bar, no summary")
     # a refused value is named as the option typed (--load-N), not as the parameter it sets
-    ap.set_defaults(func=run, _keyword_dests={f"{section}.{key}": opt for opt, key in OPTIONS.items()
-                                              for section in ("defect", "operating", "numerics", "sensor", "model")})
+    ap.set_defaults(func=run, _keyword_dests={"defect.location": "defect", **{
+        f"{section}.{key}": opt for opt, key in OPTIONS.items() for section in ("operating", "numerics", "sensor", "model")}})
 
 
 #: Memory a run needs per row of its internal record (``duration_s * record_rate_Hz`` rows),

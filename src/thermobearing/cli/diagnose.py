@@ -51,15 +51,14 @@ def register(sub):
 
 
 def run(args) -> int:
-    from thermobearing.cli import channel_text, check_speed_option
+    from thermobearing.cli import channel_text, check_fs_option, check_speed_option
     from thermobearing.model.catalogue import get_bearing, recording_bearing
     from thermobearing.diagnosis.verdict import Settings, check_temperature, diagnose, stated_temperature
     from thermobearing.errors import InputError
     from thermobearing.io.readers import read_signal
     from thermobearing.io.outputs import check_distinct, check_figure
 
-    if args.fs_Hz is not None and not args.fs_Hz > 0:
-        raise InputError(f"--fs-Hz {args.fs_Hz!r} is not allowed: the sampling rate must be > 0 Hz")
+    check_fs_option(args.fs_Hz)
     check_speed_option(args.speed_rpm)
     if args.temperature_K is not None and args.outer_rpm is not None:
         raise InputError("--temperature-K and --outer-rpm are not allowed together: the outer-ring spin comes "
@@ -117,7 +116,7 @@ def run(args) -> int:
         chan = channel_text(sig, args.channel is not None)
         print(f"bearing {bearing.name} ({bearing_source}), channel {chan}, {sig.speed_rpm:g} rpm{temp}")
         if spin is not None:
-            print(f"spin law {spin['law']}: {spin['outer_rpm']:+.2f} rpm at {temperature_K:g} K; {spin['reason']}")
+            print(f"spin law {spin['name']}: {spin['outer_rpm']:+.2f} rpm at {temperature_K:g} K; {spin['reason']}")
         print("scores: " + ", ".join(f"{k} {v:.1f}" for k, v in d.scores.items()))
         kg = d.kurtogram
         print(f"kurtogram band {kg.band_Hz[0]:.0f}-{kg.band_Hz[1]:.0f} Hz (level {kg.level:.1f}, "

@@ -557,23 +557,15 @@ def test_a_speed_uncertainty_without_a_speed_is_refused(tmp_path):
 
 def _creep_mat(path, fs=12000.0, fr=40.0, fo=-1.0, duration_s=3.0):
     """A CWRU-layout .mat of fan-end record 302 holding outer-race bursts of the paper's bearing at
-    m_O (f_r - f_o), the ring creeping at 60 rpm (as tests/test_spellings._creep_record)."""
+    m_O (f_r - f_o), the ring creeping at 60 rpm (tests/test_spellings._creep_record)."""
     import scipy.io
 
-    from thermobearing.diagnosis.creep import fault_multiples
-    from thermobearing.model.catalogue import get_bearing
+    from test_spellings import _creep_record
 
-    rng = np.random.default_rng(0)
-    fd = fault_multiples(get_bearing("paper2021"))["outer"] * (fr - fo)
-    n = int(fs * duration_s)
-    x = np.zeros(n)
-    tk = np.arange(0.01, duration_s - 0.01, 1.0 / fd)
-    np.add.at(x, np.round(tk * fs).astype(int), np.cos(2 * np.pi * fo * tk + 0.3))
-    th = np.arange(int(0.01 * fs)) / fs
-    x = np.convolve(x, np.exp(-th / 2e-3) * np.sin(2 * np.pi * 1600 * th))[:n]
-    x = (x + 0.5 * x.std() * rng.standard_normal(n))[:, None]
-    scipy.io.savemat(path, {"X302_DE_time": rng.standard_normal((n, 1)), "X302_FE_time": x,
-                            "X302_BA_time": rng.standard_normal((n, 1)), "X302RPM": 60 * fr})
+    x = _creep_record(duration_s, 0, fs, fr, fo)[:, None]
+    rng = np.random.default_rng(1)
+    scipy.io.savemat(path, {"X302_DE_time": rng.standard_normal((x.size, 1)), "X302_FE_time": x,
+                            "X302_BA_time": rng.standard_normal((x.size, 1)), "X302RPM": 60 * fr})
 
 
 def test_creep_and_thermometry_name_the_channel_they_read(tmp_path):

@@ -19,15 +19,15 @@ PAPER = get_bearing("paper2021")
 FR, FO, FS = 40.0, -1.0, 5000.0  # shaft 2400 rpm, outer ring creeping backward at 60 rpm
 
 
-def _creep_record(duration_s=6.0, seed=0):
+def _creep_record(duration_s=6.0, seed=0, fs=FS, fr=FR, fo=FO):
     """Outer-race resonance bursts at m_O (f_r - f_o), projected by the turning ring (as in test_creep)."""
     rng = np.random.default_rng(seed)
-    fd = fault_multiples(PAPER)["outer"] * (FR - FO)
-    n = int(FS * duration_s)
+    fd = fault_multiples(PAPER)["outer"] * (fr - fo)
+    n = int(fs * duration_s)
     x = np.zeros(n)
     tk = np.arange(0.01, duration_s - 0.01, 1.0 / fd)
-    np.add.at(x, np.round(tk * FS).astype(int), np.cos(2 * np.pi * FO * tk + 0.3))
-    th = np.arange(int(0.01 * FS)) / FS
+    np.add.at(x, np.round(tk * fs).astype(int), np.cos(2 * np.pi * fo * tk + 0.3))
+    th = np.arange(int(0.01 * fs)) / fs
     x = np.convolve(x, np.exp(-th / 2e-3) * np.sin(2 * np.pi * 1600 * th))[:n]
     return x + 0.5 * x.std() * rng.standard_normal(n)
 

@@ -49,7 +49,7 @@ import numpy as np
 from thermobearing.errors import InputError
 from thermobearing.renames import renamed_attr, renamed_kwargs
 from thermobearing.model.params import Bearing, Material, Pedestal, RunParams, preset, with_overrides
-from thermobearing.model.thermal import fit_clearance_m
+from thermobearing.model.thermal import fit_clearance_for
 
 __all__ = ["SpinLaw", "MATERIALS", "DEFAULT_LAW", "LAW_NAMES", "spin_laws", "get_law", "clearance_growth_m",
            "outer_spin_rpm", "temperature_for_spin_K", "spin_for_bearing", "SpinEstimate", "spin_rpm_for",
@@ -112,17 +112,10 @@ def _paper() -> RunParams:
 
 def _growth_ratio(p: RunParams, temperature_K) -> np.ndarray:
     """g(T) / d_0 for the parameters of a run."""
-    def clearance(T):
-        return fit_clearance_m(np.asarray(T, dtype=float), outer_diameter_m=p.bearing.outer_diameter_m,
-                               fit_clearance_ref_m=p.pedestal.fit_clearance_m,
-                               pedestal_outer_diameter_m=p.pedestal.outer_diameter_m,
-                               reference_temperature_K=p.pedestal.reference_temperature_K,
-                               bearing_expansion_per_K=p.bearing_material.expansion_per_K,
-                               pedestal_expansion_per_K=p.pedestal_material.expansion_per_K,
-                               formula=p.model.clearance_formula)
     # delta_0 through the same arithmetic at T_0 (not the parameter itself), so that the growth is exactly 0
     # there: (d_0 + delta_0) - d_0 differs from delta_0 in its last bits, which read as a -1e-13 rpm spin
-    g = clearance(temperature_K) - clearance(p.pedestal.reference_temperature_K)
+    g = (fit_clearance_for(p, np.asarray(temperature_K, dtype=float))
+         - fit_clearance_for(p, np.asarray(p.pedestal.reference_temperature_K, dtype=float)))
     return g / p.bearing.outer_diameter_m
 
 

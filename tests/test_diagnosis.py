@@ -200,6 +200,7 @@ def test_discrete_comb_in_the_raw_ses_alone_is_not_a_fault():
     d = diagnose(x, FS, bearing=B6205, speed_rpm=RPM)
     assert d.methods["raw"].evidence["inner"].n_significant >= 3  # the raw SES does show it
     assert d.verdict == "not diagnosable", d.reason
+    assert "strictly periodic" in d.reason and "slip" in d.reason  # says why, for a user's synthetic test
     # the same comb as a slipping impulse train (a bearing signal) survives CPW and is "inner"
     assert diagnose(impulse_train(fi), FS, bearing=B6205, speed_rpm=RPM).verdict == "inner"
 

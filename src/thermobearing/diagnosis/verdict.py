@@ -428,7 +428,8 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
         reason = (f"the raw SES shows {article} {uncorroborated} comb ({e.n_significant} harmonics at "
                   f"{e.ratio:.4f} x the kinematic value) that neither the CPW nor the "
                   f"{'DRS + ' if s.drs else ''}kurtogram "
-                  f"SES confirms as its verdict: discrete components, not a bearing signal")
+                  f"SES confirms as its verdict: discrete components (strictly periodic), not a bearing "
+                  f"signal, whose impacts jitter with a 1-2 % random slip (docs/diagnosis.rst §2)")
     elif any(m.verdict == "not diagnosable" for m in methods.values()):
         verdict, method = "not diagnosable", None
         reason = "ambiguous: two families of similar strength, or a single harmonic only"

@@ -34,6 +34,13 @@ def notice(old: str, new: str, where: str = "", stacklevel: int = 3) -> None:
     warnings.warn(f"{old} is deprecated{at}: use {new}", RenamedWarning, stacklevel=stacklevel)
 
 
+def both_given(new: str, new_value: str, old: str, old_value: str, where: str = "") -> InputError:
+    """The one-line refusal of a new spelling and its deprecated one given together (values as shown)."""
+    at = f" in {where}" if where else ""
+    return InputError(f"{new} {new_value} and {old} {old_value} are both given{at}: they are the same quantity; "
+                      f"give only {new} ({old} is its deprecated spelling)")
+
+
 def rename_keys(mapping: dict, renames: dict, where: str = "") -> dict:
     """A copy of ``mapping`` with each old key of ``renames`` (old -> new) under its new name, with a
     notice; an :class:`InputError` when a mapping holds both spellings."""
@@ -42,9 +49,7 @@ def rename_keys(mapping: dict, renames: dict, where: str = "") -> dict:
         if old in out:
             value = out.pop(old)
             if new in out:
-                at = f" in {where}" if where else ""
-                raise InputError(f"{new} = {out[new]!r} and {old} = {value!r} are both given{at}: they are the same "
-                                 f"quantity; give only {new} ({old} is its deprecated spelling)")
+                raise both_given(new, f"= {out[new]!r}", old, f"= {value!r}", where)
             notice(f"key {old!r}", f"{new!r}", where, stacklevel=4)
             out[new] = value
     return out
@@ -81,14 +86,12 @@ def resolve_aliases(args, dests: dict | None = None) -> None:
         new_value = getattr(args, new_dest, None)
         if isinstance(old_value, list):  # append options (--setting): the old ones after the new ones
             if new_value:
-                raise InputError(f"{new_flag} {' '.join(new_value)!r} and {old_flag} {' '.join(old_value)!r} are "
-                                 f"both given: give only {new_flag} ({old_flag} is its deprecated spelling)")
+                raise both_given(new_flag, repr(' '.join(new_value)), old_flag, repr(' '.join(old_value)))
             notice(old_flag, new_flag, stacklevel=2)
             setattr(args, new_dest, list(old_value))
             continue
         if new_value is not None:
-            raise InputError(f"{new_flag} {new_value!r} and {old_flag} {old_value!r} are both given: they are the same "
-                             f"quantity; give only {new_flag} ({old_flag} is its deprecated spelling)")
+            raise both_given(new_flag, repr(new_value), old_flag, repr(old_value))
         notice(old_flag, new_flag, stacklevel=2)
         setattr(args, new_dest, old_value)
 
@@ -126,8 +129,7 @@ def renamed_kwargs(**renames):
                     value = kwargs.pop(old)
                     if new in kwargs or position[new] < len(args):
                         given = kwargs[new] if new in kwargs else args[position[new]]
-                        raise InputError(f"{new} = {given!r} and {old} = {value!r} are both given: they are the same "
-                                         f"quantity; give only {new} ({old} is its deprecated spelling)")
+                        raise both_given(new, f"= {given!r}", old, f"= {value!r}")
                     notice(f"{shown}({old}=)", f"{new}=", stacklevel=3)
                     kwargs[new] = value
             return f(*args, **kwargs)

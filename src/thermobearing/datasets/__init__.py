@@ -129,6 +129,11 @@ def path(name: str, *, download: bool = True) -> Path:
     return fetch([name])[0]
 
 
+def _verified(path: Path, name: str) -> bool:
+    """``path`` is a file holding the published record ``name`` (its registered SHA-256)."""
+    return path.is_file() and sha256(path) == entry(name)["sha256"]
+
+
 def sha256(file) -> str:
     """SHA-256 of a file, hex."""
     h = hashlib.sha256()
@@ -210,7 +215,7 @@ def fetch(names=None, *, source=None, url: str | None = None, cache=None, progre
             raise InputError(f"--from {str(source)!r} is not allowed: it must be a folder holding <dataset>/<file>")
         for name in wanted:
             e, dst, src = entry(name), root / name, src_root / name
-            if dst.is_file() and sha256(dst) == e["sha256"]:
+            if _verified(dst, name):
                 say(f"{name}: already in {root}, verified")
             elif not src.is_file():
                 raise InputError(f"{src}: missing from the --from folder ({name}); {FETCH_HINT}")
@@ -228,12 +233,12 @@ def fetch(names=None, *, source=None, url: str | None = None, cache=None, progre
         here = local_dir() if cache is None else None
         in_place = set()
         for name in wanted:
-            if here is not None and (here / name).is_file() and sha256(here / name) == entry(name)["sha256"]:
+            if here is not None and _verified(here / name, name):
                 say(f"{name}: in {ENV_DATA} ({here}), SHA-256 verified; nothing downloaded")
                 out.append(here / name)
                 in_place.add(name)
                 continue
-            had = (root / name).is_file() and sha256(root / name) == entry(name)["sha256"]
+            had = _verified(root / name, name)
             try:
                 out.append(Path(store.fetch(name, progressbar=progress)))
             except ValueError as exc:  # pooch: hash mismatch

@@ -8,6 +8,7 @@ diagnosis of it uses them, as the simulation did. Any other recording uses the n
 from __future__ import annotations
 
 import dataclasses
+import math
 
 from thermobearing.errors import InputError
 from thermobearing.renames import renamed_kwargs
@@ -54,11 +55,14 @@ def recording_spin_law(metadata: dict, bearing, speed_rpm: float, temperature_K:
         from thermobearing.model.params import with_overrides
 
         p = dataclasses.replace(loads_toml(config, config_source(metadata)), bearing=bearing)
-        simulated = metadata.get("attrs", {}).get("mean_omega_o_rpm")
-        if p.model.spin_mode != "prescribed" and law is None and _finite(simulated):
+        try:
+            mean_rpm = float(metadata.get("attrs", {}).get("mean_omega_o_rpm"))
+        except (TypeError, ValueError):  # absent, or not a number
+            mean_rpm = math.nan
+        if p.model.spin_mode != "prescribed" and law is None and math.isfinite(mean_rpm):
             # The model's own spin (eq 22) is what the run did: no law describes it better than the
             # run's own mean (a law here would invent a spin the file contradicts).
-            file_rpm, mean_rpm = float(p.operating.speed_rpm), float(simulated)
+            file_rpm = float(p.operating.speed_rpm)
 
             def as_simulated(speed_rpm, T):
                 return mean_rpm * float(speed_rpm) / file_rpm
@@ -84,9 +88,3 @@ def recording_spin_law(metadata: dict, bearing, speed_rpm: float, temperature_K:
     est = spin_for_bearing(bearing, speed_rpm, temperature_K, law)
     return est.name, est.as_dict()
 
-
-def _finite(v) -> bool:
-    try:
-        return v is not None and float(v) == float(v) and abs(float(v)) != float("inf")
-    except (TypeError, ValueError):
-        return False

@@ -209,4 +209,5 @@ def test_the_laws_not_used_are_shown_beside_the_one_used(capsys):
     sim = with_overrides(preset(), temperature_K=600.0, spin_mode="prescribed")
     assert others[sim.model.spin_law] == pytest.approx(spin_law_rpm(sim), rel=1e-9)
     assert main(["frequencies", "--speed-rpm", "2400", "--temperature-K", "600"]) == 0
-    assert "model.spin_law" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "model.spin_law" in out and "tables -78.35 rpm (fit)" in out  # a fitted law says so

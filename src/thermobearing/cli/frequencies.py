@@ -19,7 +19,7 @@ from thermobearing.model.catalogue import get_bearing
 from thermobearing.errors import InputError
 from thermobearing.renames import add_alias
 from thermobearing.model.kinematics import DefectFrequencies, bearing_frequencies
-from thermobearing.model.spin import DEFAULT_LAW, LAW_NAMES, MATERIALS, spin_for_bearing
+from thermobearing.model.spin import DEFAULT_LAW, LAW_NAMES, MATERIALS, get_law, spin_for_bearing
 
 #: ``--spin-law`` names; ``paper2021`` is the earlier name of ``tables``.
 SPIN_LAWS = LAW_NAMES
@@ -223,7 +223,8 @@ def format_table(r: dict) -> str:
         if r.get("spin_law"):
             lines.append(f"spin law  {r['spin_law']['reason']}")
         if r.get("other_spin_laws_rpm"):
-            lines.append("other laws " + ", ".join(f"{k} {_signed(v, 2)} rpm" for k, v in r["other_spin_laws_rpm"].items())
+            lines.append("other laws " + ", ".join(f"{k} {_signed(v, 2)} rpm ({get_law(k).kind})"
+                                                  for k, v in r["other_spin_laws_rpm"].items())
                          + " (a prescribed-mode simulation uses its model.spin_law, default tables)")
     lines.append("")
     head = f"{'':8}{'fixed [Hz]':>14}{'x shaft':>10}"

@@ -68,6 +68,12 @@ def _read(path: Path, channel, max_samples: int) -> dict:
         ds = xr.open_dataset(path, engine=engine, decode_times=False, decode_timedelta=False)
     with ds:
         name = "pedestal_acceleration" if channel is None else str(channel)
+        source = None
+        on_time = [str(v) for v in ds.data_vars if ds[v].dims == ("time",)]
+        if channel is None and name not in ds.data_vars and len(on_time) == 1:
+            # Not a simulation of this package: its one time series is the recording, as the one
+            # vector of a generic .mat file or the first column of a CSV file is.
+            name, source = on_time[0], "the file's only variable on 'time'"
         if name not in ds.data_vars:
             raise InputError(f"{path}: no variable {name!r}: available are " + ", ".join(map(str, ds.data_vars)))
         da = ds[name]
@@ -94,6 +100,8 @@ def _read(path: Path, channel, max_samples: int) -> dict:
                     mean_omega_o_rpm=attrs.get("mean_omega_o_rpm"), attrs=attrs)
         fs = 1.0 / float(np.median(dt))
         fs = float(round(fs)) if abs(fs - round(fs)) < 1e-9 * fs else fs
+        if source is not None:
+            meta["channel_source"] = source
         return dict(samples=da.values, fs=fs, unit=str(da.attrs.get("units", "unknown")),
                     channel=name, rpm=rpm, meta=meta)
 

@@ -21,7 +21,8 @@ unknown, by the file's first bytes:
   columns of three-decimal values, 20,480 rows, no sidecar): 20 kHz, 2000 rpm, channels ch1..ch8.
 * NetCDF simulations of this package (:mod:`thermobearing.io.netcdf`): variable
   ``pedestal_acceleration`` on a ``time`` coordinate with time units, rpm from the attribute
-  ``operating.speed_rpm``.
+  ``operating.speed_rpm``. Any other NetCDF file: the variable named by ``channel``, by default
+  the file's only 1-D variable on ``time`` (several: an error naming them).
 
 Only regular files are read, and no file may declare more than :data:`MAX_SAMPLES` samples per
 channel (checked before loading); see docs/howto/limits.rst for every limit.
@@ -425,7 +426,8 @@ def read_signal(path, channel=None, fs_Hz=None, sensitivity=None, *, speed_rpm=N
         The file.
     channel : str or int, optional
         CWRU: ``DE`` (default), ``FE``, ``BA`` or a variable name; MFPT: ``gs``; generic .mat and
-        NetCDF: a variable name (NetCDF default ``pedestal_acceleration``); WAV/CSV/IMS: a 0-based
+        NetCDF: a variable name (NetCDF default ``pedestal_acceleration``, else the file's only variable
+        on ``time``); WAV/CSV/IMS: a 0-based
         column index, ``ch1``..``chN`` (1-based) or a header name (default: the first column).
     fs_Hz : float, optional
         Sampling rate, Hz; overrides the file's (needed for CSV without sidecar or time column).

@@ -16,6 +16,37 @@ from thermobearing.errors import InputError
 from thermobearing.io.readers import read_signal
 
 
+@pytest.mark.data
+def test_an_impulsive_band_with_a_weak_comb_of_the_bearing_is_not_healthy():
+    """The last 5 s of CWRU 222 (a ball fault, Y2): an impulsive kurtogram band (excess kurtosis 15.7)
+    and, in the CPW SES, a 2 x BSF comb of two harmonics (15 and 12 dB, p = 3e-5), one harmonic short of
+    significance. The comb explained the impacts, so the record was not ``impulsive``, and it was called
+    ``healthy``: impacts at a rate of the bearing's own fault are no evidence of health."""
+    sig = read_signal(need("cwru/222.mat"))
+    x = sig.samples[-int(5 * sig.fs_Hz):]
+    d = diagnose(x, sig.fs_Hz, bearing="6205-2RS", speed_rpm=sig.speed_rpm)
+    assert d.verdict == "not diagnosable" and d.level == "impulsive", d.reason
+    assert "ball comb in the cpw SES" in d.reason and "not evidence of health" in d.reason, d.reason
+
+
+def test_another_sources_comb_comes_before_the_bearings_own_as_the_source_of_impacts():
+    """The rule leaves alone what another source explains: a comb of another bearing or a gear
+    (``foreign``) in either SES is the impacts' source, before a weak comb of this bearing's own,
+    which may be made of its lines (so CWRU's healthy fan-end bearing, hearing the drive-end fault,
+    stays ``healthy``: tests/test_diagnosis_real.py)."""
+    import dataclasses
+
+    from thermobearing.diagnosis.levels import impact_source
+    from thermobearing.diagnosis.settings import DEFAULTS
+
+    d = diagnose(impulse_train(freqs().bpfo_Hz, snr=0.5, seed=3), FS, bearing=B6205, speed_rpm=RPM)
+    own = {k: dataclasses.replace(m, foreign=()) for k, m in d.methods.items()}
+    kind, _method, fault, _ = impact_source(own, DEFAULTS)
+    assert (kind, fault) == ("comb", "outer")
+    other = {k: dataclasses.replace(m, foreign=(123.0,)) if k == "kurtogram" else m for k, m in own.items()}
+    assert impact_source(other, DEFAULTS)[:2] == ("foreign", "kurtogram")
+
+
 def _netcdf(path, x, fs, **more):
     import xarray as xr
     t = np.arange(x.size) / fs

@@ -154,18 +154,46 @@ def impulsive_band(kg, duration_s: float, s: Settings) -> tuple[bool, float]:
 def periodic_source(methods: dict, s: Settings) -> bool:
     """Some periodic pattern is in the CPW or kurtogram SES: a family comb with ``min_harmonics``
     harmonics and its fundamental (significant or not), a cage comb, or another source's comb."""
-    for name in SIGNIFICANCE_METHODS:
-        m = methods.get(name)
-        if m is None:
-            continue
+    return impact_source(methods, s) is not None
+
+
+def impact_source(methods: dict, s: Settings):
+    """The periodic pattern in the CPW or kurtogram SES that could be the source of an impulsive band:
+    ``("foreign", method, None, None)`` for another source's comb (another bearing, a gear: it explains
+    the impacts), else ``("comb", method, fault, evidence)`` for a comb of one of this bearing's
+    families with ``min_harmonics`` harmonics and its fundamental (significant or not), or
+    ``("cage", method, "ball", evidence)`` for a cage comb; None when there is none.
+
+    Another source's comb is looked for first, in both SES: where it is, a weak comb of this
+    bearing's may be its lines (its harmonics and sidebands fall in our windows), as for naming."""
+    spectra = [(name, methods[name]) for name in SIGNIFICANCE_METHODS if methods.get(name) is not None]
+    for name, m in spectra:
         if m.foreign:
-            return True
-        if any(e.detector == "comb" and e.n_significant >= s.min_harmonics and has_fundamental(e, s)
-               for e in m.evidence.values()):
-            return True
+            return ("foreign", name, None, None)
+    for name, m in spectra:
+        for fault, e in m.evidence.items():
+            if e.detector == "comb" and e.n_significant >= s.min_harmonics and has_fundamental(e, s):
+                return ("comb", name, fault, e)
         if m.cage is not None and m.cage.n_significant >= s.min_harmonics and m.cage.fundamental_dB >= s.threshold_dB:
-            return True
-    return False
+            return ("cage", name, "ball", m.cage)
+    return None
+
+
+def impulsive_reason(kg, kz: float, source, s: Settings) -> str:
+    """The reason of a ``not diagnosable`` verdict at level ``impulsive``: the kurtogram band ``kg``
+    is impulsive (``kz`` standard errors over Gaussian noise) and ``source`` (:func:`impact_source`)
+    is None or a comb of this bearing's own families, too weak for a verdict or for significance."""
+    band = (f"impulsive band {kg.band_Hz[0]:.0f}-{kg.band_Hz[1]:.0f} Hz (excess kurtosis "
+            f"{kg.kurtosis_max:.3g}, {kz:.0f} standard errors over Gaussian noise)")
+    if source is None:
+        return f"{band} with no fault family and no other periodic source in its SES: impacts at irregular intervals"
+    kind, method, fault, e = source
+    lines = ", ".join(f"{ln.order}x at {ln.found_Hz:.1f} Hz ({ln.prominence_dB:.0f} dB)"
+                      for ln in e.lines if ln.significant and ln.kind == "harmonic")
+    what = "a cage-rate (FTF) comb" if kind == "cage" else f"{'an' if fault[0] in 'aeiou' else 'a'} {fault} comb"
+    return (f"{band} and {what} in the {method} SES ({lines}; p = {e.p_value:.2g}) too weak to name "
+            f"(significance needs {s.min_harmonics + 1} harmonics, a verdict a score of {s.min_score:g}): "
+            f"impacts at a rate of this bearing, not evidence of health")
 
 
 def record_length_notes(fams: dict, fr: float, fo: float, fs: float, n_block: int, duration_s: float,

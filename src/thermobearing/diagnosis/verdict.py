@@ -90,7 +90,8 @@ from thermobearing.diagnosis.evidence import (DECOY_RATIOS, FamilyEvidence, Line
                        search_tolerance, spin_Hz)
 from thermobearing.model.params import Bearing, Operating
 from thermobearing.diagnosis.levels import (family_significance, has_fundamental, impulsive_band, method_verdict,
-                                            periodic_source, qualifies, record_length_notes, suspect_of)
+                                            impact_source, impulsive_reason, qualifies, record_length_notes,
+                                            suspect_of)
 from thermobearing.diagnosis.patterns import (explaining_family, intermodulation_of, stronger_explains,
                                               vc_ball_lines, vc_comb, vc_explains, vc_note)
 from thermobearing.diagnosis.significance import band_metrics, fault_bands
@@ -489,13 +490,13 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
                   f"intermodulation), not a localized defect")
         verdict, ratio, slip, spin = "not diagnosable", None, None, None
     unexplained = False
-    if verdict == "healthy" and impulsive and not periodic_source(methods, s):
-        # Impacts at random intervals: no family, but not healthy either (a ball defect that strikes
-        # only when its spin axis brings it into contact, looseness, electrical discharges).
+    source = impact_source(methods, s) if verdict == "healthy" and impulsive else None
+    if verdict == "healthy" and impulsive and (source is None or source[0] != "foreign"):
+        # Impacts at random intervals (a ball defect that strikes only when its spin axis brings it
+        # into contact, looseness, electrical discharges), or at the rate of one of this bearing's
+        # families whose comb is too weak to name: evidence of impacts, not of health.
         verdict, method, unexplained = "not diagnosable", None, True
-        reason = (f"impulsive band {kg.band_Hz[0]:.0f}-{kg.band_Hz[1]:.0f} Hz (excess kurtosis "
-                  f"{kg.kurtosis_max:.3g}, {kz:.0f} standard errors over Gaussian noise) with no fault family "
-                  f"and no other periodic source in its SES: impacts at irregular intervals")
+        reason = impulsive_reason(kg, kz, source, s)
     if verdict in ("healthy", "not diagnosable"):
         reason += vc_note(methods, z_fc)
         reason += record_length_notes(fams, fr, fo, fs, n_block, x.size / fs, s)

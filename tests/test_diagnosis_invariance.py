@@ -16,6 +16,32 @@ from thermobearing.errors import InputError
 from thermobearing.io.readers import read_signal
 
 
+def _summary(d):
+    return d.verdict, d.level, d.suspect, d.method, d.kurtogram.band_Hz
+
+
+@pytest.mark.parametrize("transform", [
+    pytest.param(lambda x: 9.81 * x, id="g-to-m/s2"),
+    pytest.param(lambda x: 1e-3 * x, id="x1e-3"),
+    pytest.param(lambda x: -x, id="sign"),
+    pytest.param(lambda x: x + 3.0 * x.std(), id="offset"),
+    pytest.param(lambda x: x + 5.0 * x.std() * np.linspace(-1.0, 1.0, x.size), id="drift"),
+    pytest.param(lambda x: x + x.std() * (2.0 + np.linspace(0.0, 4.0, x.size)), id="offset-and-drift"),
+])
+def test_unit_sign_offset_and_drift_change_no_score(transform):
+    """The least-squares line is removed before the chain (diagnosis.blocks), so a sensor's offset and
+    linear drift leave every score as it is, to rounding; the mean alone left a ramp whose wrap-around
+    step the pre-whitening turned into an impulse (CWRU fan-end 300, an outer fault, read ``not
+    diagnosable``, suspect ball, with a drift of 0.3 x RMS over the record)."""
+    x = impulse_train(freqs().bpfo_Hz, snr=0.5, seed=3)
+    d0 = diagnose(x, FS, bearing=B6205, speed_rpm=RPM)
+    d1 = diagnose(transform(x), FS, bearing=B6205, speed_rpm=RPM)
+    assert d0.verdict == "outer", d0.reason
+    assert _summary(d1) == _summary(d0)
+    for k, v in d0.scores.items():
+        assert d1.scores[k] == pytest.approx(v, abs=1e-6), (k, d1.scores, d0.scores)
+
+
 @pytest.mark.data
 def test_an_impulsive_band_with_a_weak_comb_of_the_bearing_is_not_healthy():
     """The last 5 s of CWRU 222 (a ball fault, Y2): an impulsive kurtogram band (excess kurtosis 15.7)

@@ -81,7 +81,9 @@ def one_block(x, fs, s, top, fmax, scale, prep, kurtogram=True):
     n_fast = x.size
     while _fft.next_fast_len(n_fast, real=True) != n_fast:
         n_fast -= 1
-    x = x[:n_fast] - x[:n_fast].mean()
+    # The least-squares line, not only the mean, is removed (Settings.detrend): a sensor's offset
+    # and slow drift carry no bearing information.
+    x = _sig.detrend(x[:n_fast], type="linear") if s.detrend else x[:n_fast] - x[:n_fast].mean()
     # Every threshold is a ratio: work at unit peak so that 1e-160 g is as good as 1 g (fourth
     # powers of the kurtogram underflow otherwise). The SES kept in the result are those of the
     # signal at unit peak (the pre-whitened ones carry no unit anyway).

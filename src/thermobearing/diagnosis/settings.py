@@ -113,6 +113,14 @@ class Settings:
     edge_taper : float
         Fraction of the record, at each end, tapered to zero (Tukey) before the circular (FFT)
         processing, so that the wrap-around from the last sample to the first is not an impulse.
+    detrend : bool
+        Each record (each block of a long one) loses its least-squares line before the chain, not
+        only its mean (``False``): a sensor's offset and slow drift carry no bearing information,
+        and a ramp left in is, after the circular wrap, a step that pre-whitening turns into an
+        impulse. With the mean only, a drift of 0.3 x RMS over the record turned CWRU fan-end 300
+        (an outer fault, a marginal record) from ``outer`` to ``not diagnosable``; with the line
+        removed every score is the same, to rounding, under any offset and linear drift
+        (docs/diagnosis.rst §5, "What carries no bearing information").
     resolution_factor : float
         The SES resolution fs/N must be at most the smallest sideband spacing divided by this.
     ball_pattern : bool
@@ -308,6 +316,7 @@ class Settings:
     corroborate_raw: bool = True
     corroborate_verdict: bool = True
     edge_taper: float = 0.01
+    detrend: bool = True
     ball_pattern: bool = True
     ball_harmonics: int = 6
     ball_smear: float = 0.005

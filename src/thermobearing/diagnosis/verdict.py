@@ -20,7 +20,8 @@ the outer-ring spin that would explain it.
 Four general rules, each in :class:`Settings`; the first three apply docs/diagnosis.rst §2, the
 fourth is this package's (its physics is in the ``Settings`` docstring):
 
-* the record's ends are tapered (``edge_taper``): all processing is circular, and the jump from
+* the record's least-squares line is removed (a sensor's offset and drift) and its ends are
+  tapered (``edge_taper``): all processing is circular, and the jump from
   the last sample to the first would otherwise be an impulse that pre-whitening magnifies into the
   most impulsive band of the kurtogram;
 * the kurtogram band must lie above the envelope frequencies searched (``kurtogram_min_factor``):

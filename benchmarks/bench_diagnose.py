@@ -312,6 +312,7 @@ def resampled_campaign(data: Path, factor: int, seeds, settings=DEFAULTS):
 def campaign(data: Path, settings=DEFAULTS):
     """Verdicts on other channels and on independent segments (see the module docstring)."""
     counts: dict[tuple[str, str], int] = {}
+    wrong: list[str] = []
     t0, n = time.perf_counter(), 0
     for name, path, label, _grade in records(data):
         bearing, channel, rpm = SETUP[name]
@@ -331,12 +332,17 @@ def campaign(data: Path, settings=DEFAULTS):
                                 "wrong fault" if d.verdict in LABELS[1:] else d.verdict)
                         key = (f"{name} {ch}{tag}" if name == "cwru" else name, kind)
                         counts[key] = counts.get(key, 0) + 1
+                        if kind == "wrong fault":
+                            wrong.append(f"{path.name} {ch} searched for {bname}, segment {k + 1} of {n_seg}: "
+                                         f"{d.verdict} ({d.reason[:120]})")
     kinds = ("right", "healthy", "not diagnosable", "wrong fault")
     print(f"\nspecificity campaign: {n} diagnoses in {time.perf_counter() - t0:.1f} s")
     print(f"{'':15s}" + "".join(f"{k:>17s}" for k in kinds))
     for group in sorted({g for g, _ in counts}):
         print(f"{group:15s}" + "".join(f"{counts.get((group, k), 0):17d}" for k in kinds))
     print(f"wrong-fault verdicts: {sum(v for (g, k), v in counts.items() if k == 'wrong fault')} of {n}")
+    for line in wrong:
+        print(f"  {line}")
 
 
 if __name__ == "__main__":

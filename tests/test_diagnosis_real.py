@@ -193,43 +193,50 @@ def test_fan_end_ball_faults_are_never_a_race_fault(path):
 
 
 @pytest.mark.parametrize("path", _fan_end("inner"))
-def test_fan_end_inner_faults_are_inner_with_carriers(path):
+def test_fan_end_inner_faults_are_inner(path):
     """Fan-end inner-race faults (6203-2RS, FE channel) are ``inner``. On the 6203 BPFI - f_i lies
     within 1 % of 2 x BSF, so in 272 (0.021 in, 2 hp) the shaft sidebands of the BPFI harmonics form
     a 2 x BSF comb whose lines all lie on the inner-race pattern, while the BPFI carriers lie on no
-    ball pattern: it is the inner fault's (``carriers``, off by default; docs/diagnosis.rst §5), not a
-    ball fault. The other five are ``inner`` with the rule as without it."""
+    ball pattern: it is the inner fault's (``ball_carriers``, on by default; docs/diagnosis.rst §5),
+    not a ball fault. The other five are ``inner`` with the rule as without it."""
     import dataclasses
 
     from thermobearing.diagnosis.settings import DEFAULTS
 
     sig = read_signal(path, channel="FE")
-    on = dataclasses.replace(DEFAULTS, carriers=True)
-    d = diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing("6203-2RS"), speed_rpm=sig.speed_rpm, settings=on)
+    d = diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing("6203-2RS"), speed_rpm=sig.speed_rpm)
     assert d.verdict == "inner", d.reason
     if path.name == "272.mat":
-        # with the default (carriers off: it names healthy simulations' stray combs, see the
-        # docs) the record is not called 'ball' any more (its 2 x BSF comb in the kurtogram's band
-        # has no cage sideband: ball_comb_cage), but not 'inner' either: the confusion the rule removes
-        d0 = diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing("6203-2RS"), speed_rpm=sig.speed_rpm)
+        # without the rule the 2 x BSF comb is a rival as strong as the inner comb: the confusion
+        # the rule removes (ball_comb_cage keeps it from being named: no cage sideband)
+        off = dataclasses.replace(DEFAULTS, ball_carriers=False)
+        d0 = diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing("6203-2RS"), speed_rpm=sig.speed_rpm, settings=off)
         assert (d0.verdict, d0.suspect) == ("not diagnosable", "ball"), d0.reason
         # and the same at 48 kHz (resampled, a sensor floor 40 dB down in the new band)
         from scipy.signal import resample_poly
         y = resample_poly(sig.samples, 4, 1)
         y = y + 0.01 * sig.samples.std() * np.random.default_rng(0).standard_normal(y.size)
-        d48 = diagnose(y, 4 * sig.fs_Hz, bearing=get_bearing("6203-2RS"), speed_rpm=sig.speed_rpm, settings=on)
+        d48 = diagnose(y, 4 * sig.fs_Hz, bearing=get_bearing("6203-2RS"), speed_rpm=sig.speed_rpm)
         assert (d48.verdict, d48.level) == (d.verdict, d.level), d48.reason
 
 
 def test_an_inner_fault_whose_sidebands_form_a_ball_comb_is_never_called_ball():
     """Fan-end 272 (inner race, 0.021 in, 2 hp): BPFI - f_i is 2 x BSF within 1 % on the 6203, so its
     lower shaft sidebands form a 2 x BSF comb. With a noise floor 40 dB down it was called ``ball``
-    in 5 of 6 noise seeds (one cage sideband 10.6 dB against 10); every line of that comb lies on
-    the inner comb's pattern, a verdict-grade comb in the CPW SES, so the verdict is withdrawn
-    (explained_verdict, docs/diagnosis.rst §5): never ``ball``, never ``healthy``."""
+    in 5 of 6 noise seeds (one cage sideband 10.6 dB against 10). Every line of that comb lies on
+    the inner comb's pattern, a verdict-grade comb in the CPW SES: by default the comb is no rival
+    (``ball_carriers``) and the record reads ``inner``; without that rule the ball verdict is still
+    withdrawn (``explained_verdict``, docs/diagnosis.rst §5): never ``ball``, never ``healthy``."""
+    import dataclasses
+
+    from thermobearing.diagnosis.settings import DEFAULTS
+
     sig = read_signal(DATA / "cwru_fan_end" / "272.mat", channel="FE")
     b = get_bearing("6203-2RS")
+    off = dataclasses.replace(DEFAULTS, ball_carriers=False)
     for seed in (0, 1):
         y = sig.samples + 0.01 * sig.samples.std() * np.random.default_rng(seed).standard_normal(sig.samples.size)
         d = diagnose(y, sig.fs_Hz, bearing=b, speed_rpm=sig.speed_rpm)
+        assert d.verdict == "inner", d.reason
+        d = diagnose(y, sig.fs_Hz, bearing=b, speed_rpm=sig.speed_rpm, settings=off)
         assert d.verdict == "not diagnosable" and d.suspect in ("inner", "ball"), d.reason

@@ -207,6 +207,29 @@ def stronger_explains(ev, other, contrast: float, other_contrast: float, sideban
             and explained_by(ev, other, sideband_Hz, other_sideband_Hz, s, df))
 
 
+def carried_combs(ev: dict, contrast: dict, families: dict, s: Settings, df: float) -> list:
+    """Families whose comb in one SES is a stronger family's lines (:func:`stronger_explains`):
+    no score and no rival in that SES's verdict.
+
+    With ``carriers`` every family is judged; with ``ball_carriers`` (on by default) the ball
+    family only. A race fault's lines modulated by the shaft or the cage fall near 2 x BSF
+    harmonics on common bearings (on the 6203 BPFI - f_i lies within 1 % of 2 x BSF, BPFO + f_r
+    within 2 %), while a race comb read on another race's pattern is what a healthy bearing's
+    varying-compliance comb and its shaft products look like where BPFO lies near BPFI - 2 f_r
+    (the paper's bearing at 2400 rpm): there ``carriers`` names the products ``inner``
+    (docs/diagnosis.rst §5). ``families`` maps each family to its (fundamental, sideband spacing) Hz.
+    """
+    judged = [a for a in families if s.carriers or (s.ball_carriers and a == "ball")]
+    return [a for a in judged for b in families if a != b
+            and (s.carriers or _fundamental_significant(ev[b]))
+            and stronger_explains(ev[a], ev[b], contrast[a], contrast[b], families[a][1], families[b][1], s, df)]
+
+
+def _fundamental_significant(ev) -> bool:
+    """The comb's first harmonic is itself a significant line (not only over ``threshold_dB``)."""
+    return any(ln.kind == "harmonic" and ln.order == 1 and ln.significant for ln in ev.lines)
+
+
 def explaining_family(ev, fault: str, methods, families: dict, s: Settings):
     """(family, method) whose comb, in the CPW or kurtogram SES, :func:`stronger_explains` the comb
     ``ev`` of ``fault``, or None; ``families`` maps each family to its (fundamental, sideband

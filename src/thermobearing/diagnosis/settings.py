@@ -223,6 +223,16 @@ class Settings:
         (100-500 K, 10-40 dB and noise-free, settling dropped; ``rolling`` spin law) are named a
         fault (3 without; with the simulation's own law 9 and 3), and
         the simulated inner fault at 500 K, 20 dB, seed 1 reads ``outer``.
+    ball_carriers : bool
+        ``carriers`` for the ball family alone (:func:`thermobearing.diagnosis.patterns.carried_combs`):
+        a ball comb every significant harmonic of which lies on a stronger, verdict-grade race comb's
+        measured pattern (with harmonics of its own off the ball's, and its fundamental a
+        significant line) gives neither a score nor a rival in that SES. On by default: a race
+        fault's shaft- or cage-modulated lines fall near the 2 x BSF harmonics (on the 6203
+        BPFI - f_i within 1 %, BPFO + f_r within 2 %), and a damaged ball's comb carries no race
+        harmonics. Fan-end 272 (an inner-race fault) reads ``inner`` with it, ``not diagnosable``
+        (suspect ball) without; the healthy simulations, the simulated ball faults and the other
+        real records read the same (docs/diagnosis.rst §5).
     explained_verdict : bool
         A verdict carried by a peak comb every significant harmonic of which lies on another
         family's measured pattern in the CPW or kurtogram SES (that family a verdict-grade comb
@@ -327,6 +337,7 @@ class Settings:
     shaft_resolved: bool = False
     shaft_extra_harmonics: int = 5
     carriers: bool = False
+    ball_carriers: bool = True
     explained_verdict: bool = True
     intermodulation: bool = False
     varying_compliance: bool = True

@@ -91,7 +91,7 @@ from thermobearing.diagnosis.evidence import (DECOY_RATIOS, FamilyEvidence, Line
 from thermobearing.model.params import Bearing, Operating
 from thermobearing.diagnosis.levels import (family_significance, has_fundamental, impulsive_band, method_verdict,
                                             periodic_source, qualifies, record_length_notes, suspect_of)
-from thermobearing.diagnosis.patterns import (explaining_family, intermodulation_of, stronger_explains,
+from thermobearing.diagnosis.patterns import (carried_combs, explaining_family, intermodulation_of,
                                               vc_ball_lines, vc_comb, vc_explains, vc_note)
 from thermobearing.diagnosis.significance import band_metrics, fault_bands
 from thermobearing.diagnosis.result import Diagnosis, MethodResult  # noqa: F401  (public here)
@@ -316,14 +316,9 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
             vc_explained.append("inner")
         if intermod:
             con["inner"] = min(con["inner"], 0.0)
-        if s.carriers:
-            # A comb made of another family's lines (its harmonics and their modulation sidebands)
-            # is that family's: which carriers are there tells them apart (diagnosis.patterns).
-            # The explaining family must be a verdict-grade comb, and the stronger one.
-            explained = [a for a in fams for b in fams if a != b and stronger_explains(
-                ev[a], ev[b], con[a], con[b], fams[a][1], fams[b][1], s, df)]
-        else:
-            explained = []
+        # A comb made of a stronger family's lines (its harmonics and their modulation sidebands)
+        # is that family's: which carriers are there tells them apart (carriers, ball_carriers).
+        explained = carried_combs(ev, con, fams, s, df)
         if s.ball_pattern and name != "raw":
             # Ball lines are slip-smeared and weak: integrate their energy (ball_pattern_evidence).
             # Not in the raw SES, whose discrete lines (shaft harmonics, their beats) fill the

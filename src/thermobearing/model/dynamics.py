@@ -28,7 +28,7 @@ from thermobearing.model.impacts import (_impacts, _mark_windows, _phi_direction
 from thermobearing.model.slots import (CONTACT_CODES, C_BETA, C_CONTACT, C_CP, C_CR, C_D0, C_DI, C_DIST, C_DIST_N,
     C_DIST_OFF, C_DM, C_DO, C_EU0, C_FCENT, C_FE_CLEAR, C_FE_MODE, C_FP, C_G, C_JO, C_K, C_KP, C_MI, C_MO,
     C_MOMENT, C_MUT, C_N_DEF, C_PD2, C_PHE0, C_PROF_N, C_PROF_OFF, C_PSI_DIR, C_RACE_O, C_RHO_I, C_SHAPE,
-    C_SLIP_DT, C_SLIP_N, C_SLIP_OFF, C_SPIN_MODE, C_SPIN_SLIP, C_TAU, C_VEB, C_VEP, C_VEP_PER_N, C_WI, C_WO_PRESC,
+    C_CT, C_SLIP_DT, C_SLIP_N, C_SLIP_OFF, C_SPIN_MODE, C_SPIN_SLIP, C_TAU, C_VEB, C_VEP, C_VEP_PER_N, C_WI, C_WO_PRESC,
     DEFECT_CODES, DIST_CODES, DIVERGED_NAN, DIVERGED_RANGE, D_CHI0, D_F_A, D_F_B, D_HALFW, D_H_A, D_H_B, D_INC,
     D_KIND, D_POS, D_RATIO, D_RHO, D_STRIDE, E_FIRST_A, E_FIRST_B, E_N_A, E_N_B, E_STRIDE, E_T_A, E_T_B, FE_CODES,
     KIND_BALL, KIND_INNER, KIND_OUTER, N_CONST, N_RECORD, N_STATE, OK, R_CONTACT, R_FPY, R_FPZ, R_QP, R_THO,
@@ -249,6 +249,7 @@ def _rhs(t, x, c, cos_j, sin_j, events, dx, ball_q, ct, st, cphe, sphe):
     eo = math.sqrt(yo * yo + zo * zo)
     qp = 0.0
     fp = 0.0
+    ft = 0.0
     cpo = 1.0
     spo = 0.0
     if eo >= c[C_CR] and eo > 0.0:
@@ -270,6 +271,13 @@ def _rhs(t, x, c, cos_j, sin_j, events, dx, ball_q, ct, st, cphe, sphe):
         fyo += -qp * cpo + fp * spo
         fzo += -qp * spo - fp * cpo
         torque -= fp * c[C_D0] * 0.5
+        # Tangential damping at the fit (pedestal.tangential_damping_N_s_m): against the ring
+        # centre's velocity along the bore, through the centre (no torque), so that it damps the
+        # rolling pendulum, which has no slip for a slip damper to act on (docs/model.rst §10).
+        if c[C_CT] != 0.0 and qp > 0.0:
+            ft = c[C_CT] * (vzo * cpo - vyo * spo)
+            fyo += ft * spo
+            fzo -= ft * cpo
     g = c[C_G]
     dx[YI] = vyi
     dx[ZI] = vzi
@@ -286,6 +294,8 @@ def _rhs(t, x, c, cos_j, sin_j, events, dx, ball_q, ct, st, cphe, sphe):
     else:
         dx[THC] = wm
     # Force of the ring on the pedestal, for the sensor model.
+    if ft != 0.0:
+        return qp, qp * spo + (fp + ft) * cpo, qp * cpo - (fp + ft) * spo
     return qp, qp * spo + fp * cpo, qp * cpo - fp * spo
 
 

@@ -37,7 +37,8 @@ def ring_step_limit_s(p: "RunParams", contact_force_N: float | None = None) -> f
     that eigenvalue stable at any step and only the oscillation limit remains. The 5 W figure is
     a design value: while the outer ring rattles (200-600 K under the ``"ei"`` unbalance law) Q_p
     peaks at 600-850 N (300 K) and above, where the fixed regularisation at 1 us is briefly outside RK4's real-axis stability
-    region; the adaptive form does not have that weakness. Pedestal contact damping c_p adds the real eigenvalue c_p / m_o.
+    region; the adaptive form does not have that weakness. Pedestal contact damping c_p adds the real eigenvalue c_p / m_o,
+    the tangential damping c_t likewise c_t / m_o.
     """
     m_o, j_o = outer_ring_mass_inertia(p)
     # sqrt(2 k_p / m_o) is the outer ring between pedestal and balls (k_b <= k_p at kN loads); it
@@ -50,8 +51,9 @@ def ring_step_limit_s(p: "RunParams", contact_force_N: float | None = None) -> f
     fp = p.pedestal.friction_coefficient
     adaptive = p.numerics.friction_regularization == "adaptive"
     dt_fric = math.inf if fp == 0 or adaptive or q == 0 else 2.78 * p.pedestal.friction_velocity_m_s * m_eff / (fp * q)
-    # Contact damping c_p adds a real eigenvalue -c_p/m_o.
-    cp = p.pedestal.contact_damping_N_s_m
+    # Contact damping c_p adds a real eigenvalue -c_p/m_o along the normal, the tangential damping
+    # c_t one of -c_t/m_o along the bore (it acts through the ring centre: no torque).
+    cp = max(p.pedestal.contact_damping_N_s_m, p.pedestal.tangential_damping_N_s_m)
     dt_damp = math.inf if cp == 0 else 2.78 * m_o / cp
     return min(dt_osc, dt_fric, dt_damp)
 

@@ -106,6 +106,9 @@ class Pedestal(_Validated):
     reference_temperature_K: float = _f(100.0, "temperature T_0 at which delta_0 holds", 1.0, 3000.0)
     contact_stiffness_N_m: float = _f(2.5e8, "Hooke contact stiffness k_p (eq 24)", 1e3, 1e12)
     contact_damping_N_s_m: float = _f(0.0, "contact damping c_p (eq 24)", 0.0, 1e7)
+    tangential_damping_N_s_m: float = _f(0.0, "tangential damping c_t at the fit (not in the paper): while in contact, "
+                                         "a viscous force -c_t v_c on the ring centre against its velocity v_c along "
+                                         "the bore; 0 is the paper", 0.0, 1e7)
     friction_coefficient: float = _f(0.2, "Coulomb friction f_p (eq 25)", 0.0, 2.0)
     friction_velocity_m_s: float = _f(5e-3, "regularisation velocity v_eps_p of the friction sign", 1e-6, 10.0)
 

@@ -171,6 +171,7 @@ def constants(p: RunParams, dv: Derived) -> np.ndarray:
     c[dyn.C_D0] = b.outer_diameter_m * s
     c[dyn.C_CR] = dv.radial_room_m
     c[dyn.C_KP], c[dyn.C_CP] = ped.contact_stiffness_N_m, ped.contact_damping_N_s_m
+    c[dyn.C_CT] = ped.tangential_damping_N_s_m
     c[dyn.C_FP], c[dyn.C_VEP] = ped.friction_coefficient, ped.friction_velocity_m_s
     c[dyn.C_MUT] = min(m.traction_coefficient, m.friction_limit)
     c[dyn.C_VEB] = m.traction_velocity_m_s

@@ -25,8 +25,10 @@ N_STATE = 11
  C_KP, C_CP, C_FP, C_VEP, C_MUT, C_VEB, C_G, C_FE_MODE, C_EU0, C_PHE0, C_FE_CLEAR,
  C_SPIN_MODE, C_WO_PRESC, C_TAU, C_SHAPE, C_CONTACT, C_MOMENT, C_FCENT,
  C_PSI_DIR, C_SPIN_SLIP, C_VEP_PER_N, C_N_DEF, C_PROF_N, C_PROF_OFF, C_DIST, C_DIST_N,
- C_DIST_OFF, C_SLIP_N, C_SLIP_OFF, C_SLIP_DT) = range(44)
-N_CONST = 44
+ C_DIST_OFF, C_SLIP_N, C_SLIP_OFF, C_SLIP_DT, C_CT) = range(45)
+N_CONST = 45
+# C_CT: the tangential damping c_t at the fit (pedestal.tangential_damping_N_s_m), on the ring
+# centre's velocity along the bore, only while the ring is in contact.
 # Cage slip (model.cage_slip_rms): C_SLIP_N values of the relative slip s(t) on a uniform grid of
 # C_SLIP_DT from t = 0, at C_SLIP_OFF; the ball set turns at omega_m (1 - s(t)).
 # C_WI is the shaft speed at constant speed; under a speed profile (C_PROF_N > 0 points, table at

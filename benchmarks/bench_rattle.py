@@ -13,10 +13,11 @@ said, the analysed window after 0.2 s. It prints, per case:
   the smallest distance of the ring centre from the bore centre over c_r (1: on the bore);
 * ``v_i``: RMS speed of the rotor (mm/s).
 
-Then the power balance of the rattle (no defect): the mean power of the unbalance force, of the
-pedestal friction and of the Hertz contact damping, and the change of the mechanical energy
-(kinetic, gravity, pedestal spring, Hertz springs) against their sum: the residual is what the
-integrator adds or loses. Prints figures; asserts nothing.
+Then the power balance of the rattle (no defect; :mod:`thermobearing.model.energy`): the mean power
+of the unbalance force, of the pedestal friction, of the Hertz contact damping and of the
+tangential damping at the fit (``pedestal.tangential_damping_N_s_m``), and the change of the
+mechanical energy (kinetic, gravity, pedestal spring, Hertz springs) against the work of every
+force: the residual is what the integrator adds or loses. Prints figures; asserts nothing.
 """
 from __future__ import annotations
 
@@ -27,9 +28,9 @@ import time
 import numpy as np
 
 from thermobearing.model import dynamics as dyn
-from thermobearing.model.kinematics import cage_speed
+from thermobearing.model.energy import power_balance as power_balance_of
 from thermobearing.model.params import preset, with_overrides
-from thermobearing.model.simulate import constants, derive, integrate_record
+from thermobearing.model.simulate import derive, integrate_record
 
 REF = dict(time_step_s=1e-6, friction_regularization="fixed")
 BALANCED = dict(unbalance_mode="constant", unbalance_offset_m=1e-5)  # ISO 1940 G2.5 at 2400 rpm: the default
@@ -71,45 +72,14 @@ def case(T, duration_s, **kw):
 
 
 def power_balance(T, duration_s, **kw):
-    """Mean powers (mW) of unbalance, pedestal friction and Hertz damping; energy residual (mJ)."""
+    """Mean powers (mW) of unbalance, pedestal friction, Hertz damping and the tangential damping at
+    the fit; energy residual (mJ) and total |work| (mJ), by :func:`thermobearing.model.energy.power_balance`."""
     p = _params(T, duration_s, defect="none", record_rate_Hz=200000.0 if kw.get("time_step_s", 5e-6) <= 1e-6
                 else 50000.0, **kw)
-    dv = derive(p)
-    c = constants(p, dv)
-    rec, _, _, _ = integrate_record(p, dv, progress=False)
-    t = (np.arange(rec.shape[0]) + 1) / p.numerics.record_rate_Hz
-    yi, zi, vyi, vzi, yo, zo, vyo, vzo = (rec[:, i] for i in range(8))
-    wi = dv.omega_i
-    wm = cage_speed(wi, dv.omega_o_nominal, dv.d_i, dv.d_o, dv.d_m)
-    p_unb = dv.m_i * np.hypot(yi, zi) * wi**2 * (np.cos(wi * t) * vyi + np.sin(wi * t) * vzi)
-    eo = np.hypot(yo, zo)
-    pen = np.maximum(eo - c[dyn.C_CR], 0.0)
-    qp = c[dyn.C_KP] * pen
-    vt = (vzo * yo - vyo * zo) / eo
-    vep = np.maximum(c[dyn.C_VEP], c[dyn.C_VEP_PER_N] * qp)
-    p_fric = -c[dyn.C_FP] * qp * (vt / vep) / np.sqrt(1 + (vt / vep) ** 2) * vt
-    K, beta, pd2 = c[dyn.C_K], c[dyn.C_BETA], c[dyn.C_PD2]
-    e_hertz = np.zeros_like(t)
-    p_damp = np.zeros_like(t)
-    nb = p.bearing.n_balls
-    for j in range(nb):
-        psi = wm * t + 2 * np.pi * j / nb
-        cp, sp = np.cos(psi), np.sin(psi)
-        d = (yi - yo) * cp + (zi - zo) * sp - pd2
-        dd = (vyi - vyo) * cp + (vzi - vzo) * sp + wm * ((zi - zo) * cp - (yi - yo) * sp)
-        dp = np.maximum(d, 0.0)
-        e_hertz += 0.4 * K * dp**2.5
-        q_el = K * dp**1.5
-        q = np.maximum(q_el + beta * 1.5 * K * np.sqrt(dp) * dd, 0.0) * (d > 0)
-        p_damp -= (q - q_el) * dd
-    g = p.model.gravity_m_s2
-    energy = (0.5 * dv.m_i * (vyi**2 + vzi**2) + 0.5 * dv.m_o * (vyo**2 + vzo**2) + dv.m_i * g * zi
-              + dv.m_o * g * zo + 0.5 * c[dyn.C_KP] * pen**2 + e_hertz)
-    k = t > 0.2
-    span = t[k][-1] - t[k][0]
-    w = [np.trapezoid(x[k], t[k]) for x in (p_unb, p_fric, p_damp)]
-    d_e = energy[k][-1] - energy[k][0]
-    return [x / span * 1e3 for x in w] + [(d_e - sum(w)) * 1e3, sum(abs(x) for x in w) * 1e3]
+    rec, _, _, _ = integrate_record(p, progress=False)
+    b = power_balance_of(p, rec, t_from_s=0.2)
+    mw = [b.mean_power_W(k) * 1e3 for k in ("unbalance", "pedestal_friction", "hertz_damping", "tangential_damping")]
+    return mw + [b.residual_J * 1e3, sum(abs(w) for w in b.work_J.values()) * 1e3]
 
 
 def main(argv=None):
@@ -146,10 +116,12 @@ def main(argv=None):
               f"{r['vi']:6.2f} {r['wall']:5.1f}s", flush=True)
     print("\npower balance, no defect (mW; residual = change of mechanical energy - work, mJ, of total |work|)")
     for name, T, kw in [("300 K", 300.0, {}), ("500 K", 500.0, {}), ("500 K, reference 1 us", 500.0, REF),
-                        ("600 K, reference 1 us", 600.0, REF)]:
-        pu, pf, pd, res, tot = power_balance(T, dur, **kw)
-        print(f"{name:24s} unbalance {pu:+8.1f}  pedestal friction {pf:+8.1f}  Hertz damping {pd:+8.1f}  "
-              f"residual {res:+.3f} mJ of {tot:.1f} mJ", flush=True)
+                        ("600 K, reference 1 us", 600.0, REF),
+                        ("600 K, dynamic, c_t = 320 N s/m", 600.0,
+                         dict(BALANCED, spin_mode="dynamic", tangential_damping_N_s_m=320.0))]:
+        pu, pf, pd, pt, res, tot = power_balance(T, dur, **kw)
+        print(f"{name:32s} unbalance {pu:+8.1f}  pedestal friction {pf:+8.1f}  Hertz damping {pd:+8.1f}  "
+              f"tangential damping {pt:+8.1f}  residual {res:+.4f} mJ of {tot:.1f} mJ", flush=True)
 
 
 if __name__ == "__main__":

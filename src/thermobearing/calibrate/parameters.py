@@ -42,6 +42,7 @@ OPEN_PARAMETERS = (
     "bearing.groove_conformity_outer", "model.unbalance_offset_m", "model.unbalance_phase_deg",
     "defect.impact_duration_s", "model.spin_coefficient", "model.outer_ring_mass_kg",
     "model.outer_ring_inertia_kg_m2", "model.contact_damping_s", "pedestal.friction_coefficient",
+    "pedestal.tangential_damping_N_s_m",
 )
 
 #: Tables 3-4 of the paper (docs/model.rst §12), mm/s: feature key -> six values at 100..600 K.

@@ -110,3 +110,29 @@ def test_sensor_filter_matches_the_sdof_response(f_Hz):
     rel = 1e-3 if f_Hz == fn else 3e-3
     expected = analytic if f_Hz == fn else analytic * warp
     assert np.max(np.abs(steady)) == pytest.approx(expected, rel=rel)
+
+
+def test_unbalance_under_acceleration_is_the_reaction_of_the_eccentric_mass():
+    # A rotor whose centre of mass sits e_F from the ring centre at the shaft angle phi: Newton
+    # gives m_i r_i'' = F_ext - m_i d2/dt2 (e_F u(phi)) = F_ext + m_i e_F (w^2 u(phi) - w' t(phi)),
+    # so while the shaft speeds up the inertia of the eccentric mass pulls the ring backwards
+    # along the tangent (docs/model.rst §3, §5). Rings centred, balls and bore out of contact.
+    e = 1e-4
+    p = with_overrides(preset(), {**QUIET, "defect": "none", "unbalance_offset_m": e, "speed_profile": "ramp",
+                                  "speed_rpm": 600.0, "ramp_end_rpm": 3000.0, "ramp_start_s": 0.0,
+                                  "ramp_duration_s": 0.1})
+    x = np.zeros(dyn.N_STATE)
+    t = 0.0321
+    dx, q, (qp, _, _), c, _ = _rhs(p, x, t=t)
+    assert np.all(q == 0) and qp == 0
+    th, w, acc = dyn.shaft_motion(t, c)
+    assert acc == pytest.approx((3000.0 - 600.0) * 2 * math.pi / 60 / 0.1, rel=1e-12)
+    u, tang = np.array([math.cos(th), math.sin(th)]), np.array([-math.sin(th), math.cos(th)])
+    np.testing.assert_allclose(dx[[dyn.VYI, dyn.VZI]], e * (w * w * u - acc * tang), rtol=1e-12)
+    # Decelerating, the tangential part turns over.
+    p_down = with_overrides(p, speed_rpm=3000.0, ramp_end_rpm=600.0)
+    dx, _, _, c, _ = _rhs(p_down, x, t=t)
+    th, w, acc = dyn.shaft_motion(t, c)
+    assert acc < 0
+    u, tang = np.array([math.cos(th), math.sin(th)]), np.array([-math.sin(th), math.cos(th)])
+    np.testing.assert_allclose(dx[[dyn.VYI, dyn.VZI]], e * (w * w * u - acc * tang), rtol=1e-12)

@@ -223,7 +223,8 @@ def _rhs(t, x, c, cos_j, sin_j, events, dx, ball_q, ct, st, cphe, sphe):
         fzo += qo * sphi + fr_o * cphi
         torque += fr_o * race_o
     # Unbalance force rotating with the shaft (section 5); under a speed profile also its
-    # tangential part m_i e_F d(omega_i)/dt.
+    # tangential part: the eccentric mass's inertia resists the acceleration, -m_i e_F d(omega_i)/dt
+    # along the tangent t(phi_i) = (-sin, cos) (its reaction on the ring, as m_i e_F omega_i^2 is).
     mode = c[C_FE_MODE]
     if mode == 0.0:
         e_f = math.sqrt(yi * yi + zi * zi) + c[C_EU0]
@@ -236,8 +237,8 @@ def _rhs(t, x, c, cos_j, sin_j, events, dx, ball_q, ct, st, cphe, sphe):
     fzi += fe * sphe
     if acc_s != 0.0:
         ft = c[C_MI] * e_f * acc_s
-        fyi -= ft * sphe
-        fzi += ft * cphe
+        fyi += ft * sphe
+        fzi -= ft * cphe
     if c[C_N_DEF] > 0.0:
         dyi, dzi, dyo, dzo, dtq = _impacts(t, c, events, nb, th_s, tho, thc, s2)
         fyi += dyi

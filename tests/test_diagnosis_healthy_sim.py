@@ -77,3 +77,27 @@ def test_a_cage_sideband_stronger_than_its_carrier_is_not_cage_modulation():
                sidebands=[("lower sideband", 3, 25.0), ("upper sideband", 1, 15.0)])
     assert cage_sidebands(ev) == 1  # the order-1 one (15 dB, under its 20 dB line) counts
     assert cage_sidebands(dataclasses.replace(ev, lines=ev.lines[:-1])) == 0
+
+
+def test_a_comb_of_healthy_lines_with_one_cage_sideband_is_not_a_ball_fault():
+    """500 K, 40 dB sensor noise, seed 1: a comb of Z f_c + f_i lines (157, 314, 471, 628 Hz, ratio
+    0.982 to 2 x BSF) with one cage sideband (3 x - FTF, 10.7 dB) read ``ball`` while one
+    sideband was enough; ``ball_min_cage`` = 2 (docs/diagnosis.rst §5)."""
+    x = _record("none", 500.0, 40.0, 1)
+    d = diagnose(x, FS, bearing=get_bearing("paper2021"), speed_rpm=RPM, temperature_K=500.0)
+    assert d.verdict in ("healthy", "not diagnosable"), d.reason
+    one = dataclasses.replace(DEFAULTS, ball_min_cage=1)
+    d1 = diagnose(x, FS, bearing=get_bearing("paper2021"), speed_rpm=RPM, temperature_K=500.0, settings=one)
+    assert d1.verdict == "ball"  # the case the default guards against
+
+
+def test_a_ball_comb_needs_two_cage_sidebands_no_stronger_than_their_carriers():
+    from thermobearing.diagnosis.levels import qualifies
+
+    harmonics = ((1, 116.0), (2, 232.0), (3, 348.0))
+    one = _comb("ball", 116.0, harmonics, 1.0, sidebands=(("lower sideband", 2, 12.0),))
+    two = _comb("ball", 116.0, harmonics, 1.0, sidebands=(("lower sideband", 2, 12.0), ("upper sideband", 3, 11.0)))
+    loud = _comb("ball", 116.0, harmonics, 1.0, sidebands=(("lower sideband", 2, 12.0), ("upper sideband", 3, 25.0)))
+    assert not qualifies(one, 30.0, DEFAULTS)
+    assert qualifies(two, 30.0, DEFAULTS)
+    assert not qualifies(loud, 30.0, DEFAULTS)  # a sideband over its 20 dB carrier is no modulation

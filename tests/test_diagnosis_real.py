@@ -240,3 +240,23 @@ def test_an_inner_fault_whose_sidebands_form_a_ball_comb_is_never_called_ball():
         assert d.verdict == "inner", d.reason
         d = diagnose(y, sig.fs_Hz, bearing=b, speed_rpm=sig.speed_rpm, settings=off)
         assert d.verdict == "not diagnosable" and d.suspect in ("inner", "ball"), d.reason
+
+
+def test_another_bearings_fault_comb_with_one_cage_sideband_is_not_a_ball_fault():
+    """CWRU 169 (drive-end inner fault), DE channel, second half, searched for the healthy fan-end
+    6203-2RS: the drive-end fault's shaft products at 234, 353, 474 Hz form a comb near the 6203's
+    2 x BSF harmonics, with one cage sideband that counts. With ``ball_min_cage`` = 1 it read
+    ``ball``, the specificity campaign's one wrong fault of 504; never a fault now
+    (docs/diagnosis.rst §5)."""
+    import dataclasses
+
+    from thermobearing.diagnosis.settings import DEFAULTS
+
+    sig = read_signal(DATA / "cwru" / "169.mat", channel="DE")
+    half = sig.samples[sig.n_samples // 2:2 * (sig.n_samples // 2)]
+    b = get_bearing("6203-2RS")
+    d = diagnose(half, sig.fs_Hz, bearing=b, speed_rpm=sig.speed_rpm)
+    assert d.verdict in ("healthy", "not diagnosable"), d.reason
+    d1 = diagnose(half, sig.fs_Hz, bearing=b, speed_rpm=sig.speed_rpm,
+                  settings=dataclasses.replace(DEFAULTS, ball_min_cage=1))
+    assert d1.verdict == "ball"

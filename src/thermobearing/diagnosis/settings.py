@@ -141,6 +141,14 @@ class Settings:
     ball_min_cage : int
         Cage lines (m x FTF or +-FTF sidebands of 2k x BSF) over ``ball_line_dB`` the pattern needs,
         besides ``min_harmonics`` BSF lines: the cage modulation is what tells a ball from a comb.
+        Two, not one: the windows of a comb's +-FTF sidebands (two per harmonic) are searched for
+        any peak over the threshold, and one such peak comes by chance in a few per cent of combs
+        (10 dB over the running median is exceeded by 1e-3 of Rayleigh bins; the 8-10 windows
+        hold several bins each), two seldom. Measured (docs/diagnosis.rst §5): with 1, a healthy
+        500 K simulation (40 dB sensor noise, seed 1) read ``ball`` on a comb of Z f_c + f_i lines
+        with one sideband, and the specificity campaign's one wrong fault (169's drive-end
+        channel searched for the 6203) was such a comb; with 2 neither, and no ball verdict of the
+        real or simulated ball faults changes.
     ball_comb_cage : bool
         The ball family's peak comb (:func:`family_evidence` at 2 x BSF) qualifies for a verdict only
         with ``ball_min_cage`` significant +-FTF sidebands, as the ball pattern does: a damaged ball
@@ -324,7 +332,7 @@ class Settings:
     ball_cage_orders: int = 3
     ball_line_dB: float = 3.0
     ball_explain: float = 0.01
-    ball_min_cage: int = 1
+    ball_min_cage: int = 2
     ball_min_score: float = 10.0
     ball_comb_cage: bool = True
     ball_foreign: bool = True

@@ -149,6 +149,14 @@ class Settings:
     ball_min_cage : int
         Cage lines (m x FTF or +-FTF sidebands of 2k x BSF) over ``ball_line_dB`` the pattern needs,
         besides ``min_harmonics`` BSF lines: the cage modulation is what tells a ball from a comb.
+        Two, not one: the windows of a comb's +-FTF sidebands (two per harmonic) are searched for
+        any peak over the threshold, and one such peak comes by chance in a few per cent of combs
+        (10 dB over the running median is exceeded by 1e-3 of Rayleigh bins; the 8-10 windows
+        hold several bins each), two seldom. Measured (docs/diagnosis.rst §5): with 1, a healthy
+        500 K simulation (40 dB sensor noise, seed 1) read ``ball`` on a comb of Z f_c + f_i lines
+        with one sideband, and the specificity campaign's one wrong fault (169's drive-end
+        channel searched for the 6203) was such a comb; with 2 neither, and no ball verdict of the
+        real or simulated ball faults changes.
     ball_comb_cage : bool
         The ball family's peak comb (:func:`family_evidence` at 2 x BSF) qualifies for a verdict only
         with ``ball_min_cage`` significant +-FTF sidebands, as the ball pattern does: a damaged ball
@@ -231,6 +239,16 @@ class Settings:
         (100-500 K, 10-40 dB and noise-free, settling dropped; ``rolling`` spin law) are named a
         fault (3 without; with the simulation's own law 9 and 3), and
         the simulated inner fault at 500 K, 20 dB, seed 1 reads ``outer``.
+    ball_carriers : bool
+        ``carriers`` for the ball family alone (:func:`thermobearing.diagnosis.patterns.carried_combs`):
+        a ball comb every significant harmonic of which lies on a stronger, verdict-grade race comb's
+        measured pattern (with harmonics of its own off the ball's, and its fundamental a
+        significant line) gives neither a score nor a rival in that SES. On by default: a race
+        fault's shaft- or cage-modulated lines fall near the 2 x BSF harmonics (on the 6203
+        BPFI - f_i within 1 %, BPFO + f_r within 2 %), and a damaged ball's comb carries no race
+        harmonics. Fan-end 272 (an inner-race fault) reads ``inner`` with it, ``not diagnosable``
+        (suspect ball) without; the healthy simulations, the simulated ball faults and the other
+        real records read the same (docs/diagnosis.rst §5).
     explained_verdict : bool
         A verdict carried by a peak comb every significant harmonic of which lies on another
         family's measured pattern in the CPW or kurtogram SES (that family a verdict-grade comb
@@ -323,7 +341,7 @@ class Settings:
     ball_cage_orders: int = 3
     ball_line_dB: float = 3.0
     ball_explain: float = 0.01
-    ball_min_cage: int = 1
+    ball_min_cage: int = 2
     ball_min_score: float = 10.0
     ball_comb_cage: bool = True
     ball_foreign: bool = True
@@ -336,6 +354,7 @@ class Settings:
     shaft_resolved: bool = False
     shaft_extra_harmonics: int = 5
     carriers: bool = False
+    ball_carriers: bool = True
     explained_verdict: bool = True
     intermodulation: bool = False
     varying_compliance: bool = True

@@ -1,7 +1,7 @@
 """Invariance campaign of the diagnosis: verdicts under transforms that carry no bearing information.
 
 Usage: ``python benchmarks/bench_invariance.py [--data DIR] [--only NAME ...] [--transforms T ...]
-[--no-files] [--set KEY=VALUE ...]``. Every record of ../shared/data (read and labelled as in
+[--set KEY=VALUE ...]``. Every record of ../shared/data (read and labelled as in
 ``benchmarks/bench_diagnose.py``: bearing, channel and speed per data set) is diagnosed as read and
 after each transform below; one row per (record, transform): the verdict/level(suspect) before and
 after and what changed. ``--only`` keeps the records whose ``dataset/file`` contains one of the words
@@ -9,7 +9,7 @@ after and what changed. ``--only`` keeps the records whose ``dataset/file`` cont
 
 Transforms (the samples, the sampling rate and the speed given):
 
-* ``x9.81``, ``x1e-3``, ``x1e3``, ``neg``: amplitude scaling (g -> m/s^2, g -> kg, ...) and sign flip;
+* ``x9.81``, ``x1e-3``, ``x1e3``, ``neg``: amplitude scaling (g -> m/s^2, a unit prefix) and sign flip;
 * ``dc``: + 0.5 x RMS; ``drift``: + a linear trend from -RMS to +RMS over the record;
 * ``first5s``, ``last5s``, ``first2s``: the first or last 5 s (records of 7.5 s or more), the first
   2 s (records of 4 s or more). Shorter records may lose evidence: a fault may become ``not

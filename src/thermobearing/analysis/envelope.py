@@ -18,19 +18,13 @@ import scipy.fft as _fft
 from scipy import ndimage as _ndi
 from scipy import signal as _sig
 
+from thermobearing.analysis.checks import check_band, check_fs, check_int, check_signal
 from thermobearing.errors import InputError
 
 
 def _check(x, fs_Hz, axis=-1, min_samples=16):
-    x = np.asarray(x, dtype=float)
-    if not (np.isfinite(fs_Hz) and fs_Hz > 0):
-        raise InputError(f"fs_Hz = {fs_Hz!r} is not allowed: the sampling rate must be a finite number > 0 Hz")
-    if x.ndim == 0 or x.shape[axis] < min_samples:
-        n = 0 if x.ndim == 0 else x.shape[axis]
-        raise InputError(f"signal of {n} samples is too short: at least {min_samples} are needed")
-    if not np.all(np.isfinite(x)):
-        raise InputError("signal contains NaN or inf samples: only finite values are allowed")
-    return x
+    check_fs(fs_Hz)
+    return check_signal(x, axis=axis, min_samples=min_samples)
 
 
 def analytic_band(x, fs_Hz=1.0, band_Hz=None, *, axis=-1):
@@ -40,9 +34,7 @@ def analytic_band(x, fs_Hz=1.0, band_Hz=None, *, axis=-1):
     """
     x = np.moveaxis(_check(x, fs_Hz, axis), axis, -1)
     n = x.shape[-1]
-    lo, hi = (0.0, fs_Hz / 2) if band_Hz is None else (float(band_Hz[0]), float(band_Hz[1]))
-    if not (0 <= lo < hi <= fs_Hz / 2 * (1 + 1e-9)):  # the tolerance: band edges computed from fs
-        raise InputError(f"band_Hz = {band_Hz!r} is not allowed: need 0 <= low < high <= fs_Hz/2 = {fs_Hz / 2:g} Hz")
+    lo, hi = (0.0, fs_Hz / 2) if band_Hz is None else check_band(band_Hz, fs_Hz)
     # One-sided spectrum of the real signal (half the memory of a complex FFT), its kept positive
     # bins doubled into a complex spectrum that is transformed back in place: about 40 bytes per
     # sample at the peak instead of 65.
@@ -99,7 +91,7 @@ def squared_envelope_spectrum(x, fs_Hz=1.0, band_Hz=None, *, axis=-1, nfft=None)
     del a
     e -= e.mean(axis=axis, keepdims=True)
     n = e.shape[axis]
-    nfft = n if nfft is None else int(nfft)
+    nfft = n if nfft is None else check_int(nfft, "nfft", 2)
     S = np.abs(_fft.rfft(e, n=nfft, axis=axis)) * (2.0 / n)
     return _fft.rfftfreq(nfft, 1.0 / fs_Hz), S
 

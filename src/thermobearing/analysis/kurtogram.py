@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.fft as _fft
 
+from thermobearing.analysis.checks import check_fs, check_int, check_signal
 from thermobearing.errors import InputError
 
 MIN_SAMPLES = 256
@@ -197,21 +198,18 @@ def fast_kurtogram(x, fs_Hz: float = 1.0, *, n_levels: int | None = None, excess
     >>> bool(abs(np.nanmean(kg.kurtosis)) < 0.3)
     True
     """
-    x = np.asarray(x, dtype=float)
-    if x.ndim != 1:
-        raise InputError(f"signal shape {x.shape} is not allowed: the kurtogram needs one channel (1-D)")
-    if not (np.isfinite(fs_Hz) and fs_Hz > 0):
-        raise InputError(f"fs_Hz = {fs_Hz!r} is not allowed: the sampling rate must be a finite number > 0 Hz")
-    n = x.size
+    x = np.asarray(x) if isinstance(x, (list, tuple)) else x
+    if np.ndim(x) != 1:
+        raise InputError(f"signal shape {np.shape(x)} is not allowed: the kurtogram needs one channel (1-D)")
+    fs_Hz = check_fs(fs_Hz)
+    n = np.size(x)
     if n < MIN_SAMPLES:
         raise InputError(f"signal of {n} samples is too short for the kurtogram: at least {MIN_SAMPLES}")
-    if not np.all(np.isfinite(x)):
-        raise InputError("signal contains NaN or inf samples: only finite values are allowed")
+    x = check_signal(x, min_samples=MIN_SAMPLES)
     max_levels = max(1, int(math.floor(math.log2(n))) - 7)
     if n_levels is None:
         n_levels = max_levels
-    elif not 1 <= n_levels <= max_levels:
-        raise InputError(f"n_levels = {n_levels!r} is not allowed: 1 to {max_levels} for {n} samples")
+    n_levels = check_int(n_levels, "n_levels", 1, max_levels, allowed=f"1 to {max_levels} for {n} samples")
     if min_frequency_Hz is None:
         min_frequency_Hz = DEFAULT_MIN_FRACTION * fs_Hz / 2
     if max_frequency_Hz is None:

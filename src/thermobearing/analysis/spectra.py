@@ -8,6 +8,7 @@ from __future__ import annotations
 import numpy as np
 from scipy import signal, stats
 
+from thermobearing.analysis.checks import check_fs, check_int, check_signal, check_window
 from thermobearing.errors import InputError  # a ValueError too, and one line for the command line
 
 #: The paper's analysis: 2001 samples at 2500 Hz, rectangular window (docs/model.rst §8).
@@ -58,18 +59,15 @@ def amplitude_spectrum(x, fs_Hz=1.0, *, n=None, window="boxcar", nfft=None, axis
     >>> round(float(A[50]), 3)
     3.0
     """
-    x = np.asarray(x, dtype=float)
-    if not (np.isfinite(fs_Hz) and fs_Hz > 0):
-        raise InputError(f"fs_Hz = {fs_Hz!r} is not allowed: the sampling rate must be a finite number > 0 Hz")
-    x = np.moveaxis(x, axis, -1)
+    fs_Hz = check_fs(fs_Hz)
+    x = np.moveaxis(check_signal(x, axis=axis, min_samples=2), axis, -1)
     if n is None:
         n = x.shape[-1]
-    if n > x.shape[-1] or n < 2:
-        raise InputError(f"n = {n} is not allowed: must be between 2 and the {x.shape[-1]} samples available")
+    n = check_int(n, "n", 2, x.shape[-1], allowed=f"an integer between 2 and the {x.shape[-1]} samples available")
     seg = x[..., -n:]
     seg = seg - seg.mean(axis=-1, keepdims=True)
-    w = signal.get_window(window, n, fftbins=True)
-    nfft = n if nfft is None else int(nfft)
+    w = check_window(window, n)
+    nfft = n if nfft is None else check_int(nfft, "nfft", 2)
     amp = np.abs(np.fft.rfft(seg * w, n=nfft, axis=-1)) * (2.0 / w.sum())
     amp[..., 0] /= 2  # the mean is counted once, not twice (zero here: it was removed)
     return np.fft.rfftfreq(nfft, 1.0 / fs_Hz), np.moveaxis(amp, -1, axis)

@@ -76,6 +76,7 @@ import numpy as np
 
 from thermobearing.analysis.envelope import (analytic_band, cepstral_prewhitening,  # noqa: F401
                        discrete_random_separation, squared_envelope_spectrum)
+from thermobearing.analysis.checks import check_fs, check_number, check_signal
 from thermobearing.errors import InputError
 from thermobearing.renames import renamed_kwargs
 from thermobearing.model.catalogue import get_bearing, recording_bearing
@@ -135,11 +136,9 @@ def _inputs(x, fs_Hz, bearing, rpm, temperature_K, outer_rpm):
         raise InputError(f"bearing = {bearing!r} is not allowed: a catalogue name, a TOML file or a Bearing")
     if rpm is None:
         raise InputError("speed_rpm is required: the shaft speed, rpm")
-    try:
-        fs, rpm = float(fs_Hz), float(rpm)
-    except (TypeError, ValueError):
-        raise InputError(f"fs_Hz = {fs_Hz!r}, speed_rpm = {rpm!r}: both must be numbers") from None
-    return np.asarray(x, dtype=float), fs, bearing, rpm, check_temperature(temperature_K)
+    fs = check_fs(fs_Hz)
+    rpm = check_number(rpm, "speed_rpm", lo=0, lo_open=True, allowed="the shaft speed must be a finite number > 0")
+    return check_signal(x, ndim=1, min_samples=0), fs, bearing, rpm, check_temperature(temperature_K)
 
 
 def stated_temperature(sig):
@@ -218,6 +217,9 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
     """
     rpm = speed_rpm
     s = settings
+    if not isinstance(s, Settings):
+        raise InputError(f"settings = {s!r} is not allowed: a thermobearing.Settings, e.g. "
+                         "Settings(threshold_dB=12) (docs/diagnosis.rst §3)")
     if hasattr(x, "samples") and spin_law is None and outer_rpm is None:
         # A Signal: its own spin law where it is a simulation, as the command line does.
         sig = x
@@ -249,7 +251,7 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
     need = spacing / s.resolution_factor if resolution_Hz is None else float(resolution_Hz)
     if not (np.isfinite(need) and need > 0):
         raise InputError(f"resolution_Hz = {resolution_Hz!r} is not allowed: a number > 0 Hz")
-    if fs / x.size > need:
+    if x.size == 0 or fs / x.size > need:
         n_need = math.ceil(fs / need)
         which = (f"asked, {need:.3g} Hz" if resolution_Hz is not None else
                  f"the sidebands at {rpm:g} rpm need, {need:.3g} Hz (their smallest spacing, {spacing:.3g} Hz, / "

@@ -265,7 +265,8 @@ def get_bearing(name_or_path: str | Path | Bearing = "paper2021", *, allow_file:
     if allow_file and (name_or_path.lower().endswith(".toml") or is_file):
         return load_bearing_toml(name_or_path)
     shown = name_or_path if len(name_or_path) <= 60 else name_or_path[:57] + "..."
-    raise InputError(f"unknown bearing {shown!r}: {_known_text()}")
+    hint = did_you_mean(name_or_path.strip(), [*BEARINGS, *ALIASES]) if len(name_or_path) <= 60 else ""
+    raise InputError(f"unknown bearing {shown!r}{hint}: {_known_text()}")
 
 
 def recording_bearing(metadata: dict, channel: str = "") -> tuple[Bearing, str] | None:

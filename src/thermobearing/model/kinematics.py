@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass
 
+from thermobearing.analysis.checks import check_int, check_number
 from thermobearing.model.catalogue import get_bearing
 from thermobearing.renames import renamed_kwargs
 from thermobearing.model.params import Bearing, RunParams
@@ -64,9 +65,13 @@ def defect_frequencies(speed_rpm, outer_rpm=0.0, *, n_balls, ball_diameter_m, pi
     ...                          pitch_diameter_m=33.4772e-3).bpfi_Hz, 3)
     197.936
     """
-    if ball_diameter_m <= 0 or pitch_diameter_m <= ball_diameter_m:
-        raise ValueError(f"ball_diameter_m = {ball_diameter_m!r} is not allowed: must be > 0 and < "
-                         f"pitch_diameter_m = {pitch_diameter_m!r}")
+    speed_rpm = check_number(speed_rpm, "speed_rpm", allowed="a finite shaft speed, rpm (signed)")
+    outer_rpm = check_number(outer_rpm, "outer_rpm", allowed="a finite outer-ring speed, rpm (signed)")
+    n_balls = check_int(n_balls, "n_balls", 1)
+    pitch_diameter_m = check_number(pitch_diameter_m, "pitch_diameter_m", lo=0, lo_open=True)
+    ball_diameter_m = check_number(ball_diameter_m, "ball_diameter_m", lo=0, hi=pitch_diameter_m, lo_open=True,
+                                   hi_open=True, allowed=f"must be > 0 and < pitch_diameter_m = {pitch_diameter_m!r}")
+    contact_angle_deg = check_number(contact_angle_deg, "contact_angle_deg", lo=0, hi=90, hi_open=True)
     gamma = ball_diameter_m / pitch_diameter_m * math.cos(math.radians(contact_angle_deg))
     inner_Hz, outer_Hz = speed_rpm / 60.0, outer_rpm / 60.0
     rel = abs(inner_Hz - outer_Hz)
@@ -88,8 +93,7 @@ def bearing_frequencies(bearing, speed_rpm, outer_rpm=0.0) -> DefectFrequencies:
     >>> round(bearing_frequencies("6205-2RS", 1797).bpfi_Hz, 2)
     162.19
     """
-    if isinstance(bearing, str):
-        bearing = get_bearing(bearing)
+    bearing = get_bearing(bearing)
     return defect_frequencies(speed_rpm, outer_rpm, n_balls=bearing.n_balls,
                               ball_diameter_m=bearing.ball_diameter_m,
                               pitch_diameter_m=bearing.pitch_diameter_m,

@@ -71,7 +71,7 @@ def measure(args, tolerance_rpm=1.0):
     return creep_from_file(args.file, bearing=args.bearing, speed_rpm=args.speed_rpm, speed_rpm_std=args.speed_rpm_std,
                            defect=args.defect, confidence_level=args.confidence_level, tolerance_rpm=tolerance_rpm,
                            slip=args.slip,
-                           band=None if args.band is None else tuple(args.band), channel=args.channel,
+                           band_Hz=None if args.band is None else tuple(args.band), channel=args.channel,
                            fs_Hz=args.fs_Hz)
 
 

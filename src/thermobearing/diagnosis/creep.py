@@ -33,6 +33,7 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 from scipy import signal as _sig
 
+from thermobearing.analysis.checks import check_band, check_fs, check_int, check_number, check_signal
 from thermobearing.analysis.envelope import analytic_band
 from thermobearing.analysis.tones import (CORRELATION_MEASURED, CORRELATION_WORST, HarmonicFit, Line, Spectrum,
                                           combine, cross_correlation, harmonic_fit, peak_threshold, student_quantile,
@@ -230,18 +231,19 @@ def line_covariance(spec_a: Spectrum, lines_a, spec_b: Spectrum, lines_b):
 
 
 @renamed_kwargs(fs="fs_Hz", rpm="speed_rpm", rpm_std="speed_rpm_std", rpm_source="speed_rpm_source",
-                level="confidence_level")
-def estimate_creep(x, fs_Hz, *, bearing: Bearing, speed_rpm=None, speed_rpm_std=0.0, speed_rpm_source="tachometer",
-                   defect="auto", confidence_level=0.9, tolerance_rpm=1.0, slip=DEFAULT_SLIP, band=None, n_harmonics=5,
-                   false_alarm=1e-3) -> CreepResult:
+                level="confidence_level", band="band_Hz")
+def estimate_creep(x, fs_Hz, *, bearing: Bearing | str, speed_rpm=None, speed_rpm_std=0.0,
+                   speed_rpm_source="tachometer", defect="auto", confidence_level=0.9, tolerance_rpm=1.0,
+                   slip=DEFAULT_SLIP, band_Hz=None, n_harmonics=5, false_alarm=1e-3) -> CreepResult:
     """Outer-ring creep from one record: fault-line ratio and load-zone sideband estimates.
 
     Parameters
     ----------
     x, fs_Hz : array_like, float
         Acceleration (any unit) and sampling rate, Hz.
-    bearing : Bearing
-        Geometry: the fault multiples of :func:`fault_multiples`.
+    bearing : Bearing or str
+        Geometry (the fault multiples of :func:`fault_multiples`), or a catalogue name or TOML file
+        for :func:`~thermobearing.model.catalogue.get_bearing` (e.g. ``"6205-2RS"``).
     speed_rpm : float, optional
         Shaft speed, rpm. Without it the 1x line of the record gives it (search 5-200 Hz).
     speed_rpm_std : float
@@ -259,38 +261,45 @@ def estimate_creep(x, fs_Hz, *, bearing: Bearing, speed_rpm=None, speed_rpm_std=
         on each side by ``slip`` x the relative ring speed (a bound, not a standard deviation).
         0 for a record simulated by this package (pure rolling, eq 14), :data:`DEFAULT_SLIP` for a
         real bearing unless the multiple was measured at zero creep.
-    band : (float, float), optional
-        Demodulation band of the squared envelope, Hz; default the whole band.
-    fs, rpm, rpm_std, rpm_source, level
+    band_Hz : (float, float), optional
+        Demodulation band (low, high) of the squared envelope, Hz; default the whole band.
+    n_harmonics : int
+        Harmonics of the fault series fitted (at least 2).
+    false_alarm : float
+        False-alarm probability of the line search, between 0 and 1.
+    fs, rpm, rpm_std, rpm_source, level, band
         Deprecated spellings of ``fs_Hz``, ``speed_rpm``, ``speed_rpm_std``, ``speed_rpm_source``,
-        ``confidence_level`` (a DeprecationWarning).
+        ``confidence_level``, ``band_Hz`` (a DeprecationWarning).
 
     Raises
     ------
     InputError
         A record shorter than 20 shaft turns, no fault series found, bad arguments.
     """
-    fs, rpm, rpm_std, level = fs_Hz, speed_rpm, speed_rpm_std, confidence_level
-    x = np.asarray(x, dtype=float)
-    if x.ndim != 1:
-        raise InputError(f"signal shape {x.shape} is not allowed: one channel (1-D) is needed")
-    if not (np.isfinite(fs) and fs > 0):
-        raise InputError(f"fs_Hz = {fs!r} is not allowed: the sampling rate must be a finite number > 0 Hz")
+    from thermobearing.model.catalogue import get_bearing
+
+    fs, rpm, rpm_std, level, band = fs_Hz, speed_rpm, speed_rpm_std, confidence_level, band_Hz
+    x = check_signal(x, ndim=1, min_samples=64)
+    fs = check_fs(fs)
+    bearing = get_bearing(bearing)
+    rpm_std = check_number(rpm_std, "speed_rpm_std", lo=0, allowed="a standard uncertainty >= 0 rpm")
+    n_harmonics = check_int(n_harmonics, "n_harmonics", 2, 50)
+    false_alarm = check_number(false_alarm, "false_alarm", lo=0, hi=1, lo_open=True, hi_open=True,
+                               allowed="a probability between 0 and 1")
+    if band is not None:
+        check_band(band, fs, "band_Hz")
     if defect not in ("auto", "outer", "inner"):
         raise InputError(f"defect = {defect!r} is not allowed: auto, outer or inner")
-    if not 0 < level < 1:
-        raise InputError(f"confidence_level = {level!r} is not allowed: a confidence level between 0 and 1")
-    if not (tolerance_rpm > 0 and math.isfinite(tolerance_rpm)):
-        raise InputError(f"tolerance_rpm = {tolerance_rpm!r} is not allowed: a number > 0")
-    if not (0 <= slip < 0.2):
-        raise InputError(f"slip = {slip!r} is not allowed: a fraction, 0 <= slip < 0.2")
+    level = check_number(level, "confidence_level", lo=0, hi=1, lo_open=True, hi_open=True,
+                         allowed="a confidence level between 0 and 1")
+    tolerance_rpm = check_number(tolerance_rpm, "tolerance_rpm", lo=0, lo_open=True, allowed="a number > 0")
+    slip = check_number(slip, "slip", lo=0, hi=0.2, hi_open=True, allowed="a fraction, 0 <= slip < 0.2")
     z = student_quantile(level)
     raw = Spectrum(x, fs)
     # Shaft speed: tachometer as given, otherwise the record's 1x line.
     fr, fr_std, src, shaft_fit = None, 0.0, speed_rpm_source, None
     if rpm is not None:
-        if not (np.isfinite(rpm) and rpm > 0):
-            raise InputError(f"speed_rpm = {rpm!r} is not allowed: the shaft speed must be a finite number > 0")
+        rpm = check_number(rpm, "speed_rpm", lo=0, lo_open=True, allowed="the shaft speed must be a finite number > 0")
         fr, fr_std = rpm / 60.0, rpm_std / 60.0
     if rpm is None or speed_rpm_source != "tachometer":
         fit = shaft_speed(raw, fr)
@@ -466,16 +475,17 @@ def combine_estimates(ratio: Estimate, side: Estimate, z, tol, cross_rpm2=None):
                             correlation=how if how != CORRELATION_MEASURED or not worst else worst[0])
 
 
-@renamed_kwargs(rpm="speed_rpm", rpm_std="speed_rpm_std", level="confidence_level")
+@renamed_kwargs(rpm="speed_rpm", rpm_std="speed_rpm_std", level="confidence_level", band="band_Hz")
 def creep_from_file(path, *, bearing=None, speed_rpm=None, speed_rpm_std=0.0, defect="auto", confidence_level=0.9,
-                    tolerance_rpm=1.0, slip=None, band=None, channel=None, fs_Hz=None):
+                    tolerance_rpm=1.0, slip=None, band_Hz=None, channel=None, fs_Hz=None):
     """:func:`estimate_creep` of a file, with the defaults ``thermobearing creep`` uses.
 
     The bearing is the one given or the one the recording names (else an :class:`InputError`). The shaft speed
     is ``speed_rpm`` (a tachometer, exact unless ``speed_rpm_std``); for a simulation of this package its
     imposed speed; otherwise the record's 1x line near the speed the file states. ``slip``
     defaults to 0 for a simulation (pure rolling, eq 14) and :data:`DEFAULT_SLIP` for a recording.
-    ``rpm``, ``rpm_std``, ``level``: deprecated spellings of ``speed_rpm``, ``speed_rpm_std``, ``confidence_level``.
+    ``rpm``, ``rpm_std``, ``level``, ``band``: deprecated spellings of ``speed_rpm``, ``speed_rpm_std``,
+    ``confidence_level``, ``band_Hz``.
 
     Returns
     -------
@@ -506,7 +516,7 @@ def creep_from_file(path, *, bearing=None, speed_rpm=None, speed_rpm_std=0.0, de
     s = slip if slip is not None else (0.0 if simulated else DEFAULT_SLIP)
     res = estimate_creep(sig.samples, sig.fs_Hz, bearing=b, speed_rpm=speed, speed_rpm_std=speed_rpm_std,
                          speed_rpm_source=source, defect=defect, confidence_level=confidence_level,
-                         tolerance_rpm=tolerance_rpm, slip=s, band=band)
+                         tolerance_rpm=tolerance_rpm, slip=s, band_Hz=band_Hz)
     shaft = ("--speed-rpm" if speed_rpm is not None else "the simulation (imposed)" if simulated
              else res.speed_rpm_source if res.speed_rpm_source != "file" else "the file's stated speed (no 1x line found)")
     notes = dict(bearing=b.name, bearing_source=bsrc, speed_rpm_source=shaft, slip=s,

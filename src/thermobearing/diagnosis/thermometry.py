@@ -80,6 +80,30 @@ def check_fit(fit: ThermalFit, what: str) -> None:
 
 @dataclass(frozen=True)
 class Thermometry:
+    """Result of :func:`temperature_from_creep` (docs/howto/thermometry.rst).
+
+    Attributes
+    ----------
+    temperature_K, low_K, high_K : float
+        The temperature read through the law's constant, and its ``confidence_level`` interval, K.
+    confidence_level : float
+        Two-sided level of the interval.
+    growth_um, growth_low_um, growth_high_um : float
+        The fit-clearance growth delta_0'(T) - delta_0 the creep implies, and its interval, um.
+    spin_law : dict
+        The law used (``name``, ``coefficient`` c_s, ``std``, ``source``, ``dof``, ``bound``).
+    reference_temperature_K : float
+        T_0, at which the fit clearance is delta_0 and no law creeps.
+    below_reference : bool
+        No backward creep: the temperature is at or below T_0 (``temperature_K`` is then T_0).
+    outer_rpm : float
+        The creep estimate read, rpm (negative: backward).
+    materials : str
+        Ring and housing materials of the thermal fit model.
+    note : str
+        What the number rests on, in words.
+    """
+
     temperature_K: float
     low_K: float
     high_K: float
@@ -112,14 +136,52 @@ def temperature_of_growth(fit: ThermalFit, g_m):
 
 
 @renamed_kwargs(shaft_rpm="speed_rpm", shaft_std_rpm="speed_rpm_std", level="confidence_level", law="spin_law")
-def temperature_from_creep(outer_rpm, std_rpm, bound_rpm, speed_rpm, speed_rpm_std, spin_law: LawConstant,
+def temperature_from_creep(outer_rpm, std_rpm, bound_rpm, speed_rpm, speed_rpm_std, spin_law: LawConstant | str,
                            fit: ThermalFit | RunParams, confidence_level=0.9, n_draws=20000, seed=0) -> Thermometry:
-    """Temperature and its ``confidence_level`` interval from one creep estimate through ``law`` (see
-    the module); ``shaft_rpm``, ``shaft_std_rpm``, ``level``, ``law``: the deprecated spellings of
-    ``speed_rpm``, ``speed_rpm_std``, ``confidence_level``, ``spin_law``."""
-    level, law = confidence_level, spin_law
+    """Temperature and its ``confidence_level`` interval from one creep estimate through a spin law
+    (docs/howto/thermometry.rst, "The chain"; the module says how the interval is propagated).
+
+    Parameters
+    ----------
+    outer_rpm, std_rpm, bound_rpm : float
+        The creep estimate (negative: backward), its standard error and its systematic bound, rpm:
+        ``outer_rpm``, ``std_rpm`` and ``bound_rpm`` of an :class:`~thermobearing.diagnosis.creep.Estimate`
+        of :func:`~thermobearing.diagnosis.creep.estimate_creep`.
+    speed_rpm, speed_rpm_std : float
+        Shaft speed and its standard uncertainty, rpm (``CreepResult.speed_rpm`` / ``speed_rpm_std``).
+    spin_law : LawConstant or str
+        The law's constant: a name of docs/model.rst §10 (``tables``, ``rolling`` ...), a law file
+        written by ``thermobearing calibrate --spin-law-out``, or a
+        :func:`~thermobearing.diagnosis.spinlaw.law_constant`.
+    fit : RunParams or ThermalFit
+        Materials, housing and fit: a simulation's parameters (``params_from_dataset(ds)``) or
+        :func:`thermal_fit_of_bearing` of a catalogue bearing.
+    confidence_level : float
+        Two-sided level of the interval, between 0 and 1.
+    n_draws, seed : int
+        Monte-Carlo draws and their seed.
+
+    ``shaft_rpm``, ``shaft_std_rpm``, ``level``, ``law``: the deprecated spellings of ``speed_rpm``,
+    ``speed_rpm_std``, ``confidence_level``, ``spin_law``.
+    """
+    from thermobearing.analysis.checks import check_int, check_number
+    from thermobearing.diagnosis.spinlaw import law_constant
+
+    outer_rpm = check_number(outer_rpm, "outer_rpm", allowed="a finite creep speed, rpm (negative: backward)")
+    std_rpm = check_number(std_rpm, "std_rpm", lo=0, allowed="a standard uncertainty >= 0 rpm")
+    bound_rpm = check_number(bound_rpm, "bound_rpm", lo=0, allowed="a systematic bound >= 0 rpm")
+    speed_rpm = check_number(speed_rpm, "speed_rpm", lo=0, lo_open=True,
+                             allowed="the shaft speed must be a finite number > 0")
+    speed_rpm_std = check_number(speed_rpm_std, "speed_rpm_std", lo=0, allowed="a standard uncertainty >= 0 rpm")
+    level = check_number(confidence_level, "confidence_level", lo=0, hi=1, lo_open=True, hi_open=True,
+                         allowed="a confidence level between 0 and 1")
+    n_draws = check_int(n_draws, "n_draws", 100)
+    law = spin_law if isinstance(spin_law, LawConstant) else law_constant(spin_law)
     if isinstance(fit, RunParams):
         fit = thermal_fit_of_run(fit, "run parameters")
+    elif not isinstance(fit, ThermalFit):
+        raise InputError(f"fit = {fit!r} is not allowed: a RunParams (its materials, housing and fit, e.g. "
+                         "params_from_dataset(ds)) or a ThermalFit (thermal_fit_of_bearing(bearing))")
     check_fit(fit, "this bearing")
     if law.coefficient <= 0:
         raise InputError(f"law {law.name!r} has c_s = {law.coefficient:g}: no creep, no thermometry")

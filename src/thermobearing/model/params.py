@@ -133,12 +133,25 @@ def _field_index() -> dict[str, tuple[str, str]]:
 FIELD_INDEX = _field_index()
 
 
+def check_run_params(p, name: str = "p") -> "RunParams":
+    """``p`` if it is a :class:`RunParams`, else a one-line :class:`ParameterError` saying how to make one."""
+    if not isinstance(p, RunParams):
+        shown = repr(p) if len(repr(p)) <= 60 else repr(p)[:57] + "..."
+        raise ParameterError(f"{name} = {shown} is not allowed: a RunParams, e.g. preset('paper2021') or "
+                             "with_overrides(preset('paper2021'), temperature_K=600)")
+    return p
+
+
 def with_overrides(p: RunParams, overrides: dict[str, Any] | None = None, **kw) -> RunParams:
     """A copy of ``p`` with fields replaced by flat or dotted keys, re-validated.
 
     >>> with_overrides(preset("paper2021"), temperature_K=600, defect="outer").defect.location
     'outer'
     """
+    check_run_params(p)
+    if overrides is not None and not isinstance(overrides, dict):
+        raise ParameterError(f"overrides = {overrides!r} is not allowed: a dict of keys and values, e.g. "
+                             "{'temperature_K': 600}")
     changes: dict[str, dict[str, Any]] = {}
     given: dict[tuple[str, str], tuple[str, Any]] = {}
     for key, value in [*(overrides or {}).items(), *kw.items()]:

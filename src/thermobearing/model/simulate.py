@@ -23,7 +23,7 @@ from thermobearing.model.assembly import (BearingRun, _decimate, _sensor_filter,
 from thermobearing.model.contact import hertz_constants_for, static_deflection
 from thermobearing.errors import DivergenceError, InputError
 from thermobearing.model.kinematics import RPM, cage_speed, prescribed_spin_rad_s
-from thermobearing.model.params import (ParameterError, RunParams, outer_ring_mass_inertia,
+from thermobearing.model.params import (ParameterError, RunParams, check_run_params, outer_ring_mass_inertia,
                                         ring_step_limit_s)
 from thermobearing.model.thermal import bearing_scale_for, fit_clearance_for
 from thermobearing.model.defects import (cage_slip, defect_rows, geometric_drops_m, impact_summary,  # noqa: F401
@@ -339,6 +339,7 @@ def simulate(p: RunParams, progress: bool | None = None, integrated=None) -> xr.
     :class:`~thermobearing.errors.DivergenceError`: never a traceback, never NaN in an output.
     ``integrated``: see :func:`simulate_unchecked`.
     """
+    check_run_params(p)
     try:
         ds = simulate_unchecked(p, progress, integrated)
     except (ArithmeticError, np.linalg.LinAlgError) as exc:

@@ -7,7 +7,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from thermobearing.model.params import RunParams
+from thermobearing.errors import InputError
+from thermobearing.model.params import RunParams, check_run_params
 
 
 def scale_factors(temperature_K, reference_temperature_K, bearing_expansion_per_K, pedestal_expansion_per_K):
@@ -54,7 +55,16 @@ def fit_clearance_m(temperature_K, *, outer_diameter_m, fit_clearance_ref_m, ped
 
 def fit_clearance_for(p: RunParams, temperature_K=None):
     """:func:`fit_clearance_m` with the constants of a :class:`~thermobearing.model.params.RunParams`."""
-    T = p.operating.temperature_K if temperature_K is None else temperature_K
+    check_run_params(p)
+    if temperature_K is None:
+        T = p.operating.temperature_K
+    else:  # one temperature or an array of them, each in the model's range (> 0 K)
+        T = np.asarray(temperature_K)
+        if T.dtype.kind not in "iuf" or not np.all(np.isfinite(T)) or np.any(T <= 0):
+            shown = T.tolist() if T.ndim == 0 else temperature_K  # -5, not array(-5.)
+            raise InputError(f"temperature_K = {shown!r} is not allowed: a temperature in K, finite and > 0 "
+                             "(or an array of them)")
+        T = float(T) if T.ndim == 0 else T.astype(float)
     return fit_clearance_m(T, outer_diameter_m=p.bearing.outer_diameter_m,
                            fit_clearance_ref_m=p.pedestal.fit_clearance_m,
                            pedestal_outer_diameter_m=p.pedestal.outer_diameter_m,

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import numbers
 from dataclasses import field
 
 from thermobearing.errors import InputError
@@ -56,12 +57,20 @@ def allowed_range(cls, name: str) -> str:
     return _range_text(cls.__dataclass_fields__[name].metadata)
 
 
+def _plain_number(value):
+    """A numpy integer or float (``np.int64(9)`` from ``np.arange``) as the Python int or float it
+    equals, so that it is validated like one and stored, written and compared as one; others unchanged."""
+    if isinstance(value, numbers.Real) and not isinstance(value, bool) and type(value) not in (int, float):
+        return int(value) if isinstance(value, numbers.Integral) else float(value)
+    return value
+
+
 def _check_list(value, where: str, md) -> tuple[float, ...]:
     """A list field's value as a tuple of floats, each inside the field's range."""
     if not isinstance(value, (list, tuple)) or len(value) > md["max_len"]:
         raise ParameterError(f"{where} = {value!r} is not allowed: {_range_text(md)}")
     out = []
-    for v in value:
+    for v in map(_plain_number, value):
         bad = isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v)
         lo, hi = md["lo"], md["hi"]
         if not bad:
@@ -104,6 +113,8 @@ class _Validated:
             if isinstance(f.default, tuple):
                 object.__setattr__(self, f.name, _check_list(value, where, md))
                 continue
+            value = _plain_number(value)
+            object.__setattr__(self, f.name, value)
             if isinstance(value, bool) or not isinstance(value, (int, float)):
                 raise ParameterError(f"{where} = {value!r} is not allowed: a number, {_range_text(md)}")
             if isinstance(f.default, int) and not isinstance(f.default, bool) and not isinstance(value, int):

@@ -39,6 +39,7 @@ from thermobearing.analysis.tones import (CORRELATION_MEASURED, CORRELATION_WORS
                                           combine, cross_correlation, harmonic_fit, peak_threshold, student_quantile,
                                           worst_case_covariance)
 from thermobearing.errors import InputError
+from thermobearing.io.results import SavedAsJson
 from thermobearing.renames import renamed_attr, renamed_kwargs
 from thermobearing.model.kinematics import bearing_frequencies
 from thermobearing.model.params import Bearing
@@ -57,8 +58,8 @@ PEAK_CONTRAST = 2.0
 DEFAULT_SLIP = 0.01
 
 
-@dataclass(frozen=True)
-class Estimate:
+@dataclass(frozen=True, eq=False)
+class Estimate(SavedAsJson):
     """One creep estimate: outer-ring speed (rpm, signed), interval, Cramér-Rao bound, verdict."""
 
     method: str
@@ -80,9 +81,16 @@ class Estimate:
         return asdict(self)
 
 
-@dataclass(frozen=True)
-class CreepResult:
-    """Both estimates, their combination, the shaft speed used and the settings."""
+@dataclass(frozen=True, eq=False)
+class CreepResult(SavedAsJson):
+    """Result of :func:`estimate_creep` (docs/howto/creep.rst): both estimates, their combination,
+    the shaft speed used and the settings.
+
+    ``ratio`` (fault-line ratio), ``sidebands`` (load-zone sidebands) and ``combined`` are
+    :class:`Estimate` s of the outer-ring speed in rpm; :attr:`verdict` is the combined one's.
+    ``fault_Hz`` / ``fault_std_Hz``: the fault series' fundamental and its standard error.
+    :meth:`plot` draws the three intervals; :meth:`save` / :meth:`load` a JSON file.
+    """
 
     defect: str
     defect_source: str
@@ -111,6 +119,19 @@ class CreepResult:
         d = asdict(self)
         d["verdict"] = self.verdict
         return d
+
+    @classmethod
+    def from_fields(cls, data: dict):
+        data = dict(data)
+        for key in ("ratio", "sidebands", "combined"):
+            data[key] = Estimate.from_fields(data[key])
+        return super().from_fields(data)
+
+    def plot(self, path=None, *, overwrite=False):
+        """The three estimates with their intervals, zero and the +-``tolerance_rpm`` band, as a
+        matplotlib Figure; ``path`` also writes it (an existing file only with ``overwrite=True``)."""
+        from thermobearing.diagnosis.plots import plot_creep
+        return plot_creep(self, path, overwrite=overwrite)
 
 
 def fault_multiples(bearing: Bearing) -> dict[str, float]:

@@ -118,6 +118,16 @@ class Diagnosis:
 
     rpm = property(lambda self: renamed_attr(self, "rpm", "speed_rpm"))  # deprecated spelling of speed_rpm
 
+    def __repr__(self) -> str:
+        # The dataclass repr printed every line of every family of every method (about 50 000
+        # characters); this one says what a reader looks at first. The fields are all still there.
+        scores = ", ".join(f"{k!r}: {float(v):.1f}" for k, v in self.scores.items())
+        band = f"({float(self.band_Hz[0]):.6g}, {float(self.band_Hz[1]):.6g})"
+        temperature = "None" if self.temperature_K is None else f"{self.temperature_K:g}"
+        return (f"Diagnosis(verdict={self.verdict!r}, level={self.level!r}, suspect={self.suspect!r}, "
+                f"scores={{{scores}}}, method={self.method!r}, band_Hz={band}, speed_rpm={self.speed_rpm:g}, "
+                f"fs_Hz={self.fs_Hz:g}, temperature_K={temperature}, reason={self.reason!r})")
+
     def evidence(self) -> dict:
         """fault -> evidence dict of the method that carried that fault's best score."""
         out = {}

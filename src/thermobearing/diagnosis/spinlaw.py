@@ -28,6 +28,7 @@ import numpy as np
 from scipy import optimize, stats
 
 from thermobearing.errors import InputError
+from thermobearing.io.results import SavedAsJson
 from thermobearing.renames import LAW_FILE_KEYS, rename_keys, renamed_attr, renamed_kwargs
 from thermobearing.model.params import RunParams
 from thermobearing.model.thermal import fit_clearance_for
@@ -100,9 +101,16 @@ class LeaveOneOut:
         return self.low <= self.measured <= self.high
 
 
-@dataclass(frozen=True)
-class LawFit:
-    """Result of a spin-law calibration."""
+@dataclass(frozen=True, eq=False)
+class LawFit(SavedAsJson):
+    """Result of a spin-law calibration (:func:`fit_frequencies`, :func:`fit_creep`; docs/howto/calibrate.rst).
+
+    ``spin_law`` is the fitted :class:`LawConstant`, ``low`` / ``high`` its ``confidence_level``
+    interval (c_s is dimensionless), ``offsets`` the fitted zero-creep frequency per series (Hz),
+    ``residuals`` and the leave-one-out predictions ``loo`` in the unit of ``quantity``
+    (``frequency_Hz``, or ``outer_rpm`` for creep records). :meth:`plot` draws the fit;
+    :meth:`save` / :meth:`load` a JSON file.
+    """
 
     spin_law: LawConstant
     confidence_level: float
@@ -122,6 +130,22 @@ class LawFit:
         d = asdict(self)
         d["loo_inside"] = sum(x.inside for x in self.loo)
         return d
+
+    @classmethod
+    def from_fields(cls, data: dict):
+        data = dict(data)
+        data["spin_law"] = LawConstant(**data["spin_law"])
+        data["loo"] = [LeaveOneOut(**x) for x in data.get("loo", [])]
+        return super().from_fields(data)
+
+    def plot(self, p: RunParams | None = None, path=None, *, overwrite=False):
+        """The fitted law against temperature with the points and their leave-one-out predictions,
+        as a matplotlib Figure. ``p``: the run parameters whose materials, housing and fit the
+        calibration used (``config`` of the spec; default the paper's, as ``thermobearing calibrate``).
+        ``path`` also writes it (an existing file only with ``overwrite=True``)."""
+        from thermobearing.calibrate.plots import plot_law_fit
+        from thermobearing.model.params import preset
+        return plot_law_fit(self, preset() if p is None else p, path, overwrite)
 
 
 def _series_check(temps):

@@ -22,6 +22,7 @@ import numpy as np
 
 from thermobearing.diagnosis.spinlaw import LawConstant, run_clearance_growth_m
 from thermobearing.errors import InputError
+from thermobearing.io.results import SavedAsJson
 from thermobearing.renames import renamed_attr, renamed_kwargs
 from thermobearing.model.params import Bearing, RunParams
 
@@ -78,8 +79,8 @@ def check_fit(fit: ThermalFit, what: str) -> None:
                          "temperature: no creep law, no thermometry")
 
 
-@dataclass(frozen=True)
-class Thermometry:
+@dataclass(frozen=True, eq=False)
+class Thermometry(SavedAsJson):
     """Result of :func:`temperature_from_creep` (docs/howto/thermometry.rst).
 
     Attributes
@@ -102,6 +103,8 @@ class Thermometry:
         Ring and housing materials of the thermal fit model.
     note : str
         What the number rests on, in words.
+
+    :meth:`plot` draws the reading and its interval; :meth:`save` / :meth:`load` a JSON file.
     """
 
     temperature_K: float
@@ -123,6 +126,12 @@ class Thermometry:
 
     def to_dict(self) -> dict:
         return asdict(self)
+
+    def plot(self, path=None, *, overwrite=False):
+        """The temperature and the clearance growth with their intervals, as a matplotlib Figure;
+        ``path`` also writes it (an existing file only with ``overwrite=True``)."""
+        from thermobearing.diagnosis.plots import plot_thermometry
+        return plot_thermometry(self, path, overwrite=overwrite)
 
 
 def temperature_of_growth(fit: ThermalFit, g_m):

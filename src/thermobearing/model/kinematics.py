@@ -13,6 +13,7 @@ import math
 from dataclasses import asdict, dataclass
 
 from thermobearing.analysis.checks import check_int, check_number
+from thermobearing.io.results import SavedAsJson
 from thermobearing.model.catalogue import get_bearing
 from thermobearing.renames import renamed_kwargs
 from thermobearing.model.params import Bearing, RunParams
@@ -20,12 +21,13 @@ from thermobearing.model.params import Bearing, RunParams
 RPM = 2 * math.pi / 60  # rad/s per rpm
 
 
-@dataclass(frozen=True)
-class DefectFrequencies:
+@dataclass(frozen=True, eq=False)
+class DefectFrequencies(SavedAsJson):
     """Characteristic frequencies of a bearing at one operating point, in Hz.
 
     ``shaft_Hz`` (inner ring) and ``outer_Hz`` are the signed ring speeds; ``bdf_Hz``, the ball
     defect frequency, is 2 x BSF: a ball defect strikes both races once per ball revolution.
+    :meth:`plot` draws them with their harmonics; :meth:`save` / :meth:`load` a JSON file.
     """
 
     shaft_Hz: float
@@ -46,6 +48,13 @@ class DefectFrequencies:
 
     def __repr__(self) -> str:  # the dataclass repr would leave out bdf_Hz, a property
         return "DefectFrequencies(" + ", ".join(f"{k}={v!r}" for k, v in self.as_dict().items()) + ")"
+
+    def plot(self, n_harmonics: int = 5, path=None, *, overwrite=False):
+        """The frequencies and their first ``n_harmonics`` harmonics, as a matplotlib Figure;
+        ``path`` also writes it (an existing file only with ``overwrite=True``)."""
+        from thermobearing.model.plots import plot_frequencies
+
+        return plot_frequencies(self, check_int(n_harmonics, "n_harmonics", 1, 100), path, overwrite)
 
 
 @renamed_kwargs(rpm="speed_rpm")

@@ -59,3 +59,31 @@ def plot_run(ds, path=None, overwrite: bool = False):
     if path is not None:
         save_figure(fig, path, overwrite)
     return fig
+
+
+def plot_frequencies(f, n_harmonics: int = 5, path=None, overwrite: bool = False):
+    """The characteristic frequencies of a :class:`~thermobearing.model.kinematics.DefectFrequencies`
+    and their first ``n_harmonics`` harmonics as lines on a frequency axis, one row per family,
+    where a squared envelope spectrum shows them; also written to ``path`` if given. Returns the
+    matplotlib Figure."""
+    from matplotlib.figure import Figure
+
+    if path is not None:
+        check_figure(path, overwrite)
+    fig = Figure(figsize=(9, 3.2), layout="constrained")
+    ax = fig.add_subplot()
+    rows = [("shaft", abs(f.shaft_Hz)), ("FTF (cage)", abs(f.ftf_Hz)), ("BPFO", f.bpfo_Hz),
+            ("BPFI", f.bpfi_Hz), ("BSF", f.bsf_Hz), ("BDF = 2 BSF", f.bdf_Hz)]
+    for row, (name, f0) in enumerate(rows):
+        k = np.arange(1, n_harmonics + 1)
+        ax.vlines(k * f0, row - 0.35, row + 0.35, color=f"C{row}", lw=1.5)
+        ax.text(f0, row - 0.4, f" {f0:.3f} Hz", fontsize=7, va="bottom")
+    ax.set_yticks(range(len(rows)), [n for n, _ in rows], fontsize=8)
+    ax.set_ylim(len(rows) - 0.5, -0.7)
+    ax.set_xlim(0, None)
+    ax.set_xlabel("frequency (Hz)")
+    ax.set_title(f"defect frequencies, shaft {60 * f.shaft_Hz:.1f} rpm, outer ring {60 * f.outer_Hz:.2f} rpm "
+                 f"(1x-{n_harmonics}x)", fontsize=9)
+    if path is not None:
+        save_figure(fig, path, overwrite)
+    return fig

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import json
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from thermobearing.errors import InputError, OutputExistsError
@@ -150,6 +150,12 @@ def build_tables(df, configs, phases=PHASES_DEG, load_N: float = 100.0, speed_rp
         first = failed.iloc[0]
         raise InputError(f"{len(failed)} reproduction run(s) failed, first: {first['defect']} defect at "
                          f"{first['temperature_K']:g} K: {first['error']}")
+    if "features_error" in df.columns:  # a run that finished but whose spectrum could not be read
+        unread = df[df["features_error"].notna() & (df["features_error"].astype(str) != "")]
+        if len(unread):
+            first = unread.iloc[0]
+            raise InputError(f"{len(unread)} reproduction run(s) have no features, first: {first['defect']} defect "
+                             f"at {first['temperature_K']:g} K: {first['features_error']}")
     runs = []
     for mode, law in configs:
         run = {"spin_mode": mode, "spin_law": law, "label": run_label(mode, law),
@@ -190,7 +196,7 @@ def _laws_json() -> dict:
 class Reproduction:
     """What :func:`reproduce` produced: the tables, the output folder and the sweep result."""
 
-    tables: dict
+    tables: dict = field(repr=False)  # tables.json: thousands of numbers (read r.tables or the file)
     out_dir: Path
     files: list
     wall_s: float
@@ -215,6 +221,32 @@ def _check_outputs(out: Path, overwrite: bool) -> None:
             if not overwrite:
                 raise InputError(f"--out {str(out)!r} already holds {p.name!r} from an earlier reproduction: choose "
                                  "another --out or pass --overwrite (finished runs in its store are reused)")
+
+
+def check_cases(temperatures, duration_s, phases, workers, base=None) -> None:
+    """Refuse, before any run, a case set the reproduction cannot tabulate (the command line names
+    its options, this the keywords of :func:`reproduce`): the paper's temperatures only, each once;
+    runs long enough for the spectrum of docs/model.rst §8 (after the settling time); phases in
+    [-360, 360] deg; ``workers`` None or a count >= 0."""
+    temps = tuple(temperatures) if isinstance(temperatures, (list, tuple)) else None
+    if not temps or any(t not in TEMPERATURES_K for t in temps) or len(set(temps)) != len(temps):
+        raise InputError(f"temperatures = {temperatures!r} is not allowed: some of the paper's cases "
+                         f"{', '.join(f'{t:g}' for t in TEMPERATURES_K)} K, each at most once")
+    if duration_s is not None:
+        # every run would fail validation after the start (180 failed runs): say it once, before
+        p = with_overrides(base or preset(), duration_s=duration_s)
+        settle = p.numerics.settle_time_s
+        if duration_s <= settle + 0.2:  # a shorter record has no spectrum line in the defect band
+            raise InputError(f"duration_s = {duration_s!r} is not allowed: must be longer than {settle + 0.2:g} s "
+                             f"(the {settle:g} s settling time plus more than 0.2 s analysed; the paper's analysis "
+                             "uses 1.0)")
+    ok = isinstance(phases, (list, tuple)) and len(phases) > 0 and len(set(phases)) == len(phases)
+    if not ok or not all(isinstance(ph, (int, float)) and not isinstance(ph, bool) and -360.0 <= ph <= 360.0
+                         for ph in phases):
+        raise InputError(f"phases = {phases!r} is not allowed: one or more different unbalance phases, each "
+                         "between -360 and 360 deg")
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 0):
+        raise InputError(f"workers = {workers!r} is not allowed: 0 (in this process) or more worker processes")
 
 
 def reproduce(out_dir="reproduction", spin_modes=SPIN_MODES, workers=None, progress=None,
@@ -248,19 +280,20 @@ def reproduce(out_dir="reproduction", spin_modes=SPIN_MODES, workers=None, progr
     t0 = time.perf_counter()
     from thermobearing.model.spin import LAW_NAMES
 
+    # A single name is a run set of one (a string is a sequence of letters: 'p' is no spin mode).
+    spin_modes = (spin_modes,) if isinstance(spin_modes, str) else tuple(spin_modes)
+    laws = (laws,) if isinstance(laws, str) else tuple(laws)
     for m in spin_modes:
         if m not in SPIN_MODES:
             raise InputError(f"spin mode {m!r} is not allowed: prescribed, dynamic or both")
+    if not spin_modes or len(set(spin_modes)) != len(spin_modes):
+        raise InputError(f"spin_modes = {spin_modes!r} is not allowed: prescribed, dynamic or both, each at most once")
+    check_cases(temperatures, duration_s, phases, workers, base)
     for law in laws:
         if law not in LAW_NAMES:
             raise InputError(f"spin law {law!r} is not allowed: one of " + ", ".join(LAW_NAMES))
     if not laws or len(set(laws)) != len(laws):  # a repeated law made two run sets of one label (TypeError)
         raise InputError(f"spin laws {list(laws)} are not allowed: one or more different laws, each at most once")
-    if not phases or len(set(phases)) != len(phases):
-        raise InputError(f"phases {list(phases)} are not allowed: one or more different unbalance phases (deg)")
-    if duration_s is not None:
-        # every run would fail validation after the start (180 failed runs): say it once, before
-        with_overrides(base or preset(), duration_s=duration_s)
     out = check_folder(out_dir, "--out")
     _check_outputs(out, overwrite)
     try:

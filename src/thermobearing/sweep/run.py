@@ -43,7 +43,7 @@ import xarray as xr
 
 from thermobearing._version import __version__
 from thermobearing.model.config import to_toml
-from thermobearing.errors import InputError
+from thermobearing.errors import InputError, did_you_mean
 from thermobearing.model.params import FIELD_INDEX, RunParams, with_overrides
 from thermobearing.sweep.executors import DaskExecutor, LocalExecutor, progress_bar
 from thermobearing.sweep.spec import SweepSpec, grid_points, lhs_points, load_spec, loads_spec
@@ -238,11 +238,20 @@ def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int
     t0 = time.perf_counter()
     if not isinstance(base, RunParams):
         raise InputError("base must be a RunParams, e.g. thermobearing.model.params.preset('paper2021')")
+    if isinstance(points, (dict, str, bytes)) or not hasattr(points, "__iter__"):
+        raise InputError(f"points = {str(points)[:60]!r} is not allowed: a list of dicts of overrides, e.g. "
+                         "[{'temperature_K': 300}, {'temperature_K': 600}]")
+    points = list(points)
+    for i, p in enumerate(points):
+        if not isinstance(p, dict):
+            raise InputError(f"point {i} = {str(p)[:60]!r} is not allowed: a dict of overrides, e.g. "
+                             "{'temperature_K': 300}")
     points = [dict(p) for p in points]
     for i, p in enumerate(points):
         for k in p:
             if k not in FIELD_INDEX:
-                raise InputError(f"point {i}: unknown parameter {k!r}: see `thermobearing config` for the keys")
+                raise InputError(f"point {i}: unknown parameter {k!r}{did_you_mean(k, FIELD_INDEX)}: see "
+                                 "`thermobearing config` for the keys")
     # Validate every point up front: invalid ones fail here and are never sent to a worker.
     resolved: list[tuple[str, RunParams | None, str | None]] = []
     vbar = progress_bar(len(points), progress) if len(points) >= 5000 else None

@@ -121,7 +121,7 @@ class Evaluation:
     failed: int
 
 
-@dataclass
+@dataclass(frozen=True)
 class CalibrationResult:
     parameters: list
     target: str

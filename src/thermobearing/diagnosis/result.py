@@ -11,9 +11,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from pathlib import Path
+
 from thermobearing.analysis.kurtogram import Kurtogram
-from thermobearing.diagnosis.evidence import FamilyEvidence
+from thermobearing.diagnosis.evidence import FamilyEvidence, Line
 from thermobearing.diagnosis.settings import FAULTS, Settings
+from thermobearing.errors import InputError
+from thermobearing.io.results import FORMAT, _plain, same
 from thermobearing.renames import renamed_attr
 
 
@@ -172,6 +176,61 @@ class Diagnosis:
         }
         return _strict_json(json.loads(json.dumps(d, default=float)))
 
+    def __eq__(self, other):  # field by field, arrays included, NaN equal to NaN (a saved copy is equal)
+        return same(self, other) if type(other) is type(self) else NotImplemented
+
+    __hash__ = None  # arrays and dicts: not hashable
+
+    def save(self, path, *, overwrite: bool = False) -> Path:
+        """Write the whole diagnosis (every method's SES and floor, the kurtogram, the evidence, the
+        settings) to a NetCDF file; :meth:`load` reads it back as an equal object. An existing
+        ``path`` is kept and :class:`~thermobearing.errors.OutputExistsError` raised unless
+        ``overwrite=True``."""
+        import xarray as xr
+
+        from thermobearing import __version__
+        from thermobearing.io.outputs import write_netcdf
+
+        arrays = {}
+        for m, r in self.methods.items():
+            for name in _ARRAYS:
+                arrays[f"{m}.{name}"] = ((f"{m}.bin",), np.asarray(getattr(r, name), dtype=float))
+        kg = self.kurtogram
+        arrays["kurtogram.kurtosis"] = (("kurtogram.row", "kurtogram.band"), np.asarray(kg.kurtosis, dtype=float))
+        arrays["kurtogram.levels"] = (("kurtogram.row",), np.asarray(kg.levels, dtype=float))
+        arrays["kurtogram.n_bands"] = (("kurtogram.row",), np.asarray(kg.n_bands, dtype=np.int64))
+        fields = _plain(self)
+        for m in fields["methods"].values():
+            for name in _ARRAYS:
+                m.pop(name)
+        for name in ("kurtosis", "levels", "n_bands"):
+            fields["kurtogram"].pop(name)
+        ds = xr.Dataset(arrays, attrs={"format": FORMAT, "type": "Diagnosis", "thermobearing_version": __version__,
+                                       "verdict": self.verdict, "fields_json": json.dumps(fields)})
+        return write_netcdf(ds, path, overwrite)
+
+    @classmethod
+    def load(cls, path) -> "Diagnosis":
+        """Read a file written by :meth:`save`."""
+        import xarray as xr
+
+        from thermobearing.io.inputs import open_regular
+
+        open_regular(path, "diagnosis file").close()  # a missing file, a folder, a FIFO: one line
+        try:
+            with xr.open_dataset(path, engine="h5netcdf") as ds:
+                ds = ds.load()
+        except (OSError, ValueError) as exc:
+            raise InputError(f"diagnosis file {str(path)!r} cannot be read: {' '.join(str(exc).split())}") from None
+        if ds.attrs.get("format") != FORMAT or ds.attrs.get("type") != "Diagnosis":
+            raise InputError(f"{str(path)!r} is not a diagnosis written by Diagnosis.save() (type "
+                             f"{ds.attrs.get('type')!r})")
+        try:
+            return _rebuild(json.loads(ds.attrs["fields_json"]), ds)
+        except (KeyError, TypeError, ValueError) as exc:
+            raise InputError(f"diagnosis file {str(path)!r} does not hold a valid Diagnosis: "
+                             f"{' '.join(str(exc).split())}") from None
+
     def plot(self, path=None, *, overwrite=False):
         """SES with fault-frequency cursors and the kurtogram with the band, as a matplotlib Figure.
 
@@ -181,6 +240,33 @@ class Diagnosis:
         """
         from thermobearing.diagnosis.plots import plot_diagnosis
         return plot_diagnosis(self, path, overwrite=overwrite)
+
+
+#: The arrays of a :class:`MethodResult`, stored as NetCDF variables by :meth:`Diagnosis.save`.
+_ARRAYS = ("f_Hz", "ses", "floor")
+
+
+def _family(d):
+    if d is None:
+        return None
+    return FamilyEvidence(**{**d, "lines": tuple(Line(**ln) for ln in d["lines"])})
+
+
+def _rebuild(fields: dict, ds) -> Diagnosis:
+    """The :class:`Diagnosis` of :meth:`Diagnosis.save`'s fields and arrays."""
+    methods = {}
+    for m, r in fields["methods"].items():
+        methods[m] = MethodResult(**{
+            **r, "band_Hz": tuple(r["band_Hz"]), "foreign": tuple(r["foreign"]), "vc_explained": tuple(r["vc_explained"]),
+            "evidence": {k: _family(v) for k, v in r["evidence"].items()},
+            "cage": _family(r["cage"]), "vc": _family(r["vc"]),
+            **{name: ds[f"{m}.{name}"].values for name in _ARRAYS}})
+    k = fields["kurtogram"]
+    kurtogram = Kurtogram(**{**k, "limits_Hz": tuple(k["limits_Hz"]), "global_max": tuple(k["global_max"]),
+                             "kurtosis": ds["kurtogram.kurtosis"].values, "levels": ds["kurtogram.levels"].values,
+                             "n_bands": ds["kurtogram.n_bands"].values.astype(int)})
+    return Diagnosis(**{**fields, "band_Hz": tuple(fields["band_Hz"]), "methods": methods, "kurtogram": kurtogram,
+                        "settings": Settings(**fields["settings"])})
 
 
 def _strict_json(v):

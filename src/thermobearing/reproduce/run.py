@@ -192,7 +192,7 @@ def _laws_json() -> dict:
             "leave_out": leave_out_checks(), "experiment_fit": experiment_fit()}
 
 
-@dataclass
+@dataclass(frozen=True)
 class Reproduction:
     """What :func:`reproduce` produced: the tables, the output folder and the sweep result."""
 

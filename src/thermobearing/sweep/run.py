@@ -140,7 +140,7 @@ def run_batch(items: list[tuple[str, RunParams, str | None]], threads: int | Non
 
 
 # ---------------------------------------------------------------------------------------- result
-@dataclass
+@dataclass(frozen=True)
 class SweepResult:
     """What :func:`run_sweep` did.
 

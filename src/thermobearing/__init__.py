@@ -10,6 +10,12 @@ and diagnosis of measured vibration signals. Everything a notebook needs is impo
     fig = ds.bearing.plot()                      # matplotlib Figure
     d = diagnose(read_signal(datasets.path("cwru/130.mat")))
     d.verdict, d.plot()
+    d.save("130.diagnosis.nc"); Diagnosis.load("130.diagnosis.nc") == d   # True
+
+Every result type has ``.plot()`` (a matplotlib Figure) and a file round trip (``save`` / ``load``):
+:class:`Diagnosis` (NetCDF), :class:`CreepResult`, :class:`Thermometry`, :class:`LawFit`,
+:class:`DefectFrequencies` (JSON); a simulation is an ``xarray.Dataset`` (``ds.bearing.plot()``,
+``ds.bearing.to_netcdf(path)``).
 
 The names are loaded on first use, so ``import thermobearing`` (and the CLI) stays fast.
 """
@@ -52,7 +58,15 @@ _API = {
     "Settings": "thermobearing.diagnosis.settings",
     "estimate_creep": "thermobearing.diagnosis.creep",
     "creep_from_file": "thermobearing.diagnosis.creep",
+    "CreepResult": "thermobearing.diagnosis.creep",
     "temperature_from_creep": "thermobearing.diagnosis.thermometry",
+    "thermometry_from_file": "thermobearing.diagnosis.thermometry",
+    "Thermometry": "thermobearing.diagnosis.thermometry",
+    "law_constant": "thermobearing.diagnosis.spinlaw",
+    "LawConstant": "thermobearing.diagnosis.spinlaw",
+    "LawFit": "thermobearing.diagnosis.spinlaw",
+    "reproduce": "thermobearing.reproduce.run",
+    "Reproduction": "thermobearing.reproduce.run",
     "calibrate_parameters": "thermobearing.calibrate.parameters",
     "run_sweep": "thermobearing.sweep.run",
     "run_spec": "thermobearing.sweep.run",

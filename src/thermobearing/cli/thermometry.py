@@ -27,18 +27,9 @@ def register(sub):
 def thermal_fit(args, sig, bearing):
     """The bearing's thermal fit model (materials, housing, fit): from --config, a simulation's own
     configuration, or the catalogue's materials; one-line refusal when unknown."""
-    import dataclasses
+    from thermobearing.diagnosis.thermometry import thermal_fit_for
 
-    from thermobearing.diagnosis.thermometry import thermal_fit_of_bearing, thermal_fit_of_run
-    from thermobearing.model.config import config_source, load_toml, loads_toml
-
-    if args.config is not None:
-        p = load_toml(args.config)
-        return thermal_fit_of_run(dataclasses.replace(p, bearing=bearing), f"--config {args.config}")
-    cfg = sig.metadata.get("attrs", {}).get("config_toml") if sig is not None else None
-    if isinstance(cfg, str) and args.bearing is None:
-        return thermal_fit_of_run(loads_toml(cfg, config_source(sig.metadata)), "the simulation's configuration")
-    return thermal_fit_of_bearing(bearing)
+    return thermal_fit_for(bearing, sig, args.config, bearing_given=args.bearing is not None)
 
 
 def run(args) -> int:

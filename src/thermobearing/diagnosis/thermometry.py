@@ -223,3 +223,48 @@ def temperature_from_creep(outer_rpm, std_rpm, bound_rpm, speed_rpm, speed_rpm_s
     return Thermometry(temperature_K=t0, low_K=lo, high_K=hi, confidence_level=level, growth_um=g0 * 1e6,
                        growth_low_um=glo, growth_high_um=ghi, spin_law=asdict(law), reference_temperature_K=T0,
                        below_reference=bool(below), outer_rpm=float(outer_rpm), materials=fit.materials, note=note)
+
+
+def thermal_fit_for(bearing: Bearing, sig=None, config=None, bearing_given: bool = False) -> ThermalFit:
+    """The thermal fit model (materials, housing, fit) of a record, as ``thermobearing thermometry``
+    takes it: ``config`` (a run configuration TOML) with the record's bearing; else a simulation's own
+    configuration (unless another bearing was given); else the catalogue bearing's materials with the
+    paper's housing. A bearing whose materials are not known is a one-line :class:`InputError`."""
+    import dataclasses
+
+    from thermobearing.model.config import config_source, load_toml, loads_toml
+
+    if config is not None:
+        p = load_toml(config)
+        return thermal_fit_of_run(dataclasses.replace(p, bearing=bearing), f"--config {config}")
+    cfg = sig.metadata.get("attrs", {}).get("config_toml") if sig is not None else None
+    if isinstance(cfg, str) and not bearing_given:
+        return thermal_fit_of_run(loads_toml(cfg, config_source(sig.metadata)), "the simulation's configuration")
+    return thermal_fit_of_bearing(bearing)
+
+
+def thermometry_from_file(path, spin_law, *, config=None, bearing=None, confidence_level=0.9, **creep):
+    """The bearing temperature of a recording, as ``thermobearing thermometry FILE --spin-law LAW``:
+    the creep of :func:`~thermobearing.diagnosis.creep.creep_from_file` (its keywords: ``speed_rpm``,
+    ``slip``, ``defect``, ``band_Hz``, ``channel``, ``fs_Hz`` ...; the combined estimate where both exist
+    and agree, else the fault-line one), through ``spin_law`` (a name or law file, see
+    :func:`temperature_from_creep`) and the thermal fit model of :func:`thermal_fit_for` (``config``:
+    a run configuration TOML giving the materials, housing and fit).
+
+    Returns
+    -------
+    (Thermometry, CreepResult, ThermalFit)
+    """
+    from thermobearing.diagnosis.creep import creep_from_file
+    from thermobearing.diagnosis.spinlaw import law_constant
+
+    law = spin_law if isinstance(spin_law, LawConstant) else law_constant(spin_law)
+    res, sig, b, _ = creep_from_file(path, bearing=bearing, confidence_level=confidence_level, **creep)
+    fit = thermal_fit_for(b, sig, config, bearing_given=bearing is not None)
+    check_fit(fit, f"bearing {b.name!r}")
+    est = res.combined if res.combined.available else res.ratio
+    if not est.available:
+        raise InputError("no creep estimate: " + est.reason)
+    th = temperature_from_creep(est.outer_rpm, est.std_rpm, est.bound_rpm, res.speed_rpm, res.speed_rpm_std, law, fit,
+                                confidence_level=confidence_level)
+    return th, res, fit

@@ -246,3 +246,40 @@ def test_run_sweep_refuses_points_that_are_not_a_list_of_dicts(tmp_path):
         tb.run_sweep({"temperature_K": 300}, tb.preset(), tmp_path / "s", workers=0)  # was ValueError
     with pytest.raises(InputError, match="did you mean 'temperature_K'"):
         tb.run_sweep([{"temprature_K": 300}], tb.preset(), tmp_path / "s", workers=0)
+
+
+# --- the documentation's Python blocks run as written --------------------------------------------
+
+ROOT = __import__("pathlib").Path(__file__).resolve().parents[1]
+
+
+def _python_blocks(rst: str) -> list[str]:
+    import re
+    import textwrap
+
+    text = (ROOT / "docs" / rst).read_text(encoding="utf-8")
+    return [textwrap.dedent(b) for b in re.findall(r"^\.\. code-block:: python\n\n((?:(?: {4}.*)?\n)+)", text, re.M)]
+
+
+@pytest.mark.parametrize("rst", ["getting_started.rst", "howto/data.rst", "howto/sweep.rst", "howto/thermometry.rst"])
+def test_docs_python_blocks_run_as_written(rst, tmp_path, monkeypatch, capsys):
+    from datafiles import DATA, need
+
+    from thermobearing import datasets
+    from thermobearing.cli import main
+
+    blocks = _python_blocks(rst)
+    assert blocks, rst
+    monkeypatch.chdir(tmp_path)
+    if "datasets.path" in "".join(blocks):
+        need("cwru/130.mat")
+        monkeypatch.setenv(datasets.ENV_DATA, str(DATA))
+    if rst == "howto/sweep.rst":  # the store that the page's command before the block writes
+        assert main(["sweep", str(ROOT / "examples" / "sweep_small.toml"), "--out", "small.sweep", "--workers", "0",
+                     "--quiet"]) == 0
+    if rst == "howto/thermometry.rst":  # the record of docs/howto/creep.rst, shorter
+        p = tb.with_overrides(tb.preset(), defect="outer", temperature_K=300.0, spin_mode="prescribed",
+                              duration_s=2.2, snr_dB=0.0, noise_seed=1)
+        tb.simulate(p, progress=False).bearing.to_netcdf("outer300.nc")
+    for block in blocks:
+        exec(compile(block, rst, "exec"), {})

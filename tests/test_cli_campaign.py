@@ -751,7 +751,7 @@ def test_cli_errors_name_the_option_typed(tmp_path, cmd, option, said, allowed):
 
 @pytest.mark.parametrize("option, said", [
     (["--load-N", "0"], "--load-N 0.0 is not allowed: >= 0.001"),           # was "operating.load_N = 0.0"
-    (["--seed", "-1"], "--seed -1 is not allowed: >= 0"),                   # was "sensor.noise_seed = -1"
+    (["--noise-seed", "-1"], "--noise-seed -1 is not allowed: >= 0"),       # was "sensor.noise_seed = -1"
     (["--temperature-K", "nan"], "--temperature-K nan is not allowed: > 0 and <= 3000"),
     (["--set", "operating.load_N=0"], "operating.load_N = 0 is not allowed"),  # --set names the key: left so
 ])

@@ -283,3 +283,17 @@ def test_docs_python_blocks_run_as_written(rst, tmp_path, monkeypatch, capsys):
         tb.simulate(p, progress=False).bearing.to_netcdf("outer300.nc")
     for block in blocks:
         exec(compile(block, rst, "exec"), {})
+
+
+def test_simulate_noise_seed_is_spelt_as_its_key(tmp_path, capsys):
+    """``--seed`` set ``sensor.noise_seed``: one spelling, ``--noise-seed``; the old one still works."""
+    import xarray as xr
+
+    from thermobearing.cli import main
+
+    common = ["simulate", "--duration-s", "0.3", "--snr-dB", "0", "--quiet"]
+    assert main([*common, "--noise-seed", "3", "--out", str(tmp_path / "new.nc")]) == 0
+    assert main([*common, "--seed", "3", "--out", str(tmp_path / "old.nc")]) == 0
+    assert "warning: --seed is deprecated: use --noise-seed" in capsys.readouterr().err
+    new, old = xr.load_dataset(tmp_path / "new.nc"), xr.load_dataset(tmp_path / "old.nc")
+    assert new.attrs["param.sensor.noise_seed"] == 3 and new.identical(old)

@@ -7,12 +7,13 @@ import time
 from thermobearing.model.config import load_toml
 from thermobearing.io.outputs import check_distinct, check_figure, check_netcdf_name, check_writable, write_netcdf
 from thermobearing.model.params import PRESETS, preset, with_overrides
+from thermobearing.renames import add_alias
 
 #: command-line option -> parameter key of :func:`thermobearing.model.params.with_overrides`
 OPTIONS = {
     "defect": "defect", "temperature_K": "temperature_K", "speed_rpm": "speed_rpm", "load_N": "load_N",
     "duration_s": "duration_s", "spin_mode": "spin_mode", "time_step_s": "time_step_s",
-    "output_rate_Hz": "output_rate_Hz", "snr_dB": "snr_dB", "seed": "noise_seed",
+    "output_rate_Hz": "output_rate_Hz", "snr_dB": "snr_dB", "noise_seed": "noise_seed",
 }
 
 
@@ -57,7 +58,9 @@ def register(sub):
                     help=f"sampling rate of the stored signals, Hz {default(p.numerics.output_rate_Hz, ' Hz')}")
     ap.add_argument("--snr-dB", dest="snr_dB", type=float, metavar="DB",
                     help="add white sensor noise to the acceleration at this SNR, dB (default: no noise)")
-    ap.add_argument("--seed", type=int, help=f"noise seed (default: {p.sensor.noise_seed})")
+    ap.add_argument("--noise-seed", dest="noise_seed", type=int, metavar="SEED",
+                    help=f"seed of the sensor noise, sensor.noise_seed (default: {p.sensor.noise_seed})")
+    add_alias(ap, "--seed", "--noise-seed", type=int)  # the key is noise_seed: one spelling
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                     help="any other parameter, e.g. --set model.traction_coefficient=0.01 (repeatable)")
     ap.add_argument("--out", default="run.nc", help="output NetCDF file (default run.nc)")

@@ -379,7 +379,7 @@ def test_a_demodulation_band_too_narrow_for_the_fault_lines_is_refused():
     x = np.random.default_rng(0).standard_normal(10000)
     with pytest.raises(InputError, match="at least .* Hz wide"):
         estimate_creep(x, 10000.0, bearing=get_bearing("paper2021"), speed_rpm=2400.0, speed_rpm_source="tachometer",
-                       band=(0.0, 1.0))
+                       band_Hz=(0.0, 1.0))
 
 
 def test_an_mfpt_file_without_its_rate_fields_says_which(tmp_path):

@@ -225,8 +225,10 @@ def test_load_names_the_wrong_file(tmp_path):
     (dict(spin_modes="prescribed", duration_s=0.3), "duration_s = 0.3"),  # a string is one mode, not letters
 ])
 def test_reproduce_refuses_a_case_set_before_any_run(tmp_path, kw, match):
+    from thermobearing.reproduce import reproduce  # one import, as the top-level names
+
     with pytest.raises(InputError, match=match):
-        tb.reproduce(tmp_path / "rep", progress=False, **kw)
+        reproduce(tmp_path / "rep", progress=False, **kw)
     assert not (tmp_path / "rep").exists()
 
 

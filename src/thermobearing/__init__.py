@@ -12,7 +12,8 @@ and diagnosis of measured vibration signals. Everything a notebook needs is impo
     d.verdict, d.plot()
     d.save("130.diagnosis.nc"); Diagnosis.load("130.diagnosis.nc") == d   # True
 
-Every result type has ``.plot()`` (a matplotlib Figure) and a file round trip (``save`` / ``load``):
+The paper's reproduction is ``from thermobearing.reproduce import reproduce`` (``thermobearing.reproduce``
+is its subpackage, so it cannot also be a name here). Every result type has ``.plot()`` (a matplotlib Figure) and a file round trip (``save`` / ``load``):
 :class:`Diagnosis` (NetCDF), :class:`CreepResult`, :class:`Thermometry`, :class:`LawFit`,
 :class:`DefectFrequencies` (JSON); a simulation is an ``xarray.Dataset`` (``ds.bearing.plot()``,
 ``ds.bearing.to_netcdf(path)``).
@@ -65,8 +66,6 @@ _API = {
     "law_constant": "thermobearing.diagnosis.spinlaw",
     "LawConstant": "thermobearing.diagnosis.spinlaw",
     "LawFit": "thermobearing.diagnosis.spinlaw",
-    "reproduce": "thermobearing.reproduce.run",
-    "Reproduction": "thermobearing.reproduce.run",
     "calibrate_parameters": "thermobearing.calibrate.parameters",
     "run_sweep": "thermobearing.sweep.run",
     "run_spec": "thermobearing.sweep.run",

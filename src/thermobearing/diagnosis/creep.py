@@ -75,7 +75,7 @@ class Estimate(SavedAsJson):
     bound_rpm: float = 0.0  # systematic bound added to each side of the interval (kinematic slip + lines)
     interference_rpm: float = 0.0  # the part of bound_rpm due to neighbouring lines (analysis.tones)
     correlation: str = ""  # how std_rpm holds the correlation of the lines' errors: measured, or unknown
-    lines: list = field(default_factory=list)
+    lines: list = field(default_factory=list, repr=False)  # each harmonic or pair used: in to_dict() and save()
 
     def to_dict(self) -> dict:
         return asdict(self)

@@ -89,6 +89,10 @@ def check_growth(p: RunParams, what: str = "this bearing") -> None:
 
 @dataclass(frozen=True)
 class LeaveOneOut:
+    """One point predicted by the fit without it: ``measured``, ``predicted`` and the prediction
+    interval ``low`` / ``high``, in the unit of the fit's ``quantity`` (Hz for frequencies, rpm for
+    creep records), at ``temperature_K``; ``label`` names the series (``inner``, ``outer``, a record)."""
+
     label: str
     temperature_K: float
     measured: float

@@ -157,7 +157,7 @@ def plot_law_fit(fit, p, path=None, overwrite=False):
 
 
 def plot_creep(res, path=None, *, overwrite: bool = False):
-    """The creep estimates of a :class:`~thermobearing.diagnosis.creep.CreepResult`: each one's
+    """The creep estimates of a :class:`~thermobearing.diagnosis.creep_result.CreepResult`: each one's
     value, its interval (the statistical part darker, the systematic bound added to each side
     lighter), zero and the +-``tolerance_rpm`` band that means ``not creeping``; also written to
     ``path`` if given. Returns the matplotlib Figure."""

@@ -154,7 +154,7 @@ def temperature_from_creep(outer_rpm, std_rpm, bound_rpm, speed_rpm, speed_rpm_s
     ----------
     outer_rpm, std_rpm, bound_rpm : float
         The creep estimate (negative: backward), its standard error and its systematic bound, rpm:
-        ``outer_rpm``, ``std_rpm`` and ``bound_rpm`` of an :class:`~thermobearing.diagnosis.creep.Estimate`
+        ``outer_rpm``, ``std_rpm`` and ``bound_rpm`` of an :class:`~thermobearing.diagnosis.creep_result.Estimate`
         of :func:`~thermobearing.diagnosis.creep.estimate_creep`.
     speed_rpm, speed_rpm_std : float
         Shaft speed and its standard uncertainty, rpm (``CreepResult.speed_rpm`` / ``speed_rpm_std``).

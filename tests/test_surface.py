@@ -299,3 +299,18 @@ def test_simulate_noise_seed_is_spelt_as_its_key(tmp_path, capsys):
     assert "warning: --seed is deprecated: use --noise-seed" in capsys.readouterr().err
     new, old = xr.load_dataset(tmp_path / "new.nc"), xr.load_dataset(tmp_path / "old.nc")
     assert new.attrs["param.sensor.noise_seed"] == 3 and new.identical(old)
+
+
+@pytest.mark.parametrize("call, match", [
+    (lambda: tb.features("run.nc"), "ds = 'run.nc' is not allowed"),                    # was AttributeError
+    (lambda: tb.features(__import__("xarray").Dataset({"a": ("t", np.ones(3))})), "ds = <xarray.Dataset>"),
+    (lambda: tb.params_from_dataset(__import__("xarray").Dataset()), "config_toml"),    # was KeyError
+    (lambda: tb.to_toml("paper2021"), "a RunParams"),                                     # was AttributeError
+    (lambda: tb.from_dict([1, 2]), r"d = \[1, 2\] is not allowed"),                       # was AttributeError
+    (lambda: tb.read_signal(5), "of type int, not a str or a Path"),                     # was os.fspath's TypeError
+    (lambda: tb.amplitude_spectrum(X, np.ones((3, 3))), r"fs_Hz = array\(\[\[1\., 1\."),  # a 2-D repr, on one line
+])
+def test_results_and_files_refuse_what_they_cannot_use(call, match):
+    with pytest.raises(InputError, match=match) as exc:
+        call()
+    assert "\n" not in str(exc.value)

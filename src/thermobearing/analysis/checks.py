@@ -35,7 +35,7 @@ def check_number(value, name: str, *, lo=None, hi=None, lo_open=False, hi_open=F
             if hi is not None:
                 parts.append(f"{'<' if hi_open else '<='} {hi:g}")
             allowed = "a finite number" + (" " + " and ".join(parts) if parts else "")
-        raise InputError(f"{name} = {value!r} is not allowed: {allowed}")
+        raise InputError(f"{name} = {short_repr(value)} is not allowed: {allowed}")
     return v
 
 
@@ -49,7 +49,7 @@ def check_int(value, name: str, lo: int, hi: int | None = None, allowed: str = "
     """``value`` as an int (a Python or numpy integer, not a bool or a float) in [lo, hi]."""
     ok = isinstance(value, numbers.Integral) and not isinstance(value, (bool, np.bool_))
     if not (ok and int(value) >= lo and (hi is None or int(value) <= hi)):
-        raise InputError(f"{name} = {value!r} is not allowed: "
+        raise InputError(f"{name} = {short_repr(value)} is not allowed: "
                          + (allowed or f"an integer >= {lo}" + ("" if hi is None else f" and <= {hi}")))
     return int(value)
 
@@ -67,15 +67,15 @@ def check_signal(x, *, axis: int = -1, min_samples: int = 1, name: str = "x", nd
             ("" if a.dtype.kind == "O" or not hasattr(x, "dtype") else f" ({a.dtype})")
         raise InputError(f"{name} {what} samples are not allowed: real numbers (an array or a list of floats)"
                          if a.dtype.kind == "c" else
-                         f"{name} = {_short(x)} is not allowed: an array of real samples (floats), not {what}")
+                         f"{name} = {short_repr(x)} is not allowed: an array of real samples (floats), not {what}")
     a = a.astype(float, copy=False)
     if ndim is not None and a.ndim != ndim:
         raise InputError(f"signal shape {a.shape} is not allowed: one channel (1-D) is needed" if ndim == 1 else
                          f"signal shape {a.shape} is not allowed: {ndim} dimensions are needed")
     if a.ndim == 0:
-        raise InputError(f"{name} = {_short(x)} is not allowed: an array of samples, not a single number")
+        raise InputError(f"{name} = {short_repr(x)} is not allowed: an array of samples, not a single number")
     if not isinstance(axis, numbers.Integral) or isinstance(axis, bool) or not -a.ndim <= int(axis) < a.ndim:
-        raise InputError(f"axis = {axis!r} is not allowed: an integer from {-a.ndim} to {a.ndim - 1} for "
+        raise InputError(f"axis = {short_repr(axis)} is not allowed: an integer from {-a.ndim} to {a.ndim - 1} for "
                          f"{name} of shape {a.shape}")
     n = a.shape[axis]
     if n < min_samples:
@@ -95,7 +95,7 @@ def check_band(band_Hz, fs_Hz: float, name: str = "band_Hz") -> tuple[float, flo
         lo = hi = math.nan
         ok = False
     if not (ok and 0 <= lo < hi <= fs_Hz / 2 * (1 + 1e-9)):  # the tolerance: band edges computed from fs
-        raise InputError(f"{name} = {band_Hz!r} is not allowed: (low, high) with 0 <= low < high <= fs_Hz/2 = "
+        raise InputError(f"{name} = {short_repr(band_Hz)} is not allowed: (low, high) with 0 <= low < high <= fs_Hz/2 = "
                          f"{fs_Hz / 2:g} Hz")
     return lo, hi
 
@@ -111,6 +111,7 @@ def check_window(window, n: int):
                          f"'hann' or ('tukey', 0.1) ({' '.join(str(exc).split())})") from None
 
 
-def _short(x) -> str:
-    r = repr(x)
-    return r if len(r) <= 60 else r[:57] + "..."
+def short_repr(x, limit: int = 60) -> str:
+    """``repr(x)`` on one line (an array's or a dataset's repr spans several), at most ``limit`` characters."""
+    r = " ".join(repr(x).split())
+    return r if len(r) <= limit else r[:limit - 3] + "..."

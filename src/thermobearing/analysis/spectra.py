@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 from scipy import signal, stats
 
-from thermobearing.analysis.checks import check_fs, check_int, check_signal, check_window
+from thermobearing.analysis.checks import check_fs, check_int, check_signal, check_window, short_repr
 from thermobearing.errors import InputError  # a ValueError too, and one line for the command line
 
 #: The paper's analysis: 2001 samples at 2500 Hz, rectangular window (docs/model.rst §8).
@@ -153,6 +153,10 @@ def features(ds, n=None) -> dict:
     is the raw amplitude at the envelope estimate's bin.
     RMS and kurtosis (raw, normal = 3) are of the pedestal acceleration.
     """
+    if not (hasattr(ds, "attrs") and hasattr(ds, "data_vars") and "time" in getattr(ds, "coords", ())
+            and "pedestal_acceleration" in ds.data_vars):
+        raise InputError(f"ds = {short_repr(ds)} is not allowed: the dataset of a simulation (simulate(), or "
+                         "xarray.load_dataset of a file it wrote)")
     a = ds.attrs
     defect = a.get("param.defect.location", "none")
     fs_Hz = 1.0 / float(ds["time"].values[1] - ds["time"].values[0])

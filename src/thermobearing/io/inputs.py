@@ -28,7 +28,11 @@ def path_problem(path) -> str | None:
     """Why ``path`` cannot name a file on this system (a NUL byte, a component over the name
     limit, a path over the path limit), or None. Checked before any ``os`` call, which would
     raise ``ValueError`` or ``OSError`` 36 (ENAMETOOLONG) instead of answering."""
+    if not isinstance(path, (str, bytes, os.PathLike)):  # read_signal(5): os.fspath's TypeError otherwise
+        return f"is of type {type(path).__name__}, not a str or a Path"
     s = os.fspath(path)
+    if isinstance(s, bytes):
+        s = os.fsdecode(s)
     if not s.strip():  # Path("") is "." (the current folder): never what was meant
         return "is empty: give a file name"
     if "\x00" in s:

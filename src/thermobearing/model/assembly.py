@@ -15,6 +15,8 @@ import numpy as np
 import xarray as xr
 from scipy import signal
 
+from thermobearing.analysis.checks import short_repr
+from thermobearing.errors import InputError
 from thermobearing._version import __version__
 from thermobearing.model import dynamics as dyn
 from thermobearing.model.config import _toml_value, to_toml
@@ -173,6 +175,9 @@ def params_from_dataset(ds: xr.Dataset) -> RunParams:
     """Re-create the :class:`RunParams` of a simulation from its ``config_toml`` attribute."""
     from thermobearing.model.config import loads_toml
 
+    if not isinstance(ds, xr.Dataset) or not isinstance(ds.attrs.get("config_toml"), str):
+        raise InputError(f"ds = {short_repr(ds)} is not allowed: the dataset of a simulation, whose attribute config_toml "
+                         "holds its parameters (simulate(), or xarray.load_dataset of a file it wrote)")
     return loads_toml(ds.attrs["config_toml"])
 
 

@@ -10,7 +10,7 @@ import dataclasses
 import tomllib
 
 from thermobearing.errors import InputError
-from thermobearing.model.params import SECTIONS, RunParams, from_dict, preset
+from thermobearing.model.params import SECTIONS, RunParams, check_run_params, from_dict, preset
 from thermobearing.model.validated import _range_text
 
 
@@ -33,6 +33,7 @@ def to_toml(p: RunParams, comments: bool = True, preset_name: str | None = "pape
 
     Unset optional values are written as comments (TOML has no null).
     """
+    check_run_params(p)
     lines = []
     if comments:
         lines += ["# thermobearing run configuration (SI units; the unit is in every key's name).",

@@ -136,8 +136,9 @@ FIELD_INDEX = _field_index()
 def check_run_params(p, name: str = "p") -> "RunParams":
     """``p`` if it is a :class:`RunParams`, else a one-line :class:`ParameterError` saying how to make one."""
     if not isinstance(p, RunParams):
-        shown = repr(p) if len(repr(p)) <= 60 else repr(p)[:57] + "..."
-        raise ParameterError(f"{name} = {shown} is not allowed: a RunParams, e.g. preset('paper2021') or "
+        from thermobearing.analysis.checks import short_repr
+
+        raise ParameterError(f"{name} = {short_repr(p)} is not allowed: a RunParams, e.g. preset('paper2021') or "
                              "with_overrides(preset('paper2021'), temperature_K=600)")
     return p
 
@@ -186,7 +187,13 @@ def _label_modified(b: "Bearing") -> "Bearing":
 
 def from_dict(d: dict[str, Any], base: RunParams | None = None) -> RunParams:
     """Build from a nested dict (as read from TOML); sections or keys left out keep ``base``."""
+    if not isinstance(d, dict):
+        from thermobearing.analysis.checks import short_repr
+
+        raise ParameterError(f"d = {short_repr(d)} is not allowed: a dict of sections, e.g. "
+                             "{'operating': {'temperature_K': 600}} (as read from a TOML file)")
     base = base or RunParams()
+    check_run_params(base, "base")
     flat: dict[str, Any] = {}
     for sec, vals in d.items():
         if sec == "preset":

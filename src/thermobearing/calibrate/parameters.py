@@ -122,7 +122,7 @@ class Evaluation:
     failed: int
 
 
-@dataclass
+@dataclass(frozen=True)
 class CalibrationResult:
     parameters: list
     target: str

@@ -12,6 +12,8 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass
 
+from thermobearing.analysis.checks import check_int, check_number
+from thermobearing.io.results import SavedAsJson
 from thermobearing.model.catalogue import get_bearing
 from thermobearing.renames import renamed_kwargs
 from thermobearing.model.params import Bearing, RunParams
@@ -19,12 +21,13 @@ from thermobearing.model.params import Bearing, RunParams
 RPM = 2 * math.pi / 60  # rad/s per rpm
 
 
-@dataclass(frozen=True)
-class DefectFrequencies:
+@dataclass(frozen=True, eq=False)
+class DefectFrequencies(SavedAsJson):
     """Characteristic frequencies of a bearing at one operating point, in Hz.
 
     ``shaft_Hz`` (inner ring) and ``outer_Hz`` are the signed ring speeds; ``bdf_Hz``, the ball
     defect frequency, is 2 x BSF: a ball defect strikes both races once per ball revolution.
+    :meth:`plot` draws them with their harmonics; :meth:`save` / :meth:`load` a JSON file.
     """
 
     shaft_Hz: float
@@ -46,6 +49,13 @@ class DefectFrequencies:
     def __repr__(self) -> str:  # the dataclass repr would leave out bdf_Hz, a property
         return "DefectFrequencies(" + ", ".join(f"{k}={v!r}" for k, v in self.as_dict().items()) + ")"
 
+    def plot(self, n_harmonics: int = 5, path=None, *, overwrite=False):
+        """The frequencies and their first ``n_harmonics`` harmonics, as a matplotlib Figure;
+        ``path`` also writes it (an existing file only with ``overwrite=True``)."""
+        from thermobearing.model.plots import plot_frequencies
+
+        return plot_frequencies(self, check_int(n_harmonics, "n_harmonics", 1, 100), path, overwrite)
+
 
 @renamed_kwargs(rpm="speed_rpm")
 def defect_frequencies(speed_rpm, outer_rpm=0.0, *, n_balls, ball_diameter_m, pitch_diameter_m,
@@ -64,9 +74,13 @@ def defect_frequencies(speed_rpm, outer_rpm=0.0, *, n_balls, ball_diameter_m, pi
     ...                          pitch_diameter_m=33.4772e-3).bpfi_Hz, 3)
     197.936
     """
-    if ball_diameter_m <= 0 or pitch_diameter_m <= ball_diameter_m:
-        raise ValueError(f"ball_diameter_m = {ball_diameter_m!r} is not allowed: must be > 0 and < "
-                         f"pitch_diameter_m = {pitch_diameter_m!r}")
+    speed_rpm = check_number(speed_rpm, "speed_rpm", allowed="a finite shaft speed, rpm (signed)")
+    outer_rpm = check_number(outer_rpm, "outer_rpm", allowed="a finite outer-ring speed, rpm (signed)")
+    n_balls = check_int(n_balls, "n_balls", 1)
+    pitch_diameter_m = check_number(pitch_diameter_m, "pitch_diameter_m", lo=0, lo_open=True)
+    ball_diameter_m = check_number(ball_diameter_m, "ball_diameter_m", lo=0, hi=pitch_diameter_m, lo_open=True,
+                                   hi_open=True, allowed=f"must be > 0 and < pitch_diameter_m = {pitch_diameter_m!r}")
+    contact_angle_deg = check_number(contact_angle_deg, "contact_angle_deg", lo=0, hi=90, hi_open=True)
     gamma = ball_diameter_m / pitch_diameter_m * math.cos(math.radians(contact_angle_deg))
     inner_Hz, outer_Hz = speed_rpm / 60.0, outer_rpm / 60.0
     rel = abs(inner_Hz - outer_Hz)
@@ -88,8 +102,7 @@ def bearing_frequencies(bearing, speed_rpm, outer_rpm=0.0) -> DefectFrequencies:
     >>> round(bearing_frequencies("6205-2RS", 1797).bpfi_Hz, 2)
     162.19
     """
-    if isinstance(bearing, str):
-        bearing = get_bearing(bearing)
+    bearing = get_bearing(bearing)
     return defect_frequencies(speed_rpm, outer_rpm, n_balls=bearing.n_balls,
                               ball_diameter_m=bearing.ball_diameter_m,
                               pitch_diameter_m=bearing.pitch_diameter_m,

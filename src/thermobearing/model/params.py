@@ -133,12 +133,26 @@ def _field_index() -> dict[str, tuple[str, str]]:
 FIELD_INDEX = _field_index()
 
 
+def check_run_params(p, name: str = "p") -> "RunParams":
+    """``p`` if it is a :class:`RunParams`, else a one-line :class:`ParameterError` saying how to make one."""
+    if not isinstance(p, RunParams):
+        from thermobearing.analysis.checks import short_repr
+
+        raise ParameterError(f"{name} = {short_repr(p)} is not allowed: a RunParams, e.g. preset('paper2021') or "
+                             "with_overrides(preset('paper2021'), temperature_K=600)")
+    return p
+
+
 def with_overrides(p: RunParams, overrides: dict[str, Any] | None = None, **kw) -> RunParams:
     """A copy of ``p`` with fields replaced by flat or dotted keys, re-validated.
 
     >>> with_overrides(preset("paper2021"), temperature_K=600, defect="outer").defect.location
     'outer'
     """
+    check_run_params(p)
+    if overrides is not None and not isinstance(overrides, dict):
+        raise ParameterError(f"overrides = {overrides!r} is not allowed: a dict of keys and values, e.g. "
+                             "{'temperature_K': 600}")
     changes: dict[str, dict[str, Any]] = {}
     given: dict[tuple[str, str], tuple[str, Any]] = {}
     for key, value in [*(overrides or {}).items(), *kw.items()]:
@@ -173,7 +187,13 @@ def _label_modified(b: "Bearing") -> "Bearing":
 
 def from_dict(d: dict[str, Any], base: RunParams | None = None) -> RunParams:
     """Build from a nested dict (as read from TOML); sections or keys left out keep ``base``."""
+    if not isinstance(d, dict):
+        from thermobearing.analysis.checks import short_repr
+
+        raise ParameterError(f"d = {short_repr(d)} is not allowed: a dict of sections, e.g. "
+                             "{'operating': {'temperature_K': 600}} (as read from a TOML file)")
     base = base or RunParams()
+    check_run_params(base, "base")
     flat: dict[str, Any] = {}
     for sec, vals in d.items():
         if sec == "preset":

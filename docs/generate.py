@@ -14,9 +14,14 @@ Run by ``docs/build.sh`` before Sphinx; writes into ``docs/_generated/``:
 ``deviations.rst``
     Measured defect frequencies and mean outer-ring spin from real simulations, against the
     paper's Tables 3 and 4 (docs/model.rst §12). If ``reproduction/tables.json`` (written by
-    ``thermobearing reproduce``) exists and can be read, its numbers are used; otherwise a small
-    set of simulations is run here (cached in ``_generated/runs.json``, keyed by a hash of the
-    package sources, so an unchanged tree does not simulate again).
+    ``thermobearing reproduce``) exists, can be read and was made by this very code with the
+    paper's parameters (its ``made_with`` record: source hash, base parameters, run length,
+    :func:`thermobearing.reproduce.run.stale_reason`), its numbers are used; otherwise a small set
+    of simulations is run here (cached in ``_generated/runs.json``, keyed by the same source hash,
+    so an unchanged tree does not simulate again). A file made by other code is never used: a
+    line on stderr says so and how to bring it up to date.
+``figures.rst``
+    The PNG figures of that same reproduction, under the same condition.
 
 Usage: ``python docs/generate.py [--no-cache] [--jobs N]``.
 """
@@ -36,7 +41,6 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 OUT = HERE / "_generated"
-SRC = ROOT / "src" / "thermobearing"
 
 sys.path.insert(0, str(ROOT / "src"))
 from thermobearing.reproduce.run import PAPER  # noqa: E402  (the paper's Tables 3-5, docs/model.rst §12)
@@ -281,10 +285,10 @@ def generate_config_keys() -> Path:
 # --------------------------------------------------------------------------------------------
 
 def _source_hash() -> str:
-    h = hashlib.sha256()
-    for p in sorted(SRC.rglob("*.py")):
-        h.update(p.relative_to(SRC).as_posix().encode())
-        h.update(p.read_bytes())
+    """The package's source hash (as ``tables.json`` records it) and this script's case set."""
+    from thermobearing._version import source_hash
+
+    h = hashlib.sha256(source_hash().encode())
     h.update(repr((PAPER_TEMPERATURES_K, DYNAMIC_TEMPERATURES_K)).encode())
     return h.hexdigest()[:16]
 
@@ -315,17 +319,59 @@ def _cases() -> list[tuple[str, float, str]]:
     return cases
 
 
-def _from_reproduction() -> list[dict] | None:
-    """Run records from ``reproduction/tables.json`` (schema of :func:`thermobearing.reproduce.run.build_tables`).
+#: Where ``thermobearing reproduce`` writes by default (its ``--out``).
+REPRODUCTION = ROOT / "reproduction"
 
-    Returns None when the file is missing, unreadable or lacks the prescribed-spin runs of both
-    defects at every paper temperature; the caller then simulates.
+
+def read_reproduction(folder: Path = REPRODUCTION) -> tuple[dict | None, str | None]:
+    """``folder/tables.json`` if it is this code's reproduction of the paper's case, else None,
+    and why not (None when there is no file at all).
+
+    Refused: an unreadable file, one made by other code or other parameters
+    (:func:`thermobearing.reproduce.run.stale_reason`), or one whose first unbalance phase is not
+    the paper's 0.
     """
-    path = ROOT / "reproduction" / "tables.json"
-    if not path.is_file():
-        return None
+    from thermobearing.reproduce.run import stale_reason
+
+    path = folder / "tables.json"
+    if not path.exists():
+        return None, None
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError) as exc:
+        return None, f"it cannot be read ({' '.join(str(exc).split())})"
+    if not isinstance(data, dict):
+        return None, "it is not a tables.json of thermobearing reproduce"
+    why = stale_reason(data)
+    if why is None and (data["made_with"].get("phases_deg") or [None])[0] != 0.0:
+        why = f"its first unbalance phase is {data['made_with'].get('phases_deg')} deg, not the paper's 0"
+    return (None, why) if why else (data, None)
+
+
+def stale_notice(folder: Path, why: str) -> str:
+    """The one line this script prints when it does not use a reproduction."""
+    return (f"docs/generate.py: {_rel(folder / 'tables.json')} not used: {why}; the deviation tables are "
+            f"simulated here instead and its figures left out (to use it: thermobearing reproduce --overwrite"
+            f"{'' if folder == REPRODUCTION else ' --out ' + _rel(folder)})")
+
+
+def _rel(path: Path) -> str:
+    try:
+        return path.relative_to(ROOT).as_posix()
+    except ValueError:
+        return str(path)
+
+
+def _from_reproduction(data: dict | None) -> list[dict] | None:
+    """Run records from a reproduction's tables (:func:`read_reproduction`; schema of
+    :func:`thermobearing.reproduce.run.build_tables`).
+
+    Returns None without tables, or when they lack the prescribed-spin runs of both defects at
+    every paper temperature; the caller then simulates.
+    """
+    if data is None:
+        return None
+    try:
         bin_Hz = float(data.get("bin_Hz", 2500 / 2001))
         recs = []
         for run in data["runs"]:
@@ -339,7 +385,7 @@ def _from_reproduction() -> list[dict] | None:
                                      defect_frequency_Hz=e.get("defect_frequency_raw_Hz", [math.nan] * (i + 1))[i],
                                      kinematic_defect_Hz=e["kinematic_defect_frequency_Hz"][i],
                                      mean_omega_o_rpm=e["omega_o_rpm"][i], bin_Hz=bin_Hz))
-    except (OSError, ValueError, KeyError, TypeError, IndexError):
+    except (ValueError, KeyError, TypeError, IndexError):
         return None
     have = {(r["defect"], r["temperature_K"], r["spin_mode"]) for r in recs
             if r["envelope_defect_frequency_Hz"] is not None}
@@ -386,12 +432,15 @@ def _fmt(v, spec=".2f") -> str:
     return "\\-" if not math.isfinite(v) else format(v, spec)
 
 
-def generate_deviations(jobs: int, use_cache: bool) -> Path:
+def generate_deviations(jobs: int, use_cache: bool, reproduction: dict | None = None) -> Path:
+    """``deviations.rst`` from ``reproduction`` (:func:`read_reproduction`: this code's tables)
+    where it holds the cases, else from simulations run here."""
     from thermobearing import __version__
 
-    runs = _from_reproduction()
+    runs = _from_reproduction(reproduction)
     if runs is not None:
-        origin = "``reproduction/tables.json``, written by ``thermobearing reproduce``"
+        origin = ("``reproduction/tables.json``, written by ``thermobearing reproduce`` with this code (source "
+                  f"hash ``{reproduction['made_with']['source_hash']}``)")
     else:
         runs, origin = _simulate_all(jobs, use_cache)
     by = {(r["defect"], float(r["temperature_K"]), r["spin_mode"]): r for r in runs}
@@ -504,18 +553,24 @@ def generate_api() -> Path:
 # figures of the reproduction report, where one has been generated
 # --------------------------------------------------------------------------------------------
 
-def generate_figures() -> Path:
-    """``figures.rst``: the PNG figures of ``reproduction/`` (``thermobearing reproduce``), copied
-    into ``_generated/figures/``; without a reproduction, a line saying how to get them."""
+def generate_figures(reproduction: dict | None = None, folder: Path = REPRODUCTION, stale: str | None = None) -> Path:
+    """``figures.rst``: the PNG figures of ``folder`` (``thermobearing reproduce``), copied into
+    ``_generated/figures/``, where ``reproduction`` (:func:`read_reproduction`) says they are this
+    code's; otherwise a line saying why they are not shown (``stale``) and how to get them."""
     import shutil
 
-    src = ROOT / "reproduction"
-    pngs = sorted(src.glob("*.png")) if (src / "tables.json").is_file() else []
+    src = folder
+    pngs = sorted(src.glob("*.png")) if reproduction is not None else []
     dest = OUT / "figures"
     lines = [".. This file is generated by docs/generate.py from reproduction/*.png. Do not edit.", ""]
     if not pngs:
-        lines += ["No reproduction has been run in this checkout, so its figures are not shown here: "
-                  "run ``thermobearing reproduce`` and build the documentation again.", ""]
+        if stale:
+            lines += [f"The reproduction in this checkout is not used here ({_rst_escape(stale)}), so its figures "
+                      "are not shown: run ``thermobearing reproduce --overwrite`` and build the documentation again.",
+                      ""]
+        else:
+            lines += ["No reproduction has been run in this checkout, so its figures are not shown here: "
+                      "run ``thermobearing reproduce`` and build the documentation again.", ""]
         return _write("figures.rst", "\n".join(lines) + "\n")
     dest.mkdir(parents=True, exist_ok=True)
     for png in pngs:
@@ -534,9 +589,13 @@ def main(argv=None) -> int:
     ap.add_argument("--jobs", type=int, default=min(4, os.cpu_count() or 1), help="simulation processes")
     args = ap.parse_args(argv)
     t0 = time.perf_counter()
-    for path in (generate_cli(), generate_config_keys(), generate_api(), generate_figures(),
-                 generate_deviations(args.jobs, not args.no_cache)):
-        print(f"generated {path.relative_to(ROOT)}")
+    reproduction, stale = read_reproduction(REPRODUCTION)
+    if stale:
+        print(stale_notice(REPRODUCTION, stale), file=sys.stderr)
+    for path in (generate_cli(), generate_config_keys(), generate_api(),
+                 generate_figures(reproduction, REPRODUCTION, stale),
+                 generate_deviations(args.jobs, not args.no_cache, reproduction)):
+        print(f"generated {_rel(path)}")
     print(f"docs/generate.py: {time.perf_counter() - t0:.1f} s")
     return 0
 

@@ -211,3 +211,37 @@ def test_the_laws_not_used_are_shown_beside_the_one_used(capsys):
     assert main(["frequencies", "--speed-rpm", "2400", "--temperature-K", "600"]) == 0
     out = capsys.readouterr().out
     assert "model.spin_law" in out and "tables -78.35 rpm (fit)" in out  # a fitted law says so
+
+
+def test_fit_clearance_is_printed_with_a_temperature(capsys):
+    """delta_0'(T) of eq 2 (docs/model.rst §2), from which the spin laws are built, in the JSON and
+    the table: that of thermal.fit_clearance_for for the paper's bearing, in the paper form of eq 2
+    (the default of preset paper2021), none without a temperature."""
+    from thermobearing.model.spin import clearance_growth_m
+    from thermobearing.model.thermal import fit_clearance_for
+
+    p = preset("paper2021")
+    assert p.model.clearance_formula == "paper"
+    linear = with_overrides(p, clearance_formula="linear")
+    for T, um in ((100, 3.000), (300, 96.61), (600, 246.0)):
+        r = run_json(capsys, "--speed-rpm", "2400", "--temperature-K", str(T))
+        assert r["fit_clearance_m"] == pytest.approx(float(fit_clearance_for(p, T)), rel=1e-12)
+        assert r["fit_clearance_m"] * 1e6 == pytest.approx(um, abs=0.01)
+        assert "paper form" in r["fit_clearance_source"] and "Si3N4 rings in a steel housing" in r["fit_clearance_source"]
+        # the spin law acts on its growth from T_0 = 100 K
+        assert r["fit_clearance_m"] - 3e-6 == pytest.approx(float(clearance_growth_m(T)), abs=1e-12)
+        if T > 100:  # the linear form of eq 2 would give another number (94.19 um at 300 K)
+            assert abs(r["fit_clearance_m"] - float(fit_clearance_for(linear, T))) > 1e-6
+    assert main(["frequencies", "--speed-rpm", "2400", "--temperature-K", "300"]) == 0
+    out = capsys.readouterr().out
+    assert "fit       clearance delta_0'(T) = 96.609 um, computed from eq 2 (paper form)" in out
+    # no temperature: not computed, and said so
+    for args in ([], ["--outer-rpm", "-5"]):
+        r = run_json(capsys, "--speed-rpm", "2400", *args)
+        assert r["fit_clearance_m"] is None and "needs --temperature-K" in r["fit_clearance_source"]
+    assert main(["frequencies", "--speed-rpm", "2400"]) == 0
+    assert "delta_0'(T) not computed: it needs --temperature-K" in capsys.readouterr().out
+    # another catalogue bearing: its own materials and eq 2 form, the housing assumed
+    r = run_json(capsys, "--bearing", "6205-2RS", "--speed-rpm", "1797", "--temperature-K", "600")
+    assert "linear form" in r["fit_clearance_source"] and "housing assumed" in r["fit_clearance_source"]
+    assert r["fit_clearance_m"] == pytest.approx(3e-6 * (1 + 1.25e-5 * 500), rel=1e-3)  # steel in steel: delta_0 scales

@@ -20,7 +20,15 @@ def test_reproduce_smoke_schema_summary_and_rise(tmp_path, monkeypatch):
     assert rc == 0
     assert labels == ["reproduce 1/1: Tables 3-5 runs"]  # the progress bar names its phase
     t = json.loads((out / "tables.json").read_text())
-    assert set(t) == {"runs", "paper", "bin_Hz", "load_N", "speed_rpm", "spin_laws", "unbalance"}
+    assert set(t) == {"runs", "paper", "bin_Hz", "load_N", "speed_rpm", "spin_laws", "unbalance", "made_with"}
+    # what the numbers were made with: this code, the paper's parameters, the cases run
+    from thermobearing._version import __version__, source_hash
+    from thermobearing.reproduce.run import stale_reason
+
+    m = t["made_with"]
+    assert m["source_hash"] == source_hash() and m["thermobearing_version"] == __version__
+    assert m["temperatures_K"] == [100.0, 600.0] and m["phases_deg"] == [0.0, 180.0] and m["duration_s"] == 1.0
+    assert stale_reason(t) is None
     assert t["unbalance"]["mode"] == "constant" and t["unbalance"]["force_N"] == pytest.approx(6.44, rel=0.01)
     assert abs(t["bin_Hz"] - 2500 / 2001) < 1e-12 and abs(BIN_HZ - 1.2494) < 1e-4
     assert [r["label"] for r in t["runs"]] == ["prescribed/tables"]

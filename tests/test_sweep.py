@@ -327,3 +327,28 @@ def test_progress_bar_names_its_phase(tmp_path, capsys):
     sw.run_sweep([{"temperature_K": 300.0}], base_params(), tmp_path / "p", workers=0, progress=True,
                  label="phase 1/2: warm-up")
     assert "phase 1/2: warm-up" in capsys.readouterr().err
+
+
+def test_records_carry_their_source_and_other_code_is_rerun_on_request(tmp_path):
+    """Each record says which code made it (source_hash); rerun_other_source runs again the points of
+    other code (here: records edited to another hash, and one with none), and only those."""
+    from thermobearing._version import source_hash
+
+    points = [{"temperature_K": 300}, {"temperature_K": 600}]
+    store = tmp_path / "s"
+    sw.run_sweep(points, base_params(), store, workers=0, progress=False)
+    st = Store(store)
+    recs = st.read_index()
+    assert {r["source_hash"] for r in recs.values()} == {source_hash()}
+    first, second = list(recs)
+    recs[first]["source_hash"] = "0" * 16
+    del recs[second]["source_hash"]  # a store written before records carried it
+    st.rewrite_index(recs)
+    again = sw.run_sweep(points, base_params(), store, workers=0, progress=False)
+    assert (again.done, again.skipped) == (0, 2)  # resumes across code changes by default
+    fresh = sw.run_sweep(points, base_params(), store, workers=0, progress=False, rerun_other_source=True)
+    assert (fresh.done, fresh.skipped) == (2, 0)
+    assert {r["source_hash"] for r in Store(store).read_index().values()} == {source_hash()}
+    assert_complete(store, 2)
+    done = sw.run_sweep(points, base_params(), store, workers=0, progress=False, rerun_other_source=True)
+    assert (done.done, done.skipped) == (0, 2)

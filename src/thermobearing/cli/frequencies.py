@@ -8,7 +8,8 @@ The outer-ring spin comes from ``--outer-rpm`` or from a named temperature spin 
 (:mod:`thermobearing.model.spin`, docs/model.rst §10) with ``--spin-law``, which needs
 ``--temperature-K``; ``--temperature-K`` alone implies ``--spin-law rolling``. Every law takes the
 clearance growth of the bearing's own ring and housing materials: a steel bearing in a steel
-housing does not spin; a bearing whose materials are not known is refused.
+housing does not spin; a bearing whose materials are not known is refused. With a temperature it
+also prints the fit clearance delta_0'(T) those laws are built from (eq 2, docs/model.rst §2).
 """
 from __future__ import annotations
 
@@ -19,7 +20,8 @@ from thermobearing.model.catalogue import get_bearing
 from thermobearing.errors import InputError
 from thermobearing.renames import add_alias
 from thermobearing.model.kinematics import DefectFrequencies, bearing_frequencies
-from thermobearing.model.spin import DEFAULT_LAW, LAW_NAMES, MATERIALS, get_law, spin_for_bearing
+from thermobearing.model.spin import (DEFAULT_LAW, LAW_NAMES, MATERIALS, fit_clearance_for_bearing, get_law,
+                                      spin_for_bearing)
 
 #: ``--spin-law`` names; ``paper2021`` is the earlier name of ``tables``.
 SPIN_LAWS = LAW_NAMES
@@ -167,7 +169,11 @@ def compute(bearing_name: str, speed_rpm: float, temperature_K=None, outer_rpm=N
     """The whole report as a plain dict (what ``--json`` prints).
 
     Frequencies in Hz, speeds in rpm, ``orders`` as multiples of the shaft rate; ``spin_law``
-    is the law's account (name, c_s, materials, reason) or None when no law was used.
+    is the law's account (name, c_s, materials, reason) or None when no law was used;
+    ``fit_clearance_m`` the diametral fit clearance delta_0'(T) of eq 2 at ``temperature_K``
+    (:func:`thermobearing.model.spin.fit_clearance_for_bearing`, the materials and housing of the
+    spin laws), None without a temperature, and ``fit_clearance_source`` what it was computed from
+    (or why it was not).
     """
     rpm = speed_rpm
     bearing = get_bearing(bearing_name)
@@ -176,6 +182,9 @@ def compute(bearing_name: str, speed_rpm: float, temperature_K=None, outer_rpm=N
         raise InputError(f"--outer-rpm {outer:.10g} is not allowed: equal to the shaft speed, the rings would not "
                          "roll against each other")
     shaft_Hz = rpm / 60.0
+    # Only with a temperature: then the spin law has already required the bearing's materials.
+    fit = None if temperature_K is None else fit_clearance_for_bearing(bearing, temperature_K,
+                                                                       housing_material=housing_material)
     fixed = _case(bearing, rpm, 0.0, harmonics, sidebands, "fixed outer ring")
     spinning = None if outer is None else _case(bearing, rpm, outer, harmonics, sidebands, source)
     return {
@@ -183,6 +192,9 @@ def compute(bearing_name: str, speed_rpm: float, temperature_K=None, outer_rpm=N
                     "pitch_diameter_m": bearing.pitch_diameter_m, "contact_angle_deg": bearing.contact_angle_deg},
         "speed_rpm": rpm, "shaft_Hz": shaft_Hz, "temperature_K": temperature_K,
         "harmonics": harmonics, "sidebands": sidebands,
+        "fit_clearance_m": None if fit is None else fit.fit_clearance_m,
+        "fit_clearance_source": fit.describe() if fit is not None else (
+            "not computed: it needs --temperature-K (eq 2, docs/model.rst §2)"),
         "fixed": fixed, "spinning": spinning, "spin_law": law,
         "spin_factor": None if outer is None else abs(1.0 - outer / rpm),
         "other_spin_laws_rpm": _other_laws(bearing, rpm, temperature_K, law, housing_material),
@@ -212,6 +224,11 @@ def format_table(r: dict) -> str:
              f"D = {b['pitch_diameter_m'] * 1e3:.3f} mm, alpha = {b['contact_angle_deg']:g} deg",
              f"shaft     {r['speed_rpm']:g} rpm = {r['shaft_Hz']:.4f} Hz"
              + ("" if r["temperature_K"] is None else f"; temperature {r['temperature_K']:g} K")]
+    if r["fit_clearance_m"] is None:
+        lines.append(f"fit       clearance delta_0'(T) {r['fit_clearance_source']}")
+    else:
+        lines.append(f"fit       clearance delta_0'(T) = {r['fit_clearance_m'] * 1e6:.3f} um, "
+                     f"{r['fit_clearance_source']}")
     s = r["spinning"]
     if s is None:
         lines.append("outer     fixed (no spin given: --outer-rpm, or --temperature-K with a --spin-law)")

@@ -52,6 +52,7 @@ from thermobearing.model.params import Bearing, Material, Pedestal, RunParams, p
 from thermobearing.model.thermal import fit_clearance_for
 
 __all__ = ["SpinLaw", "MATERIALS", "DEFAULT_LAW", "LAW_NAMES", "spin_laws", "get_law", "clearance_growth_m",
+           "fit_clearance_for_bearing", "FitClearance",
            "outer_spin_rpm", "temperature_for_spin_K", "spin_for_bearing", "SpinEstimate", "spin_rpm_for",
            "table_bins", "count_bins", "fit_exact_bins", "leave_out_checks", "experiment_fit"]
 
@@ -308,6 +309,47 @@ def clearance_growth_m(temperature_K, *, bearing: Bearing | str = "paper2021", r
     b, ring, housing, known = _resolve(bearing, ring_material, housing_material)
     p = _params_for(b, ring, housing, pedestal, _formula(formula, known), 1.0)
     return _growth_ratio(p, temperature_K) * p.bearing.outer_diameter_m
+
+
+def fit_clearance_for_bearing(bearing: Bearing | str, temperature_K: float, *, ring_material=None,
+                              housing_material=None) -> "FitClearance":
+    """The diametral ring-housing fit clearance delta_0'(T) itself (eqs 1-3) and what it was computed
+    with: the materials, housing and eq 2 form of the spin laws (:func:`clearance_growth_m` is
+    this minus its value at T_0). For paper2021 it equals
+    :func:`thermobearing.model.thermal.fit_clearance_for` of preset ``paper2021``."""
+    b, ring, housing, known = _resolve(bearing, ring_material, housing_material)
+    p = _params_for(b, ring, housing, None, _formula(None, known), 1.0)
+    return FitClearance(fit_clearance_m=float(fit_clearance_for(p, float(temperature_K))),
+                        temperature_K=float(temperature_K), formula=p.model.clearance_formula,
+                        ring_material=ring.name, housing_material=housing.name,
+                        reference_temperature_K=p.pedestal.reference_temperature_K,
+                        reference_fit_clearance_m=p.pedestal.fit_clearance_m,
+                        housing_outer_diameter_m=p.pedestal.outer_diameter_m,
+                        papers_housing=b == _paper().bearing)
+
+
+@dataclass(frozen=True)
+class FitClearance:
+    """delta_0'(T) of :func:`fit_clearance_for_bearing` and its constants (SI)."""
+
+    fit_clearance_m: float
+    temperature_K: float
+    formula: str  # eq 2 form, model.clearance_formula
+    ring_material: str
+    housing_material: str
+    reference_temperature_K: float
+    reference_fit_clearance_m: float  # delta_0 at T_0, pedestal.fit_clearance_m
+    housing_outer_diameter_m: float
+    papers_housing: bool  # False: the paper's fit and housing proportion, assumed for another bearing
+
+    def describe(self) -> str:
+        """What the number is, in words (for the CLI)."""
+        housing = ("the paper's housing" if self.papers_housing else
+                   f"housing assumed: the paper's fit, OD {self.housing_outer_diameter_m * 1e3:.4g} mm in its "
+                   "proportion")
+        return (f"computed from eq 2 ({self.formula} form) for {self.ring_material} rings in a {self.housing_material} "
+                f"housing at {self.temperature_K:g} K, delta_0 = {self.reference_fit_clearance_m * 1e6:g} um at "
+                f"T_0 = {self.reference_temperature_K:g} K ({housing}; docs/model.rst §2)")
 
 
 def _formula(formula, known):

@@ -11,6 +11,7 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
+from thermobearing._version import __version__, source_hash
 from thermobearing.errors import InputError, OutputExistsError
 from thermobearing.io.outputs import atomic_path, check_folder
 from thermobearing.reproduce.paper import BIN_HZ, PAPER, TEMPERATURES_K, acceptance  # noqa: F401  (re-exported)
@@ -134,14 +135,15 @@ def _entry(df, mode, law, defect, phases):
 
 
 def build_tables(df, configs, phases=PHASES_DEG, load_N: float = 100.0, speed_rpm: float = 2400.0,
-                 unbalance: dict | None = None) -> dict:
+                 unbalance: dict | None = None, made_with: dict | None = None) -> dict:
     """``tables.json`` content from the sweep's features table.
 
     One run set per (spin mode, law); per defect, the paper's phase-0 values (``defect_frequency_Hz``
     the envelope estimate, ``amp_defect_at_Hz`` the raw amplitude at that frequency,
     ``defect_frequency_raw_Hz`` / ``amp_defect_mm_s`` the raw-spectrum peak of the paper's method),
     ``<key>_sd`` over ``phases`` and ``by_phase`` estimates for the counts. ``unbalance``: the runs'
-    unbalance law (:func:`unbalance_summary`), stored as ``tables["unbalance"]`` when given.
+    unbalance law (:func:`unbalance_summary`), stored as ``tables["unbalance"]`` when given;
+    ``made_with`` (:func:`made_with`) as ``tables["made_with"]``.
     """
     from thermobearing.model.spin import get_law
 
@@ -162,7 +164,46 @@ def build_tables(df, configs, phases=PHASES_DEG, load_N: float = 100.0, speed_rp
            "speed_rpm": float(speed_rpm), "spin_laws": _laws_json()}
     if unbalance is not None:
         out["unbalance"] = unbalance
+    if made_with is not None:
+        out["made_with"] = made_with
     return out
+
+
+def made_with(base: RunParams, duration_s=None, temperatures=TEMPERATURES_K, phases=PHASES_DEG) -> dict:
+    """What a reproduction's numbers were made with: the package version, the hash of its sources
+    (:func:`thermobearing._version.source_hash`), the base parameters (their sweep id,
+    :func:`thermobearing.sweep.store.point_id`), run length, temperatures and unbalance phases.
+    ``tables.json`` carries it as ``made_with``; :func:`stale_reason` compares it with this code."""
+    from thermobearing.sweep.store import point_id
+
+    return {"thermobearing_version": __version__, "source_hash": source_hash(), "base_params_id": point_id(base),
+            "duration_s": float(base.numerics.duration_s if duration_s is None else duration_s),
+            "temperatures_K": [float(t) for t in temperatures], "phases_deg": [float(p) for p in phases]}
+
+
+def stale_reason(tables: dict, base: RunParams | None = None) -> str | None:
+    """Why ``tables`` (the content of a ``tables.json``) are not this code's reproduction of
+    ``base`` (default: preset ``paper2021``) at its default run length; None when they are.
+
+    Compares ``tables["made_with"]`` with :func:`made_with` now: the source hash, the base
+    parameters and the run length must match. A file without the record (written before it
+    existed) is stale: nothing says which code made it.
+    """
+    from thermobearing.sweep.store import point_id
+
+    base = base or preset("paper2021")
+    m = tables.get("made_with") if isinstance(tables, dict) else None
+    if not isinstance(m, dict):
+        return "it does not record the code that made it (written by an earlier thermobearing)"
+    now = source_hash()
+    if m.get("source_hash") != now:
+        return (f"it was made by other code (thermobearing {m.get('thermobearing_version')}, source hash "
+                f"{m.get('source_hash')}; this code: {__version__}, {now})")
+    if m.get("base_params_id") != point_id(base):
+        return f"it was made with other base parameters (id {m.get('base_params_id')}; expected {point_id(base)})"
+    if m.get("duration_s") != float(base.numerics.duration_s):
+        return f"it was made with --duration-s {m.get('duration_s')!r} (the default is {base.numerics.duration_s:g})"
+    return None
 
 
 def unbalance_summary(p: RunParams) -> dict:
@@ -226,7 +267,9 @@ def reproduce(out_dir="reproduction", spin_modes=SPIN_MODES, workers=None, progr
     Parameters
     ----------
     out_dir : path
-        Output folder; its ``store/`` subfolder is the resumable sweep store.
+        Output folder; its ``store-*/`` subfolders are the resumable sweep stores. Finished runs
+        there are reused only when this code made them (their ``source_hash``); the others are
+        run again, so that ``tables.json``'s ``made_with`` is true of every number in it.
     spin_modes : sequence of {"prescribed", "dynamic"}
     laws : sequence of str
         Spin laws of the prescribed mode (model.spin), one run set each.
@@ -275,14 +318,15 @@ def reproduce(out_dir="reproduction", spin_modes=SPIN_MODES, workers=None, progr
         ("" if tuple(phases) == PHASES_DEG else "-ph" + "_".join(f"{p:g}" for p in phases))
     n_phases = 2 if amplitude_study else 1
     res = run_sweep(case_points(configs, temperatures, duration_s, phases), base, out / f"store-{tag}",
-                    workers=workers, progress=progress,
+                    workers=workers, progress=progress, rerun_other_source=True,
                     label=f"reproduce 1/{n_phases}: Tables 3-5 runs")
     tables = build_tables(res.features, configs, tuple(float(p) for p in phases), base.operating.load_N,
-                          base.operating.speed_rpm, unbalance_summary(base))
+                          base.operating.speed_rpm, unbalance_summary(base),
+                          made_with(base, duration_s, temperatures, phases))
     study = None
     if amplitude_study:
         sres = run_sweep(study_points(duration_s), base, out / f"store-amplitude{'' if duration_s is None else f'-{duration_s:g}s'}",
-                         workers=workers, progress=progress, keep_datasets=False,
+                         workers=workers, progress=progress, keep_datasets=False, rerun_other_source=True,
                          label="reproduce 2/2: amplitude study")
         study = sres.features
     files = [out / "tables.json"]

@@ -41,7 +41,7 @@ from typing import Any
 import pandas as pd
 import xarray as xr
 
-from thermobearing._version import __version__
+from thermobearing._version import __version__, source_hash
 from thermobearing.model.config import to_toml
 from thermobearing.errors import InputError
 from thermobearing.model.params import FIELD_INDEX, RunParams, with_overrides
@@ -190,7 +190,8 @@ class SweepResult:
 def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int | None = None,
               client=None, progress: bool | None = None, keep_datasets: bool = True,
               retry_failed: bool = False, kind: str = "points", axes: dict | None = None,
-              label: str = "sweep", batch: bool | None = None, task=None) -> SweepResult:
+              label: str = "sweep", batch: bool | None = None, task=None,
+              rerun_other_source: bool = False) -> SweepResult:
     """Run every point of a sweep into ``store``, skipping the points already finished there.
 
     Parameters
@@ -218,6 +219,11 @@ def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int
         Write each point's dataset to ``store/points/<id>.nc``; False keeps only the features.
     retry_failed : bool
         Run again the points recorded as failed by an earlier call.
+    rerun_other_source : bool
+        Run again the finished points recorded by other package sources (each record carries
+        the :func:`thermobearing._version.source_hash` of the code that ran it; records from
+        before that have none), so that every result comes from this code. Default False: a
+        store resumes across code changes, its records saying which code made each point.
     kind, axes : str, dict, optional
         How :func:`open_sweep` lays the points out: ``"grid"`` with ``axes`` (key -> values)
         gives one dimension per axis; ``"random"`` or ``"points"`` a ``point`` dimension.
@@ -273,6 +279,9 @@ def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int
             finished = {pid for pid, r in records.items() if r["status"] in ("ok", "failed")}
         else:
             finished = {pid for pid, r in records.items() if r["status"] == "ok"}
+        src = source_hash()
+        if rerun_other_source:  # results of other code must not pass for this code's
+            finished = {pid for pid in finished if records[pid].get("source_hash") == src}
         if keep_datasets:  # an ok point whose file went missing is run again
             finished = {pid for pid in finished
                         if records[pid]["status"] != "ok" or st.point_path(pid).is_file()}
@@ -284,7 +293,8 @@ def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int
             todo.append((pid, rp, err))
         unique = len({pid for pid, _, _ in resolved})
         skipped = unique - len(todo)
-        res = _execute(st, manifest, records, todo, workers, client, progress, keep_datasets, label, batch, task)
+        res = _execute(st, manifest, records, todo, workers, client, progress, keep_datasets, label, batch, task,
+                       src)
     finally:
         st.unlock()
     table = st.features_table(manifest, records)
@@ -293,7 +303,7 @@ def run_sweep(points: list[dict[str, Any]], base: RunParams, store, workers: int
 
 
 def _execute(st: Store, manifest, records, todo, workers, client, progress, keep_datasets,
-             label: str = "sweep", batch=None, task=None) -> dict:
+             label: str = "sweep", batch=None, task=None, src: str | None = None) -> dict:
     counts = {"done": 0, "failed": 0, "errors": {}}
     bar = progress_bar(len(todo), progress, label)
     last_csv, csv_every = [time.monotonic()], [2.0]
@@ -301,6 +311,7 @@ def _execute(st: Store, manifest, records, todo, workers, client, progress, keep
     def record(pid, rec):
         rec = {"id": pid, **{k: v for k, v in rec.items() if k != "id"}}
         rec["finished"] = time.strftime("%Y-%m-%dT%H:%M:%S")
+        rec["source_hash"] = src  # which code made this result
         st.append_index(rec)  # last, after the point's file is in place
         records[pid] = rec
         if rec["status"] == "ok":

@@ -12,13 +12,15 @@ def test_reproduce_smoke_schema_summary_and_rise(tmp_path, monkeypatch):
     import thermobearing.sweep.run as sweep_run
 
     labels, real = [], sweep_run.run_sweep
-    monkeypatch.setattr(sweep_run, "run_sweep", lambda *a, **kw: labels.append(kw["label"]) or real(*a, **kw))
+    monkeypatch.setattr(sweep_run, "run_sweep",
+                        lambda *a, **kw: labels.append((kw["label"], kw["rerun_other_source"])) or real(*a, **kw))
     out = tmp_path / "rep"
     rc = main(["reproduce", "--out", str(out), "--spin-mode", "prescribed", "--spin-law", "tables",
                "--temperatures-K", "100", "600", "--phases-deg", "0", "180", "--no-amplitude-study", "--workers", "2",
                "--quiet"])
     assert rc == 0
-    assert labels == ["reproduce 1/1: Tables 3-5 runs"]  # the progress bar names its phase
+    # the progress bar names its phase; runs stored by other code are not reused (made_with below)
+    assert labels == [("reproduce 1/1: Tables 3-5 runs", True)]
     t = json.loads((out / "tables.json").read_text())
     assert set(t) == {"runs", "paper", "bin_Hz", "load_N", "speed_rpm", "spin_laws", "unbalance", "made_with"}
     # what the numbers were made with: this code, the paper's parameters, the cases run

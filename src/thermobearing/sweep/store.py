@@ -6,8 +6,9 @@ Layout of a store ``STORE/``::
                       ordered list of points (id and overrides); written once, atomically
     points/<id>.nc    one simulated run per point, named by the hash of its parameters
                       (:func:`point_id`), written atomically by the worker that ran it
-    index.jsonl       one JSON line per finished point (status, error, wall time, features),
-                      appended by the coordinating process after the point's file is in place
+    index.jsonl       one JSON line per finished point (status, error, wall time, features, and
+                      ``source_hash``: the package code that ran it), appended by the
+                      coordinating process after the point's file is in place
     features.csv      the per-point table (override keys, status, error, features), rewritten
                       atomically from the manifest and the index
     .lock             held (``fcntl.flock``) while a sweep runs, so that two sweeps cannot share

@@ -54,8 +54,10 @@ def _tables(stamp: dict) -> dict:
 
 def _write(folder: Path, tables: dict) -> None:
     folder.mkdir(parents=True, exist_ok=True)
+    tables["figures"] = ["omega_o_vs_T.png"]
     (folder / "tables.json").write_text(json.dumps(tables))
-    (folder / "omega_o_vs_T.png").write_bytes(b"\x89PNG fake")
+    for name in ("omega_o_vs_T.png", "fig7_inner_spectrum_older-law.png"):  # the second from an earlier run
+        (folder / name).write_bytes(b"\x89PNG fake")
 
 
 def test_a_matching_reproduction_is_used(gen):
@@ -64,7 +66,8 @@ def test_a_matching_reproduction_is_used(gen):
     assert why is None and data["made_with"]["source_hash"] == source_hash()
     text = gen.generate_deviations(1, True, data).read_text()
     assert not gen.simulated and "-1.61" in text and "-4.34" in text and source_hash() in text
-    assert "omega_o_vs_T.png" in gen.generate_figures(data, gen.REPRODUCTION).read_text()
+    figures = gen.generate_figures(data, gen.REPRODUCTION).read_text()
+    assert "omega_o_vs_T.png" in figures and "older-law" not in figures  # only the figures it wrote
 
 
 @pytest.mark.parametrize("edit, reason", [

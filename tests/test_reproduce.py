@@ -22,7 +22,8 @@ def test_reproduce_smoke_schema_summary_and_rise(tmp_path, monkeypatch):
     # the progress bar names its phase; runs stored by other code are not reused (made_with below)
     assert labels == [("reproduce 1/1: Tables 3-5 runs", True)]
     t = json.loads((out / "tables.json").read_text())
-    assert set(t) == {"runs", "paper", "bin_Hz", "load_N", "speed_rpm", "spin_laws", "unbalance", "made_with"}
+    assert set(t) == {"runs", "paper", "bin_Hz", "load_N", "speed_rpm", "spin_laws", "unbalance", "made_with",
+                      "figures"}
     # what the numbers were made with: this code, the paper's parameters, the cases run
     from thermobearing._version import __version__, source_hash
     from thermobearing.reproduce.run import stale_reason
@@ -78,6 +79,10 @@ def test_reproduce_smoke_schema_summary_and_rise(tmp_path, monkeypatch):
     assert counts["envelope_all_phases"][2] == 4
     assert (out / "defect_frequency_vs_T.png").stat().st_size > 10_000
     assert (out / "fig7_inner_spectrum_prescribed-tables.png").is_file()
+    # tables.json lists the figures of this run, and they are the folder's PNGs
+    listed = json.loads((out / "tables.json").read_text())["figures"]
+    assert "fig7_inner_spectrum_prescribed-tables.png" in listed
+    assert sorted(listed) == sorted(p.name for p in out.glob("*.png"))
 
 
 def test_reproduce_never_replaces_an_earlier_reproduction_without_overwrite(tmp_path, capsys):

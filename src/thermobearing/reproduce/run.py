@@ -330,12 +330,18 @@ def reproduce(out_dir="reproduction", spin_modes=SPIN_MODES, workers=None, progr
                          label="reproduce 2/2: amplitude study")
         study = sres.features
     files = [out / "tables.json"]
+    # ``figures``: the PNGs of this run, so that none left by an earlier one passes for its own;
+    # written again once they exist (a failure in between leaves the tables, listing none).
+    tables["figures"] = []
     with atomic_path(out / "tables.json", overwrite=True) as tmp:
         tmp.write_text(json.dumps(tables, indent=1))
     if figures:
         from thermobearing.reproduce.figures import write_figures
 
         files += write_figures(res, tables, out, base)
+        tables["figures"] = [f.name for f in files if f.suffix == ".png"]
+        with atomic_path(out / "tables.json", overwrite=True) as tmp:
+            tmp.write_text(json.dumps(tables, indent=1))
     from thermobearing.reproduce.report import write_report
 
     wall = time.perf_counter() - t0

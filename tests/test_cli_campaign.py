@@ -379,7 +379,7 @@ def test_a_demodulation_band_too_narrow_for_the_fault_lines_is_refused():
     x = np.random.default_rng(0).standard_normal(10000)
     with pytest.raises(InputError, match="at least .* Hz wide"):
         estimate_creep(x, 10000.0, bearing=get_bearing("paper2021"), speed_rpm=2400.0, speed_rpm_source="tachometer",
-                       band=(0.0, 1.0))
+                       band_Hz=(0.0, 1.0))
 
 
 def test_an_mfpt_file_without_its_rate_fields_says_which(tmp_path):
@@ -751,7 +751,7 @@ def test_cli_errors_name_the_option_typed(tmp_path, cmd, option, said, allowed):
 
 @pytest.mark.parametrize("option, said", [
     (["--load-N", "0"], "--load-N 0.0 is not allowed: >= 0.001"),           # was "operating.load_N = 0.0"
-    (["--seed", "-1"], "--seed -1 is not allowed: >= 0"),                   # was "sensor.noise_seed = -1"
+    (["--noise-seed", "-1"], "--noise-seed -1 is not allowed: >= 0"),       # was "sensor.noise_seed = -1"
     (["--temperature-K", "nan"], "--temperature-K nan is not allowed: > 0 and <= 3000"),
     (["--set", "operating.load_N=0"], "operating.load_N = 0 is not allowed"),  # --set names the key: left so
 ])

@@ -12,15 +12,26 @@ def test_reproduce_smoke_schema_summary_and_rise(tmp_path, monkeypatch):
     import thermobearing.sweep.run as sweep_run
 
     labels, real = [], sweep_run.run_sweep
-    monkeypatch.setattr(sweep_run, "run_sweep", lambda *a, **kw: labels.append(kw["label"]) or real(*a, **kw))
+    monkeypatch.setattr(sweep_run, "run_sweep",
+                        lambda *a, **kw: labels.append((kw["label"], kw["rerun_other_source"])) or real(*a, **kw))
     out = tmp_path / "rep"
     rc = main(["reproduce", "--out", str(out), "--spin-mode", "prescribed", "--spin-law", "tables",
                "--temperatures-K", "100", "600", "--phases-deg", "0", "180", "--no-amplitude-study", "--workers", "2",
                "--quiet"])
     assert rc == 0
-    assert labels == ["reproduce 1/1: Tables 3-5 runs"]  # the progress bar names its phase
+    # the progress bar names its phase; runs stored by other code are not reused (made_with below)
+    assert labels == [("reproduce 1/1: Tables 3-5 runs", True)]
     t = json.loads((out / "tables.json").read_text())
-    assert set(t) == {"runs", "paper", "bin_Hz", "load_N", "speed_rpm", "spin_laws", "unbalance"}
+    assert set(t) == {"runs", "paper", "bin_Hz", "load_N", "speed_rpm", "spin_laws", "unbalance", "made_with",
+                      "figures"}
+    # what the numbers were made with: this code, the paper's parameters, the cases run
+    from thermobearing._version import __version__, source_hash
+    from thermobearing.reproduce.run import stale_reason
+
+    m = t["made_with"]
+    assert m["source_hash"] == source_hash() and m["thermobearing_version"] == __version__
+    assert m["temperatures_K"] == [100.0, 600.0] and m["phases_deg"] == [0.0, 180.0] and m["duration_s"] == 1.0
+    assert stale_reason(t) is None
     assert t["unbalance"]["mode"] == "constant" and t["unbalance"]["force_N"] == pytest.approx(6.44, rel=0.01)
     assert abs(t["bin_Hz"] - 2500 / 2001) < 1e-12 and abs(BIN_HZ - 1.2494) < 1e-4
     assert [r["label"] for r in t["runs"]] == ["prescribed/tables"]
@@ -68,6 +79,10 @@ def test_reproduce_smoke_schema_summary_and_rise(tmp_path, monkeypatch):
     assert counts["envelope_all_phases"][2] == 4
     assert (out / "defect_frequency_vs_T.png").stat().st_size > 10_000
     assert (out / "fig7_inner_spectrum_prescribed-tables.png").is_file()
+    # tables.json lists the figures of this run, and they are the folder's PNGs
+    listed = json.loads((out / "tables.json").read_text())["figures"]
+    assert "fig7_inner_spectrum_prescribed-tables.png" in listed
+    assert sorted(listed) == sorted(p.name for p in out.glob("*.png"))
 
 
 def test_reproduce_never_replaces_an_earlier_reproduction_without_overwrite(tmp_path, capsys):

@@ -73,6 +73,7 @@ def run(args) -> int:
                       speed_rpm=args.speed_rpm)
     if sig.speed_rpm is None:
         raise InputError(f"{args.file}: the file gives no shaft speed: pass --speed-rpm")
+    speed_source = _speed_source(args, sig)
     if bearing is not None:
         bearing_source = "--bearing"
     else:
@@ -107,6 +108,7 @@ def run(args) -> int:
         out["unit"] = sig.unit
         out["bearing"] = bearing.name
         out["bearing_source"] = bearing_source
+        out["speed_rpm_source"] = speed_source
         out["temperature_source"] = temperature_source
         out["spin_law"] = spin
         print(json.dumps(out))
@@ -114,9 +116,15 @@ def run(args) -> int:
         print(f"{args.file}: {d.verdict}  ({d.reason})")
         temp = "" if temperature_K is None else f", {temperature_K:g} K ({temperature_source})"
         chan = channel_text(sig, args.channel is not None)
-        print(f"bearing {bearing.name} ({bearing_source}), channel {chan}, {sig.speed_rpm:g} rpm{temp}")
+        print(f"bearing {bearing.name} ({bearing_source}), channel {chan}, {sig.speed_rpm:g} rpm ({speed_source}), "
+              f"fs {sig.fs_Hz:g} Hz{temp}")
         if spin is not None:
             print(f"spin law {spin['name']}: {spin['outer_rpm']:+.2f} rpm at {temperature_K:g} K; {spin['reason']}")
+        elif args.outer_rpm is not None:
+            print(f"outer ring {args.outer_rpm:+g} rpm (--outer-rpm)")
+        else:
+            # The search assumes a fixed outer ring: say so, a creeping ring moves every fault line.
+            print("outer ring fixed (assumed: no --temperature-K, --outer-rpm or spin stated by the file)")
         print("scores: " + ", ".join(f"{k} {v:.1f}" for k, v in d.scores.items()))
         kg = d.kurtogram
         print(f"kurtogram band {kg.band_Hz[0]:.0f}-{kg.band_Hz[1]:.0f} Hz (level {kg.level:.1f}, "
@@ -145,3 +153,11 @@ def _spin_law(args, sig, bearing, temperature_K):
         return recording_spin_law(sig.metadata, bearing, sig.speed_rpm, temperature_K, args.spin_law)
     except InputError as exc:
         raise InputError(str(exc).replace("spin law ", "--spin-law ", 1)) from None
+
+
+def _speed_source(args, sig) -> str:
+    """Where the shaft speed came from, for the output (``speed_rpm_source``, as ``creep`` says it)."""
+    if args.speed_rpm is not None:
+        return "--speed-rpm"
+    variable = sig.metadata.get("rpm_variable")
+    return f"file variable {variable}" if variable else "file"

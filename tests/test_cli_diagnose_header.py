@@ -1,0 +1,40 @@
+"""The first lines of ``thermobearing diagnose`` say what was assumed: where the shaft speed came from,
+the sampling rate, and the outer ring's spin (fixed unless told otherwise; docs/howto/diagnose.rst)."""
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from thermobearing.cli import main
+
+
+@pytest.fixture(scope="module")
+def noise_csv(tmp_path_factory):
+    # White noise: the verdict does not matter here, only what the header says was assumed.
+    path = tmp_path_factory.mktemp("hdr") / "rec.csv"
+    x = np.random.default_rng(1).standard_normal(12_000)
+    np.savetxt(path, x[:, None], header="accel", comments="")
+    return path
+
+
+BASE = ["--bearing", "6205-2RS", "--speed-rpm", "1797", "--fs-Hz", "12000"]
+
+
+def test_text_names_speed_source_fs_and_fixed_outer_ring(noise_csv, capsys):
+    assert main(["diagnose", str(noise_csv), *BASE]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert "1797 rpm (--speed-rpm), fs 12000 Hz" in lines[1]
+    assert lines[2].startswith("outer ring fixed (assumed")
+
+
+def test_text_names_a_given_outer_ring_speed(noise_csv, capsys):
+    assert main(["diagnose", str(noise_csv), *BASE, "--outer-rpm", "-20"]) == 0
+    assert capsys.readouterr().out.splitlines()[2] == "outer ring -20 rpm (--outer-rpm)"
+
+
+def test_json_speed_source_spelled_as_creep(noise_csv, capsys):
+    assert main(["diagnose", str(noise_csv), *BASE, "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["speed_rpm_source"] == "--speed-rpm" and out["speed_rpm"] == 1797.0

@@ -139,7 +139,8 @@ def test_the_kinematic_bound_turns_a_small_creep_into_cannot_tell():
 
 def test_inner_race_has_only_the_ratio_estimate_and_shaft_from_the_record():
     x, fs = impact_train("inner", fo=-0.5, shaft=0.3)
-    r = estimate_creep(x, fs, bearing=BEARING, speed_rpm=None, slip=0.0)
+    # a nominal speed 1 % off, as a file states it: the record's 1x line gives the speed
+    r = estimate_creep(x, fs, bearing=BEARING, speed_rpm=2424.0, speed_rpm_source="file", slip=0.0)
     assert r.defect == "inner" and not r.sidebands.available
     assert "1x line" in r.speed_rpm_source and abs(r.speed_rpm - 2400.0) < 0.05
     assert abs(r.ratio.outer_rpm + 30.0) < 1.0
@@ -223,3 +224,22 @@ def test_fixed_outer_rings_of_real_rigs_are_never_creeping(rel):
     res, *_ = creep_from_file(_real(DATA / rel))
     assert res.verdict in ("not creeping", "cannot tell")
     assert res.combined.low_rpm <= 0 <= res.combined.high_rpm
+
+
+def test_a_record_stating_no_speed_is_refused_not_searched_blind(tmp_path, capsys):
+    """`creep 105.csv --bearing 6205-2RS --fs-Hz 12000` (no speed in a CSV) searched 5-200 Hz for the 1x
+    line, took a fault sideband at 191.6 Hz for it (11498 rpm for 1797) and answered "creeping" with an
+    interval of +57..+284 rpm; the same on 130, 169 and 212. A train with a 1x line (and its harmonics)
+    at 40 Hz and an outer-ring creep of -60 rpm must be refused without --speed-rpm, as diagnose does."""
+    from thermobearing.cli import main
+
+    x, fs = impact_train("outer", duration_s=3.0, shaft=0.3)
+    f = tmp_path / "rec.csv"
+    np.savetxt(f, x)
+    assert main(["creep", str(f), "--fs-Hz", str(fs), "--bearing", "paper2021"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "no shaft speed" in err and "--speed-rpm" in err
+    with pytest.raises(InputError, match="no shaft speed"):
+        estimate_creep(x, fs, bearing=BEARING)
+    # with the speed, the same record is measured
+    assert main(["creep", str(f), "--fs-Hz", str(fs), "--bearing", "paper2021", "--speed-rpm", "2400"]) == 0

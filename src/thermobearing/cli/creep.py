@@ -14,7 +14,7 @@ def add_record_options(ap):
                                       "CWRU, MFPT, IMS, a simulation, a CSV sidecar); required when it names none")
     ap.add_argument("--speed-rpm", dest="speed_rpm", type=float,
                     help="shaft speed from a tachometer, rpm (default: measured on the record's 1x line, near the "
-                         "speed the file states)")
+                         "speed the file states; required when the file states none)")
     add_alias(ap, "--rpm", "--speed-rpm", type=float)
     ap.add_argument("--speed-rpm-std", dest="speed_rpm_std", type=float,
                     help="standard uncertainty of --speed-rpm, rpm (default 0: exact; only with --speed-rpm)")

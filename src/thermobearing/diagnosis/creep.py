@@ -190,7 +190,7 @@ def estimate_creep(x, fs_Hz, *, bearing: Bearing | str, speed_rpm=None, speed_rp
         Geometry (the fault multiples of :func:`fault_multiples`), or a catalogue name or TOML file
         for :func:`~thermobearing.model.catalogue.get_bearing` (e.g. ``"6205-2RS"``).
     speed_rpm : float, optional
-        Shaft speed, rpm. Without it the 1x line of the record gives it (search 5-200 Hz).
+        Shaft speed, rpm (required: a blind search for the 1x line takes fault lines for it).
     speed_rpm_std : float
         Standard uncertainty of ``speed_rpm``, rpm (0: exact, e.g. a simulation); with
         ``speed_rpm_source`` other than ``tachometer`` the record's 1x line is measured within +-3 % of
@@ -243,16 +243,19 @@ def estimate_creep(x, fs_Hz, *, bearing: Bearing | str, speed_rpm=None, speed_rp
     raw = Spectrum(x, fs)
     # Shaft speed: tachometer as given, otherwise the record's 1x line.
     fr, fr_std, src, shaft_fit = None, 0.0, speed_rpm_source, None
-    if rpm is not None:
-        rpm = check_number(rpm, "speed_rpm", lo=0, lo_open=True, allowed="the shaft speed must be a finite number > 0")
-        fr, fr_std = rpm / 60.0, rpm_std / 60.0
-    if rpm is None or speed_rpm_source != "tachometer":
+    if rpm is None:
+        # A search of 5-200 Hz with no speed to start from took a fault line or a sideband for the 1x
+        # line on every drive-end CWRU record tried (8862-11498 rpm for 1796-1797) and called four of
+        # six "creeping": refuse, as diagnose does without a speed.
+        raise InputError("no shaft speed: the record states none and none was given: pass --speed-rpm "
+                         "(speed_rpm), a tachometer reading or the nominal speed")
+    rpm = check_number(rpm, "speed_rpm", lo=0, lo_open=True, allowed="the shaft speed must be a finite number > 0")
+    fr, fr_std = rpm / 60.0, rpm_std / 60.0
+    if speed_rpm_source != "tachometer":
         fit = shaft_speed(raw, fr)
         if fit is not None:
             fr, fr_std, src = fit.frequency_Hz, fit.std_Hz, f"the record's 1x line ({len(fit.orders)} harmonics)"
             shaft_fit = fit
-        elif fr is None:
-            raise InputError("no shaft line found in 5-200 Hz and no speed given: pass --speed-rpm")
     T = raw.duration_s
     if T * fr < MIN_TURNS:
         raise InputError(f"record of {T:.3g} s is too short: the creep estimate needs at least {MIN_TURNS} shaft "

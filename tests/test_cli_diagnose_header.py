@@ -38,3 +38,13 @@ def test_json_speed_source_spelled_as_creep(noise_csv, capsys):
     assert main(["diagnose", str(noise_csv), *BASE, "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["speed_rpm_source"] == "--speed-rpm" and out["speed_rpm"] == 1797.0
+
+
+def test_a_spin_law_without_a_temperature_is_refused(noise_csv, capsys):
+    """`diagnose rec.csv --spin-law tables` (no temperature) searched a fixed outer ring and said nothing
+    of the law given; `frequencies --spin-law tables` refuses it."""
+    assert main(["diagnose", str(noise_csv), *BASE, "--spin-law", "tables"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--spin-law tables needs --temperature-K" in err
+    assert main(["diagnose", str(noise_csv), *BASE, "--spin-law", "tables", "--temperature-K", "400"]) == 0
+    assert capsys.readouterr().out.splitlines()[2].startswith("spin law tables: ")

@@ -94,6 +94,10 @@ def run(args) -> int:
         if not (math.isfinite(args.outer_rpm) and abs(args.outer_rpm) < 1e5):
             raise InputError(f"--outer-rpm {args.outer_rpm!r} is not allowed: a finite speed below 1e5 rpm in "
                              "magnitude")
+    if args.spin_law is not None and temperature_K is None and args.outer_rpm is None:
+        # As frequencies: a law without a temperature gives no spin, and the law would be dropped unsaid.
+        raise InputError(f"--spin-law {args.spin_law} needs --temperature-K: the spin follows from the temperature "
+                         "(the file states none)")
     spin_law, spin = _spin_law(args, sig, bearing, temperature_K)
     d = diagnose(sig.samples, sig.fs_Hz, bearing=bearing, speed_rpm=sig.speed_rpm, temperature_K=temperature_K,
                  outer_rpm=args.outer_rpm, resolution_Hz=args.resolution_Hz, settings=settings,

@@ -212,9 +212,8 @@ def carried_combs(ev: dict, contrast: dict, families: dict, s: Settings, df: flo
     no score and no rival in that SES's verdict.
 
     With ``carriers`` every family is judged; with ``ball_carriers`` (on by default) the ball
-    family only. A race fault's lines modulated by the shaft or the cage fall near 2 x BSF
-    harmonics on common bearings (on the 6203 BPFI - f_i lies within 1 % of 2 x BSF, BPFO + f_r
-    within 2 %), while a race comb read on another race's pattern is what a healthy bearing's
+    family only. A race fault's modulation sidebands can fall near 2 x BSF harmonics (on the 6203
+    BPFI - f_i lies within 1 % of 2 x BSF), while a race comb read on another race's pattern is what a healthy bearing's
     varying-compliance comb and its shaft products look like where BPFO lies near BPFI - 2 f_r
     (the paper's bearing at 2400 rpm): there ``carriers`` names the products ``inner``
     (docs/diagnosis.rst §5). ``families`` maps each family to its (fundamental, sideband spacing) Hz.

@@ -244,9 +244,10 @@ class Settings:
         a ball comb every significant harmonic of which lies on a stronger, verdict-grade race comb's
         measured pattern (with harmonics of its own off the ball's, and its fundamental a
         significant line) gives neither a score nor a rival in that SES. On by default: a race
-        fault's shaft- or cage-modulated lines fall near the 2 x BSF harmonics (on the 6203
-        BPFI - f_i within 1 %, BPFO + f_r within 2 %), and a damaged ball's comb carries no race
-        harmonics. Fan-end 272 (an inner-race fault) reads ``inner`` with it, ``not diagnosable``
+        fault's modulation sidebands can fall near the 2 x BSF harmonics (on the 6203 BPFI - f_i
+        within 1 %), and a damaged ball's comb carries no race harmonics. A fixed ring's outer
+        pattern is its harmonics alone (no sidebands), so only a ball comb on the BPFO
+        harmonics themselves is the outer comb's. Fan-end 272 (an inner-race fault) reads ``inner`` with it, ``not diagnosable``
         (suspect ball) without; the healthy simulations, the simulated ball faults and the other
         real records read the same (docs/diagnosis.rst §5).
     explained_verdict : bool

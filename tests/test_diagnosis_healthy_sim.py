@@ -101,3 +101,19 @@ def test_a_ball_comb_needs_two_cage_sidebands_no_stronger_than_their_carriers():
     assert not qualifies(one, 30.0, DEFAULTS)
     assert qualifies(two, 30.0, DEFAULTS)
     assert not qualifies(loud, 30.0, DEFAULTS)  # a sideband over its 20 dB carrier is no modulation
+
+
+def test_a_not_diagnosable_method_says_which_families_and_what_a_comb_lacks():
+    from thermobearing.diagnosis.levels import method_decision
+
+    inner = _comb("inner", 160.0, ((1, 160.0), (2, 320.0), (3, 480.0)), 1.0)
+    outer = _comb("outer", 107.0, ((1, 107.0), (2, 214.0), (3, 321.0)), 1.0)
+    v, margin, cause = method_decision({"inner": inner, "outer": outer}, {"inner": 30.0, "outer": 25.0}, DEFAULTS)
+    assert (v, margin) == ("not diagnosable", 0.0)
+    assert cause == "inner (30.0) and outer (25.0) of similar strength (within ambiguity_ratio 0.6)"
+    v, margin, cause = method_decision({"inner": inner, "outer": outer}, {"inner": 30.0, "outer": 5.0}, DEFAULTS)
+    assert (v, cause) == ("inner", "") and margin == 25.0
+    lone = _comb("outer", 107.0, ((1, 107.0),), 1.0)
+    v, _, cause = method_decision({"outer": lone}, {"outer": 15.0}, DEFAULTS)
+    assert v == "not diagnosable"
+    assert cause == "an outer comb scoring 15.0 that does not qualify (1 significant harmonic, 2 needed)"

@@ -260,3 +260,14 @@ def test_another_bearings_fault_comb_with_one_cage_sideband_is_not_a_ball_fault(
     d1 = diagnose(half, sig.fs_Hz, bearing=b, speed_rpm=sig.speed_rpm,
                   settings=dataclasses.replace(DEFAULTS, ball_min_cage=1))
     assert d1.verdict == "ball"
+
+
+def test_an_ambiguous_record_says_which_families_in_which_spectrum():
+    """CWRU 118 (ball, graded N1) is ``not diagnosable``: its reason names the SES and the two
+    families of similar strength with their scores (was "two families of similar strength, or a
+    single harmonic only", which said neither)."""
+    sig = read_signal(DATA / "cwru" / "118.mat")
+    d = diagnose(sig.samples, sig.fs_Hz, bearing=get_bearing("6205-2RS"), speed_rpm=sig.speed_rpm)
+    assert d.verdict == "not diagnosable" and d.level == "ambiguous"
+    assert d.reason.startswith("ambiguous: raw SES: inner (") and "of similar strength" in d.reason, d.reason
+    assert d.to_dict()["methods"]["raw"]["ambiguity"] in d.reason

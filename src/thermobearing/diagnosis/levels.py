@@ -49,16 +49,42 @@ def has_fundamental(ev, s: Settings) -> bool:
 
 def method_verdict(ev, contrast, s: Settings):
     """One method's verdict and margin from its families' evidence and decoy-corrected scores."""
+    verdict, margin, _ = method_decision(ev, contrast, s)
+    return verdict, margin
+
+
+def method_decision(ev, contrast, s: Settings):
+    """(verdict, margin, cause) of one method: ``cause`` says why it is ``not diagnosable`` (which
+    families, their scores, what a comb lacks), "" otherwise."""
     qualified = {k: c for k, c in contrast.items() if qualifies(ev[k], c, s)}
     if not qualified:
-        single = any(ev[k].n_significant >= 1 and c >= s.min_score for k, c in contrast.items()
-                     if ev[k].detector == "comb")
-        return ("not diagnosable" if single else "healthy"), 0.0
+        single = [k for k, c in contrast.items()
+                  if ev[k].detector == "comb" and ev[k].n_significant >= 1 and c >= s.min_score]
+        if not single:
+            return "healthy", 0.0, ""
+        return "not diagnosable", 0.0, "; ".join(
+            f"{'an' if k[0] in 'aeiou' else 'a'} {k} comb scoring {contrast[k]:.1f} that does not qualify "
+            f"({_lacks(ev[k], s)})" for k in single)
     best = max(qualified, key=qualified.get)
-    second = max([max(c, 0.0) for k, c in contrast.items() if k != best] or [0.0])
+    rivals = {k: max(c, 0.0) for k, c in contrast.items() if k != best}
+    second = max(rivals.values() or [0.0])
     if second >= s.ambiguity_ratio * qualified[best]:
-        return "not diagnosable", 0.0
-    return best, float(qualified[best] - second)
+        rival = max(rivals, key=rivals.get)
+        return "not diagnosable", 0.0, (f"{best} ({qualified[best]:.1f}) and {rival} ({second:.1f}) of similar "
+                                        f"strength (within ambiguity_ratio {s.ambiguity_ratio:g})")
+    return best, float(qualified[best] - second), ""
+
+
+def _lacks(ev, s: Settings) -> str:
+    """What keeps a comb from qualifying, in words (:func:`qualifies`)."""
+    if ev.n_significant < s.min_harmonics:
+        return f"{ev.n_significant} significant harmonic, {s.min_harmonics} needed"
+    if not has_fundamental(ev, s):
+        return ("its fundamental lies on a shaft harmonic and one more harmonic is needed"
+                if ev.fundamental_on_shaft and ev.fundamental_dB >= s.threshold_dB else "no fundamental")
+    if ev.fault == "ball" and s.ball_comb_cage and cage_sidebands(ev) < s.ball_min_cage:
+        return f"{cage_sidebands(ev)} cage sideband, {s.ball_min_cage} needed"
+    return "too weak"
 
 
 def family_alpha(s: Settings) -> float:

@@ -40,6 +40,8 @@ class MethodResult:
     vc: FamilyEvidence | None = None
     #: Families whose lines this SES explains as that comb's shaft products (no score, no rival).
     vc_explained: tuple = ()
+    #: Why this method alone is ``not diagnosable`` (families, scores, what a comb lacks); "" otherwise.
+    ambiguity: str = ""
 
 
 @dataclass(frozen=True, eq=False)
@@ -169,7 +171,7 @@ class Diagnosis:
                             "scores": r.contrast,
                             # the located ground-frame VC comb's fundamental, and what it explained
                             "varying_compliance_Hz": None if r.vc is None else float(r.vc.ratio * r.vc.fundamental_Hz),
-                            "explained_by_varying_compliance": list(r.vc_explained)}
+                            "explained_by_varying_compliance": list(r.vc_explained), "ambiguity": r.ambiguity}
                         for m, r in self.methods.items()},
             "evidence": self.evidence(),
             "settings": dataclasses.asdict(self.settings),

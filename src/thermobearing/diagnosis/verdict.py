@@ -91,7 +91,7 @@ from thermobearing.diagnosis.evidence import (DECOY_RATIOS, FamilyEvidence, Line
                        ball_pattern_evidence, family_contrast, family_evidence, foreign_combs, running_floor,
                        search_tolerance, spin_Hz)
 from thermobearing.model.params import Bearing, Operating
-from thermobearing.diagnosis.levels import (family_significance, has_fundamental, impulsive_band, method_verdict,
+from thermobearing.diagnosis.levels import (family_significance, has_fundamental, impulsive_band, method_decision,
                                             impact_source, impulsive_reason, qualifies, record_length_notes,
                                             suspect_of)
 from thermobearing.diagnosis.patterns import (carried_combs, explaining_family, intermodulation_of,
@@ -362,9 +362,9 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
         # The explained combs are left out of this method's verdict only; as evidence against the
         # noise floor (levels.family_significance) they still count, so a family named on
         # significance alone still needs no other significant family.
-        v, margin = method_verdict(ev, {k: (min(c, 0.0) if k in explained else c) for k, c in con.items()}, s)
+        v, margin, cause = method_decision(ev, {k: (min(c, 0.0) if k in explained else c) for k, c in con.items()}, s)
         if intermod and v in ("outer", "inner"):
-            v, margin = "not diagnosable", 0.0
+            v, margin, cause = "not diagnosable", 0.0, "the inner comb is the outer comb's shaft products (intermodulation)"
         # The cage comb: a damaged ball crosses the load zone once per cage turn, so its impacts
         # are modulated at FTF even where slip smears the 2 x BSF lines away (levels.significant_cage).
         cage = family_evidence(f, S, floor, fault="cage", fundamental_Hz=abs(fq.ftf_Hz), sideband_Hz=0.0,
@@ -372,7 +372,7 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
                                settings=dataclasses.replace(s, n_harmonics=s.cage_harmonics,
                                                             min_harmonics=min(s.min_harmonics, s.cage_harmonics)))
         methods[name] = MethodResult(name, tuple(float(b) for b in band), f, S, floor, ev, con, v, margin, cage, foreign,
-                                     vc, tuple(vc_explained))
+                                     vc, tuple(vc_explained), cause)
     # The raw SES still holds the discrete components (shaft-locked, electrical): a comb there that
     # neither method that removes them (CPW, DRS + CPW) shows is a beat of discrete lines, not a
     # bearing signal, which slips 1-2 % at random and so survives the removal (docs/diagnosis.rst
@@ -431,7 +431,10 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
                   f"signal, whose impacts jitter with a 1-2 % random slip (docs/diagnosis.rst §2)")
     elif any(m.verdict == "not diagnosable" for m in methods.values()):
         verdict, method = "not diagnosable", None
-        reason = "ambiguous: two families of similar strength, or a single harmonic only"
+        causes = [f"{m.method} SES: {m.ambiguity}" for m in methods.values()
+                  if m.verdict == "not diagnosable" and m.ambiguity]
+        reason = "ambiguous: " + ("; ".join(causes) if causes else
+                                  "two families of similar strength, or a single harmonic only")
     else:
         verdict, method = "healthy", None
         reason = "no family has significant evidence in any of the three SES"

@@ -197,3 +197,15 @@ def test_a_fundamental_on_a_shaft_harmonic_is_judged_on_the_resolved_harmonics()
         h = diagnose(_paper_inner(seed, fault=False), 12500.0, bearing=b, speed_rpm=2400.0, outer_rpm=outer_rpm,
                      settings=on)
         assert h.verdict == "healthy", h.reason
+
+
+def test_the_ses_bin_used_is_reported_and_no_coarser_than_asked():
+    """``resolution_Hz`` is the coarsest resolution accepted: a 2 s record asked for 1 Hz is
+    analysed at its own 0.5 Hz bin, which the JSON reports per method (``bin_Hz``)."""
+    x = np.random.default_rng(3).standard_normal(int(2 * FS))
+    d = diagnose(x, FS, bearing=B6205, speed_rpm=RPM, resolution_Hz=1.0)
+    for name, m in d.methods.items():
+        got = d.to_dict()["methods"][name]["bin_Hz"]
+        assert got == pytest.approx(m.f_Hz[1] - m.f_Hz[0])
+        assert got <= 1.0
+        assert got == pytest.approx(FS / x.size, rel=0.05)

@@ -39,7 +39,9 @@ def register(sub):
     ap.add_argument("--fs-Hz", dest="fs_Hz", type=float, help="sampling rate, Hz (default: from the file)")
     ap.add_argument("--sensitivity", type=float, help="physical units per count / full scale (WAV; default: 1)")
     ap.add_argument("--resolution-Hz", dest="resolution_Hz", type=float,
-                    help="SES resolution asked, Hz (default: smallest sideband spacing / 4)")
+                    help="coarsest SES resolution accepted, Hz: it sets the shortest record and the least "
+                         "block length, and a finer one is used where the blocks allow (JSON methods.*.bin_Hz) "
+                         "(default: smallest sideband spacing / 4)")
     ap.add_argument("--set", dest="set", action="append", default=[], metavar="KEY=VALUE",
                     help="change one diagnosis threshold of diagnosis.Settings (repeatable), e.g. "
                          "threshold_dB=12 or drs=false; the defaults are the ones documented")

@@ -168,6 +168,8 @@ class Diagnosis:
                           "level": kg.level, "kurtosis_max": kg.kurtosis_max,
                           "kurtosis": "excess (Gaussian = 0)" if kg.excess else "raw (Gaussian = 2)"},
             "methods": {m: {"verdict": r.verdict, "margin": r.margin, "band_Hz": list(r.band_Hz),
+                            # the SES bin used: at least as fine as resolution_Hz asked
+                            "bin_Hz": float(r.f_Hz[1] - r.f_Hz[0]) if len(r.f_Hz) > 1 else None,
                             "scores": r.contrast,
                             # the located ground-frame VC comb's fundamental, and what it explained
                             "varying_compliance_Hz": None if r.vc is None else float(r.vc.ratio * r.vc.fundamental_Hz),

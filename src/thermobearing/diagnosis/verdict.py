@@ -202,7 +202,10 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
     settings : Settings
         Thresholds; :data:`DEFAULTS` for every record.
     resolution_Hz : float, optional
-        SES resolution asked, Hz; default the smallest sideband spacing / ``resolution_factor``.
+        Coarsest SES resolution accepted, Hz; default the smallest sideband spacing /
+        ``resolution_factor``. It sets the shortest record accepted and the least block length
+        (blocks are never shorter than ``diagnosis.blocks.BLOCK_SAMPLES``), so the bin used,
+        ``to_dict()["methods"][m]["bin_Hz"]``, may be finer.
     spin_law : str or callable, optional
         Named law of :mod:`thermobearing.model.spin` (default ``rolling``) for the bearing's own
         materials, or ``(rpm, temperature_K) -> outer rpm`` (see ``evidence.spin_Hz``).

@@ -47,15 +47,15 @@ def has_fundamental(ev, s: Settings) -> bool:
         not ev.fundamental_on_shaft or ev.n_significant >= s.min_harmonics + 1)
 
 
-def method_verdict(ev, contrast, s: Settings):
-    """One method's verdict and margin from its families' evidence and decoy-corrected scores."""
-    verdict, margin, _ = method_decision(ev, contrast, s)
-    return verdict, margin
+def with_article(word: str) -> str:
+    """``word`` after its indefinite article ("an inner", "a ball"), for the reasons."""
+    return f"{'an' if word[:1] in 'aeiou' else 'a'} {word}"
 
 
 def method_decision(ev, contrast, s: Settings):
-    """(verdict, margin, cause) of one method: ``cause`` says why it is ``not diagnosable`` (which
-    families, their scores, what a comb lacks), "" otherwise."""
+    """One method's (verdict, margin, cause) from its families' evidence and decoy-corrected scores:
+    ``cause`` says why it is ``not diagnosable`` (which families, their scores, what a comb lacks),
+    "" otherwise."""
     qualified = {k: c for k, c in contrast.items() if qualifies(ev[k], c, s)}
     if not qualified:
         single = [k for k, c in contrast.items()
@@ -63,7 +63,7 @@ def method_decision(ev, contrast, s: Settings):
         if not single:
             return "healthy", 0.0, ""
         return "not diagnosable", 0.0, "; ".join(
-            f"{'an' if k[0] in 'aeiou' else 'a'} {k} comb scoring {contrast[k]:.1f} that does not qualify "
+            f"{with_article(k)} comb scoring {contrast[k]:.1f} that does not qualify "
             f"({_lacks(ev[k], s)})" for k in single)
     best = max(qualified, key=qualified.get)
     rivals = {k: max(c, 0.0) for k, c in contrast.items() if k != best}
@@ -177,12 +177,6 @@ def impulsive_band(kg, duration_s: float, s: Settings) -> tuple[bool, float]:
     return bool(kg.kurtosis_max >= s.impulsive_kurtosis and z >= norm.isf(s.false_alarm / n_bands)), float(z)
 
 
-def periodic_source(methods: dict, s: Settings) -> bool:
-    """Some periodic pattern is in the CPW or kurtogram SES: a family comb with ``min_harmonics``
-    harmonics and its fundamental (significant or not), a cage comb, or another source's comb."""
-    return impact_source(methods, s) is not None
-
-
 def impact_source(methods: dict, s: Settings):
     """The periodic pattern in the CPW or kurtogram SES that could be the source of an impulsive band:
     ``("foreign", method, None, None)`` for another source's comb (another bearing, a gear: it explains
@@ -216,7 +210,7 @@ def impulsive_reason(kg, kz: float, source, s: Settings) -> str:
     kind, method, fault, e = source
     lines = ", ".join(f"{ln.order}x at {ln.found_Hz:.1f} Hz ({ln.prominence_dB:.0f} dB)"
                       for ln in e.lines if ln.significant and ln.kind == "harmonic")
-    what = "a cage-rate (FTF) comb" if kind == "cage" else f"{'an' if fault[0] in 'aeiou' else 'a'} {fault} comb"
+    what = "a cage-rate (FTF) comb" if kind == "cage" else f"{with_article(fault)} comb"
     return (f"{band} and {what} in the {method} SES ({lines}; p = {e.p_value:.2g}) too weak to name "
             f"(significance needs {s.min_harmonics + 1} harmonics, a verdict a score of {s.min_score:g}): "
             f"impacts at a rate of this bearing, not evidence of health")

@@ -93,7 +93,7 @@ from thermobearing.diagnosis.evidence import (DECOY_RATIOS, FamilyEvidence, Line
 from thermobearing.model.params import Bearing, Operating
 from thermobearing.diagnosis.levels import (family_significance, has_fundamental, impulsive_band, method_decision,
                                             impact_source, impulsive_reason, qualifies, record_length_notes,
-                                            suspect_of)
+                                            suspect_of, with_article)
 from thermobearing.diagnosis.patterns import (carried_combs, explaining_family, intermodulation_of,
                                               vc_ball_lines, vc_comb, vc_explains, vc_note)
 from thermobearing.diagnosis.significance import band_metrics, fault_bands
@@ -426,8 +426,7 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
     elif uncorroborated is not None:
         verdict, method = "not diagnosable", None
         e = raw.evidence[uncorroborated]
-        article = "an" if uncorroborated[0] in "aeiou" else "a"
-        reason = (f"the raw SES shows {article} {uncorroborated} comb ({e.n_significant} harmonics at "
+        reason = (f"the raw SES shows {with_article(uncorroborated)} comb ({e.n_significant} harmonics at "
                   f"{e.ratio:.4f} x the kinematic value) that neither the CPW nor the "
                   f"{'DRS + ' if s.drs else ''}kurtogram "
                   f"SES confirms as its verdict: discrete components (strictly periodic), not a bearing "

@@ -25,13 +25,15 @@ BASE = ["--bearing", "6205-2RS", "--speed-rpm", "1797", "--fs-Hz", "12000"]
 def test_text_names_speed_source_fs_and_fixed_outer_ring(noise_csv, capsys):
     assert main(["diagnose", str(noise_csv), *BASE]) == 0
     lines = capsys.readouterr().out.splitlines()
-    assert "1797 rpm (--speed-rpm), fs 12000 Hz" in lines[1]
-    assert lines[2].startswith("outer ring fixed (assumed")
+    assert "1797 rpm given (--speed-rpm), fs 12000 Hz" in lines[1]
+    # noise has no shaft series: the speed given is used, and the header says so
+    assert lines[2].startswith("shaft speed 1797 rpm, the speed given: the record has no shaft series")
+    assert lines[3].startswith("outer ring fixed (assumed")
 
 
 def test_text_names_a_given_outer_ring_speed(noise_csv, capsys):
     assert main(["diagnose", str(noise_csv), *BASE, "--outer-rpm", "-20"]) == 0
-    assert capsys.readouterr().out.splitlines()[2] == "outer ring -20 rpm (--outer-rpm)"
+    assert capsys.readouterr().out.splitlines()[3] == "outer ring -20 rpm (--outer-rpm)"
 
 
 def test_json_speed_source_spelled_as_creep(noise_csv, capsys):
@@ -47,4 +49,4 @@ def test_a_spin_law_without_a_temperature_is_refused(noise_csv, capsys):
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "--spin-law tables needs --temperature-K" in err
     assert main(["diagnose", str(noise_csv), *BASE, "--spin-law", "tables", "--temperature-K", "400"]) == 0
-    assert capsys.readouterr().out.splitlines()[2].startswith("spin law tables: ")
+    assert capsys.readouterr().out.splitlines()[3].startswith("spin law tables: ")

@@ -104,6 +104,9 @@ def run(args) -> int:
     d = diagnose(sig.samples, sig.fs_Hz, bearing=bearing, speed_rpm=sig.speed_rpm, temperature_K=temperature_K,
                  outer_rpm=args.outer_rpm, resolution_Hz=args.resolution_Hz, settings=settings,
                  spin_law=spin_law)
+    if spin is not None:
+        # at the speed used (measured on the record where it could be), as the search was
+        spin = {**spin, "outer_rpm": 60.0 * d.frequencies["outer_Hz"]}
     if args.plot is not None:
         d.plot(args.plot, overwrite=args.overwrite)
     if args.json:
@@ -114,7 +117,9 @@ def run(args) -> int:
         out["unit"] = sig.unit
         out["bearing"] = bearing.name
         out["bearing_source"] = bearing_source
-        out["speed_rpm_source"] = speed_source
+        # speed_rpm is the speed used: the record's own where the given one is off it (speed_measurement)
+        out["speed_rpm_source"] = "measured on the record" if d.speed_measured_used else speed_source
+        out["speed_rpm_given_source"] = speed_source
         out["temperature_source"] = temperature_source
         out["spin_law"] = spin
         print(json.dumps(out))
@@ -122,8 +127,9 @@ def run(args) -> int:
         print(f"{args.file}: {d.verdict}  ({d.reason})")
         temp = "" if temperature_K is None else f", {temperature_K:g} K ({temperature_source})"
         chan = channel_text(sig, args.channel is not None)
-        print(f"bearing {bearing.name} ({bearing_source}), channel {chan}, {sig.speed_rpm:g} rpm ({speed_source}), "
+        print(f"bearing {bearing.name} ({bearing_source}), channel {chan}, {sig.speed_rpm:g} rpm given ({speed_source}), "
               f"fs {sig.fs_Hz:g} Hz{temp}")
+        print(f"shaft speed {d.speed_note}")
         if spin is not None:
             print(f"spin law {spin['name']}: {spin['outer_rpm']:+.2f} rpm at {temperature_K:g} K; {spin['reason']}")
         elif args.outer_rpm is not None:

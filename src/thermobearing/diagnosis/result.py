@@ -16,6 +16,7 @@ from pathlib import Path
 from thermobearing.analysis.kurtogram import Kurtogram
 from thermobearing.diagnosis.evidence import FamilyEvidence, Line
 from thermobearing.diagnosis.settings import FAULTS, Settings
+from thermobearing.diagnosis.speed import ShaftSpeed
 from thermobearing.errors import InputError
 from thermobearing.io.results import FORMAT, _plain, same
 from thermobearing.renames import renamed_attr
@@ -107,6 +108,35 @@ class Diagnosis:
     band_metrics: dict = field(default_factory=dict)
     band_metrics_method: str | None = None
     impulsive: bool = False  # not diagnosable because of an unexplained impulsive band (levels.impulsive_band)
+    #: The speed given (stated by the file or passed); ``speed_rpm`` is the one used.
+    speed_rpm_given: float | None = None
+    #: The shaft speed measured on the record (``measure_speed``), or None: the speed given was used.
+    speed_measurement: ShaftSpeed | None = None
+
+    @property
+    def speed_measured_used(self) -> bool:
+        """True when ``speed_rpm`` is the record's measured shaft speed: the speed given was off it
+        by more than ``speed_replace`` (docs/diagnosis.rst §3, "Shaft speed")."""
+        m = self.speed_measurement
+        return m is not None and abs(m.offset) > self.settings.speed_replace
+
+    @property
+    def speed_note(self) -> str:
+        """Which shaft speed was used and why, in one phrase (docs/diagnosis.rst §3, "Shaft speed")."""
+        m = self.speed_measurement
+        u = 100 * self.settings.speed_replace
+        if m is not None:
+            found = (f"{m.speed_rpm:.5g} +- {m.std_rpm:.2g} rpm measured on the record's shaft harmonics "
+                     f"{', '.join(map(str, m.orders))}")
+            if self.speed_measured_used:
+                return (f"{found}, used: the speed given, {m.given_rpm:g} rpm, is {100 * m.offset:+.2g} % off it "
+                        f"(more than speed_replace, {u:g} %)")
+            return f"{self.speed_rpm:g} rpm, the speed given: {found}, within speed_replace ({u:g} %)"
+        if not self.settings.measure_speed:
+            return f"{self.speed_rpm:g} rpm, the speed given (measure_speed off)"
+        return (f"{self.speed_rpm:g} rpm, the speed given: the record has no shaft series "
+                f"({self.settings.speed_min_lines} of {self.settings.speed_harmonics} harmonics) within "
+                f"+-{100 * self.settings.speed_search:g} % of it to check it")
 
     @property
     def level(self) -> str:
@@ -160,7 +190,9 @@ class Diagnosis:
             "method": self.method,
             "band_Hz": [float(self.band_Hz[0]), float(self.band_Hz[1])],
             "reason": self.reason,
-            "speed_rpm": self.speed_rpm, "fs_Hz": self.fs_Hz, "temperature_K": self.temperature_K,
+            "speed_rpm": self.speed_rpm, "speed_rpm_given": self.speed_rpm_given,
+            "speed_measurement": None if self.speed_measurement is None else self.speed_measurement.to_dict(),
+            "speed_note": self.speed_note, "fs_Hz": self.fs_Hz, "temperature_K": self.temperature_K,
             "frequencies": self.frequencies,
             "tolerance": self.tolerance,
             "ratio": self.ratio, "slip": self.slip, "apparent_outer_rpm": self.apparent_outer_rpm,
@@ -269,8 +301,10 @@ def _rebuild(fields: dict, ds) -> Diagnosis:
     kurtogram = Kurtogram(**{**k, "limits_Hz": tuple(k["limits_Hz"]), "global_max": tuple(k["global_max"]),
                              "kurtosis": ds["kurtogram.kurtosis"].values, "levels": ds["kurtogram.levels"].values,
                              "n_bands": ds["kurtogram.n_bands"].values.astype(int)})
+    m = fields.get("speed_measurement")
+    speed = None if m is None else ShaftSpeed(**{**m, "orders": tuple(m["orders"])})
     return Diagnosis(**{**fields, "band_Hz": tuple(fields["band_Hz"]), "methods": methods, "kurtogram": kurtogram,
-                        "settings": Settings(**fields["settings"])})
+                        "settings": Settings(**fields["settings"]), "speed_measurement": speed})
 
 
 def _strict_json(v):

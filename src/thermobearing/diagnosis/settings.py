@@ -34,7 +34,24 @@ class Settings:
     slip : float
         Random slip allowed between the kinematic and the actual defect frequency (+-2 %).
     speed_uncertainty : float
-        Relative uncertainty of the stated shaft speed.
+        Relative uncertainty of the shaft speed used (measured or, where no shaft series is found,
+        given).
+    measure_speed : bool
+        Measure the shaft speed on the record's raw spectrum (the 1x series near the speed given,
+        :mod:`thermobearing.diagnosis.speed`) and use it; the speed given where no series is found.
+    speed_search : float
+        Relative half-width of the range around the speed given in which the 1x series is searched
+        (induction motors run 1-5 % under their synchronous speed, a nameplate value).
+    speed_harmonics : int
+        Shaft harmonics the series is made of (the product of their powers is maximised).
+    speed_min_lines : int
+        Significant harmonics (of ``speed_harmonics``) a measured speed needs.
+    speed_replace : float
+        The measured speed replaces the one given when they differ by more than this fraction; within
+        it the speed given is kept. A short record's measurement can be biased by a power-line
+        harmonic less than a bin from a shaft harmonic (0.1-0.3 % on 2.5 s segments of CWRU 130,
+        against 0.02 % on the 10 s record), and a speed 1 % off weakens three CWRU fan-end faults to
+        ``not diagnosable``.
     temperature_uncertainty_K : float
         Half-width of the temperature range over which the outer-ring spin spread is taken, K.
     local_tolerance : float
@@ -316,6 +333,11 @@ class Settings:
     threshold_dB: float = 10.0
     slip: float = 0.02
     speed_uncertainty: float = 0.01
+    measure_speed: bool = True
+    speed_search: float = 0.05
+    speed_harmonics: int = 4
+    speed_min_lines: int = 3
+    speed_replace: float = 0.005
     temperature_uncertainty_K: float = 20.0
     local_tolerance: float = 0.005
     min_bins: int = 2
@@ -382,6 +404,9 @@ class Settings:
                 raise InputError(f"diagnosis setting {f.name} = {text} is not allowed: {kind} in "
                                  f"{'(' if lo_open else '['}{lo:g}, {hi:g}]")
             object.__setattr__(self, f.name, int(v) if f.type == "int" else float(v))
+        if self.speed_min_lines > self.speed_harmonics:
+            raise InputError(f"diagnosis settings speed_min_lines = {self.speed_min_lines} and speed_harmonics = "
+                             f"{self.speed_harmonics} are not allowed: speed_min_lines must be <= speed_harmonics")
         if self.min_harmonics > self.n_harmonics:
             raise InputError(f"diagnosis settings min_harmonics = {self.min_harmonics} and n_harmonics = "
                              f"{self.n_harmonics} are not allowed: min_harmonics must be <= n_harmonics")
@@ -423,7 +448,8 @@ class Settings:
 #: within 0.05-5 shaft rates (the median needs bins; wider and the floor is the whole spectrum).
 _RANGES = {
     "n_harmonics": (1, 50, False), "min_harmonics": (1, 50, False), "threshold_dB": (0, 100, False),
-    "slip": (0, 0.1, False), "speed_uncertainty": (0, 0.1, False),
+    "slip": (0, 0.1, False), "speed_uncertainty": (0, 0.1, False), "speed_search": (0, 0.2, True),
+    "speed_harmonics": (1, 20, False), "speed_min_lines": (1, 20, False), "speed_replace": (0, 0.2, False),
     "temperature_uncertainty_K": (0, 1000, False), "local_tolerance": (0, 0.05, True),
     "min_bins": (1, 1000, False), "floor_width_Hz_per_shaft": (0.05, 5, False),
     "shaft_exclusion": (0, 0.05, False), "sideband_weight": (0, 10, False),

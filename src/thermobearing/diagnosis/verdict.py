@@ -86,6 +86,7 @@ from thermobearing.analysis.kurtogram import Kurtogram, fast_kurtogram  # noqa: 
 from thermobearing.diagnosis import blocks as _blocks
 from thermobearing.diagnosis.blocks import block_spectra
 from thermobearing.diagnosis.spin_source import recording_spin_law
+from thermobearing.diagnosis.speed import measure_shaft_speed
 from thermobearing.diagnosis.settings import CLASSES, DEFAULTS, FAULTS, METHODS, Settings  # noqa: F401  (public here)
 from thermobearing.diagnosis.evidence import (DECOY_RATIOS, FamilyEvidence, Line, ball_pattern_contrast,  # noqa: F401
                        ball_pattern_evidence, family_contrast, family_evidence, foreign_combs, running_floor,
@@ -246,6 +247,15 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
         # Squared envelopes and kurtosis (fourth powers) of such values overflow double precision.
         raise InputError(f"signal peak {peak:.3g} is not allowed: at most {MAX_ABS_SAMPLE:g} in magnitude "
                          "(check the unit or the --sensitivity)")
+    # Every line is placed from the shaft rate. The record's own 1x series checks the speed given and
+    # replaces it where it is off by more than speed_replace (diagnosis.speed; a nameplate speed 2 %
+    # off turned outer-race faults into other families).
+    given_rpm = float(rpm)
+    measured = (measure_shaft_speed(x, fs, rpm, search=s.speed_search, n_harmonics=s.speed_harmonics,
+                                    min_lines=s.speed_min_lines, false_alarm=s.false_alarm)
+                if s.measure_speed else None)
+    if measured is not None and abs(measured.offset) > s.speed_replace:
+        rpm = measured.speed_rpm
     fr = rpm / 60.0
     tol, fo = search_tolerance(bearing, rpm, temperature_K, s,
                                None if outer_rpm is None else outer_rpm / 60.0, spin_law)
@@ -516,6 +526,7 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
     return Diagnosis(verdict=verdict, scores=scores, method=method, band_Hz=band, frequencies=freqs,
                      tolerance=tol, ratio=ratio, slip=slip, apparent_outer_rpm=spin, methods=methods,
                      kurtogram=kg, reason=reason, fs_Hz=float(fs), speed_rpm=float(rpm),
+                     speed_rpm_given=given_rpm, speed_measurement=measured,
                      temperature_K=None if temperature_K is None else float(temperature_K), settings=s,
                      suspect=suspect, significance=significance, fault_bands=bands, band_metrics=metrics,
                      band_metrics_method=carrier.method, impulsive=unexplained)

@@ -1,0 +1,100 @@
+"""The shaft speed measured on the record itself (docs/diagnosis.rst §3, "Shaft speed").
+
+Every line the diagnosis searches is placed from the shaft rate f_i: the defect fundamentals, the
+shaft sidebands of the inner family, the shaft lines that explain peaks. A speed 2 % off the true one
+(a nameplate 1800 rpm for a motor that turns at 1755) moves BPFO's fifth harmonic by 10 % of BPFO and
+every shaft sideband off its line; measured on the CWRU fan-end records, it turned three outer-race
+faults into ``inner`` or ``ball``. The 1x line and its harmonics are in the raw spectrum of nearly
+every machine, so the rate is measured there, near the speed given, and the measured value is used.
+Not on the squared envelope: there the power-line lines and the shaft's mix into a series at
+30 Hz beside a 29.9 Hz shaft (measured with 60 and 120 Hz lines ten times the shaft's).
+
+Method: the record is decimated to keep the first ``speed_harmonics`` harmonics; on a grid of a
+quarter of the finest line width over f_given (1 +- ``speed_search``) the harmonic product
+sum_k log(P(k f) / N_k) (P the zero-padded Hann power, N_k the local noise) is maximised. The
+product, unlike a sum, needs every harmonic: the modulation sidebands beside a strong shaft comb do
+not pose as a series. A maximum on the edge of
+the range is the skirt of a series outside it and gives no measurement. Each harmonic is then
+refined on the DTFT and counts when it exceeds its noise by the ``false_alarm`` threshold of its
+whole search window and the spectrum one bin either side by ``PEAK_CONTRAST`` (a line, not the
+skirt of a stronger one: power-line harmonics at 60 and 120 Hz, stronger than a 29.9 Hz shaft's
+lines, pull the product's maximum towards 30 Hz, where harmonics 1 and 3 are then skirts). With
+fewer than ``speed_min_lines`` such harmonics there is no measurement, and the speed given is used
+(and said to be).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import signal as _sig
+
+from thermobearing.analysis.tones import HarmonicFit, Spectrum, combine, peak_threshold
+from thermobearing.errors import InputError
+
+#: A harmonic must exceed the spectrum one bin either side by this factor (a Hann line: 4).
+PEAK_CONTRAST = 2.0
+
+
+@dataclass(frozen=True)
+class ShaftSpeed:
+    """The shaft speed measured on a record's raw spectrum (:func:`measure_shaft_speed`)."""
+
+    speed_rpm: float
+    std_rpm: float
+    orders: tuple[int, ...]   # the harmonics that were significant
+    given_rpm: float
+    search: float             # relative half-width of the range searched
+
+    @property
+    def offset(self) -> float:
+        """(given - measured) / measured: how far off the speed given was."""
+        return (self.given_rpm - self.speed_rpm) / self.speed_rpm
+
+    def to_dict(self) -> dict:
+        return {"speed_rpm": self.speed_rpm, "std_rpm": self.std_rpm, "harmonics": list(self.orders),
+                "given_rpm": self.given_rpm, "search": self.search}
+
+
+def measure_shaft_speed(x, fs_Hz: float, speed_rpm: float, *, search: float = 0.05, n_harmonics: int = 4,
+                        min_lines: int = 3, false_alarm: float = 1e-3) -> ShaftSpeed | None:
+    """Shaft speed (rpm) of the 1x harmonic series within ``speed_rpm`` (1 +- ``search``), or None.
+
+    ``x`` the raw record (any unit), ``fs_Hz`` its sampling rate. None when its spectrum has no
+    series of at least ``min_lines`` significant harmonics of the first ``n_harmonics`` with its
+    harmonic-product maximum inside the range (module docstring).
+    """
+    x = np.asarray(x, dtype=float)
+    if not (0 < search < 1):
+        raise InputError(f"search = {search!r} is not allowed: a fraction of the speed in (0, 1)")
+    lo_Hz, hi_Hz = speed_rpm / 60.0 * (1 - search), speed_rpm / 60.0 * (1 + search)
+    # Decimate so that the n-th harmonic is kept with a margin (the anti-alias filter's transition).
+    q = fs_Hz / (2.5 * (n_harmonics + 0.5) * hi_Hz)
+    if not (np.isfinite(q) and 64 * q <= x.size):
+        return None  # the decimated record would be too short (or the speed is absurdly low)
+    q = max(1, int(q))
+    y = x - x.mean()
+    if q > 1:
+        y = _sig.resample_poly(y, 1, q, window=("kaiser", 8.0))
+    spec = Spectrum(y, fs_Hz / q)
+    ks = [k for k in range(1, n_harmonics + 1) if k * hi_Hz < spec.fs / 2 - spec.df]
+    if len(ks) < min_lines or hi_Hz - lo_Hz < spec.df:
+        return None  # too short a record to resolve the range, or too low a rate for the harmonics
+    step = spec.df / (4 * max(ks))
+    grid = np.arange(lo_Hz, hi_Hz + step, step)
+    mid = 0.5 * (lo_Hz + hi_Hz)
+    thr = {k: peak_threshold(k * (hi_Hz - lo_Hz) / spec.df + 1, false_alarm) for k in ks}
+    score = sum(np.log(np.maximum(spec.power(k * grid), 1e-300) / spec.noise(k * mid)) for k in ks)
+    i = int(np.argmax(score))
+    if i == 0 or i == grid.size - 1:
+        return None
+    fc = float(grid[i])
+    # A harmonic is a local maximum: the skirt of a stronger line beside it (a power-line
+    # harmonic half a bin from 2 f_i) is not.
+    lines = [spec.line(k, k * fc, threshold=thr[k], peak_contrast=PEAK_CONTRAST) for k in ks]
+    good = [ln for ln in lines if ln.significant]
+    if len(good) < min_lines:
+        return None
+    fit: HarmonicFit = combine(good, lines, spec)
+    return ShaftSpeed(speed_rpm=60.0 * fit.frequency_Hz, std_rpm=60.0 * fit.std_Hz,
+                      orders=tuple(ln.order for ln in good), given_rpm=float(speed_rpm), search=float(search))

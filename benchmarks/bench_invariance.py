@@ -15,7 +15,9 @@ Transforms (the samples, the sampling rate and the speed given):
   2 s (records of 4 s or more). Shorter records may lose evidence: a fault may become ``not
   diagnosable`` (weaker), never another family, and ``healthy`` for a faulted record is the worst;
 * ``rpm+0.5%``, ``rpm-0.5%``, ``rpm+1%``, ``rpm-1%``: the speed given off the file's value (within
-  ``speed_uncertainty``, 1 %, which the search windows include);
+  ``speed_uncertainty``, 1 %, which the search windows include); ``rpm+2%``, ``rpm-2%``,
+  ``rpm+3%``, ``rpm-3%``: a nameplate speed, beyond it, which the record's own shaft series
+  corrects where it has one (``measure_speed``; docs/diagnosis.rst §3, "Shaft speed");
 * ``wav``, ``csv``, ``nc``: the samples written as 32-bit PCM WAV (``--sensitivity`` = full scale / 2^31),
   one-column CSV (``%.9g``) and NetCDF (one variable ``acceleration`` on a ``time`` coordinate in s),
   read by the command line (``thermobearing diagnose FILE --bearing --speed-rpm --fs-Hz --json``,
@@ -92,6 +94,10 @@ ARRAY_TRANSFORMS = {
     "rpm-0.5%": lambda x, fs, r: (x, r * 0.995),
     "rpm+1%": lambda x, fs, r: (x, r * 1.01),
     "rpm-1%": lambda x, fs, r: (x, r * 0.99),
+    "rpm+2%": lambda x, fs, r: (x, r * 1.02),
+    "rpm-2%": lambda x, fs, r: (x, r * 0.98),
+    "rpm+3%": lambda x, fs, r: (x, r * 1.03),
+    "rpm-3%": lambda x, fs, r: (x, r * 0.97),
     "q16": lambda x, fs, r: (_quantize16(x), r),
     "clip": lambda x, fs, r: (_clip(x), r),
 }

@@ -117,3 +117,22 @@ def test_the_cli_says_which_speed_it_used(capsys):
     assert main(["diagnose", str(path), "--speed-rpm", "1800"]) == 0
     text = capsys.readouterr().out.splitlines()
     assert text[2].startswith("shaft speed 1748 +- 0.01 rpm measured") and "1800 rpm, is +3 % off" in text[2], text
+
+
+@pytest.mark.data
+def test_creep_does_not_read_a_wrong_tachometer_as_creep():
+    """CWRU 130's outer ring is fixed in its housing; the shaft turns at 1795.7 rpm. A nominal
+    1770 rpm given as a tachometer reading (1.4 % low) went straight into n_o = 60 (f_i - f_def / m)
+    and read ``creeping`` at -32 rpm. The record's 1x line contradicts it (by more than
+    speed_replace and three standard errors), so the line's speed is used and the verdict is that
+    of the true speed; a reading whose stated uncertainty covers the difference is kept."""
+    from thermobearing.diagnosis.creep import estimate_creep
+
+    sig = read_signal(need("cwru/130.mat"))
+    x, fs = np.asarray(sig.samples), sig.fs_Hz
+    wrong = estimate_creep(x, fs, bearing="6205-2RS", speed_rpm=1770.0)
+    right = estimate_creep(x, fs, bearing="6205-2RS", speed_rpm=1795.745)
+    assert wrong.verdict == right.verdict != "creeping"
+    assert abs(wrong.speed_rpm - 1795.7) < 0.2 and "is -1.4 % off it" in wrong.speed_rpm_source
+    covered = estimate_creep(x, fs, bearing="6205-2RS", speed_rpm=1770.0, speed_rpm_std=20.0)
+    assert covered.speed_rpm == 1770.0 and covered.speed_rpm_source == "tachometer"

@@ -39,6 +39,8 @@ from thermobearing.analysis.tones import (CORRELATION_MEASURED, CORRELATION_WORS
                                           combine, cross_correlation, harmonic_fit, peak_threshold, student_quantile,
                                           worst_case_covariance)
 from thermobearing.errors import InputError
+from thermobearing.diagnosis.settings import DEFAULTS
+from thermobearing.diagnosis.speed import series_fit
 from thermobearing.diagnosis.creep_result import CreepResult, Estimate  # noqa: F401  (public here)
 from thermobearing.renames import renamed_kwargs
 from thermobearing.model.kinematics import bearing_frequencies
@@ -99,10 +101,13 @@ def squared_envelope(x, fs, band=None, max_Hz=None):
     return e, fs / q
 
 
-def shaft_speed(spec: Spectrum, hint_Hz=None, search_Hz=(5.0, 200.0), false_alarm=1e-3):
-    """Shaft rate from the 1x line and its harmonics (raw spectrum): HarmonicFit or None."""
-    lo, hi = (hint_Hz * 0.97, hint_Hz * 1.03) if hint_Hz else search_Hz
-    return harmonic_fit(spec, lo, hi, n_harmonics=4, false_alarm=false_alarm, min_lines=2)
+def shaft_speed(spec: Spectrum, hint_Hz, settings=DEFAULTS):
+    """Shaft rate from the 1x line and its harmonics (raw spectrum) near ``hint_Hz``, as the diagnosis
+    measures it (:func:`thermobearing.diagnosis.speed.series_fit`, the ``speed_*`` settings):
+    HarmonicFit or None."""
+    s = settings
+    return series_fit(spec, hint_Hz * (1 - s.speed_search), hint_Hz * (1 + s.speed_search),
+                      n_harmonics=s.speed_harmonics, min_lines=s.speed_min_lines, false_alarm=s.false_alarm)
 
 
 def mean_coefficients(fit: HarmonicFit):
@@ -192,9 +197,11 @@ def estimate_creep(x, fs_Hz, *, bearing: Bearing | str, speed_rpm=None, speed_rp
     speed_rpm : float, optional
         Shaft speed, rpm (required: a blind search for the 1x line takes fault lines for it).
     speed_rpm_std : float
-        Standard uncertainty of ``speed_rpm``, rpm (0: exact, e.g. a simulation); with
-        ``speed_rpm_source`` other than ``tachometer`` the record's 1x line is measured within +-3 % of
-        ``speed_rpm`` and replaces it when found.
+        Standard uncertainty of ``speed_rpm``, rpm (0: exact, e.g. a simulation). The record's 1x
+        line is measured within +- ``speed_search`` (5 %) of ``speed_rpm``, as the diagnosis does
+        (docs/diagnosis.rst §3, "Shaft speed"); with ``speed_rpm_source`` other than ``tachometer``
+        it replaces ``speed_rpm`` when found, and a tachometer's reading when it is off the line by
+        more than ``speed_replace`` (0.5 %) and three combined standard errors.
     defect : "auto", "outer" or "inner"
         Which fault series; ``auto`` takes the more significant.
     confidence_level : float
@@ -251,11 +258,20 @@ def estimate_creep(x, fs_Hz, *, bearing: Bearing | str, speed_rpm=None, speed_rp
                          "(speed_rpm), a tachometer reading or the nominal speed")
     rpm = check_number(rpm, "speed_rpm", lo=0, lo_open=True, allowed="the shaft speed must be a finite number > 0")
     fr, fr_std = rpm / 60.0, rpm_std / 60.0
-    if speed_rpm_source != "tachometer":
-        fit = shaft_speed(raw, fr)
-        if fit is not None:
-            fr, fr_std, src = fit.frequency_Hz, fit.std_Hz, f"the record's 1x line ({len(fit.orders)} harmonics)"
-            shaft_fit = fit
+    fit = shaft_speed(raw, fr)
+    if fit is not None:
+        # A tachometer is kept unless the record's 1x line contradicts it: off by more than
+        # speed_replace and three combined standard errors (a nominal 1770 rpm for CWRU 130, which
+        # turns at 1795.7, read "creeping" at -32 rpm).
+        off = (fr - fit.frequency_Hz) / fit.frequency_Hz
+        contradicted = (abs(off) > DEFAULTS.speed_replace and
+                        abs(fr - fit.frequency_Hz) > 3 * math.hypot(fr_std, fit.std_Hz))
+        if speed_rpm_source != "tachometer" or contradicted:
+            src = f"the record's 1x line ({len(fit.orders)} harmonics)"
+            if speed_rpm_source == "tachometer":
+                src += (f"; the speed given, {rpm:g} rpm, is {100 * off:+.2g} % off it (more than speed_replace, "
+                        f"{100 * DEFAULTS.speed_replace:g} %)")
+            fr, fr_std, shaft_fit = fit.frequency_Hz, fit.std_Hz, fit
     T = raw.duration_s
     if T * fr < MIN_TURNS:
         raise InputError(f"record of {T:.3g} s is too short: the creep estimate needs at least {MIN_TURNS} shaft "

@@ -76,7 +76,19 @@ def measure_shaft_speed(x, fs_Hz: float, speed_rpm: float, *, search: float = 0.
     y = x - x.mean()
     if q > 1:
         y = _sig.resample_poly(y, 1, q, window=("kaiser", 8.0))
-    spec = Spectrum(y, fs_Hz / q)
+    fit = series_fit(Spectrum(y, fs_Hz / q), lo_Hz, hi_Hz, n_harmonics=n_harmonics, min_lines=min_lines,
+                     false_alarm=false_alarm)
+    if fit is None:
+        return None
+    return ShaftSpeed(speed_rpm=60.0 * fit.frequency_Hz, std_rpm=60.0 * fit.std_Hz,
+                      orders=fit.orders, given_rpm=float(speed_rpm), search=float(search))
+
+
+def series_fit(spec: Spectrum, lo_Hz: float, hi_Hz: float, *, n_harmonics: int = 4, min_lines: int = 3,
+               false_alarm: float = 1e-3) -> HarmonicFit | None:
+    """The harmonic series with fundamental in [lo_Hz, hi_Hz] on ``spec`` (module docstring's method),
+    or None: its harmonic-product maximum on the range's edge, or fewer than ``min_lines`` of its
+    first ``n_harmonics`` harmonics significant lines."""
     ks = [k for k in range(1, n_harmonics + 1) if k * hi_Hz < spec.fs / 2 - spec.df]
     if len(ks) < min_lines or hi_Hz - lo_Hz < spec.df:
         return None  # too short a record to resolve the range, or too low a rate for the harmonics
@@ -95,6 +107,5 @@ def measure_shaft_speed(x, fs_Hz: float, speed_rpm: float, *, search: float = 0.
     good = [ln for ln in lines if ln.significant]
     if len(good) < min_lines:
         return None
-    fit: HarmonicFit = combine(good, lines, spec)
-    return ShaftSpeed(speed_rpm=60.0 * fit.frequency_Hz, std_rpm=60.0 * fit.std_Hz,
-                      orders=tuple(ln.order for ln in good), given_rpm=float(speed_rpm), search=float(search))
+    return combine(good, lines, spec)
+

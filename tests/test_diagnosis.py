@@ -79,7 +79,7 @@ def test_outer_impulse_train_is_outer():
     d = diagnose(impulse_train(freqs().bpfo_Hz * 0.99), FS, bearing=B6205, speed_rpm=RPM)
     assert d.verdict == "outer", d.reason
     assert d.scores["outer"] > 3 * max(d.scores["inner"], d.scores["ball"])
-    assert abs(d.slip - 0.01) < 0.003  # the 1 % slip put in is measured back
+    assert abs(d.apparent_slip - 0.01) < 0.003  # the 1 % slip put in is measured back
     ev = d.evidence()["outer"]
     assert len([ln for ln in ev["found"] if ln["kind"] == "harmonic"]) >= 3
 
@@ -127,7 +127,7 @@ def test_slipping_cage_modulated_ball_train_is_ball():
         assert d.verdict == "ball", d.reason
         ev = d.evidence()["ball"]
         assert ev["detector"] == "ball pattern" and ev["n_significant"] >= 2 and ev["n_sidebands"] >= 1
-        assert abs(d.slip - 0.01) < 0.01  # the 1 % slip put in is measured back
+        assert abs(d.apparent_slip - 0.01) < 0.01  # the 1 % slip put in is measured back
         assert diagnose(x, FS, bearing=B6205, speed_rpm=RPM, settings=comb_only).verdict != "ball"
     # a mildly slipping one at higher SNR is ball with or without the pattern detector
     assert diagnose(ball_train(snr=0.5, slip_sd=0.01), FS, bearing=B6205, speed_rpm=RPM).verdict == "ball"

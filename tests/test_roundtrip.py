@@ -68,7 +68,7 @@ def test_simulated_fault_is_diagnosed(defect, temperature_K, rotor):
     assert r.verdict == expected, r.to_dict()["reason"]
     if defect != "none" and r.significance["ball"]["via"] == "cage" and defect == "ball":
         # Named by its cage comb, whose ratio is the cage's slip: no outer-ring spin is claimed.
-        assert r.to_dict()["apparent_outer_rpm"] is None and r.slip is not None
+        assert r.to_dict()["apparent_outer_rpm"] is None and r.apparent_slip is not None
     elif defect != "none":
         spin = r.to_dict()["apparent_outer_rpm"]
         assert spin == pytest.approx(ds.attrs["mean_omega_o_rpm"], abs=6.0)

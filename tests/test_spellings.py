@@ -369,3 +369,18 @@ def test_spin_law_attributes_and_keywords():
     with pytest.warns(RenamedWarning, match=r"recording_spin_law\(law=\) is deprecated: use spin_law="):
         assert recording_spin_law({}, PAPER, 2400.0, 600.0, law="tables") == \
             recording_spin_law({}, PAPER, 2400.0, 600.0, spin_law="tables")
+
+
+def test_the_measured_slip_of_a_diagnosis_is_apparent_slip():
+    """``slip`` is a bound in Settings and in creep (the slip allowed); what the diagnosis measures
+    (1 - ratio) is ``apparent_slip``, in the result and its JSON. The old attribute still reads, with
+    a notice."""
+    from test_diagnosis import FS as DFS, RPM, B6205, freqs, impulse_train
+    from thermobearing.diagnosis.verdict import diagnose
+
+    d = diagnose(impulse_train(freqs().bpfo_Hz * 0.99, snr=0.5, seed=3), DFS, bearing=B6205, speed_rpm=RPM)
+    assert d.verdict == "outer" and abs(d.apparent_slip - 0.01) < 0.003
+    with pytest.warns(RenamedWarning, match="Diagnosis.apparent_slip"):
+        assert d.slip == d.apparent_slip
+    out = d.to_dict()
+    assert out["apparent_slip"] == d.apparent_slip and "slip" not in out

@@ -141,10 +141,10 @@ def run(args) -> int:
         kg = d.kurtogram
         print(f"kurtogram band {kg.band_Hz[0]:.0f}-{kg.band_Hz[1]:.0f} Hz (level {kg.level:.1f}, "
               f"excess kurtosis {kg.kurtosis_max:.2f}); search tolerance +-{100 * d.tolerance:.1f} %")
-        if d.slip is not None:
+        if d.apparent_slip is not None:
             # a ball named on its cage comb: the ratio is the cage's slip, no outer-ring spin (None)
             spin = "" if d.apparent_outer_rpm is None else f", or an outer-ring spin of {d.apparent_outer_rpm:.1f} rpm"
-            print(f"measured/kinematic ratio {d.ratio:.4f}: apparent slip {100 * d.slip:.2f} %{spin}")
+            print(f"measured/kinematic ratio {d.ratio:.4f}: apparent slip {100 * d.apparent_slip:.2f} %{spin}")
         if args.plot is not None:
             print(f"plot: {args.plot}")
     return 0

@@ -68,7 +68,7 @@ class Diagnosis:
         (the outer-ring spin), ``ftf_Hz``, ``bpfo_Hz``, ``bpfi_Hz``, ``bsf_Hz``, ``bdf_Hz``.
     tolerance : float
         Relative half-width of the first-harmonic search window.
-    ratio, slip, apparent_outer_rpm : float or None
+    ratio, apparent_slip, apparent_outer_rpm : float or None
         For the verdict family: measured / kinematic frequency, apparent slip 1 - ratio, and the
         outer-ring speed (rpm) that would explain the ratio with no slip.
     methods : dict
@@ -93,7 +93,7 @@ class Diagnosis:
     frequencies: dict
     tolerance: float
     ratio: float | None
-    slip: float | None
+    apparent_slip: float | None
     apparent_outer_rpm: float | None
     methods: dict
     kurtogram: Kurtogram
@@ -153,6 +153,8 @@ class Diagnosis:
         return "impulsive" if self.impulsive else "ambiguous"
 
     rpm = property(lambda self: renamed_attr(self, "rpm", "speed_rpm"))  # deprecated spelling of speed_rpm
+    # deprecated spelling: "slip" is the settings' allowed slip (a bound) and creep's; this is measured
+    slip = property(lambda self: renamed_attr(self, "slip", "apparent_slip"))
 
     def __repr__(self) -> str:
         # The dataclass repr printed every line of every family of every method (about 50 000
@@ -195,7 +197,7 @@ class Diagnosis:
             "speed_note": self.speed_note, "fs_Hz": self.fs_Hz, "temperature_K": self.temperature_K,
             "frequencies": self.frequencies,
             "tolerance": self.tolerance,
-            "ratio": self.ratio, "slip": self.slip, "apparent_outer_rpm": self.apparent_outer_rpm,
+            "ratio": self.ratio, "apparent_slip": self.apparent_slip, "apparent_outer_rpm": self.apparent_outer_rpm,
             "kurtogram": {"centre_Hz": kg.centre_Hz, "bandwidth_Hz": kg.bandwidth_Hz,
                           "level": kg.level, "kurtosis_max": kg.kurtosis_max,
                           "kurtosis": "excess (Gaussian = 0)" if kg.excess else "raw (Gaussian = 2)"},
@@ -301,6 +303,9 @@ def _rebuild(fields: dict, ds) -> Diagnosis:
     kurtogram = Kurtogram(**{**k, "limits_Hz": tuple(k["limits_Hz"]), "global_max": tuple(k["global_max"]),
                              "kurtosis": ds["kurtogram.kurtosis"].values, "levels": ds["kurtogram.levels"].values,
                              "n_bands": ds["kurtogram.n_bands"].values.astype(int)})
+    if "slip" in fields:  # a file written before apparent_slip was the spelling
+        fields = {**fields, "apparent_slip": fields["slip"]}
+        del fields["slip"]
     m = fields.get("speed_measurement")
     speed = None if m is None else ShaftSpeed(**{**m, "orders": tuple(m["orders"])})
     return Diagnosis(**{**fields, "band_Hz": tuple(fields["band_Hz"]), "methods": methods, "kurtogram": kurtogram,

@@ -524,7 +524,7 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
                         min_width_Hz=2 * s.min_bins * fs / n_block)  # the SES resolution: one block
     metrics = band_metrics(carrier.f_Hz, carrier.ses, carrier.floor, bands)
     return Diagnosis(verdict=verdict, scores=scores, method=method, band_Hz=band, frequencies=freqs,
-                     tolerance=tol, ratio=ratio, slip=slip, apparent_outer_rpm=spin, methods=methods,
+                     tolerance=tol, ratio=ratio, apparent_slip=slip, apparent_outer_rpm=spin, methods=methods,
                      kurtogram=kg, reason=reason, fs_Hz=float(fs), speed_rpm=float(rpm),
                      speed_rpm_given=given_rpm, speed_measurement=measured,
                      temperature_K=None if temperature_K is None else float(temperature_K), settings=s,

@@ -444,7 +444,7 @@ def test_the_text_report_of_a_ratio_without_an_outer_ring_spin(tmp_path, monkeyp
     real = verdict.diagnose
 
     def cage_named(*a, **k):
-        return dataclasses.replace(real(*a, **k), ratio=0.99, slip=0.01, apparent_outer_rpm=None)
+        return dataclasses.replace(real(*a, **k), ratio=0.99, apparent_slip=0.01, apparent_outer_rpm=None)
     monkeypatch.setattr(verdict, "diagnose", cage_named)
     rec = _noise_csv(tmp_path)
     rc, out, err = run(["diagnose", rec, "--fs-Hz", "12000", "--speed-rpm", "1797", "--bearing", "6205-2RS"])

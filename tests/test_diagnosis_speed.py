@@ -136,3 +136,23 @@ def test_creep_does_not_read_a_wrong_tachometer_as_creep():
     assert abs(wrong.speed_rpm - 1795.7) < 0.2 and "is -1.4 % off it" in wrong.speed_rpm_source
     covered = estimate_creep(x, fs, bearing="6205-2RS", speed_rpm=1770.0, speed_rpm_std=20.0)
     assert covered.speed_rpm == 1770.0 and covered.speed_rpm_source == "tachometer"
+
+
+@pytest.mark.data
+def test_a_speed_the_record_cannot_check_is_not_a_reason_to_call_a_fault_healthy():
+    """MFPT's 3 s inner-race record at load 4 has no measurable shaft series (2 of 4 harmonics).
+    Given 1545 rpm (3 % over the 1500 its file states, and further over the 1484 it turns at), its
+    BPFI comb lies outside the search windows and it read ``healthy``: a missed fault. No family at
+    an unchecked speed is searched again with +- speed_search (5 %) on it; the comb is there, and the
+    answer is ``not diagnosable``, suspect ``inner``, saying why. A healthy record stays healthy."""
+    sig = read_signal(need("mfpt/InnerRaceFault_vload_4.mat"))
+    x, fs = np.asarray(sig.samples), sig.fs_Hz
+    off = diagnose(x, fs, bearing="MFPT", speed_rpm=1545.0, settings=Settings(speed_recheck=False))
+    assert off.verdict == "healthy", off.reason  # the second search off: what it read before
+    d = diagnose(x, fs, bearing="MFPT", speed_rpm=1545.0)
+    assert d.speed_measurement is None
+    assert (d.verdict, d.level, d.suspect) == ("not diagnosable", "suspect", "inner"), d.reason
+    assert "could not check" in d.reason and d.speed_rpm == 1545.0
+    ims = read_signal(need("ims/1st_test_2003.10.22.12.06.24.txt"), channel="ch1", speed_rpm=2000.0)
+    h = diagnose(np.asarray(ims.samples), ims.fs_Hz, bearing="ZA-2115", speed_rpm=2000.0)
+    assert h.speed_measurement is None and h.verdict == "healthy", h.reason

@@ -46,6 +46,11 @@ class Settings:
         Shaft harmonics the series is made of (the product of their powers is maximised).
     speed_min_lines : int
         Significant harmonics (of ``speed_harmonics``) a measured speed needs.
+    speed_recheck : bool
+        A ``healthy`` at a speed the record could not check (no shaft series) is searched again with
+        ``speed_uncertainty`` = ``speed_search``; a family found there (not on the located
+        varying-compliance comb) gives ``not diagnosable``, that family the suspect. ``healthy``
+        means that no family has evidence at any speed the record could be turning at.
     speed_replace : float
         The measured speed replaces the one given when they differ by more than this fraction; within
         it the speed given is kept. A short record's measurement can be biased by a power-line
@@ -338,6 +343,7 @@ class Settings:
     speed_harmonics: int = 4
     speed_min_lines: int = 3
     speed_replace: float = 0.005
+    speed_recheck: bool = True
     temperature_uncertainty_K: float = 20.0
     local_tolerance: float = 0.005
     min_bins: int = 2

@@ -77,10 +77,8 @@ import numpy as np
 
 from thermobearing.analysis.envelope import (analytic_band, cepstral_prewhitening,  # noqa: F401
                        discrete_random_separation, squared_envelope_spectrum)
-from thermobearing.analysis.checks import check_fs, check_number, check_signal
 from thermobearing.errors import InputError
 from thermobearing.renames import renamed_kwargs
-from thermobearing.model.catalogue import get_bearing, recording_bearing
 from thermobearing.model.kinematics import bearing_frequencies
 from thermobearing.analysis.kurtogram import Kurtogram, fast_kurtogram  # noqa: F401
 from thermobearing.diagnosis import blocks as _blocks
@@ -91,7 +89,7 @@ from thermobearing.diagnosis.settings import CLASSES, DEFAULTS, FAULTS, METHODS,
 from thermobearing.diagnosis.evidence import (DECOY_RATIOS, FamilyEvidence, Line, ball_pattern_contrast,  # noqa: F401
                        ball_pattern_evidence, family_contrast, family_evidence, foreign_combs, running_floor,
                        search_tolerance, spin_Hz)
-from thermobearing.model.params import Bearing, Operating
+from thermobearing.model.params import Bearing
 from thermobearing.diagnosis.levels import (family_significance, has_fundamental, impulsive_band, method_decision,
                                             impact_source, impulsive_reason, qualifies, record_length_notes,
                                             suspect_of, with_article)
@@ -99,6 +97,7 @@ from thermobearing.diagnosis.patterns import (carried_combs, explaining_family, 
                                               vc_ball_lines, vc_comb, vc_explains, vc_note)
 from thermobearing.diagnosis.significance import band_metrics, fault_bands
 from thermobearing.diagnosis.result import Diagnosis, MethodResult  # noqa: F401  (public here)
+from thermobearing.diagnosis.inputs import _inputs, check_temperature, stated_temperature  # noqa: F401  (public here)
 
 
 #: Lowest defect frequency accepted, as a multiple of the shaft rate (any catalogue bearing with a
@@ -107,65 +106,6 @@ MIN_DEFECT_ORDER = 0.1
 
 #: Largest sample magnitude accepted: fourth powers (kurtosis) must stay finite in double precision.
 MAX_ABS_SAMPLE = 1e60
-_OPERATING_T = next(f for f in dataclasses.fields(Operating) if f.name == "temperature_K")
-_TEMPERATURE_RANGE_K = (_OPERATING_T.metadata["lo"], _OPERATING_T.metadata["hi"])
-
-
-def _inputs(x, fs_Hz, bearing, rpm, temperature_K, outer_rpm):
-    """(samples, fs_Hz, Bearing, rpm, temperature_K) from a Signal or an array, a Bearing or a name."""
-    if hasattr(x, "samples") and hasattr(x, "fs_Hz"):  # a Signal (io.readers); duck-typed: io stays a leaf
-        sig = x
-        fs_Hz = sig.fs_Hz if fs_Hz is None else fs_Hz
-        rpm = sig.speed_rpm if rpm is None else rpm
-        if bearing is None:
-            named = recording_bearing(sig.metadata, sig.channel)
-            if named is None:
-                raise InputError(f"the recording {sig.channel!r} names no bearing: pass bearing=, a catalogue "
-                                 "name such as '6205-2RS' or a Bearing")
-            bearing = named[0]
-        if rpm is None:
-            raise InputError("the recording states no shaft speed: pass speed_rpm=")
-        if temperature_K is None and outer_rpm is None:
-            temperature_K = stated_temperature(sig)  # a simulation, a CSV sidecar: as the command line does
-        x = sig.samples
-    elif fs_Hz is None:
-        raise InputError("fs_Hz is required with an array: diagnose(x, fs_Hz, bearing=..., speed_rpm=...), or pass a "
-                         "Signal from read_signal()")
-    if bearing is None:
-        raise InputError("bearing is required: a catalogue name such as '6205-2RS', a TOML file or a Bearing")
-    if isinstance(bearing, str):
-        bearing = get_bearing(bearing)
-    elif not isinstance(bearing, Bearing):
-        raise InputError(f"bearing = {bearing!r} is not allowed: a catalogue name, a TOML file or a Bearing")
-    if rpm is None:
-        raise InputError("speed_rpm is required: the shaft speed, rpm")
-    fs = check_fs(fs_Hz)
-    rpm = check_number(rpm, "speed_rpm", lo=0, lo_open=True, allowed="the shaft speed must be a finite number > 0")
-    return check_signal(x, ndim=1, min_samples=0), fs, bearing, rpm, check_temperature(temperature_K)
-
-
-def stated_temperature(sig):
-    """The temperature a recording states (a simulation, a CSV sidecar), K, or None; one that is no
-    temperature (-5, "hot", inf) is a one-line :class:`InputError` naming the file, never skipped silently."""
-    stated = sig.metadata.get("temperature_K")
-    if stated is None:
-        return None
-    where = sig.metadata.get("sidecar") or sig.source or "the recording"
-    return check_temperature(stated, f"{where}: temperature_K")
-
-
-def check_temperature(temperature_K, name: str = "temperature_K"):
-    """``temperature_K`` as a float in the model's range (``operating.temperature_K``: > 0 and <= 3000 K),
-    None unchanged, else a one-line :class:`InputError` (inf K gave NaN spin and warnings)."""
-    if temperature_K is None:
-        return None
-    lo, hi = _TEMPERATURE_RANGE_K
-    ok = isinstance(temperature_K, (int, float, np.floating, np.integer)) and not isinstance(temperature_K, bool)
-    t = float(temperature_K) if ok else math.nan
-    if not (math.isfinite(t) and lo < t <= hi):
-        raise InputError(f"{name} {temperature_K!r} is not allowed: a temperature in K, > {lo:g} and <= {hi:g} "
-                         "(the model's operating.temperature_K range)")
-    return t
 
 
 @renamed_kwargs(rpm="speed_rpm")
@@ -523,10 +463,53 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
                         sidebands={"outer": sb_outer, "inner": fr, "ball": abs(fq.ftf_Hz)},
                         min_width_Hz=2 * s.min_bins * fs / n_block)  # the SES resolution: one block
     metrics = band_metrics(carrier.f_Hz, carrier.ses, carrier.floor, bands)
-    return Diagnosis(verdict=verdict, scores=scores, method=method, band_Hz=band, frequencies=freqs,
-                     tolerance=tol, ratio=ratio, apparent_slip=slip, apparent_outer_rpm=spin, methods=methods,
-                     kurtogram=kg, reason=reason, fs_Hz=float(fs), speed_rpm=float(rpm),
-                     speed_rpm_given=given_rpm, speed_measurement=measured,
-                     temperature_K=None if temperature_K is None else float(temperature_K), settings=s,
-                     suspect=suspect, significance=significance, fault_bands=bands, band_metrics=metrics,
-                     band_metrics_method=carrier.method, impulsive=unexplained)
+    d = Diagnosis(verdict=verdict, scores=scores, method=method, band_Hz=band, frequencies=freqs,
+                  tolerance=tol, ratio=ratio, apparent_slip=slip, apparent_outer_rpm=spin, methods=methods,
+                  kurtogram=kg, reason=reason, fs_Hz=float(fs), speed_rpm=float(rpm),
+                  speed_rpm_given=given_rpm, speed_measurement=measured,
+                  temperature_K=None if temperature_K is None else float(temperature_K), settings=s,
+                  suspect=suspect, significance=significance, fault_bands=bands, band_metrics=metrics,
+                  band_metrics_method=carrier.method, impulsive=unexplained)
+    if (verdict == "healthy" and s.speed_recheck and s.measure_speed and measured is None
+            and s.speed_search > s.speed_uncertainty):
+        # `healthy` must mean no family has evidence; with a speed the record could not check, that
+        # holds only over the speeds it could be (diagnosis.speed: MFPT given 3 % high read healthy).
+        wide = diagnose(x, fs, bearing=bearing, speed_rpm=given_rpm, temperature_K=temperature_K, outer_rpm=outer_rpm,
+                        resolution_Hz=resolution_Hz, spin_law=spin_law,
+                        settings=dataclasses.replace(s, speed_uncertainty=s.speed_search, speed_recheck=False,
+                                                     measure_speed=False))
+        family = wide.verdict if wide.verdict in FAULTS else wide.suspect
+        if family is not None and _on_vc_comb(wide, family, methods, s):
+            # A wider window reaches the ground-frame varying-compliance comb, Z f_c, which lies a few
+            # per cent from BPFO where the ring turns: this record's located comb, not a defect.
+            family = None
+        if family is None:
+            d = dataclasses.replace(d, reason=d.reason + (
+                f"; the speed given could not be checked on the record (no shaft series), and with "
+                f"+-{100 * s.speed_search:g} % on it no family has evidence either"))
+        else:
+            d = dataclasses.replace(
+                wide, verdict="not diagnosable", suspect=family, method=None, ratio=None, apparent_slip=None,
+                apparent_outer_rpm=None, settings=s, speed_measurement=None, impulsive=False,
+                reason=(f"suspect {family}: no family at the speed given, {given_rpm:g} rpm, which the record "
+                        f"could not check (no shaft series), but with +-{100 * s.speed_search:g} % on it "
+                        f"(speed_search, as speed_uncertainty): {wide.reason}"))
+    return d
+
+
+def _on_vc_comb(wide: Diagnosis, family: str, methods: dict, s: Settings) -> bool:
+    """Does ``family``'s comb in the widened diagnosis lie on the varying-compliance comb that the
+    first pass located (``MethodResult.vc``), within ``local_tolerance``?"""
+    name = wide.method or wide.significance.get(family, {}).get("method")
+    if name is None or name not in wide.methods:
+        return False
+    ev = wide.methods[name].evidence[family]
+    if not ev.ratio:
+        return False
+    found = ev.ratio * ev.fundamental_Hz
+    for r in methods.values():
+        if r.vc is not None and r.vc.ratio:
+            vc = r.vc.ratio * r.vc.fundamental_Hz
+            if abs(found - vc) <= max(s.local_tolerance * vc, 2 * (r.f_Hz[1] - r.f_Hz[0])):
+                return True
+    return False

@@ -136,3 +136,19 @@ def test_creep_does_not_read_a_wrong_tachometer_as_creep():
     assert abs(wrong.speed_rpm - 1795.7) < 0.2 and "is -1.4 % off it" in wrong.speed_rpm_source
     covered = estimate_creep(x, fs, bearing="6205-2RS", speed_rpm=1770.0, speed_rpm_std=20.0)
     assert covered.speed_rpm == 1770.0 and covered.speed_rpm_source == "tachometer"
+
+
+def test_a_two_pole_motors_mains_series_is_not_its_shaft():
+    """A 2-pole motor at 3528 rpm (2 % slip) beside the power line's 60, 120, 180, 240 Hz: the mains
+    lines are a full series at 3600 rpm within the range, twice as strong, and replaced the correct
+    speed given by the synchronous one (2 % off). Harmonics within a bin of a power-line harmonic
+    are not the shaft's: the shaft's series is measured, and 50 Hz mains likewise."""
+    for f_line, slip in ((60.0, 0.02), (60.0, 0.01), (50.0, 0.02)):
+        mains = tuple((k * f_line, a) for k, a in enumerate((2.0, 2.0, 1.0, 0.5), start=1))
+        rpm = 60.0 * f_line * (1 - slip)
+        m = measure_shaft_speed(shaft_record(rpm / 60, mains=mains), FS, rpm)
+        assert m is not None and abs(m.speed_rpm - rpm) < 0.2, (f_line, slip, m)
+        # mains lines alone are no measurement
+        m = measure_shaft_speed(shaft_record(rpm / 60, amplitudes=(), mains=mains), FS, rpm)
+        assert m is None, (f_line, slip, m)
+

@@ -21,9 +21,16 @@ skirt of a stronger one: power-line harmonics at 60 and 120 Hz, stronger than a 
 lines, pull the product's maximum towards 30 Hz, where harmonics 1 and 3 are then skirts). With
 fewer than ``speed_min_lines`` such harmonics there is no measurement, and the speed given is used
 (and said to be).
+
+Power-line harmonics are not shaft harmonics: a harmonic within a bin of a whole multiple of 50 or
+60 Hz (``MAINS_HZ``; not separable from it) is left out of the product and of the value; it counts
+towards ``speed_min_lines`` only beside two harmonics clear of the power line. On a
+2-pole motor the mains lines 60, 120, 180, 240 Hz are themselves a full series within the range
+(3600 rpm beside a shaft at 3528), and replaced a correct speed by the synchronous one.
 """
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -34,6 +41,14 @@ from thermobearing.errors import InputError
 
 #: A harmonic must exceed the spectrum one bin either side by this factor (a Hann line: 4).
 PEAK_CONTRAST = 2.0
+#: Power-line frequencies (Hz) whose whole multiples are not taken for shaft harmonics.
+MAINS_HZ = (50.0, 60.0)
+
+
+def near_mains(f_Hz, width_Hz):
+    """True where ``f_Hz`` is within ``width_Hz`` of a whole multiple of a ``MAINS_HZ`` frequency."""
+    f = np.asarray(f_Hz, dtype=float)
+    return np.any([np.abs(f - np.maximum(np.round(f / m), 1) * m) < width_Hz for m in MAINS_HZ], axis=0)
 
 
 @dataclass(frozen=True)
@@ -87,8 +102,8 @@ def measure_shaft_speed(x, fs_Hz: float, speed_rpm: float, *, search: float = 0.
 def series_fit(spec: Spectrum, lo_Hz: float, hi_Hz: float, *, n_harmonics: int = 4, min_lines: int = 3,
                false_alarm: float = 1e-3) -> HarmonicFit | None:
     """The harmonic series with fundamental in [lo_Hz, hi_Hz] on ``spec`` (module docstring's method),
-    or None: its harmonic-product maximum on the range's edge, or fewer than ``min_lines`` of its
-    first ``n_harmonics`` harmonics significant lines."""
+    or None: its harmonic-product maximum on the range's edge, fewer than ``min_lines`` of its
+    first ``n_harmonics`` harmonics significant lines (two clear of the power line's harmonics)."""
     ks = [k for k in range(1, n_harmonics + 1) if k * hi_Hz < spec.fs / 2 - spec.df]
     if len(ks) < min_lines or hi_Hz - lo_Hz < spec.df:
         return None  # too short a record to resolve the range, or too low a rate for the harmonics
@@ -96,7 +111,10 @@ def series_fit(spec: Spectrum, lo_Hz: float, hi_Hz: float, *, n_harmonics: int =
     grid = np.arange(lo_Hz, hi_Hz + step, step)
     mid = 0.5 * (lo_Hz + hi_Hz)
     thr = {k: peak_threshold(k * (hi_Hz - lo_Hz) / spec.df + 1, false_alarm) for k in ks}
-    score = sum(np.log(np.maximum(spec.power(k * grid), 1e-300) / spec.noise(k * mid)) for k in ks)
+    # A harmonic within a bin of a power-line harmonic is not evidence of the shaft (module docstring).
+    score = sum(np.where(near_mains(k * grid, spec.df), 0.0,
+                         np.log(np.maximum(spec.power(k * grid), 1e-300) / spec.noise(k * mid))) for k in ks)
+
     i = int(np.argmax(score))
     if i == 0 or i == grid.size - 1:
         return None
@@ -104,8 +122,13 @@ def series_fit(spec: Spectrum, lo_Hz: float, hi_Hz: float, *, n_harmonics: int =
     # A harmonic is a local maximum: the skirt of a stronger line beside it (a power-line
     # harmonic half a bin from 2 f_i) is not.
     lines = [spec.line(k, k * fc, threshold=thr[k], peak_contrast=PEAK_CONTRAST) for k in ks]
+    n = sum(ln.significant for ln in lines)
+    # min_lines significant harmonics, of which two (one with min_lines 1) clear of the power line:
+    # those give the value; the others (not separable from a power-line harmonic) only count.
+    lines = [dataclasses.replace(ln, significant=False, bias_Hz=0.0)
+             if ln.significant and near_mains(ln.frequency_Hz, spec.df) else ln for ln in lines]
     good = [ln for ln in lines if ln.significant]
-    if len(good) < min_lines:
+    if n < min_lines or len(good) < min(2, min_lines):
         return None
     return combine(good, lines, spec)
 

@@ -48,9 +48,10 @@ class Settings:
         Significant harmonics (of ``speed_harmonics``) a measured speed needs.
     speed_recheck : bool
         A ``healthy`` at a speed the record could not check (no shaft series) is searched again with
-        ``speed_uncertainty`` = ``speed_search``; a family found there (not on the located
-        varying-compliance comb) gives ``not diagnosable``, that family the suspect. ``healthy``
-        means that no family has evidence at any speed the record could be turning at.
+        ``speed_uncertainty`` = ``speed_search``; a family found there gives ``not diagnosable``,
+        that family the suspect, where its comb's ratio is within ``speed_search`` of 1 (a speed
+        error explains it) and it is not the located varying-compliance comb. ``healthy`` means
+        that no family has evidence at any speed the record could be turning at.
     speed_replace : float
         The measured speed replaces the one given when they differ by more than this fraction; within
         it the speed given is kept. A short record's measurement can be biased by a power-line

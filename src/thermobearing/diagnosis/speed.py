@@ -23,8 +23,11 @@ fewer than ``speed_min_lines`` such harmonics there is no measurement, and the s
 (and said to be).
 
 Power-line harmonics are not shaft harmonics: a harmonic within a bin of a whole multiple of 50 or
-60 Hz (``MAINS_HZ``; not separable from it) is left out of the product and of the value; it counts
-towards ``speed_min_lines`` only beside two harmonics clear of the power line. On a
+60 Hz (``MAINS_HZ``; not separable from it) gives no value; it counts towards ``speed_min_lines``
+only beside two harmonics clear of the power line. The product is taken over the harmonics whose
+whole search range is clear of the power line's where two or more are (a hole in one harmonic's
+score, where it is near a mains line, put the maximum on the hole's edge: a 40 Hz shaft's 3x at
+120 Hz); otherwise over all, each without its bins near a mains line. On a
 2-pole motor the mains lines 60, 120, 180, 240 Hz are themselves a full series within the range
 (3600 rpm beside a shaft at 3528), and replaced a correct speed by the synchronous one.
 """
@@ -49,6 +52,11 @@ def near_mains(f_Hz, width_Hz):
     """True where ``f_Hz`` is within ``width_Hz`` of a whole multiple of a ``MAINS_HZ`` frequency."""
     f = np.asarray(f_Hz, dtype=float)
     return np.any([np.abs(f - np.maximum(np.round(f / m), 1) * m) < width_Hz for m in MAINS_HZ], axis=0)
+
+
+def _mains_within(lo_Hz: float, hi_Hz: float) -> bool:
+    """Does [lo_Hz, hi_Hz] hold a whole multiple of a ``MAINS_HZ`` frequency?"""
+    return any(np.floor(hi_Hz / m) >= max(np.ceil(lo_Hz / m), 1) for m in MAINS_HZ)
 
 
 @dataclass(frozen=True)
@@ -112,9 +120,15 @@ def series_fit(spec: Spectrum, lo_Hz: float, hi_Hz: float, *, n_harmonics: int =
     mid = 0.5 * (lo_Hz + hi_Hz)
     thr = {k: peak_threshold(k * (hi_Hz - lo_Hz) / spec.df + 1, false_alarm) for k in ks}
     # A harmonic within a bin of a power-line harmonic is not evidence of the shaft (module docstring).
-    score = sum(np.where(near_mains(k * grid, spec.df), 0.0,
-                         np.log(np.maximum(spec.power(k * grid), 1e-300) / spec.noise(k * mid))) for k in ks)
-
+    # Harmonics whose whole search range is clear of the power line's give the maximum where two or
+    # more are; a hole in one harmonic's score would put the maximum at the hole's edge, on the
+    # skirt of the line inside it (a 40 Hz shaft's 3x at 120 Hz).
+    clear = [k for k in ks if not _mains_within(k * lo_Hz - spec.df, k * hi_Hz + spec.df)]
+    if len(clear) >= 2:
+        score = sum(np.log(np.maximum(spec.power(k * grid), 1e-300) / spec.noise(k * mid)) for k in clear)
+    else:  # every harmonic's range holds a power-line harmonic (a 2-pole motor): leave out its bins
+        score = sum(np.where(near_mains(k * grid, spec.df), 0.0,
+                             np.log(np.maximum(spec.power(k * grid), 1e-300) / spec.noise(k * mid))) for k in ks)
     i = int(np.argmax(score))
     if i == 0 or i == grid.size - 1:
         return None

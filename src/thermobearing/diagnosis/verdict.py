@@ -479,9 +479,12 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
                         settings=dataclasses.replace(s, speed_uncertainty=s.speed_search, speed_recheck=False,
                                                      measure_speed=False))
         family = wide.verdict if wide.verdict in FAULTS else wide.suspect
-        if family is not None and _on_vc_comb(wide, family, methods, s):
-            # A wider window reaches the ground-frame varying-compliance comb, Z f_c, which lies a few
-            # per cent from BPFO where the ring turns: this record's located comb, not a defect.
+        comb = _wide_comb(wide, family) if family is not None else None
+        if comb is None or abs(1.0 - comb.ratio) > s.speed_search or _on_vc_comb(comb, methods, s):
+            # Only a comb that a speed error within the range searched explains counts (a comb 7 %
+            # off is another source's: a drive-end fault's lines beside the fan-end bearing's BPFI),
+            # and not the ground-frame varying-compliance comb, Z f_c, which lies a few per cent
+            # from BPFO where the ring turns: this record's located comb, not a defect.
             family = None
         if family is None:
             d = dataclasses.replace(d, reason=d.reason + (
@@ -497,15 +500,18 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
     return d
 
 
-def _on_vc_comb(wide: Diagnosis, family: str, methods: dict, s: Settings) -> bool:
-    """Does ``family``'s comb in the widened diagnosis lie on the varying-compliance comb that the
-    first pass located (``MethodResult.vc``), within ``local_tolerance``?"""
+def _wide_comb(wide: Diagnosis, family: str):
+    """The evidence of ``family``'s comb in the SES that carried it in the widened diagnosis, or None."""
     name = wide.method or wide.significance.get(family, {}).get("method")
     if name is None or name not in wide.methods:
-        return False
+        return None
     ev = wide.methods[name].evidence[family]
-    if not ev.ratio:
-        return False
+    return ev if ev.ratio else None
+
+
+def _on_vc_comb(ev, methods: dict, s: Settings) -> bool:
+    """Does the comb ``ev`` lie on the varying-compliance comb that the first pass located
+    (``MethodResult.vc``), within ``local_tolerance``?"""
     found = ev.ratio * ev.fundamental_Hz
     for r in methods.values():
         if r.vc is not None and r.vc.ratio:

@@ -172,3 +172,21 @@ def test_a_two_pole_motors_mains_series_is_not_its_shaft():
         m = measure_shaft_speed(shaft_record(rpm / 60, amplitudes=(), mains=mains), FS, rpm)
         assert m is None, (f_line, slip, m)
 
+
+
+def test_a_stronger_second_shaft_does_not_replace_a_speed_with_a_series_of_its_own():
+    """A shaft at 1770 rpm (given right) and a second, stronger one 3 % faster (a belt of ratio
+    1.03): the strongest series in the range is the second shaft's, 1823 rpm, and replaced the
+    right speed. The speed given has a series of its own, so it is kept, and the other is named; a
+    speed given 3 % off with no series of its own is still replaced."""
+    x = shaft_record(29.5)
+    t = np.arange(x.size) / FS
+    for k, a in enumerate((2.0, 1.2, 0.8, 0.6), start=1):
+        x = x + a * np.sin(2 * np.pi * k * 29.5 * 1.03 * t + 0.3 * k)
+    m = measure_shaft_speed(x, FS, 1770.0, keep_within=0.005)
+    assert m is not None and abs(m.speed_rpm - 1770.0) < 0.2 and abs(m.other_rpm - 1823.1) < 0.3, m
+    assert abs(measure_shaft_speed(x, FS, 1770.0).speed_rpm - 1823.1) < 0.3  # what it took before
+    d = diagnose(x, FS, bearing="6205-2RS", speed_rpm=1770.0)
+    assert d.speed_rpm == 1770.0 and not d.speed_measured_used and "another shaft" in d.speed_note
+    m = measure_shaft_speed(shaft_record(29.5), FS, 1823.0, keep_within=0.005)
+    assert m is not None and abs(m.speed_rpm - 1770.0) < 0.2 and m.other_rpm is None

@@ -131,7 +131,11 @@ class Diagnosis:
             if self.speed_measured_used:
                 return (f"{found}, used: the speed given, {m.given_rpm:g} rpm, is {100 * m.offset:+.2g} % off it "
                         f"(more than speed_replace, {u:g} %)")
-            return f"{self.speed_rpm:g} rpm, the speed given: {found}, within speed_replace ({u:g} %)"
+            text = f"{self.speed_rpm:g} rpm, the speed given: {found}, within speed_replace ({u:g} %)"
+            if m.other_rpm is not None:
+                text += (f"; a stronger series at {m.other_rpm:.5g} rpm (another shaft?) is not taken: the speed "
+                         f"given has a series of its own")
+            return text
         if not self.settings.measure_speed:
             return f"{self.speed_rpm:g} rpm, the speed given (measure_speed off)"
         return (f"{self.speed_rpm:g} rpm, the speed given: the record has no shaft series "

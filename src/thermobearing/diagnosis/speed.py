@@ -68,6 +68,9 @@ class ShaftSpeed:
     orders: tuple[int, ...]   # the harmonics that were significant
     given_rpm: float
     search: float             # relative half-width of the range searched
+    #: A stronger series elsewhere in the range (another shaft, through a belt), not taken: the speed
+    #: given has a series of its own, which is this one (``keep_within``); None otherwise.
+    other_rpm: float | None = None
 
     @property
     def offset(self) -> float:
@@ -76,16 +79,22 @@ class ShaftSpeed:
 
     def to_dict(self) -> dict:
         return {"speed_rpm": self.speed_rpm, "std_rpm": self.std_rpm, "harmonics": list(self.orders),
-                "given_rpm": self.given_rpm, "search": self.search}
+                "given_rpm": self.given_rpm, "search": self.search, "other_rpm": self.other_rpm}
 
 
 def measure_shaft_speed(x, fs_Hz: float, speed_rpm: float, *, search: float = 0.05, n_harmonics: int = 4,
-                        min_lines: int = 3, false_alarm: float = 1e-3) -> ShaftSpeed | None:
+                        min_lines: int = 3, false_alarm: float = 1e-3,
+                        keep_within: float | None = None) -> ShaftSpeed | None:
     """Shaft speed (rpm) of the 1x harmonic series within ``speed_rpm`` (1 +- ``search``), or None.
 
     ``x`` the raw record (any unit), ``fs_Hz`` its sampling rate. None when its spectrum has no
     series of at least ``min_lines`` significant harmonics of the first ``n_harmonics`` with its
-    harmonic-product maximum inside the range (module docstring).
+    harmonic-product maximum inside the range (module docstring). With ``keep_within``, a strongest
+    series more than that fraction from ``speed_rpm`` is not taken where ``speed_rpm`` (1 +-
+    ``keep_within``) holds a series of its own with as many significant harmonics: that one is
+    returned, the other as ``other_rpm``
+    (a second shaft within the range, through a belt of ratio near 1, is stronger than the one the
+    speed given is for).
     """
     x = np.asarray(x, dtype=float)
     if not (0 < search < 1):
@@ -99,12 +108,21 @@ def measure_shaft_speed(x, fs_Hz: float, speed_rpm: float, *, search: float = 0.
     y = x - x.mean()
     if q > 1:
         y = _sig.resample_poly(y, 1, q, window=("kaiser", 8.0))
-    fit = series_fit(Spectrum(y, fs_Hz / q), lo_Hz, hi_Hz, n_harmonics=n_harmonics, min_lines=min_lines,
-                     false_alarm=false_alarm)
+    spec = Spectrum(y, fs_Hz / q)
+    kw = dict(n_harmonics=n_harmonics, min_lines=min_lines, false_alarm=false_alarm)
+    fit = series_fit(spec, lo_Hz, hi_Hz, **kw)
     if fit is None:
         return None
+    other = None
+    if keep_within is not None and abs(60.0 * fit.frequency_Hz - speed_rpm) > keep_within * speed_rpm:
+        own = series_fit(spec, speed_rpm / 60.0 * (1 - 2 * keep_within), speed_rpm / 60.0 * (1 + 2 * keep_within), **kw)
+        # As complete as the strongest (as many significant harmonics): a speed 4 % off has beside it
+        # the frequency-modulation sidebands k f_i (1 -+ 0.04) of 2x-4x (CWRU fan-end 313), no 1x.
+        if (own is not None and abs(60.0 * own.frequency_Hz - speed_rpm) <= keep_within * speed_rpm
+                and len(own.orders) >= len(fit.orders)):
+            fit, other = own, 60.0 * fit.frequency_Hz
     return ShaftSpeed(speed_rpm=60.0 * fit.frequency_Hz, std_rpm=60.0 * fit.std_Hz,
-                      orders=fit.orders, given_rpm=float(speed_rpm), search=float(search))
+                      orders=fit.orders, given_rpm=float(speed_rpm), search=float(search), other_rpm=other)
 
 
 def series_fit(spec: Spectrum, lo_Hz: float, hi_Hz: float, *, n_harmonics: int = 4, min_lines: int = 3,

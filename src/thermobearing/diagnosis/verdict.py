@@ -192,7 +192,8 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
     # off turned outer-race faults into other families).
     given_rpm = float(rpm)
     measured = (measure_shaft_speed(x, fs, rpm, search=s.speed_search, n_harmonics=s.speed_harmonics,
-                                    min_lines=s.speed_min_lines, false_alarm=s.false_alarm)
+                                    min_lines=s.speed_min_lines, false_alarm=s.false_alarm,
+                                    keep_within=s.speed_replace)
                 if s.measure_speed else None)
     if measured is not None and abs(measured.offset) > s.speed_replace:
         rpm = measured.speed_rpm

@@ -497,7 +497,8 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
                 apparent_outer_rpm=None, settings=s, speed_measurement=None, impulsive=False,
                 reason=(f"suspect {family}: no family at the speed given, {given_rpm:g} rpm, which the record "
                         f"could not check (no shaft series), but with +-{100 * s.speed_search:g} % on it "
-                        f"(speed_search, as speed_uncertainty): {wide.reason}"))
+                        f"(speed_search, as speed_uncertainty), at {comb.ratio:.4f} x its kinematic value (a "
+                        f"shaft at about {comb.ratio * given_rpm:.0f} rpm, or slip): {wide.reason}"))
     return d
 
 

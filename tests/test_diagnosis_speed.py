@@ -124,7 +124,7 @@ def test_creep_does_not_read_a_wrong_tachometer_as_creep():
     """CWRU 130's outer ring is fixed in its housing; the shaft turns at 1795.7 rpm. A nominal
     1770 rpm given as a tachometer reading (1.4 % low) went straight into n_o = 60 (f_i - f_def / m)
     and read ``creeping`` at -32 rpm. The record's 1x line contradicts it (by more than
-    speed_replace and three standard errors), so the line's speed is used and the verdict is that
+    speed_replace and speed_replace_sigma standard errors), so the line's speed is used and the verdict is that
     of the true speed; a reading whose stated uncertainty covers the difference is kept."""
     from thermobearing.diagnosis.creep import estimate_creep
 
@@ -190,3 +190,18 @@ def test_a_stronger_second_shaft_does_not_replace_a_speed_with_a_series_of_its_o
     assert d.speed_rpm == 1770.0 and not d.speed_measured_used and "another shaft" in d.speed_note
     m = measure_shaft_speed(shaft_record(29.5), FS, 1823.0, keep_within=0.005)
     assert m is not None and abs(m.speed_rpm - 1770.0) < 0.2 and m.other_rpm is None
+
+
+def test_a_weak_series_is_no_contradiction_of_the_speed_given():
+    """The measured speed replaces the one given only where it is off by more than speed_replace and
+    by more than speed_replace_sigma (5) of its own standard errors: 1 s of weak shaft lines
+    measures the speed to a few rpm, and an offset of three of them is no evidence against the
+    speed given (speed_replace set to 0 here, to test the second condition alone)."""
+    x = shaft_record(29.25, amplitudes=(0.15, 0.12, 0.105, 0.09), duration_s=1.0, seed=0)
+    m = measure_shaft_speed(x, FS, 1755.0)
+    assert m is not None and m.std_rpm > 1.0, m  # a weak series: rpm-sized errors
+    given = m.speed_rpm + 3 * m.std_rpm
+    d = diagnose(x, FS, bearing="6205-2RS", speed_rpm=given, settings=Settings(speed_replace=0.0))
+    assert not d.speed_measured_used and d.speed_rpm == given and "standard errors" in d.speed_note, d.speed_note
+    d = diagnose(x, FS, bearing="6205-2RS", speed_rpm=given, settings=Settings(speed_replace=0.0, speed_replace_sigma=2.0))
+    assert d.speed_measured_used and abs(d.speed_rpm - m.speed_rpm) < 0.5 * m.std_rpm, d.speed_note

@@ -201,7 +201,7 @@ def estimate_creep(x, fs_Hz, *, bearing: Bearing | str, speed_rpm=None, speed_rp
         line is measured within +- ``speed_search`` (5 %) of ``speed_rpm``, as the diagnosis does
         (docs/diagnosis.rst §3, "Shaft speed"); with ``speed_rpm_source`` other than ``tachometer``
         it replaces ``speed_rpm`` when found, and a tachometer's reading when it is off the line by
-        more than ``speed_replace`` (0.5 %) and three combined standard errors.
+        more than ``speed_replace`` (0.5 %) and ``speed_replace_sigma`` (5) combined standard errors.
     defect : "auto", "outer" or "inner"
         Which fault series; ``auto`` takes the more significant.
     confidence_level : float
@@ -261,11 +261,11 @@ def estimate_creep(x, fs_Hz, *, bearing: Bearing | str, speed_rpm=None, speed_rp
     fit = shaft_speed(raw, fr)
     if fit is not None:
         # A tachometer is kept unless the record's 1x line contradicts it: off by more than
-        # speed_replace and three combined standard errors (a nominal 1770 rpm for CWRU 130, which
+        # speed_replace and speed_replace_sigma combined standard errors (a nominal 1770 rpm for CWRU 130, which
         # turns at 1795.7, read "creeping" at -32 rpm).
         off = (fr - fit.frequency_Hz) / fit.frequency_Hz
         contradicted = (abs(off) > DEFAULTS.speed_replace and
-                        abs(fr - fit.frequency_Hz) > 3 * math.hypot(fr_std, fit.std_Hz))
+                        abs(fr - fit.frequency_Hz) > DEFAULTS.speed_replace_sigma * math.hypot(fr_std, fit.std_Hz))
         if speed_rpm_source != "tachometer" or contradicted:
             src = f"the record's 1x line ({len(fit.orders)} harmonics)"
             if speed_rpm_source == "tachometer":

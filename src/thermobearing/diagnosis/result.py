@@ -117,8 +117,9 @@ class Diagnosis:
     def speed_measured_used(self) -> bool:
         """True when ``speed_rpm`` is the record's measured shaft speed: the speed given was off it
         by more than ``speed_replace`` (docs/diagnosis.rst §3, "Shaft speed")."""
-        m = self.speed_measurement
-        return m is not None and abs(m.offset) > self.settings.speed_replace
+        m, s = self.speed_measurement, self.settings
+        return (m is not None and abs(m.offset) > s.speed_replace
+                and abs(m.given_rpm - m.speed_rpm) > s.speed_replace_sigma * m.std_rpm)
 
     @property
     def speed_note(self) -> str:
@@ -131,7 +132,11 @@ class Diagnosis:
             if self.speed_measured_used:
                 return (f"{found}, used: the speed given, {m.given_rpm:g} rpm, is {100 * m.offset:+.2g} % off it "
                         f"(more than speed_replace, {u:g} %)")
-            text = f"{self.speed_rpm:g} rpm, the speed given: {found}, within speed_replace ({u:g} %)"
+            if abs(m.offset) > self.settings.speed_replace:  # off, but not by enough standard errors
+                text = (f"{self.speed_rpm:g} rpm, the speed given: {found}, within "
+                        f"{self.settings.speed_replace_sigma:g} of its standard errors (speed_replace_sigma)")
+            else:
+                text = f"{self.speed_rpm:g} rpm, the speed given: {found}, within speed_replace ({u:g} %)"
             if m.other_rpm is not None:
                 text += (f"; a stronger series at {m.other_rpm:.5g} rpm (another shaft?) is not taken: the speed "
                          f"given has a series of its own")

@@ -46,6 +46,10 @@ class Settings:
         Shaft harmonics the series is made of (the product of their powers is maximised).
     speed_min_lines : int
         Significant harmonics (of ``speed_harmonics``) a measured speed needs.
+    speed_replace_sigma : float
+        The measured speed replaces the one given only where they also differ by more than this many
+        of the measurement's standard errors: a weak series in a short record is no contradiction (a 1 s healthy simulation at 2400 rpm, 40 dB sensor noise,
+        measured 2429.8 +- 9.0 rpm on harmonics 1, 3 and 4, a 3.3 sigma offset).
     speed_recheck : bool
         A ``healthy`` at a speed the record could not check (no shaft series) is searched again with
         ``speed_uncertainty`` = ``speed_search``; a family found there gives ``not diagnosable``,
@@ -344,6 +348,7 @@ class Settings:
     speed_harmonics: int = 4
     speed_min_lines: int = 3
     speed_replace: float = 0.005
+    speed_replace_sigma: float = 5.0
     speed_recheck: bool = True
     temperature_uncertainty_K: float = 20.0
     local_tolerance: float = 0.005
@@ -456,7 +461,7 @@ class Settings:
 _RANGES = {
     "n_harmonics": (1, 50, False), "min_harmonics": (1, 50, False), "threshold_dB": (0, 100, False),
     "slip": (0, 0.1, False), "speed_uncertainty": (0, 0.1, False), "speed_search": (0, 0.2, True),
-    "speed_harmonics": (1, 20, False), "speed_min_lines": (1, 20, False), "speed_replace": (0, 0.2, False),
+    "speed_harmonics": (1, 20, False), "speed_min_lines": (1, 20, False), "speed_replace": (0, 0.2, False), "speed_replace_sigma": (0, 1e3, False),
     "temperature_uncertainty_K": (0, 1000, False), "local_tolerance": (0, 0.05, True),
     "min_bins": (1, 1000, False), "floor_width_Hz_per_shaft": (0.05, 5, False),
     "shaft_exclusion": (0, 0.05, False), "sideband_weight": (0, 10, False),

@@ -188,14 +188,15 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
         raise InputError(f"signal peak {peak:.3g} is not allowed: at most {MAX_ABS_SAMPLE:g} in magnitude "
                          "(check the unit or the --sensitivity)")
     # Every line is placed from the shaft rate. The record's own 1x series checks the speed given and
-    # replaces it where it is off by more than speed_replace (diagnosis.speed; a nameplate speed 2 %
-    # off turned outer-race faults into other families).
+    # replaces it where it is off by more than speed_replace and speed_replace_sigma standard errors
+    # (diagnosis.speed; a nameplate speed 2 % off turned outer-race faults into other families).
     given_rpm = float(rpm)
     measured = (measure_shaft_speed(x, fs, rpm, search=s.speed_search, n_harmonics=s.speed_harmonics,
                                     min_lines=s.speed_min_lines, false_alarm=s.false_alarm,
                                     keep_within=s.speed_replace)
                 if s.measure_speed else None)
-    if measured is not None and abs(measured.offset) > s.speed_replace:
+    if (measured is not None and abs(measured.offset) > s.speed_replace
+            and abs(measured.given_rpm - measured.speed_rpm) > s.speed_replace_sigma * measured.std_rpm):
         rpm = measured.speed_rpm
     fr = rpm / 60.0
     tol, fo = search_tolerance(bearing, rpm, temperature_K, s,

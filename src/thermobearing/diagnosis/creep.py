@@ -40,7 +40,7 @@ from thermobearing.analysis.tones import (CORRELATION_MEASURED, CORRELATION_WORS
                                           worst_case_covariance)
 from thermobearing.errors import InputError
 from thermobearing.diagnosis.settings import DEFAULTS
-from thermobearing.diagnosis.speed import series_fit
+from thermobearing.diagnosis.speed import contradicts, series_fit
 from thermobearing.diagnosis.creep_result import CreepResult, Estimate  # noqa: F401  (public here)
 from thermobearing.renames import renamed_kwargs
 from thermobearing.model.kinematics import bearing_frequencies
@@ -264,8 +264,8 @@ def estimate_creep(x, fs_Hz, *, bearing: Bearing | str, speed_rpm=None, speed_rp
         # speed_replace and speed_replace_sigma combined standard errors (a nominal 1770 rpm for CWRU 130, which
         # turns at 1795.7, read "creeping" at -32 rpm).
         off = (fr - fit.frequency_Hz) / fit.frequency_Hz
-        contradicted = (abs(off) > DEFAULTS.speed_replace and
-                        abs(fr - fit.frequency_Hz) > DEFAULTS.speed_replace_sigma * math.hypot(fr_std, fit.std_Hz))
+        contradicted = contradicts(fr, fit.frequency_Hz, math.hypot(fr_std, fit.std_Hz), DEFAULTS.speed_replace,
+                                   DEFAULTS.speed_replace_sigma)
         if speed_rpm_source != "tachometer" or contradicted:
             src = f"the record's 1x line ({len(fit.orders)} harmonics)"
             if speed_rpm_source == "tachometer":

@@ -116,10 +116,10 @@ class Diagnosis:
     @property
     def speed_measured_used(self) -> bool:
         """True when ``speed_rpm`` is the record's measured shaft speed: the speed given was off it
-        by more than ``speed_replace`` (docs/diagnosis.rst §3, "Shaft speed")."""
-        m, s = self.speed_measurement, self.settings
-        return (m is not None and abs(m.offset) > s.speed_replace
-                and abs(m.given_rpm - m.speed_rpm) > s.speed_replace_sigma * m.std_rpm)
+        by more than ``speed_replace`` and ``speed_replace_sigma`` standard errors (docs/diagnosis.rst
+        §3, "Shaft speed")."""
+        m = self.speed_measurement
+        return m is not None and m.contradicts(self.settings.speed_replace, self.settings.speed_replace_sigma)
 
     @property
     def speed_note(self) -> str:

@@ -59,6 +59,13 @@ def _mains_within(lo_Hz: float, hi_Hz: float) -> bool:
     return any(np.floor(hi_Hz / m) >= max(np.ceil(lo_Hz / m), 1) for m in MAINS_HZ)
 
 
+def contradicts(given: float, measured: float, std: float, replace: float, sigma: float) -> bool:
+    """Does a measured speed contradict the one given (both in one unit, rpm or Hz): off it by more
+    than ``replace`` (a fraction of the measured speed) and by more than ``sigma`` standard errors
+    ``std`` (docs/diagnosis.rst §3, "Shaft speed")?"""
+    return abs(given - measured) > max(replace * measured, sigma * std)
+
+
 @dataclass(frozen=True)
 class ShaftSpeed:
     """The shaft speed measured on a record's raw spectrum (:func:`measure_shaft_speed`)."""
@@ -76,6 +83,10 @@ class ShaftSpeed:
     def offset(self) -> float:
         """(given - measured) / measured: how far off the speed given was."""
         return (self.given_rpm - self.speed_rpm) / self.speed_rpm
+
+    def contradicts(self, replace: float, sigma: float) -> bool:
+        """Does this measurement contradict the speed given (:func:`contradicts`)?"""
+        return contradicts(self.given_rpm, self.speed_rpm, self.std_rpm, replace, sigma)
 
     def to_dict(self) -> dict:
         return {"speed_rpm": self.speed_rpm, "std_rpm": self.std_rpm, "harmonics": list(self.orders),
@@ -141,12 +152,14 @@ def series_fit(spec: Spectrum, lo_Hz: float, hi_Hz: float, *, n_harmonics: int =
     # Harmonics whose whole search range is clear of the power line's give the maximum where two or
     # more are; a hole in one harmonic's score would put the maximum at the hole's edge, on the
     # skirt of the line inside it (a 40 Hz shaft's 3x at 120 Hz).
+    def level(k):  # log(P / N) of harmonic k on the grid
+        return np.log(np.maximum(spec.power(k * grid), 1e-300) / spec.noise(k * mid))
+
     clear = [k for k in ks if not _mains_within(k * lo_Hz - spec.df, k * hi_Hz + spec.df)]
     if len(clear) >= 2:
-        score = sum(np.log(np.maximum(spec.power(k * grid), 1e-300) / spec.noise(k * mid)) for k in clear)
+        score = sum(level(k) for k in clear)
     else:  # every harmonic's range holds a power-line harmonic (a 2-pole motor): leave out its bins
-        score = sum(np.where(near_mains(k * grid, spec.df), 0.0,
-                             np.log(np.maximum(spec.power(k * grid), 1e-300) / spec.noise(k * mid))) for k in ks)
+        score = sum(np.where(near_mains(k * grid, spec.df), 0.0, level(k)) for k in ks)
     i = int(np.argmax(score))
     if i == 0 or i == grid.size - 1:
         return None

@@ -195,8 +195,7 @@ def diagnose(x, fs_Hz: float | None = None, *, bearing: Bearing | str | None = N
                                     min_lines=s.speed_min_lines, false_alarm=s.false_alarm,
                                     keep_within=s.speed_replace)
                 if s.measure_speed else None)
-    if (measured is not None and abs(measured.offset) > s.speed_replace
-            and abs(measured.given_rpm - measured.speed_rpm) > s.speed_replace_sigma * measured.std_rpm):
+    if measured is not None and measured.contradicts(s.speed_replace, s.speed_replace_sigma):
         rpm = measured.speed_rpm
     fr = rpm / 60.0
     tol, fo = search_tolerance(bearing, rpm, temperature_K, s,
